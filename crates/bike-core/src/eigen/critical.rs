@@ -1,0 +1,300 @@
+//! Critical speeds: where the stability of straight running changes.
+
+use super::tracking::{newton_factors, quadratic_roots};
+use super::{C64, EigenSweep, Mode, schur_eigenvalues};
+use crate::error::{BikeError, InputError};
+use crate::linear::LinearModel;
+use crate::roots::brent;
+use serde::Serialize;
+
+/// Absolute tolerance of critical speeds, m/s.
+pub const SPEED_TOLERANCE: f64 = 1e-13;
+
+/// How an eigenvalue crosses the imaginary axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Crossing {
+    /// A complex pair crosses (Hopf type; the weave speed).
+    Oscillatory,
+    /// A real eigenvalue crosses zero (the capsize speed).
+    Real,
+}
+
+/// A speed at which one mode changes stability.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StabilityChange {
+    /// Speed, m/s, to [`SPEED_TOLERANCE`].
+    pub speed: f64,
+    /// Mode whose eigenvalue crosses.
+    pub mode: Mode,
+    /// Kind of crossing.
+    pub crossing: Crossing,
+    /// Whether the mode is stable just above this speed.
+    pub becomes_stable: bool,
+    /// Angular frequency `|Im λ|` at the crossing, rad/s (zero for a real crossing).
+    pub frequency: f64,
+}
+
+/// A speed at which two real eigenvalues meet and continue as a complex pair (or back).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Coalescence {
+    /// Speed, m/s.
+    pub speed: f64,
+    /// The double real eigenvalue there, 1/s.
+    pub value: f64,
+    /// Mode of the pair.
+    pub mode: Mode,
+    /// `true` when the pair is real below this speed and complex above it.
+    pub real_to_complex: bool,
+}
+
+/// Critical speeds found in a sweep's speed range.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CriticalSpeeds {
+    /// Every stability change of a mode, by increasing speed.
+    pub changes: Vec<StabilityChange>,
+    /// Every real–complex transition of a pair of eigenvalues, by increasing speed.
+    pub coalescences: Vec<Coalescence>,
+    /// Speed intervals `[from, to]` (m/s) in which every eigenvalue has a negative real part,
+    /// bounded by critical speeds or by the ends of the sweep.
+    pub stable_speed_ranges: Vec<[f64; 2]>,
+    /// Lowest speed at which the weave mode becomes stable, m/s.
+    pub weave_speed: Option<f64>,
+    /// Lowest speed at which the capsize mode becomes unstable, m/s.
+    pub capsize_speed: Option<f64>,
+}
+
+fn is_complex(l: C64) -> bool {
+    l.im != 0.0 && l.im.abs() > 1e-12 * l.norm()
+}
+
+/// Hurwitz determinant `a1 a2 a3 - a0 a3² - a4 a1²` of the quartic: zero when a pair of
+/// eigenvalues sums to zero, in particular when a complex pair sits on the imaginary axis.
+fn hurwitz(model: &LinearModel, v: f64) -> f64 {
+    let [a0, a1, a2, a3, a4] = model.characteristic_polynomial(v);
+    a1 * a2 * a3 - a0 * a3 * a3 - a4 * a1 * a1
+}
+
+/// Real part of the eigenvalue near a branch that runs from `l0` at `v0` to `l1` at `v1`.
+fn branch_real_part(model: &LinearModel, v: f64, v0: f64, v1: f64, l0: C64, l1: C64) -> f64 {
+    let guess = l0 + (l1 - l0) * ((v - v0) / (v1 - v0));
+    let (a, _) = model.state_space(v);
+    match schur_eigenvalues(&a, v) {
+        Ok(ev) => ev
+            .iter()
+            .min_by(|x, y| (**x - guess).norm().total_cmp(&(**y - guess).norm()))
+            .map(|l| l.re)
+            .unwrap_or(f64::NAN),
+        Err(_) => f64::NAN,
+    }
+}
+
+/// Bisection on the sign of `f`, for the rare brackets where no smooth function applies.
+fn bisect<F: FnMut(f64) -> f64>(mut f: F, mut a: f64, mut b: f64) -> f64 {
+    let positive_a = f(a) > 0.0;
+    for _ in 0..200 {
+        let m = 0.5 * (a + b);
+        if (b - a).abs() <= SPEED_TOLERANCE || m == a || m == b {
+            break;
+        }
+        if (f(m) > 0.0) == positive_a {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    0.5 * (a + b)
+}
+
+impl EigenSweep {
+    /// Every speed in the swept range where straight running changes stability, the
+    /// real–complex transitions, and the stable speed ranges. Requires strictly increasing
+    /// speeds.
+    ///
+    /// ```
+    /// use bike_core::{LinearModel, Parameters};
+    /// let model = LinearModel::new(&Parameters::benchmark()).unwrap();
+    /// let speeds: Vec<f64> = (0..=1000).map(|i| i as f64 * 0.01).collect();
+    /// let c = model.eigen_sweep(&speeds).unwrap().critical_speeds().unwrap();
+    /// assert!((c.weave_speed.unwrap() - 4.29238253634111).abs() < 1e-10);
+    /// assert!((c.capsize_speed.unwrap() - 6.02426201538837).abs() < 1e-10);
+    /// ```
+    pub fn critical_speeds(&self) -> Result<CriticalSpeeds, BikeError> {
+        if self.speeds.windows(2).any(|w| w[1] <= w[0]) {
+            return Err(InputError::InvalidSpeedGrid {
+                reason: "critical speeds need strictly increasing speeds".into(),
+            }
+            .into());
+        }
+        let model = &self.model;
+        let mut changes = Vec::new();
+        let mut coalescences = Vec::new();
+        for i in 0..self.speeds.len().saturating_sub(1) {
+            let (v0, v1) = (self.speeds[i], self.speeds[i + 1]);
+            let (row0, row1) = (&self.eigenvalues[i], &self.eigenvalues[i + 1]);
+            for k in 0..4 {
+                let (l0, l1) = (row0[k], row1[k]);
+                let (c0, c1) = (is_complex(l0), is_complex(l1));
+                if (l0.re > 0.0) != (l1.re > 0.0) {
+                    // A complex pair crosses together: record it once, for its upper member.
+                    if c0 && c1 && l0.im < 0.0 {
+                        continue;
+                    }
+                    let fallback =
+                        |v: f64| branch_real_part(model, v, v0, v1, l0, l1);
+                    let (speed, crossing) = if c0 && c1 {
+                        let s = brent(|v| hurwitz(model, v), v0, v1, SPEED_TOLERANCE)
+                            .unwrap_or_else(|| bisect(fallback, v0, v1));
+                        (s, Crossing::Oscillatory)
+                    } else if !c0 && !c1 {
+                        let s = brent(
+                            |v| model.characteristic_polynomial(v)[0],
+                            v0,
+                            v1,
+                            SPEED_TOLERANCE,
+                        )
+                        .unwrap_or_else(|| bisect(fallback, v0, v1));
+                        (s, Crossing::Real)
+                    } else {
+                        // A pair coalesces (or splits) and crosses within one interval: the
+                        // kind is that of the eigenvalue nearest the axis at the crossing.
+                        let s = bisect(fallback, v0, v1);
+                        let nearest = model.eigenvalues(s)?.into_iter().min_by(|a, b| {
+                            a.re.abs().total_cmp(&b.re.abs())
+                        });
+                        match nearest {
+                            Some(l) if is_complex(l) => (s, Crossing::Oscillatory),
+                            _ => (s, Crossing::Real),
+                        }
+                    };
+                    let frequency = match crossing {
+                        Crossing::Oscillatory => {
+                            let [_, a1, _, a3, _] = model.characteristic_polynomial(speed);
+                            (a1 / a3).max(0.0).sqrt()
+                        }
+                        Crossing::Real => 0.0,
+                    };
+                    changes.push(StabilityChange {
+                        speed,
+                        mode: self.modes[k],
+                        crossing,
+                        becomes_stable: l1.re <= 0.0,
+                        frequency,
+                    });
+                }
+                if c0 != c1 {
+                    // Record once per pair, for the member with positive imaginary part.
+                    let complex_end = if c1 { l1 } else { l0 };
+                    if complex_end.im < 0.0 {
+                        continue;
+                    }
+                    if let Some(c) = self.coalescence(i, k, c1) {
+                        coalescences.push(c);
+                    }
+                }
+            }
+        }
+        changes.sort_by(|a, b| a.speed.total_cmp(&b.speed));
+        coalescences.sort_by(|a, b| a.speed.total_cmp(&b.speed));
+        let stable_speed_ranges = self.stable_ranges(&changes)?;
+        let weave_speed = changes
+            .iter()
+            .find(|c| c.mode == Mode::Weave && c.becomes_stable)
+            .map(|c| c.speed);
+        let capsize_speed = changes
+            .iter()
+            .find(|c| c.mode == Mode::Capsize && !c.becomes_stable)
+            .map(|c| c.speed);
+        Ok(CriticalSpeeds {
+            changes,
+            coalescences,
+            stable_speed_ranges,
+            weave_speed,
+            capsize_speed,
+        })
+    }
+
+    /// Locate where branch `k` turns from real to complex (or back) between samples `i` and
+    /// `i + 1`, as the zero of the discriminant of its tracked quadratic factor.
+    fn coalescence(&self, i: usize, k: usize, real_to_complex: bool) -> Option<Coalescence> {
+        let model = &self.model;
+        let (v0, v1) = (self.speeds[i], self.speeds[i + 1]);
+        let complex_row = if real_to_complex {
+            &self.eigenvalues[i + 1]
+        } else {
+            &self.eigenvalues[i]
+        };
+        let partner = (0..4).filter(|&m| m != k).min_by(|&a, &b| {
+            (complex_row[a] - complex_row[k].conj())
+                .norm()
+                .total_cmp(&(complex_row[b] - complex_row[k].conj()).norm())
+        })?;
+        let others: Vec<usize> = (0..4).filter(|&m| m != k && m != partner).collect();
+        let factors_at = |row: &[C64; 4]| {
+            let f = |a: usize, b: usize| [-(row[a] + row[b]).re, (row[a] * row[b]).re];
+            [f(k, partner), f(others[0], others[1])]
+        };
+        let (f0, f1) = (
+            factors_at(&self.eigenvalues[i]),
+            factors_at(&self.eigenvalues[i + 1]),
+        );
+        let factor = |v: f64| {
+            let t = (v - v0) / (v1 - v0);
+            let start = std::array::from_fn(|g| {
+                std::array::from_fn(|j| f0[g][j] + (f1[g][j] - f0[g][j]) * t)
+            });
+            let a = model.characteristic_polynomial(v);
+            let b = [a[3] / a[4], a[2] / a[4], a[1] / a[4], a[0] / a[4]];
+            newton_factors(&b, start)
+        };
+        let disc = |v: f64| match factor(v) {
+            Some(f) => f[0][0] * f[0][0] - 4.0 * f[0][1],
+            None => f64::NAN,
+        };
+        let speed = brent(disc, v0, v1, SPEED_TOLERANCE).unwrap_or(0.5 * (v0 + v1));
+        let value = match factor(speed) {
+            Some(f) => quadratic_roots(f[0][0], f[0][1])[0].re,
+            None => 0.5 * (complex_row[k].re + complex_row[partner].re),
+        };
+        Some(Coalescence {
+            speed,
+            value,
+            mode: self.modes[k],
+            real_to_complex,
+        })
+    }
+
+    fn stable_ranges(&self, changes: &[StabilityChange]) -> Result<Vec<[f64; 2]>, BikeError> {
+        let (first, last) = match (self.speeds.first(), self.speeds.last()) {
+            (Some(a), Some(b)) => (*a, *b),
+            _ => return Ok(Vec::new()),
+        };
+        let mut bounds = vec![first];
+        bounds.extend(changes.iter().map(|c| c.speed));
+        bounds.push(last);
+        let all_stable = |row: &[C64; 4]| row.iter().all(|l| l.re < 0.0);
+        let mut ranges: Vec<[f64; 2]> = Vec::new();
+        for w in bounds.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            if b <= a {
+                continue;
+            }
+            let inside = self
+                .speeds
+                .iter()
+                .position(|&v| v > a && v < b)
+                .map(|i| all_stable(&self.eigenvalues[i]));
+            let stable = match inside {
+                Some(s) => s,
+                None => all_stable(&self.model.eigenvalues(0.5 * (a + b))?),
+            };
+            if stable {
+                match ranges.last_mut() {
+                    Some(r) if r[1] == a => r[1] = b,
+                    _ => ranges.push([a, b]),
+                }
+            }
+        }
+        Ok(ranges)
+    }
+}

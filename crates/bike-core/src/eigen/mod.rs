@@ -1,0 +1,159 @@
+//! Eigenvalues, eigenvectors and modes of the linear model against speed, and the critical
+//! speeds where the stability of straight running changes.
+//!
+//! At one speed, [`LinearModel::eigen`] returns the four eigenvalues of `A(v)` with their
+//! eigenvectors (state order `[phi, delta, phi_dot, delta_dot]`). Over a sweep,
+//! [`LinearModel::eigen_sweep`] follows the four eigenvalue branches continuously: the
+//! characteristic quartic is factored into two real quadratics by Newton's method started
+//! from the factors at the previous speeds (a Bairstow-type iteration), so each complex pair
+//! stays exactly conjugate and each real root exactly real; where that factorization is
+//! ambiguous (two roots of different factors meet) the step falls back to a Schur
+//! decomposition of `A(v)` matched to the predicted branch values. Branches are labelled
+//! ([`Mode`]) after the sweep from their whole history, not by sorting at each speed.
+//!
+//! [`EigenSweep::critical_speeds`] brackets every sign change of a branch's real part
+//! between samples and refines it with Brent's method on a smooth scalar function: the
+//! constant coefficient `det(g K0 + v² K2)` of the characteristic polynomial for a real
+//! eigenvalue crossing zero (capsize type), the Hurwitz determinant
+//! `a1 a2 a3 - a0 a3² - a4 a1²` for a complex pair crossing the imaginary axis (weave type),
+//! and the discriminant of the tracked quadratic factor for two real eigenvalues meeting
+//! and leaving as a complex pair.
+
+mod critical;
+mod tracking;
+
+pub use critical::*;
+pub use tracking::*;
+
+use crate::error::{BikeError, InputError, NumericalError};
+use crate::linear::LinearModel;
+use nalgebra::{Complex, Matrix4, Schur, Vector4};
+use serde::Serialize;
+
+/// Complex number type of eigenvalues and eigenvectors.
+pub type C64 = Complex<f64>;
+
+/// The classic modes of the benchmark bicycle (Meijaard et al. 2007, §5).
+///
+/// *Weave*: the oscillatory pair (lean and steer out of phase), which at very low speeds is
+/// the two unstable real eigenvalues that later coalesce into it. *Capsize*: the real
+/// eigenvalue closest to zero at speed, a slow fall dominated by lean. *Caster*: the fast,
+/// strongly negative real eigenvalue dominated by steer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Mode {
+    /// Weave mode.
+    Weave,
+    /// Capsize mode.
+    Capsize,
+    /// Caster (castor) mode.
+    Caster,
+}
+
+impl Mode {
+    /// Lowercase label: `"weave"`, `"capsize"` or `"caster"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Mode::Weave => "weave",
+            Mode::Capsize => "capsize",
+            Mode::Caster => "caster",
+        }
+    }
+}
+
+impl std::fmt::Display for Mode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// Eigenvalues (1/s) and unit eigenvectors of `A(v)` at one speed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Eigen {
+    /// Forward speed, m/s.
+    pub speed: f64,
+    /// Eigenvalues, sorted by descending real part, then descending imaginary part.
+    pub values: [C64; 4],
+    /// Eigenvectors in state order `[phi, delta, phi_dot, delta_dot]`, unit 2-norm, scaled so
+    /// that the largest component is real and positive; `vectors[i]` belongs to `values[i]`.
+    pub vectors: [Vector4<C64>; 4],
+}
+
+impl LinearModel {
+    /// Eigenvalues of `A(v)` (1/s), sorted by descending real part, then imaginary part.
+    ///
+    /// ```
+    /// let model = bike_core::LinearModel::new(&bike_core::Parameters::benchmark()).unwrap();
+    /// let ev = model.eigenvalues(5.0).unwrap();
+    /// assert!(ev.iter().all(|l| l.re < 0.0)); // 5 m/s is in the stable speed range
+    /// ```
+    pub fn eigenvalues(&self, v: f64) -> Result<[C64; 4], BikeError> {
+        check_speed(v)?;
+        let mut values = tracking::factored_eigenvalues(self, v)?;
+        values.sort_by(|a, b| b.re.total_cmp(&a.re).then(b.im.total_cmp(&a.im)));
+        Ok(values)
+    }
+
+    /// Eigenvalues and eigenvectors of `A(v)` at speed `v` (m/s).
+    pub fn eigen(&self, v: f64) -> Result<Eigen, BikeError> {
+        let values = self.eigenvalues(v)?;
+        let vectors = values.map(|l| self.eigenvector(v, l));
+        Ok(Eigen {
+            speed: v,
+            values,
+            vectors,
+        })
+    }
+
+    /// Unit eigenvector of `A(v)` for the eigenvalue `lambda`, from the null vector `x` of
+    /// the 2×2 matrix `M λ² + v C1 λ + g K0 + v² K2` (the state eigenvector is `[x, λ x]`).
+    pub fn eigenvector(&self, v: f64, lambda: C64) -> Vector4<C64> {
+        let to_c = |m: nalgebra::Matrix2<f64>| m.map(|x| C64::new(x, 0.0));
+        let q = to_c(self.matrices.m) * (lambda * lambda)
+            + to_c(self.damping(v)) * lambda
+            + to_c(self.stiffness(v));
+        // Null vector from the row of larger norm: row (a, b) is orthogonal to (-b, a).
+        let row0 = q[(0, 0)].norm_sqr() + q[(0, 1)].norm_sqr();
+        let row1 = q[(1, 0)].norm_sqr() + q[(1, 1)].norm_sqr();
+        let (x0, x1) = if row0 >= row1 {
+            (-q[(0, 1)], q[(0, 0)])
+        } else {
+            (-q[(1, 1)], q[(1, 0)])
+        };
+        let (x0, x1) = if x0.norm_sqr() + x1.norm_sqr() == 0.0 {
+            (C64::new(1.0, 0.0), C64::new(0.0, 0.0))
+        } else {
+            (x0, x1)
+        };
+        let mut u = Vector4::new(x0, x1, lambda * x0, lambda * x1);
+        let big = u
+            .iter()
+            .copied()
+            .max_by(|a, b| a.norm_sqr().total_cmp(&b.norm_sqr()))
+            .expect("four components");
+        let phase = big.conj() / big.norm();
+        u *= phase / u.norm();
+        u
+    }
+}
+
+/// Eigenvalues of a real 4×4 matrix by a real Schur decomposition (nalgebra), as an
+/// independent route used for cross-checks and as the tracker's fallback.
+pub fn schur_eigenvalues(a: &Matrix4<f64>, speed: f64) -> Result<[C64; 4], NumericalError> {
+    let schur = Schur::try_new(*a, f64::EPSILON, 10_000)
+        .ok_or(NumericalError::EigenNoConvergence { speed })?;
+    let ev = schur.complex_eigenvalues();
+    let out = [ev[0], ev[1], ev[2], ev[3]];
+    if out.iter().any(|l| !l.re.is_finite() || !l.im.is_finite()) {
+        return Err(NumericalError::EigenNoConvergence { speed });
+    }
+    Ok(out)
+}
+
+fn check_speed(v: f64) -> Result<(), InputError> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(InputError::InvalidSpeed { speed: v })
+    }
+}

@@ -1,0 +1,518 @@
+//! Following the four eigenvalue branches across speed.
+
+use super::{C64, Mode, check_speed, schur_eigenvalues};
+use crate::error::{BikeError, InputError};
+use crate::linear::LinearModel;
+use nalgebra::{Matrix4, Vector4};
+
+/// Eigenvalues over a sequence of speeds, with each column one continuous branch.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EigenSweep {
+    /// The model that was swept.
+    pub model: LinearModel,
+    /// Speeds, m/s, in the order given.
+    pub speeds: Vec<f64>,
+    /// Eigenvalues (1/s) at each speed; column `k` follows one branch continuously.
+    pub eigenvalues: Vec<[C64; 4]>,
+    /// Mode of each column (the same at every speed). Columns are ordered weave, weave,
+    /// capsize, caster where the sweep shows one oscillatory pair.
+    pub modes: [Mode; 4],
+    /// Number of speeds at which the quadratic-factor step fell back to a Schur
+    /// decomposition (a diagnostic; zero for the benchmark on a fine grid).
+    pub fallbacks: usize,
+}
+
+/// Monic characteristic polynomial `s⁴ + b3 s³ + b2 s² + b1 s + b0` as `[b3, b2, b1, b0]`.
+fn monic(model: &LinearModel, v: f64) -> [f64; 4] {
+    let a = model.characteristic_polynomial(v);
+    [a[3] / a[4], a[2] / a[4], a[1] / a[4], a[0] / a[4]]
+}
+
+/// Two real quadratic factors `s² + p s + q` as `[[p1, q1], [p2, q2]]`.
+type Factors = [[f64; 2]; 2];
+
+/// Newton's method on the factorization `(s² + p1 s + q1)(s² + p2 s + q2) = monic(s)`.
+/// Quadratically convergent while the two factors have no common root.
+pub(super) fn newton_factors(b: &[f64; 4], start: Factors) -> Option<Factors> {
+    let [[mut p1, mut q1], [mut p2, mut q2]] = start;
+    let mut polish = false;
+    for _ in 0..16 {
+        let r = Vector4::new(
+            p1 + p2 - b[0],
+            q1 + q2 + p1 * p2 - b[1],
+            p1 * q2 + p2 * q1 - b[2],
+            q1 * q2 - b[3],
+        );
+        #[rustfmt::skip]
+        let j = Matrix4::new(
+            1.0, 0.0, 1.0, 0.0,
+            p2, 1.0, p1, 1.0,
+            q2, p2, q1, p1,
+            0.0, q2, 0.0, q1,
+        );
+        let d = j.lu().solve(&(-r))?;
+        p1 += d[0];
+        q1 += d[1];
+        p2 += d[2];
+        q2 += d[3];
+        if !(p1.is_finite() && q1.is_finite() && p2.is_finite() && q2.is_finite()) {
+            return None;
+        }
+        if polish {
+            return Some([[p1, q1], [p2, q2]]);
+        }
+        let s1 = p1.abs().max(q1.abs().sqrt()).max(f64::MIN_POSITIVE);
+        let s2 = p2.abs().max(q2.abs().sqrt()).max(f64::MIN_POSITIVE);
+        let tol = 1e-13;
+        if d[0].abs() <= tol * s1
+            && d[1].abs() <= tol * s1 * s1
+            && d[2].abs() <= tol * s2
+            && d[3].abs() <= tol * s2 * s2
+        {
+            polish = true;
+        }
+    }
+    None
+}
+
+/// Roots of `s² + p s + q`: exactly real, or an exactly conjugate pair (positive imaginary
+/// part first).
+pub(super) fn quadratic_roots(p: f64, q: f64) -> [C64; 2] {
+    let disc = p * p - 4.0 * q;
+    if disc >= 0.0 {
+        let t = -0.5 * (p + disc.sqrt().copysign(p));
+        if t == 0.0 {
+            [C64::new(0.0, 0.0); 2]
+        } else {
+            [C64::new(t, 0.0), C64::new(q / t, 0.0)]
+        }
+    } else {
+        let im = 0.5 * (-disc).sqrt();
+        [C64::new(-0.5 * p, im), C64::new(-0.5 * p, -im)]
+    }
+}
+
+/// Whether two branch values can form one real quadratic factor.
+fn conjugate_or_real(a: C64, b: C64) -> bool {
+    let scale = a.norm().max(b.norm()).max(1.0);
+    let tol = 1e-8 * scale;
+    (a.im.abs() <= tol && b.im.abs() <= tol) || (a - b.conj()).norm() <= tol
+}
+
+/// The three ways of splitting four branches into two groups of two.
+const GROUPINGS: [[[usize; 2]; 2]; 3] = [[[0, 1], [2, 3]], [[0, 2], [1, 3]], [[0, 3], [1, 2]]];
+
+fn factors_of(values: &[C64; 4], groups: [[usize; 2]; 2]) -> Factors {
+    groups.map(|[a, b]| {
+        let (x, y) = (values[a], values[b]);
+        [-(x + y).re, (x * y).re]
+    })
+}
+
+/// A grouping into conjugate-or-real pairs, preferring `current` when it is valid.
+fn regroup(values: &[C64; 4], current: [[usize; 2]; 2]) -> Option<[[usize; 2]; 2]> {
+    let valid = |g: &[[usize; 2]; 2]| {
+        g.iter()
+            .all(|[a, b]| conjugate_or_real(values[*a], values[*b]))
+    };
+    if valid(&current) {
+        return Some(current);
+    }
+    GROUPINGS.iter().copied().find(valid)
+}
+
+/// All 24 permutations of four items.
+const PERMUTATIONS: [[usize; 4]; 24] = {
+    let mut out = [[0usize; 4]; 24];
+    let mut n = 0;
+    let mut a = 0;
+    while a < 4 {
+        let mut b = 0;
+        while b < 4 {
+            let mut c = 0;
+            while c < 4 {
+                if a != b && a != c && b != c {
+                    out[n] = [a, b, c, 6 - a - b - c];
+                    n += 1;
+                }
+                c += 1;
+            }
+            b += 1;
+        }
+        a += 1;
+    }
+    out
+};
+
+/// Reorder `roots` so that `out[k]` is the root closest (in total squared distance) to
+/// `predicted[k]`.
+fn match_to(predicted: &[C64; 4], roots: &[C64; 4]) -> [C64; 4] {
+    let cost = |perm: &[usize; 4]| -> f64 {
+        (0..4)
+            .map(|k| (roots[perm[k]] - predicted[k]).norm_sqr())
+            .sum()
+    };
+    let best = PERMUTATIONS
+        .iter()
+        .min_by(|a, b| cost(a).total_cmp(&cost(b)))
+        .expect("24 permutations");
+    best.map(|i| roots[i])
+}
+
+/// Whether each value is closer to its own prediction than to any other, by a margin: then
+/// the identity is the best matching and no permutation search is needed.
+fn clearly_matched(predicted: &[C64; 4], values: &[C64; 4]) -> bool {
+    let mut gap = f64::INFINITY;
+    for i in 0..4 {
+        for j in i + 1..4 {
+            gap = gap.min((predicted[i] - predicted[j]).norm_sqr());
+        }
+    }
+    (0..4).all(|k| (values[k] - predicted[k]).norm_sqr() * 16.0 < gap)
+}
+
+/// State of the branch follower between two speeds.
+#[derive(Debug, Clone, Copy)]
+struct Tracker {
+    groups: [[usize; 2]; 2],
+    factors: Factors,
+    values: [C64; 4],
+}
+
+impl Tracker {
+    /// Start at one speed from a Schur decomposition: conjugate pairs form groups, real roots
+    /// are paired with their neighbours in sorted order (the pairs that can coalesce).
+    fn start(model: &LinearModel, v: f64) -> Result<Self, BikeError> {
+        let (a, _) = model.state_space(v);
+        let mut roots = schur_eigenvalues(&a, v)?;
+        // Complex roots first (by descending imaginary part within a pair, pairs adjacent),
+        // then real roots descending.
+        roots.sort_by(|x, y| {
+            let cx = x.im.abs() > 1e-8 * x.norm().max(1.0);
+            let cy = y.im.abs() > 1e-8 * y.norm().max(1.0);
+            cy.cmp(&cx)
+                .then(y.re.total_cmp(&x.re))
+                .then(y.im.total_cmp(&x.im))
+        });
+        let groups = regroup(&roots, GROUPINGS[0]).unwrap_or(GROUPINGS[0]);
+        let start = factors_of(&roots, groups);
+        let b = monic(model, v);
+        let factors = newton_factors(&b, start).unwrap_or(start);
+        let mut values = roots;
+        for (g, [p, q]) in groups.iter().zip(factors) {
+            let r = quadratic_roots(p, q);
+            values[g[0]] = r[0];
+            values[g[1]] = r[1];
+        }
+        Ok(Tracker {
+            groups,
+            factors,
+            values,
+        })
+    }
+
+    /// Advance to speed `v`, given predicted branch values and factors there. Returns whether
+    /// the Schur fallback was used.
+    fn step(
+        &mut self,
+        model: &LinearModel,
+        v: f64,
+        predicted: &[C64; 4],
+        predicted_factors: Factors,
+    ) -> Result<bool, BikeError> {
+        let b = monic(model, v);
+        if let Some(f) = newton_factors(&b, predicted_factors) {
+            let mut values = [C64::new(0.0, 0.0); 4];
+            for (g, [p, q]) in self.groups.iter().zip(f) {
+                let [r0, r1] = quadratic_roots(p, q);
+                let (x, y) = (predicted[g[0]], predicted[g[1]]);
+                let keep = (r0 - x).norm_sqr() + (r1 - y).norm_sqr();
+                let swap = (r1 - x).norm_sqr() + (r0 - y).norm_sqr();
+                let (a, c) = if keep <= swap { (r0, r1) } else { (r1, r0) };
+                values[g[0]] = a;
+                values[g[1]] = c;
+            }
+            if clearly_matched(predicted, &values) {
+                self.factors = f;
+                self.values = values;
+                return Ok(false);
+            }
+            let matched = match_to(predicted, &values);
+            if matched == values {
+                self.factors = f;
+                self.values = values;
+                return Ok(false);
+            }
+            // The factorization converged to a pairing that swaps branches: regroup.
+            if let Some(groups) = regroup(&matched, self.groups) {
+                self.groups = groups;
+                self.factors = factors_of(&matched, groups);
+                self.values = matched;
+                return Ok(false);
+            }
+        }
+        // Fallback: Schur, matched to the predictions, then regrouped and polished.
+        let (a, _) = model.state_space(v);
+        let roots = schur_eigenvalues(&a, v)?;
+        let matched = match_to(predicted, &roots);
+        self.values = matched;
+        if let Some(groups) = regroup(&matched, self.groups) {
+            self.groups = groups;
+            let start = factors_of(&matched, groups);
+            self.factors = start;
+            if let Some(f) = newton_factors(&b, start) {
+                let mut polished = matched;
+                let mut ok = true;
+                for (g, [p, q]) in groups.iter().zip(f) {
+                    let [r0, r1] = quadratic_roots(p, q);
+                    let (x, y) = (matched[g[0]], matched[g[1]]);
+                    let keep = (r0 - x).norm_sqr() + (r1 - y).norm_sqr();
+                    let swap = (r1 - x).norm_sqr() + (r0 - y).norm_sqr();
+                    let (a, c) = if keep <= swap { (r0, r1) } else { (r1, r0) };
+                    ok &= (a - x).norm() + (c - y).norm() <= 1e-6 * (1.0 + x.norm() + y.norm());
+                    polished[g[0]] = a;
+                    polished[g[1]] = c;
+                }
+                if ok {
+                    self.factors = f;
+                    self.values = polished;
+                }
+            }
+        }
+        Ok(true)
+    }
+}
+
+/// Eigenvalues at one speed, each real root exactly real and each complex pair exactly
+/// conjugate (Schur, then Newton polish of the quadratic factors).
+pub(super) fn factored_eigenvalues(model: &LinearModel, v: f64) -> Result<[C64; 4], BikeError> {
+    Ok(Tracker::start(model, v)?.values)
+}
+
+fn extrapolate<const N: usize>(x1: [f64; N], x2: [f64; N], t: f64) -> [f64; N] {
+    let mut out = x1;
+    for i in 0..N {
+        out[i] = x1[i] + (x1[i] - x2[i]) * t;
+    }
+    out
+}
+
+impl LinearModel {
+    /// Eigenvalues at each speed (m/s), followed continuously as columns, with mode labels.
+    ///
+    /// Speeds may be in any order, but branches are followed in the order given, so a
+    /// monotone, reasonably fine grid gives the most meaningful branches.
+    ///
+    /// ```
+    /// use bike_core::{LinearModel, Mode, Parameters};
+    /// let model = LinearModel::new(&Parameters::benchmark()).unwrap();
+    /// let speeds: Vec<f64> = (0..=1000).map(|i| i as f64 * 0.01).collect();
+    /// let sweep = model.eigen_sweep(&speeds).unwrap();
+    /// assert_eq!(sweep.modes, [Mode::Weave, Mode::Weave, Mode::Capsize, Mode::Caster]);
+    /// ```
+    pub fn eigen_sweep(&self, speeds: &[f64]) -> Result<EigenSweep, BikeError> {
+        if speeds.is_empty() {
+            return Err(InputError::InvalidSpeedGrid {
+                reason: "no speeds".into(),
+            }
+            .into());
+        }
+        for &v in speeds {
+            check_speed(v)?;
+        }
+        let mut tracker = Tracker::start(self, speeds[0])?;
+        let mut eigenvalues = Vec::with_capacity(speeds.len());
+        eigenvalues.push(tracker.values);
+        let mut previous_factors = tracker.factors;
+        let mut fallbacks = 0;
+        for i in 1..speeds.len() {
+            let v = speeds[i];
+            let (predicted, predicted_factors) = if i >= 2 && speeds[i - 1] != speeds[i - 2] {
+                let t = (v - speeds[i - 1]) / (speeds[i - 1] - speeds[i - 2]);
+                let (l1, l2) = (&eigenvalues[i - 1], &eigenvalues[i - 2]);
+                let pred: [C64; 4] = std::array::from_fn(|k| l1[k] + (l1[k] - l2[k]) * t);
+                let f = [
+                    extrapolate(tracker.factors[0], previous_factors[0], t),
+                    extrapolate(tracker.factors[1], previous_factors[1], t),
+                ];
+                (pred, f)
+            } else {
+                (tracker.values, tracker.factors)
+            };
+            let before = tracker.factors;
+            let before_groups = tracker.groups;
+            if tracker.step(self, v, &predicted, predicted_factors)? {
+                fallbacks += 1;
+            }
+            // Factor extrapolation is only meaningful while the grouping is unchanged.
+            previous_factors = if tracker.groups == before_groups {
+                before
+            } else {
+                tracker.factors
+            };
+            eigenvalues.push(tracker.values);
+        }
+        let (modes, order) = label_modes(&eigenvalues);
+        for row in eigenvalues.iter_mut() {
+            *row = order.map(|k| row[k]);
+        }
+        Ok(EigenSweep {
+            model: *self,
+            speeds: speeds.to_vec(),
+            eigenvalues,
+            modes,
+            fallbacks,
+        })
+    }
+}
+
+/// Label each branch from its history and return the labels in output order together with
+/// the column order (`order[j]` is the branch shown in column `j`).
+///
+/// The two branches with the largest imaginary part anywhere in the sweep are the weave
+/// pair; if no branch is ever complex, the two with the largest real part at the last speed
+/// are (at low speed the weave pair is two unstable real eigenvalues). Of the other two, the
+/// one with the larger real part at the last speed is capsize, the other caster.
+fn label_modes(values: &[[C64; 4]]) -> ([Mode; 4], [usize; 4]) {
+    let last = values.last().expect("non-empty sweep");
+    let mut score = [0.0f64; 4];
+    for row in values {
+        for k in 0..4 {
+            let s = row[k].im.abs() / row[k].norm().max(1.0);
+            score[k] = score[k].max(s);
+        }
+    }
+    let mut by_score = [0usize, 1, 2, 3];
+    by_score.sort_by(|&a, &b| score[b].total_cmp(&score[a]));
+    let mut order: [usize; 4];
+    if score[by_score[1]] > 1e-8 {
+        let (w0, w1) = (by_score[0], by_score[1]);
+        let mut rest: Vec<usize> = (0..4).filter(|k| *k != w0 && *k != w1).collect();
+        rest.sort_by(|&a, &b| last[b].re.total_cmp(&last[a].re));
+        let (w0, w1) = if w0 < w1 { (w0, w1) } else { (w1, w0) };
+        order = [w0, w1, rest[0], rest[1]];
+    } else {
+        order = [0, 1, 2, 3];
+        order.sort_by(|&a, &b| last[b].re.total_cmp(&last[a].re));
+    }
+    ([Mode::Weave, Mode::Weave, Mode::Capsize, Mode::Caster], order)
+}
+
+/// An evenly spaced speed grid `start:stop:step` (m/s), inclusive of `stop` when it lies on
+/// the grid.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpeedGrid {
+    /// First speed, m/s.
+    pub start: f64,
+    /// Last speed (inclusive, up to round-off), m/s.
+    pub stop: f64,
+    /// Spacing, m/s, positive.
+    pub step: f64,
+}
+
+impl SpeedGrid {
+    /// Largest number of speeds a grid may hold.
+    pub const MAX_POINTS: usize = 10_000_000;
+
+    /// The speeds `start + i step` for `i = 0, 1, …` up to `stop` (within `1e-9 step`).
+    pub fn speeds(&self) -> Result<Vec<f64>, InputError> {
+        let bad = |reason: String| InputError::InvalidSpeedGrid { reason };
+        for (name, x) in [
+            ("start", self.start),
+            ("stop", self.stop),
+            ("step", self.step),
+        ] {
+            if !x.is_finite() {
+                return Err(bad(format!("{name} must be finite, got {x}")));
+            }
+        }
+        if self.step <= 0.0 {
+            return Err(bad(format!("step must be positive, got {}", self.step)));
+        }
+        if self.stop < self.start {
+            return Err(bad(format!(
+                "stop {} is below start {}",
+                self.stop, self.start
+            )));
+        }
+        let intervals = ((self.stop - self.start) / self.step + 1e-9).floor();
+        if intervals + 1.0 > Self::MAX_POINTS as f64 {
+            return Err(bad(format!(
+                "{} speeds is more than the limit of {}",
+                intervals + 1.0,
+                Self::MAX_POINTS
+            )));
+        }
+        let n = intervals as usize + 1;
+        Ok((0..n)
+            .map(|i| (self.start + i as f64 * self.step).min(self.stop))
+            .collect())
+    }
+}
+
+impl std::str::FromStr for SpeedGrid {
+    type Err = InputError;
+
+    /// Parse `START:STOP:STEP` (m/s), e.g. `0:10:0.01`.
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let parts: Vec<&str> = s.split(':').collect();
+        let bad = || InputError::InvalidSpeedGrid {
+            reason: format!("expected START:STOP:STEP in m/s, got `{s}`"),
+        };
+        if parts.len() != 3 {
+            return Err(bad());
+        }
+        let num = |x: &str| x.trim().parse::<f64>().map_err(|_| bad());
+        let grid = SpeedGrid {
+            start: num(parts[0])?,
+            stop: num(parts[1])?,
+            step: num(parts[2])?,
+        };
+        grid.speeds()?;
+        Ok(grid)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quadratic_roots_are_exact_structures() {
+        let [a, b] = quadratic_roots(-3.0, 2.0);
+        assert_eq!((a.re, b.re, a.im, b.im), (2.0, 1.0, 0.0, 0.0));
+        let [a, b] = quadratic_roots(2.0, 5.0);
+        assert_eq!(a, b.conj());
+        assert_eq!(a, C64::new(-1.0, 2.0));
+    }
+
+    #[test]
+    fn newton_recovers_a_factorization() {
+        // (s² - 3 s + 2)(s² + 2 s + 5) = s⁴ - s³ + s² - 11 s + 10
+        let b = [-1.0, 1.0, -11.0, 10.0];
+        let f = newton_factors(&b, [[-2.9, 2.1], [2.1, 4.8]]).unwrap();
+        assert!((f[0][0] + 3.0).abs() < 1e-14 && (f[0][1] - 2.0).abs() < 1e-14);
+        assert!((f[1][0] - 2.0).abs() < 1e-14 && (f[1][1] - 5.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn permutations_are_distinct() {
+        let mut all = PERMUTATIONS.to_vec();
+        all.sort();
+        all.dedup();
+        assert_eq!(all.len(), 24);
+    }
+
+    #[test]
+    fn speed_grid_parsing() {
+        let g: SpeedGrid = "0:10:0.01".parse().unwrap();
+        let s = g.speeds().unwrap();
+        assert_eq!(s.len(), 1001);
+        assert_eq!(s[1000], 10.0);
+        assert!("0:10".parse::<SpeedGrid>().is_err());
+        assert!("0:10:0".parse::<SpeedGrid>().is_err());
+        assert!("5:1:0.1".parse::<SpeedGrid>().is_err());
+        assert!("0:nan:0.1".parse::<SpeedGrid>().is_err());
+        assert!("0:1e9:1e-9".parse::<SpeedGrid>().is_err());
+    }
+}

@@ -1,0 +1,175 @@
+//! Error types of the library.
+//!
+//! Every error carries what a user needs to fix the input: the parameter key and its value,
+//! the file and line, or the speed at which a numerical method failed. Two layers, as in
+//! most numerical crates: [`ParameterError`] for bad bicycles and bad files,
+//! [`NumericalError`] for methods that did not converge, both wrapped by [`BikeError`].
+
+use thiserror::Error;
+
+/// A parameter set or parameter file that cannot describe a physical bicycle.
+///
+/// Field names are the benchmark keys of Meijaard et al. (2007) (`w`, `IBxz`, …); values are in
+/// SI units and radians.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum ParameterError {
+    /// A parameter is NaN or infinite.
+    #[error("parameter `{field}` must be a finite number, got {value}")]
+    NonFinite {
+        /// Benchmark key of the parameter.
+        field: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// A mass, radius, the wheelbase or gravity is zero or negative.
+    #[error("parameter `{field}` must be positive, got {value}")]
+    NotPositive {
+        /// Benchmark key of the parameter.
+        field: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// A parameter lies outside its admissible interval.
+    #[error("parameter `{field}` = {value} is out of range: {requirement}")]
+    OutOfRange {
+        /// Benchmark key of the parameter.
+        field: &'static str,
+        /// The offending value.
+        value: f64,
+        /// The admissible range, in words.
+        requirement: &'static str,
+    },
+    /// A frame inertia tensor (about the body's mass centre) is not positive definite.
+    #[error(
+        "inertia tensor of body {body} ({fields}) is not positive definite: principal moments {moments:?} kg m^2"
+    )]
+    InertiaNotPositiveDefinite {
+        /// Body label (`B` rear frame, `H` front frame).
+        body: &'static str,
+        /// The keys that make up the tensor.
+        fields: &'static str,
+        /// Principal moments of inertia, kg m².
+        moments: [f64; 3],
+    },
+    /// A frame inertia tensor whose principal moments break the triangle inequality
+    /// (`I1 <= I2 + I3` for every ordering), which no mass distribution can produce.
+    #[error(
+        "inertia tensor of body {body} ({fields}) breaks the triangle inequality of principal moments: {moments:?} kg m^2"
+    )]
+    InertiaTriangleInequality {
+        /// Body label (`B` rear frame, `H` front frame).
+        body: &'static str,
+        /// The keys that make up the tensor.
+        fields: &'static str,
+        /// Principal moments of inertia, kg m².
+        moments: [f64; 3],
+    },
+    /// A wheel's polar moment lies outside `(0, 2 * diametral]`.
+    #[error(
+        "wheel polar moment `{field}` = {value} kg m^2 must lie in (0, 2 * {diametral_field}] = (0, {limit}]"
+    )]
+    WheelInertia {
+        /// Key of the polar moment (`IRyy` or `IFyy`).
+        field: &'static str,
+        /// The offending value, kg m².
+        value: f64,
+        /// Key of the diametral moment (`IRxx` or `IFxx`).
+        diametral_field: &'static str,
+        /// Twice the diametral moment, kg m².
+        limit: f64,
+    },
+    /// A key in a parameter file that is not a benchmark parameter.
+    #[error("unknown parameter `{key}`{location}")]
+    UnknownKey {
+        /// The key as written.
+        key: String,
+        /// Where it was found (`" (line 3)"`), or empty.
+        location: String,
+    },
+    /// A benchmark parameter missing from a parameter file.
+    #[error("missing parameter `{key}`")]
+    MissingKey {
+        /// Benchmark key of the parameter.
+        key: &'static str,
+    },
+    /// A value in a parameter file that is not a number.
+    #[error("parameter `{key}` must be a number, got {value}{location}")]
+    NotANumber {
+        /// The key as written.
+        key: String,
+        /// The value as written.
+        value: String,
+        /// Where it was found (`" (line 3)"`), or empty.
+        location: String,
+    },
+    /// A parameter file that is not valid TOML, JSON or BicycleParameters text.
+    #[error("cannot parse {format} parameter file: {message}")]
+    Syntax {
+        /// `TOML`, `JSON` or `BicycleParameters text`.
+        format: &'static str,
+        /// The parser's message.
+        message: String,
+    },
+    /// A parameter file that cannot be read.
+    #[error("cannot read parameter file {path}: {message}")]
+    Io {
+        /// Path as given.
+        path: String,
+        /// The operating system's message.
+        message: String,
+    },
+    /// A name that is neither a preset nor an existing file.
+    #[error("no bicycle preset or file named `{name}` (presets: {presets})")]
+    UnknownBicycle {
+        /// The name as given.
+        name: String,
+        /// The preset names, comma separated.
+        presets: String,
+    },
+}
+
+/// A numerical method that failed on valid input.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum NumericalError {
+    /// The eigenvalue iteration did not converge.
+    #[error("eigenvalue iteration did not converge at speed {speed} m/s")]
+    EigenNoConvergence {
+        /// Forward speed, m/s.
+        speed: f64,
+    },
+}
+
+/// A request (speed, grid, option) that cannot be carried out as given.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum InputError {
+    /// A speed that is not a finite number.
+    #[error("speed must be a finite number, got {speed}")]
+    InvalidSpeed {
+        /// The offending speed, m/s.
+        speed: f64,
+    },
+    /// A speed grid that cannot be swept.
+    #[error("invalid speed grid: {reason}")]
+    InvalidSpeedGrid {
+        /// What is wrong with it.
+        reason: String,
+    },
+}
+
+/// Any error of the library.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum BikeError {
+    /// Bad parameters or parameter file.
+    #[error(transparent)]
+    Parameter(#[from] ParameterError),
+    /// A request that cannot be carried out as given.
+    #[error(transparent)]
+    Input(#[from] InputError),
+    /// A numerical method failed.
+    #[error(transparent)]
+    Numerical(#[from] NumericalError),
+}

@@ -1,0 +1,47 @@
+//! # bike-core
+//!
+//! Dynamics of the Whipple–Carvallo bicycle of Meijaard, Papadopoulos, Ruina & Schwab (2007),
+//! "Linearized dynamics equations for the balance and steer of a bicycle: a benchmark and
+//! review", Proc. R. Soc. A 463:1955–1982 (the *benchmark paper*).
+//!
+//! Pipeline: [`Parameters`] (the 26 benchmark numbers, validated) → [`LinearModel`] (the
+//! canonical matrices in closed form) → [`eigen`] (eigenvalues and modes against speed,
+//! critical speeds, stable speed ranges).
+//!
+//! ## Conventions
+//!
+//! SI units and radians. Inertial axes x forward, y right, z down (gravity along +z). Lean
+//! `phi` and steer `delta` are positive to the right. The linearized equations are
+//!
+//! `M q'' + v C1 q' + (g K0 + v² K2) q = f`,  `q = [phi, delta]`,  `f = [T_phi, T_delta]`,
+//!
+//! with `v` the forward speed of the rear contact and the state for eigenanalysis
+//! `x = [phi, delta, phi_dot, delta_dot]`.
+//!
+//! ```
+//! use bike_core::{LinearModel, Parameters, SpeedGrid};
+//! let model = LinearModel::new(&Parameters::benchmark())?;
+//! let speeds = "0:10:0.01".parse::<SpeedGrid>()?.speeds()?;
+//! let critical = model.eigen_sweep(&speeds)?.critical_speeds()?;
+//! println!("self-stable from {:?} to {:?} m/s", critical.weave_speed, critical.capsize_speed);
+//! # Ok::<(), bike_core::BikeError>(())
+//! ```
+#![deny(missing_docs)]
+
+pub mod eigen;
+pub mod error;
+pub mod linear;
+pub mod parameters;
+pub mod roots;
+#[cfg(feature = "proptest-support")]
+pub mod strategies;
+
+pub use eigen::{
+    C64, Coalescence, CriticalSpeeds, Crossing, Eigen, EigenSweep, Mode, SpeedGrid,
+    StabilityChange,
+};
+/// The linear-algebra crate of the public API (matrices and complex numbers).
+pub use nalgebra;
+pub use error::{BikeError, InputError, NumericalError, ParameterError};
+pub use linear::{AssemblyQuantities, CanonicalMatrices, LinearModel, canonical_matrices};
+pub use parameters::{PARAMETER_KEYS, PRESETS, Parameters};

@@ -1,0 +1,153 @@
+//! Canonical matrices of the linearized benchmark bicycle in closed form.
+//!
+//! Meijaard, Papadopoulos, Ruina & Schwab (2007), appendix A (eqs. A1–A27): whole-bicycle
+//! quantities (`T`), the front assembly (`A = H + F`) and the gyrostatic coefficients
+//! (`SR, SF, ST, SA`), assembled into `M`, `C1`, `K0`, `K2`.
+
+#![allow(non_snake_case)] // the benchmark paper's symbols (mT, ITxx, IAlz, …)
+
+use super::CanonicalMatrices;
+use crate::parameters::Parameters;
+use nalgebra::Matrix2;
+
+/// Whole-bicycle and front-assembly quantities of the benchmark appendix (eqs. A1–A22),
+/// SI units. Named as in the paper.
+#[allow(non_snake_case)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AssemblyQuantities {
+    /// Total mass, kg (A1).
+    pub mT: f64,
+    /// Total mass centre, x, m (A2).
+    pub xT: f64,
+    /// Total mass centre, z, m (A3).
+    pub zT: f64,
+    /// Total inertia about the rear contact, x, kg m² (A4).
+    pub ITxx: f64,
+    /// Total product of inertia about the rear contact, xz, kg m² (A5).
+    pub ITxz: f64,
+    /// Total inertia about the rear contact, z, kg m² (A6).
+    pub ITzz: f64,
+    /// Front assembly mass, kg (A9).
+    pub mA: f64,
+    /// Front assembly mass centre, x, m (A10).
+    pub xA: f64,
+    /// Front assembly mass centre, z, m (A10).
+    pub zA: f64,
+    /// Perpendicular distance of the front assembly's mass centre ahead of the steer axis, m (A12).
+    pub uA: f64,
+    /// Front assembly inertia about the steer axis, kg m² (A13).
+    pub IAll: f64,
+    /// Front assembly product of inertia, steer axis and x through the rear contact, kg m² (A14).
+    pub IAlx: f64,
+    /// Front assembly product of inertia, steer axis and z through the rear contact, kg m² (A15).
+    pub IAlz: f64,
+    /// Ratio of trail to wheelbase times the cosine of the tilt, `c cos(lam) / w` (A16).
+    pub mu: f64,
+    /// Rear wheel gyrostatic coefficient `IRyy / rR`, kg m (A17).
+    pub SR: f64,
+    /// Front wheel gyrostatic coefficient `IFyy / rF`, kg m (A17).
+    pub SF: f64,
+    /// `SR + SF`, kg m (A17).
+    pub ST: f64,
+    /// Static moment of the front assembly about the steer axis `mA uA + mu mT xT`, kg m (A18).
+    pub SA: f64,
+}
+
+impl AssemblyQuantities {
+    /// Compute from a parameter set (not validated here).
+    pub fn new(p: &Parameters) -> Self {
+        let (s, k) = p.lam.sin_cos();
+        let mT = p.mR + p.mB + p.mH + p.mF;
+        let xT = (p.xB * p.mB + p.xH * p.mH + p.w * p.mF) / mT;
+        let zT = (-p.rR * p.mR + p.zB * p.mB + p.zH * p.mH - p.rF * p.mF) / mT;
+        let ITxx = p.IRxx
+            + p.IBxx
+            + p.IHxx
+            + p.IFxx
+            + p.mR * p.rR * p.rR
+            + p.mB * p.zB * p.zB
+            + p.mH * p.zH * p.zH
+            + p.mF * p.rF * p.rF;
+        let ITxz = p.IBxz + p.IHxz - p.mB * p.xB * p.zB - p.mH * p.xH * p.zH + p.mF * p.w * p.rF;
+        // Wheels are axisymmetric: IRzz = IRxx, IFzz = IFxx.
+        let ITzz = p.IRxx
+            + p.IBzz
+            + p.IHzz
+            + p.IFxx
+            + p.mB * p.xB * p.xB
+            + p.mH * p.xH * p.xH
+            + p.mF * p.w * p.w;
+        let mA = p.mH + p.mF;
+        let xA = (p.xH * p.mH + p.w * p.mF) / mA;
+        let zA = (p.zH * p.mH - p.rF * p.mF) / mA;
+        let IAxx = p.IHxx + p.IFxx + p.mH * (p.zH - zA).powi(2) + p.mF * (p.rF + zA).powi(2);
+        let IAxz = p.IHxz - p.mH * (p.xH - xA) * (p.zH - zA) + p.mF * (p.w - xA) * (p.rF + zA);
+        let IAzz = p.IHzz + p.IFxx + p.mH * (p.xH - xA).powi(2) + p.mF * (p.w - xA).powi(2);
+        let uA = (xA - p.w - p.c) * k - zA * s;
+        let IAll = mA * uA * uA + IAxx * s * s + 2.0 * IAxz * s * k + IAzz * k * k;
+        let IAlx = -mA * uA * zA + IAxx * s + IAxz * k;
+        let IAlz = mA * uA * xA + IAxz * s + IAzz * k;
+        let mu = p.c / p.w * k;
+        let SR = p.IRyy / p.rR;
+        let SF = p.IFyy / p.rF;
+        let ST = SR + SF;
+        let SA = mA * uA + mu * mT * xT;
+        AssemblyQuantities {
+            mT,
+            xT,
+            zT,
+            ITxx,
+            ITxz,
+            ITzz,
+            mA,
+            xA,
+            zA,
+            uA,
+            IAll,
+            IAlx,
+            IAlz,
+            mu,
+            SR,
+            SF,
+            ST,
+            SA,
+        }
+    }
+}
+
+/// `M, C1, K0, K2` from the closed forms of the benchmark appendix (eqs. A23–A27).
+#[allow(non_snake_case)]
+pub fn canonical_matrices(p: &Parameters) -> CanonicalMatrices {
+    let q = AssemblyQuantities::new(p);
+    let (s, k) = p.lam.sin_cos();
+    let AssemblyQuantities {
+        mT,
+        zT,
+        ITxz,
+        ITzz,
+        IAll,
+        IAlx,
+        IAlz,
+        mu,
+        SF,
+        ST,
+        SA,
+        ..
+    } = q;
+    let m12 = IAlx + mu * ITxz;
+    let m = Matrix2::new(q.ITxx, m12, m12, IAll + 2.0 * mu * IAlz + mu * mu * ITzz);
+    let k0 = Matrix2::new(mT * zT, -SA, -SA, -SA * s);
+    let k2 = Matrix2::new(
+        0.0,
+        (ST - mT * zT) * k / p.w,
+        0.0,
+        (SA + SF * s) * k / p.w,
+    );
+    let c1 = Matrix2::new(
+        0.0,
+        mu * ST + SF * k + ITxz * k / p.w - mu * mT * zT,
+        -(mu * ST + SF * k),
+        IAlz * k / p.w + mu * (SA + ITzz * k / p.w),
+    );
+    CanonicalMatrices { m, c1, k0, k2 }
+}

@@ -1,0 +1,112 @@
+//! The linearized benchmark bicycle: `M q'' + v C1 q' + (g K0 + v² K2) q = f`.
+//!
+//! `q = [phi, delta]` (lean, steer, rad), `f = [T_phi, T_delta]` (lean and steer torques,
+//! N m), `v` the forward speed of the rear contact (m/s), `g` gravity (m/s²). The canonical
+//! matrices come from the closed forms of Meijaard et al. (2007), appendix A
+//! ([`canonical_matrices`]); [`LinearModel`] adds the state-space form and the
+//! characteristic polynomial used by the eigenanalysis ([`crate::eigen`]).
+
+mod canonical;
+
+pub use canonical::*;
+
+use crate::error::ParameterError;
+use crate::parameters::Parameters;
+use nalgebra::{Matrix2, Matrix4, Matrix4x2};
+
+/// The four 2×2 canonical matrices of the linearized bicycle (rows and columns: lean, steer).
+///
+/// Units: `M` kg m², `C1` kg m (multiplied by speed, m/s), `K0` kg m (multiplied by `g`),
+/// `K2` kg (multiplied by `v²`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CanonicalMatrices {
+    /// Mass matrix `M`, symmetric positive definite.
+    pub m: Matrix2<f64>,
+    /// Velocity-proportional damping-like matrix `C1`.
+    pub c1: Matrix2<f64>,
+    /// Gravity-proportional stiffness matrix `K0`, symmetric.
+    pub k0: Matrix2<f64>,
+    /// Velocity-squared-proportional stiffness matrix `K2`.
+    pub k2: Matrix2<f64>,
+}
+
+/// The linear model at any speed: canonical matrices plus gravity.
+///
+/// ```
+/// let model = bike_core::LinearModel::new(&bike_core::Parameters::benchmark()).unwrap();
+/// let (a, _b) = model.state_space(5.0);
+/// assert_eq!(a[(0, 2)], 1.0);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinearModel {
+    /// Canonical matrices.
+    pub matrices: CanonicalMatrices,
+    /// Gravitational acceleration, m/s².
+    pub g: f64,
+}
+
+impl LinearModel {
+    /// Validate the parameters and build the closed-form linear model.
+    pub fn new(p: &Parameters) -> Result<Self, ParameterError> {
+        p.validate()?;
+        Ok(Self::from_matrices(canonical_matrices(p), p.g))
+    }
+
+    /// A linear model from given canonical matrices (for instance from the exact
+    /// linearization of a nonlinear model).
+    pub fn from_matrices(matrices: CanonicalMatrices, g: f64) -> Self {
+        LinearModel { matrices, g }
+    }
+
+    /// Damping matrix `v C1` at speed `v` (m/s).
+    pub fn damping(&self, v: f64) -> Matrix2<f64> {
+        self.matrices.c1 * v
+    }
+
+    /// Stiffness matrix `g K0 + v² K2` at speed `v` (m/s).
+    pub fn stiffness(&self, v: f64) -> Matrix2<f64> {
+        self.matrices.k0 * self.g + self.matrices.k2 * (v * v)
+    }
+
+    /// State-space matrices `(A, B)` for `x' = A x + B f`, state
+    /// `x = [phi, delta, phi_dot, delta_dot]`, input `f = [T_phi, T_delta]`.
+    pub fn state_space(&self, v: f64) -> (Matrix4<f64>, Matrix4x2<f64>) {
+        let m_inv = inverse2(&self.matrices.m);
+        let mk = -(m_inv * self.stiffness(v));
+        let mc = -(m_inv * self.damping(v));
+        let mut a = Matrix4::zeros();
+        a[(0, 2)] = 1.0;
+        a[(1, 3)] = 1.0;
+        a.fixed_view_mut::<2, 2>(2, 0).copy_from(&mk);
+        a.fixed_view_mut::<2, 2>(2, 2).copy_from(&mc);
+        let mut b = Matrix4x2::zeros();
+        b.fixed_view_mut::<2, 2>(2, 0).copy_from(&m_inv);
+        (a, b)
+    }
+
+    /// Coefficients `[a0, a1, a2, a3, a4]` (ascending powers) of
+    /// `det(M s² + v C1 s + g K0 + v² K2)`, whose roots are the eigenvalues of `A(v)`.
+    pub fn characteristic_polynomial(&self, v: f64) -> [f64; 5] {
+        let m = &self.matrices.m;
+        let c = self.damping(v);
+        let k = self.stiffness(v);
+        let det = |x: &Matrix2<f64>, y: &Matrix2<f64>| {
+            // Mixed term of det(x + y) - det(x) - det(y).
+            x[(0, 0)] * y[(1, 1)] + y[(0, 0)] * x[(1, 1)]
+                - x[(0, 1)] * y[(1, 0)]
+                - y[(0, 1)] * x[(1, 0)]
+        };
+        let a4 = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
+        let a3 = det(m, &c);
+        let a2 = det(m, &k) + (c[(0, 0)] * c[(1, 1)] - c[(0, 1)] * c[(1, 0)]);
+        let a1 = det(&c, &k);
+        let a0 = k[(0, 0)] * k[(1, 1)] - k[(0, 1)] * k[(1, 0)];
+        [a0, a1, a2, a3, a4]
+    }
+}
+
+/// Inverse of a 2×2 matrix by the adjugate (the mass matrix is positive definite).
+pub(crate) fn inverse2(m: &Matrix2<f64>) -> Matrix2<f64> {
+    let det = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
+    Matrix2::new(m[(1, 1)], -m[(0, 1)], -m[(1, 0)], m[(0, 0)]) / det
+}

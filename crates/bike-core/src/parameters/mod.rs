@@ -1,0 +1,365 @@
+//! The benchmark parameter set of Meijaard, Papadopoulos, Ruina & Schwab (2007).
+//!
+//! [`Parameters`] holds the 26 numbers of the benchmark paper's Table 1 under the paper's own
+//! symbols, which are also the keys of parameter files (TOML, JSON, BicycleParameters text; see
+//! [`Parameters::from_toml_str`] and friends). [`Parameters::validate`] checks that they describe
+//! a physical bicycle. Named sets live in [`sets`](self#presets): [`Parameters::benchmark`].
+//!
+//! Axes are those of the reference configuration (upright, steer zero): x forward, y right,
+//! z down, origin at the rear contact point. Mass centres above the ground have negative z.
+
+mod files;
+mod sets;
+
+pub use files::*;
+pub use sets::*;
+
+use crate::error::ParameterError;
+use serde::{Deserialize, Serialize};
+
+/// The 26 benchmark parameters (Meijaard et al. 2007, Table 1), SI units and radians.
+///
+/// Bodies: `R` rear wheel, `B` rear frame with rider, `H` front frame (fork and handlebar),
+/// `F` front wheel. Inertias are about each body's mass centre in the reference axes (x forward,
+/// y right, z down); the wheels are axisymmetric with diametral moment `I*xx` (= `I*zz`) and
+/// polar moment `I*yy`.
+///
+/// Construct with [`Parameters::benchmark`] or from a file, then [`validate`](Self::validate);
+/// every analysis in this crate validates before it computes.
+///
+/// ```
+/// let p = bike_core::Parameters::benchmark();
+/// assert_eq!(p.w, 1.02);
+/// assert!(p.validate().is_ok());
+/// ```
+#[allow(non_snake_case)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Parameters {
+    /// Optional human-readable name of the bicycle.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// Wheelbase, m.
+    pub w: f64,
+    /// Trail, m (positive when the steer axis meets the ground ahead of the front contact).
+    pub c: f64,
+    /// Steer axis tilt from vertical, rad (positive tilts the top backwards); `|lam| < pi/2`.
+    pub lam: f64,
+    /// Gravitational acceleration, m/s².
+    pub g: f64,
+    /// Rear wheel radius, m.
+    pub rR: f64,
+    /// Rear wheel mass, kg.
+    pub mR: f64,
+    /// Rear wheel diametral moment of inertia, kg m².
+    pub IRxx: f64,
+    /// Rear wheel polar moment of inertia, kg m².
+    pub IRyy: f64,
+    /// Rear frame mass centre, x, m.
+    pub xB: f64,
+    /// Rear frame mass centre, z, m (negative above the ground).
+    pub zB: f64,
+    /// Rear frame mass, kg.
+    pub mB: f64,
+    /// Rear frame moment of inertia about x, kg m².
+    pub IBxx: f64,
+    /// Rear frame moment of inertia about y, kg m².
+    pub IByy: f64,
+    /// Rear frame moment of inertia about z, kg m².
+    pub IBzz: f64,
+    /// Rear frame product of inertia xz, kg m².
+    pub IBxz: f64,
+    /// Front frame mass centre, x, m.
+    pub xH: f64,
+    /// Front frame mass centre, z, m (negative above the ground).
+    pub zH: f64,
+    /// Front frame mass, kg.
+    pub mH: f64,
+    /// Front frame moment of inertia about x, kg m².
+    pub IHxx: f64,
+    /// Front frame moment of inertia about y, kg m².
+    pub IHyy: f64,
+    /// Front frame moment of inertia about z, kg m².
+    pub IHzz: f64,
+    /// Front frame product of inertia xz, kg m².
+    pub IHxz: f64,
+    /// Front wheel radius, m.
+    pub rF: f64,
+    /// Front wheel mass, kg.
+    pub mF: f64,
+    /// Front wheel diametral moment of inertia, kg m².
+    pub IFxx: f64,
+    /// Front wheel polar moment of inertia, kg m².
+    pub IFyy: f64,
+}
+
+/// The 26 benchmark keys, in the order of the benchmark paper's Table 1 as used by
+/// BicycleParameters (`w, c, lam, g`, then rear wheel, rear frame, front frame, front wheel).
+pub const PARAMETER_KEYS: [&str; 26] = [
+    "w", "c", "lam", "g", "rR", "mR", "IRxx", "IRyy", "xB", "zB", "mB", "IBxx", "IByy", "IBzz",
+    "IBxz", "xH", "zH", "mH", "IHxx", "IHyy", "IHzz", "IHxz", "rF", "mF", "IFxx", "IFyy",
+];
+
+/// Unit of each benchmark key, for tables and documentation.
+pub fn parameter_unit(key: &str) -> Option<&'static str> {
+    Some(match key {
+        "w" | "c" | "rR" | "rF" | "xB" | "zB" | "xH" | "zH" => "m",
+        "lam" => "rad",
+        "g" => "m/s^2",
+        "mR" | "mB" | "mH" | "mF" => "kg",
+        k if k.starts_with('I') && PARAMETER_KEYS.contains(&k) => "kg m^2",
+        _ => return None,
+    })
+}
+
+/// Expands to a `match` from a benchmark key to the field of that name (by value, or by
+/// mutable reference when called as `field_value!(&mut p, key)`).
+macro_rules! field_value {
+    (&mut $p:expr, $key:expr) => { field_value!(@arms (&mut $p.), $key) };
+    ($p:expr, $key:expr) => { field_value!(@arms ($p.), $key) };
+    (@arms ($($prefix:tt)*), $key:expr) => {
+        match $key {
+            "w" => $($prefix)* w,
+            "c" => $($prefix)* c,
+            "lam" => $($prefix)* lam,
+            "g" => $($prefix)* g,
+            "rR" => $($prefix)* rR,
+            "mR" => $($prefix)* mR,
+            "IRxx" => $($prefix)* IRxx,
+            "IRyy" => $($prefix)* IRyy,
+            "xB" => $($prefix)* xB,
+            "zB" => $($prefix)* zB,
+            "mB" => $($prefix)* mB,
+            "IBxx" => $($prefix)* IBxx,
+            "IByy" => $($prefix)* IByy,
+            "IBzz" => $($prefix)* IBzz,
+            "IBxz" => $($prefix)* IBxz,
+            "xH" => $($prefix)* xH,
+            "zH" => $($prefix)* zH,
+            "mH" => $($prefix)* mH,
+            "IHxx" => $($prefix)* IHxx,
+            "IHyy" => $($prefix)* IHyy,
+            "IHzz" => $($prefix)* IHzz,
+            "IHxz" => $($prefix)* IHxz,
+            "rF" => $($prefix)* rF,
+            "mF" => $($prefix)* mF,
+            "IFxx" => $($prefix)* IFxx,
+            "IFyy" => $($prefix)* IFyy,
+            _ => unreachable!("only keys from PARAMETER_KEYS reach here"),
+        }
+    };
+}
+
+impl Parameters {
+    /// The value of a benchmark key, or `None` for an unknown key.
+    pub fn get(&self, key: &str) -> Option<f64> {
+        self.field(key).map(|(_, v)| v)
+    }
+
+    /// Set a benchmark key; returns the key's canonical `&'static str` or an
+    /// [`ParameterError::UnknownKey`]. The result is not validated.
+    pub fn set(&mut self, key: &str, value: f64) -> Result<&'static str, ParameterError> {
+        let k = PARAMETER_KEYS
+            .iter()
+            .copied()
+            .find(|k| *k == key)
+            .ok_or_else(|| ParameterError::UnknownKey {
+                key: key.to_string(),
+                location: String::new(),
+            })?;
+        *self.field_mut(k) = value;
+        Ok(k)
+    }
+
+    /// All 26 `(key, value)` pairs in [`PARAMETER_KEYS`] order.
+    pub fn entries(&self) -> [(&'static str, f64); 26] {
+        PARAMETER_KEYS.map(|k| (k, self.get(k).expect("every key is a field")))
+    }
+
+    fn field(&self, key: &str) -> Option<(&'static str, f64)> {
+        let k = PARAMETER_KEYS.iter().copied().find(|k| *k == key)?;
+        Some((k, field_value!(self, k)))
+    }
+
+    fn field_mut(&mut self, key: &'static str) -> &mut f64 {
+        field_value!(&mut self, key)
+    }
+
+    /// Build a parameter set from `(key, value)` pairs: every benchmark key exactly once, no
+    /// others. The result is not validated; see [`validate`](Self::validate).
+    pub fn from_entries<'a, I>(entries: I, name: Option<String>) -> Result<Self, ParameterError>
+    where
+        I: IntoIterator<Item = (&'a str, f64)>,
+    {
+        let mut p = Parameters::benchmark();
+        p.name = name;
+        let mut seen = [false; 26];
+        for (key, value) in entries {
+            let k = p.set(key, value)?;
+            let i = PARAMETER_KEYS.iter().position(|x| *x == k).expect("known key");
+            seen[i] = true;
+        }
+        if let Some(i) = seen.iter().position(|s| !s) {
+            return Err(ParameterError::MissingKey {
+                key: PARAMETER_KEYS[i],
+            });
+        }
+        Ok(p)
+    }
+
+    /// Check that the parameters describe a physical bicycle.
+    ///
+    /// Rejects, naming the key and value: non-finite numbers; non-positive masses, wheel
+    /// radii, wheelbase or gravity; `|lam| >= pi/2`; frame inertia tensors (`IB*`, `IH*`) that
+    /// are not positive definite or whose principal moments break the triangle inequality;
+    /// wheel polar moments outside `(0, 2 * diametral]` (with a positive diametral moment).
+    ///
+    /// ```
+    /// let mut p = bike_core::Parameters::benchmark();
+    /// p.mR = -1.0;
+    /// let err = p.validate().unwrap_err();
+    /// assert_eq!(err.to_string(), "parameter `mR` must be positive, got -1");
+    /// ```
+    pub fn validate(&self) -> Result<(), ParameterError> {
+        for (field, value) in self.entries() {
+            if !value.is_finite() {
+                return Err(ParameterError::NonFinite { field, value });
+            }
+        }
+        for (field, value) in [
+            ("w", self.w),
+            ("g", self.g),
+            ("rR", self.rR),
+            ("rF", self.rF),
+            ("mR", self.mR),
+            ("mB", self.mB),
+            ("mH", self.mH),
+            ("mF", self.mF),
+        ] {
+            if value <= 0.0 {
+                return Err(ParameterError::NotPositive { field, value });
+            }
+        }
+        if self.lam.abs() >= std::f64::consts::FRAC_PI_2 {
+            return Err(ParameterError::OutOfRange {
+                field: "lam",
+                value: self.lam,
+                requirement: "|lam| < pi/2",
+            });
+        }
+        check_frame_inertia(
+            "B",
+            "IBxx, IByy, IBzz, IBxz",
+            self.IBxx,
+            self.IByy,
+            self.IBzz,
+            self.IBxz,
+        )?;
+        check_frame_inertia(
+            "H",
+            "IHxx, IHyy, IHzz, IHxz",
+            self.IHxx,
+            self.IHyy,
+            self.IHzz,
+            self.IHxz,
+        )?;
+        check_wheel_inertia("IRxx", self.IRxx, "IRyy", self.IRyy)?;
+        check_wheel_inertia("IFxx", self.IFxx, "IFyy", self.IFyy)?;
+        Ok(())
+    }
+}
+
+/// Principal moments of `[[ixx, 0, ixz], [0, iyy, 0], [ixz, 0, izz]]`, ascending.
+pub fn principal_moments(ixx: f64, iyy: f64, izz: f64, ixz: f64) -> [f64; 3] {
+    let mean = 0.5 * (ixx + izz);
+    let radius = (0.25 * (ixx - izz) * (ixx - izz) + ixz * ixz).sqrt();
+    let mut m = [mean - radius, mean + radius, iyy];
+    m.sort_by(f64::total_cmp);
+    m
+}
+
+fn check_frame_inertia(
+    body: &'static str,
+    fields: &'static str,
+    ixx: f64,
+    iyy: f64,
+    izz: f64,
+    ixz: f64,
+) -> Result<(), ParameterError> {
+    let moments = principal_moments(ixx, iyy, izz, ixz);
+    if moments[0] <= 0.0 {
+        return Err(ParameterError::InertiaNotPositiveDefinite {
+            body,
+            fields,
+            moments,
+        });
+    }
+    // Ascending order: the only inequality that can fail is I3 <= I1 + I2. Allow round-off
+    // for planar bodies, which satisfy it with equality.
+    if moments[2] > (moments[0] + moments[1]) * (1.0 + 4.0 * f64::EPSILON) {
+        return Err(ParameterError::InertiaTriangleInequality {
+            body,
+            fields,
+            moments,
+        });
+    }
+    Ok(())
+}
+
+fn check_wheel_inertia(
+    diametral_field: &'static str,
+    diametral: f64,
+    polar_field: &'static str,
+    polar: f64,
+) -> Result<(), ParameterError> {
+    if diametral <= 0.0 {
+        return Err(ParameterError::NotPositive {
+            field: diametral_field,
+            value: diametral,
+        });
+    }
+    let limit = 2.0 * diametral;
+    if polar <= 0.0 || polar > limit {
+        return Err(ParameterError::WheelInertia {
+            field: polar_field,
+            value: polar,
+            diametral_field,
+            limit,
+        });
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn get_set_cover_every_key() {
+        let mut p = Parameters::benchmark();
+        for (i, k) in PARAMETER_KEYS.iter().enumerate() {
+            p.set(k, 100.0 + i as f64).unwrap();
+        }
+        for (i, k) in PARAMETER_KEYS.iter().enumerate() {
+            assert_eq!(p.get(k), Some(100.0 + i as f64), "{k}");
+        }
+        assert!(p.get("nope").is_none());
+        assert!(matches!(
+            p.set("IBxy", 1.0),
+            Err(ParameterError::UnknownKey { .. })
+        ));
+    }
+
+    #[test]
+    fn principal_moments_of_rotated_tensor() {
+        // diag(1, 2, 3) rotated about y by 0.3 rad.
+        let (s, c) = 0.3f64.sin_cos();
+        let (a, b) = (1.0, 3.0);
+        let ixx = a * c * c + b * s * s;
+        let izz = a * s * s + b * c * c;
+        let ixz = (b - a) * s * c;
+        let m = principal_moments(ixx, 2.0, izz, ixz);
+        for (x, y) in m.iter().zip([1.0, 2.0, 3.0]) {
+            assert!((x - y).abs() < 1e-14);
+        }
+    }
+}

@@ -1,0 +1,177 @@
+//! Eigenvalues, modes and critical speeds against the benchmark paper, and properties on
+//! random bicycles.
+
+use bike_core::eigen::schur_eigenvalues;
+use bike_core::{C64, Crossing, LinearModel, Mode, Parameters, SpeedGrid, strategies};
+use bike_tests::{complex_list, meijaard2007, multiset_distance};
+use proptest::prelude::*;
+
+fn benchmark() -> LinearModel {
+    LinearModel::new(&Parameters::benchmark()).unwrap()
+}
+
+fn grid(s: &str) -> Vec<f64> {
+    s.parse::<SpeedGrid>().unwrap().speeds().unwrap()
+}
+
+/// Table 2 prints 14–15 significant digits; the eigenvalues are well conditioned there,
+/// so agreement to 1e-12 absolute (values are up to ~25 1/s) is round-off of the print.
+#[test]
+fn eigenvalues_equal_published_table_2() {
+    let r = meijaard2007();
+    let model = benchmark();
+    let rows = r["eigenvalues_table2"]["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 11);
+    let speeds: Vec<f64> = rows.iter().map(|row| row["v"].as_f64().unwrap()).collect();
+    let sweep = model.eigen_sweep(&speeds).unwrap();
+    for (i, row) in rows.iter().enumerate() {
+        let published = complex_list(&row["eigenvalues"]);
+        let single = model.eigenvalues(speeds[i]).unwrap();
+        let d = multiset_distance(&single, &published);
+        assert!(d < 1e-12, "v = {}: {single:?} vs {published:?} ({d:e})", speeds[i]);
+        let d = multiset_distance(&sweep.eigenvalues[i], &published);
+        assert!(d < 1e-12, "sweep at v = {}: ({d:e})", speeds[i]);
+    }
+}
+
+#[test]
+fn weave_and_capsize_speeds_equal_the_published_ones() {
+    let r = meijaard2007();
+    let cs = &r["critical_speeds"];
+    let c = benchmark().eigen_sweep(&grid("0:10:0.01")).unwrap().critical_speeds().unwrap();
+    let weave = c.weave_speed.unwrap();
+    let capsize = c.capsize_speed.unwrap();
+    assert!((weave - cs["weave_speed"].as_f64().unwrap()).abs() < 1e-10, "{weave}");
+    assert!((capsize - cs["capsize_speed"].as_f64().unwrap()).abs() < 1e-10, "{capsize}");
+    assert_eq!(c.stable_speed_ranges, vec![[weave, capsize]]);
+    assert_eq!(c.changes.len(), 2);
+    let w = c.changes[0];
+    assert_eq!((w.mode, w.crossing, w.becomes_stable), (Mode::Weave, Crossing::Oscillatory, true));
+    // Published frequency at the weave speed, printed to 15 digits.
+    let f = cs["weave_frequency_at_weave_speed"].as_f64().unwrap();
+    assert!((w.frequency - f).abs() < 1e-10, "{} vs {f}", w.frequency);
+    let k = c.changes[1];
+    assert_eq!((k.mode, k.crossing, k.becomes_stable), (Mode::Capsize, Crossing::Real, false));
+    // Double real root where the weave pair forms.
+    assert_eq!(c.coalescences.len(), 1);
+    let d = c.coalescences[0];
+    assert!(d.real_to_complex && d.mode == Mode::Weave);
+    assert!((d.speed - cs["double_real_root_speed"].as_f64().unwrap()).abs() < 1e-10, "{}", d.speed);
+    assert!((d.value - cs["double_real_root_value"].as_f64().unwrap()).abs() < 1e-8, "{}", d.value);
+}
+
+#[test]
+fn critical_speeds_do_not_depend_on_the_grid() {
+    let coarse = benchmark().eigen_sweep(&grid("0:10:0.5")).unwrap().critical_speeds().unwrap();
+    let fine = benchmark().eigen_sweep(&grid("0:10:0.001")).unwrap().critical_speeds().unwrap();
+    assert!((coarse.weave_speed.unwrap() - fine.weave_speed.unwrap()).abs() < 1e-12);
+    assert!((coarse.capsize_speed.unwrap() - fine.capsize_speed.unwrap()).abs() < 1e-12);
+    assert!((coarse.coalescences[0].speed - fine.coalescences[0].speed).abs() < 1e-10);
+}
+
+#[test]
+fn modes_follow_the_branches_of_the_benchmark() {
+    let sweep = benchmark().eigen_sweep(&grid("0:10:0.01")).unwrap();
+    assert_eq!(sweep.modes, [Mode::Weave, Mode::Weave, Mode::Capsize, Mode::Caster]);
+    assert_eq!(sweep.fallbacks, 0);
+    // At rest: weave = the two positive roots, capsize = -3.13, caster = -5.53.
+    let at_rest = sweep.eigenvalues[0];
+    assert!(at_rest[0].re > 0.0 && at_rest[1].re > 0.0);
+    assert!((at_rest[2].re + 3.13164324790656).abs() < 1e-12);
+    assert!((at_rest[3].re + 5.53094371765393).abs() < 1e-12);
+    let fast = sweep.eigenvalues[1000];
+    assert!(fast[0].im.abs() > 10.0 && fast[0] == fast[1].conj());
+    assert!((fast[2].re - 0.16105338653172).abs() < 1e-12);
+    assert!((fast[3].re + 24.62459635017404).abs() < 1e-11);
+}
+
+#[test]
+fn eigenvectors_satisfy_a_v_equals_lambda_v() {
+    let model = benchmark();
+    for v in [0.0, 0.5, 0.68428307889246, 2.0, 4.29, 6.0, 10.0, 25.0] {
+        let e = model.eigen(v).unwrap();
+        let (a, _) = model.state_space(v);
+        let ac = a.map(|x| C64::new(x, 0.0));
+        for (l, u) in e.values.iter().zip(&e.vectors) {
+            let r = (ac * u - u * *l).norm();
+            assert!((u.norm() - 1.0).abs() < 1e-14);
+            // Near the double root at 0.684 m/s the eigenvector is ill conditioned.
+            let tol = if (v - 0.684).abs() < 1e-3 { 1e-6 } else { 1e-12 };
+            assert!(r < tol * (1.0 + l.norm()), "v = {v}, λ = {l}: residual {r:e}");
+        }
+    }
+}
+
+fn check_sweep_properties(model: &LinearModel, speeds: &[f64]) -> Result<(), TestCaseError> {
+    let sweep = model.eigen_sweep(speeds).unwrap();
+    // Same multiset as an independent Schur decomposition at every speed.
+    for (v, row) in speeds.iter().zip(&sweep.eigenvalues) {
+        let (a, _) = model.state_space(*v);
+        let schur = schur_eigenvalues(&a, *v).unwrap();
+        let scale = 1.0 + row.iter().map(|l| l.norm()).fold(0.0, f64::max);
+        let d = multiset_distance(row, &schur);
+        prop_assert!(d < 1e-6 * scale, "v = {v}: {row:?} vs {schur:?}");
+    }
+    // Continuity: following the branches on a ten times finer grid gives the same branch in
+    // each column at the shared speeds. A branch swap would show as a difference of the size
+    // of the gap between two eigenvalues; the two members of a complex pair may trade places
+    // where they are born from a double real root, which is a genuine ambiguity.
+    let fine: Vec<f64> = (0..(speeds.len() - 1) * 10 + 1)
+        .map(|i| speeds[0] + (speeds[1] - speeds[0]) * i as f64 / 10.0)
+        .collect();
+    let fine_sweep = model.eigen_sweep(&fine).unwrap();
+    prop_assert_eq!(sweep.modes, fine_sweep.modes);
+    let complex = |l: C64| l.im != 0.0;
+    let first_split = fine_sweep
+        .eigenvalues
+        .windows(2)
+        .position(|w| (0..4).any(|k| complex(w[0][k]) && !complex(w[1][k])))
+        .unwrap_or(fine.len());
+    for (i, row) in sweep.eigenvalues.iter().enumerate().take_while(|(i, _)| 10 * i <= first_split) {
+        let other = &fine_sweep.eigenvalues[10 * i];
+        for k in 0..4 {
+            let scale = 1.0 + row[k].norm();
+            let same = (row[k] - other[k]).norm().min((row[k] - other[k].conj()).norm());
+            prop_assert!(same < 1e-7 * scale, "v = {}: column {k}: {} vs {}", speeds[i], row[k], other[k]);
+        }
+    }
+    // Critical speeds are roots: the crossing mode's real part changes sign across them.
+    let c = sweep.critical_speeds().unwrap();
+    for ch in &c.changes {
+        let h = 1e-7;
+        let near = |v: f64| model.eigenvalues(v).unwrap();
+        let (below, above) = (near(ch.speed - h), near(ch.speed + h));
+        let max_re = |ev: [C64; 4]| ev.iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max);
+        // Closest-to-axis real part on either side has opposite signs.
+        let closest = |ev: [C64; 4]| ev.iter().map(|l| l.re).min_by(|a, b| a.abs().total_cmp(&b.abs())).unwrap();
+        prop_assert!(closest(below) * closest(above) < 0.0 || (max_re(below) > 0.0) != (max_re(above) > 0.0),
+            "no sign change at {:?}", ch);
+    }
+    for r in &c.stable_speed_ranges {
+        let mid = 0.5 * (r[0] + r[1]);
+        prop_assert!(model.eigenvalues(mid).unwrap().iter().all(|l| l.re < 0.0));
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn eigenvectors_of_random_bicycles(p in strategies::parameters(), v in 0.0f64..15.0) {
+        let model = LinearModel::new(&p).unwrap();
+        let e = model.eigen(v).unwrap();
+        let (a, _) = model.state_space(v);
+        let ac = a.map(|x| C64::new(x, 0.0));
+        for (l, u) in e.values.iter().zip(&e.vectors) {
+            let r = (ac * u - u * *l).norm();
+            prop_assert!(r < 1e-8 * (1.0 + l.norm()) * a.norm(), "λ = {l}: residual {r:e}");
+        }
+    }
+
+    #[test]
+    fn sweeps_of_random_bicycles(p in strategies::parameters()) {
+        let model = LinearModel::new(&p).unwrap();
+        check_sweep_properties(&model, &grid("0:12:0.02"))?;
+    }
+}

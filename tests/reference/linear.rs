@@ -1,0 +1,69 @@
+//! Canonical matrices against the benchmark paper, and properties on random bicycles.
+
+use bike_core::{LinearModel, Parameters, canonical_matrices, strategies};
+use bike_tests::{matrix2, meijaard2007};
+use proptest::prelude::*;
+
+/// Published matrices are printed to 14 significant digits; our closed forms differ from
+/// them only by round-off in the last printed digit, so 1e-13 relative to the largest entry
+/// of each matrix (entries that are exactly zero must be exactly zero).
+#[test]
+fn benchmark_canonical_matrices_equal_the_published_ones() {
+    let r = meijaard2007();
+    let c = canonical_matrices(&Parameters::benchmark());
+    for (name, ours) in [("M", c.m), ("C1", c.c1), ("K0", c.k0), ("K2", c.k2)] {
+        let published = matrix2(&r["canonical"][name]);
+        for i in 0..2 {
+            for j in 0..2 {
+                let (a, b) = (ours[(i, j)], published[i][j]);
+                if b == 0.0 {
+                    assert_eq!(a, 0.0, "{name}[{i}][{j}]");
+                } else {
+                    let rel = (a - b).abs() / b.abs();
+                    assert!(rel < 1e-13, "{name}[{i}][{j}]: {a} vs {b}, rel {rel:e}");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn state_space_reproduces_the_second_order_equations() {
+    let model = LinearModel::new(&Parameters::benchmark()).unwrap();
+    let v = 3.7;
+    let (a, b) = model.state_space(v);
+    let x = bike_core::nalgebra::Vector4::new(0.1, -0.2, 0.3, 0.05);
+    let f = bike_core::nalgebra::Vector2::new(1.5, -0.4);
+    let xdot = a * x + b * f;
+    let q = x.fixed_rows::<2>(0).into_owned();
+    let qd = x.fixed_rows::<2>(2).into_owned();
+    let qdd = xdot.fixed_rows::<2>(2).into_owned();
+    let residual = model.matrices.m * qdd + model.damping(v) * qd + model.stiffness(v) * q - f;
+    assert!(residual.norm() < 1e-13, "{residual}");
+    assert_eq!(xdot.fixed_rows::<2>(0), qd);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    #[test]
+    fn mass_matrix_is_symmetric_positive_definite(p in strategies::parameters()) {
+        prop_assert!(p.validate().is_ok());
+        let c = canonical_matrices(&p);
+        prop_assert_eq!(c.m[(0, 1)], c.m[(1, 0)]);
+        prop_assert_eq!(c.k0[(0, 1)], c.k0[(1, 0)]);
+        let eig = c.m.symmetric_eigen();
+        prop_assert!(eig.eigenvalues.iter().all(|&l| l > 0.0), "{:?}", eig.eigenvalues);
+    }
+
+    #[test]
+    fn characteristic_polynomial_vanishes_at_the_eigenvalues(p in strategies::parameters(), v in 0.0f64..12.0) {
+        let model = LinearModel::new(&p).unwrap();
+        let a = model.characteristic_polynomial(v);
+        for l in model.eigenvalues(v).unwrap() {
+            let value = a.iter().rev().fold(bike_core::C64::new(0.0, 0.0), |acc, &c| acc * l + c);
+            let scale = a.iter().enumerate().map(|(k, c)| c.abs() * l.norm().powi(k as i32)).sum::<f64>();
+            prop_assert!(value.norm() <= 1e-12 * scale, "p({l}) = {value}, scale {scale}");
+        }
+    }
+}

@@ -1,0 +1,181 @@
+//! Parameter sets: presets, files, validation.
+
+use bike_core::{PARAMETER_KEYS, ParameterError, Parameters};
+use bike_tests::reference_parameters;
+
+#[test]
+fn benchmark_preset_equals_published_table_1() {
+    let published = reference_parameters();
+    let preset = Parameters::benchmark();
+    for (k, v) in preset.entries() {
+        assert_eq!(Some(v), published.get(k), "{k}");
+    }
+    assert_eq!(preset.lam, std::f64::consts::PI / 10.0);
+    assert!(preset.validate().is_ok());
+}
+
+#[test]
+fn toml_json_and_text_round_trips_are_exact() {
+    let p = Parameters::benchmark();
+    assert_eq!(Parameters::from_toml_str(&p.to_toml_string()).unwrap(), p);
+    assert_eq!(Parameters::from_json_str(&p.to_json_string()).unwrap(), p);
+    let text: String = p
+        .entries()
+        .iter()
+        .map(|(k, v)| format!("{k} = {v}+/-0.01\n"))
+        .collect();
+    let mut q = Parameters::from_bicycleparameters_str(&format!("# comment\n\n{text}")).unwrap();
+    q.name = p.name.clone();
+    assert_eq!(q, p);
+    // The name is optional.
+    let mut unnamed = p.clone();
+    unnamed.name = None;
+    assert_eq!(
+        Parameters::from_toml_str(&unnamed.to_toml_string()).unwrap(),
+        unnamed
+    );
+}
+
+#[test]
+fn files_are_read_by_extension() {
+    let dir = std::env::temp_dir().join(format!("bike-params-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = Parameters::benchmark();
+    let toml = dir.join("b.toml");
+    let json = dir.join("b.json");
+    std::fs::write(&toml, p.to_toml_string()).unwrap();
+    std::fs::write(&json, p.to_json_string()).unwrap();
+    assert_eq!(Parameters::from_path(&toml).unwrap(), p);
+    assert_eq!(Parameters::from_preset_or_path(json.to_str().unwrap()).unwrap(), p);
+    let missing = dir.join("nope.toml");
+    assert!(matches!(
+        Parameters::from_preset_or_path(missing.to_str().unwrap()),
+        Err(ParameterError::UnknownBicycle { .. })
+    ));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+fn with(key: &str, value: f64) -> Parameters {
+    let mut p = Parameters::benchmark();
+    p.set(key, value).unwrap();
+    p
+}
+
+fn message(p: &Parameters) -> String {
+    p.validate().unwrap_err().to_string()
+}
+
+#[test]
+fn non_finite_values_are_rejected_by_name() {
+    for key in PARAMETER_KEYS {
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let err = with(key, bad).validate().unwrap_err();
+            assert!(
+                matches!(err, ParameterError::NonFinite { field, .. } if field == key),
+                "{key}: {err}"
+            );
+        }
+    }
+}
+
+#[test]
+fn non_positive_masses_radii_wheelbase_gravity_are_rejected() {
+    for key in ["w", "g", "rR", "rF", "mR", "mB", "mH", "mF"] {
+        for bad in [0.0, -1.0] {
+            let err = with(key, bad).validate().unwrap_err();
+            assert!(
+                matches!(err, ParameterError::NotPositive { field, value } if field == key && value == bad),
+                "{key}: {err}"
+            );
+        }
+    }
+    assert_eq!(
+        message(&with("w", -1.0)),
+        "parameter `w` must be positive, got -1"
+    );
+}
+
+#[test]
+fn steer_axis_tilt_must_be_below_a_right_angle() {
+    for bad in [std::f64::consts::FRAC_PI_2, -std::f64::consts::FRAC_PI_2, 2.0] {
+        let err = with("lam", bad).validate().unwrap_err();
+        assert!(matches!(err, ParameterError::OutOfRange { field: "lam", .. }), "{err}");
+    }
+    assert!(with("lam", 1.5).validate().is_ok());
+    assert!(with("lam", -0.2).validate().is_ok());
+}
+
+#[test]
+fn frame_inertias_must_be_positive_definite() {
+    // IBxz too large for IBxx IBzz: an indefinite xz block.
+    let err = with("IBxz", 6.0).validate().unwrap_err();
+    assert!(
+        matches!(err, ParameterError::InertiaNotPositiveDefinite { body: "B", .. }),
+        "{err}"
+    );
+    assert!(message(&with("IBxz", 6.0)).contains("IBxz"));
+    let err = with("IHyy", -0.01).validate().unwrap_err();
+    assert!(
+        matches!(err, ParameterError::InertiaNotPositiveDefinite { body: "H", .. }),
+        "{err}"
+    );
+}
+
+#[test]
+fn frame_inertias_must_obey_the_triangle_inequality() {
+    // IByy = 30 exceeds the sum of the xz principal moments (~ 9.2 + 2.8 = 12).
+    let err = with("IByy", 30.0).validate().unwrap_err();
+    assert!(
+        matches!(err, ParameterError::InertiaTriangleInequality { body: "B", .. }),
+        "{err}"
+    );
+    let err = with("IHxx", 1.0).validate().unwrap_err();
+    assert!(
+        matches!(err, ParameterError::InertiaTriangleInequality { body: "H", .. }),
+        "{err}"
+    );
+}
+
+#[test]
+fn wheel_polar_moments_must_lie_in_zero_to_twice_the_diametral() {
+    for (key, bad) in [
+        ("IRyy", 0.0),
+        ("IRyy", -0.1),
+        ("IRyy", 0.1207),
+        ("IFyy", 0.2811),
+        ("IFyy", 0.0),
+    ] {
+        let err = with(key, bad).validate().unwrap_err();
+        assert!(
+            matches!(err, ParameterError::WheelInertia { field, .. } if field == key),
+            "{key} = {bad}: {err}"
+        );
+    }
+    // A thin ring: polar exactly twice diametral is allowed.
+    assert!(with("IRyy", 0.1206).validate().is_ok());
+    let err = with("IFxx", 0.0).validate().unwrap_err();
+    assert!(matches!(err, ParameterError::NotPositive { field: "IFxx", .. }), "{err}");
+}
+
+#[test]
+fn unknown_missing_and_non_numeric_keys_in_files() {
+    let p = Parameters::benchmark();
+    let text = p.to_toml_string();
+    let err = Parameters::from_toml_str(&format!("{text}IBxy = 1.0\n")).unwrap_err();
+    assert_eq!(err, ParameterError::UnknownKey { key: "IBxy".into(), location: String::new() });
+    let without_c: String = text.lines().filter(|l| !l.starts_with("c ")).map(|l| format!("{l}\n")).collect();
+    let err = Parameters::from_toml_str(&without_c).unwrap_err();
+    assert_eq!(err, ParameterError::MissingKey { key: "c" });
+    let err = Parameters::from_toml_str(&text.replace("w = 1.02", "w = \"wide\"")).unwrap_err();
+    assert!(matches!(err, ParameterError::NotANumber { ref key, .. } if key == "w"), "{err}");
+    let err = Parameters::from_json_str(&p.to_json_string().replace("\"mB\"", "\"mass\"")).unwrap_err();
+    assert!(matches!(err, ParameterError::UnknownKey { ref key, .. } if key == "mass"), "{err}");
+    let err = Parameters::from_json_str("[1, 2]").unwrap_err();
+    assert!(matches!(err, ParameterError::Syntax { format: "JSON", .. }), "{err}");
+    let err = Parameters::from_toml_str("w = = 1").unwrap_err();
+    assert!(matches!(err, ParameterError::Syntax { format: "TOML", .. }), "{err}");
+    let err = Parameters::from_bicycleparameters_str("w = 1.02+/-0.0\nfoo = 3+/-0\n").unwrap_err();
+    assert_eq!(err.to_string(), "unknown parameter `foo` (line 2)");
+    let err = Parameters::from_bicycleparameters_str("w = abc\n").unwrap_err();
+    assert!(err.to_string().contains("line 1"), "{err}");
+}
