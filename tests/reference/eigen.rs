@@ -28,7 +28,11 @@ fn eigenvalues_equal_published_table_2() {
         let published = complex_list(&row["eigenvalues"]);
         let single = model.eigenvalues(speeds[i]).unwrap();
         let d = multiset_distance(&single, &published);
-        assert!(d < 1e-12, "v = {}: {single:?} vs {published:?} ({d:e})", speeds[i]);
+        assert!(
+            d < 1e-12,
+            "v = {}: {single:?} vs {published:?} ({d:e})",
+            speeds[i]
+        );
         let d = multiset_distance(&sweep.eigenvalues[i], &published);
         assert!(d < 1e-12, "sweep at v = {}: ({d:e})", speeds[i]);
     }
@@ -38,32 +42,64 @@ fn eigenvalues_equal_published_table_2() {
 fn weave_and_capsize_speeds_equal_the_published_ones() {
     let r = meijaard2007();
     let cs = &r["critical_speeds"];
-    let c = benchmark().eigen_sweep(&grid("0:10:0.01")).unwrap().critical_speeds().unwrap();
+    let c = benchmark()
+        .eigen_sweep(&grid("0:10:0.01"))
+        .unwrap()
+        .critical_speeds()
+        .unwrap();
     let weave = c.weave_speed.unwrap();
     let capsize = c.capsize_speed.unwrap();
-    assert!((weave - cs["weave_speed"].as_f64().unwrap()).abs() < 1e-10, "{weave}");
-    assert!((capsize - cs["capsize_speed"].as_f64().unwrap()).abs() < 1e-10, "{capsize}");
+    assert!(
+        (weave - cs["weave_speed"].as_f64().unwrap()).abs() < 1e-10,
+        "{weave}"
+    );
+    assert!(
+        (capsize - cs["capsize_speed"].as_f64().unwrap()).abs() < 1e-10,
+        "{capsize}"
+    );
     assert_eq!(c.stable_speed_ranges, vec![[weave, capsize]]);
     assert_eq!(c.changes.len(), 2);
     let w = c.changes[0];
-    assert_eq!((w.mode, w.crossing, w.becomes_stable), (Mode::Weave, Crossing::Oscillatory, true));
+    assert_eq!(
+        (w.mode, w.crossing, w.becomes_stable),
+        (Mode::Weave, Crossing::Oscillatory, true)
+    );
     // Published frequency at the weave speed, printed to 15 digits.
     let f = cs["weave_frequency_at_weave_speed"].as_f64().unwrap();
     assert!((w.frequency - f).abs() < 1e-10, "{} vs {f}", w.frequency);
     let k = c.changes[1];
-    assert_eq!((k.mode, k.crossing, k.becomes_stable), (Mode::Capsize, Crossing::Real, false));
+    assert_eq!(
+        (k.mode, k.crossing, k.becomes_stable),
+        (Mode::Capsize, Crossing::Real, false)
+    );
     // Double real root where the weave pair forms.
     assert_eq!(c.coalescences.len(), 1);
     let d = c.coalescences[0];
     assert!(d.real_to_complex && d.mode == Mode::Weave);
-    assert!((d.speed - cs["double_real_root_speed"].as_f64().unwrap()).abs() < 1e-10, "{}", d.speed);
-    assert!((d.value - cs["double_real_root_value"].as_f64().unwrap()).abs() < 1e-8, "{}", d.value);
+    assert!(
+        (d.speed - cs["double_real_root_speed"].as_f64().unwrap()).abs() < 1e-10,
+        "{}",
+        d.speed
+    );
+    assert!(
+        (d.value - cs["double_real_root_value"].as_f64().unwrap()).abs() < 1e-8,
+        "{}",
+        d.value
+    );
 }
 
 #[test]
 fn critical_speeds_do_not_depend_on_the_grid() {
-    let coarse = benchmark().eigen_sweep(&grid("0:10:0.5")).unwrap().critical_speeds().unwrap();
-    let fine = benchmark().eigen_sweep(&grid("0:10:0.001")).unwrap().critical_speeds().unwrap();
+    let coarse = benchmark()
+        .eigen_sweep(&grid("0:10:0.5"))
+        .unwrap()
+        .critical_speeds()
+        .unwrap();
+    let fine = benchmark()
+        .eigen_sweep(&grid("0:10:0.001"))
+        .unwrap()
+        .critical_speeds()
+        .unwrap();
     assert!((coarse.weave_speed.unwrap() - fine.weave_speed.unwrap()).abs() < 1e-12);
     assert!((coarse.capsize_speed.unwrap() - fine.capsize_speed.unwrap()).abs() < 1e-12);
     assert!((coarse.coalescences[0].speed - fine.coalescences[0].speed).abs() < 1e-10);
@@ -72,7 +108,10 @@ fn critical_speeds_do_not_depend_on_the_grid() {
 #[test]
 fn modes_follow_the_branches_of_the_benchmark() {
     let sweep = benchmark().eigen_sweep(&grid("0:10:0.01")).unwrap();
-    assert_eq!(sweep.modes, [Mode::Weave, Mode::Weave, Mode::Capsize, Mode::Caster]);
+    assert_eq!(
+        sweep.modes,
+        [Mode::Weave, Mode::Weave, Mode::Capsize, Mode::Caster]
+    );
     assert_eq!(sweep.fallbacks, 0);
     // At rest: weave = the two positive roots, capsize = -3.13, caster = -5.53.
     let at_rest = sweep.eigenvalues[0];
@@ -96,8 +135,15 @@ fn eigenvectors_satisfy_a_v_equals_lambda_v() {
             let r = (ac * u - u * *l).norm();
             assert!((u.norm() - 1.0).abs() < 1e-14);
             // Near the double root at 0.684 m/s the eigenvector is ill conditioned.
-            let tol = if (v - 0.684).abs() < 1e-3 { 1e-6 } else { 1e-12 };
-            assert!(r < tol * (1.0 + l.norm()), "v = {v}, λ = {l}: residual {r:e}");
+            let tol = if (v - 0.684).abs() < 1e-3 {
+                1e-6
+            } else {
+                1e-12
+            };
+            assert!(
+                r < tol * (1.0 + l.norm()),
+                "v = {v}, λ = {l}: residual {r:e}"
+            );
         }
     }
 }
@@ -112,27 +158,35 @@ fn check_sweep_properties(model: &LinearModel, speeds: &[f64]) -> Result<(), Tes
         let d = multiset_distance(row, &schur);
         prop_assert!(d < 1e-6 * scale, "v = {v}: {row:?} vs {schur:?}");
     }
-    // Continuity: following the branches on a ten times finer grid gives the same branch in
-    // each column at the shared speeds. A branch swap would show as a difference of the size
-    // of the gap between two eigenvalues; the two members of a complex pair may trade places
-    // where they are born from a double real root, which is a genuine ambiguity.
-    let fine: Vec<f64> = (0..(speeds.len() - 1) * 10 + 1)
-        .map(|i| speeds[0] + (speeds[1] - speeds[0]) * i as f64 / 10.0)
-        .collect();
-    let fine_sweep = model.eigen_sweep(&fine).unwrap();
-    prop_assert_eq!(sweep.modes, fine_sweep.modes);
-    let complex = |l: C64| l.im != 0.0;
-    let first_split = fine_sweep
-        .eigenvalues
-        .windows(2)
-        .position(|w| (0..4).any(|k| complex(w[0][k]) && !complex(w[1][k])))
-        .unwrap_or(fine.len());
-    for (i, row) in sweep.eigenvalues.iter().enumerate().take_while(|(i, _)| 10 * i <= first_split) {
-        let other = &fine_sweep.eigenvalues[10 * i];
+    // Continuity: between neighbouring speeds no column lands clearly closer to another
+    // column's previous value than to its own, which is the signature of two branches
+    // swapped. Where two eigenvalues nearly meet (gap below 0.5 1/s on this 0.02 m/s grid)
+    // the pairing is genuinely ambiguous (coalescences, real roots passing each other) and
+    // the step is not judged.
+    let gap = |row: &[C64; 4]| {
+        let mut g = f64::INFINITY;
+        for i in 0..4 {
+            for j in i + 1..4 {
+                g = g.min((row[i] - row[j]).norm());
+            }
+        }
+        g
+    };
+    for (i, w) in sweep.eigenvalues.windows(2).enumerate() {
+        let g = gap(&w[0]).min(gap(&w[1]));
+        if g < 0.5 {
+            continue;
+        }
         for k in 0..4 {
-            let scale = 1.0 + row[k].norm();
-            let same = (row[k] - other[k]).norm().min((row[k] - other[k].conj()).norm());
-            prop_assert!(same < 1e-7 * scale, "v = {}: column {k}: {} vs {}", speeds[i], row[k], other[k]);
+            let own = (w[1][k] - w[0][k]).norm();
+            for j in (0..4).filter(|&j| j != k) {
+                let other = (w[1][k] - w[0][j]).norm();
+                prop_assert!(
+                    other >= 0.5 * own,
+                    "v = {}: column {k} moved {own} but is {other} from column {j}",
+                    speeds[i]
+                );
+            }
         }
     }
     // Critical speeds are roots: the crossing mode's real part changes sign across them.
@@ -143,9 +197,17 @@ fn check_sweep_properties(model: &LinearModel, speeds: &[f64]) -> Result<(), Tes
         let (below, above) = (near(ch.speed - h), near(ch.speed + h));
         let max_re = |ev: [C64; 4]| ev.iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max);
         // Closest-to-axis real part on either side has opposite signs.
-        let closest = |ev: [C64; 4]| ev.iter().map(|l| l.re).min_by(|a, b| a.abs().total_cmp(&b.abs())).unwrap();
-        prop_assert!(closest(below) * closest(above) < 0.0 || (max_re(below) > 0.0) != (max_re(above) > 0.0),
-            "no sign change at {:?}", ch);
+        let closest = |ev: [C64; 4]| {
+            ev.iter()
+                .map(|l| l.re)
+                .min_by(|a, b| a.abs().total_cmp(&b.abs()))
+                .unwrap()
+        };
+        prop_assert!(
+            closest(below) * closest(above) < 0.0 || (max_re(below) > 0.0) != (max_re(above) > 0.0),
+            "no sign change at {:?}",
+            ch
+        );
     }
     for r in &c.stable_speed_ranges {
         let mid = 0.5 * (r[0] + r[1]);

@@ -46,7 +46,10 @@ fn files_are_read_by_extension() {
     std::fs::write(&toml, p.to_toml_string()).unwrap();
     std::fs::write(&json, p.to_json_string()).unwrap();
     assert_eq!(Parameters::from_path(&toml).unwrap(), p);
-    assert_eq!(Parameters::from_preset_or_path(json.to_str().unwrap()).unwrap(), p);
+    assert_eq!(
+        Parameters::from_preset_or_path(json.to_str().unwrap()).unwrap(),
+        p
+    );
     let missing = dir.join("nope.toml");
     assert!(matches!(
         Parameters::from_preset_or_path(missing.to_str().unwrap()),
@@ -97,9 +100,16 @@ fn non_positive_masses_radii_wheelbase_gravity_are_rejected() {
 
 #[test]
 fn steer_axis_tilt_must_be_below_a_right_angle() {
-    for bad in [std::f64::consts::FRAC_PI_2, -std::f64::consts::FRAC_PI_2, 2.0] {
+    for bad in [
+        std::f64::consts::FRAC_PI_2,
+        -std::f64::consts::FRAC_PI_2,
+        2.0,
+    ] {
         let err = with("lam", bad).validate().unwrap_err();
-        assert!(matches!(err, ParameterError::OutOfRange { field: "lam", .. }), "{err}");
+        assert!(
+            matches!(err, ParameterError::OutOfRange { field: "lam", .. }),
+            "{err}"
+        );
     }
     assert!(with("lam", 1.5).validate().is_ok());
     assert!(with("lam", -0.2).validate().is_ok());
@@ -110,13 +120,19 @@ fn frame_inertias_must_be_positive_definite() {
     // IBxz too large for IBxx IBzz: an indefinite xz block.
     let err = with("IBxz", 6.0).validate().unwrap_err();
     assert!(
-        matches!(err, ParameterError::InertiaNotPositiveDefinite { body: "B", .. }),
+        matches!(
+            err,
+            ParameterError::InertiaNotPositiveDefinite { body: "B", .. }
+        ),
         "{err}"
     );
     assert!(message(&with("IBxz", 6.0)).contains("IBxz"));
     let err = with("IHyy", -0.01).validate().unwrap_err();
     assert!(
-        matches!(err, ParameterError::InertiaNotPositiveDefinite { body: "H", .. }),
+        matches!(
+            err,
+            ParameterError::InertiaNotPositiveDefinite { body: "H", .. }
+        ),
         "{err}"
     );
 }
@@ -126,12 +142,18 @@ fn frame_inertias_must_obey_the_triangle_inequality() {
     // IByy = 30 exceeds the sum of the xz principal moments (~ 9.2 + 2.8 = 12).
     let err = with("IByy", 30.0).validate().unwrap_err();
     assert!(
-        matches!(err, ParameterError::InertiaTriangleInequality { body: "B", .. }),
+        matches!(
+            err,
+            ParameterError::InertiaTriangleInequality { body: "B", .. }
+        ),
         "{err}"
     );
     let err = with("IHxx", 1.0).validate().unwrap_err();
     assert!(
-        matches!(err, ParameterError::InertiaTriangleInequality { body: "H", .. }),
+        matches!(
+            err,
+            ParameterError::InertiaTriangleInequality { body: "H", .. }
+        ),
         "{err}"
     );
 }
@@ -154,7 +176,10 @@ fn wheel_polar_moments_must_lie_in_zero_to_twice_the_diametral() {
     // A thin ring: polar exactly twice diametral is allowed.
     assert!(with("IRyy", 0.1206).validate().is_ok());
     let err = with("IFxx", 0.0).validate().unwrap_err();
-    assert!(matches!(err, ParameterError::NotPositive { field: "IFxx", .. }), "{err}");
+    assert!(
+        matches!(err, ParameterError::NotPositive { field: "IFxx", .. }),
+        "{err}"
+    );
 }
 
 #[test]
@@ -162,18 +187,41 @@ fn unknown_missing_and_non_numeric_keys_in_files() {
     let p = Parameters::benchmark();
     let text = p.to_toml_string();
     let err = Parameters::from_toml_str(&format!("{text}IBxy = 1.0\n")).unwrap_err();
-    assert_eq!(err, ParameterError::UnknownKey { key: "IBxy".into(), location: String::new() });
-    let without_c: String = text.lines().filter(|l| !l.starts_with("c ")).map(|l| format!("{l}\n")).collect();
+    assert_eq!(
+        err,
+        ParameterError::UnknownKey {
+            key: "IBxy".into(),
+            location: String::new()
+        }
+    );
+    let without_c: String = text
+        .lines()
+        .filter(|l| !l.starts_with("c "))
+        .map(|l| format!("{l}\n"))
+        .collect();
     let err = Parameters::from_toml_str(&without_c).unwrap_err();
     assert_eq!(err, ParameterError::MissingKey { key: "c" });
     let err = Parameters::from_toml_str(&text.replace("w = 1.02", "w = \"wide\"")).unwrap_err();
-    assert!(matches!(err, ParameterError::NotANumber { ref key, .. } if key == "w"), "{err}");
-    let err = Parameters::from_json_str(&p.to_json_string().replace("\"mB\"", "\"mass\"")).unwrap_err();
-    assert!(matches!(err, ParameterError::UnknownKey { ref key, .. } if key == "mass"), "{err}");
+    assert!(
+        matches!(err, ParameterError::NotANumber { ref key, .. } if key == "w"),
+        "{err}"
+    );
+    let err =
+        Parameters::from_json_str(&p.to_json_string().replace("\"mB\"", "\"mass\"")).unwrap_err();
+    assert!(
+        matches!(err, ParameterError::UnknownKey { ref key, .. } if key == "mass"),
+        "{err}"
+    );
     let err = Parameters::from_json_str("[1, 2]").unwrap_err();
-    assert!(matches!(err, ParameterError::Syntax { format: "JSON", .. }), "{err}");
+    assert!(
+        matches!(err, ParameterError::Syntax { format: "JSON", .. }),
+        "{err}"
+    );
     let err = Parameters::from_toml_str("w = = 1").unwrap_err();
-    assert!(matches!(err, ParameterError::Syntax { format: "TOML", .. }), "{err}");
+    assert!(
+        matches!(err, ParameterError::Syntax { format: "TOML", .. }),
+        "{err}"
+    );
     let err = Parameters::from_bicycleparameters_str("w = 1.02+/-0.0\nfoo = 3+/-0\n").unwrap_err();
     assert_eq!(err.to_string(), "unknown parameter `foo` (line 2)");
     let err = Parameters::from_bicycleparameters_str("w = abc\n").unwrap_err();

@@ -37,11 +37,10 @@ pub mod roots;
 pub mod strategies;
 
 pub use eigen::{
-    C64, Coalescence, CriticalSpeeds, Crossing, Eigen, EigenSweep, Mode, SpeedGrid,
-    StabilityChange,
+    C64, Coalescence, CriticalSpeeds, Crossing, Eigen, EigenSweep, Mode, SpeedGrid, StabilityChange,
 };
-/// The linear-algebra crate of the public API (matrices and complex numbers).
-pub use nalgebra;
 pub use error::{BikeError, InputError, NumericalError, ParameterError};
 pub use linear::{AssemblyQuantities, CanonicalMatrices, LinearModel, canonical_matrices};
+/// The linear-algebra crate of the public API (matrices and complex numbers).
+pub use nalgebra;
 pub use parameters::{PARAMETER_KEYS, PRESETS, Parameters};

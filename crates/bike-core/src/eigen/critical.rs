@@ -1,7 +1,7 @@
 //! Critical speeds: where the stability of straight running changes.
 
-use super::tracking::{newton_factors, quadratic_roots};
-use super::{C64, EigenSweep, Mode, schur_eigenvalues};
+use super::tracking::{newton_factors, quadratic_roots, track_branches};
+use super::{C64, EigenSweep, Mode};
 use crate::error::{BikeError, InputError};
 use crate::linear::LinearModel;
 use crate::roots::brent;
@@ -75,35 +75,107 @@ fn hurwitz(model: &LinearModel, v: f64) -> f64 {
     a1 * a2 * a3 - a0 * a3 * a3 - a4 * a1 * a1
 }
 
-/// Real part of the eigenvalue near a branch that runs from `l0` at `v0` to `l1` at `v1`.
-fn branch_real_part(model: &LinearModel, v: f64, v0: f64, v1: f64, l0: C64, l1: C64) -> f64 {
-    let guess = l0 + (l1 - l0) * ((v - v0) / (v1 - v0));
-    let (a, _) = model.state_space(v);
-    match schur_eigenvalues(&a, v) {
+/// Whether `model` has a complex pair on the imaginary axis at speed `v` (to round-off).
+fn has_imaginary_pair(model: &LinearModel, v: f64) -> bool {
+    let [_, a1, _, a3, _] = model.characteristic_polynomial(v);
+    if a1 / a3 <= 0.0 {
+        return false; // the Hurwitz zero belongs to a pair of real roots of opposite sign
+    }
+    match model.eigenvalues(v) {
         Ok(ev) => ev
             .iter()
-            .min_by(|x, y| (**x - guess).norm().total_cmp(&(**y - guess).norm()))
-            .map(|l| l.re)
-            .unwrap_or(f64::NAN),
-        Err(_) => f64::NAN,
+            .any(|l| is_complex(*l) && l.re.abs() <= 1e-7 * (1.0 + l.norm())),
+        Err(_) => false,
     }
 }
 
-/// Bisection on the sign of `f`, for the rare brackets where no smooth function applies.
-fn bisect<F: FnMut(f64) -> f64>(mut f: F, mut a: f64, mut b: f64) -> f64 {
-    let positive_a = f(a) > 0.0;
-    for _ in 0..200 {
-        let m = 0.5 * (a + b);
-        if (b - a).abs() <= SPEED_TOLERANCE || m == a || m == b {
-            break;
-        }
-        if (f(m) > 0.0) == positive_a {
-            a = m;
-        } else {
-            b = m;
+/// Speed and kind of the sign change of column `k`'s real part between `v0` (where the
+/// branches are `row0`) and `v1`.
+///
+/// Where the branch keeps its character over the interval, Brent's method on a smooth
+/// function gives the speed: the Hurwitz determinant for a complex pair (verified to be a
+/// pair on the imaginary axis), the constant coefficient for a real root. Where the branch
+/// changes character inside the interval (a pair splits or forms, possibly more than once),
+/// the interval is split into sub-intervals, the branches are followed across them, and the
+/// sub-interval with the sign change is searched in turn.
+fn locate_crossing(
+    model: &LinearModel,
+    v0: f64,
+    v1: f64,
+    row0: &[C64; 4],
+    k: usize,
+    depth: usize,
+) -> Result<(f64, Crossing), BikeError> {
+    const PIECES: usize = 16;
+    let speeds: Vec<f64> = (0..=PIECES)
+        .map(|i| v0 + (v1 - v0) * i as f64 / PIECES as f64)
+        .collect();
+    let (rows, _) = track_branches(model, &speeds, Some(row0))?;
+    let (l0, l1) = (rows[0][k], rows[PIECES][k]);
+    let (c0, c1) = (is_complex(l0), is_complex(l1));
+    let uniform = rows.iter().all(|r| is_complex(r[k]) == c0);
+    if uniform && c0 && c1 {
+        if let Some(s) = brent(|v| hurwitz(model, v), v0, v1, SPEED_TOLERANCE) {
+            if has_imaginary_pair(model, s) {
+                return Ok((s, Crossing::Oscillatory));
+            }
         }
     }
-    0.5 * (a + b)
+    if uniform && !c0 && !c1 {
+        if let Some(s) = brent(
+            |v| model.characteristic_polynomial(v)[0],
+            v0,
+            v1,
+            SPEED_TOLERANCE,
+        ) {
+            return Ok((s, Crossing::Real));
+        }
+    }
+    // Where a complex pair splits into two real roots, either member may continue as
+    // either root, so the finer path may carry the sign change in the partner's column.
+    let partner = (0..4).filter(|&j| j != k).find(|&j| {
+        [0, PIECES].iter().any(|&i| {
+            is_complex(rows[i][k])
+                && (rows[i][j] - rows[i][k].conj()).norm() <= 1e-9 * (1.0 + rows[i][k].norm())
+        })
+    });
+    // Several coalescences inside one interval can hand the sign change to yet another
+    // column of the finer path; any column whose real part changes sign the same way is a
+    // continuous branch that crosses.
+    let rising = rows[0][k].re <= 0.0;
+    let piece = std::iter::once(k)
+        .chain(partner)
+        .chain(0..4)
+        .find_map(|col| {
+            rows.windows(2)
+                .position(|w| {
+                    (w[0][col].re > 0.0) != (w[1][col].re > 0.0) && (w[0][col].re <= 0.0) == rising
+                })
+                .map(|j| (j, col))
+        });
+    match piece {
+        Some((j, col)) if depth < 6 && (v1 - v0) > SPEED_TOLERANCE => {
+            locate_crossing(model, speeds[j], speeds[j + 1], &rows[j], col, depth + 1)
+        }
+        Some((j, k)) => {
+            let crossing = if is_complex(rows[j][k]) {
+                Crossing::Oscillatory
+            } else {
+                Crossing::Real
+            };
+            Ok((0.5 * (speeds[j] + speeds[j + 1]), crossing))
+        }
+        None => {
+            // The finer path lost the sign change (it sits at an ambiguous meeting of
+            // branches): report the middle of the interval.
+            let crossing = if c0 && c1 {
+                Crossing::Oscillatory
+            } else {
+                Crossing::Real
+            };
+            Ok((0.5 * (v0 + v1), crossing))
+        }
+    }
 }
 
 impl EigenSweep {
@@ -140,33 +212,7 @@ impl EigenSweep {
                     if c0 && c1 && l0.im < 0.0 {
                         continue;
                     }
-                    let fallback =
-                        |v: f64| branch_real_part(model, v, v0, v1, l0, l1);
-                    let (speed, crossing) = if c0 && c1 {
-                        let s = brent(|v| hurwitz(model, v), v0, v1, SPEED_TOLERANCE)
-                            .unwrap_or_else(|| bisect(fallback, v0, v1));
-                        (s, Crossing::Oscillatory)
-                    } else if !c0 && !c1 {
-                        let s = brent(
-                            |v| model.characteristic_polynomial(v)[0],
-                            v0,
-                            v1,
-                            SPEED_TOLERANCE,
-                        )
-                        .unwrap_or_else(|| bisect(fallback, v0, v1));
-                        (s, Crossing::Real)
-                    } else {
-                        // A pair coalesces (or splits) and crosses within one interval: the
-                        // kind is that of the eigenvalue nearest the axis at the crossing.
-                        let s = bisect(fallback, v0, v1);
-                        let nearest = model.eigenvalues(s)?.into_iter().min_by(|a, b| {
-                            a.re.abs().total_cmp(&b.re.abs())
-                        });
-                        match nearest {
-                            Some(l) if is_complex(l) => (s, Crossing::Oscillatory),
-                            _ => (s, Crossing::Real),
-                        }
-                    };
+                    let (speed, crossing) = locate_crossing(model, v0, v1, row0, k, 0)?;
                     let frequency = match crossing {
                         Crossing::Oscillatory => {
                             let [_, a1, _, a3, _] = model.characteristic_polynomial(speed);

@@ -320,38 +320,7 @@ impl LinearModel {
         for &v in speeds {
             check_speed(v)?;
         }
-        let mut tracker = Tracker::start(self, speeds[0])?;
-        let mut eigenvalues = Vec::with_capacity(speeds.len());
-        eigenvalues.push(tracker.values);
-        let mut previous_factors = tracker.factors;
-        let mut fallbacks = 0;
-        for i in 1..speeds.len() {
-            let v = speeds[i];
-            let (predicted, predicted_factors) = if i >= 2 && speeds[i - 1] != speeds[i - 2] {
-                let t = (v - speeds[i - 1]) / (speeds[i - 1] - speeds[i - 2]);
-                let (l1, l2) = (&eigenvalues[i - 1], &eigenvalues[i - 2]);
-                let pred: [C64; 4] = std::array::from_fn(|k| l1[k] + (l1[k] - l2[k]) * t);
-                let f = [
-                    extrapolate(tracker.factors[0], previous_factors[0], t),
-                    extrapolate(tracker.factors[1], previous_factors[1], t),
-                ];
-                (pred, f)
-            } else {
-                (tracker.values, tracker.factors)
-            };
-            let before = tracker.factors;
-            let before_groups = tracker.groups;
-            if tracker.step(self, v, &predicted, predicted_factors)? {
-                fallbacks += 1;
-            }
-            // Factor extrapolation is only meaningful while the grouping is unchanged.
-            previous_factors = if tracker.groups == before_groups {
-                before
-            } else {
-                tracker.factors
-            };
-            eigenvalues.push(tracker.values);
-        }
+        let (mut eigenvalues, fallbacks) = track_branches(self, speeds, None)?;
         let (modes, order) = label_modes(&eigenvalues);
         for row in eigenvalues.iter_mut() {
             *row = order.map(|k| row[k]);
@@ -363,6 +332,64 @@ impl LinearModel {
             modes,
             fallbacks,
         })
+    }
+}
+
+/// Follow the four branches over `speeds` (finite, non-empty). With `start`, the columns
+/// at the first speed are matched to it. Returns the rows and the number of Schur fallbacks.
+pub(super) fn track_branches(
+    model: &LinearModel,
+    speeds: &[f64],
+    start: Option<&[C64; 4]>,
+) -> Result<(Vec<[C64; 4]>, usize), BikeError> {
+    let this = model;
+    {
+        let mut tracker = Tracker::start(this, speeds[0])?;
+        if let Some(row) = start {
+            let matched = match_to(row, &tracker.values);
+            if let Some(groups) = regroup(&matched, GROUPINGS[0]) {
+                tracker = Tracker {
+                    groups,
+                    factors: factors_of(&matched, groups),
+                    values: matched,
+                };
+            }
+        }
+        let mut eigenvalues = Vec::with_capacity(speeds.len());
+        eigenvalues.push(tracker.values);
+        let mut previous_factors = tracker.factors;
+        // Extrapolate from the last two speeds only when nothing changed structurally between
+        // them (same grouping, same real/complex pattern): across a coalescence or a regroup
+        // a linear predictor points nowhere useful, and the last values are the better guess.
+        let signature = |t: &Tracker| (t.groups, t.values.map(|l| l.im != 0.0));
+        let mut previous_signature = signature(&tracker);
+        let mut smooth = false;
+        let mut fallbacks = 0;
+        for i in 1..speeds.len() {
+            let v = speeds[i];
+            let (predicted, predicted_factors) = if smooth && speeds[i - 1] != speeds[i - 2] {
+                let t = (v - speeds[i - 1]) / (speeds[i - 1] - speeds[i - 2]);
+                let (l1, l2) = (&eigenvalues[i - 1], &eigenvalues[i - 2]);
+                let pred: [C64; 4] = std::array::from_fn(|k| l1[k] + (l1[k] - l2[k]) * t);
+                let f = [
+                    extrapolate(tracker.factors[0], previous_factors[0], t),
+                    extrapolate(tracker.factors[1], previous_factors[1], t),
+                ];
+                (pred, f)
+            } else {
+                (tracker.values, tracker.factors)
+            };
+            previous_factors = tracker.factors;
+            let fell_back = tracker.step(this, v, &predicted, predicted_factors)?;
+            if fell_back {
+                fallbacks += 1;
+            }
+            let now = signature(&tracker);
+            smooth = !fell_back && now == previous_signature;
+            previous_signature = now;
+            eigenvalues.push(tracker.values);
+        }
+        Ok((eigenvalues, fallbacks))
     }
 }
 
@@ -395,7 +422,10 @@ fn label_modes(values: &[[C64; 4]]) -> ([Mode; 4], [usize; 4]) {
         order = [0, 1, 2, 3];
         order.sort_by(|&a, &b| last[b].re.total_cmp(&last[a].re));
     }
-    ([Mode::Weave, Mode::Weave, Mode::Capsize, Mode::Caster], order)
+    (
+        [Mode::Weave, Mode::Weave, Mode::Capsize, Mode::Caster],
+        order,
+    )
 }
 
 /// An evenly spaced speed grid `start:stop:step` (m/s), inclusive of `stop` when it lies on

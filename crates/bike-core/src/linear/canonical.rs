@@ -137,12 +137,7 @@ pub fn canonical_matrices(p: &Parameters) -> CanonicalMatrices {
     let m12 = IAlx + mu * ITxz;
     let m = Matrix2::new(q.ITxx, m12, m12, IAll + 2.0 * mu * IAlz + mu * mu * ITzz);
     let k0 = Matrix2::new(mT * zT, -SA, -SA, -SA * s);
-    let k2 = Matrix2::new(
-        0.0,
-        (ST - mT * zT) * k / p.w,
-        0.0,
-        (SA + SF * s) * k / p.w,
-    );
+    let k2 = Matrix2::new(0.0, (ST - mT * zT) * k / p.w, 0.0, (SA + SF * s) * k / p.w);
     let c1 = Matrix2::new(
         0.0,
         mu * ST + SF * k + ITxz * k / p.w - mu * mT * zT,

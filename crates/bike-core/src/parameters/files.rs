@@ -61,12 +61,12 @@ impl Parameters {
     /// assert_eq!(p, q);
     /// ```
     pub fn from_toml_str(text: &str) -> Result<Self, ParameterError> {
-        let table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
-            ParameterError::Syntax {
-                format: "TOML",
-                message: e.message().to_string(),
-            }
-        })?;
+        let table: toml::Table =
+            text.parse()
+                .map_err(|e: toml::de::Error| ParameterError::Syntax {
+                    format: "TOML",
+                    message: e.message().to_string(),
+                })?;
         let mut name = None;
         let mut entries = Vec::with_capacity(26);
         for (key, value) in &table {

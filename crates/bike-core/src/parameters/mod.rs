@@ -195,7 +195,10 @@ impl Parameters {
         let mut seen = [false; 26];
         for (key, value) in entries {
             let k = p.set(key, value)?;
-            let i = PARAMETER_KEYS.iter().position(|x| *x == k).expect("known key");
+            let i = PARAMETER_KEYS
+                .iter()
+                .position(|x| *x == k)
+                .expect("known key");
             seen[i] = true;
         }
         if let Some(i) = seen.iter().position(|s| !s) {
