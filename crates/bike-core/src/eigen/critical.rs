@@ -1,6 +1,6 @@
 //! Critical speeds: where the stability of straight running changes.
 
-use super::tracking::{newton_factors, quadratic_roots, track_branches};
+use super::tracking::{newton_factors, track_branches};
 use super::{C64, EigenSweep, Mode};
 use crate::error::{BikeError, InputError};
 use crate::linear::LinearModel;
@@ -65,7 +65,7 @@ pub struct CriticalSpeeds {
 }
 
 fn is_complex(l: C64) -> bool {
-    l.im != 0.0 && l.im.abs() > 1e-12 * l.norm()
+    l.im != 0.0 && l.im.abs() > 1e-12 * (l.re.abs() + l.im.abs())
 }
 
 /// Hurwitz determinant `a1 a2 a3 - a0 a3² - a4 a1²` of the quartic: zero when a pair of
@@ -299,7 +299,9 @@ impl EigenSweep {
         };
         let speed = brent(disc, v0, v1, SPEED_TOLERANCE).unwrap_or(0.5 * (v0 + v1));
         let value = match factor(speed) {
-            Some(f) => quadratic_roots(f[0][0], f[0][1])[0].re,
+            // The double root of s² + p s + q is -p/2 (the roots themselves are off by
+            // sqrt(discriminant) / 2, which is the square root of the round-off).
+            Some(f) => -0.5 * f[0][0],
             None => 0.5 * (complex_row[k].re + complex_row[partner].re),
         };
         Some(Coalescence {

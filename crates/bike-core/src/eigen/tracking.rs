@@ -35,7 +35,7 @@ type Factors = [[f64; 2]; 2];
 /// Quadratically convergent while the two factors have no common root.
 pub(super) fn newton_factors(b: &[f64; 4], start: Factors) -> Option<Factors> {
     let [[mut p1, mut q1], [mut p2, mut q2]] = start;
-    let mut polish = false;
+    let mut previous = f64::NAN; // no evidence of quadratic convergence before two steps
     for _ in 0..16 {
         let r = Vector4::new(
             p1 + p2 - b[0],
@@ -58,19 +58,19 @@ pub(super) fn newton_factors(b: &[f64; 4], start: Factors) -> Option<Factors> {
         if !(p1.is_finite() && q1.is_finite() && p2.is_finite() && q2.is_finite()) {
             return None;
         }
-        if polish {
-            return Some([[p1, q1], [p2, q2]]);
-        }
+        // Size of the correction relative to each factor's scale (p ~ a root, q ~ its square).
         let s1 = p1.abs().max(q1.abs().sqrt()).max(f64::MIN_POSITIVE);
         let s2 = p2.abs().max(q2.abs().sqrt()).max(f64::MIN_POSITIVE);
-        let tol = 1e-13;
-        if d[0].abs() <= tol * s1
-            && d[1].abs() <= tol * s1 * s1
-            && d[2].abs() <= tol * s2
-            && d[3].abs() <= tol * s2 * s2
-        {
-            polish = true;
+        let step = (d[0].abs() / s1)
+            .max(d[1].abs() / (s1 * s1))
+            .max(d[2].abs() / s2)
+            .max(d[3].abs() / (s2 * s2));
+        // Done when the correction is at round-off, or small and shrinking quadratically
+        // (the error left after it is then of the order of its square, below round-off).
+        if step <= 1e-14 || (step <= 1e-8 && step <= 1e-3 * previous) {
+            return Some([[p1, q1], [p2, q2]]);
         }
+        previous = step;
     }
     None
 }
@@ -405,7 +405,7 @@ fn label_modes(values: &[[C64; 4]]) -> ([Mode; 4], [usize; 4]) {
     let mut score = [0.0f64; 4];
     for row in values {
         for k in 0..4 {
-            let s = row[k].im.abs() / row[k].norm().max(1.0);
+            let s = row[k].im.abs() / (row[k].re.abs() + row[k].im.abs()).max(1.0);
             score[k] = score[k].max(s);
         }
     }
