@@ -1,1 +1,114 @@
-fn main() {}
+//! `bike`: bicycle dynamics from the shell. A thin shell over `bike-core`: it parses
+//! arguments, calls the library and formats the results; it holds no physics.
+//!
+//! Exit codes: 0 success, 2 bad input (arguments, parameter files, output paths), 1
+//! numerical failure; each failure prints one line on stderr.
+
+mod commands;
+mod output;
+mod plot;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Dynamics of the Whipple–Carvallo bicycle (Meijaard et al. 2007 benchmark).
+#[derive(Debug, Parser)]
+#[command(name = "bike", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Show or check a parameter set.
+    #[command(subcommand)]
+    Params(commands::params::ParamsCommand),
+    /// Eigenvalues and modes against speed, weave and capsize speeds, stable speed range.
+    Eig(commands::eig::EigArgs),
+}
+
+/// A failure, with the exit code it maps to.
+#[derive(Debug)]
+pub struct Failure {
+    /// Process exit code: 2 for bad input, 1 for numerical failure.
+    pub code: u8,
+    /// One-line message.
+    pub message: String,
+}
+
+impl Failure {
+    /// Bad input (exit code 2).
+    pub fn input(message: impl Into<String>) -> Self {
+        Failure {
+            code: 2,
+            message: message.into(),
+        }
+    }
+}
+
+impl From<bike_core::BikeError> for Failure {
+    fn from(e: bike_core::BikeError) -> Self {
+        let code = match e {
+            bike_core::BikeError::Numerical(_) => 1,
+            _ => 2,
+        };
+        Failure {
+            code,
+            message: e.to_string(),
+        }
+    }
+}
+
+impl From<bike_core::ParameterError> for Failure {
+    fn from(e: bike_core::ParameterError) -> Self {
+        Failure::from(bike_core::BikeError::from(e))
+    }
+}
+
+impl From<bike_core::InputError> for Failure {
+    fn from(e: bike_core::InputError) -> Self {
+        Failure::from(bike_core::BikeError::from(e))
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(
+                e.kind(),
+                ErrorKind::DisplayHelp
+                    | ErrorKind::DisplayVersion
+                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+            ) {
+                let _ = e.print();
+                return if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+                    ExitCode::from(2)
+                } else {
+                    ExitCode::SUCCESS
+                };
+            }
+            // One line: clap's first line, without its usage and help hints.
+            let text = e.to_string();
+            let line = text
+                .lines()
+                .find(|l| !l.trim().is_empty())
+                .unwrap_or("invalid arguments");
+            eprintln!("{}", line.trim());
+            return ExitCode::from(2);
+        }
+    };
+    let result = match cli.command {
+        Command::Params(c) => commands::params::run(c),
+        Command::Eig(a) => commands::eig::run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(f) => {
+            eprintln!("error: {}", f.message.replace('\n', " "));
+            ExitCode::from(f.code)
+        }
+    }
+}

@@ -1,0 +1,204 @@
+//! `bike eig`: eigenvalues against speed, modes, critical speeds, stable speed ranges.
+
+use super::load_bicycle;
+use crate::Failure;
+use crate::output::emit;
+use crate::plot;
+use bike_core::{CriticalSpeeds, EigenSweep, LinearModel, Parameters, SpeedGrid};
+use clap::{Args, ValueEnum};
+use serde_json::{Value, json};
+use std::fmt::Write;
+use std::path::PathBuf;
+
+#[derive(Debug, Args)]
+pub struct EigArgs {
+    /// Preset name (`benchmark`) or parameter file (.toml, .json, BicycleParameters .txt).
+    #[arg(long, default_value = "benchmark")]
+    bicycle: String,
+    /// Speeds START:STOP:STEP in m/s (STOP included when on the grid).
+    #[arg(long, default_value = "0:10:0.01", value_parser = parse_speeds)]
+    speeds: SpeedGrid,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = EigFormat::Table)]
+    format: EigFormat,
+    /// Write the output to this file instead of stdout.
+    #[arg(long)]
+    output: Option<PathBuf>,
+    /// Draw eigenvalues against speed to this file (.svg or .png).
+    #[arg(long)]
+    plot: Option<PathBuf>,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum EigFormat {
+    Table,
+    Csv,
+    Json,
+}
+
+fn parse_speeds(s: &str) -> Result<SpeedGrid, String> {
+    s.parse::<SpeedGrid>().map_err(|e| e.to_string())
+}
+
+pub fn run(args: EigArgs) -> Result<(), Failure> {
+    if let Some(path) = &args.plot {
+        plot::check_plot_path(path)?;
+    }
+    let p = load_bicycle(&args.bicycle)?;
+    let model = LinearModel::new(&p)?;
+    let speeds = args.speeds.speeds()?;
+    let sweep = model.eigen_sweep(&speeds)?;
+    let critical = sweep.critical_speeds()?;
+    let text = match args.format {
+        EigFormat::Table => table(&p, &sweep, &critical),
+        EigFormat::Csv => csv(&sweep),
+        EigFormat::Json => {
+            serde_json::to_string(&json_report(&p, &sweep, &critical)).expect("finite JSON") + "\n"
+        }
+    };
+    if let Some(path) = &args.plot {
+        plot::eigenvalues(path, &p, &sweep, &critical)?;
+    }
+    emit(&text, args.output.as_deref())
+}
+
+/// Column names: the mode label, with a/b for the two members of a pair.
+fn column_names(sweep: &EigenSweep) -> [String; 4] {
+    std::array::from_fn(|k| {
+        let label = sweep.modes[k].as_str();
+        let same = sweep.modes.iter().filter(|m| **m == sweep.modes[k]).count();
+        if same > 1 {
+            let index = sweep.modes[..k]
+                .iter()
+                .filter(|m| **m == sweep.modes[k])
+                .count();
+            format!("{label}_{}", (b'a' + index as u8) as char)
+        } else {
+            label.to_string()
+        }
+    })
+}
+
+fn table(p: &Parameters, sweep: &EigenSweep, critical: &CriticalSpeeds) -> String {
+    let mut out = String::new();
+    let names = column_names(sweep);
+    let _ = writeln!(
+        out,
+        "# eigenvalues of {} [1/s] (re, im) against forward speed",
+        p.name.as_deref().unwrap_or("bicycle")
+    );
+    let _ = write!(out, "{:>9}", "v [m/s]");
+    for n in &names {
+        let _ = write!(out, "  {n:>23}");
+    }
+    out.push('\n');
+    for (v, row) in sweep.speeds.iter().zip(&sweep.eigenvalues) {
+        let _ = write!(out, "{v:>9.4}");
+        for l in row {
+            let _ = write!(out, "  {:>11.6} {:>+10.6}i", l.re, l.im);
+        }
+        out.push('\n');
+    }
+    out.push('\n');
+    out.push_str(&summary(sweep, critical));
+    out
+}
+
+fn fmt_speed(v: Option<f64>) -> String {
+    v.map(|x| format!("{x:.12} m/s"))
+        .unwrap_or_else(|| "none in range".into())
+}
+
+fn summary(sweep: &EigenSweep, critical: &CriticalSpeeds) -> String {
+    let mut out = String::new();
+    let (lo, hi) = (
+        sweep.speeds.first().copied().unwrap_or(0.0),
+        sweep.speeds.last().copied().unwrap_or(0.0),
+    );
+    let _ = writeln!(out, "speed range:        {lo} to {hi} m/s");
+    let _ = writeln!(
+        out,
+        "weave speed:        {}",
+        fmt_speed(critical.weave_speed)
+    );
+    let _ = writeln!(
+        out,
+        "capsize speed:      {}",
+        fmt_speed(critical.capsize_speed)
+    );
+    if critical.stable_speed_ranges.is_empty() {
+        let _ = writeln!(out, "stable speed range: none in range");
+    }
+    for r in &critical.stable_speed_ranges {
+        let _ = writeln!(out, "stable speed range: {:.12} to {:.12} m/s", r[0], r[1]);
+    }
+    for c in &critical.changes {
+        let _ = writeln!(
+            out,
+            "stability change:   {:.12} m/s, {} {} ({}{})",
+            c.speed,
+            c.mode,
+            if c.becomes_stable {
+                "becomes stable"
+            } else {
+                "becomes unstable"
+            },
+            match c.crossing {
+                bike_core::Crossing::Oscillatory => "complex pair crosses",
+                bike_core::Crossing::Real => "real eigenvalue crosses zero",
+            },
+            if c.frequency > 0.0 {
+                format!(", {:.9} rad/s", c.frequency)
+            } else {
+                String::new()
+            }
+        );
+    }
+    for c in &critical.coalescences {
+        let _ = writeln!(
+            out,
+            "double real root:   {:.12} m/s, {:.10} 1/s ({} pair turns {})",
+            c.speed,
+            c.value,
+            c.mode,
+            if c.real_to_complex { "complex" } else { "real" }
+        );
+    }
+    out
+}
+
+fn csv(sweep: &EigenSweep) -> String {
+    let mut out = String::from("speed");
+    for n in column_names(sweep) {
+        let _ = write!(out, ",{n}_re,{n}_im");
+    }
+    out.push('\n');
+    for (v, row) in sweep.speeds.iter().zip(&sweep.eigenvalues) {
+        let _ = write!(out, "{v}");
+        for l in row {
+            let _ = write!(out, ",{},{}", l.re, l.im);
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// The `--format json` object; its keys are an interface (README, "bike eig").
+fn json_report(p: &Parameters, sweep: &EigenSweep, critical: &CriticalSpeeds) -> Value {
+    let modes: Vec<&str> = sweep.modes.iter().map(|m| m.as_str()).collect();
+    json!({
+        "bicycle": p.to_json_value(),
+        "speeds": sweep.speeds,
+        "eigenvalues": sweep
+            .eigenvalues
+            .iter()
+            .map(|row| row.iter().map(|l| [l.re, l.im]).collect::<Vec<_>>())
+            .collect::<Vec<_>>(),
+        "modes": vec![modes; sweep.speeds.len()],
+        "weave_speed": critical.weave_speed,
+        "capsize_speed": critical.capsize_speed,
+        "stable_speed_ranges": critical.stable_speed_ranges,
+        "stability_changes": critical.changes,
+        "coalescences": critical.coalescences,
+    })
+}

@@ -1,0 +1,12 @@
+//! One module per subcommand.
+
+pub mod eig;
+pub mod params;
+
+use crate::Failure;
+use bike_core::Parameters;
+
+/// Resolve `--bicycle`: a preset name or a parameter file, validated.
+pub fn load_bicycle(name: &str) -> Result<Parameters, Failure> {
+    Ok(Parameters::from_preset_or_path(name)?)
+}

@@ -1,0 +1,231 @@
+//! Figures: the classic eigenvalues-against-speed plot of Meijaard et al. (2007), Fig. 3.
+
+use crate::Failure;
+use crate::output::temporary_sibling;
+use bike_core::{CriticalSpeeds, EigenSweep, Mode, Parameters};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::Path;
+
+const FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
+const SIZE: (u32, u32) = (1000, 700);
+
+enum Kind {
+    Svg,
+    Png,
+}
+
+fn kind(path: &Path) -> Option<Kind> {
+    match path.extension()?.to_str()?.to_ascii_lowercase().as_str() {
+        "svg" => Some(Kind::Svg),
+        "png" => Some(Kind::Png),
+        _ => None,
+    }
+}
+
+/// Reject a plot path whose extension is neither `.svg` nor `.png`, before any work.
+pub fn check_plot_path(path: &Path) -> Result<(), Failure> {
+    match kind(path) {
+        Some(_) => Ok(()),
+        None => Err(Failure::input(format!(
+            "--plot {}: the file name must end in .svg or .png",
+            path.display()
+        ))),
+    }
+}
+
+fn register_font() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        // The embedded font is valid; a failure here would only lose text in figures.
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+    });
+}
+
+fn mode_colour(m: Mode) -> RGBColor {
+    match m {
+        Mode::Weave => RGBColor(31, 119, 180),
+        Mode::Capsize => RGBColor(214, 39, 40),
+        Mode::Caster => RGBColor(44, 160, 44),
+    }
+}
+
+/// Draw the eigenvalue figure to `path` (.svg or .png), written to a temporary name and
+/// renamed when complete.
+pub fn eigenvalues(
+    path: &Path,
+    p: &Parameters,
+    sweep: &EigenSweep,
+    critical: &CriticalSpeeds,
+) -> Result<(), Failure> {
+    register_font();
+    let tmp = temporary_sibling(path);
+    let result = match kind(path) {
+        Some(Kind::Svg) => draw(
+            SVGBackend::new(&tmp, SIZE).into_drawing_area(),
+            p,
+            sweep,
+            critical,
+        ),
+        Some(Kind::Png) => draw(
+            BitMapBackend::new(&tmp, SIZE).into_drawing_area(),
+            p,
+            sweep,
+            critical,
+        ),
+        None => return check_plot_path(path),
+    };
+    let result = result.and_then(|_| std::fs::rename(&tmp, path).map_err(|e| e.to_string()));
+    result.map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        Failure::input(format!("cannot write plot {}: {e}", path.display()))
+    })
+}
+
+fn draw<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    p: &Parameters,
+    sweep: &EigenSweep,
+    critical: &CriticalSpeeds,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    root.fill(&WHITE).map_err(err)?;
+    let (x0, x1) = (
+        sweep.speeds.first().copied().unwrap_or(0.0),
+        sweep.speeds.last().copied().unwrap_or(1.0),
+    );
+    let x1 = if x1 > x0 { x1 } else { x0 + 1.0 };
+    // As in the benchmark paper's figure, show the band around zero that decides stability.
+    let all = sweep.eigenvalues.iter().flat_map(|r| r.iter());
+    let (lo, hi) = all.fold((0.0f64, 0.0f64), |(lo, hi), l| {
+        (lo.min(l.re).min(-l.im.abs()), hi.max(l.re).max(l.im.abs()))
+    });
+    let (y0, y1) = (lo.max(-10.0) - 0.5, hi.min(10.0) + 0.5);
+    let title = format!(
+        "Eigenvalues of the {} bicycle",
+        p.name.as_deref().unwrap_or("given")
+    );
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 26))
+        .margin(16)
+        .x_label_area_size(48)
+        .y_label_area_size(64)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("forward speed v [m/s]")
+        .y_desc("eigenvalue: real (solid), imaginary (dashed) [1/s]")
+        .label_style(("sans-serif", 16))
+        .axis_desc_style(("sans-serif", 18))
+        .light_line_style(WHITE.mix(0.0))
+        .draw()
+        .map_err(err)?;
+    for r in &critical.stable_speed_ranges {
+        chart
+            .draw_series(std::iter::once(Rectangle::new(
+                [(r[0], y0), (r[1], y1)],
+                RGBColor(200, 230, 200).mix(0.6).filled(),
+            )))
+            .map_err(err)?
+            .label(format!("stable {:.3} to {:.3} m/s", r[0], r[1]))
+            .legend(|(x, y)| {
+                Rectangle::new(
+                    [(x, y - 6), (x + 20, y + 6)],
+                    RGBColor(200, 230, 200).filled(),
+                )
+            });
+    }
+    chart
+        .draw_series(LineSeries::new(
+            [(x0, 0.0), (x1, 0.0)],
+            BLACK.stroke_width(1),
+        ))
+        .map_err(err)?;
+    let mut labelled = Vec::new();
+    for k in 0..4 {
+        let mode = sweep.modes[k];
+        let colour = mode_colour(mode);
+        let real: Vec<(f64, f64)> = sweep
+            .speeds
+            .iter()
+            .zip(&sweep.eigenvalues)
+            .map(|(v, row)| (*v, row[k].re))
+            .collect();
+        for (i, s) in in_range(&real, y0, y1).into_iter().enumerate() {
+            let series = chart
+                .draw_series(LineSeries::new(s, colour.stroke_width(2)))
+                .map_err(err)?;
+            if i == 0 && !labelled.contains(&mode) {
+                labelled.push(mode);
+                series.label(mode.as_str()).legend(move |(x, y)| {
+                    PathElement::new([(x, y), (x + 20, y)], colour.stroke_width(2))
+                });
+            }
+        }
+        // Imaginary parts: once per conjugate pair (the member with positive part).
+        let imaginary: Vec<(f64, f64)> = sweep
+            .speeds
+            .iter()
+            .zip(&sweep.eigenvalues)
+            .map(|(v, row)| (*v, if row[k].im > 0.0 { row[k].im } else { f64::NAN }))
+            .collect();
+        for s in in_range(&imaginary, y0, y1) {
+            chart
+                .draw_series(DashedLineSeries::new(s, 8, 5, colour.stroke_width(2)))
+                .map_err(err)?;
+        }
+    }
+    for (name, speed) in [
+        ("weave", critical.weave_speed),
+        ("capsize", critical.capsize_speed),
+    ] {
+        if let Some(v) = speed {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    [(v, y0), (v, y1)],
+                    3,
+                    3,
+                    BLACK.stroke_width(1),
+                ))
+                .map_err(err)?;
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    format!("{name} {v:.4} m/s"),
+                    (v, y1 - 0.04 * (y1 - y0)),
+                    ("sans-serif", 15).into_font(),
+                )))
+                .map_err(err)?;
+        }
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 16))
+        .position(SeriesLabelPosition::LowerRight)
+        .draw()
+        .map_err(err)?;
+    root.present().map_err(err)?;
+    Ok(())
+}
+
+/// Split a polyline into the runs of points inside `[y0, y1]` (NaN breaks a run too), so
+/// that curves leaving the frame are cut rather than flattened against its edge.
+fn in_range(points: &[(f64, f64)], y0: f64, y1: f64) -> Vec<Vec<(f64, f64)>> {
+    let mut runs = Vec::new();
+    let mut run = Vec::new();
+    for &(x, y) in points {
+        if y >= y0 && y <= y1 {
+            run.push((x, y));
+        } else if !run.is_empty() {
+            runs.push(std::mem::take(&mut run));
+        }
+    }
+    runs.push(run);
+    runs.retain(|r| r.len() > 1);
+    runs
+}
