@@ -1,1 +1,20 @@
+//! Python bindings of bike-core: the compiled module `bikedyn._bikedyn`.
+//!
+//! A thin shell: it converts Python values and numpy arrays to and from bike-core types and
+//! maps errors onto exceptions; all physics lives in bike-core. The public Python API, with
+//! its docstrings, is the `bikedyn` package in `python/bikedyn`.
 
+mod bicycle;
+mod errors;
+
+use pyo3::prelude::*;
+
+/// The compiled extension module.
+#[pymodule]
+fn _bikedyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<bicycle::Bicycle>()?;
+    errors::register(m)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("PRESETS", bike_core::PRESETS.to_vec())?;
+    Ok(())
+}

@@ -1,0 +1,238 @@
+//! The `bike` binary: outputs, exit codes and one-line error messages.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn bike(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_bike"))
+        .args(args)
+        .output()
+        .expect("bike runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// A scratch directory unique to one test.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("bike-cli-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn assert_input_error(o: &Output, fragment: &str) {
+    assert_eq!(o.status.code(), Some(2), "stderr: {}", stderr(o));
+    let e = stderr(o);
+    assert_eq!(e.trim_end().lines().count(), 1, "one line: {e}");
+    assert!(e.contains(fragment), "{e:?} should mention {fragment:?}");
+}
+
+#[test]
+fn eig_default_reports_weave_and_capsize_speeds() {
+    let o = bike(&["eig"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(
+        out.contains("weave speed:        4.292382536341 m/s"),
+        "{out}"
+    );
+    assert!(
+        out.contains("capsize speed:      6.024262015388 m/s"),
+        "{out}"
+    );
+    // 0:10:0.01 gives 1001 rows.
+    let rows = out
+        .lines()
+        .filter(|l| {
+            l.split_whitespace()
+                .next()
+                .is_some_and(|t| t.parse::<f64>().is_ok())
+        })
+        .count();
+    assert_eq!(rows, 1001);
+}
+
+#[test]
+fn eig_json_has_the_documented_keys() {
+    let o = bike(&["eig", "--speeds", "0:10:0.5", "--format", "json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for key in [
+        "bicycle",
+        "speeds",
+        "eigenvalues",
+        "modes",
+        "weave_speed",
+        "capsize_speed",
+        "stable_speed_ranges",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    let n = v["speeds"].as_array().unwrap().len();
+    assert_eq!(n, 21);
+    assert_eq!(v["eigenvalues"].as_array().unwrap().len(), n);
+    assert_eq!(v["eigenvalues"][3].as_array().unwrap().len(), 4);
+    assert_eq!(v["eigenvalues"][3][0].as_array().unwrap().len(), 2);
+    assert_eq!(
+        v["modes"][3],
+        serde_json::json!(["weave", "weave", "capsize", "caster"])
+    );
+    let w = v["weave_speed"].as_f64().unwrap();
+    let c = v["capsize_speed"].as_f64().unwrap();
+    assert!((w - 4.29238253634111).abs() < 1e-10 && (c - 6.02426201538837).abs() < 1e-10);
+    assert_eq!(v["stable_speed_ranges"], serde_json::json!([[w, c]]));
+    assert_eq!(v["bicycle"]["IBxz"], serde_json::json!(2.4));
+}
+
+#[test]
+fn eig_csv_output_and_plots_are_written_to_files() {
+    let dir = scratch("files");
+    let csv = dir.join("eig.csv");
+    let svg = dir.join("eig.svg");
+    let png = dir.join("eig.png");
+    let o = bike(&[
+        "eig",
+        "--format",
+        "csv",
+        "--output",
+        csv.to_str().unwrap(),
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(o.stdout.is_empty());
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.starts_with("speed,weave_a_re,weave_a_im,weave_b_re"));
+    assert_eq!(text.lines().count(), 1002);
+    let svg_text = std::fs::read_to_string(&svg).unwrap();
+    assert!(svg_text.contains("<svg") && svg_text.contains("capsize"));
+    let o = bike(&["eig", "--plot", png.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&bytes[1..4], b"PNG");
+    // No temporary files are left behind.
+    let names: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names.len(), 3, "{names:?}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn params_show_round_trips_through_check() {
+    let dir = scratch("params");
+    for format in ["toml", "json"] {
+        let path = dir.join(format!("b.{format}"));
+        let o = bike(&[
+            "params",
+            "show",
+            "--format",
+            format,
+            "--output",
+            path.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let o = bike(&["params", "check", path.to_str().unwrap()]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(stdout(&o).contains("valid (benchmark)"));
+        let o = bike(&[
+            "eig",
+            "--bicycle",
+            path.to_str().unwrap(),
+            "--speeds",
+            "4:7:0.1",
+        ]);
+        assert!(stdout(&o).contains("4.292382536341"));
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn params_check_names_the_bad_field_with_exit_code_2() {
+    let dir = scratch("check");
+    let good = stdout(&bike(&["params", "show"]));
+    let cases: [(&str, String, &str); 9] = [
+        (
+            "mass",
+            good.replace("mR = 2.0", "mR = -2.0"),
+            "`mR` must be positive, got -2",
+        ),
+        (
+            "radius",
+            good.replace("rF = 0.35", "rF = 0.0"),
+            "`rF` must be positive",
+        ),
+        (
+            "nan",
+            good.replace("IBxx = 9.2", "IBxx = nan"),
+            "`IBxx` must be a finite number",
+        ),
+        (
+            "lam",
+            good.replace("lam = 0.3141592653589793", "lam = 1.6"),
+            "`lam`",
+        ),
+        (
+            "definite",
+            good.replace("IBxz = 2.4", "IBxz = 6.0"),
+            "not positive definite",
+        ),
+        (
+            "triangle",
+            good.replace("IByy = 11.0", "IByy = 30.0"),
+            "triangle inequality",
+        ),
+        ("wheel", good.replace("IRyy = 0.12", "IRyy = 0.5"), "`IRyy`"),
+        (
+            "unknown",
+            format!("{good}IBxy = 1.0\n"),
+            "unknown parameter `IBxy`",
+        ),
+        (
+            "missing",
+            good.replace("c = 0.08\n", ""),
+            "missing parameter `c`",
+        ),
+    ];
+    for (name, text, fragment) in cases {
+        let path = dir.join(format!("{name}.toml"));
+        std::fs::write(&path, text).unwrap();
+        let o = bike(&["params", "check", path.to_str().unwrap()]);
+        assert_input_error(&o, fragment);
+        // The same file is refused by every command that reads a bicycle.
+        let o = bike(&["eig", "--bicycle", path.to_str().unwrap()]);
+        assert_input_error(&o, fragment);
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn bad_arguments_exit_2_with_one_line() {
+    assert_input_error(&bike(&["eig", "--speeds", "0:10"]), "START:STOP:STEP");
+    assert_input_error(
+        &bike(&["eig", "--speeds", "0:10:-1"]),
+        "step must be positive",
+    );
+    assert_input_error(&bike(&["eig", "--speeds", "5:1:0.1"]), "below start");
+    assert_input_error(
+        &bike(&["eig", "--bicycle", "penny"]),
+        "no bicycle preset or file named `penny`",
+    );
+    assert_input_error(&bike(&["eig", "--format", "xml"]), "xml");
+    assert_input_error(&bike(&["eig", "--plot", "fig.pdf"]), ".svg or .png");
+    assert_input_error(
+        &bike(&["eig", "--output", "/nonexistent/dir/x.txt"]),
+        "cannot write",
+    );
+    assert_input_error(
+        &bike(&["params", "check", "/nonexistent.toml"]),
+        "cannot read",
+    );
+    assert_input_error(&bike(&["frobnicate"]), "frobnicate");
+}

@@ -1,0 +1,39 @@
+"""bikedyn: dynamics of the Whipple-Carvallo bicycle.
+
+Python front end of the Rust library ``bike-core``. Parameters use the symbols of
+Meijaard, Papadopoulos, Ruina & Schwab (2007), "Linearized dynamics equations for the
+balance and steer of a bicycle: a benchmark and review", Proc. R. Soc. A 463:1955-1982
+(``w, c, lam, g, rR, mR, IRxx, ...``), in SI units and radians. The linear model is
+
+    M q'' + v C1 q' + (g K0 + v**2 K2) q = f,   q = [phi, delta],  f = [T_phi, T_delta],
+
+with state ``[phi, delta, phi_dot, delta_dot]`` for eigenanalysis.
+
+Examples
+--------
+>>> import bikedyn
+>>> bike = bikedyn.Bicycle.benchmark()
+>>> c = bike.critical_speeds()
+>>> round(c["weave_speed"], 6), round(c["capsize_speed"], 6)
+(4.292383, 6.024262)
+>>> bike.eigenvalues([0.0, 5.0]).shape
+(2, 4)
+"""
+
+from ._bikedyn import (
+    PRESETS,
+    Bicycle,
+    InputError,
+    NumericalError,
+    ParameterError,
+    __version__,
+)
+
+__all__ = [
+    "Bicycle",
+    "InputError",
+    "NumericalError",
+    "ParameterError",
+    "PRESETS",
+    "__version__",
+]

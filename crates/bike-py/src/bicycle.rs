@@ -1,0 +1,279 @@
+//! `Bicycle`: a validated benchmark parameter set and its linear model.
+
+use crate::errors::to_py;
+use bike_core::{CriticalSpeeds, EigenSweep, LinearModel, Parameters, SpeedGrid};
+use numpy::ndarray::{Array1, Array2};
+use numpy::{Complex64, IntoPyArray, PyArray1, PyArray2};
+use pyo3::exceptions::PyTypeError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList, PyTuple};
+
+/// Two Python objects returned as a tuple.
+type Pair<'py, A, B> = (Bound<'py, A>, Bound<'py, B>);
+
+/// A bicycle: the 26 benchmark parameters (validated) and its linear model.
+#[pyclass(frozen, module = "bikedyn._bikedyn")]
+pub struct Bicycle {
+    parameters: Parameters,
+    model: LinearModel,
+}
+
+impl Bicycle {
+    fn new(parameters: Parameters) -> PyResult<Self> {
+        let model = LinearModel::new(&parameters).map_err(to_py)?;
+        Ok(Bicycle { parameters, model })
+    }
+}
+
+fn matrix<'py, const R: usize, const C: usize>(
+    py: Python<'py>,
+    m: &bike_core::nalgebra::SMatrix<f64, R, C>,
+) -> Bound<'py, PyArray2<f64>> {
+    Array2::from_shape_fn((R, C), |(i, j)| m[(i, j)]).into_pyarray(py)
+}
+
+/// Speeds from a float or any 1-D sequence of floats (list, tuple, numpy array).
+fn speeds_from(obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    if let Ok(v) = obj.extract::<f64>() {
+        return Ok(vec![v]);
+    }
+    obj.extract::<Vec<f64>>()
+        .map_err(|_| PyTypeError::new_err("speeds must be a float or a 1-D sequence of floats"))
+}
+
+fn default_speeds() -> Vec<f64> {
+    SpeedGrid {
+        start: 0.0,
+        stop: 10.0,
+        step: 0.01,
+    }
+    .speeds()
+    .expect("the default grid is valid")
+}
+
+fn critical_dict<'py>(py: Python<'py>, c: &CriticalSpeeds) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("weave_speed", c.weave_speed)?;
+    d.set_item("capsize_speed", c.capsize_speed)?;
+    let ranges: Vec<(f64, f64)> = c.stable_speed_ranges.iter().map(|r| (r[0], r[1])).collect();
+    d.set_item("stable_speed_ranges", ranges)?;
+    let changes = PyList::empty(py);
+    for ch in &c.changes {
+        let e = PyDict::new(py);
+        e.set_item("speed", ch.speed)?;
+        e.set_item("mode", ch.mode.as_str())?;
+        e.set_item(
+            "crossing",
+            match ch.crossing {
+                bike_core::Crossing::Oscillatory => "oscillatory",
+                bike_core::Crossing::Real => "real",
+            },
+        )?;
+        e.set_item("becomes_stable", ch.becomes_stable)?;
+        e.set_item("frequency", ch.frequency)?;
+        changes.append(e)?;
+    }
+    d.set_item("stability_changes", changes)?;
+    let coalescences = PyList::empty(py);
+    for co in &c.coalescences {
+        let e = PyDict::new(py);
+        e.set_item("speed", co.speed)?;
+        e.set_item("value", co.value)?;
+        e.set_item("mode", co.mode.as_str())?;
+        e.set_item("real_to_complex", co.real_to_complex)?;
+        coalescences.append(e)?;
+    }
+    d.set_item("coalescences", coalescences)?;
+    Ok(d)
+}
+
+#[pymethods]
+impl Bicycle {
+    /// The benchmark bicycle of Meijaard et al. (2007), Table 1.
+    #[staticmethod]
+    fn benchmark() -> PyResult<Self> {
+        Self::new(Parameters::benchmark())
+    }
+
+    /// A preset by name (see `bikedyn.PRESETS`).
+    #[staticmethod]
+    fn preset(name: &str) -> PyResult<Self> {
+        let p = Parameters::preset(name).ok_or_else(|| {
+            to_py(bike_core::ParameterError::UnknownBicycle {
+                name: name.into(),
+                presets: bike_core::PRESETS.join(", "),
+            })
+        })?;
+        Self::new(p)
+    }
+
+    /// Read a parameter file (.toml, .json, or BicycleParameters .txt).
+    #[staticmethod]
+    fn from_file(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Self> {
+        let p = py.detach(|| Parameters::from_path(&path)).map_err(to_py)?;
+        Self::new(p)
+    }
+
+    /// From a mapping of the 26 benchmark keys to floats (plus an optional ``name``).
+    #[staticmethod]
+    fn from_dict(d: &Bound<'_, PyDict>) -> PyResult<Self> {
+        let mut name = None;
+        let mut entries: Vec<(String, f64)> = Vec::with_capacity(26);
+        for (k, v) in d.iter() {
+            let key: String = k
+                .extract()
+                .map_err(|_| PyTypeError::new_err("parameter keys must be strings"))?;
+            if key == "name" {
+                name = Some(v.str()?.to_string());
+                continue;
+            }
+            let value: f64 = v.extract().map_err(|_| {
+                to_py(bike_core::ParameterError::NotANumber {
+                    key: key.clone(),
+                    value: v.repr().map(|r| r.to_string()).unwrap_or_default(),
+                    location: String::new(),
+                })
+            })?;
+            entries.push((key, value));
+        }
+        let p = Parameters::from_entries(entries.iter().map(|(k, v)| (k.as_str(), *v)), name)
+            .map_err(to_py)?;
+        Self::new(p)
+    }
+
+    /// Name of the bicycle, or None.
+    #[getter]
+    fn name(&self) -> Option<String> {
+        self.parameters.name.clone()
+    }
+
+    /// The 26 benchmark parameters as a dict (SI units, radians).
+    #[getter]
+    fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for (k, v) in self.parameters.entries() {
+            d.set_item(k, v)?;
+        }
+        Ok(d)
+    }
+
+    /// TOML text of the parameters.
+    fn to_toml(&self) -> String {
+        self.parameters.to_toml_string()
+    }
+
+    /// JSON text of the parameters.
+    fn to_json(&self) -> String {
+        self.parameters.to_json_string()
+    }
+
+    /// Canonical matrices ``{"M", "C1", "K0", "K2"}`` as 2x2 arrays.
+    fn canonical<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let c = &self.model.matrices;
+        let d = PyDict::new(py);
+        d.set_item("M", matrix(py, &c.m))?;
+        d.set_item("C1", matrix(py, &c.c1))?;
+        d.set_item("K0", matrix(py, &c.k0))?;
+        d.set_item("K2", matrix(py, &c.k2))?;
+        Ok(d)
+    }
+
+    /// State-space matrices ``(A, B)`` at speed ``v`` (m/s).
+    fn state_space<'py>(
+        &self,
+        py: Python<'py>,
+        v: f64,
+    ) -> PyResult<Pair<'py, PyArray2<f64>, PyArray2<f64>>> {
+        if !v.is_finite() {
+            return Err(to_py(bike_core::InputError::InvalidSpeed { speed: v }));
+        }
+        let (a, b) = self.model.state_space(v);
+        Ok((matrix(py, &a), matrix(py, &b)))
+    }
+
+    /// Eigenvalues and eigenvectors at one speed: ``(values (4,), vectors (4, 4))`` with
+    /// ``vectors[:, i]`` belonging to ``values[i]``.
+    fn eigen<'py>(
+        &self,
+        py: Python<'py>,
+        v: f64,
+    ) -> PyResult<Pair<'py, PyArray1<Complex64>, PyArray2<Complex64>>> {
+        let e = self.model.eigen(v).map_err(to_py)?;
+        let values = Array1::from_iter(e.values.iter().copied()).into_pyarray(py);
+        let vectors = Array2::from_shape_fn((4, 4), |(i, j)| e.vectors[j][i]).into_pyarray(py);
+        Ok((values, vectors))
+    }
+
+    /// Eigenvalues at each speed, followed continuously: complex array of shape (n, 4).
+    fn eigenvalues<'py>(
+        &self,
+        py: Python<'py>,
+        speeds: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<Complex64>>> {
+        let speeds = speeds_from(speeds)?;
+        let sweep = self.sweep(py, &speeds)?;
+        Ok(
+            Array2::from_shape_fn((sweep.speeds.len(), 4), |(i, j)| sweep.eigenvalues[i][j])
+                .into_pyarray(py),
+        )
+    }
+
+    /// Mode label of each column of ``eigenvalues(speeds)`` at each speed.
+    fn modes(&self, py: Python<'_>, speeds: &Bound<'_, PyAny>) -> PyResult<Vec<Vec<&'static str>>> {
+        let speeds = speeds_from(speeds)?;
+        let sweep = self.sweep(py, &speeds)?;
+        let labels: Vec<&'static str> = sweep.modes.iter().map(|m| m.as_str()).collect();
+        Ok(vec![labels; sweep.speeds.len()])
+    }
+
+    /// Weave and capsize speeds, stable speed ranges, every stability change and double
+    /// real root in the range of ``speeds`` (default 0 to 10 m/s in steps of 0.01).
+    #[pyo3(signature = (speeds=None))]
+    fn critical_speeds<'py>(
+        &self,
+        py: Python<'py>,
+        speeds: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let speeds = match speeds {
+            Some(s) => speeds_from(s)?,
+            None => default_speeds(),
+        };
+        let model = self.model;
+        let critical = py
+            .detach(|| model.eigen_sweep(&speeds).and_then(|s| s.critical_speeds()))
+            .map_err(to_py)?;
+        critical_dict(py, &critical)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Bicycle(name={:?})",
+            self.parameters.name.as_deref().unwrap_or("")
+        )
+    }
+
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<Bicycle>()
+            .map(|o| o.get().parameters == self.parameters)
+            .unwrap_or(false)
+    }
+
+    /// Pickle support: rebuilt from its parameter dict.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
+        let py = slf.py();
+        let d = slf.get().parameters(py)?;
+        if let Some(n) = &slf.get().parameters.name {
+            d.set_item("name", n)?;
+        }
+        let ctor = py.get_type::<Bicycle>().getattr("from_dict")?;
+        PyTuple::new(py, [ctor.into_any(), PyTuple::new(py, [d])?.into_any()])
+    }
+}
+
+impl Bicycle {
+    fn sweep(&self, py: Python<'_>, speeds: &[f64]) -> PyResult<EigenSweep> {
+        let model = self.model;
+        py.detach(|| model.eigen_sweep(speeds)).map_err(to_py)
+    }
+}

@@ -1,0 +1,45 @@
+//! The Python exception hierarchy and the mapping of core errors onto it.
+
+use bike_core::BikeError;
+use pyo3::create_exception;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+
+create_exception!(
+    bikedyn,
+    ParameterError,
+    PyValueError,
+    "Invalid bicycle parameters or parameter file (a ValueError)."
+);
+create_exception!(
+    bikedyn,
+    InputError,
+    PyValueError,
+    "A request that cannot be carried out as given, e.g. a bad speed grid (a ValueError)."
+);
+create_exception!(
+    bikedyn,
+    NumericalError,
+    PyRuntimeError,
+    "A numerical method failed on valid input (a RuntimeError)."
+);
+
+/// Convert a core error into the matching Python exception, keeping the core's message.
+pub fn to_py(e: impl Into<BikeError>) -> PyErr {
+    let e = e.into();
+    let message = e.to_string();
+    match e {
+        BikeError::Parameter(_) => ParameterError::new_err(message),
+        BikeError::Numerical(_) => NumericalError::new_err(message),
+        _ => InputError::new_err(message),
+    }
+}
+
+/// Register the exception classes on the module.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("ParameterError", py.get_type::<ParameterError>())?;
+    m.add("InputError", py.get_type::<InputError>())?;
+    m.add("NumericalError", py.get_type::<NumericalError>())?;
+    Ok(())
+}

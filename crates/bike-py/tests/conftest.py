@@ -1,0 +1,24 @@
+"""Shared fixtures: reference data and the Rust CLI, located relative to the repository."""
+
+import json
+import os
+import pathlib
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[3]
+
+
+@pytest.fixture(scope="session")
+def meijaard2007():
+    """Published benchmark values (tests/data/meijaard2007.json)."""
+    return json.loads((ROOT / "tests" / "data" / "meijaard2007.json").read_text())
+
+
+@pytest.fixture(scope="session")
+def bike_bin():
+    """Path of the `bike` binary built from this checkout (BIKE_BIN overrides)."""
+    path = pathlib.Path(os.environ.get("BIKE_BIN", ROOT / "target" / "release" / "bike"))
+    if not path.exists():
+        pytest.fail(f"bike binary not found at {path}; build it with cargo build --release -p bike-cli")
+    return path
