@@ -139,6 +139,12 @@ pub enum NumericalError {
         /// Forward speed, m/s.
         speed: f64,
     },
+    /// A linear system of the equations of motion is singular.
+    #[error("the {system} is singular at this state")]
+    Singular {
+        /// Which system.
+        system: &'static str,
+    },
 }
 
 /// A request (speed, grid, option) that cannot be carried out as given.
@@ -159,6 +165,49 @@ pub enum InputError {
     },
 }
 
+/// A state of the nonlinear bicycle that cannot be used as given.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum StateError {
+    /// No configuration puts both wheels on the ground with their lowest points.
+    #[error("no contact configuration at lean {lean} rad, steer {steer} rad: {reason}")]
+    NoContact {
+        /// Lean, rad.
+        lean: f64,
+        /// Steer, rad.
+        steer: f64,
+        /// Why.
+        reason: &'static str,
+    },
+    /// A coordinate, speed or torque that is not finite.
+    #[error("`{field}` must be a finite number, got {value}")]
+    NonFinite {
+        /// Name of the quantity.
+        field: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// The dependent speeds cannot be found from `[lean_rate, steer_rate, rear_wheel_rate]`
+    /// here (the front wheel's rolling normal passes through the rear contact: pivoting).
+    #[error(
+        "the speed partition [lean_rate, steer_rate, rear_wheel_rate] is singular at lean {lean} rad, steer {steer} rad, pitch {pitch} rad (pivoting); give all speeds instead"
+    )]
+    SingularPartition {
+        /// Lean, rad.
+        lean: f64,
+        /// Steer, rad.
+        steer: f64,
+        /// Pitch, rad.
+        pitch: f64,
+    },
+    /// Speeds that violate the rolling constraints.
+    #[error("speeds violate the rolling constraints (residual {residual} m/s)")]
+    Inconsistent {
+        /// Largest contact-point velocity, m/s.
+        residual: f64,
+    },
+}
+
 /// Any error of the library.
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
@@ -169,6 +218,9 @@ pub enum BikeError {
     /// A request that cannot be carried out as given.
     #[error(transparent)]
     Input(#[from] InputError),
+    /// A state of the nonlinear model that cannot be used.
+    #[error(transparent)]
+    State(#[from] StateError),
     /// A numerical method failed.
     #[error(transparent)]
     Numerical(#[from] NumericalError),

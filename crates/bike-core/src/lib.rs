@@ -28,18 +28,26 @@
 //! ```
 #![deny(missing_docs)]
 
+pub mod coordinates;
+pub mod dynamics;
 pub mod eigen;
 pub mod error;
+pub mod kinematics;
+pub mod linalg;
 pub mod linear;
 pub mod parameters;
 pub mod roots;
+pub mod scalar;
 #[cfg(feature = "proptest-support")]
 pub mod strategies;
 
+pub use dynamics::{
+    Accelerations, ContactForces, Method, NonlinearModel, ReducedState, State, Torques,
+};
 pub use eigen::{
     C64, Coalescence, CriticalSpeeds, Crossing, Eigen, EigenSweep, Mode, SpeedGrid, StabilityChange,
 };
-pub use error::{BikeError, InputError, NumericalError, ParameterError};
+pub use error::{BikeError, InputError, NumericalError, ParameterError, StateError};
 pub use linear::{AssemblyQuantities, CanonicalMatrices, LinearModel, canonical_matrices};
 /// The linear-algebra crate of the public API (matrices and complex numbers).
 pub use nalgebra;

@@ -1,0 +1,346 @@
+//! Nonlinear equations of motion of the Whipple–Carvallo bicycle, derived two independent
+//! ways: [`newton_euler`] (momentum balances with contact forces) and [`lagrange`] (energies
+//! and automatic differentiation, constraints adjoined). They share only the kinematics.
+//!
+//! [`NonlinearModel`] is the `f64` interface: pitch from the holonomic constraint, dependent
+//! speeds from the rolling constraints, accelerations, contact forces and energy.
+//! The generic functions ([`reduced_accelerations`]) run on dual numbers too, which is how
+//! the exact linearization (`NonlinearModel::linearize`) is obtained.
+
+pub mod energy;
+pub mod lagrange;
+pub mod newton_euler;
+
+use crate::error::{BikeError, NumericalError, ParameterError, StateError};
+use crate::kinematics::{
+    Geometry, constraint_matrix, contact_velocities, coordinate, motion, pitch, pose,
+};
+use crate::linalg::solve_in_place;
+use crate::parameters::Parameters;
+use crate::scalar::{Real, re};
+use serde::Serialize;
+
+/// Which derivation computes the accelerations.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Method {
+    /// Newton–Euler with contact forces (Basu-Mandal et al. 2007, §5).
+    #[default]
+    NewtonEuler,
+    /// Lagrange's equations by automatic differentiation, constraints adjoined.
+    Lagrange,
+}
+
+/// Input torques, N m.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct Torques {
+    /// Lean torque `T_phi` on the rear frame about the lean axis (reaction on the ground).
+    pub lean: f64,
+    /// Steer torque `T_delta` on the front frame about the steer axis (reaction on the rear
+    /// frame).
+    pub steer: f64,
+}
+
+/// A full state: coordinates `q` and speeds `u = q'` (see
+/// [`kinematics::coordinate`](crate::kinematics::coordinate) for the order), consistent with
+/// the holonomic and rolling constraints.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct State {
+    /// Coordinates `[x, y, yaw, lean, pitch, steer, rear_wheel, front_wheel]` (m, rad).
+    pub q: [f64; 8],
+    /// Their time derivatives (m/s, rad/s).
+    pub u: [f64; 8],
+}
+
+/// The independent part of a state: everything but the pitch and the dependent speeds.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct ReducedState {
+    /// Rear contact x, m.
+    pub x: f64,
+    /// Rear contact y, m.
+    pub y: f64,
+    /// Yaw, rad.
+    pub yaw: f64,
+    /// Lean, rad (positive right).
+    pub lean: f64,
+    /// Steer, rad (positive right).
+    pub steer: f64,
+    /// Rear wheel angle, rad.
+    pub rear_wheel: f64,
+    /// Front wheel angle, rad.
+    pub front_wheel: f64,
+    /// Lean rate, rad/s.
+    pub lean_rate: f64,
+    /// Steer rate, rad/s.
+    pub steer_rate: f64,
+    /// Rear wheel rate, rad/s (negative when rolling forward: `v = -rR * rate`).
+    pub rear_wheel_rate: f64,
+}
+
+/// Accelerations and, from Newton–Euler, the contact forces.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Accelerations {
+    /// `udot`, in the order of the coordinates (m/s², rad/s²).
+    pub udot: [f64; 8],
+    /// Forces of the ground on the wheels, inertial axes, N (Newton–Euler only).
+    pub contact_forces: Option<ContactForces>,
+}
+
+/// Forces of the ground on the wheels at their contact points, inertial axes (x forward,
+/// y right, z down), N. A wheel pressed on the ground has a negative z component.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ContactForces {
+    /// On the rear wheel at P.
+    pub rear: [f64; 3],
+    /// On the front wheel at Q.
+    pub front: [f64; 3],
+}
+
+/// Dependent coordinates in the default partition.
+pub const DEPENDENT_SPEEDS: [usize; 5] = [
+    coordinate::X,
+    coordinate::Y,
+    coordinate::YAW,
+    coordinate::PITCH,
+    coordinate::FRONT_WHEEL,
+];
+/// Independent speeds in the default partition: lean, steer and rear wheel rates.
+pub const INDEPENDENT_SPEEDS: [usize; 3] =
+    [coordinate::LEAN, coordinate::STEER, coordinate::REAR_WHEEL];
+
+/// Solve the rolling constraints for the dependent speeds (x, y, yaw, pitch, front wheel
+/// rates) given the lean, steer and rear wheel rates in `u`; returns the full speed vector.
+pub fn dependent_speeds<T: Real>(
+    geo: &Geometry<T>,
+    q: &[T; 8],
+    independent: [T; 3],
+) -> Result<[T; 8], StateError> {
+    let a = constraint_matrix(&pose(geo, q));
+    let mut lhs = vec![T::zero(); 25];
+    let mut rhs = vec![T::zero(); 5];
+    for r in 0..5 {
+        for (j, &c) in DEPENDENT_SPEEDS.iter().enumerate() {
+            lhs[r * 5 + j] = a[r][c];
+        }
+        for (j, &c) in INDEPENDENT_SPEEDS.iter().enumerate() {
+            rhs[r] -= a[r][c] * independent[j];
+        }
+    }
+    solve_in_place(&mut lhs, &mut rhs, 5).ok_or(StateError::SingularPartition {
+        lean: re(q[coordinate::LEAN]),
+        steer: re(q[coordinate::STEER]),
+        pitch: re(q[coordinate::PITCH]),
+    })?;
+    let mut u = [T::zero(); 8];
+    for (j, &c) in DEPENDENT_SPEEDS.iter().enumerate() {
+        u[c] = rhs[j];
+    }
+    for (j, &c) in INDEPENDENT_SPEEDS.iter().enumerate() {
+        u[c] = independent[j];
+    }
+    Ok(u)
+}
+
+/// Complete a reduced state (in any scalar type): pitch from the holonomic constraint
+/// (branch nearest `pitch_guess`), dependent speeds from the rolling constraints, then the
+/// accelerations by `method`. Returns `(q, u, udot)`.
+#[allow(clippy::too_many_arguments)]
+pub fn reduced_accelerations<T: Real>(
+    p: &Parameters,
+    geo: &Geometry<T>,
+    method: Method,
+    coordinates: [T; 7],
+    rates: [T; 3],
+    torques: [T; 2],
+    pitch_guess: f64,
+) -> Result<([T; 8], [T; 8], [T; 8]), BikeError> {
+    let [x, y, yaw, lean, steer, rear_wheel, front_wheel] = coordinates;
+    let theta = pitch(geo, lean, steer, pitch_guess)?;
+    let q = [x, y, yaw, lean, theta, steer, rear_wheel, front_wheel];
+    let u = dependent_speeds(geo, &q, rates)?;
+    let udot = match method {
+        Method::NewtonEuler => {
+            newton_euler::accelerations(geo, &pose(geo, &q), &u, torques).map(|(a, _)| a)
+        }
+        Method::Lagrange => lagrange::accelerations(p, &q, &u, torques),
+    }
+    .ok_or(NumericalError::Singular {
+        system: "constrained system of the equations of motion",
+    })?;
+    Ok((q, u, udot))
+}
+
+/// The nonlinear Whipple–Carvallo bicycle for one validated parameter set (`f64`).
+///
+/// ```
+/// use bike_core::{Method, NonlinearModel, Parameters, ReducedState, Torques};
+/// let bike = NonlinearModel::new(&Parameters::benchmark()).unwrap();
+/// let state = bike
+///     .state(&ReducedState { lean: 0.1, rear_wheel_rate: -4.0 / 0.3, ..Default::default() })
+///     .unwrap();
+/// let ne = bike.accelerations(&state, Torques::default(), Method::NewtonEuler).unwrap();
+/// let la = bike.accelerations(&state, Torques::default(), Method::Lagrange).unwrap();
+/// assert!((ne.udot[3] - la.udot[3]).abs() < 1e-10);
+/// ```
+#[derive(Debug, Clone)]
+pub struct NonlinearModel {
+    parameters: Parameters,
+    geometry: Geometry<f64>,
+}
+
+fn finite(field: &'static str, value: f64) -> Result<(), StateError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(StateError::NonFinite { field, value })
+    }
+}
+
+impl NonlinearModel {
+    /// Validate the parameters and build the model.
+    pub fn new(p: &Parameters) -> Result<Self, ParameterError> {
+        p.validate()?;
+        Ok(NonlinearModel {
+            parameters: p.clone(),
+            geometry: Geometry::new(p),
+        })
+    }
+
+    /// The parameters.
+    pub fn parameters(&self) -> &Parameters {
+        &self.parameters
+    }
+
+    /// The geometry in `f64`.
+    pub fn geometry(&self) -> &Geometry<f64> {
+        &self.geometry
+    }
+
+    /// Pitch (rad) for lean and steer (rad), on the branch nearest zero pitch.
+    pub fn pitch(&self, lean: f64, steer: f64) -> Result<f64, StateError> {
+        pitch(&self.geometry, lean, steer, 0.0)
+    }
+
+    /// Complete a reduced state: pitch and dependent speeds.
+    pub fn state(&self, r: &ReducedState) -> Result<State, BikeError> {
+        for (f, v) in [
+            ("x", r.x),
+            ("y", r.y),
+            ("yaw", r.yaw),
+            ("lean", r.lean),
+            ("steer", r.steer),
+            ("rear_wheel", r.rear_wheel),
+            ("front_wheel", r.front_wheel),
+            ("lean_rate", r.lean_rate),
+            ("steer_rate", r.steer_rate),
+            ("rear_wheel_rate", r.rear_wheel_rate),
+        ] {
+            finite(f, v)?;
+        }
+        let g = &self.geometry;
+        let theta = pitch(g, r.lean, r.steer, 0.0)?;
+        let q = [
+            r.x,
+            r.y,
+            r.yaw,
+            r.lean,
+            theta,
+            r.steer,
+            r.rear_wheel,
+            r.front_wheel,
+        ];
+        let u = dependent_speeds(g, &q, [r.lean_rate, r.steer_rate, r.rear_wheel_rate])?;
+        Ok(State { q, u })
+    }
+
+    /// Check that a full state is finite and satisfies the constraints (pitch to 1e-9 m of
+    /// front contact height, rolling to 1e-9 m/s relative to the speed scale).
+    pub fn check_state(&self, s: &State) -> Result<(), StateError> {
+        for k in 0..8 {
+            finite(coordinate::NAMES[k], s.q[k])?;
+            finite(coordinate::NAMES[k], s.u[k])?;
+        }
+        let x = pose(&self.geometry, &s.q);
+        let height = x.front_contact.z;
+        let scale = self.geometry.rR + self.geometry.rF;
+        if !height.is_finite() || height.abs() > 1e-9 * scale {
+            return Err(StateError::NoContact {
+                lean: s.q[coordinate::LEAN],
+                steer: s.q[coordinate::STEER],
+                reason: "the pitch does not put the front wheel on the ground",
+            });
+        }
+        let c = contact_velocities(&x, &motion(&x, &s.u));
+        let speed = s.u.iter().map(|v| v.abs()).fold(1.0, f64::max) * scale;
+        let residual = c.iter().map(|v| v.abs()).fold(0.0, f64::max);
+        if residual > 1e-9 * speed {
+            return Err(StateError::Inconsistent { residual });
+        }
+        Ok(())
+    }
+
+    /// Accelerations at a consistent state; with Newton–Euler also the contact forces.
+    pub fn accelerations(
+        &self,
+        s: &State,
+        torques: Torques,
+        method: Method,
+    ) -> Result<Accelerations, BikeError> {
+        self.check_state(s)?;
+        finite("lean_torque", torques.lean)?;
+        finite("steer_torque", torques.steer)?;
+        let tau = [torques.lean, torques.steer];
+        let singular = NumericalError::Singular {
+            system: "constrained system of the equations of motion",
+        };
+        match method {
+            Method::NewtonEuler => {
+                let x = pose(&self.geometry, &s.q);
+                let (udot, f) =
+                    newton_euler::accelerations(&self.geometry, &x, &s.u, tau).ok_or(singular)?;
+                Ok(Accelerations {
+                    udot,
+                    contact_forces: Some(ContactForces {
+                        rear: [f[0].x, f[0].y, f[0].z],
+                        front: [f[1].x, f[1].y, f[1].z],
+                    }),
+                })
+            }
+            Method::Lagrange => {
+                let udot =
+                    lagrange::accelerations(&self.parameters, &s.q, &s.u, tau).ok_or(singular)?;
+                Ok(Accelerations {
+                    udot,
+                    contact_forces: None,
+                })
+            }
+        }
+    }
+
+    /// Contact forces of the ground on the wheels (Newton–Euler), N.
+    pub fn contact_forces(&self, s: &State, torques: Torques) -> Result<ContactForces, BikeError> {
+        let a = self.accelerations(s, torques, Method::NewtonEuler)?;
+        Ok(a.contact_forces.expect("Newton-Euler gives contact forces"))
+    }
+
+    /// Total energy `T + V`, J.
+    pub fn energy(&self, s: &State) -> f64 {
+        let x = pose(&self.geometry, &s.q);
+        energy::kinetic_energy(&self.geometry, &x, &motion(&x, &s.u))
+            + energy::potential_energy(&self.geometry, &x)
+    }
+
+    /// Time derivative of the total energy along the given accelerations, W (exact, by a
+    /// directional derivative).
+    pub fn energy_rate(&self, s: &State, udot: &[f64; 8]) -> f64 {
+        use num_dual::Dual64;
+        let geo = Geometry::<Dual64>::new(&self.parameters);
+        let t = Dual64::from_re(0.0).derivative();
+        let q: [Dual64; 8] = std::array::from_fn(|k| Dual64::from_re(s.q[k]) + t * s.u[k]);
+        let u: [Dual64; 8] = std::array::from_fn(|k| Dual64::from_re(s.u[k]) + t * udot[k]);
+        let x = pose(&geo, &q);
+        let e =
+            energy::kinetic_energy(&geo, &x, &motion(&x, &u)) + energy::potential_energy(&geo, &x);
+        e.eps
+    }
+}
