@@ -141,6 +141,9 @@ pub fn dependent_speeds<T: Real>(
     Ok(u)
 }
 
+/// Coordinates, speeds and accelerations `(q, u, udot)`.
+pub type CompletedState<T> = ([T; 8], [T; 8], [T; 8]);
+
 /// Complete a reduced state (in any scalar type): pitch from the holonomic constraint
 /// (branch nearest `pitch_guess`), dependent speeds from the rolling constraints, then the
 /// accelerations by `method`. Returns `(q, u, udot)`.
@@ -153,7 +156,7 @@ pub fn reduced_accelerations<T: Real>(
     rates: [T; 3],
     torques: [T; 2],
     pitch_guess: f64,
-) -> Result<([T; 8], [T; 8], [T; 8]), BikeError> {
+) -> Result<CompletedState<T>, BikeError> {
     let [x, y, yaw, lean, steer, rear_wheel, front_wheel] = coordinates;
     let theta = pitch(geo, lean, steer, pitch_guess)?;
     let q = [x, y, yaw, lean, theta, steer, rear_wheel, front_wheel];
