@@ -4,4 +4,5 @@
 mod dynamics;
 mod eigen;
 mod linear;
+mod linearize;
 mod parameters;

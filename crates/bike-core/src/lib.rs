@@ -48,7 +48,10 @@ pub use eigen::{
     C64, Coalescence, CriticalSpeeds, Crossing, Eigen, EigenSweep, Mode, SpeedGrid, StabilityChange,
 };
 pub use error::{BikeError, InputError, NumericalError, ParameterError, StateError};
-pub use linear::{AssemblyQuantities, CanonicalMatrices, LinearModel, canonical_matrices};
+pub use linear::{
+    AssemblyQuantities, CanonicalMatrices, Handlebar, LinearModel, Linearization,
+    canonical_matrices,
+};
 /// The linear-algebra crate of the public API (matrices and complex numbers).
 pub use nalgebra;
 pub use parameters::{PARAMETER_KEYS, PRESETS, Parameters};

@@ -7,8 +7,10 @@
 //! characteristic polynomial used by the eigenanalysis ([`crate::eigen`]).
 
 mod canonical;
+mod linearize;
 
 pub use canonical::*;
+pub use linearize::*;
 
 use crate::error::ParameterError;
 use crate::parameters::Parameters;
