@@ -175,3 +175,193 @@ proptest! {
         }
     }
 }
+
+fn mirror(x: [f64; 10]) -> [f64; 10] {
+    // x, y, yaw, lean, steer, rear wheel, front wheel, lean rate, steer rate, rear wheel rate
+    [
+        x[0], -x[1], -x[2], -x[3], -x[4], x[5], x[6], -x[7], -x[8], x[9],
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// Negating lean, steer, yaw, y and their rates (and the torques) mirrors the motion.
+    #[test]
+    fn mirror_symmetry(x in state_strategy(), tl in -20.0f64..20.0, ts in -10.0f64..10.0) {
+        let bike = benchmark();
+        let (Some(s), Some(m)) = (random_state(&bike, x), random_state(&bike, mirror(x))) else { return Ok(()); };
+        let a = bike.accelerations(&s, Torques { lean: tl, steer: ts }, Method::NewtonEuler).unwrap();
+        let b = bike.accelerations(&m, Torques { lean: -tl, steer: -ts }, Method::NewtonEuler).unwrap();
+        let sign = [1.0, -1.0, -1.0, -1.0, 1.0, -1.0, 1.0, 1.0];
+        let scale = a.udot.iter().map(|v| v.abs()).fold(1.0, f64::max);
+        for k in 0..8 {
+            prop_assert!((a.udot[k] - sign[k] * b.udot[k]).abs() < 1e-12 * scale, "{k}");
+            prop_assert!((s.u[k] - sign[k] * m.u[k]).abs() < 1e-12 * (1.0 + s.u[k].abs()));
+        }
+        let (fa, fb) = (a.contact_forces.unwrap(), b.contact_forces.unwrap());
+        let fscale = fa.rear[2].abs() + fa.front[2].abs();
+        for (u, v) in [(fa.rear, fb.rear), (fa.front, fb.front)] {
+            prop_assert!((u[0] - v[0]).abs() < 1e-11 * fscale && (u[1] + v[1]).abs() < 1e-11 * fscale && (u[2] - v[2]).abs() < 1e-11 * fscale);
+        }
+    }
+
+    /// Reversing every rate leaves the accelerations unchanged (no dissipation).
+    #[test]
+    fn time_reversal(x in state_strategy()) {
+        let bike = benchmark();
+        let mut r = x;
+        r[7] = -r[7];
+        r[8] = -r[8];
+        r[9] = -r[9];
+        let (Some(s), Some(t)) = (random_state(&bike, x), random_state(&bike, r)) else { return Ok(()); };
+        for method in [Method::NewtonEuler, Method::Lagrange] {
+            let a = bike.accelerations(&s, Torques::default(), method).unwrap();
+            let b = bike.accelerations(&t, Torques::default(), method).unwrap();
+            let scale = a.udot.iter().map(|v| v.abs()).fold(1.0, f64::max);
+            for k in 0..8 {
+                prop_assert!((a.udot[k] - b.udot[k]).abs() < 1e-12 * scale, "{method:?} {k}");
+                prop_assert!((s.u[k] + t.u[k]).abs() < 1e-12 * (1.0 + s.u[k].abs()));
+            }
+        }
+    }
+}
+
+#[test]
+fn bad_states_are_errors() {
+    use bike_core::{BikeError, StateError};
+    let bike = benchmark();
+    let flat = bike.state(&ReducedState {
+        lean: 1.6,
+        ..Default::default()
+    });
+    assert!(
+        matches!(flat, Err(BikeError::State(StateError::NoContact { .. }))),
+        "{flat:?}"
+    );
+    assert!(matches!(
+        bike.pitch(-std::f64::consts::FRAC_PI_2, 0.0),
+        Err(StateError::NoContact { .. })
+    ));
+    let nan = bike.state(&ReducedState {
+        steer_rate: f64::NAN,
+        ..Default::default()
+    });
+    assert!(
+        matches!(
+            nan,
+            Err(BikeError::State(StateError::NonFinite {
+                field: "steer_rate",
+                ..
+            }))
+        ),
+        "{nan:?}"
+    );
+    let good = bike
+        .state(&ReducedState {
+            lean: 0.2,
+            rear_wheel_rate: -10.0,
+            ..Default::default()
+        })
+        .unwrap();
+    let mut inconsistent = good;
+    inconsistent.u[YAW] += 0.5;
+    let e = bike.accelerations(&inconsistent, Torques::default(), Method::Lagrange);
+    assert!(
+        matches!(e, Err(BikeError::State(StateError::Inconsistent { .. }))),
+        "{e:?}"
+    );
+    let mut off_ground = good;
+    off_ground.q[PITCH] += 0.01;
+    let e = bike.accelerations(&off_ground, Torques::default(), Method::NewtonEuler);
+    assert!(
+        matches!(e, Err(BikeError::State(StateError::NoContact { .. }))),
+        "{e:?}"
+    );
+    let e = bike.accelerations(
+        &good,
+        Torques {
+            lean: f64::INFINITY,
+            steer: 0.0,
+        },
+        Method::NewtonEuler,
+    );
+    assert!(
+        matches!(
+            e,
+            Err(BikeError::State(StateError::NonFinite {
+                field: "lean_torque",
+                ..
+            }))
+        ),
+        "{e:?}"
+    );
+}
+
+#[test]
+fn pivoting_partition_is_detected_and_the_null_space_still_works() {
+    use bike_core::dynamics::partition_determinant;
+    use bike_core::{BikeError, StateError};
+    let bike = benchmark();
+    let geo = bike.geometry();
+    let det = |steer: f64| {
+        let q = [
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            bike.pitch(0.0, steer).unwrap(),
+            steer,
+            0.0,
+            0.0,
+        ];
+        partition_determinant(geo, &q)
+    };
+    // Upright, the partition fails with the steer turned past a right angle, where the
+    // ground line of the front axle through Q passes through the rear contact P: the front
+    // wheel then turns about P and the rear wheel rate is no longer free.
+    let steer = bike_core::roots::brent(det, 1.5, 1.8, 1e-15).expect("a sign change");
+    let q = [
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        bike.pitch(0.0, steer).unwrap(),
+        steer,
+        0.0,
+        0.0,
+    ];
+    let x = bike_core::kinematics::pose(geo, &q);
+    let (pq, axle) = (x.front_contact - x.rear_contact, x.front_axle);
+    let through_p = (pq.x * axle.y - pq.y * axle.x) / (pq.norm() * axle.xy().norm());
+    assert!(through_p.abs() < 1e-9, "steer {steer}: {through_p:e}");
+    let e = bike.state(&ReducedState {
+        steer,
+        rear_wheel_rate: -1.0,
+        ..Default::default()
+    });
+    assert!(
+        matches!(
+            e,
+            Err(BikeError::State(StateError::SingularPartition { .. }))
+        ),
+        "{e:?}"
+    );
+    // The null-space basis gives consistent speeds there, and both formulations agree.
+    let basis = bike.speed_basis(&q).unwrap();
+    let u: [f64; 8] =
+        std::array::from_fn(|k| 0.7 * basis[0][k] - 1.3 * basis[1][k] + 2.0 * basis[2][k]);
+    let s = State { q, u };
+    let ne = bike
+        .accelerations(&s, Torques::default(), Method::NewtonEuler)
+        .unwrap();
+    let la = bike
+        .accelerations(&s, Torques::default(), Method::Lagrange)
+        .unwrap();
+    assert!(
+        max_rel(&ne.udot, &la.udot) < 1e-10,
+        "{:?} vs {:?}",
+        ne.udot,
+        la.udot
+    );
+}

@@ -144,6 +144,45 @@ pub fn dependent_speeds<T: Real>(
 /// Coordinates, speeds and accelerations `(q, u, udot)`.
 pub type CompletedState<T> = ([T; 8], [T; 8], [T; 8]);
 
+/// Determinant of the 5×5 block of the constraint matrix for the dependent speeds of the
+/// default partition; it vanishes where `[lean_rate, steer_rate, rear_wheel_rate]` cannot
+/// serve as independent speeds (pivoting).
+pub fn partition_determinant<T: Real>(geo: &Geometry<T>, q: &[T; 8]) -> T {
+    let a = constraint_matrix(&pose(geo, q));
+    // Laplace-free: Gaussian elimination without pivoting failure handling, via the product
+    // of the pivots of a partially pivoted elimination.
+    let mut m: Vec<T> = (0..25).map(|i| a[i / 5][DEPENDENT_SPEEDS[i % 5]]).collect();
+    let mut det = T::one();
+    for col in 0..5 {
+        let pivot_row = (col..5)
+            .max_by(|&x, &y| {
+                re(m[x * 5 + col])
+                    .abs()
+                    .total_cmp(&re(m[y * 5 + col]).abs())
+            })
+            .unwrap_or(col);
+        if pivot_row != col {
+            for j in 0..5 {
+                m.swap(col * 5 + j, pivot_row * 5 + j);
+            }
+            det = -det;
+        }
+        let pivot = m[col * 5 + col];
+        det *= pivot;
+        if re(pivot) == 0.0 {
+            return det;
+        }
+        for r in col + 1..5 {
+            let f = m[r * 5 + col] / pivot;
+            for j in col..5 {
+                let v = m[col * 5 + j];
+                m[r * 5 + j] -= f * v;
+            }
+        }
+    }
+    det
+}
+
 /// Complete a reduced state (in any scalar type): pitch from the holonomic constraint
 /// (branch nearest `pitch_guess`), dependent speeds from the rolling constraints, then the
 /// accelerations by `method`. Returns `(q, u, udot)`.
@@ -254,6 +293,26 @@ impl NonlinearModel {
         ];
         let u = dependent_speeds(g, &q, [r.lean_rate, r.steer_rate, r.rear_wheel_rate])?;
         Ok(State { q, u })
+    }
+
+    /// An orthonormal basis (three vectors) of the speeds allowed by the rolling constraints
+    /// at configuration `q`: the null space of `A(q)`. Unlike the default partition it exists
+    /// at every configuration, pivoting included; any combination of the three is a consistent
+    /// speed vector for [`State`].
+    pub fn speed_basis(&self, q: &[f64; 8]) -> Result<[[f64; 8]; 3], StateError> {
+        for k in 0..8 {
+            finite(coordinate::NAMES[k], q[k])?;
+        }
+        let a = constraint_matrix(&pose(&self.geometry, q));
+        let am = nalgebra::SMatrix::<f64, 5, 8>::from_fn(|i, j| a[i][j]);
+        let ata = am.transpose() * am;
+        let eig = nalgebra::SymmetricEigen::new(ata);
+        let mut order: Vec<usize> = (0..8).collect();
+        order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
+        Ok(std::array::from_fn(|k| {
+            let v = eig.eigenvectors.column(order[k]);
+            std::array::from_fn(|i| v[i])
+        }))
     }
 
     /// Check that a full state is finite and satisfies the constraints (pitch to 1e-9 m of
