@@ -83,7 +83,7 @@ impl NonlinearModel {
                 };
                 let udot = self.seeded_accelerations(v, handlebar, method, pitch_guess, seed)?;
                 let row = |k: usize| {
-                    let d = udot[k].eps.clone().unwrap_generic(Const::<6>, U1);
+                    let d = udot[k].eps.unwrap_generic(Const::<6>, U1);
                     std::array::from_fn(|i| d[i])
                 };
                 Ok([row(coordinate::LEAN), row(coordinate::STEER)])
