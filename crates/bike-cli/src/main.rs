@@ -26,6 +26,10 @@ enum Command {
     Params(commands::params::ParamsCommand),
     /// Eigenvalues and modes against speed, weave and capsize speeds, stable speed range.
     Eig(commands::eig::EigArgs),
+    /// Accelerations, dependent rates, contact forces and energy of the nonlinear model.
+    Accel(commands::accel::AccelArgs),
+    /// Exact linearization of the nonlinear model about upright straight running.
+    Linearize(commands::linearize::LinearizeArgs),
 }
 
 /// A failure, with the exit code it maps to.
@@ -103,6 +107,8 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Params(c) => commands::params::run(c),
         Command::Eig(a) => commands::eig::run(a),
+        Command::Accel(a) => commands::accel::run(a),
+        Command::Linearize(a) => commands::linearize::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -236,3 +236,82 @@ fn bad_arguments_exit_2_with_one_line() {
     );
     assert_input_error(&bike(&["frobnicate"]), "frobnicate");
 }
+
+#[test]
+fn accel_json_has_the_documented_keys_and_methods_agree() {
+    let args = |method: &str| {
+        bike(&[
+            "accel",
+            "--lean",
+            "0.3",
+            "--steer",
+            "-0.2",
+            "--lean-rate",
+            "0.5",
+            "--steer-rate",
+            "-1",
+            "--rear-wheel-rate",
+            "-12",
+            "--steer-torque",
+            "2",
+            "--lean-torque",
+            "-1",
+            "--method",
+            method,
+            "--format",
+            "json",
+        ])
+    };
+    let ne: serde_json::Value = serde_json::from_slice(&args("newton-euler").stdout).unwrap();
+    let la: serde_json::Value = serde_json::from_slice(&args("lagrange").stdout).unwrap();
+    for key in [
+        "pitch",
+        "lean_acceleration",
+        "steer_acceleration",
+        "rear_wheel_acceleration",
+        "yaw_rate",
+        "pitch_rate",
+        "front_wheel_rate",
+        "energy",
+    ] {
+        let (a, b) = (ne[key].as_f64().unwrap(), la[key].as_f64().unwrap());
+        assert!(
+            (a - b).abs() <= 1e-10 * (1.0 + a.abs()),
+            "{key}: {a} vs {b}"
+        );
+    }
+    for wheel in ["rear", "front"] {
+        assert_eq!(ne["contact_forces"][wheel].as_array().unwrap().len(), 3);
+        assert!(ne["contact_forces"][wheel][2].as_f64().unwrap() < 0.0);
+    }
+}
+
+#[test]
+fn accel_rejects_bad_states() {
+    assert_input_error(
+        &bike(&["accel", "--lean", "1.7"]),
+        "no contact configuration",
+    );
+    assert_input_error(
+        &bike(&["accel", "--steer-rate", "nan"]),
+        "`steer_rate` must be a finite number",
+    );
+    assert_input_error(&bike(&["accel", "--method", "kane"]), "kane");
+}
+
+#[test]
+fn linearize_reproduces_the_canonical_matrices() {
+    let o = bike(&["linearize", "--speed", "5", "--format", "json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let k2 = v["K2"][0][1].as_f64().unwrap();
+    assert!((k2 - 76.59734589573222).abs() < 1e-10 * 76.6, "{k2}");
+    assert_eq!(v["A"].as_array().unwrap().len(), 4);
+    assert_input_error(
+        &bike(&["linearize", "--speed", "inf"]),
+        "speed must be a finite number",
+    );
+    let o = bike(&["eig", "--handlebar", "reversed", "--format", "json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!((v["capsize_speed"].as_f64().unwrap() - 7.9008).abs() < 5e-5);
+}

@@ -2,9 +2,13 @@
 
 use super::load_bicycle;
 use crate::Failure;
+use crate::commands::linearize::HandlebarArg;
 use crate::output::emit;
 use crate::plot;
-use bike_core::{CriticalSpeeds, EigenSweep, LinearModel, Parameters, SpeedGrid};
+use bike_core::{
+    CriticalSpeeds, EigenSweep, Handlebar, LinearModel, Method, NonlinearModel, Parameters,
+    SpeedGrid,
+};
 use clap::{Args, ValueEnum};
 use serde_json::{Value, json};
 use std::fmt::Write;
@@ -27,6 +31,10 @@ pub struct EigArgs {
     /// Draw eigenvalues against speed to this file (.svg or .png).
     #[arg(long)]
     plot: Option<PathBuf>,
+    /// Straight running with the handlebar forward (closed-form canonical matrices) or
+    /// reversed (steer pi; canonical matrices from the exact linearization).
+    #[arg(long, value_enum, default_value_t = HandlebarArg::Forward)]
+    handlebar: HandlebarArg,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -45,7 +53,12 @@ pub fn run(args: EigArgs) -> Result<(), Failure> {
         plot::check_plot_path(path)?;
     }
     let p = load_bicycle(&args.bicycle)?;
-    let model = LinearModel::new(&p)?;
+    let model = match args.handlebar {
+        HandlebarArg::Forward => LinearModel::new(&p)?,
+        HandlebarArg::Reversed => NonlinearModel::new(&p)?
+            .linearize(0.0, Handlebar::Reversed, Method::NewtonEuler)?
+            .model(p.g),
+    };
     let speeds = args.speeds.speeds()?;
     let sweep = model.eigen_sweep(&speeds)?;
     let critical = sweep.critical_speeds()?;

@@ -1,6 +1,8 @@
 //! One module per subcommand.
 
+pub mod accel;
 pub mod eig;
+pub mod linearize;
 pub mod params;
 
 use crate::Failure;

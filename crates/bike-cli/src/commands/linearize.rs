@@ -1,0 +1,107 @@
+//! `bike linearize`: exact linearization of the nonlinear model about straight running.
+
+use super::load_bicycle;
+use crate::Failure;
+use crate::commands::accel::MethodArg;
+use crate::output::emit;
+use bike_core::nalgebra::{Dim, Matrix, RawStorage};
+use bike_core::{Handlebar, NonlinearModel};
+use clap::{Args, ValueEnum};
+use serde_json::{Value, json};
+use std::path::PathBuf;
+
+#[derive(Debug, Args)]
+pub struct LinearizeArgs {
+    /// Preset name (`benchmark`) or parameter file.
+    #[arg(long, default_value = "benchmark")]
+    bicycle: String,
+    /// Forward speed of the rear contact, m/s.
+    #[arg(long, allow_negative_numbers = true)]
+    speed: f64,
+    /// Straight running with the handlebar forward (steer 0) or reversed (steer pi).
+    #[arg(long, value_enum, default_value_t = HandlebarArg::Forward)]
+    handlebar: HandlebarArg,
+    /// Formulation that is differentiated.
+    #[arg(long, value_enum, default_value_t = MethodArg::NewtonEuler)]
+    method: MethodArg,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    format: Format,
+    /// Write to this file instead of stdout.
+    #[arg(long)]
+    output: Option<PathBuf>,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum HandlebarArg {
+    Forward,
+    Reversed,
+}
+
+impl From<HandlebarArg> for Handlebar {
+    fn from(h: HandlebarArg) -> Self {
+        match h {
+            HandlebarArg::Forward => Handlebar::Forward,
+            HandlebarArg::Reversed => Handlebar::Reversed,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum Format {
+    Table,
+    Json,
+}
+
+/// Rows of a matrix as nested JSON arrays.
+pub fn rows<R: Dim, C: Dim, S: RawStorage<f64, R, C>>(m: &Matrix<f64, R, C, S>) -> Value {
+    json!(
+        (0..m.nrows())
+            .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect::<Vec<_>>())
+            .collect::<Vec<_>>()
+    )
+}
+
+pub fn run(a: LinearizeArgs) -> Result<(), Failure> {
+    let p = load_bicycle(&a.bicycle)?;
+    let bike = NonlinearModel::new(&p)?;
+    let lin = bike.linearize(a.speed, a.handlebar.into(), a.method.into())?;
+    let c = &lin.matrices;
+    let text = match a.format {
+        Format::Json => {
+            let report = json!({
+                "speed": lin.speed,
+                "handlebar": lin.handlebar,
+                "pitch": lin.pitch,
+                "M": rows(&c.m),
+                "C1": rows(&c.c1),
+                "K0": rows(&c.k0),
+                "K2": rows(&c.k2),
+                "A": rows(&lin.a),
+                "B": rows(&lin.b),
+            });
+            serde_json::to_string_pretty(&report).expect("finite JSON") + "\n"
+        }
+        Format::Table => {
+            let mut out = format!(
+                "# linearization about upright straight running, handlebar {:?}, v = {} m/s, pitch {} rad\n",
+                lin.handlebar, lin.speed, lin.pitch
+            );
+            for (name, m) in [("M", c.m), ("C1", c.c1), ("K0", c.k0), ("K2", c.k2)] {
+                out.push_str(&format!("{name} =\n"));
+                for i in 0..2 {
+                    out.push_str(&format!("  {:>22.15e} {:>22.15e}\n", m[(i, 0)], m[(i, 1)]));
+                }
+            }
+            out.push_str("A =\n");
+            for i in 0..4 {
+                let r: Vec<String> = (0..4)
+                    .map(|j| format!("{:>22.15e}", lin.a[(i, j)]))
+                    .collect();
+                out.push_str(&format!("  {}\n", r.join(" ")));
+            }
+            out
+        }
+    };
+    emit(&text, a.output.as_deref())
+}
