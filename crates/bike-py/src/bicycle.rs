@@ -1,7 +1,7 @@
 //! `Bicycle`: a validated benchmark parameter set and its linear model.
 
 use crate::errors::to_py;
-use bike_core::{CriticalSpeeds, EigenSweep, LinearModel, Parameters, SpeedGrid};
+use bike_core::{CriticalSpeeds, EigenSweep, LinearModel, NonlinearModel, Parameters, SpeedGrid};
 use numpy::ndarray::{Array1, Array2};
 use numpy::{Complex64, IntoPyArray, PyArray1, PyArray2};
 use pyo3::exceptions::PyTypeError;
@@ -16,12 +16,23 @@ type Pair<'py, A, B> = (Bound<'py, A>, Bound<'py, B>);
 pub struct Bicycle {
     parameters: Parameters,
     model: LinearModel,
+    nonlinear: NonlinearModel,
 }
 
 impl Bicycle {
     fn new(parameters: Parameters) -> PyResult<Self> {
         let model = LinearModel::new(&parameters).map_err(to_py)?;
-        Ok(Bicycle { parameters, model })
+        let nonlinear = NonlinearModel::new(&parameters).map_err(to_py)?;
+        Ok(Bicycle {
+            parameters,
+            model,
+            nonlinear,
+        })
+    }
+
+    /// The nonlinear model of this bicycle.
+    pub fn nonlinear(&self) -> &NonlinearModel {
+        &self.nonlinear
     }
 }
 

@@ -19,6 +19,12 @@ create_exception!(
 );
 create_exception!(
     bikedyn,
+    StateError,
+    PyValueError,
+    "A state of the nonlinear model that cannot be used, e.g. lean past the flat limit (a ValueError)."
+);
+create_exception!(
+    bikedyn,
     NumericalError,
     PyRuntimeError,
     "A numerical method failed on valid input (a RuntimeError)."
@@ -31,6 +37,7 @@ pub fn to_py(e: impl Into<BikeError>) -> PyErr {
     match e {
         BikeError::Parameter(_) => ParameterError::new_err(message),
         BikeError::Numerical(_) => NumericalError::new_err(message),
+        BikeError::State(_) => StateError::new_err(message),
         _ => InputError::new_err(message),
     }
 }
@@ -41,5 +48,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ParameterError", py.get_type::<ParameterError>())?;
     m.add("InputError", py.get_type::<InputError>())?;
     m.add("NumericalError", py.get_type::<NumericalError>())?;
+    m.add("StateError", py.get_type::<StateError>())?;
     Ok(())
 }

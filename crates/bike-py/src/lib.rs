@@ -6,6 +6,7 @@
 
 mod bicycle;
 mod errors;
+mod nonlinear;
 
 use pyo3::prelude::*;
 
@@ -13,6 +14,10 @@ use pyo3::prelude::*;
 #[pymodule]
 fn _bikedyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<bicycle::Bicycle>()?;
+    m.add_function(wrap_pyfunction!(nonlinear::from_basu_mandal_motion, m)?)?;
+    m.add_function(wrap_pyfunction!(nonlinear::to_basu_mandal_motion, m)?)?;
+    m.add_function(wrap_pyfunction!(nonlinear::from_moore_motion, m)?)?;
+    m.add_function(wrap_pyfunction!(nonlinear::to_moore_motion, m)?)?;
     errors::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("PRESETS", bike_core::PRESETS.to_vec())?;

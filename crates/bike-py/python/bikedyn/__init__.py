@@ -18,6 +18,9 @@ Examples
 (4.292383, 6.024262)
 >>> bike.eigenvalues([0.0, 5.0]).shape
 (2, 4)
+>>> a = bike.accelerations({"lean": 0.1, "rear_wheel_rate": -15.0})
+>>> round(a["lean_acceleration"], 6)
+0.947397
 """
 
 from ._bikedyn import (
@@ -26,7 +29,12 @@ from ._bikedyn import (
     InputError,
     NumericalError,
     ParameterError,
+    StateError,
     __version__,
+    from_basu_mandal,
+    from_moore,
+    to_basu_mandal,
+    to_moore,
 )
 
 __all__ = [
@@ -35,5 +43,10 @@ __all__ = [
     "NumericalError",
     "ParameterError",
     "PRESETS",
+    "StateError",
+    "from_basu_mandal",
+    "from_moore",
+    "to_basu_mandal",
+    "to_moore",
     "__version__",
 ]

@@ -15,10 +15,40 @@ class ParameterError(ValueError):
 class InputError(ValueError):
     """A request that cannot be carried out as given (e.g. a bad speed grid)."""
 
+class StateError(ValueError):
+    """A state of the nonlinear model that cannot be used (no contact, non-finite, inconsistent)."""
+
 class NumericalError(RuntimeError):
     """A numerical method failed on valid input."""
 
 Speeds = Union[float, Sequence[float], npt.NDArray[np.float64]]
+Vector = Union[Sequence[float], npt.NDArray[np.float64]]
+StateLike = Union[Mapping[str, float], tuple[Vector, Vector]]
+Motion = tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]
+
+def from_basu_mandal(
+    q: Vector, qdot: Optional[Vector] = None, qddot: Optional[Vector] = None, *, lam: float, rR: float
+) -> Motion:
+    """Our ``(q, u, udot)`` (8 each) from Basu-Mandal et al.'s 9 coordinates and their derivatives.
+
+    Their order is ``x, y, z, theta, psi, phi, psi_f, beta_r, beta_f`` (rear wheel centre,
+    3-1-3 Euler angles from a flat reference, steer left positive, wheel angles).
+    """
+
+def to_basu_mandal(
+    q: Vector, u: Optional[Vector] = None, udot: Optional[Vector] = None, *, lam: float, rR: float
+) -> Motion:
+    """Basu-Mandal et al.'s 9 coordinates, rates and accelerations from ours."""
+
+def from_moore(
+    q: Vector, u: Optional[Vector] = None, udot: Optional[Vector] = None, *, lam: float
+) -> Motion:
+    """Ours from Moore's ``q1..q8`` (``q5 = pitch + lam``) and derivatives."""
+
+def to_moore(
+    q: Vector, u: Optional[Vector] = None, udot: Optional[Vector] = None, *, lam: float
+) -> Motion:
+    """Moore's ``q1..q8`` and derivatives from ours."""
 
 class Bicycle:
     """A validated benchmark parameter set and its linear model.
@@ -100,5 +130,60 @@ class Bicycle:
         >>> c = Bicycle.benchmark().critical_speeds()
         >>> [round(x, 4) for x in c["stable_speed_ranges"][0]]
         [4.2924, 6.0243]
+        """
+    def pitch(self, lean: float, steer: float) -> float:
+        """Pitch (rad) that puts the front wheel on the ground at ``lean``, ``steer`` (rad)."""
+    def state(self, **quantities: float) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+        """Complete a state from independent quantities (``lean, steer, lean_rate, steer_rate,
+        rear_wheel_rate, yaw, x, y, rear_wheel, front_wheel``): returns ``(q, u)``.
+
+        Coordinates ``q = [x, y, yaw, lean, pitch, steer, rear_wheel, front_wheel]`` and
+        ``u = dq/dt``; pitch from the holonomic constraint, the other rates from the rolling
+        constraints.
+
+        Examples
+        --------
+        >>> from bikedyn import Bicycle
+        >>> q, u = Bicycle.benchmark().state(lean=0.1, rear_wheel_rate=-10.0)
+        >>> q.shape, round(float(u[0]), 6)
+        ((8,), 3.0)
+        """
+    def accelerations(
+        self,
+        state: StateLike,
+        torques: Optional[tuple[float, float]] = None,
+        method: str = "newton-euler",
+    ) -> dict[str, Any]:
+        """Accelerations of the nonlinear model (``method`` ``"newton-euler"`` or ``"lagrange"``).
+
+        ``state`` is a dict of independent quantities (see :meth:`state`) or a ``(q, u)`` pair
+        that satisfies the constraints; ``torques`` is ``(T_phi, T_delta)`` in N m. Returns
+        ``q, u, udot`` arrays, the named accelerations and rates, ``energy`` and, with
+        Newton-Euler, ``contact_forces``.
+
+        Raises
+        ------
+        StateError
+            No contact configuration, non-finite values, or speeds violating the constraints.
+        """
+    def contact_forces(
+        self, state: StateLike, torques: Optional[tuple[float, float]] = None
+    ) -> dict[str, npt.NDArray[np.float64]]:
+        """Forces of the ground on the wheels (N, x forward, y right, z down): ``rear``, ``front``."""
+    def energy(self, state: StateLike) -> float:
+        """Total energy ``T + V`` (J)."""
+    def linearize(
+        self, v: float, handlebar: str = "forward", method: str = "newton-euler"
+    ) -> dict[str, Any]:
+        """Exact linearization about upright straight running: ``M, C1, K0, K2, A, B, pitch``.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from bikedyn import Bicycle
+        >>> bike = Bicycle.benchmark()
+        >>> lin = bike.linearize(5.0)
+        >>> bool(np.allclose(lin["K2"], bike.canonical()["K2"], rtol=1e-10, atol=1e-9))
+        True
         """
     def __reduce__(self) -> tuple[Any, ...]: ...
