@@ -142,7 +142,7 @@ impl Bicycle {
         &self,
         py: Python<'py>,
         quantities: Option<&Bound<'py, PyDict>>,
-    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+    ) -> PyResult<StatePair<'py>> {
         let empty = PyDict::new(py);
         let d = quantities.unwrap_or(&empty);
         let s = state_from(self.nonlinear(), d.as_any())?;
@@ -236,6 +236,10 @@ impl Bicycle {
     }
 }
 
+/// `(q, u)` as numpy arrays.
+type StatePair<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
+
+/// `(q, u, udot)` as numpy arrays.
 type Motion8<'py> = (
     Bound<'py, PyArray1<f64>>,
     Bound<'py, PyArray1<f64>>,
