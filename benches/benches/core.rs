@@ -42,5 +42,52 @@ fn eigen(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, linear, eigen);
+fn dynamics(c: &mut Criterion) {
+    use bike_core::{Handlebar, Method, NonlinearModel, ReducedState, Torques};
+    let bike = NonlinearModel::new(&Parameters::benchmark()).unwrap();
+    // A generic state: leaned, steered, rolling at about 4 m/s with lean and steer rates.
+    let reduced = ReducedState {
+        lean: 0.2,
+        steer: -0.3,
+        lean_rate: 0.4,
+        steer_rate: -0.8,
+        rear_wheel_rate: -13.0,
+        ..Default::default()
+    };
+    let state = bike.state(&reduced).unwrap();
+    let tau = Torques {
+        lean: 0.5,
+        steer: 1.0,
+    };
+    c.bench_function("dynamics/newton_euler_with_contact_forces", |b| {
+        b.iter(|| {
+            bike.accelerations(black_box(&state), tau, Method::NewtonEuler)
+                .unwrap()
+        })
+    });
+    c.bench_function("dynamics/lagrange_by_ad", |b| {
+        b.iter(|| {
+            bike.accelerations(black_box(&state), tau, Method::Lagrange)
+                .unwrap()
+        })
+    });
+    c.bench_function(
+        "dynamics/state_completion_pitch_and_dependent_speeds",
+        |b| b.iter(|| bike.state(black_box(&reduced)).unwrap()),
+    );
+    c.bench_function("dynamics/energy", |b| {
+        b.iter(|| bike.energy(black_box(&state)))
+    });
+    let mut group = c.benchmark_group("linear");
+    group.sample_size(20);
+    group.bench_function("linearize_newton_euler", |b| {
+        b.iter(|| {
+            bike.linearize(black_box(5.0), Handlebar::Forward, Method::NewtonEuler)
+                .unwrap()
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, linear, eigen, dynamics);
 criterion_main!(benches);

@@ -2,15 +2,20 @@
 //!
 //! The kinetic energy `T(q, u)` and potential energy `V(q)` of [`super::energy`] are the only
 //! dynamics written by hand; everything else comes from automatic differentiation (num-dual):
-//! one Hessian of `T` in `(yaw, lean, pitch, steer, u)` gives the mass matrix `M = ∂²T/∂u²`, the
-//! gyroscopic and centripetal terms `(∂²T/∂u∂q) u - ∂T/∂q` (T does not depend on x, y or the
-//! wheel angles; it does depend on yaw, because the contact speeds are inertial), a gradient gives `∂V/∂q`, and a directional derivative of the
-//! constraint velocities gives `Ȧ u`. Then
 //!
-//! `[M Aᵀ; A 0] [udot; -λ] = [Q - h; -Ȧ u]`
+//! - a Hessian of `T` in the speeds `u` gives the mass matrix `M = ∂²T/∂u²`;
+//! - a gradient in `u` of the directional derivative of `T` along `q' = u` gives the
+//!   gyroscopic and centripetal terms `(∂²T/∂u∂q) u`;
+//! - gradients in `q` give `∂T/∂q` and `∂V/∂q` (only yaw, lean, pitch and steer enter: the
+//!   energies do not depend on x, y or the wheel angles; `T` depends on yaw because the
+//!   contact speeds are inertial);
+//! - a directional derivative of the constraint velocities `A(q) u` along `q' = u` gives
+//!   `Ȧ u`.
 //!
-//! with generalized forces `Q` (`T_phi` on the lean coordinate, `T_delta` on the steer
-//! coordinate) is solved for the accelerations.
+//! Then `[M Aᵀ; A 0] [udot; -λ] = [Q - h; -Ȧ u]`, with `h = (∂²T/∂u∂q) u - ∂T/∂q + ∂V/∂q` and
+//! generalized forces `Q` (`T_phi` on the lean coordinate, `T_delta` on the steer coordinate),
+//! is solved for the accelerations. Poses are computed once per differentiation in the
+//! smallest scalar type that carries the needed derivatives, then lifted.
 
 use super::energy::{kinetic_energy, potential_energy};
 use crate::kinematics::{
@@ -22,7 +27,7 @@ use crate::scalar::Real;
 use nalgebra::{Const, SVector};
 use num_dual::{Dual, Dual2Vec, DualVec, gradient, hessian};
 
-/// Coordinates that the energies depend on (besides the speeds).
+/// Coordinates that the energies depend on.
 const ACTIVE: [usize; 4] = [
     coordinate::YAW,
     coordinate::LEAN,
@@ -31,8 +36,6 @@ const ACTIVE: [usize; 4] = [
 ];
 /// Number of active coordinates.
 const NA: usize = ACTIVE.len();
-/// Number of differentiation variables of the kinetic energy: active coordinates and speeds.
-const NZ: usize = NA + 8;
 
 /// Accelerations `udot` at state `(q, u)` with torques `[T_phi, T_delta]`; `None` when the
 /// constrained system is singular.
@@ -42,74 +45,74 @@ pub fn accelerations<S: Real>(
     u: &[S; 8],
     torques: [S; 2],
 ) -> Option<[S; 8]> {
-    // Hessian of T in z = (yaw, lean, pitch, steer, u0..u7).
-    let mut z0 = SVector::<S, NZ>::zeros();
-    for (i, &c) in ACTIVE.iter().enumerate() {
-        z0[i] = q[c];
-    }
-    for k in 0..8 {
-        z0[NA + k] = u[k];
-    }
-    type D2<S> = Dual2Vec<S, Const<NZ>>;
-    let (_, grad, hess) = hessian(
-        |z: SVector<D2<S>, NZ>| {
-            let geo = Geometry::<D2<S>>::new(p);
-            let mut qq: [D2<S>; 8] = q.map(D2::<S>::from_re);
-            for (i, &c) in ACTIVE.iter().enumerate() {
-                qq[c] = z[i];
-            }
-            let uu: [D2<S>; 8] = std::array::from_fn(|k| z[NA + k]);
-            let x = pose(&geo, &qq);
-            kinetic_energy(&geo, &x, &motion(&x, &uu))
-        },
-        &z0,
-    );
-    let mut q3 = SVector::<S, NA>::zeros();
-    for (i, &c) in ACTIVE.iter().enumerate() {
-        q3[i] = q[c];
-    }
-    let (_, grad_v) = gradient(
-        |z: SVector<DualVec<S, Const<NA>>, NA>| {
-            let geo = Geometry::<DualVec<S, Const<NA>>>::new(p);
-            let mut qq: [DualVec<S, Const<NA>>; 8] = q.map(DualVec::<S, Const<NA>>::from_re);
-            for (i, &c) in ACTIVE.iter().enumerate() {
-                qq[c] = z[i];
-            }
-            potential_energy(&geo, &pose(&geo, &qq))
-        },
-        &q3,
-    );
-    // h = (∂²T/∂u∂q) u - ∂T/∂q + ∂V/∂q.
-    let mut h = [S::zero(); 8];
-    for k in 0..8 {
-        let mut mixed = S::zero();
-        for (i, &c) in ACTIVE.iter().enumerate() {
-            mixed += hess[(NA + k, i)] * u[c];
-        }
-        h[k] = mixed;
-    }
-    for (i, &c) in ACTIVE.iter().enumerate() {
-        h[c] += grad_v[i] - grad[i];
-    }
-    // Constraints: A and Ȧ u (directional derivative of A(q) u along u).
     let geo = Geometry::<S>::new(p);
-    let a = constraint_matrix(&pose(&geo, q));
-    let adot_u = {
-        let geo = Geometry::<Dual<S>>::new(p);
-        let eps = Dual::<S>::from_re(S::zero()).derivative();
-        let qq: [Dual<S>; 8] =
-            std::array::from_fn(|k| Dual::from_re(q[k]) + eps * Dual::from_re(u[k]));
-        let uu: [Dual<S>; 8] = u.map(Dual::from_re);
-        let x = pose(&geo, &qq);
-        contact_velocities(&x, &motion(&x, &uu)).map(|c| c.eps)
-    };
+    let x = pose(&geo, q);
+    let u0 = SVector::<S, 8>::from_fn(|k, _| u[k]);
+
+    // M = ∂²T/∂u² (the pose does not depend on u).
+    type D2<S> = Dual2Vec<S, Const<8>>;
+    let (_, _, mass) = hessian(
+        |uu: SVector<D2<S>, 8>| {
+            let g = geo.lift(D2::<S>::from_re);
+            let xx = x.lift(D2::<S>::from_re);
+            let uu: [D2<S>; 8] = std::array::from_fn(|k| uu[k]);
+            kinetic_energy(&g, &xx, &motion(&xx, &uu))
+        },
+        &u0,
+    );
+
+    // (∂²T/∂u∂q) u = ∂/∂u [ d/dε T(q + ε u, u) ].
+    let geo_e = Geometry::<Dual<S>>::new(p);
+    let eps = Dual::<S>::from_re(S::zero()).derivative();
+    let q_e: [Dual<S>; 8] =
+        std::array::from_fn(|k| Dual::from_re(q[k]) + eps * Dual::from_re(u[k]));
+    let x_e = pose(&geo_e, &q_e);
+    type DV<S> = DualVec<Dual<S>, Const<8>>;
+    let u_e = SVector::<Dual<S>, 8>::from_fn(|k, _| Dual::from_re(u[k]));
+    let (_, mixed) = gradient(
+        |uu: SVector<DV<S>, 8>| {
+            let g = geo_e.lift(DV::<S>::from_re);
+            let xx = x_e.lift(DV::<S>::from_re);
+            let uu: [DV<S>; 8] = std::array::from_fn(|k| uu[k]);
+            kinetic_energy(&g, &xx, &motion(&xx, &uu))
+        },
+        &u_e,
+    );
+
+    // ∂(T - V)/∂q over the active coordinates.
+    let q_active = SVector::<S, NA>::from_fn(|i, _| q[ACTIVE[i]]);
+    type DA<S> = DualVec<S, Const<NA>>;
+    let (_, dl_dq) = gradient(
+        |z: SVector<DA<S>, NA>| {
+            let g = Geometry::<DA<S>>::new(p);
+            let mut qq: [DA<S>; 8] = q.map(DA::<S>::from_re);
+            for (i, &c) in ACTIVE.iter().enumerate() {
+                qq[c] = z[i];
+            }
+            let uu: [DA<S>; 8] = u.map(DA::<S>::from_re);
+            let xx = pose(&g, &qq);
+            kinetic_energy(&g, &xx, &motion(&xx, &uu)) - potential_energy(&g, &xx)
+        },
+        &q_active,
+    );
+
+    let mut h: [S; 8] = std::array::from_fn(|k| mixed[k].eps);
+    for (i, &c) in ACTIVE.iter().enumerate() {
+        h[c] -= dl_dq[i];
+    }
+
+    // Constraints: A and Ȧ u (directional derivative of A(q) u along q' = u).
+    let a = constraint_matrix(&x);
+    let u_d: [Dual<S>; 8] = u.map(Dual::from_re);
+    let adot_u = contact_velocities(&x_e, &motion(&x_e, &u_d)).map(|c| c.eps);
+
     // KKT system.
     const N: usize = 13;
     let mut lhs = vec![S::zero(); N * N];
     let mut rhs = vec![S::zero(); N];
     for i in 0..8 {
         for j in 0..8 {
-            lhs[i * N + j] = hess[(NA + i, NA + j)];
+            lhs[i * N + j] = mass[(i, j)];
         }
         for r in 0..5 {
             lhs[i * N + 8 + r] = a[r][i];

@@ -205,6 +205,52 @@ pub struct Pose<T: Real> {
     pub front_frame_centre: Vector3<T>,
 }
 
+impl<T: Real> Pose<T> {
+    /// The same pose in a scalar type `U` that extends `T` (constant derivative parts), so
+    /// that a pose computed once can be reused by differentiations with respect to speeds.
+    pub fn lift<U: Real>(&self, lift: impl Fn(T) -> U + Copy) -> Pose<U> {
+        Pose {
+            yaw_frame: self.yaw_frame.map(lift),
+            lean_frame: self.lean_frame.map(lift),
+            rear_frame: self.rear_frame.map(lift),
+            front_frame: self.front_frame.map(lift),
+            lean_axis: self.lean_axis.map(lift),
+            pitch_axis: self.pitch_axis.map(lift),
+            steer_axis: self.steer_axis.map(lift),
+            rear_axle: self.rear_axle.map(lift),
+            front_axle: self.front_axle.map(lift),
+            rear_contact: self.rear_contact.map(lift),
+            rear_centre: self.rear_centre.map(lift),
+            steer_point: self.steer_point.map(lift),
+            front_centre: self.front_centre.map(lift),
+            front_contact: self.front_contact.map(lift),
+            front_down: self.front_down.map(lift),
+            front_down_norm: lift(self.front_down_norm),
+            rear_frame_centre: self.rear_frame_centre.map(lift),
+            front_frame_centre: self.front_frame_centre.map(lift),
+        }
+    }
+}
+
+impl<T: Real> Geometry<T> {
+    /// The same geometry in a scalar type `U` that extends `T`.
+    pub fn lift<U: Real>(&self, lift: impl Fn(T) -> U + Copy) -> Geometry<U> {
+        Geometry {
+            rR: lift(self.rR),
+            rF: lift(self.rF),
+            rear_centre: self.rear_centre.map(lift),
+            steer_point: self.steer_point.map(lift),
+            steer_axis: self.steer_axis.map(lift),
+            front_centre: self.front_centre.map(lift),
+            rear_frame_centre: self.rear_frame_centre.map(lift),
+            front_frame_centre: self.front_frame_centre.map(lift),
+            g: lift(self.g),
+            masses: self.masses.map(lift),
+            inertias: self.inertias.map(|m| m.map(lift)),
+        }
+    }
+}
+
 /// Orientations and points at configuration `q`.
 pub fn pose<T: Real>(geo: &Geometry<T>, q: &[T; 8]) -> Pose<T> {
     use coordinate::*;
