@@ -65,6 +65,13 @@ fn dynamics(c: &mut Criterion) {
                 .unwrap()
         })
     });
+    let w = [state.u[3], state.u[5], state.u[6]];
+    c.bench_function("dynamics/fast_path_kane", |b| {
+        b.iter(|| {
+            bike.fast_accelerations(black_box(&state.q), w, tau)
+                .unwrap()
+        })
+    });
     c.bench_function("dynamics/lagrange_by_ad", |b| {
         b.iter(|| {
             bike.accelerations(black_box(&state), tau, Method::Lagrange)
@@ -75,6 +82,19 @@ fn dynamics(c: &mut Criterion) {
         "dynamics/state_completion_pitch_and_dependent_speeds",
         |b| b.iter(|| bike.state(black_box(&reduced)).unwrap()),
     );
+    {
+        use bike_core::kinematics::{acceleration, motion, pose};
+        let geo = bike.geometry();
+        c.bench_function("kin/pose", |b| b.iter(|| pose(geo, black_box(&state.q))));
+        let x = pose(geo, &state.q);
+        c.bench_function("kin/motion", |b| {
+            b.iter(|| motion(black_box(&x), black_box(&state.u)))
+        });
+        let m = motion(&x, &state.u);
+        c.bench_function("kin/acceleration", |b| {
+            b.iter(|| acceleration(geo, black_box(&x), &m, &state.u, &[0.0; 8]))
+        });
+    }
     c.bench_function("dynamics/energy", |b| {
         b.iter(|| bike.energy(black_box(&state)))
     });

@@ -32,7 +32,7 @@ fn benchmark_linearization_equals_closed_form() {
     let bike = NonlinearModel::new(&p).unwrap();
     let closed = canonical_matrices(&p);
     let model = LinearModel::new(&p).unwrap();
-    for method in [Method::NewtonEuler, Method::Lagrange] {
+    for method in [Method::NewtonEuler, Method::Lagrange, Method::Kane] {
         for v in [0.0, 3.0, 5.0, 10.0] {
             let lin = bike.linearize(v, Handlebar::Forward, method).unwrap();
             matrices_agree(&lin.matrices, &closed, 1e-10).unwrap();

@@ -8,6 +8,7 @@
 //! the exact linearization (`NonlinearModel::linearize`) is obtained.
 
 pub mod energy;
+pub mod kane;
 pub mod lagrange;
 pub mod newton_euler;
 
@@ -29,6 +30,8 @@ pub enum Method {
     NewtonEuler,
     /// Lagrange's equations by automatic differentiation, constraints adjoined.
     Lagrange,
+    /// Kane's equations in the three independent speeds: the fast path (no contact forces).
+    Kane,
 }
 
 /// Input torques, N m.
@@ -205,6 +208,7 @@ pub fn reduced_accelerations<T: Real>(
             newton_euler::accelerations(geo, &pose(geo, &q), &u, torques).map(|(a, _)| a)
         }
         Method::Lagrange => lagrange::accelerations(p, &q, &u, torques),
+        Method::Kane => kane::accelerations(geo, &pose(geo, &q), rates, torques).map(|(_, a)| a),
     }
     .ok_or(NumericalError::Singular {
         system: "constrained system of the equations of motion",
@@ -376,7 +380,39 @@ impl NonlinearModel {
                     contact_forces: None,
                 })
             }
+            Method::Kane => {
+                let w = INDEPENDENT_SPEEDS.map(|k| s.u[k]);
+                let (_, udot) =
+                    kane::accelerations(&self.geometry, &pose(&self.geometry, &s.q), w, tau)
+                        .ok_or(StateError::SingularPartition {
+                            lean: s.q[coordinate::LEAN],
+                            steer: s.q[coordinate::STEER],
+                            pitch: s.q[coordinate::PITCH],
+                        })?;
+                Ok(Accelerations {
+                    udot,
+                    contact_forces: None,
+                })
+            }
         }
+    }
+
+    /// The fast path for integrators: speeds `u` and accelerations `udot` from a
+    /// configuration `q` whose pitch satisfies the holonomic constraint and the independent
+    /// speeds `[lean_rate, steer_rate, rear_wheel_rate]`, by Kane's equations. No checks
+    /// beyond the solves: `None` where the partition or the reduced mass matrix is singular.
+    pub fn fast_accelerations(
+        &self,
+        q: &[f64; 8],
+        independent: [f64; 3],
+        torques: Torques,
+    ) -> Option<([f64; 8], [f64; 8])> {
+        kane::accelerations(
+            &self.geometry,
+            &pose(&self.geometry, q),
+            independent,
+            [torques.lean, torques.steer],
+        )
     }
 
     /// Contact forces of the ground on the wheels (Newton–Euler), N.

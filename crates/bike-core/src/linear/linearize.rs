@@ -77,7 +77,7 @@ impl NonlinearModel {
     ) -> Result<[[f64; 6]; 2], BikeError> {
         match method {
             // One pass with a 6-component dual number.
-            Method::NewtonEuler => {
+            Method::NewtonEuler | Method::Kane => {
                 let seed = |x: f64, i: usize| {
                     D6::new(x, Derivative::derivative_generic(Const::<6>, U1, i))
                 };
