@@ -173,7 +173,7 @@ impl<T: Real> Lu5<T> {
             let (p, best) = (col..5)
                 .map(|r| (r, re(a[r * 5 + col]).abs()))
                 .fold((col, -1.0), |b, x| if x.1 > b.1 { x } else { b });
-            if !(best > 1e-14 * scale) {
+            if best.is_nan() || best <= 1e-14 * scale {
                 return None;
             }
             if p != col {
