@@ -84,14 +84,7 @@ pub fn accelerations<T: Real>(
         }
     };
     let gravity = Vector3::new(T::zero(), T::zero(), geo.g);
-    let lean_torque = x.lean_axis * torques[0];
-    let steer_torque = x.steer_axis * torques[1];
-    let applied = [
-        Vector3::zeros(),
-        lean_torque - steer_torque,
-        steer_torque,
-        Vector3::zeros(),
-    ];
+    let applied = super::applied_torques(x, torques);
     let mut mr = [T::zero(); 9];
     let mut fr = [T::zero(); 3];
     for b in 0..4 {

@@ -99,6 +99,21 @@ pub struct ContactForces {
     pub front: [f64; 3],
 }
 
+/// The input torques as torque vectors on the bodies `[R, B, H, F]` (inertial axes): the lean
+/// torque `torques[0]` on the rear frame about the lean axis `Rz(yaw) e_x` (reaction on the
+/// ground), the steer torque `torques[1]` on the front frame about the steer axis with its
+/// reaction on the rear frame. Shared by the momentum-balance formulations (Newton–Euler,
+/// Kane); the Lagrange formulation uses the generalized forces instead.
+pub fn applied_torques<T: Real>(
+    x: &crate::kinematics::Pose<T>,
+    torques: [T; 2],
+) -> [nalgebra::Vector3<T>; 4] {
+    let lean = x.lean_axis * torques[0];
+    let steer = x.steer_axis * torques[1];
+    let zero = nalgebra::Vector3::zeros();
+    [zero, lean - steer, steer, zero]
+}
+
 /// Dependent coordinates in the default partition.
 pub const DEPENDENT_SPEEDS: [usize; 5] = [
     coordinate::X,

@@ -158,14 +158,7 @@ pub fn accelerations<T: Real>(
     let front_wheel = net_moment(body::F)
         .sub(&f_q.cross_from(&(x.front_contact - x.front_centre)))
         .add(&t3);
-    let lean_torque = x.lean_axis * torques[0];
-    let steer_torque = x.steer_axis * torques[1];
-    let applied = [
-        Vector3::zeros(),
-        lean_torque - steer_torque,
-        steer_torque,
-        Vector3::zeros(),
-    ];
+    let applied = super::applied_torques(x, torques);
 
     let mut lhs = vec![T::zero(); N * N];
     let mut rhs = vec![T::zero(); N];

@@ -185,13 +185,7 @@ impl NonlinearModel {
         let k0 = -(m * k_zero) / g;
         let k2 = -(m * k_one) - k0 * g;
         let c1 = -(m * c_one);
-        let mut a = Matrix4::zeros();
-        a[(0, 2)] = 1.0;
-        a[(1, 3)] = 1.0;
-        a.fixed_view_mut::<2, 2>(2, 0).copy_from(&dq);
-        a.fixed_view_mut::<2, 2>(2, 2).copy_from(&dqd);
-        let mut b = Matrix4x2::zeros();
-        b.fixed_view_mut::<2, 2>(2, 0).copy_from(&dtau);
+        let (a, b) = super::first_order_form(&dq, &dqd, &dtau);
         Ok(Linearization {
             speed: v,
             handlebar,

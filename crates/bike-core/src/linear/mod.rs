@@ -74,16 +74,11 @@ impl LinearModel {
     /// `x = [phi, delta, phi_dot, delta_dot]`, input `f = [T_phi, T_delta]`.
     pub fn state_space(&self, v: f64) -> (Matrix4<f64>, Matrix4x2<f64>) {
         let m_inv = inverse2(&self.matrices.m);
-        let mk = -(m_inv * self.stiffness(v));
-        let mc = -(m_inv * self.damping(v));
-        let mut a = Matrix4::zeros();
-        a[(0, 2)] = 1.0;
-        a[(1, 3)] = 1.0;
-        a.fixed_view_mut::<2, 2>(2, 0).copy_from(&mk);
-        a.fixed_view_mut::<2, 2>(2, 2).copy_from(&mc);
-        let mut b = Matrix4x2::zeros();
-        b.fixed_view_mut::<2, 2>(2, 0).copy_from(&m_inv);
-        (a, b)
+        first_order_form(
+            &(-(m_inv * self.stiffness(v))),
+            &(-(m_inv * self.damping(v))),
+            &m_inv,
+        )
     }
 
     /// Coefficients `[a0, a1, a2, a3, a4]` (ascending powers) of
@@ -105,6 +100,22 @@ impl LinearModel {
         let a0 = k[(0, 0)] * k[(1, 1)] - k[(0, 1)] * k[(1, 0)];
         [a0, a1, a2, a3, a4]
     }
+}
+
+/// `(A, B)` of `x' = A x + B f` for `q'' = P q + R q' + S f`, state `x = [q, q']`.
+pub fn first_order_form(
+    p: &Matrix2<f64>,
+    r: &Matrix2<f64>,
+    s: &Matrix2<f64>,
+) -> (Matrix4<f64>, Matrix4x2<f64>) {
+    let mut a = Matrix4::zeros();
+    a[(0, 2)] = 1.0;
+    a[(1, 3)] = 1.0;
+    a.fixed_view_mut::<2, 2>(2, 0).copy_from(p);
+    a.fixed_view_mut::<2, 2>(2, 2).copy_from(r);
+    let mut b = Matrix4x2::zeros();
+    b.fixed_view_mut::<2, 2>(2, 0).copy_from(s);
+    (a, b)
 }
 
 /// Inverse of a 2×2 matrix by the adjugate (the mass matrix is positive definite).
