@@ -50,6 +50,31 @@ pub fn solve_in_place<T: Real>(a: &mut [T], b: &mut [T], n: usize) -> Option<()>
     Some(())
 }
 
+/// Solve a 3×3 system `a x = b` (row-major) by Cramer's rule, for small well-conditioned
+/// systems such as a reduced mass matrix. `None` when `|det|` is below `1e-14` times the
+/// product of the row norms.
+pub fn solve3<T: Real>(a: &[T; 9], b: &[T; 3]) -> Option<[T; 3]> {
+    let c00 = a[4] * a[8] - a[5] * a[7];
+    let c01 = a[5] * a[6] - a[3] * a[8];
+    let c02 = a[3] * a[7] - a[4] * a[6];
+    let det = a[0] * c00 + a[1] * c01 + a[2] * c02;
+    let row = |i: usize| {
+        (re(a[3 * i]).powi(2) + re(a[3 * i + 1]).powi(2) + re(a[3 * i + 2]).powi(2)).sqrt()
+    };
+    let scale = row(0) * row(1) * row(2);
+    if !(re(det).abs() > 1e-14 * scale) {
+        return None;
+    }
+    let inv = det.recip();
+    let x0 = (b[0] * c00 + b[1] * (a[2] * a[7] - a[1] * a[8]) + b[2] * (a[1] * a[5] - a[2] * a[4]))
+        * inv;
+    let x1 = (b[0] * c01 + b[1] * (a[0] * a[8] - a[2] * a[6]) + b[2] * (a[2] * a[3] - a[0] * a[5]))
+        * inv;
+    let x2 = (b[0] * c02 + b[1] * (a[1] * a[6] - a[0] * a[7]) + b[2] * (a[0] * a[4] - a[1] * a[3]))
+        * inv;
+    Some([x0, x1, x2])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -86,6 +111,20 @@ mod tests {
                 dx[i]
             );
         }
+    }
+
+    #[test]
+    fn cramer_matches_elimination() {
+        let a = [4.0, 1.0, -2.0, 1.0, 3.0, 0.5, -2.0, 0.5, 5.0];
+        let b = [1.0, -2.0, 3.0];
+        let x = solve3(&a, &b).unwrap();
+        let mut m = a.to_vec();
+        let mut y = b.to_vec();
+        solve_in_place(&mut m, &mut y, 3).unwrap();
+        for i in 0..3 {
+            assert!((x[i] - y[i]).abs() < 1e-15);
+        }
+        assert!(solve3(&[1.0, 2.0, 3.0, 2.0, 4.0, 6.0, 0.0, 1.0, 1.0], &b).is_none());
     }
 
     #[test]

@@ -14,7 +14,7 @@
 
 use super::{DEPENDENT_SPEEDS, INDEPENDENT_SPEEDS};
 use crate::kinematics::{Geometry, Motion, Pose, acceleration, motion};
-use crate::linalg::solve_in_place;
+use crate::linalg::solve3;
 use crate::scalar::Real;
 use nalgebra::{Matrix3, Vector3};
 
@@ -40,20 +40,21 @@ pub fn accelerations<T: Real>(
     let lu = Lu5::new(ad)?;
     // N: 8×3.
     let mut n = [[T::zero(); 3]; 8];
+    let mut rhs: [[T; 5]; 3] = std::array::from_fn(|j| a[INDEPENDENT_SPEEDS[j]].map(|v| -v));
+    lu.solve_many(&mut rhs);
     for (j, &c) in INDEPENDENT_SPEEDS.iter().enumerate() {
         n[c][j] = T::one();
-        let mut b: [T; 5] = std::array::from_fn(|r| -a[c][r]);
-        lu.solve(&mut b);
         for (i, &d) in DEPENDENT_SPEEDS.iter().enumerate() {
-            n[d][j] = b[i];
+            n[d][j] = rhs[j][i];
         }
     }
     let u: [T; 8] = std::array::from_fn(|k| n[k][0] * w[0] + n[k][1] * w[1] + n[k][2] * w[2]);
     let m = motion(x, &u);
     // Accelerations at wdot = 0: the dependent accelerations cancel the constraint bias.
     let bias = acceleration(geo, x, &m, &u, &zero);
-    let mut b0 = bias.constraints.map(|c| -c);
-    lu.solve(&mut b0);
+    let mut b0 = [bias.constraints.map(|c| -c)];
+    lu.solve_many(&mut b0);
+    let [b0] = b0;
     let mut udot0 = zero;
     for (i, &d) in DEPENDENT_SPEEDS.iter().enumerate() {
         udot0[d] = b0[i];
@@ -102,9 +103,10 @@ pub fn accelerations<T: Real>(
             }
         }
     }
-    solve_in_place(&mut mr, &mut fr, 3)?;
-    let udot: [T; 8] =
-        std::array::from_fn(|k| udot0[k] + n[k][0] * fr[0] + n[k][1] * fr[1] + n[k][2] * fr[2]);
+    let wdot = solve3(&mr, &fr)?;
+    let udot: [T; 8] = std::array::from_fn(|k| {
+        udot0[k] + n[k][0] * wdot[0] + n[k][1] * wdot[1] + n[k][2] * wdot[2]
+    });
     Some((u, udot))
 }
 
@@ -188,21 +190,32 @@ impl<T: Real> Lu5<T> {
         Some(Lu5 { lu: a, perm })
     }
 
-    fn solve(&self, b: &mut [T; 5]) {
-        let p: [T; 5] = std::array::from_fn(|i| b[self.perm[i]]);
-        *b = p;
+    /// Solve for several right-hand sides at once.
+    fn solve_many<const K: usize>(&self, b: &mut [[T; 5]; K]) {
+        for rhs in b.iter_mut() {
+            *rhs = std::array::from_fn(|i| rhs[self.perm[i]]);
+        }
         for i in 0..5 {
             for j in 0..i {
-                let v = b[j];
-                b[i] -= self.lu[i * 5 + j] * v;
+                let l = self.lu[i * 5 + j];
+                for rhs in b.iter_mut() {
+                    let v = rhs[j];
+                    rhs[i] -= l * v;
+                }
             }
         }
         for i in (0..5).rev() {
             for j in i + 1..5 {
-                let v = b[j];
-                b[i] -= self.lu[i * 5 + j] * v;
+                let u = self.lu[i * 5 + j];
+                for rhs in b.iter_mut() {
+                    let v = rhs[j];
+                    rhs[i] -= u * v;
+                }
             }
-            b[i] /= self.lu[i * 5 + i];
+            let d = self.lu[i * 5 + i].recip();
+            for rhs in b.iter_mut() {
+                rhs[i] *= d;
+            }
         }
     }
 }

@@ -322,6 +322,7 @@ pub mod body {
 }
 
 /// Velocities at pose `x` with speeds `u` (linear in `u`).
+#[inline(always)]
 pub fn motion<T: Real>(x: &Pose<T>, u: &[T; 8]) -> Motion<T> {
     use coordinate::*;
     let lean_frame = e_z::<T>() * u[YAW] + x.lean_axis * u[LEAN];
