@@ -62,7 +62,7 @@ pub fn solve3<T: Real>(a: &[T; 9], b: &[T; 3]) -> Option<[T; 3]> {
         (re(a[3 * i]).powi(2) + re(a[3 * i + 1]).powi(2) + re(a[3 * i + 2]).powi(2)).sqrt()
     };
     let scale = row(0) * row(1) * row(2);
-    if !(re(det).abs() > 1e-14 * scale) {
+    if re(det).is_nan() || re(det).abs() <= 1e-14 * scale {
         return None;
     }
     let inv = det.recip();
@@ -115,7 +115,7 @@ mod tests {
 
     #[test]
     fn cramer_matches_elimination() {
-        let a = [4.0, 1.0, -2.0, 1.0, 3.0, 0.5, -2.0, 0.5, 5.0];
+        let a: [f64; 9] = [4.0, 1.0, -2.0, 1.0, 3.0, 0.5, -2.0, 0.5, 5.0];
         let b = [1.0, -2.0, 3.0];
         let x = solve3(&a, &b).unwrap();
         let mut m = a.to_vec();
