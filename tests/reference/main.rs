@@ -6,3 +6,4 @@ mod eigen;
 mod linear;
 mod linearize;
 mod parameters;
+mod simulate;

@@ -38,6 +38,7 @@ pub mod linear;
 pub mod parameters;
 pub mod roots;
 pub mod scalar;
+pub mod simulate;
 #[cfg(feature = "proptest-support")]
 pub mod strategies;
 

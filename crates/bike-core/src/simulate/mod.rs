@@ -1,0 +1,279 @@
+//! Simulation of the nonlinear bicycle.
+//!
+//! The integrated state is the reduced one: coordinates without pitch and the three
+//! independent speeds, `y = [x, y, yaw, lean, steer, rear_wheel, front_wheel, lean_rate,
+//! steer_rate, rear_wheel_rate]`. At every evaluation the pitch is recovered from the
+//! holonomic constraint (Newton from the last value) and the dependent speeds from the rolling
+//! constraints, so the constraints hold to round-off at every sample; the accelerations come
+//! from the fast path ([`NonlinearModel::fast_accelerations`]). The integrator is
+//! Dormand–Prince 8(5,3) with dense output ([`dop853`]); samples at a fixed rate come from the
+//! interpolant.
+
+pub mod dop853;
+mod tableau;
+
+use crate::dynamics::{NonlinearModel, ReducedState, State, Torques};
+use crate::error::{BikeError, InputError};
+use crate::kinematics::{constraint_matrix, coordinate::*, pitch, pose};
+use dop853::{Outcome, Statistics, Tolerances, integrate};
+use serde::Serialize;
+use std::cell::Cell;
+
+/// Options of a simulation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimOptions {
+    /// Duration, s.
+    pub duration: f64,
+    /// Output sample rate, Hz.
+    pub rate: f64,
+    /// Integrator tolerances.
+    pub tolerances: Tolerances,
+    /// Lean angle beyond which the bicycle has fallen, rad (default 60°).
+    pub fall_angle: f64,
+}
+
+impl Default for SimOptions {
+    fn default() -> Self {
+        SimOptions {
+            duration: 10.0,
+            rate: 100.0,
+            tolerances: Tolerances::default(),
+            fall_angle: 60f64.to_radians(),
+        }
+    }
+}
+
+/// Why a simulation ended.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EndReason {
+    /// The end time was reached.
+    EndTime,
+    /// `|lean|` reached the fall angle.
+    Fell,
+    /// The state left the configurations the model can represent (no contact, or a
+    /// singular speed partition).
+    InvalidState,
+    /// The integrator's step size became too small.
+    StepTooSmall,
+    /// The integrator hit its step limit.
+    TooManySteps,
+}
+
+/// A simulated motion sampled at a fixed rate (plus the end point).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Trajectory {
+    /// Sample times, s.
+    pub time: Vec<f64>,
+    /// Coordinates at each sample (order of [`crate::kinematics::coordinate`]).
+    pub q: Vec<[f64; 8]>,
+    /// Speeds at each sample.
+    pub u: Vec<[f64; 8]>,
+    /// Total energy at each sample, J.
+    pub energy: Vec<f64>,
+    /// Forward speed of the rear contact at each sample, m/s.
+    pub speed: Vec<f64>,
+    /// Why it ended.
+    pub end_reason: EndReason,
+    /// When it ended, s.
+    pub end_time: f64,
+    /// Integrator counters.
+    pub steps: usize,
+    /// Rejected steps.
+    pub rejected_steps: usize,
+    /// Right-hand side evaluations.
+    pub evaluations: usize,
+    /// Largest `|E(t) - E(0)| / |E(0)|` over the samples.
+    pub energy_drift: f64,
+    /// Largest front contact height (m) or contact-point velocity (m/s) over the samples.
+    pub max_constraint_residual: f64,
+}
+
+fn reduced(s: &ReducedState) -> [f64; 10] {
+    [
+        s.x,
+        s.y,
+        s.yaw,
+        s.lean,
+        s.steer,
+        s.rear_wheel,
+        s.front_wheel,
+        s.lean_rate,
+        s.steer_rate,
+        s.rear_wheel_rate,
+    ]
+}
+
+impl NonlinearModel {
+    /// Full state from a reduced state vector, with the pitch found from `guess`.
+    fn full_state(&self, y: &[f64; 10], guess: f64) -> Option<(State, [f64; 8])> {
+        let th = pitch(self.geometry(), y[3], y[4], guess).ok()?;
+        let q = [y[0], y[1], y[2], y[3], th, y[4], y[5], y[6]];
+        // The fast path returns the dependent speeds with the accelerations.
+        self.fast_accelerations(&q, [y[7], y[8], y[9]], Torques::default())
+            .map(|(u, udot)| (State { q, u }, udot))
+    }
+
+    /// Simulate from `initial` with constant input torques.
+    ///
+    /// ```
+    /// use bike_core::{NonlinearModel, Parameters, ReducedState, Torques};
+    /// use bike_core::simulate::SimOptions;
+    /// let bike = NonlinearModel::new(&Parameters::benchmark()).unwrap();
+    /// let start = ReducedState { lean_rate: 0.5, rear_wheel_rate: -4.6 / 0.3, ..Default::default() };
+    /// let opts = SimOptions { duration: 2.0, ..Default::default() };
+    /// let run = bike.simulate(&start, Torques::default(), &opts).unwrap();
+    /// assert!(run.energy_drift < 1e-9);
+    /// ```
+    pub fn simulate(
+        &self,
+        initial: &ReducedState,
+        torques: Torques,
+        opts: &SimOptions,
+    ) -> Result<Trajectory, BikeError> {
+        let bad = |reason: String| InputError::InvalidSpeedGrid { reason };
+        if !(opts.duration.is_finite() && opts.duration > 0.0) {
+            return Err(bad(format!("duration must be positive, got {}", opts.duration)).into());
+        }
+        if !(opts.rate.is_finite() && opts.rate > 0.0) {
+            return Err(bad(format!("sample rate must be positive, got {}", opts.rate)).into());
+        }
+        let t = &opts.tolerances;
+        if !(t.rtol > 0.0 && t.atol > 0.0) {
+            return Err(bad(format!(
+                "rtol and atol must be positive, got {} and {}",
+                t.rtol, t.atol
+            ))
+            .into());
+        }
+        let start = self.state(initial)?;
+        let y0 = reduced(initial);
+        let tau = [torques.lean, torques.steer];
+        let last_pitch = Cell::new(start.q[PITCH]);
+        let geo = *self.geometry();
+        let rhs = |_t: f64, y: &[f64; 10]| -> Option<[f64; 10]> {
+            let th = pitch(&geo, y[3], y[4], last_pitch.get()).ok()?;
+            last_pitch.set(th);
+            let q = [y[0], y[1], y[2], y[3], th, y[4], y[5], y[6]];
+            let (u, udot) = crate::dynamics::kane::accelerations(
+                &geo,
+                &pose(&geo, &q),
+                [y[7], y[8], y[9]],
+                tau,
+            )?;
+            Some([
+                u[X],
+                u[Y],
+                u[YAW],
+                u[LEAN],
+                u[STEER],
+                u[REAR_WHEEL],
+                u[FRONT_WHEEL],
+                udot[LEAN],
+                udot[STEER],
+                udot[REAR_WHEEL],
+            ])
+        };
+        let e0 = self.energy(&start);
+        let mut out = Trajectory {
+            time: Vec::new(),
+            q: Vec::new(),
+            u: Vec::new(),
+            energy: Vec::new(),
+            speed: Vec::new(),
+            end_reason: EndReason::EndTime,
+            end_time: opts.duration,
+            steps: 0,
+            rejected_steps: 0,
+            evaluations: 0,
+            energy_drift: 0.0,
+            max_constraint_residual: 0.0,
+        };
+        let mut sample_pitch = start.q[PITCH];
+        let mut record = |out: &mut Trajectory, time: f64, y: &[f64; 10]| -> bool {
+            match self.full_state(y, sample_pitch) {
+                Some((s, _)) => {
+                    sample_pitch = s.q[PITCH];
+                    let x = pose(self.geometry(), &s.q);
+                    let a = constraint_matrix(&x);
+                    let rolling = a
+                        .iter()
+                        .map(|row| row.iter().zip(&s.u).map(|(c, v)| c * v).sum::<f64>().abs())
+                        .fold(0.0, f64::max);
+                    out.max_constraint_residual = out
+                        .max_constraint_residual
+                        .max(x.front_contact.z.abs())
+                        .max(rolling);
+                    let e = self.energy(&s);
+                    out.energy_drift = out.energy_drift.max((e - e0).abs() / e0.abs().max(1e-300));
+                    out.time.push(time);
+                    out.q.push(s.q);
+                    out.u.push(s.u);
+                    out.energy.push(e);
+                    out.speed.push(-self.geometry().rR * s.u[REAR_WHEEL]);
+                    true
+                }
+                None => false,
+            }
+        };
+        record(&mut out, 0.0, &y0);
+        let dt = 1.0 / opts.rate;
+        let mut next_sample = 1usize;
+        let mut end: Option<(EndReason, f64)> = None;
+        let (outcome, stats): (Outcome, Statistics) =
+            integrate(rhs, 0.0, y0, opts.duration, t, |step| {
+                let t1 = step.t0 + step.h;
+                // Fall: |lean| reaching the fall angle inside the step, located by bisection
+                // on the interpolant.
+                let fallen = |y: &[f64; 10]| y[3].abs() >= opts.fall_angle;
+                let fall_time = if fallen(&step.y1) {
+                    let (mut a, mut b) = (step.t0, t1);
+                    for _ in 0..60 {
+                        let m = 0.5 * (a + b);
+                        if fallen(&step.at(m)) {
+                            b = m;
+                        } else {
+                            a = m;
+                        }
+                    }
+                    Some(b)
+                } else {
+                    None
+                };
+                let horizon = fall_time.unwrap_or(t1);
+                while (next_sample as f64) * dt <= horizon + 1e-12 * horizon.max(1.0) {
+                    let ts = (next_sample as f64 * dt).min(opts.duration);
+                    if !record(&mut out, ts, &step.at(ts.min(t1))) {
+                        end = Some((EndReason::InvalidState, ts));
+                        return false;
+                    }
+                    next_sample += 1;
+                }
+                if let Some(tf) = fall_time {
+                    if out.time.last().is_none_or(|&l| l < tf) {
+                        record(&mut out, tf, &step.at(tf));
+                    }
+                    end = Some((EndReason::Fell, tf));
+                    return false;
+                }
+                true
+            });
+        out.steps = stats.accepted;
+        out.rejected_steps = stats.rejected;
+        out.evaluations = stats.evaluations;
+        let (reason, time) = match (end, outcome) {
+            (Some(e), _) => e,
+            (None, Outcome::Finished) => (EndReason::EndTime, opts.duration),
+            (None, Outcome::RhsFailed { time }) => (EndReason::InvalidState, time),
+            (None, Outcome::StepTooSmall { time }) => (EndReason::StepTooSmall, time),
+            (None, Outcome::TooManySteps { time }) => (EndReason::TooManySteps, time),
+            (None, Outcome::Stopped) => (
+                EndReason::InvalidState,
+                out.time.last().copied().unwrap_or(0.0),
+            ),
+        };
+        out.end_reason = reason;
+        out.end_time = time;
+        Ok(out)
+    }
+}

@@ -1,0 +1,168 @@
+//! Nonlinear simulation: energy conservation on the IFToMM uncontrolled-bicycle manoeuvres,
+//! constraints at round-off, and agreement with the linear model for small disturbances.
+
+use bike_core::kinematics::coordinate::*;
+use bike_core::simulate::dop853::{Tolerances, integrate};
+use bike_core::simulate::{EndReason, SimOptions};
+use bike_core::{LinearModel, NonlinearModel, Parameters, ReducedState, Torques};
+
+fn benchmark() -> (Parameters, NonlinearModel) {
+    let p = Parameters::benchmark();
+    let bike = NonlinearModel::new(&p).unwrap();
+    (p, bike)
+}
+
+fn start(p: &Parameters, speed: f64, lean_rate: f64) -> ReducedState {
+    ReducedState {
+        lean_rate,
+        rear_wheel_rate: -speed / p.rR,
+        ..Default::default()
+    }
+}
+
+/// Hands-free, torque-free runs conserve T + V. The three manoeuvres of the IFToMM
+/// benchmark of uncontrolled bicycle simulations, 20 s at rtol = 1e-10: relative drift below
+/// 1e-11, constraints (pitch and rolling) at round-off at every 100 Hz sample.
+#[test]
+fn iftomm_manoeuvres_conserve_energy() {
+    let (p, bike) = benchmark();
+    let opts = SimOptions {
+        duration: 20.0,
+        rate: 100.0,
+        tolerances: Tolerances {
+            rtol: 1e-10,
+            atol: 1e-12,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    for (speed, lean_rate) in [(4.0, 0.05), (4.6, 0.5), (8.0, 0.05)] {
+        let run = bike
+            .simulate(&start(&p, speed, lean_rate), Torques::default(), &opts)
+            .unwrap();
+        assert_eq!(
+            run.end_reason,
+            EndReason::EndTime,
+            "{speed} m/s: {:?}",
+            run.end_reason
+        );
+        assert_eq!(run.time.len(), 2001);
+        assert!(
+            run.energy_drift < 1e-11,
+            "{speed} m/s: drift {:e}",
+            run.energy_drift
+        );
+        assert!(
+            run.max_constraint_residual < 1e-12,
+            "{speed} m/s: {:e}",
+            run.max_constraint_residual
+        );
+    }
+}
+
+/// Linear response from the same initial perturbation, by the same integrator on x' = A x.
+fn linear_lean(model: &LinearModel, speed: f64, lean_rate: f64, times: &[f64]) -> Vec<f64> {
+    let (a, _) = model.state_space(speed);
+    let tol = Tolerances {
+        rtol: 1e-12,
+        atol: 1e-14,
+        ..Default::default()
+    };
+    let mut out = vec![0.0; times.len()];
+    let mut next = 0;
+    integrate(
+        |_, x: &[f64; 4]| {
+            let v = a * bike_core::nalgebra::Vector4::from_column_slice(x);
+            Some([v[0], v[1], v[2], v[3]])
+        },
+        0.0,
+        [0.0, 0.0, lean_rate, 0.0],
+        *times.last().unwrap(),
+        &tol,
+        |s| {
+            while next < times.len() && times[next] <= s.t0 + s.h + 1e-12 {
+                out[next] = s.at(times[next])[0];
+                next += 1;
+            }
+            true
+        },
+    );
+    out
+}
+
+/// The nonlinear run follows the linear model with an error that shrinks at least
+/// quadratically with the disturbance. By mirror symmetry the lean response is odd in the
+/// disturbance, so the second-order terms vanish and the error is cubic: halving the initial
+/// lean rate divides the largest lean difference by eight (checked to ±10 %).
+#[test]
+fn small_disturbances_follow_the_linear_model() {
+    let (p, bike) = benchmark();
+    let model = LinearModel::new(&p).unwrap();
+    let speed = 5.0;
+    let opts = SimOptions {
+        duration: 3.0,
+        rate: 50.0,
+        tolerances: Tolerances {
+            rtol: 1e-12,
+            atol: 1e-14,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let error = |eps: f64| {
+        let run = bike
+            .simulate(&start(&p, speed, eps), Torques::default(), &opts)
+            .unwrap();
+        let lin = linear_lean(&model, speed, eps, &run.time);
+        run.q
+            .iter()
+            .zip(&lin)
+            .map(|(q, l)| (q[LEAN] - l).abs())
+            .fold(0.0, f64::max)
+    };
+    let (e1, e2) = (error(0.02), error(0.01));
+    let ratio = e1 / e2;
+    assert!((ratio - 8.0).abs() < 0.8, "ratio {ratio} ({e1:e}, {e2:e})");
+}
+
+/// Above the capsize speed the benchmark leans over slowly and falls; the fall is located
+/// on the interpolant where |lean| reaches 60°.
+#[test]
+fn above_the_capsize_speed_the_bicycle_falls() {
+    let (p, bike) = benchmark();
+    let opts = SimOptions {
+        duration: 60.0,
+        ..Default::default()
+    };
+    let initial = ReducedState {
+        lean: 0.2,
+        ..start(&p, 10.0, 0.0)
+    };
+    let run = bike.simulate(&initial, Torques::default(), &opts).unwrap();
+    assert_eq!(run.end_reason, EndReason::Fell);
+    let lean = run.q.last().unwrap()[LEAN].abs();
+    assert!((lean - 60f64.to_radians()).abs() < 1e-9, "{lean}");
+    assert_eq!(*run.time.last().unwrap(), run.end_time);
+    assert!(
+        run.end_time > 5.0 && run.end_time < 60.0,
+        "{}",
+        run.end_time
+    );
+}
+
+/// At 2 m/s the weave grows and the front wheel swings past a right angle, where the
+/// default speed partition becomes singular (pivoting): the run stops there with a reason.
+#[test]
+fn a_slow_bicycle_stops_where_the_partition_fails() {
+    let (p, bike) = benchmark();
+    let run = bike
+        .simulate(
+            &start(&p, 2.0, 0.5),
+            Torques::default(),
+            &SimOptions::default(),
+        )
+        .unwrap();
+    assert_eq!(run.end_reason, EndReason::InvalidState);
+    let steer = run.q.last().unwrap()[STEER];
+    assert!(steer.abs() > 1.0, "{steer}");
+}
