@@ -3,8 +3,8 @@
 
 use bike_core::kinematics::coordinate::*;
 use bike_core::simulate::dop853::{Tolerances, integrate};
-use bike_core::simulate::{EndReason, SimOptions};
-use bike_core::{LinearModel, NonlinearModel, Parameters, ReducedState, Torques};
+use bike_core::simulate::{EndReason, Inputs, SimOptions};
+use bike_core::{LinearModel, NonlinearModel, Parameters, ReducedState};
 
 fn benchmark() -> (Parameters, NonlinearModel) {
     let p = Parameters::benchmark();
@@ -38,7 +38,7 @@ fn iftomm_manoeuvres_conserve_energy() {
     };
     for (speed, lean_rate) in [(4.0, 0.05), (4.6, 0.5), (8.0, 0.05)] {
         let run = bike
-            .simulate(&start(&p, speed, lean_rate), Torques::default(), &opts)
+            .simulate(&start(&p, speed, lean_rate), &Inputs::default(), &opts)
             .unwrap();
         assert_eq!(
             run.end_reason,
@@ -111,7 +111,7 @@ fn small_disturbances_follow_the_linear_model() {
     };
     let error = |eps: f64| {
         let run = bike
-            .simulate(&start(&p, speed, eps), Torques::default(), &opts)
+            .simulate(&start(&p, speed, eps), &Inputs::default(), &opts)
             .unwrap();
         let lin = linear_lean(&model, speed, eps, &run.time);
         run.q
@@ -138,7 +138,7 @@ fn above_the_capsize_speed_the_bicycle_falls() {
         lean: 0.2,
         ..start(&p, 10.0, 0.0)
     };
-    let run = bike.simulate(&initial, Torques::default(), &opts).unwrap();
+    let run = bike.simulate(&initial, &Inputs::default(), &opts).unwrap();
     assert_eq!(run.end_reason, EndReason::Fell);
     let lean = run.q.last().unwrap()[LEAN].abs();
     assert!((lean - 60f64.to_radians()).abs() < 1e-9, "{lean}");
@@ -158,11 +158,54 @@ fn a_slow_bicycle_stops_where_the_partition_fails() {
     let run = bike
         .simulate(
             &start(&p, 2.0, 0.5),
-            Torques::default(),
+            &Inputs::default(),
             &SimOptions::default(),
         )
         .unwrap();
     assert_eq!(run.end_reason, EndReason::InvalidState);
     let steer = run.q.last().unwrap()[STEER];
     assert!(steer.abs() > 1.0, "{steer}");
+}
+
+/// The LQR gain designed on the linear model at 2 m/s (below the weave speed, where the
+/// benchmark is unstable) balances the nonlinear bicycle from a 5° lean; the Riccati
+/// residual is below 1e-9 relative to the solution.
+#[test]
+fn lqr_balances_the_benchmark_at_2_m_per_s() {
+    use bike_core::control::{care, care_residual};
+    use bike_core::nalgebra::{Matrix2, Matrix4};
+    let (p, bike) = benchmark();
+    let model = LinearModel::new(&p).unwrap();
+    let (q, r) = (Matrix4::identity(), Matrix2::identity());
+    let (a, b) = model.state_space(2.0);
+    let sol = care(&a, &b, &q, &r).unwrap();
+    let residual = care_residual(&a, &b, &q, &r, &sol).abs().max();
+    assert!(residual < 1e-9 * sol.abs().max(), "residual {residual:e}");
+    let k = model.lqr(2.0, &q, &r).unwrap();
+    // The closed loop of the linear model is stable.
+    let acl = a - b * k;
+    let ev = bike_core::eigen::schur_eigenvalues(&acl, 2.0).unwrap();
+    assert!(ev.iter().all(|l| l.re < 0.0), "{ev:?}");
+    let inputs = Inputs {
+        feedback: Some((k, 0.0)),
+        ..Default::default()
+    };
+    let initial = ReducedState {
+        lean: 5f64.to_radians(),
+        ..start(&p, 2.0, 0.0)
+    };
+    let opts = SimOptions {
+        duration: 10.0,
+        ..Default::default()
+    };
+    let run = bike.simulate(&initial, &inputs, &opts).unwrap();
+    assert_eq!(run.end_reason, EndReason::EndTime);
+    let last = run.q.last().unwrap();
+    assert!(
+        last[LEAN].abs() < 1e-3 && last[STEER].abs() < 1e-3,
+        "{last:?}"
+    );
+    // Without the controller it does not stay up.
+    let free = bike.simulate(&initial, &Inputs::default(), &opts).unwrap();
+    assert_ne!(free.end_reason, EndReason::EndTime);
 }

@@ -157,6 +157,18 @@ pub enum InputError {
         /// The offending speed, m/s.
         speed: f64,
     },
+    /// A torque signal that cannot be parsed or used.
+    #[error("invalid torque signal: {reason}")]
+    InvalidSignal {
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// A simulation option out of range.
+    #[error("invalid simulation option: {reason}")]
+    InvalidOption {
+        /// What is wrong with it.
+        reason: String,
+    },
     /// A speed grid that cannot be swept.
     #[error("invalid speed grid: {reason}")]
     InvalidSpeedGrid {

@@ -28,6 +28,7 @@
 //! ```
 #![deny(missing_docs)]
 
+pub mod control;
 pub mod coordinates;
 pub mod dynamics;
 pub mod eigen;

@@ -10,7 +10,10 @@
 //! interpolant.
 
 pub mod dop853;
+mod inputs;
 mod tableau;
+
+pub use inputs::*;
 
 use crate::dynamics::{NonlinearModel, ReducedState, State, Torques};
 use crate::error::{BikeError, InputError};
@@ -87,6 +90,8 @@ pub struct Trajectory {
     pub energy_drift: f64,
     /// Largest front contact height (m) or contact-point velocity (m/s) over the samples.
     pub max_constraint_residual: f64,
+    /// Input torques `[T_phi, T_delta]` at each sample, N m.
+    pub inputs: Vec<[f64; 2]>,
 }
 
 fn reduced(s: &ReducedState) -> [f64; 10] {
@@ -114,24 +119,24 @@ impl NonlinearModel {
             .map(|(u, udot)| (State { q, u }, udot))
     }
 
-    /// Simulate from `initial` with constant input torques.
+    /// Simulate from `initial` with the given input torques.
     ///
     /// ```
-    /// use bike_core::{NonlinearModel, Parameters, ReducedState, Torques};
-    /// use bike_core::simulate::SimOptions;
+    /// use bike_core::{NonlinearModel, Parameters, ReducedState};
+    /// use bike_core::simulate::{Inputs, SimOptions};
     /// let bike = NonlinearModel::new(&Parameters::benchmark()).unwrap();
     /// let start = ReducedState { lean_rate: 0.5, rear_wheel_rate: -4.6 / 0.3, ..Default::default() };
     /// let opts = SimOptions { duration: 2.0, ..Default::default() };
-    /// let run = bike.simulate(&start, Torques::default(), &opts).unwrap();
+    /// let run = bike.simulate(&start, &Inputs::default(), &opts).unwrap();
     /// assert!(run.energy_drift < 1e-9);
     /// ```
     pub fn simulate(
         &self,
         initial: &ReducedState,
-        torques: Torques,
+        inputs: &Inputs,
         opts: &SimOptions,
     ) -> Result<Trajectory, BikeError> {
-        let bad = |reason: String| InputError::InvalidSpeedGrid { reason };
+        let bad = |reason: String| InputError::InvalidOption { reason };
         if !(opts.duration.is_finite() && opts.duration > 0.0) {
             return Err(bad(format!("duration must be positive, got {}", opts.duration)).into());
         }
@@ -148,13 +153,17 @@ impl NonlinearModel {
         }
         let start = self.state(initial)?;
         let y0 = reduced(initial);
-        let tau = [torques.lean, torques.steer];
         let last_pitch = Cell::new(start.q[PITCH]);
         let geo = *self.geometry();
-        let rhs = |_t: f64, y: &[f64; 10]| -> Option<[f64; 10]> {
+        let rhs = |t: f64, y: &[f64; 10]| -> Option<[f64; 10]> {
             let th = pitch(&geo, y[3], y[4], last_pitch.get()).ok()?;
             last_pitch.set(th);
             let q = [y[0], y[1], y[2], y[3], th, y[4], y[5], y[6]];
+            // Feedback needs the lean and steer rates only, which are states.
+            let mut u_known = [0.0; 8];
+            u_known[LEAN] = y[7];
+            u_known[STEER] = y[8];
+            let tau = inputs.torques(t, &q, &u_known);
             let (u, udot) = crate::dynamics::kane::accelerations(
                 &geo,
                 &pose(&geo, &q),
@@ -188,6 +197,7 @@ impl NonlinearModel {
             evaluations: 0,
             energy_drift: 0.0,
             max_constraint_residual: 0.0,
+            inputs: Vec::new(),
         };
         let mut sample_pitch = start.q[PITCH];
         let mut record = |out: &mut Trajectory, time: f64, y: &[f64; 10]| -> bool {
@@ -211,6 +221,7 @@ impl NonlinearModel {
                     out.u.push(s.u);
                     out.energy.push(e);
                     out.speed.push(-self.geometry().rR * s.u[REAR_WHEEL]);
+                    out.inputs.push(inputs.torques(time, &s.q, &s.u));
                     true
                 }
                 None => false,

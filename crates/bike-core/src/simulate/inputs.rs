@@ -1,0 +1,261 @@
+//! Input torques for simulations: signals of time and linear state feedback.
+
+use crate::error::InputError;
+use nalgebra::{Matrix2x4, Vector4};
+
+/// A torque signal of time, N m.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Signal {
+    /// Constant value.
+    Constant(f64),
+    /// `value` from `start` on (zero before).
+    Step {
+        /// Switch-on time, s.
+        start: f64,
+        /// Value, N m.
+        value: f64,
+    },
+    /// Linear from zero at `start` to `value` at `end`, then held.
+    Ramp {
+        /// Start, s.
+        start: f64,
+        /// End, s.
+        end: f64,
+        /// Final value, N m.
+        value: f64,
+    },
+    /// `value` during `[start, start + duration)`, zero otherwise.
+    Pulse {
+        /// Start, s.
+        start: f64,
+        /// Length, s.
+        duration: f64,
+        /// Value, N m.
+        value: f64,
+    },
+    /// `amplitude sin(2 pi frequency t + phase)`.
+    Sine {
+        /// Amplitude, N m.
+        amplitude: f64,
+        /// Frequency, Hz.
+        frequency: f64,
+        /// Phase, rad.
+        phase: f64,
+    },
+    /// Linear interpolation in a table of `(time, value)` pairs with increasing times; held
+    /// constant outside it.
+    Table(Vec<(f64, f64)>),
+}
+
+impl Default for Signal {
+    fn default() -> Self {
+        Signal::Constant(0.0)
+    }
+}
+
+impl Signal {
+    /// Value at time `t` (s), N m.
+    pub fn at(&self, t: f64) -> f64 {
+        match self {
+            Signal::Constant(v) => *v,
+            Signal::Step { start, value } => {
+                if t >= *start {
+                    *value
+                } else {
+                    0.0
+                }
+            }
+            Signal::Ramp { start, end, value } => {
+                if t <= *start {
+                    0.0
+                } else if t >= *end {
+                    *value
+                } else {
+                    value * (t - start) / (end - start)
+                }
+            }
+            Signal::Pulse {
+                start,
+                duration,
+                value,
+            } => {
+                if t >= *start && t < start + duration {
+                    *value
+                } else {
+                    0.0
+                }
+            }
+            Signal::Sine {
+                amplitude,
+                frequency,
+                phase,
+            } => amplitude * (2.0 * std::f64::consts::PI * frequency * t + phase).sin(),
+            Signal::Table(rows) => {
+                let i = rows.partition_point(|(ti, _)| *ti <= t);
+                match i {
+                    0 => rows.first().map(|r| r.1).unwrap_or(0.0),
+                    i if i == rows.len() => rows.last().map(|r| r.1).unwrap_or(0.0),
+                    i => {
+                        let (t0, v0) = rows[i - 1];
+                        let (t1, v1) = rows[i];
+                        v0 + (v1 - v0) * (t - t0) / (t1 - t0)
+                    }
+                }
+            }
+        }
+    }
+
+    /// A table from CSV text: two columns `time,value` (s, N m), an optional header line.
+    pub fn from_csv(text: &str) -> Result<Self, InputError> {
+        let bad = |reason: String| InputError::InvalidSignal { reason };
+        let mut rows: Vec<(f64, f64)> = Vec::new();
+        for (i, line) in text.lines().enumerate() {
+            let line = line.trim();
+            if line.is_empty() || line.starts_with('#') {
+                continue;
+            }
+            let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+            let parsed = (cells.len() == 2)
+                .then(|| (cells[0].parse::<f64>(), cells[1].parse::<f64>()))
+                .and_then(|(a, b)| Some((a.ok()?, b.ok()?)));
+            match parsed {
+                Some((t, v)) if t.is_finite() && v.is_finite() => {
+                    if rows.last().is_some_and(|r| r.0 >= t) {
+                        return Err(bad(format!("line {}: times must increase", i + 1)));
+                    }
+                    rows.push((t, v));
+                }
+                None if rows.is_empty() && i == 0 => continue, // header
+                _ => {
+                    return Err(bad(format!(
+                        "line {}: expected `time,value`, got `{line}`",
+                        i + 1
+                    )));
+                }
+            }
+        }
+        if rows.is_empty() {
+            return Err(bad("the table has no rows".into()));
+        }
+        Ok(Signal::Table(rows))
+    }
+}
+
+impl std::str::FromStr for Signal {
+    type Err = InputError;
+
+    /// `VALUE`, `step:START:VALUE`, `ramp:START:END:VALUE`, `pulse:START:DURATION:VALUE`,
+    /// `sine:AMPLITUDE:FREQUENCY[:PHASE]` (s, N m, Hz, rad). Tables come from
+    /// [`Signal::from_csv`].
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let bad = || InputError::InvalidSignal {
+            reason: format!(
+                "expected VALUE, step:START:VALUE, ramp:START:END:VALUE, pulse:START:DURATION:VALUE or sine:AMPLITUDE:FREQUENCY[:PHASE], got `{s}`"
+            ),
+        };
+        let parts: Vec<&str> = s.split(':').map(str::trim).collect();
+        let nums: Result<Vec<f64>, _> = parts[1..].iter().map(|x| x.parse::<f64>()).collect();
+        let nums = nums.map_err(|_| bad())?;
+        if nums.iter().any(|x| !x.is_finite()) {
+            return Err(bad());
+        }
+        let signal = match (parts[0], nums.as_slice()) {
+            (v, []) => Signal::Constant(
+                v.parse::<f64>()
+                    .ok()
+                    .filter(|x| x.is_finite())
+                    .ok_or_else(bad)?,
+            ),
+            ("step", [start, value]) => Signal::Step {
+                start: *start,
+                value: *value,
+            },
+            ("ramp", [start, end, value]) if end > start => Signal::Ramp {
+                start: *start,
+                end: *end,
+                value: *value,
+            },
+            ("pulse", [start, duration, value]) if *duration > 0.0 => Signal::Pulse {
+                start: *start,
+                duration: *duration,
+                value: *value,
+            },
+            ("sine", [amplitude, frequency]) => Signal::Sine {
+                amplitude: *amplitude,
+                frequency: *frequency,
+                phase: 0.0,
+            },
+            ("sine", [amplitude, frequency, phase]) => Signal::Sine {
+                amplitude: *amplitude,
+                frequency: *frequency,
+                phase: *phase,
+            },
+            _ => return Err(bad()),
+        };
+        Ok(signal)
+    }
+}
+
+/// The inputs of a simulation: torque signals plus optional linear state feedback
+/// `[T_phi, T_delta] = -K [lean, steer - steer0, lean_rate, steer_rate]`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Inputs {
+    /// Lean torque signal `T_phi(t)`, N m.
+    pub lean: Signal,
+    /// Steer torque signal `T_delta(t)`, N m.
+    pub steer: Signal,
+    /// Feedback gains `K` (2×4), with the steer reference `steer0` (0 or pi).
+    pub feedback: Option<(Matrix2x4<f64>, f64)>,
+}
+
+impl Inputs {
+    /// Torques `[T_phi, T_delta]` at time `t` for coordinates `q` and speeds `u`.
+    pub fn torques(&self, t: f64, q: &[f64; 8], u: &[f64; 8]) -> [f64; 2] {
+        use crate::kinematics::coordinate::*;
+        let mut tau = [self.lean.at(t), self.steer.at(t)];
+        if let Some((k, steer0)) = &self.feedback {
+            let x = Vector4::new(q[LEAN], q[STEER] - steer0, u[LEAN], u[STEER]);
+            let f = k * x;
+            tau[0] -= f[0];
+            tau[1] -= f[1];
+        }
+        tau
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn signals_parse_and_evaluate() {
+        assert_eq!("1.5".parse::<Signal>().unwrap().at(3.0), 1.5);
+        let s: Signal = "step:1:2".parse().unwrap();
+        assert_eq!((s.at(0.5), s.at(1.0)), (0.0, 2.0));
+        let r: Signal = "ramp:1:3:4".parse().unwrap();
+        assert_eq!((r.at(0.0), r.at(2.0), r.at(5.0)), (0.0, 2.0, 4.0));
+        let p: Signal = "pulse:1:0.5:3".parse().unwrap();
+        assert_eq!((p.at(0.9), p.at(1.2), p.at(1.5)), (0.0, 3.0, 0.0));
+        let w: Signal = "sine:2:0.25".parse().unwrap();
+        assert!((w.at(1.0) - 2.0).abs() < 1e-15);
+        for bad in [
+            "",
+            "fast",
+            "step:1",
+            "ramp:3:1:1",
+            "pulse:0:-1:1",
+            "sine:1:nan",
+            "cosine:1:1",
+        ] {
+            assert!(bad.parse::<Signal>().is_err(), "{bad}");
+        }
+        let t = Signal::from_csv("time,value\n0,0\n1,2\n3,2\n").unwrap();
+        assert_eq!(
+            (t.at(-1.0), t.at(0.5), t.at(2.0), t.at(9.0)),
+            (0.0, 1.0, 2.0, 2.0)
+        );
+        assert!(Signal::from_csv("0,1\n0,2\n").is_err());
+        assert!(Signal::from_csv("t,v\n").is_err());
+        assert!(Signal::from_csv("0,1\nx,2\n").is_err());
+    }
+}
