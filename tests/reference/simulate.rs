@@ -2,7 +2,7 @@
 //! constraints at round-off, and agreement with the linear model for small disturbances.
 
 use bike_core::kinematics::coordinate::*;
-use bike_core::simulate::dop853::{Tolerances, integrate};
+use bike_core::simulate::dop853::Tolerances;
 use bike_core::simulate::{EndReason, Inputs, SimOptions};
 use bike_core::{LinearModel, NonlinearModel, Parameters, ReducedState};
 
@@ -60,36 +60,6 @@ fn iftomm_manoeuvres_conserve_energy() {
     }
 }
 
-/// Linear response from the same initial perturbation, by the same integrator on x' = A x.
-fn linear_lean(model: &LinearModel, speed: f64, lean_rate: f64, times: &[f64]) -> Vec<f64> {
-    let (a, _) = model.state_space(speed);
-    let tol = Tolerances {
-        rtol: 1e-12,
-        atol: 1e-14,
-        ..Default::default()
-    };
-    let mut out = vec![0.0; times.len()];
-    let mut next = 0;
-    integrate(
-        |_, x: &[f64; 4]| {
-            let v = a * bike_core::nalgebra::Vector4::from_column_slice(x);
-            Some([v[0], v[1], v[2], v[3]])
-        },
-        0.0,
-        [0.0, 0.0, lean_rate, 0.0],
-        *times.last().unwrap(),
-        &tol,
-        |s| {
-            while next < times.len() && times[next] <= s.t0 + s.h + 1e-12 {
-                out[next] = s.at(times[next])[0];
-                next += 1;
-            }
-            true
-        },
-    );
-    out
-}
-
 /// The nonlinear run follows the linear model with an error that shrinks at least
 /// quadratically with the disturbance. By mirror symmetry the lean response is odd in the
 /// disturbance, so the second-order terms vanish and the error is cubic: halving the initial
@@ -113,11 +83,14 @@ fn small_disturbances_follow_the_linear_model() {
         let run = bike
             .simulate(&start(&p, speed, eps), &Inputs::default(), &opts)
             .unwrap();
-        let lin = linear_lean(&model, speed, eps, &run.time);
+        let lin = model
+            .simulate(speed, [0.0, 0.0, eps, 0.0], &Inputs::default(), &opts)
+            .unwrap();
+        assert_eq!(lin.time, run.time);
         run.q
             .iter()
-            .zip(&lin)
-            .map(|(q, l)| (q[LEAN] - l).abs())
+            .zip(&lin.state)
+            .map(|(q, l)| (q[LEAN] - l[0]).abs())
             .fold(0.0, f64::max)
     };
     let (e1, e2) = (error(0.02), error(0.01));

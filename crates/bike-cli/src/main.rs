@@ -30,6 +30,8 @@ enum Command {
     Accel(commands::accel::AccelArgs),
     /// Exact linearization of the nonlinear model about upright straight running.
     Linearize(commands::linearize::LinearizeArgs),
+    /// Simulate the nonlinear bicycle (optionally with its linear companion).
+    Sim(commands::sim::SimArgs),
 }
 
 /// A failure, with the exit code it maps to.
@@ -109,6 +111,7 @@ fn main() -> ExitCode {
         Command::Eig(a) => commands::eig::run(a),
         Command::Accel(a) => commands::accel::run(a),
         Command::Linearize(a) => commands::linearize::run(a),
+        Command::Sim(a) => commands::sim::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

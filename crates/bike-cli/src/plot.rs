@@ -229,3 +229,160 @@ fn in_range(points: &[(f64, f64)], y0: f64, y1: f64) -> Vec<Vec<(f64, f64)>> {
     runs.retain(|r| r.len() > 1);
     runs
 }
+
+/// Draw lean, steer and forward speed against time (with the linear run dashed), to `path`
+/// (.svg or .png), written to a temporary name and renamed when complete.
+pub fn simulation(
+    path: &Path,
+    p: &Parameters,
+    run: &bike_core::simulate::Trajectory,
+    linear: Option<&bike_core::simulate::LinearTrajectory>,
+) -> Result<(), Failure> {
+    register_font();
+    let tmp = temporary_sibling(path);
+    let result = match kind(path) {
+        Some(Kind::Svg) => draw_simulation(
+            SVGBackend::new(&tmp, SIZE).into_drawing_area(),
+            p,
+            run,
+            linear,
+        ),
+        Some(Kind::Png) => draw_simulation(
+            BitMapBackend::new(&tmp, SIZE).into_drawing_area(),
+            p,
+            run,
+            linear,
+        ),
+        None => return check_plot_path(path),
+    };
+    let result = result.and_then(|_| std::fs::rename(&tmp, path).map_err(|e| e.to_string()));
+    result.map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        Failure::input(format!("cannot write plot {}: {e}", path.display()))
+    })
+}
+
+fn draw_simulation<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    p: &Parameters,
+    run: &bike_core::simulate::Trajectory,
+    linear: Option<&bike_core::simulate::LinearTrajectory>,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    use bike_core::kinematics::coordinate::{LEAN, STEER};
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    root.fill(&WHITE).map_err(err)?;
+    let root = root
+        .titled(
+            &format!(
+                "Simulation of the {} bicycle ({:?} at {:.3} s)",
+                p.name.as_deref().unwrap_or("given"),
+                run.end_reason,
+                run.end_time
+            ),
+            ("sans-serif", 22),
+        )
+        .map_err(err)?;
+    let panels = root.split_evenly((3, 1));
+    let t1 = run.time.last().copied().unwrap_or(1.0).max(1e-9);
+    let series: [(&str, Vec<(f64, f64)>, Option<Vec<(f64, f64)>>); 3] = [
+        (
+            "lean [rad]",
+            run.time
+                .iter()
+                .zip(&run.q)
+                .map(|(t, q)| (*t, q[LEAN]))
+                .collect(),
+            linear.map(|l| {
+                l.time
+                    .iter()
+                    .zip(&l.state)
+                    .map(|(t, x)| (*t, x[0]))
+                    .collect()
+            }),
+        ),
+        (
+            "steer [rad]",
+            run.time
+                .iter()
+                .zip(&run.q)
+                .map(|(t, q)| (*t, q[STEER]))
+                .collect(),
+            linear.map(|l| {
+                l.time
+                    .iter()
+                    .zip(&l.state)
+                    .map(|(t, x)| (*t, x[1]))
+                    .collect()
+            }),
+        ),
+        (
+            "speed [m/s]",
+            run.time
+                .iter()
+                .zip(&run.speed)
+                .map(|(t, v)| (*t, *v))
+                .collect(),
+            None,
+        ),
+    ];
+    for (area, (label, data, lin)) in panels.iter().zip(series) {
+        let all = data.iter().chain(lin.iter().flatten()).map(|(_, y)| *y);
+        let (lo, hi) = all.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
+            (a.min(y), b.max(y))
+        });
+        let pad = ((hi - lo) * 0.05).max(1e-6);
+        let mut chart = ChartBuilder::on(area)
+            .margin(10)
+            .x_label_area_size(36)
+            .y_label_area_size(70)
+            .build_cartesian_2d(0.0..t1, (lo - pad)..(hi + pad))
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("time [s]")
+            .y_desc(label)
+            .label_style(("sans-serif", 14))
+            .axis_desc_style(("sans-serif", 15))
+            .draw()
+            .map_err(err)?;
+        chart
+            .draw_series(LineSeries::new(
+                data,
+                RGBColor(31, 119, 180).stroke_width(2),
+            ))
+            .map_err(err)?
+            .label("nonlinear")
+            .legend(|(x, y)| {
+                PathElement::new(
+                    [(x, y), (x + 20, y)],
+                    RGBColor(31, 119, 180).stroke_width(2),
+                )
+            });
+        if let Some(l) = lin {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    l,
+                    8,
+                    5,
+                    RGBColor(214, 39, 40).stroke_width(2),
+                ))
+                .map_err(err)?
+                .label("linear")
+                .legend(|(x, y)| {
+                    PathElement::new([(x, y), (x + 20, y)], RGBColor(214, 39, 40).stroke_width(2))
+                });
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .label_font(("sans-serif", 14))
+                .draw()
+                .map_err(err)?;
+        }
+    }
+    root.present().map_err(err)?;
+    Ok(())
+}

@@ -315,3 +315,85 @@ fn linearize_reproduces_the_canonical_matrices() {
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert!((v["capsize_speed"].as_f64().unwrap() - 7.9008).abs() < 5e-5);
 }
+
+#[test]
+fn sim_json_summary_has_the_documented_keys() {
+    let dir = scratch("sim");
+    let csv = dir.join("run.csv");
+    let svg = dir.join("run.svg");
+    let o = bike(&[
+        "sim",
+        "--speed",
+        "4.6",
+        "--lean-rate",
+        "0.5",
+        "--duration",
+        "2",
+        "--linear",
+        "--format",
+        "json",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for key in [
+        "end_reason",
+        "end_time",
+        "steps",
+        "energy_drift",
+        "max_constraint_residual",
+        "final",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    for key in [
+        "lean",
+        "steer",
+        "pitch",
+        "yaw",
+        "x",
+        "y",
+        "lean_rate",
+        "steer_rate",
+        "rear_wheel_rate",
+    ] {
+        assert!(v["final"][key].is_f64(), "final.{key}");
+    }
+    assert_eq!(v["end_reason"], "end_time");
+    assert!(v["energy_drift"].as_f64().unwrap() < 1e-10);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(text.lines().count(), 202);
+    assert!(
+        text.lines()
+            .next()
+            .unwrap()
+            .ends_with("linear_lean,linear_steer")
+    );
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn sim_rejects_bad_options() {
+    assert_input_error(
+        &bike(&["sim", "--steer-torque", "wobble:1"]),
+        "invalid torque signal",
+    );
+    assert_input_error(&bike(&["sim", "--controller", "pid"]), "gains:");
+    assert_input_error(
+        &bike(&["sim", "--duration", "-1"]),
+        "duration must be positive",
+    );
+    assert_input_error(
+        &bike(&["sim", "--rtol", "0"]),
+        "rtol and atol must be positive",
+    );
+    assert_input_error(
+        &bike(&["sim", "--steer-torque", "csv:/nonexistent.csv"]),
+        "cannot read torque table",
+    );
+    assert_input_error(&bike(&["sim", "--lean", "2"]), "no contact configuration");
+}

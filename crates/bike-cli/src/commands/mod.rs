@@ -4,6 +4,7 @@ pub mod accel;
 pub mod eig;
 pub mod linearize;
 pub mod params;
+pub mod sim;
 
 use crate::Failure;
 use bike_core::Parameters;

@@ -249,6 +249,14 @@ mod tests {
         ] {
             assert!(bad.parse::<Signal>().is_err(), "{bad}");
         }
+        assert_eq!("lqr".parse::<Controller>().unwrap(), Controller::Lqr);
+        let g: Controller = "gains:1,2,3,4,5,6,7,8".parse().unwrap();
+        assert_eq!(
+            g,
+            Controller::Gains(Matrix2x4::new(1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0))
+        );
+        assert!("gains:1,2".parse::<Controller>().is_err());
+        assert!("pid".parse::<Controller>().is_err());
         let t = Signal::from_csv("time,value\n0,0\n1,2\n3,2\n").unwrap();
         assert_eq!(
             (t.at(-1.0), t.at(0.5), t.at(2.0), t.at(9.0)),
@@ -257,5 +265,45 @@ mod tests {
         assert!(Signal::from_csv("0,1\n0,2\n").is_err());
         assert!(Signal::from_csv("t,v\n").is_err());
         assert!(Signal::from_csv("0,1\nx,2\n").is_err());
+    }
+}
+
+/// Which balance controller closes the loop.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Controller {
+    /// Hands free: no feedback.
+    None,
+    /// LQR designed on the linear model at the initial forward speed (`Q = I`, `R = I`).
+    Lqr,
+    /// User gains `K` (2×4, row-major `k11..k14, k21..k24`).
+    Gains(Matrix2x4<f64>),
+}
+
+impl std::str::FromStr for Controller {
+    type Err = InputError;
+
+    /// `none`, `lqr`, or `gains:K11,K12,K13,K14,K21,K22,K23,K24`.
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let bad = || InputError::InvalidSignal {
+            reason: format!(
+                "expected none, lqr or gains:K11,K12,K13,K14,K21,K22,K23,K24, got `{s}`"
+            ),
+        };
+        match s {
+            "none" => Ok(Controller::None),
+            "lqr" => Ok(Controller::Lqr),
+            _ => {
+                let rest = s.strip_prefix("gains:").ok_or_else(bad)?;
+                let k: Vec<f64> = rest
+                    .split(',')
+                    .map(|x| x.trim().parse::<f64>())
+                    .collect::<Result<_, _>>()
+                    .map_err(|_| bad())?;
+                if k.len() != 8 || k.iter().any(|x| !x.is_finite()) {
+                    return Err(bad());
+                }
+                Ok(Controller::Gains(Matrix2x4::from_row_slice(&k)))
+            }
+        }
     }
 }

@@ -11,9 +11,11 @@
 
 pub mod dop853;
 mod inputs;
+mod linear;
 mod tableau;
 
 pub use inputs::*;
+pub use linear::*;
 
 use crate::dynamics::{NonlinearModel, ReducedState, State, Torques};
 use crate::error::{BikeError, InputError};

@@ -1,0 +1,266 @@
+//! `bike sim`: simulate the nonlinear bicycle (and optionally its linear companion).
+
+use super::load_bicycle;
+use crate::Failure;
+use crate::output::{emit, write_atomically};
+use crate::plot;
+use bike_core::kinematics::coordinate::*;
+use bike_core::nalgebra::{Matrix2, Matrix4};
+use bike_core::simulate::dop853::Tolerances;
+use bike_core::simulate::{Controller, Inputs, LinearTrajectory, Signal, SimOptions, Trajectory};
+use bike_core::{LinearModel, NonlinearModel, ReducedState};
+use clap::{Args, ValueEnum};
+use serde_json::json;
+use std::fmt::Write;
+use std::path::PathBuf;
+
+#[derive(Debug, Args)]
+pub struct SimArgs {
+    /// Preset name (`benchmark`) or parameter file.
+    #[arg(long, default_value = "benchmark")]
+    bicycle: String,
+    /// Initial forward speed of the rear contact, m/s.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 4.6)]
+    speed: f64,
+    /// Initial lean, rad.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
+    lean: f64,
+    /// Initial steer, rad.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
+    steer: f64,
+    /// Initial lean rate, rad/s.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.5)]
+    lean_rate: f64,
+    /// Initial steer rate, rad/s.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
+    steer_rate: f64,
+    /// Duration, s.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 10.0)]
+    duration: f64,
+    /// Output sample rate, Hz.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 100.0)]
+    rate: f64,
+    /// Steer torque: VALUE, step:START:VALUE, ramp:START:END:VALUE, pulse:START:DURATION:VALUE,
+    /// sine:AMPLITUDE:FREQUENCY[:PHASE] or csv:PATH (time,value), N m.
+    #[arg(long, default_value = "0", allow_hyphen_values = true)]
+    steer_torque: String,
+    /// Lean torque, same forms as --steer-torque, N m.
+    #[arg(long, default_value = "0", allow_hyphen_values = true)]
+    lean_torque: String,
+    /// Balance controller: none, lqr (designed at --speed) or gains:K11,...,K24.
+    #[arg(long, default_value = "none")]
+    controller: String,
+    /// Relative tolerance of the integrator.
+    #[arg(long, default_value_t = 1e-10)]
+    rtol: f64,
+    /// Absolute tolerance of the integrator.
+    #[arg(long, default_value_t = 1e-12)]
+    atol: f64,
+    /// Also run the linear model from the same perturbation.
+    #[arg(long)]
+    linear: bool,
+    /// Write the samples as CSV.
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// Plot lean, steer and speed against time (.svg or .png).
+    #[arg(long)]
+    plot: Option<PathBuf>,
+    /// Summary format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    format: Format,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum Format {
+    Table,
+    Json,
+}
+
+fn signal(spec: &str) -> Result<Signal, Failure> {
+    match spec.strip_prefix("csv:") {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| Failure::input(format!("cannot read torque table {path}: {e}")))?;
+            Ok(Signal::from_csv(&text)?)
+        }
+        None => Ok(spec.parse::<Signal>()?),
+    }
+}
+
+pub fn run(a: SimArgs) -> Result<(), Failure> {
+    if let Some(path) = &a.plot {
+        plot::check_plot_path(path)?;
+    }
+    let p = load_bicycle(&a.bicycle)?;
+    let bike = NonlinearModel::new(&p)?;
+    let linear = LinearModel::new(&p)?;
+    if !a.speed.is_finite() {
+        return Err(Failure::input(format!(
+            "--speed must be finite, got {}",
+            a.speed
+        )));
+    }
+    let feedback = match a.controller.parse::<Controller>()? {
+        Controller::None => None,
+        Controller::Gains(k) => Some((k, 0.0)),
+        Controller::Lqr => Some((
+            linear.lqr(a.speed, &Matrix4::identity(), &Matrix2::identity())?,
+            0.0,
+        )),
+    };
+    let inputs = Inputs {
+        lean: signal(&a.lean_torque)?,
+        steer: signal(&a.steer_torque)?,
+        feedback,
+    };
+    let opts = SimOptions {
+        duration: a.duration,
+        rate: a.rate,
+        tolerances: Tolerances {
+            rtol: a.rtol,
+            atol: a.atol,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let initial = ReducedState {
+        lean: a.lean,
+        steer: a.steer,
+        lean_rate: a.lean_rate,
+        steer_rate: a.steer_rate,
+        rear_wheel_rate: -a.speed / p.rR,
+        ..Default::default()
+    };
+    let run = bike.simulate(&initial, &inputs, &opts)?;
+    let lin = if a.linear {
+        Some(linear.simulate(
+            a.speed,
+            [a.lean, a.steer, a.lean_rate, a.steer_rate],
+            &inputs,
+            &SimOptions {
+                duration: run.end_time.max(1.0 / a.rate),
+                ..opts
+            },
+        )?)
+    } else {
+        None
+    };
+    if let Some(path) = &a.csv {
+        write_atomically(path, &csv(&run, lin.as_ref()))?;
+    }
+    if let Some(path) = &a.plot {
+        plot::simulation(path, &p, &run, lin.as_ref())?;
+    }
+    let text = match a.format {
+        Format::Json => {
+            serde_json::to_string_pretty(&summary_json(&run, lin.as_ref())).expect("finite JSON")
+                + "\n"
+        }
+        Format::Table => summary_table(&run),
+    };
+    emit(&text, None)
+}
+
+fn final_state(run: &Trajectory) -> serde_json::Value {
+    let q = run.q.last().copied().unwrap_or([0.0; 8]);
+    let u = run.u.last().copied().unwrap_or([0.0; 8]);
+    json!({
+        "lean": q[LEAN], "steer": q[STEER], "pitch": q[PITCH], "yaw": q[YAW], "x": q[X], "y": q[Y],
+        "lean_rate": u[LEAN], "steer_rate": u[STEER], "rear_wheel_rate": u[REAR_WHEEL],
+    })
+}
+
+/// The `--format json` summary; its keys are an interface (README, "bike sim").
+fn summary_json(run: &Trajectory, lin: Option<&LinearTrajectory>) -> serde_json::Value {
+    let mut v = json!({
+        "end_reason": run.end_reason,
+        "end_time": run.end_time,
+        "steps": run.steps,
+        "rejected_steps": run.rejected_steps,
+        "evaluations": run.evaluations,
+        "energy_drift": run.energy_drift,
+        "max_constraint_residual": run.max_constraint_residual,
+        "samples": run.time.len(),
+        "final": final_state(run),
+    });
+    if let Some(l) = lin {
+        let x = l.state.last().copied().unwrap_or([0.0; 4]);
+        v["linear_final"] =
+            json!({"lean": x[0], "steer": x[1], "lean_rate": x[2], "steer_rate": x[3]});
+    }
+    v
+}
+
+fn summary_table(run: &Trajectory) -> String {
+    let mut out = String::new();
+    let q = run.q.last().copied().unwrap_or([0.0; 8]);
+    let u = run.u.last().copied().unwrap_or([0.0; 8]);
+    let _ = writeln!(
+        out,
+        "end reason:               {:?} at {:.6} s",
+        run.end_reason, run.end_time
+    );
+    let _ = writeln!(
+        out,
+        "steps:                    {} accepted, {} rejected, {} evaluations",
+        run.steps, run.rejected_steps, run.evaluations
+    );
+    let _ = writeln!(out, "energy drift (relative):  {:.3e}", run.energy_drift);
+    let _ = writeln!(
+        out,
+        "max constraint residual:  {:.3e}",
+        run.max_constraint_residual
+    );
+    let _ = writeln!(
+        out,
+        "final lean, steer, pitch: {:.9} {:.9} {:.9} rad",
+        q[LEAN], q[STEER], q[PITCH]
+    );
+    let _ = writeln!(
+        out,
+        "final yaw, x, y:          {:.9} rad, {:.6} m, {:.6} m",
+        q[YAW], q[X], q[Y]
+    );
+    let _ = writeln!(
+        out,
+        "final rates:              lean {:.9}, steer {:.9}, rear wheel {:.9} rad/s",
+        u[LEAN], u[STEER], u[REAR_WHEEL]
+    );
+    out
+}
+
+fn csv(run: &Trajectory, lin: Option<&LinearTrajectory>) -> String {
+    let mut out = String::from("time");
+    for n in NAMES {
+        let _ = write!(out, ",{n}");
+    }
+    for n in NAMES {
+        let _ = write!(out, ",{n}_rate");
+    }
+    out.push_str(",speed,energy,lean_torque,steer_torque");
+    if lin.is_some() {
+        out.push_str(",linear_lean,linear_steer");
+    }
+    out.push('\n');
+    for i in 0..run.time.len() {
+        let _ = write!(out, "{}", run.time[i]);
+        for v in run.q[i].iter().chain(run.u[i].iter()) {
+            let _ = write!(out, ",{v}");
+        }
+        let _ = write!(
+            out,
+            ",{},{},{},{}",
+            run.speed[i], run.energy[i], run.inputs[i][0], run.inputs[i][1]
+        );
+        if let Some(l) = lin {
+            match l.time.iter().position(|t| (t - run.time[i]).abs() < 1e-9) {
+                Some(j) => {
+                    let _ = write!(out, ",{},{}", l.state[j][0], l.state[j][1]);
+                }
+                None => out.push_str(",,"),
+            }
+        }
+        out.push('\n');
+    }
+    out
+}

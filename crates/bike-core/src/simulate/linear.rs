@@ -1,0 +1,77 @@
+//! The linear companion of a simulation: `x' = A(v) x + B f(t, x)` from the same initial
+//! perturbation, for comparison with the nonlinear run.
+
+use super::dop853::{Outcome, integrate};
+use super::{Inputs, SimOptions};
+use crate::error::{BikeError, NumericalError};
+use crate::linear::LinearModel;
+use nalgebra::{Vector2, Vector4};
+use serde::Serialize;
+
+/// A run of the linear model sampled at a fixed rate.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LinearTrajectory {
+    /// Sample times, s.
+    pub time: Vec<f64>,
+    /// States `[lean, steer, lean_rate, steer_rate]` (rad, rad/s) at each sample.
+    pub state: Vec<[f64; 4]>,
+}
+
+impl LinearModel {
+    /// Simulate the linear model at speed `v` (m/s) from `x0 = [lean, steer, lean_rate,
+    /// steer_rate]` with the same inputs (signals and feedback) as a nonlinear run, sampled
+    /// at `opts.rate` for `opts.duration`.
+    pub fn simulate(
+        &self,
+        v: f64,
+        x0: [f64; 4],
+        inputs: &Inputs,
+        opts: &SimOptions,
+    ) -> Result<LinearTrajectory, BikeError> {
+        let (a, b) = self.state_space(v);
+        let torques = |t: f64, x: &[f64; 4]| {
+            let mut q = [0.0; 8];
+            let mut u = [0.0; 8];
+            use crate::kinematics::coordinate::*;
+            q[LEAN] = x[0];
+            q[STEER] = x[1] + inputs.feedback.map(|(_, s0)| s0).unwrap_or(0.0);
+            u[LEAN] = x[2];
+            u[STEER] = x[3];
+            inputs.torques(t, &q, &u)
+        };
+        let dt = 1.0 / opts.rate;
+        let mut out = LinearTrajectory {
+            time: vec![0.0],
+            state: vec![x0],
+        };
+        let mut next = 1usize;
+        let (outcome, _) = integrate(
+            |t, x: &[f64; 4]| {
+                let f = torques(t, x);
+                let d = a * Vector4::from_column_slice(x) + b * Vector2::new(f[0], f[1]);
+                Some([d[0], d[1], d[2], d[3]])
+            },
+            0.0,
+            x0,
+            opts.duration,
+            &opts.tolerances,
+            |s| {
+                let t1 = s.t0 + s.h;
+                while (next as f64) * dt <= t1 + 1e-12 * t1.max(1.0) {
+                    let ts = (next as f64 * dt).min(opts.duration);
+                    out.time.push(ts);
+                    out.state.push(s.at(ts.min(t1)));
+                    next += 1;
+                }
+                true
+            },
+        );
+        match outcome {
+            Outcome::Finished => Ok(out),
+            _ => Err(NumericalError::Singular {
+                system: "linear simulation (integrator failed)",
+            }
+            .into()),
+        }
+    }
+}
