@@ -262,6 +262,9 @@ pub fn simulation(
     })
 }
 
+/// One panel of the simulation figure: axis label, nonlinear curve, linear curve.
+type Panel<'a> = (&'a str, Vec<(f64, f64)>, Option<Vec<(f64, f64)>>);
+
 fn draw_simulation<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
     p: &Parameters,
@@ -287,7 +290,7 @@ where
         .map_err(err)?;
     let panels = root.split_evenly((3, 1));
     let t1 = run.time.last().copied().unwrap_or(1.0).max(1e-9);
-    let series: [(&str, Vec<(f64, f64)>, Option<Vec<(f64, f64)>>); 3] = [
+    let series: [Panel; 3] = [
         (
             "lean [rad]",
             run.time
