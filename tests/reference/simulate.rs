@@ -182,3 +182,108 @@ fn lqr_balances_the_benchmark_at_2_m_per_s() {
     let free = bike.simulate(&initial, &Inputs::default(), &opts).unwrap();
     assert_ne!(free.end_reason, EndReason::EndTime);
 }
+
+/// The stable circular motions of Basu-Mandal et al. (2007) Table 2 (rows 6 and 7, reversed
+/// handlebar), used as initial states, stay steady: lean changes by less than 1e-6 rad in 2 s.
+/// Their roll rate and steer rate are zero; lean = pi/2 - psi, steer = -psi_f,
+/// rear wheel rate = -beta_r_dot in our conventions.
+#[test]
+fn basu_mandal_stable_circles_stay_steady() {
+    let (_, bike) = benchmark();
+    let r = bike_tests::basu_mandal2007();
+    let opts = SimOptions {
+        duration: 2.0,
+        rate: 100.0,
+        tolerances: Tolerances {
+            rtol: 1e-12,
+            atol: 1e-14,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    for row in r["table2"]["rows"].as_array().unwrap() {
+        let no = row["no"].as_u64().unwrap();
+        if no != 6 && no != 7 {
+            continue;
+        }
+        let initial = ReducedState {
+            lean: std::f64::consts::FRAC_PI_2 - row["roll_psi"].as_f64().unwrap(),
+            steer: -row["steer_psi_f"].as_f64().unwrap(),
+            rear_wheel_rate: -row["rear_wheel_rate_beta_r_dot"].as_f64().unwrap(),
+            ..Default::default()
+        };
+        let run = bike.simulate(&initial, &Inputs::default(), &opts).unwrap();
+        assert_eq!(run.end_reason, EndReason::EndTime, "row {no}");
+        let change = run
+            .q
+            .iter()
+            .map(|q| (q[LEAN] - initial.lean).abs())
+            .fold(0.0, f64::max);
+        assert!(change < 1e-6, "row {no}: lean changed by {change:e}");
+        // The rear wheel centre turns on a circle of the published radius.
+        let radius = row["R"].as_f64().unwrap();
+        let x = bike_core::kinematics::pose(bike.geometry(), &run.q[0]);
+        let m = bike_core::kinematics::motion(&x, &run.u[0]);
+        let r_ours = m.rear_centre.norm() / run.u[0][YAW].abs();
+        assert!(
+            (r_ours - radius.abs()).abs() < 1e-8 * radius.abs(),
+            "row {no}: {r_ours} vs {radius}"
+        );
+    }
+}
+
+/// Slope of ln|lean| by least squares over the samples in `[t0, t1]`.
+fn log_lean_slope(time: &[f64], q: &[[f64; 8]], t0: f64, t1: f64) -> f64 {
+    let pts: Vec<(f64, f64)> = time
+        .iter()
+        .zip(q)
+        .filter(|(t, _)| **t >= t0 && **t <= t1)
+        .map(|(t, q)| (*t, q[LEAN].abs().ln()))
+        .collect();
+    let n = pts.len() as f64;
+    let (st, sy) = pts.iter().fold((0.0, 0.0), |(a, b), (t, y)| (a + t, b + y));
+    let (mt, my) = (st / n, sy / n);
+    let (num, den) = pts.iter().fold((0.0, 0.0), |(a, b), (t, y)| {
+        (a + (t - mt) * (y - my), b + (t - mt).powi(2))
+    });
+    num / den
+}
+
+/// Inside the stable speed range a small lean disturbance decays at the rate of the
+/// least-damped eigenvalue (capsize at 5 m/s); above the capsize speed it grows at the rate
+/// of the unstable capsize eigenvalue (8 m/s). Fitted slopes of ln|lean| within 1 %.
+#[test]
+fn disturbances_decay_and_grow_at_the_linear_rates() {
+    let (p, bike) = benchmark();
+    let model = LinearModel::new(&p).unwrap();
+    let opts = |duration: f64| SimOptions {
+        duration,
+        rate: 20.0,
+        tolerances: Tolerances {
+            rtol: 1e-12,
+            atol: 1e-16,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    for (speed, window) in [(5.0, (15.0, 25.0)), (8.0, (5.0, 15.0))] {
+        // The real eigenvalue closest to zero is the capsize mode at both speeds.
+        let rate = model
+            .eigenvalues(speed)
+            .unwrap()
+            .iter()
+            .filter(|l| l.im == 0.0)
+            .map(|l| l.re)
+            .max_by(f64::total_cmp)
+            .unwrap();
+        let run = bike
+            .simulate(&start(&p, speed, 1e-4), &Inputs::default(), &opts(window.1))
+            .unwrap();
+        assert_eq!(run.end_reason, EndReason::EndTime);
+        let slope = log_lean_slope(&run.time, &run.q, window.0, window.1);
+        assert!(
+            (slope - rate).abs() < 0.01 * rate.abs(),
+            "{speed} m/s: slope {slope} vs eigenvalue {rate}"
+        );
+    }
+}
