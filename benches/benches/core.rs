@@ -116,17 +116,28 @@ fn simulate(c: &mut Criterion) {
     let p = Parameters::benchmark();
     let bike = NonlinearModel::new(&p).unwrap();
     // IFToMM manoeuvre: 4.6 m/s, lean rate 0.5 rad/s, 20 s, 100 Hz output, rtol 1e-10.
-    let start = ReducedState { lean_rate: 0.5, rear_wheel_rate: -4.6 / p.rR, ..Default::default() };
+    let start = ReducedState {
+        lean_rate: 0.5,
+        rear_wheel_rate: -4.6 / p.rR,
+        ..Default::default()
+    };
     let opts = SimOptions {
         duration: 20.0,
         rate: 100.0,
-        tolerances: Tolerances { rtol: 1e-10, atol: 1e-12, ..Default::default() },
+        tolerances: Tolerances {
+            rtol: 1e-10,
+            atol: 1e-12,
+            ..Default::default()
+        },
         ..Default::default()
     };
     let mut group = c.benchmark_group("simulate");
     group.sample_size(20);
     group.bench_function("iftomm_4p6_20s_100hz", |b| {
-        b.iter(|| bike.simulate(black_box(&start), &Inputs::default(), &opts).unwrap())
+        b.iter(|| {
+            bike.simulate(black_box(&start), &Inputs::default(), &opts)
+                .unwrap()
+        })
     });
     group.finish();
 }

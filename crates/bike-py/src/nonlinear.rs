@@ -354,3 +354,135 @@ pub fn to_moore_motion<'py>(
     );
     Ok(out(py, map_motion(|x| to_moore(x, lam), &q, &u, &a)))
 }
+
+fn parse_signal(
+    obj: Option<&Bound<'_, PyAny>>,
+    what: &str,
+) -> PyResult<bike_core::simulate::Signal> {
+    use bike_core::simulate::Signal;
+    match obj {
+        None => Ok(Signal::Constant(0.0)),
+        Some(o) => {
+            if let Ok(v) = o.extract::<f64>() {
+                return Ok(Signal::Constant(v));
+            }
+            let spec: String = o.extract().map_err(|_| {
+                PyTypeError::new_err(format!(
+                    "{what} must be a float or a signal string such as 'step:1:0.5'"
+                ))
+            })?;
+            spec.parse::<Signal>().map_err(to_py)
+        }
+    }
+}
+
+#[pymethods]
+impl Bicycle {
+    /// Simulate the nonlinear bicycle; returns a dict of numpy arrays and the end reason.
+    #[pyo3(signature = (speed, lean=0.0, steer=0.0, lean_rate=0.0, steer_rate=0.0, duration=10.0,
+                        rate=100.0, steer_torque=None, lean_torque=None, controller="none",
+                        rtol=1e-10, atol=1e-12))]
+    #[allow(clippy::too_many_arguments)]
+    fn simulate<'py>(
+        &self,
+        py: Python<'py>,
+        speed: f64,
+        lean: f64,
+        steer: f64,
+        lean_rate: f64,
+        steer_rate: f64,
+        duration: f64,
+        rate: f64,
+        steer_torque: Option<&Bound<'py, PyAny>>,
+        lean_torque: Option<&Bound<'py, PyAny>>,
+        controller: &str,
+        rtol: f64,
+        atol: f64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        use bike_core::simulate::{Controller, Inputs, SimOptions, dop853::Tolerances};
+        let model = self.nonlinear().clone();
+        let feedback = match controller.parse::<Controller>().map_err(to_py)? {
+            Controller::None => None,
+            Controller::Gains(k) => Some((k, 0.0)),
+            Controller::Lqr => {
+                let lin = bike_core::LinearModel::new(model.parameters()).map_err(to_py)?;
+                let k = lin
+                    .lqr(
+                        speed,
+                        &bike_core::nalgebra::Matrix4::identity(),
+                        &bike_core::nalgebra::Matrix2::identity(),
+                    )
+                    .map_err(to_py)?;
+                Some((k, 0.0))
+            }
+        };
+        let inputs = Inputs {
+            lean: parse_signal(lean_torque, "lean_torque")?,
+            steer: parse_signal(steer_torque, "steer_torque")?,
+            feedback,
+        };
+        let opts = SimOptions {
+            duration,
+            rate,
+            tolerances: Tolerances {
+                rtol,
+                atol,
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        let initial = ReducedState {
+            lean,
+            steer,
+            lean_rate,
+            steer_rate,
+            rear_wheel_rate: -speed / model.parameters().rR,
+            ..Default::default()
+        };
+        let run = py
+            .detach(|| model.simulate(&initial, &inputs, &opts))
+            .map_err(to_py)?;
+        let d = PyDict::new(py);
+        let n = run.time.len();
+        d.set_item("time", Array1::from_vec(run.time.clone()).into_pyarray(py))?;
+        d.set_item(
+            "q",
+            Array2::from_shape_fn((n, 8), |(i, j)| run.q[i][j]).into_pyarray(py),
+        )?;
+        d.set_item(
+            "u",
+            Array2::from_shape_fn((n, 8), |(i, j)| run.u[i][j]).into_pyarray(py),
+        )?;
+        d.set_item(
+            "energy",
+            Array1::from_vec(run.energy.clone()).into_pyarray(py),
+        )?;
+        d.set_item(
+            "speed",
+            Array1::from_vec(run.speed.clone()).into_pyarray(py),
+        )?;
+        d.set_item(
+            "inputs",
+            Array2::from_shape_fn((n, 2), |(i, j)| run.inputs[i][j]).into_pyarray(py),
+        )?;
+        let reason = serde_json_like(&run.end_reason);
+        d.set_item("end_reason", reason)?;
+        d.set_item("end_time", run.end_time)?;
+        d.set_item("steps", run.steps)?;
+        d.set_item("energy_drift", run.energy_drift)?;
+        d.set_item("max_constraint_residual", run.max_constraint_residual)?;
+        Ok(d)
+    }
+}
+
+/// The snake_case name of an end reason, as in the CLI's JSON.
+fn serde_json_like(r: &bike_core::simulate::EndReason) -> &'static str {
+    use bike_core::simulate::EndReason::*;
+    match r {
+        EndTime => "end_time",
+        Fell => "fell",
+        InvalidState => "invalid_state",
+        StepTooSmall => "step_too_small",
+        TooManySteps => "too_many_steps",
+    }
+}

@@ -108,3 +108,28 @@ def test_bad_states_raise_value_errors():
         bike.linearize(1.0, handlebar="sideways")
     with pytest.raises(TypeError):
         bike.accelerations([1, 2, 3])
+
+
+def test_simulate_matches_the_cli(bike_bin):
+    bike = Bicycle.benchmark()
+    run = bike.simulate(4.6, lean_rate=0.5, duration=3.0, steer_torque="pulse:0.5:0.2:1.0")
+    out = subprocess.run(
+        [str(bike_bin), "sim", "--speed", "4.6", "--lean-rate", "0.5", "--duration", "3",
+         "--steer-torque", "pulse:0.5:0.2:1.0", "--format", "json"],
+        check=True, capture_output=True, text=True,
+    ).stdout
+    cli = json.loads(out)
+    assert run["end_reason"] == cli["end_reason"] == "end_time"
+    assert run["q"][-1, 3] == cli["final"]["lean"]
+    assert run["steps"] == cli["steps"]
+    assert run["inputs"][60, 1] == 1.0 and run["inputs"][100, 1] == 0.0
+
+
+def test_simulate_bad_options():
+    bike = Bicycle.benchmark()
+    with pytest.raises(ValueError, match="torque signal"):
+        bike.simulate(4.0, steer_torque="wobble")
+    with pytest.raises(ValueError, match="duration"):
+        bike.simulate(4.0, duration=-1.0)
+    with pytest.raises(bikedyn.StateError):
+        bike.simulate(4.0, lean=2.0)

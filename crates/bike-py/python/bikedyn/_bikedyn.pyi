@@ -186,4 +186,34 @@ class Bicycle:
         >>> bool(np.allclose(lin["K2"], bike.canonical()["K2"], rtol=1e-10, atol=1e-9))
         True
         """
+    def simulate(
+        self,
+        speed: float,
+        lean: float = 0.0,
+        steer: float = 0.0,
+        lean_rate: float = 0.0,
+        steer_rate: float = 0.0,
+        duration: float = 10.0,
+        rate: float = 100.0,
+        steer_torque: Optional[Union[float, str]] = None,
+        lean_torque: Optional[Union[float, str]] = None,
+        controller: str = "none",
+        rtol: float = 1e-10,
+        atol: float = 1e-12,
+    ) -> dict[str, Any]:
+        """Simulate the nonlinear bicycle from upright-ish initial conditions.
+
+        Torques are floats or signal strings (``"step:START:VALUE"``, ``"ramp:START:END:VALUE"``,
+        ``"pulse:START:DURATION:VALUE"``, ``"sine:AMPLITUDE:FREQUENCY[:PHASE]"``); ``controller``
+        is ``"none"``, ``"lqr"`` or ``"gains:K11,...,K24"``. Returns ``time`` (n,), ``q``, ``u``
+        (n, 8), ``energy``, ``speed`` (n,), ``inputs`` (n, 2), ``end_reason``, ``end_time``,
+        ``steps``, ``energy_drift`` and ``max_constraint_residual``.
+
+        Examples
+        --------
+        >>> from bikedyn import Bicycle
+        >>> run = Bicycle.benchmark().simulate(4.6, lean_rate=0.5, duration=2.0)
+        >>> run["end_reason"], run["q"].shape, bool(run["energy_drift"] < 1e-10)
+        ('end_time', (201, 8), True)
+        """
     def __reduce__(self) -> tuple[Any, ...]: ...
