@@ -28,26 +28,7 @@ pub fn accelerations<T: Real>(
     torques: [T; 2],
 ) -> Option<([T; 8], [T; 8])> {
     let zero = [T::zero(); 8];
-    let a = constraint_columns(x);
-    // Dependent speeds per independent speed: A_d C = -A_i (one solve, three right-hand
-    // sides), through one LU of A_d.
-    let mut ad = [T::zero(); 25];
-    for r in 0..5 {
-        for (j, &c) in DEPENDENT_SPEEDS.iter().enumerate() {
-            ad[r * 5 + j] = a[c][r];
-        }
-    }
-    let lu = Lu5::new(ad)?;
-    // N: 8×3.
-    let mut n = [[T::zero(); 3]; 8];
-    let mut rhs: [[T; 5]; 3] = std::array::from_fn(|j| a[INDEPENDENT_SPEEDS[j]].map(|v| -v));
-    lu.solve_many(&mut rhs);
-    for (j, &c) in INDEPENDENT_SPEEDS.iter().enumerate() {
-        n[c][j] = T::one();
-        for (i, &d) in DEPENDENT_SPEEDS.iter().enumerate() {
-            n[d][j] = rhs[j][i];
-        }
-    }
+    let (n, lu) = speed_map(x)?;
     let u: [T; 8] = std::array::from_fn(|k| n[k][0] * w[0] + n[k][1] * w[1] + n[k][2] * w[2]);
     let m = motion(x, &u);
     // Accelerations at wdot = 0: the dependent accelerations cancel the constraint bias.
@@ -108,6 +89,39 @@ pub fn accelerations<T: Real>(
         udot0[k] + n[k][0] * wdot[0] + n[k][1] * wdot[1] + n[k][2] * wdot[2]
     });
     Some((u, udot))
+}
+
+/// The map `N` (8×3) from independent to all speeds, `u = N w`, and the LU factors of the
+/// dependent block of the constraint matrix. `None` at a singular partition.
+fn speed_map<T: Real>(x: &Pose<T>) -> Option<([[T; 3]; 8], Lu5<T>)> {
+    let a = constraint_columns(x);
+    // Dependent speeds per independent speed: A_d C = -A_i (one LU, three right-hand sides).
+    let mut ad = [T::zero(); 25];
+    for r in 0..5 {
+        for (j, &c) in DEPENDENT_SPEEDS.iter().enumerate() {
+            ad[r * 5 + j] = a[c][r];
+        }
+    }
+    let lu = Lu5::new(ad)?;
+    let mut n = [[T::zero(); 3]; 8];
+    let mut rhs: [[T; 5]; 3] = std::array::from_fn(|j| a[INDEPENDENT_SPEEDS[j]].map(|v| -v));
+    lu.solve_many(&mut rhs);
+    for (j, &c) in INDEPENDENT_SPEEDS.iter().enumerate() {
+        n[c][j] = T::one();
+        for (i, &d) in DEPENDENT_SPEEDS.iter().enumerate() {
+            n[d][j] = rhs[j][i];
+        }
+    }
+    Some((n, lu))
+}
+
+/// All speeds `u` from the independent ones `w` at configuration `x` (the rolling
+/// constraints solved through the default partition); `None` where it is singular.
+pub fn speeds<T: Real>(x: &Pose<T>, w: [T; 3]) -> Option<[T; 8]> {
+    let (n, _) = speed_map(x)?;
+    Some(std::array::from_fn(|k| {
+        n[k][0] * w[0] + n[k][1] * w[1] + n[k][2] * w[2]
+    }))
 }
 
 /// Columns of the constraint matrix `A(q)` (one per speed), from the rigid-body motion that

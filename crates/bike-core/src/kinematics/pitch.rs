@@ -8,27 +8,74 @@
 //! in `f64` and then takes two more steps in `T`, which makes the derivative parts exact (the
 //! implicit function theorem).
 
-use super::{Geometry, e_y, e_z, rot_axis, rot_x, rot_y};
+use super::{Geometry, e_y, rot_axis};
 use crate::error::StateError;
 use crate::roots::brent;
 use crate::scalar::{Real, konst, re};
 
+/// The lean- and steer-dependent parts of the holonomic constraint, computed once for a
+/// pitch solve: with `d` the rear-to-front wheel centre vector and `a` the front axle, both in
+/// rear-frame axes at the given steer,
+/// `Q_z(pitch) = -rR cos(lean) + sin(lean) d_y + cos(lean) (cos(pitch) d_z - sin(pitch) d_x)
+/// + rF sqrt(1 - c²)`, `c = sin(lean) a_y + cos(lean) (cos(pitch) a_z - sin(pitch) a_x)`.
+#[derive(Debug, Clone, Copy)]
+struct Constraint<T: Real> {
+    r_r: T,
+    r_f: T,
+    sin_lean: T,
+    cos_lean: T,
+    d: [T; 3],
+    a: [T; 3],
+}
+
+impl<T: Real> Constraint<T> {
+    fn new(geo: &Geometry<T>, lean: T, steer: T) -> Self {
+        let rs = rot_axis(&geo.steer_axis, steer);
+        let d = (geo.steer_point - geo.rear_centre) + rs * (geo.front_centre - geo.steer_point);
+        let a = rs * e_y::<T>();
+        let (sin_lean, cos_lean) = lean.sin_cos();
+        Constraint {
+            r_r: geo.rR,
+            r_f: geo.rF,
+            sin_lean,
+            cos_lean,
+            d: [d.x, d.y, d.z],
+            a: [a.x, a.y, a.z],
+        }
+    }
+
+    fn re(&self) -> Constraint<f64> {
+        Constraint {
+            r_r: re(self.r_r),
+            r_f: re(self.r_f),
+            sin_lean: re(self.sin_lean),
+            cos_lean: re(self.cos_lean),
+            d: self.d.map(re),
+            a: self.a.map(re),
+        }
+    }
+
+    /// Height and its derivative in pitch.
+    fn eval(&self, pitch: T) -> (T, T) {
+        let (s, c) = pitch.sin_cos();
+        let [dx, dy, dz] = self.d;
+        let [ax, ay, az] = self.a;
+        let vertical = self.sin_lean * ay + self.cos_lean * (c * az - s * ax);
+        let d_vertical = self.cos_lean * (-(s * az) - c * ax);
+        let root = (T::one() - vertical * vertical).sqrt();
+        let f = -(self.r_r * self.cos_lean)
+            + self.sin_lean * dy
+            + self.cos_lean * (c * dz - s * dx)
+            + self.r_f * root;
+        let df = self.cos_lean * (-(s * dz) - c * dx) - self.r_f * vertical * d_vertical / root;
+        (f, df)
+    }
+}
+
 /// Height of the front contact (z, down positive; zero on the ground) and its derivative in
 /// pitch, at `lean`, `pitch`, `steer` (rad).
 pub fn front_contact_height<T: Real>(geo: &Geometry<T>, lean: T, pitch: T, steer: T) -> (T, T) {
-    let rb = rot_x(lean) * rot_y(pitch);
-    let rs = rot_axis(&geo.steer_axis, steer);
-    let d = (geo.steer_point - geo.rear_centre) + rs * (geo.front_centre - geo.steer_point);
-    let axle = rs * e_y::<T>();
-    let ez = e_z::<T>();
-    let row = rb.transpose() * ez; // e_zᵀ R_B as a column
-    let c = row.dot(&axle);
-    let root = (T::one() - c * c).sqrt();
-    let f = -geo.rR * lean.cos() + row.dot(&d) + geo.rF * root;
-    let ey = e_y::<T>();
-    let dc = row.dot(&ey.cross(&axle));
-    let df = row.dot(&ey.cross(&d)) - geo.rF * c * dc / root;
-    (f, df)
+    Constraint::new(geo, lean, steer).eval(pitch)
 }
 
 /// Pitch (rad) at which the front wheel touches the ground with its lowest point, for the
@@ -49,20 +96,9 @@ pub fn pitch<T: Real>(geo: &Geometry<T>, lean: T, steer: T, guess: f64) -> Resul
     if l.abs() >= std::f64::consts::FRAC_PI_2 {
         return Err(no_contact("the rear wheel lies flat (|lean| >= pi/2)"));
     }
-    let g64 = Geometry::<f64> {
-        rR: re(geo.rR),
-        rF: re(geo.rF),
-        rear_centre: geo.rear_centre.map(re),
-        steer_point: geo.steer_point.map(re),
-        steer_axis: geo.steer_axis.map(re),
-        front_centre: geo.front_centre.map(re),
-        rear_frame_centre: geo.rear_frame_centre.map(re),
-        front_frame_centre: geo.front_frame_centre.map(re),
-        g: re(geo.g),
-        masses: geo.masses.map(re),
-        inertias: geo.inertias.map(|m| m.map(re)),
-    };
-    let f = |th: f64| front_contact_height(&g64, l, th, s);
+    let constraint = Constraint::new(geo, lean, steer);
+    let c64 = constraint.re();
+    let f = |th: f64| c64.eval(th);
     let newton = |mut th: f64| -> Option<f64> {
         for _ in 0..50 {
             let (v, d) = f(th);
@@ -77,7 +113,7 @@ pub fn pitch<T: Real>(geo: &Geometry<T>, lean: T, steer: T, guess: f64) -> Resul
         }
         None
     };
-    let scale = g64.rR + g64.rF;
+    let scale = c64.r_r + c64.r_f;
     let accept = |th: f64| {
         let (v, d) = f(th);
         th.abs() < std::f64::consts::PI && v.abs() <= 1e-12 * scale && d.is_finite()
@@ -107,7 +143,7 @@ pub fn pitch<T: Real>(geo: &Geometry<T>, lean: T, steer: T, guess: f64) -> Resul
     // Two Newton steps in T from the converged root carry exact derivatives.
     let mut th: T = konst(root);
     for _ in 0..2 {
-        let (v, d) = front_contact_height(geo, lean, th, steer);
+        let (v, d) = constraint.eval(th);
         th -= v / d;
     }
     Ok(th)

@@ -17,9 +17,9 @@ mod tableau;
 pub use inputs::*;
 pub use linear::*;
 
-use crate::dynamics::{NonlinearModel, ReducedState, State, Torques};
+use crate::dynamics::{NonlinearModel, ReducedState, State};
 use crate::error::{BikeError, InputError};
-use crate::kinematics::{constraint_matrix, coordinate::*, pitch, pose};
+use crate::kinematics::{contact_velocities, coordinate::*, motion, pitch, pose};
 use dop853::{Outcome, Statistics, Tolerances, integrate};
 use serde::Serialize;
 use std::cell::Cell;
@@ -113,12 +113,12 @@ fn reduced(s: &ReducedState) -> [f64; 10] {
 
 impl NonlinearModel {
     /// Full state from a reduced state vector, with the pitch found from `guess`.
-    fn full_state(&self, y: &[f64; 10], guess: f64) -> Option<(State, [f64; 8])> {
+    fn full_state(&self, y: &[f64; 10], guess: f64) -> Option<State> {
         let th = pitch(self.geometry(), y[3], y[4], guess).ok()?;
         let q = [y[0], y[1], y[2], y[3], th, y[4], y[5], y[6]];
-        // The fast path returns the dependent speeds with the accelerations.
-        self.fast_accelerations(&q, [y[7], y[8], y[9]], Torques::default())
-            .map(|(u, udot)| (State { q, u }, udot))
+        let x = pose(self.geometry(), &q);
+        let u = crate::dynamics::kane::speeds(&x, [y[7], y[8], y[9]])?;
+        Some(State { q, u })
     }
 
     /// Simulate from `initial` with the given input torques.
@@ -204,13 +204,12 @@ impl NonlinearModel {
         let mut sample_pitch = start.q[PITCH];
         let mut record = |out: &mut Trajectory, time: f64, y: &[f64; 10]| -> bool {
             match self.full_state(y, sample_pitch) {
-                Some((s, _)) => {
+                Some(s) => {
                     sample_pitch = s.q[PITCH];
                     let x = pose(self.geometry(), &s.q);
-                    let a = constraint_matrix(&x);
-                    let rolling = a
+                    let rolling = contact_velocities(&x, &motion(&x, &s.u))
                         .iter()
-                        .map(|row| row.iter().zip(&s.u).map(|(c, v)| c * v).sum::<f64>().abs())
+                        .map(|v| v.abs())
                         .fold(0.0, f64::max);
                     out.max_constraint_residual = out
                         .max_constraint_residual
