@@ -121,3 +121,9 @@ fn main() -> ExitCode {
         }
     }
 }
+
+impl From<bike_core::OutputError> for Failure {
+    fn from(e: bike_core::OutputError) -> Self {
+        Failure::from(bike_core::BikeError::from(e))
+    }
+}

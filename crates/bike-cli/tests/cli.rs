@@ -397,3 +397,72 @@ fn sim_rejects_bad_options() {
     );
     assert_input_error(&bike(&["sim", "--lean", "2"]), "no contact configuration");
 }
+
+#[test]
+fn sim_writes_an_mcap_file_foxglove_can_read() {
+    let dir = scratch("mcap");
+    let path = dir.join("run.mcap");
+    let o = bike(&[
+        "sim",
+        "--duration",
+        "1",
+        "--rate",
+        "50",
+        "--output",
+        path.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let bytes = std::fs::read(&path).unwrap();
+    let summary = mcap::Summary::read(&bytes)
+        .unwrap()
+        .expect("a summary section");
+    let mut topics: Vec<(String, String, String)> = summary
+        .channels
+        .values()
+        .map(|c| {
+            let schema = c
+                .schema
+                .as_ref()
+                .map(|s| (s.name.clone(), s.encoding.clone()))
+                .unwrap_or_default();
+            (c.topic.clone(), schema.0, schema.1)
+        })
+        .collect();
+    topics.sort();
+    let expect = [
+        (
+            "/bicycle/contact_forces",
+            "bike.ContactForces",
+            "jsonschema",
+        ),
+        ("/bicycle/inputs", "bike.Inputs", "jsonschema"),
+        ("/bicycle/state", "bike.State", "jsonschema"),
+        ("/scene", "foxglove.SceneUpdate", "protobuf"),
+        ("/tf", "foxglove.FrameTransforms", "protobuf"),
+    ];
+    assert_eq!(topics.len(), expect.len(), "{topics:?}");
+    for ((t, n, e), (et, en, ee)) in topics.iter().zip(expect) {
+        assert_eq!((t.as_str(), n.as_str(), e.as_str()), (et, en, ee));
+    }
+    let stats = summary.stats.expect("statistics");
+    // 51 samples on each of four per-sample channels, plus one scene update.
+    assert_eq!(stats.message_count, 4 * 51 + 1);
+    assert_eq!(stats.message_end_time, 1_000_000_000);
+    // Messages decode as JSON with the documented fields.
+    let mut states = 0;
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        if m.channel.topic == "/bicycle/state" {
+            let v: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+            assert!(v["lean"].is_f64() && v["energy"].is_f64() && v["time"].is_f64());
+            states += 1;
+        }
+    }
+    assert_eq!(states, 51);
+    let names: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names.len(), 1, "no temporary file left: {names:?}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

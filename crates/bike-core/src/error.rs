@@ -220,6 +220,20 @@ pub enum StateError {
     },
 }
 
+/// An output file that cannot be written.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum OutputError {
+    /// Writing failed.
+    #[error("cannot write {path}: {message}")]
+    Write {
+        /// Path as given.
+        path: String,
+        /// What failed.
+        message: String,
+    },
+}
+
 /// Any error of the library.
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
@@ -236,4 +250,7 @@ pub enum BikeError {
     /// A numerical method failed.
     #[error(transparent)]
     Numerical(#[from] NumericalError),
+    /// An output file could not be written.
+    #[error(transparent)]
+    Output(#[from] OutputError),
 }

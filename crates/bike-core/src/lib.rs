@@ -33,6 +33,7 @@ pub mod coordinates;
 pub mod dynamics;
 pub mod eigen;
 pub mod error;
+pub mod io;
 pub mod kinematics;
 pub mod linalg;
 pub mod linear;
@@ -49,7 +50,7 @@ pub use dynamics::{
 pub use eigen::{
     C64, Coalescence, CriticalSpeeds, Crossing, Eigen, EigenSweep, Mode, SpeedGrid, StabilityChange,
 };
-pub use error::{BikeError, InputError, NumericalError, ParameterError, StateError};
+pub use error::{BikeError, InputError, NumericalError, OutputError, ParameterError, StateError};
 pub use linear::{
     AssemblyQuantities, CanonicalMatrices, Handlebar, LinearModel, Linearization,
     canonical_matrices,

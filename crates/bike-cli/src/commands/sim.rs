@@ -59,6 +59,10 @@ pub struct SimArgs {
     /// Also run the linear model from the same perturbation.
     #[arg(long)]
     linear: bool,
+    /// Write the run as an MCAP file (opens in Foxglove: state, contact forces, inputs, /tf
+    /// and a 3D scene).
+    #[arg(long)]
+    output: Option<PathBuf>,
     /// Write the samples as CSV.
     #[arg(long)]
     csv: Option<PathBuf>,
@@ -145,6 +149,22 @@ pub fn run(a: SimArgs) -> Result<(), Failure> {
     } else {
         None
     };
+    if let Some(path) = &a.output {
+        let mut meta = std::collections::BTreeMap::new();
+        meta.insert(
+            "command_line".to_string(),
+            std::env::args().collect::<Vec<_>>().join(" "),
+        );
+        meta.insert(
+            "options".to_string(),
+            json!({"duration": a.duration, "rate": a.rate, "rtol": a.rtol, "atol": a.atol,
+                   "speed": a.speed, "lean": a.lean, "steer": a.steer, "lean_rate": a.lean_rate,
+                   "steer_rate": a.steer_rate, "steer_torque": a.steer_torque,
+                   "lean_torque": a.lean_torque, "controller": a.controller})
+            .to_string(),
+        );
+        bike_core::io::mcap::write_simulation(path, &bike, &run, meta)?;
+    }
     if let Some(path) = &a.csv {
         write_atomically(path, &csv(&run, lin.as_ref()))?;
     }

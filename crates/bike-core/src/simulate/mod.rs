@@ -17,7 +17,7 @@ mod tableau;
 pub use inputs::*;
 pub use linear::*;
 
-use crate::dynamics::{NonlinearModel, ReducedState, State};
+use crate::dynamics::{ContactForces, NonlinearModel, ReducedState, State};
 use crate::error::{BikeError, InputError};
 use crate::kinematics::{contact_velocities, coordinate::*, motion, pitch, pose};
 use dop853::{Outcome, Statistics, Tolerances, integrate};
@@ -35,6 +35,8 @@ pub struct SimOptions {
     pub tolerances: Tolerances,
     /// Lean angle beyond which the bicycle has fallen, rad (default 60°).
     pub fall_angle: f64,
+    /// Record the contact forces at every sample (Newton–Euler, about 4 µs a sample).
+    pub contact_forces: bool,
 }
 
 impl Default for SimOptions {
@@ -44,6 +46,7 @@ impl Default for SimOptions {
             rate: 100.0,
             tolerances: Tolerances::default(),
             fall_angle: 60f64.to_radians(),
+            contact_forces: true,
         }
     }
 }
@@ -94,6 +97,9 @@ pub struct Trajectory {
     pub max_constraint_residual: f64,
     /// Input torques `[T_phi, T_delta]` at each sample, N m.
     pub inputs: Vec<[f64; 2]>,
+    /// Forces of the ground on the wheels at each sample (empty unless
+    /// [`SimOptions::contact_forces`]).
+    pub contact_forces: Vec<ContactForces>,
 }
 
 fn reduced(s: &ReducedState) -> [f64; 10] {
@@ -200,6 +206,7 @@ impl NonlinearModel {
             energy_drift: 0.0,
             max_constraint_residual: 0.0,
             inputs: Vec::new(),
+            contact_forces: Vec::new(),
         };
         let mut sample_pitch = start.q[PITCH];
         let mut record = |out: &mut Trajectory, time: f64, y: &[f64; 10]| -> bool {
@@ -222,7 +229,22 @@ impl NonlinearModel {
                     out.u.push(s.u);
                     out.energy.push(e);
                     out.speed.push(-self.geometry().rR * s.u[REAR_WHEEL]);
-                    out.inputs.push(inputs.torques(time, &s.q, &s.u));
+                    let tau = inputs.torques(time, &s.q, &s.u);
+                    out.inputs.push(tau);
+                    if opts.contact_forces {
+                        match crate::dynamics::newton_euler::accelerations(
+                            self.geometry(),
+                            &x,
+                            &s.u,
+                            tau,
+                        ) {
+                            Some((_, f)) => out.contact_forces.push(ContactForces {
+                                rear: [f[0].x, f[0].y, f[0].z],
+                                front: [f[1].x, f[1].y, f[1].z],
+                            }),
+                            None => return false,
+                        }
+                    }
                     true
                 }
                 None => false,

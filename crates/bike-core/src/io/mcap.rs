@@ -1,0 +1,339 @@
+//! Simulations as MCAP files (Foxglove SDK, built on the `mcap` crate).
+//!
+//! Channels, with log times in nanoseconds of simulated time:
+//! - `/bicycle/state` (JSON, schema `bike.State`): time, every coordinate and rate, forward
+//!   speed, energy;
+//! - `/bicycle/contact_forces` (JSON, `bike.ContactForces`): forces of the ground on the
+//!   wheels, N, inertial axes (x forward, y right, z down);
+//! - `/bicycle/inputs` (JSON, `bike.Inputs`): lean and steer torques, N m;
+//! - `/tf` (`foxglove.FrameTransforms`): `world` (z up) → `ground` (our inertial axes, z down)
+//!   → `rear_frame`, `front_frame` → `rear_wheel`, `front_wheel`;
+//! - `/scene` (`foxglove.SceneUpdate`, once): wheels as cylinders, frames as lines, mass
+//!   centres as spheres, all locked to their frames.
+//!
+//! A metadata record `bike` holds the parameters, the options and the tool version. The file
+//! is written under a temporary name and renamed when complete.
+
+use crate::dynamics::NonlinearModel;
+use crate::error::OutputError;
+use crate::kinematics::{coordinate::*, pose};
+use crate::simulate::Trajectory;
+use foxglove::messages::{
+    Color, CylinderPrimitive, FrameTransform, FrameTransforms, LinePrimitive, Point3, Pose,
+    Quaternion, SceneEntity, SceneUpdate, SpherePrimitive, Timestamp, Vector3,
+};
+use foxglove::{ChannelBuilder, Context, McapWriter, PartialMetadata, Schema};
+use nalgebra::{Matrix3, Rotation3, UnitQuaternion};
+use serde_json::json;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+fn ns(t: f64) -> u64 {
+    (t * 1e9).round().max(0.0) as u64
+}
+
+fn stamp(t: f64) -> Timestamp {
+    let n = ns(t);
+    Timestamp::new((n / 1_000_000_000) as u32, (n % 1_000_000_000) as u32)
+}
+
+fn quaternion(m: &Matrix3<f64>) -> Quaternion {
+    let q = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(*m));
+    Quaternion {
+        x: q.i,
+        y: q.j,
+        z: q.k,
+        w: q.w,
+    }
+}
+
+fn vec3(v: &nalgebra::Vector3<f64>) -> Vector3 {
+    Vector3 {
+        x: v.x,
+        y: v.y,
+        z: v.z,
+    }
+}
+
+fn transform(
+    t: f64,
+    parent: &str,
+    child: &str,
+    p: &nalgebra::Vector3<f64>,
+    r: &Matrix3<f64>,
+) -> FrameTransform {
+    FrameTransform {
+        timestamp: Some(stamp(t)),
+        parent_frame_id: parent.into(),
+        child_frame_id: child.into(),
+        translation: Some(vec3(p)),
+        rotation: Some(quaternion(r)),
+    }
+}
+
+fn object_schema(title: &str, properties: &[&str]) -> Vec<u8> {
+    let props: serde_json::Map<String, serde_json::Value> = properties
+        .iter()
+        .map(|p| {
+            let kind = if p.ends_with("force") {
+                json!({"type": "array", "items": {"type": "number"}, "minItems": 3, "maxItems": 3})
+            } else {
+                json!({"type": "number"})
+            };
+            (p.to_string(), kind)
+        })
+        .collect();
+    serde_json::to_vec(&json!({"title": title, "type": "object", "properties": props}))
+        .expect("schema")
+}
+
+/// Write a simulated trajectory as an MCAP file at `path`, with `metadata` (for instance the
+/// options and command line) added to the `bike` metadata record.
+pub fn write_simulation(
+    path: &Path,
+    model: &NonlinearModel,
+    run: &Trajectory,
+    metadata: BTreeMap<String, String>,
+) -> Result<(), OutputError> {
+    let fail = |e: &dyn std::fmt::Display| OutputError::Write {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    };
+    let tmp = path.with_file_name(format!(
+        ".{}.tmp-{}",
+        path.file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default(),
+        std::process::id()
+    ));
+    let result = (|| -> Result<(), OutputError> {
+        let file = std::fs::File::create(&tmp).map_err(|e| fail(&e))?;
+        let ctx = Context::new();
+        let writer = McapWriter::new()
+            .context(&ctx)
+            .create(std::io::BufWriter::new(file))
+            .map_err(|e| fail(&e))?;
+        let raw = |topic: &str, name: &str, props: &[&str]| {
+            ChannelBuilder::new(topic)
+                .context(&ctx)
+                .message_encoding("json")
+                .schema(Schema::new(name, "jsonschema", object_schema(name, props)))
+                .build_raw()
+        };
+        let state_fields: Vec<String> = std::iter::once("time".to_string())
+            .chain(NAMES.iter().map(|n| n.to_string()))
+            .chain(NAMES.iter().map(|n| format!("{n}_rate")))
+            .chain(["speed".to_string(), "energy".to_string()])
+            .collect();
+        let state_refs: Vec<&str> = state_fields.iter().map(String::as_str).collect();
+        let state = raw("/bicycle/state", "bike.State", &state_refs).map_err(|e| fail(&e))?;
+        let forces = raw(
+            "/bicycle/contact_forces",
+            "bike.ContactForces",
+            &["time", "rear_force", "front_force"],
+        )
+        .map_err(|e| fail(&e))?;
+        let inputs = raw(
+            "/bicycle/inputs",
+            "bike.Inputs",
+            &["time", "lean_torque", "steer_torque"],
+        )
+        .map_err(|e| fail(&e))?;
+        let tf = ChannelBuilder::new("/tf")
+            .context(&ctx)
+            .build::<FrameTransforms>();
+        let scene = ChannelBuilder::new("/scene")
+            .context(&ctx)
+            .build::<SceneUpdate>();
+
+        let geo = model.geometry();
+        let p = model.parameters();
+        // The scene, locked to the body frames.
+        let grey = Color {
+            r: 0.2,
+            g: 0.2,
+            b: 0.2,
+            a: 1.0,
+        };
+        let blue = Color {
+            r: 0.12,
+            g: 0.47,
+            b: 0.71,
+            a: 1.0,
+        };
+        let red = Color {
+            r: 0.84,
+            g: 0.15,
+            b: 0.16,
+            a: 1.0,
+        };
+        let axle_to_y = quaternion(&crate::kinematics::rot_x(std::f64::consts::FRAC_PI_2));
+        let wheel = |frame: &str, radius: f64| SceneEntity {
+            timestamp: Some(stamp(0.0)),
+            frame_id: frame.into(),
+            id: frame.into(),
+            frame_locked: true,
+            cylinders: vec![CylinderPrimitive {
+                pose: Some(Pose {
+                    position: Some(Vector3 {
+                        x: 0.0,
+                        y: 0.0,
+                        z: 0.0,
+                    }),
+                    orientation: Some(axle_to_y),
+                }),
+                size: Some(Vector3 {
+                    x: 2.0 * radius,
+                    y: 2.0 * radius,
+                    z: 0.03,
+                }),
+                bottom_scale: 1.0,
+                top_scale: 1.0,
+                color: Some(grey),
+            }],
+            ..Default::default()
+        };
+        let point = |v: nalgebra::Vector3<f64>| Point3 {
+            x: v.x,
+            y: v.y,
+            z: v.z,
+        };
+        let line = |points: Vec<Point3>, color: &Color| LinePrimitive {
+            r#type: 0, // line strip
+            pose: Some(Pose {
+                position: Some(Vector3 {
+                    x: 0.0,
+                    y: 0.0,
+                    z: 0.0,
+                }),
+                orientation: Some(Quaternion {
+                    x: 0.0,
+                    y: 0.0,
+                    z: 0.0,
+                    w: 1.0,
+                }),
+            }),
+            thickness: 0.03,
+            scale_invariant: false,
+            points,
+            color: Some(*color),
+            ..Default::default()
+        };
+        let sphere = |at: nalgebra::Vector3<f64>, d: f64, color: &Color| SpherePrimitive {
+            pose: Some(Pose {
+                position: Some(vec3(&at)),
+                orientation: Some(Quaternion {
+                    x: 0.0,
+                    y: 0.0,
+                    z: 0.0,
+                    w: 1.0,
+                }),
+            }),
+            size: Some(Vector3 { x: d, y: d, z: d }),
+            color: Some(*color),
+        };
+        // Rear frame points relative to the rear hub; front frame points relative to the steer point.
+        let head = geo.steer_point - geo.steer_axis * (0.9 * (p.rF + p.rR));
+        let rear_b = geo.rear_frame_centre - geo.rear_centre;
+        let rear_head = head - geo.rear_centre;
+        let front_head = head - geo.steer_point;
+        let front_hub = geo.front_centre - geo.steer_point;
+        let front_h = geo.front_frame_centre - geo.steer_point;
+        let zero = nalgebra::Vector3::zeros();
+        let rear_frame = SceneEntity {
+            timestamp: Some(stamp(0.0)),
+            frame_id: "rear_frame".into(),
+            id: "rear_frame".into(),
+            frame_locked: true,
+            lines: vec![line(
+                vec![point(zero), point(rear_b), point(rear_head), point(zero)],
+                &blue,
+            )],
+            spheres: vec![sphere(rear_b, 0.25, &blue)],
+            ..Default::default()
+        };
+        let front_frame = SceneEntity {
+            timestamp: Some(stamp(0.0)),
+            frame_id: "front_frame".into(),
+            id: "front_frame".into(),
+            frame_locked: true,
+            lines: vec![line(vec![point(front_head), point(front_hub)], &red)],
+            spheres: vec![sphere(front_h, 0.08, &red)],
+            ..Default::default()
+        };
+        scene.log_with_time(
+            &SceneUpdate {
+                deletions: vec![],
+                entities: vec![
+                    wheel("rear_wheel", p.rR),
+                    wheel("front_wheel", p.rF),
+                    rear_frame,
+                    front_frame,
+                ],
+            },
+            0u64,
+        );
+
+        let flip = crate::kinematics::rot_x(std::f64::consts::PI);
+        for (i, &t) in run.time.iter().enumerate() {
+            let (q, u) = (&run.q[i], &run.u[i]);
+            let meta = PartialMetadata {
+                log_time: Some(ns(t)),
+            };
+            let mut s = serde_json::Map::new();
+            s.insert("time".into(), json!(t));
+            for k in 0..8 {
+                s.insert(NAMES[k].into(), json!(q[k]));
+                s.insert(format!("{}_rate", NAMES[k]), json!(u[k]));
+            }
+            s.insert("speed".into(), json!(run.speed[i]));
+            s.insert("energy".into(), json!(run.energy[i]));
+            state.log_with_meta(&serde_json::to_vec(&s).expect("finite JSON"), meta);
+            if let Some(f) = run.contact_forces.get(i) {
+                let m = json!({"time": t, "rear_force": f.rear, "front_force": f.front});
+                forces.log_with_meta(&serde_json::to_vec(&m).expect("finite JSON"), meta);
+            }
+            if let Some(tau) = run.inputs.get(i) {
+                let m = json!({"time": t, "lean_torque": tau[0], "steer_torque": tau[1]});
+                inputs.log_with_meta(&serde_json::to_vec(&m).expect("finite JSON"), meta);
+            }
+            let x = pose(geo, q);
+            let wheel_offset = geo.front_centre - geo.steer_point;
+            tf.log_with_time(
+                &FrameTransforms {
+                    transforms: vec![
+                        transform(t, "world", "ground", &zero, &flip),
+                        transform(t, "ground", "rear_frame", &x.rear_centre, &x.rear_frame),
+                        transform(t, "ground", "front_frame", &x.steer_point, &x.front_frame),
+                        transform(
+                            t,
+                            "rear_frame",
+                            "rear_wheel",
+                            &zero,
+                            &crate::kinematics::rot_y(q[REAR_WHEEL]),
+                        ),
+                        transform(
+                            t,
+                            "front_frame",
+                            "front_wheel",
+                            &wheel_offset,
+                            &crate::kinematics::rot_y(q[FRONT_WHEEL]),
+                        ),
+                    ],
+                },
+                ns(t),
+            );
+        }
+        let mut meta = metadata;
+        meta.insert("parameters".into(), p.to_json_value().to_string());
+        meta.insert("version".into(), env!("CARGO_PKG_VERSION").into());
+        meta.insert("end_reason".into(), format!("{:?}", run.end_reason));
+        writer.write_metadata("bike", meta).map_err(|e| fail(&e))?;
+        writer.close().map_err(|e| fail(&e))?;
+        std::fs::rename(&tmp, path).map_err(|e| fail(&e))
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
