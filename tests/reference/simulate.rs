@@ -123,21 +123,31 @@ fn above_the_capsize_speed_the_bicycle_falls() {
     );
 }
 
-/// At 2 m/s the weave grows and the front wheel swings past a right angle, where the
-/// default speed partition becomes singular (pivoting): the run stops there with a reason.
+/// At 2 m/s the weave grows and the front wheel swings towards a right angle, where the
+/// default speed partition becomes singular (pivoting): without contact-force checks the run
+/// stops there with a reason; with them, a wheel lifts first as the steer whips round.
 #[test]
 fn a_slow_bicycle_stops_where_the_partition_fails() {
     let (p, bike) = benchmark();
+    let opts = SimOptions {
+        contact_forces: false,
+        ..Default::default()
+    };
     let run = bike
+        .simulate(&start(&p, 2.0, 0.5), &Inputs::default(), &opts)
+        .unwrap();
+    assert_eq!(run.end_reason, EndReason::InvalidState);
+    let steer = run.q.last().unwrap()[STEER];
+    assert!(steer.abs() > 1.0, "{steer}");
+    let checked = bike
         .simulate(
             &start(&p, 2.0, 0.5),
             &Inputs::default(),
             &SimOptions::default(),
         )
         .unwrap();
-    assert_eq!(run.end_reason, EndReason::InvalidState);
-    let steer = run.q.last().unwrap()[STEER];
-    assert!(steer.abs() > 1.0, "{steer}");
+    assert_eq!(checked.end_reason, EndReason::WheelLift);
+    assert!(checked.end_time <= run.end_time);
 }
 
 /// The LQR gain designed on the linear model at 2 m/s (below the weave speed, where the
@@ -286,4 +296,69 @@ fn disturbances_decay_and_grow_at_the_linear_rates() {
             "{speed} m/s: slope {slope} vs eigenvalue {rate}"
         );
     }
+}
+
+/// A 20 N m steer torque step at 8 m/s yanks the front wheel round faster than the bicycle
+/// can lean: a normal contact force changes sign and the run stops with `WheelLift`.
+#[test]
+fn a_violent_steer_step_lifts_a_wheel() {
+    use bike_core::simulate::Signal;
+    let (p, bike) = benchmark();
+    let inputs = Inputs {
+        steer: Signal::Step {
+            start: 0.1,
+            value: 20.0,
+        },
+        ..Default::default()
+    };
+    let run = bike
+        .simulate(
+            &start(&p, 8.0, 0.0),
+            &inputs,
+            &SimOptions {
+                duration: 3.0,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+    assert_eq!(run.end_reason, EndReason::WheelLift);
+    let last = run.contact_forces.last().unwrap();
+    assert!(last.rear[2] > 0.0 || last.front[2] > 0.0, "{last:?}");
+    let before = &run.contact_forces[run.contact_forces.len() - 2];
+    assert!(before.rear[2] < 0.0 && before.front[2] < 0.0, "{before:?}");
+    assert_eq!(run.contact_forces.len(), run.time.len());
+}
+
+/// A cancellation flag stops the run after the current step, keeping what was computed.
+#[test]
+fn a_run_can_be_interrupted() {
+    use bike_core::simulate::RunControl;
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let (p, bike) = benchmark();
+    let flag = AtomicBool::new(false);
+    let calls = std::cell::Cell::new(0usize);
+    let progress = |f: f64| {
+        calls.set(calls.get() + 1);
+        if f > 0.25 {
+            flag.store(true, Ordering::Relaxed);
+        }
+    };
+    let control = RunControl {
+        cancel: Some(&flag),
+        progress: Some(&progress),
+    };
+    let opts = SimOptions {
+        duration: 10.0,
+        ..Default::default()
+    };
+    let run = bike
+        .simulate_with(&start(&p, 4.6, 0.5), &Inputs::default(), &opts, &control)
+        .unwrap();
+    assert_eq!(run.end_reason, EndReason::Interrupted);
+    assert!(
+        run.end_time > 2.5 && run.end_time < 10.0,
+        "{}",
+        run.end_time
+    );
+    assert!(calls.get() > 1);
 }

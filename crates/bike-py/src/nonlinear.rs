@@ -481,6 +481,8 @@ fn serde_json_like(r: &bike_core::simulate::EndReason) -> &'static str {
     match r {
         EndTime => "end_time",
         Fell => "fell",
+        WheelLift => "wheel_lift",
+        Interrupted => "interrupted",
         InvalidState => "invalid_state",
         StepTooSmall => "step_too_small",
         TooManySteps => "too_many_steps",

@@ -135,7 +135,27 @@ pub fn run(a: SimArgs) -> Result<(), Failure> {
         rear_wheel_rate: -a.speed / p.rR,
         ..Default::default()
     };
-    let run = bike.simulate(&initial, &inputs, &opts)?;
+    // Ctrl-C stops the run after the current step; what was computed is still written.
+    static INTERRUPTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+    let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, std::sync::atomic::Ordering::Relaxed));
+    // A progress bar on stderr, only on a terminal (indicatif hides it otherwise).
+    let bar = indicatif::ProgressBar::with_draw_target(
+        Some(1000),
+        indicatif::ProgressDrawTarget::stderr(),
+    );
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{bar:40} {percent:>3}% simulated, {elapsed} elapsed",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let progress = |f: f64| bar.set_position((f.clamp(0.0, 1.0) * 1000.0) as u64);
+    let control = bike_core::simulate::RunControl {
+        cancel: Some(&INTERRUPTED),
+        progress: Some(&progress),
+    };
+    let run = bike.simulate_with(&initial, &inputs, &opts, &control)?;
+    bar.finish_and_clear();
     let lin = if a.linear {
         Some(linear.simulate(
             a.speed,

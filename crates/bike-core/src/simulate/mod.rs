@@ -51,6 +51,22 @@ impl Default for SimOptions {
     }
 }
 
+/// What recording one sample found.
+enum Sample {
+    Ok,
+    Invalid,
+    WheelLift,
+}
+
+/// Outside control of a running simulation.
+#[derive(Default)]
+pub struct RunControl<'a> {
+    /// Set to stop the run after the current step.
+    pub cancel: Option<&'a std::sync::atomic::AtomicBool>,
+    /// Called after every step with the fraction of the duration done.
+    pub progress: Option<&'a dyn Fn(f64)>,
+}
+
 /// Why a simulation ended.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -59,6 +75,11 @@ pub enum EndReason {
     EndTime,
     /// `|lean|` reached the fall angle.
     Fell,
+    /// A wheel's normal contact force changed sign (the ground would have to pull): the wheel
+    /// lifts off. Detected at the samples, when contact forces are recorded.
+    WheelLift,
+    /// Stopped from outside (a cancellation flag, e.g. Ctrl-C).
+    Interrupted,
     /// The state left the configurations the model can represent (no contact, or a
     /// singular speed partition).
     InvalidState,
@@ -144,6 +165,19 @@ impl NonlinearModel {
         inputs: &Inputs,
         opts: &SimOptions,
     ) -> Result<Trajectory, BikeError> {
+        self.simulate_with(initial, inputs, opts, &RunControl::default())
+    }
+
+    /// [`simulate`](Self::simulate) with a cancellation flag (checked after every step; the
+    /// run then ends with [`EndReason::Interrupted`] and keeps what was computed) and a
+    /// progress callback (fraction of the duration done).
+    pub fn simulate_with(
+        &self,
+        initial: &ReducedState,
+        inputs: &Inputs,
+        opts: &SimOptions,
+        control: &RunControl<'_>,
+    ) -> Result<Trajectory, BikeError> {
         let bad = |reason: String| InputError::InvalidOption { reason };
         if !(opts.duration.is_finite() && opts.duration > 0.0) {
             return Err(bad(format!("duration must be positive, got {}", opts.duration)).into());
@@ -209,7 +243,7 @@ impl NonlinearModel {
             contact_forces: Vec::new(),
         };
         let mut sample_pitch = start.q[PITCH];
-        let mut record = |out: &mut Trajectory, time: f64, y: &[f64; 10]| -> bool {
+        let mut record = |out: &mut Trajectory, time: f64, y: &[f64; 10]| -> Sample {
             match self.full_state(y, sample_pitch) {
                 Some(s) => {
                     sample_pitch = s.q[PITCH];
@@ -238,16 +272,22 @@ impl NonlinearModel {
                             &s.u,
                             tau,
                         ) {
-                            Some((_, f)) => out.contact_forces.push(ContactForces {
-                                rear: [f[0].x, f[0].y, f[0].z],
-                                front: [f[1].x, f[1].y, f[1].z],
-                            }),
-                            None => return false,
+                            Some((_, f)) => {
+                                out.contact_forces.push(ContactForces {
+                                    rear: [f[0].x, f[0].y, f[0].z],
+                                    front: [f[1].x, f[1].y, f[1].z],
+                                });
+                                // z is down: the ground pushes with a negative z component.
+                                if f[0].z > 0.0 || f[1].z > 0.0 {
+                                    return Sample::WheelLift;
+                                }
+                            }
+                            None => return Sample::Invalid,
                         }
                     }
-                    true
+                    Sample::Ok
                 }
-                None => false,
+                None => Sample::Invalid,
             }
         };
         record(&mut out, 0.0, &y0);
@@ -277,11 +317,31 @@ impl NonlinearModel {
                 let horizon = fall_time.unwrap_or(t1);
                 while (next_sample as f64) * dt <= horizon + 1e-12 * horizon.max(1.0) {
                     let ts = (next_sample as f64 * dt).min(opts.duration);
-                    if !record(&mut out, ts, &step.at(ts.min(t1))) {
-                        end = Some((EndReason::InvalidState, ts));
-                        return false;
+                    match record(&mut out, ts, &step.at(ts.min(t1))) {
+                        Sample::Ok => {}
+                        Sample::Invalid => {
+                            end = Some((EndReason::InvalidState, ts));
+                            return false;
+                        }
+                        Sample::WheelLift => {
+                            end = Some((EndReason::WheelLift, ts));
+                            return false;
+                        }
                     }
                     next_sample += 1;
+                }
+                if control
+                    .cancel
+                    .is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed))
+                {
+                    end = Some((
+                        EndReason::Interrupted,
+                        out.time.last().copied().unwrap_or(0.0),
+                    ));
+                    return false;
+                }
+                if let Some(progress) = control.progress {
+                    progress(horizon / opts.duration);
                 }
                 if let Some(tf) = fall_time {
                     if out.time.last().is_none_or(|&l| l < tf) {
