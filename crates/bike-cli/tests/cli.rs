@@ -466,3 +466,32 @@ fn sim_writes_an_mcap_file_foxglove_can_read() {
     assert_eq!(names.len(), 1, "no temporary file left: {names:?}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn sim_bad_input_writes_no_file() {
+    let dir = scratch("simbad");
+    let table = dir.join("torque.csv");
+    std::fs::write(&table, "time,value\n0,1\n1\n").unwrap();
+    let out = dir.join("run.mcap");
+    let spec = format!("csv:{}", table.display());
+    let o = bike(&[
+        "sim",
+        "--steer-torque",
+        &spec,
+        "--output",
+        out.to_str().unwrap(),
+    ]);
+    assert_input_error(&o, "line 3: expected `time,value`");
+    let o = bike(&[
+        "sim",
+        "--duration",
+        "nan",
+        "--output",
+        out.to_str().unwrap(),
+    ]);
+    assert_input_error(&o, "duration must be positive");
+    let o = bike(&["sim", "--speed", "inf", "--output", out.to_str().unwrap()]);
+    assert_input_error(&o, "--speed must be finite");
+    assert!(!out.exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -38,6 +38,7 @@ pub fn to_py(e: impl Into<BikeError>) -> PyErr {
         BikeError::Parameter(_) => ParameterError::new_err(message),
         BikeError::Numerical(_) => NumericalError::new_err(message),
         BikeError::State(_) => StateError::new_err(message),
+        BikeError::Output(_) => pyo3::exceptions::PyOSError::new_err(message),
         _ => InputError::new_err(message),
     }
 }

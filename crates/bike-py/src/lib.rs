@@ -14,6 +14,7 @@ use pyo3::prelude::*;
 #[pymodule]
 fn _bikedyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<bicycle::Bicycle>()?;
+    m.add_class::<nonlinear::Simulation>()?;
     m.add_function(wrap_pyfunction!(nonlinear::from_basu_mandal_motion, m)?)?;
     m.add_function(wrap_pyfunction!(nonlinear::to_basu_mandal_motion, m)?)?;
     m.add_function(wrap_pyfunction!(nonlinear::from_moore_motion, m)?)?;

@@ -398,7 +398,7 @@ impl Bicycle {
         controller: &str,
         rtol: f64,
         atol: f64,
-    ) -> PyResult<Bound<'py, PyDict>> {
+    ) -> PyResult<Simulation> {
         use bike_core::simulate::{Controller, Inputs, SimOptions, dop853::Tolerances};
         let model = self.nonlinear().clone();
         let feedback = match controller.parse::<Controller>().map_err(to_py)? {
@@ -442,36 +442,114 @@ impl Bicycle {
         let run = py
             .detach(|| model.simulate(&initial, &inputs, &opts))
             .map_err(to_py)?;
-        let d = PyDict::new(py);
-        let n = run.time.len();
-        d.set_item("time", Array1::from_vec(run.time.clone()).into_pyarray(py))?;
-        d.set_item(
-            "q",
-            Array2::from_shape_fn((n, 8), |(i, j)| run.q[i][j]).into_pyarray(py),
-        )?;
-        d.set_item(
-            "u",
-            Array2::from_shape_fn((n, 8), |(i, j)| run.u[i][j]).into_pyarray(py),
-        )?;
-        d.set_item(
-            "energy",
-            Array1::from_vec(run.energy.clone()).into_pyarray(py),
-        )?;
-        d.set_item(
-            "speed",
-            Array1::from_vec(run.speed.clone()).into_pyarray(py),
-        )?;
-        d.set_item(
-            "inputs",
-            Array2::from_shape_fn((n, 2), |(i, j)| run.inputs[i][j]).into_pyarray(py),
-        )?;
-        let reason = serde_json_like(&run.end_reason);
-        d.set_item("end_reason", reason)?;
-        d.set_item("end_time", run.end_time)?;
-        d.set_item("steps", run.steps)?;
-        d.set_item("energy_drift", run.energy_drift)?;
-        d.set_item("max_constraint_residual", run.max_constraint_residual)?;
-        Ok(d)
+        Ok(Simulation {
+            model,
+            run,
+            options: format!(
+                "speed={speed} lean={lean} steer={steer} lean_rate={lean_rate} steer_rate={steer_rate} duration={duration} rate={rate} controller={controller} rtol={rtol} atol={atol}"
+            ),
+        })
+    }
+}
+
+/// A simulated run: numpy arrays of the samples and the end reason.
+#[pyclass(frozen, module = "bikedyn._bikedyn")]
+pub struct Simulation {
+    model: NonlinearModel,
+    run: bike_core::simulate::Trajectory,
+    options: String,
+}
+
+#[pymethods]
+impl Simulation {
+    /// Sample times, s, shape (n,).
+    #[getter]
+    fn time<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        Array1::from_vec(self.run.time.clone()).into_pyarray(py)
+    }
+    /// Coordinates ``[x, y, yaw, lean, pitch, steer, rear_wheel, front_wheel]``, shape (n, 8).
+    #[getter]
+    fn q<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray2<f64>> {
+        let r = &self.run.q;
+        Array2::from_shape_fn((r.len(), 8), |(i, j)| r[i][j]).into_pyarray(py)
+    }
+    /// Their rates, shape (n, 8).
+    #[getter]
+    fn u<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray2<f64>> {
+        let r = &self.run.u;
+        Array2::from_shape_fn((r.len(), 8), |(i, j)| r[i][j]).into_pyarray(py)
+    }
+    /// Total energy, J, shape (n,).
+    #[getter]
+    fn energy<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        Array1::from_vec(self.run.energy.clone()).into_pyarray(py)
+    }
+    /// Forward speed of the rear contact, m/s, shape (n,).
+    #[getter]
+    fn speed<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        Array1::from_vec(self.run.speed.clone()).into_pyarray(py)
+    }
+    /// Input torques ``[T_phi, T_delta]``, N m, shape (n, 2).
+    #[getter]
+    fn inputs<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray2<f64>> {
+        let r = &self.run.inputs;
+        Array2::from_shape_fn((r.len(), 2), |(i, j)| r[i][j]).into_pyarray(py)
+    }
+    /// Ground forces on the wheels, N, shape (n, 2, 3): ``[:, 0]`` rear, ``[:, 1]`` front.
+    #[getter]
+    fn contact_forces<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray3<f64>> {
+        let r = &self.run.contact_forces;
+        numpy::ndarray::Array3::from_shape_fn((r.len(), 2, 3), |(i, w, k)| {
+            if w == 0 { r[i].rear[k] } else { r[i].front[k] }
+        })
+        .into_pyarray(py)
+    }
+    /// Why the run ended: ``end_time``, ``fell``, ``wheel_lift``, ``invalid_state``, ...
+    #[getter]
+    fn end_reason(&self) -> &'static str {
+        serde_json_like(&self.run.end_reason)
+    }
+    /// When it ended, s.
+    #[getter]
+    fn end_time(&self) -> f64 {
+        self.run.end_time
+    }
+    /// Accepted integrator steps.
+    #[getter]
+    fn steps(&self) -> usize {
+        self.run.steps
+    }
+    /// Largest relative change of the energy.
+    #[getter]
+    fn energy_drift(&self) -> f64 {
+        self.run.energy_drift
+    }
+    /// Largest constraint residual over the samples.
+    #[getter]
+    fn max_constraint_residual(&self) -> f64 {
+        self.run.max_constraint_residual
+    }
+    /// Item access by attribute name, e.g. ``run["q"]``.
+    fn __getitem__<'py>(slf: &Bound<'py, Self>, key: &str) -> PyResult<Bound<'py, PyAny>> {
+        slf.getattr(key)
+            .map_err(|_| pyo3::exceptions::PyKeyError::new_err(key.to_string()))
+    }
+    /// Write the run as an MCAP file (state, contact forces, inputs, /tf, /scene).
+    fn to_mcap(&self, py: Python<'_>, path: std::path::PathBuf) -> PyResult<()> {
+        let mut meta = std::collections::BTreeMap::new();
+        meta.insert("options".to_string(), self.options.clone());
+        meta.insert("source".to_string(), "bikedyn".to_string());
+        let (model, run) = (&self.model, &self.run);
+        py.detach(|| bike_core::io::mcap::write_simulation(&path, model, run, meta))
+            .map_err(to_py)
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "Simulation(end_reason={:?}, end_time={}, samples={})",
+            serde_json_like(&self.run.end_reason),
+            self.run.end_time,
+            self.run.time.len()
+        )
     }
 }
 

@@ -133,3 +133,55 @@ def test_simulate_bad_options():
         bike.simulate(4.0, duration=-1.0)
     with pytest.raises(bikedyn.StateError):
         bike.simulate(4.0, lean=2.0)
+
+
+def test_mcap_reads_back_with_the_mcap_package_and_decoders(tmp_path):
+    from mcap.reader import make_reader
+    from mcap_protobuf.decoder import DecoderFactory as ProtobufDecoders
+
+    run = Bicycle.benchmark().simulate(4.6, lean_rate=0.5, duration=1.0, rate=20.0)
+    assert run.contact_forces.shape == (21, 2, 3)
+    path = tmp_path / "run.mcap"
+    run.to_mcap(path)
+    assert [p.name for p in tmp_path.iterdir()] == ["run.mcap"]
+    with open(path, "rb") as f:
+        reader = make_reader(f, decoder_factories=[ProtobufDecoders()])
+        summary = reader.get_summary()
+        schemas = {c.topic: summary.schemas[c.schema_id] for c in summary.channels.values()}
+        assert schemas["/tf"].name == "foxglove.FrameTransforms"
+        assert schemas["/scene"].name == "foxglove.SceneUpdate"
+        for topic in ["/bicycle/state", "/bicycle/contact_forces", "/bicycle/inputs"]:
+            assert schemas[topic].encoding == "jsonschema"
+            json.loads(schemas[topic].data)
+    with open(path, "rb") as f:
+        reader = make_reader(f, decoder_factories=[ProtobufDecoders()])
+        counts = {}
+        for schema, channel, message in reader.iter_messages():
+            counts[channel.topic] = counts.get(channel.topic, 0) + 1
+            if channel.message_encoding == "json":
+                value = json.loads(message.data)
+                assert value["time"] == pytest.approx(message.log_time / 1e9)
+        assert counts == {"/bicycle/state": 21, "/bicycle/contact_forces": 21,
+                          "/bicycle/inputs": 21, "/tf": 21, "/scene": 1}
+    with open(path, "rb") as f:
+        reader = make_reader(f, decoder_factories=[ProtobufDecoders()])
+        tf = [d for _, c, _, d in reader.iter_decoded_messages(topics=["/tf"])]
+        assert len(tf) == 21
+        names = [t.child_frame_id for t in tf[-1].transforms]
+        assert names == ["ground", "rear_frame", "front_frame", "rear_wheel", "front_wheel"]
+        rear = tf[-1].transforms[1]
+        q = run.q[-1]
+        # The rear frame's origin is the rear wheel centre: (x, y) of the contact plus the lean offset.
+        assert rear.translation.z == pytest.approx(-0.3 * math.cos(q[3]), abs=1e-12)
+        scene = [d for _, c, _, d in reader.iter_decoded_messages(topics=["/scene"])]
+        assert len(scene[0].entities) == 4
+        assert {e.frame_id for e in scene[0].entities} == {"rear_wheel", "front_wheel", "rear_frame", "front_frame"}
+        meta = list(reader.iter_metadata())
+        assert meta[0].name == "bike" and "parameters" in meta[0].metadata
+
+
+def test_to_mcap_errors_write_nothing(tmp_path):
+    run = Bicycle.benchmark().simulate(4.6, duration=0.1)
+    with pytest.raises(OSError, match="cannot write"):
+        run.to_mcap(tmp_path / "missing" / "run.mcap")
+    assert list(tmp_path.iterdir()) == []

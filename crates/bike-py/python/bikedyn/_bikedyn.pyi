@@ -50,6 +50,52 @@ def to_moore(
 ) -> Motion:
     """Moore's ``q1..q8`` and derivatives from ours."""
 
+class Simulation:
+    """A simulated run: samples as numpy arrays, the end reason, and MCAP export.
+
+    Items are also available by name (``run["q"]``).
+    """
+
+    @property
+    def time(self) -> npt.NDArray[np.float64]:
+        """Sample times, s, shape (n,)."""
+    @property
+    def q(self) -> npt.NDArray[np.float64]:
+        """Coordinates ``[x, y, yaw, lean, pitch, steer, rear_wheel, front_wheel]``, shape (n, 8)."""
+    @property
+    def u(self) -> npt.NDArray[np.float64]:
+        """Rates of the coordinates, shape (n, 8)."""
+    @property
+    def energy(self) -> npt.NDArray[np.float64]:
+        """Total energy, J, shape (n,)."""
+    @property
+    def speed(self) -> npt.NDArray[np.float64]:
+        """Forward speed of the rear contact, m/s, shape (n,)."""
+    @property
+    def inputs(self) -> npt.NDArray[np.float64]:
+        """Input torques ``[T_phi, T_delta]``, N m, shape (n, 2)."""
+    @property
+    def contact_forces(self) -> npt.NDArray[np.float64]:
+        """Ground forces on the wheels, N, shape (n, 2, 3) (rear, front; x forward, y right, z down)."""
+    @property
+    def end_reason(self) -> str:
+        """``end_time``, ``fell``, ``wheel_lift``, ``invalid_state``, ``interrupted``, ..."""
+    @property
+    def end_time(self) -> float:
+        """When the run ended, s."""
+    @property
+    def steps(self) -> int:
+        """Accepted integrator steps."""
+    @property
+    def energy_drift(self) -> float:
+        """Largest relative change of ``T + V`` over the samples."""
+    @property
+    def max_constraint_residual(self) -> float:
+        """Largest constraint residual over the samples."""
+    def __getitem__(self, key: str) -> Any: ...
+    def to_mcap(self, path: Union[str, PathLike[str]]) -> None:
+        """Write the run as an MCAP file that opens in Foxglove (written to a temporary name, then renamed)."""
+
 class Bicycle:
     """A validated benchmark parameter set and its linear model.
 
@@ -200,14 +246,12 @@ class Bicycle:
         controller: str = "none",
         rtol: float = 1e-10,
         atol: float = 1e-12,
-    ) -> dict[str, Any]:
+    ) -> Simulation:
         """Simulate the nonlinear bicycle from upright-ish initial conditions.
 
         Torques are floats or signal strings (``"step:START:VALUE"``, ``"ramp:START:END:VALUE"``,
         ``"pulse:START:DURATION:VALUE"``, ``"sine:AMPLITUDE:FREQUENCY[:PHASE]"``); ``controller``
-        is ``"none"``, ``"lqr"`` or ``"gains:K11,...,K24"``. Returns ``time`` (n,), ``q``, ``u``
-        (n, 8), ``energy``, ``speed`` (n,), ``inputs`` (n, 2), ``end_reason``, ``end_time``,
-        ``steps``, ``energy_drift`` and ``max_constraint_residual``.
+        is ``"none"``, ``"lqr"`` or ``"gains:K11,...,K24"``. Returns a :class:`Simulation`.
 
         Examples
         --------
