@@ -129,9 +129,21 @@ fn simulate(c: &mut Criterion) {
             atol: 1e-12,
             ..Default::default()
         },
+        contact_forces: false,
         ..Default::default()
     };
+    let with_forces = SimOptions {
+        contact_forces: true,
+        ..opts
+    };
     let mut group = c.benchmark_group("simulate");
+    group.sample_size(20);
+    group.bench_function("iftomm_4p6_20s_100hz_with_contact_forces", |b| {
+        b.iter(|| {
+            bike.simulate(black_box(&start), &Inputs::default(), &with_forces)
+                .unwrap()
+        })
+    });
     group.sample_size(20);
     group.bench_function("iftomm_4p6_20s_100hz", |b| {
         b.iter(|| {
