@@ -42,6 +42,26 @@ fn register_font() {
     });
 }
 
+/// Draw with `$draw(area, args...)` on the backend the extension of `$path` selects, into a
+/// temporary file renamed over `$path` when complete; evaluates to a `Result<(), Failure>`.
+macro_rules! render {
+    ($path:expr, $draw:ident, $($arg:expr),*) => {{
+        let path: &Path = $path;
+        register_font();
+        let tmp = temporary_sibling(path);
+        let result = match kind(path) {
+            Some(Kind::Svg) => $draw(SVGBackend::new(&tmp, SIZE).into_drawing_area(), $($arg),*),
+            Some(Kind::Png) => $draw(BitMapBackend::new(&tmp, SIZE).into_drawing_area(), $($arg),*),
+            None => return check_plot_path(path),
+        };
+        let result = result.and_then(|_| std::fs::rename(&tmp, path).map_err(|e| e.to_string()));
+        result.map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            Failure::input(format!("cannot write plot {}: {e}", path.display()))
+        })
+    }};
+}
+
 fn mode_colour(m: Mode) -> RGBColor {
     match m {
         Mode::Weave => RGBColor(31, 119, 180),
@@ -58,28 +78,7 @@ pub fn eigenvalues(
     sweep: &EigenSweep,
     critical: &CriticalSpeeds,
 ) -> Result<(), Failure> {
-    register_font();
-    let tmp = temporary_sibling(path);
-    let result = match kind(path) {
-        Some(Kind::Svg) => draw(
-            SVGBackend::new(&tmp, SIZE).into_drawing_area(),
-            p,
-            sweep,
-            critical,
-        ),
-        Some(Kind::Png) => draw(
-            BitMapBackend::new(&tmp, SIZE).into_drawing_area(),
-            p,
-            sweep,
-            critical,
-        ),
-        None => return check_plot_path(path),
-    };
-    let result = result.and_then(|_| std::fs::rename(&tmp, path).map_err(|e| e.to_string()));
-    result.map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        Failure::input(format!("cannot write plot {}: {e}", path.display()))
-    })
+    render!(path, draw, p, sweep, critical)
 }
 
 fn draw<DB: DrawingBackend>(
@@ -238,28 +237,7 @@ pub fn simulation(
     run: &bike_core::simulate::Trajectory,
     linear: Option<&bike_core::simulate::LinearTrajectory>,
 ) -> Result<(), Failure> {
-    register_font();
-    let tmp = temporary_sibling(path);
-    let result = match kind(path) {
-        Some(Kind::Svg) => draw_simulation(
-            SVGBackend::new(&tmp, SIZE).into_drawing_area(),
-            p,
-            run,
-            linear,
-        ),
-        Some(Kind::Png) => draw_simulation(
-            BitMapBackend::new(&tmp, SIZE).into_drawing_area(),
-            p,
-            run,
-            linear,
-        ),
-        None => return check_plot_path(path),
-    };
-    let result = result.and_then(|_| std::fs::rename(&tmp, path).map_err(|e| e.to_string()));
-    result.map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        Failure::input(format!("cannot write plot {}: {e}", path.display()))
-    })
+    render!(path, draw_simulation, p, run, linear)
 }
 
 /// One panel of the simulation figure: axis label, nonlinear curve, linear curve.
