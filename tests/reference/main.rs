@@ -7,3 +7,4 @@ mod linear;
 mod linearize;
 mod parameters;
 mod simulate;
+mod sweep;

@@ -32,6 +32,8 @@ enum Command {
     Linearize(commands::linearize::LinearizeArgs),
     /// Simulate the nonlinear bicycle (optionally with its linear companion).
     Sim(commands::sim::SimArgs),
+    /// Critical speeds and stable speed ranges over a grid of one or two parameters.
+    Sweep(commands::sweep::SweepArgs),
 }
 
 /// A failure, with the exit code it maps to.
@@ -112,6 +114,7 @@ fn main() -> ExitCode {
         Command::Accel(a) => commands::accel::run(a),
         Command::Linearize(a) => commands::linearize::run(a),
         Command::Sim(a) => commands::sim::run(a),
+        Command::Sweep(a) => commands::sweep::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -495,3 +495,50 @@ fn sim_bad_input_writes_no_file() {
     assert!(!out.exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn sweep_json_matches_eig_at_each_point() {
+    let o = bike(&[
+        "sweep",
+        "--vary",
+        "c=0.04:0.08:0.04",
+        "--speeds",
+        "0:10:0.05",
+        "--format",
+        "json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["vary"], serde_json::json!(["c"]));
+    let points = v["points"].as_array().unwrap();
+    assert_eq!(points.len(), 2);
+    let dir = scratch("sweep");
+    for pt in points {
+        let c = pt["values"][0].as_f64().unwrap();
+        let text = stdout(&bike(&["params", "show"])).replace("c = 0.08", &format!("c = {c:?}"));
+        let file = dir.join("b.toml");
+        std::fs::write(&file, text).unwrap();
+        let e: serde_json::Value = serde_json::from_slice(
+            &bike(&[
+                "eig",
+                "--bicycle",
+                file.to_str().unwrap(),
+                "--speeds",
+                "0:10:0.05",
+                "--format",
+                "json",
+            ])
+            .stdout,
+        )
+        .unwrap();
+        assert_eq!(pt["weave_speed"], e["weave_speed"]);
+        assert_eq!(pt["capsize_speed"], e["capsize_speed"]);
+        assert_eq!(pt["stable_speed_ranges"], e["stable_speed_ranges"]);
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert_input_error(
+        &bike(&["sweep", "--vary", "trial=0:1:0.1"]),
+        "unknown parameter `trial`",
+    );
+    assert_input_error(&bike(&["sweep", "--vary", "c=0:1:0"]), "invalid sweep grid");
+}

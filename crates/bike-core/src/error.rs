@@ -169,6 +169,12 @@ pub enum InputError {
         /// What is wrong with it.
         reason: String,
     },
+    /// A parameter grid that cannot be swept.
+    #[error("invalid sweep grid: {reason}")]
+    InvalidGrid {
+        /// What is wrong with it.
+        reason: String,
+    },
     /// A speed grid that cannot be swept.
     #[error("invalid speed grid: {reason}")]
     InvalidSpeedGrid {

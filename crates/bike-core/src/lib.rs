@@ -43,6 +43,7 @@ pub mod scalar;
 pub mod simulate;
 #[cfg(feature = "proptest-support")]
 pub mod strategies;
+pub mod sweep;
 
 pub use dynamics::{
     Accelerations, ContactForces, Method, NonlinearModel, ReducedState, State, Torques,

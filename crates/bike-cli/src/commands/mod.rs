@@ -5,6 +5,7 @@ pub mod eig;
 pub mod linearize;
 pub mod params;
 pub mod sim;
+pub mod sweep;
 
 use crate::Failure;
 use bike_core::Parameters;

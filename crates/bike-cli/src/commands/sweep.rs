@@ -1,0 +1,119 @@
+//! `bike sweep`: critical speeds and stable speed ranges over a grid of parameters.
+
+use super::load_bicycle;
+use crate::Failure;
+use crate::output::emit;
+use bike_core::SpeedGrid;
+use bike_core::sweep::{Axis, sweep};
+use clap::{Args, ValueEnum};
+use serde_json::{Value, json};
+use std::fmt::Write;
+use std::path::PathBuf;
+
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// Preset name (`benchmark`) or parameter file.
+    #[arg(long, default_value = "benchmark")]
+    bicycle: String,
+    /// A varied benchmark parameter, KEY=START:STOP:STEP (SI units); give it once or twice.
+    #[arg(long, required = true, value_parser = parse_axis)]
+    vary: Vec<Axis>,
+    /// Speeds START:STOP:STEP in m/s at which each bicycle is analysed.
+    #[arg(long, default_value = "0:10:0.01", value_parser = parse_speeds)]
+    speeds: SpeedGrid,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Csv)]
+    format: Format,
+    /// Write to this file instead of stdout.
+    #[arg(long)]
+    output: Option<PathBuf>,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum Format {
+    Csv,
+    Json,
+}
+
+fn parse_axis(s: &str) -> Result<Axis, String> {
+    s.parse::<Axis>().map_err(|e| e.to_string())
+}
+
+fn parse_speeds(s: &str) -> Result<SpeedGrid, String> {
+    s.parse::<SpeedGrid>().map_err(|e| e.to_string())
+}
+
+pub fn run(a: SweepArgs) -> Result<(), Failure> {
+    let p = load_bicycle(&a.bicycle)?;
+    let speeds = a.speeds.speeds()?;
+    let total: usize = a.vary.iter().map(|x| x.values.len()).product();
+    static INTERRUPTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+    let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, std::sync::atomic::Ordering::Relaxed));
+    let bar = indicatif::ProgressBar::with_draw_target(
+        Some(total as u64),
+        indicatif::ProgressDrawTarget::stderr(),
+    );
+    let progress = |n: usize| bar.set_position(n as u64);
+    let s = sweep(&p, &a.vary, &speeds, Some(&INTERRUPTED), Some(&progress))?;
+    bar.finish_and_clear();
+    let text = match a.format {
+        Format::Json => {
+            let points: Vec<Value> = s
+                .points
+                .iter()
+                .map(|pt| match &pt.result {
+                    Ok((_, c)) => json!({
+                        "values": pt.values,
+                        "weave_speed": c.weave_speed,
+                        "capsize_speed": c.capsize_speed,
+                        "stable_speed_ranges": if c.stable_speed_ranges.is_empty() { Value::Null } else { json!(c.stable_speed_ranges) },
+                    }),
+                    Err(e) => json!({
+                        "values": pt.values,
+                        "weave_speed": Value::Null,
+                        "capsize_speed": Value::Null,
+                        "stable_speed_ranges": Value::Null,
+                        "error": e.to_string(),
+                    }),
+                })
+                .collect();
+            serde_json::to_string(
+                &json!({"vary": s.keys, "points": points, "cancelled": s.cancelled}),
+            )
+            .expect("finite JSON")
+                + "\n"
+        }
+        Format::Csv => {
+            let mut out = s.keys.join(",");
+            out.push_str(",weave_speed,capsize_speed,stable_from,stable_to,error\n");
+            let num = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_default();
+            for pt in &s.points {
+                let values: Vec<String> = pt.values.iter().map(|v| v.to_string()).collect();
+                match &pt.result {
+                    Ok((_, c)) => {
+                        let first = c.stable_speed_ranges.first();
+                        let _ = writeln!(
+                            out,
+                            "{},{},{},{},{},",
+                            values.join(","),
+                            num(c.weave_speed),
+                            num(c.capsize_speed),
+                            num(first.map(|r| r[0])),
+                            num(first.map(|r| r[1]))
+                        );
+                    }
+                    Err(e) => {
+                        let _ = writeln!(
+                            out,
+                            "{},,,,,\"{}\"",
+                            values.join(","),
+                            e.to_string().replace('"', "'")
+                        );
+                    }
+                }
+            }
+            out
+        }
+    };
+    emit(&text, a.output.as_deref())
+}

@@ -1,0 +1,140 @@
+//! Parameter sweeps: eigenvalues, modes and critical speeds over a grid of one or two
+//! parameters, computed in parallel (rayon) and cancellable.
+//!
+//! A varied parameter is a benchmark key (`c`, `lam`, `w`, `rF`, …; see
+//! [`PARAMETER_KEYS`](crate::PARAMETER_KEYS)). Each grid point is an independent
+//! [`LinearModel::eigen_sweep`] and [`EigenSweep::critical_speeds`](crate::EigenSweep::critical_speeds) over
+//! the same speed grid, so a sweep point equals the `bike eig` result for that bicycle exactly.
+
+use crate::eigen::{CriticalSpeeds, EigenSweep};
+use crate::error::{BikeError, InputError};
+use crate::linear::LinearModel;
+use crate::parameters::{PARAMETER_KEYS, Parameters};
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+/// One varied parameter: a benchmark key and its values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axis {
+    /// Benchmark key.
+    pub key: &'static str,
+    /// Values, in the key's SI unit.
+    pub values: Vec<f64>,
+}
+
+impl std::str::FromStr for Axis {
+    type Err = InputError;
+
+    /// `KEY=START:STOP:STEP`, e.g. `c=0:0.15:0.005` (STOP included when on the grid).
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let bad = |reason: String| InputError::InvalidGrid { reason };
+        let (key, range) = s
+            .split_once('=')
+            .ok_or_else(|| bad(format!("expected KEY=START:STOP:STEP, got `{s}`")))?;
+        let key = PARAMETER_KEYS
+            .iter()
+            .copied()
+            .find(|k| *k == key.trim())
+            .ok_or_else(|| {
+                bad(format!(
+                    "unknown parameter `{}` (benchmark keys: {})",
+                    key.trim(),
+                    PARAMETER_KEYS.join(", ")
+                ))
+            })?;
+        let grid: crate::eigen::SpeedGrid = range.parse().map_err(|_| {
+            bad(format!(
+                "expected {key}=START:STOP:STEP with finite numbers and a positive step, got `{s}`"
+            ))
+        })?;
+        let values = grid.speeds().map_err(|e| bad(e.to_string()))?;
+        Ok(Axis { key, values })
+    }
+}
+
+/// The result at one grid point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepPoint {
+    /// The varied values, in axis order.
+    pub values: Vec<f64>,
+    /// Eigenvalues and modes over the speed grid, or why this bicycle is invalid.
+    pub result: Result<(EigenSweep, CriticalSpeeds), BikeError>,
+}
+
+/// A sweep over a grid of parameters (the outer axis first).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sweep {
+    /// The varied keys.
+    pub keys: Vec<&'static str>,
+    /// Every grid point, the last axis varying fastest.
+    pub points: Vec<SweepPoint>,
+    /// Whether the sweep was cancelled (the points then stop where it was).
+    pub cancelled: bool,
+}
+
+/// Sweep `axes` (one or two) around the `base` bicycle over `speeds` (m/s), in parallel.
+/// `cancel` stops the sweep early; `progress` is called with the number of points done.
+pub fn sweep(
+    base: &Parameters,
+    axes: &[Axis],
+    speeds: &[f64],
+    cancel: Option<&AtomicBool>,
+    progress: Option<&(dyn Fn(usize) + Sync)>,
+) -> Result<Sweep, BikeError> {
+    if axes.is_empty() || axes.len() > 2 {
+        return Err(InputError::InvalidGrid {
+            reason: format!("sweep one or two parameters, got {}", axes.len()),
+        }
+        .into());
+    }
+    if axes.len() == 2 && axes[0].key == axes[1].key {
+        return Err(InputError::InvalidGrid {
+            reason: format!("`{}` is varied twice", axes[0].key),
+        }
+        .into());
+    }
+    if let Some(a) = axes.iter().find(|a| a.values.is_empty()) {
+        return Err(InputError::InvalidGrid {
+            reason: format!("`{}` has no values", a.key),
+        }
+        .into());
+    }
+    let grid: Vec<Vec<f64>> = match axes {
+        [a] => a.values.iter().map(|&x| vec![x]).collect(),
+        [a, b] => a
+            .values
+            .iter()
+            .flat_map(|&x| b.values.iter().map(move |&y| vec![x, y]))
+            .collect(),
+        _ => unreachable!("checked above"),
+    };
+    let done = AtomicUsize::new(0);
+    let stopped = || cancel.is_some_and(|c| c.load(Ordering::Relaxed));
+    let points: Vec<Option<SweepPoint>> = grid
+        .into_par_iter()
+        .map(|values| {
+            if stopped() {
+                return None;
+            }
+            let mut p = base.clone();
+            for (axis, v) in axes.iter().zip(&values) {
+                p.set(axis.key, *v).expect("keys are checked");
+            }
+            let result = LinearModel::new(&p)
+                .map_err(BikeError::from)
+                .and_then(|m| m.eigen_sweep(speeds))
+                .and_then(|s| s.critical_speeds().map(|c| (s, c)));
+            let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+            if let Some(f) = progress {
+                f(n);
+            }
+            Some(SweepPoint { values, result })
+        })
+        .collect();
+    let cancelled = points.iter().any(Option::is_none);
+    Ok(Sweep {
+        keys: axes.iter().map(|a| a.key).collect(),
+        points: points.into_iter().flatten().collect(),
+        cancelled,
+    })
+}

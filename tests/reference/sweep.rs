@@ -1,0 +1,113 @@
+//! Parameter sweeps: each point equals the single-bicycle analysis exactly; bad grids fail.
+
+use bike_core::sweep::{Axis, sweep};
+use bike_core::{LinearModel, Parameters, SpeedGrid};
+
+fn speeds() -> Vec<f64> {
+    "0:10:0.05".parse::<SpeedGrid>().unwrap().speeds().unwrap()
+}
+
+#[test]
+fn every_point_equals_the_direct_analysis() {
+    let base = Parameters::benchmark();
+    let axes: Vec<Axis> = vec![
+        "c=0:0.12:0.03".parse().unwrap(),
+        "lam=0.2:0.4:0.1".parse().unwrap(),
+    ];
+    let s = sweep(&base, &axes, &speeds(), None, None).unwrap();
+    assert_eq!(s.keys, vec!["c", "lam"]);
+    assert_eq!(s.points.len(), 5 * 3);
+    assert!(!s.cancelled);
+    for pt in &s.points {
+        let mut p = base.clone();
+        p.c = pt.values[0];
+        p.lam = pt.values[1];
+        let sweep_direct = LinearModel::new(&p)
+            .unwrap()
+            .eigen_sweep(&speeds())
+            .unwrap();
+        let critical = sweep_direct.critical_speeds().unwrap();
+        let (ours, ours_c) = pt.result.as_ref().unwrap();
+        assert_eq!(ours, &sweep_direct);
+        assert_eq!(ours_c, &critical);
+    }
+}
+
+/// Moore (2006): on the benchmark, more trail raises both the weave and the capsize speed.
+#[test]
+fn trail_raises_the_weave_and_capsize_speeds() {
+    let s = sweep(
+        &Parameters::benchmark(),
+        &["c=0.02:0.14:0.02".parse().unwrap()],
+        &speeds(),
+        None,
+        None,
+    )
+    .unwrap();
+    let w: Vec<f64> = s
+        .points
+        .iter()
+        .map(|p| p.result.as_ref().unwrap().1.weave_speed.unwrap())
+        .collect();
+    let k: Vec<f64> = s
+        .points
+        .iter()
+        .map(|p| p.result.as_ref().unwrap().1.capsize_speed.unwrap())
+        .collect();
+    assert!(w.windows(2).all(|x| x[1] > x[0]), "{w:?}");
+    assert!(k.windows(2).all(|x| x[1] > x[0]), "{k:?}");
+}
+
+#[test]
+fn bad_grids_are_errors() {
+    for bad in [
+        "trial=0:1:0.1",
+        "c=0:1",
+        "c=0:nan:0.1",
+        "c=1:0:0.1",
+        "c",
+        "c=0:1:0",
+    ] {
+        assert!(bad.parse::<Axis>().is_err(), "{bad}");
+    }
+    let base = Parameters::benchmark();
+    let c: Axis = "c=0:0.1:0.05".parse().unwrap();
+    assert!(sweep(&base, &[], &speeds(), None, None).is_err());
+    assert!(sweep(&base, &[c.clone(), c.clone()], &speeds(), None, None).is_err());
+    assert!(
+        sweep(
+            &base,
+            &[c.clone(), c.clone(), c.clone()],
+            &speeds(),
+            None,
+            None
+        )
+        .is_err()
+    );
+    // Invalid bicycles inside the grid are reported per point, not as a failed sweep.
+    let s = sweep(
+        &base,
+        &["mR=-1:1:1".parse().unwrap()],
+        &speeds(),
+        None,
+        None,
+    )
+    .unwrap();
+    assert!(
+        s.points[0].result.is_err() && s.points[1].result.is_err() && s.points[2].result.is_ok()
+    );
+}
+
+#[test]
+fn a_sweep_can_be_cancelled() {
+    let flag = std::sync::atomic::AtomicBool::new(true);
+    let s = sweep(
+        &Parameters::benchmark(),
+        &["c=0:0.1:0.01".parse().unwrap()],
+        &speeds(),
+        Some(&flag),
+        None,
+    )
+    .unwrap();
+    assert!(s.cancelled && s.points.is_empty());
+}
