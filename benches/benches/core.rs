@@ -154,5 +154,46 @@ fn simulate(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, linear, eigen, dynamics, simulate);
+fn sweeps(c: &mut Criterion) {
+    use bike_core::sweep::{Axis, sweep};
+    let p = Parameters::benchmark();
+    let coarse = "0:10:0.1".parse::<SpeedGrid>().unwrap().speeds().unwrap();
+    let fine = "0:10:0.01".parse::<SpeedGrid>().unwrap().speeds().unwrap();
+    let trail: Axis = "c=0:0.199:0.001".parse().unwrap();
+    let tilt: Axis = "lam=0.1:0.498:0.002".parse().unwrap();
+    assert_eq!((trail.values.len(), tilt.values.len()), (200, 200));
+    let mut group = c.benchmark_group("sweep");
+    group.sample_size(10);
+    // 200 x 200 bicycles, critical speeds and stable ranges (both cores).
+    group.bench_function("2d_200x200_critical_speeds", |b| {
+        b.iter(|| {
+            sweep(
+                &p,
+                &[trail.clone(), tilt.clone()],
+                black_box(&coarse),
+                None,
+                None,
+            )
+            .unwrap()
+        })
+    });
+    // 1,000 bicycles, eigenvalues at 1,001 speeds each.
+    let wheelbase: Axis = "w=0.8:1.2995:0.0005".parse().unwrap();
+    assert_eq!(wheelbase.values.len(), 1000);
+    group.bench_function("1d_1000x1001_speeds", |b| {
+        b.iter(|| {
+            sweep(
+                &p,
+                std::slice::from_ref(&wheelbase),
+                black_box(&fine),
+                None,
+                None,
+            )
+            .unwrap()
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, linear, eigen, dynamics, simulate, sweeps);
 criterion_main!(benches);

@@ -18,8 +18,9 @@ pub struct SweepArgs {
     /// A varied benchmark parameter, KEY=START:STOP:STEP (SI units); give it once or twice.
     #[arg(long, required = true, value_parser = parse_axis)]
     vary: Vec<Axis>,
-    /// Speeds START:STOP:STEP in m/s at which each bicycle is analysed.
-    #[arg(long, default_value = "0:10:0.01", value_parser = parse_speeds)]
+    /// Speeds START:STOP:STEP in m/s at which each bicycle is analysed. The grid only brackets
+    /// the critical speeds, which are refined to 1e-13 m/s, so it can be coarse.
+    #[arg(long, default_value = "0:10:0.1", value_parser = parse_speeds)]
     speeds: SpeedGrid,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Csv)]
