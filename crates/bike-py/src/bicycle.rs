@@ -34,6 +34,11 @@ impl Bicycle {
     pub fn nonlinear(&self) -> &NonlinearModel {
         &self.nonlinear
     }
+
+    /// The parameters.
+    pub fn parameters_ref(&self) -> &Parameters {
+        &self.parameters
+    }
 }
 
 fn matrix<'py, const R: usize, const C: usize>(
@@ -222,7 +227,7 @@ impl Bicycle {
         speeds: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<Complex64>>> {
         let speeds = speeds_from(speeds)?;
-        let sweep = self.sweep(py, &speeds)?;
+        let sweep = self.eigen_sweep_of(py, &speeds)?;
         Ok(
             Array2::from_shape_fn((sweep.speeds.len(), 4), |(i, j)| sweep.eigenvalues[i][j])
                 .into_pyarray(py),
@@ -232,7 +237,7 @@ impl Bicycle {
     /// Mode label of each column of ``eigenvalues(speeds)`` at each speed.
     fn modes(&self, py: Python<'_>, speeds: &Bound<'_, PyAny>) -> PyResult<Vec<Vec<&'static str>>> {
         let speeds = speeds_from(speeds)?;
-        let sweep = self.sweep(py, &speeds)?;
+        let sweep = self.eigen_sweep_of(py, &speeds)?;
         let labels: Vec<&'static str> = sweep.modes.iter().map(|m| m.as_str()).collect();
         Ok(vec![labels; sweep.speeds.len()])
     }
@@ -283,7 +288,7 @@ impl Bicycle {
 }
 
 impl Bicycle {
-    fn sweep(&self, py: Python<'_>, speeds: &[f64]) -> PyResult<EigenSweep> {
+    fn eigen_sweep_of(&self, py: Python<'_>, speeds: &[f64]) -> PyResult<EigenSweep> {
         let model = self.model;
         py.detach(|| model.eigen_sweep(speeds)).map_err(to_py)
     }

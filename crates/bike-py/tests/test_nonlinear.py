@@ -185,3 +185,22 @@ def test_to_mcap_errors_write_nothing(tmp_path):
     with pytest.raises(OSError, match="cannot write"):
         run.to_mcap(tmp_path / "missing" / "run.mcap")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_sweep_equals_single_bicycles():
+    bike = Bicycle.benchmark()
+    s = bike.sweep({"c": [0.06, 0.08], "w": [1.0, 1.1]}, speeds=np.linspace(0, 10, 51))
+    assert s["keys"] == ["c", "w"]
+    assert s["eigenvalues"].shape == (4, 51, 4)
+    for i, (c, w) in enumerate(s["values"]):
+        p = bike.parameters
+        p["c"], p["w"] = c, w
+        one = Bicycle.from_dict(p)
+        np.testing.assert_array_equal(s["eigenvalues"][i], one.eigenvalues(np.linspace(0, 10, 51)))
+        crit = one.critical_speeds(np.linspace(0, 10, 51))
+        assert s["weave_speed"][i] == crit["weave_speed"]
+    bad = bike.sweep({"mR": [-1.0, 2.0]})
+    assert bad["errors"][0] is not None and bad["errors"][1] is None
+    assert np.isnan(bad["weave_speed"][0])
+    with pytest.raises(ValueError, match="unknown parameter"):
+        bike.sweep({"trail": [0.1]})

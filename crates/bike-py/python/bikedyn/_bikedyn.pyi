@@ -260,4 +260,21 @@ class Bicycle:
         >>> run["end_reason"], run["q"].shape, bool(run["energy_drift"] < 1e-10)
         ('end_time', (201, 8), True)
         """
+    def sweep(
+        self, vary: Mapping[str, Vector], speeds: Optional[Vector] = None
+    ) -> dict[str, Any]:
+        """Sweep one or two benchmark parameters (``{"c": [...], "lam": [...]}``).
+
+        Returns ``keys``, ``values`` (n, n_keys), ``eigenvalues`` (n, n_speeds, 4),
+        ``weave_speed`` and ``capsize_speed`` (n,; NaN where none) and ``errors``. The default
+        speeds are 0 to 10 m/s in steps of 0.1; critical speeds are refined regardless.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from bikedyn import Bicycle
+        >>> s = Bicycle.benchmark().sweep({"c": np.linspace(0.04, 0.12, 3)})
+        >>> s["eigenvalues"].shape, bool(np.all(np.diff(s["weave_speed"]) > 0))
+        ((3, 101, 4), True)
+        """
     def __reduce__(self) -> tuple[Any, ...]: ...
