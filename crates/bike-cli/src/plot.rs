@@ -367,3 +367,176 @@ where
     root.present().map_err(err)?;
     Ok(())
 }
+
+/// Draw a sweep: for one parameter, weave and capsize speeds against it with the stable band
+/// shaded (Moore 2006, Figs. 10, 13, 16, 19); for two, a map of the stable speed range width.
+pub fn sweep(path: &Path, s: &bike_core::sweep::Sweep) -> Result<(), Failure> {
+    render!(path, draw_sweep, s)
+}
+
+fn draw_sweep<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    s: &bike_core::sweep::Sweep,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    root.fill(&WHITE).map_err(err)?;
+    let ok: Vec<(&[f64], &bike_core::CriticalSpeeds)> = s
+        .points
+        .iter()
+        .filter_map(|p| {
+            p.result
+                .as_ref()
+                .ok()
+                .map(|(_, c)| (p.values.as_slice(), c))
+        })
+        .collect();
+    let range = |i: usize| {
+        s.points
+            .iter()
+            .map(|p| p.values[i])
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+                (a.min(x), b.max(x))
+            })
+    };
+    if s.keys.len() == 1 {
+        let (x0, x1) = range(0);
+        let x1 = if x1 > x0 { x1 } else { x0 + 1.0 };
+        let ys = ok
+            .iter()
+            .flat_map(|(_, c)| [c.weave_speed, c.capsize_speed])
+            .flatten();
+        let y1 = ys.fold(1.0f64, f64::max) * 1.1;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(
+                format!("Critical speeds against {}", s.keys[0]),
+                ("sans-serif", 24),
+            )
+            .margin(16)
+            .x_label_area_size(48)
+            .y_label_area_size(64)
+            .build_cartesian_2d(x0..x1, 0.0..y1)
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc(format!(
+                "{} [{}]",
+                s.keys[0],
+                bike_core::parameters::parameter_unit(s.keys[0]).unwrap_or("")
+            ))
+            .y_desc("speed [m/s]")
+            .label_style(("sans-serif", 16))
+            .axis_desc_style(("sans-serif", 18))
+            .draw()
+            .map_err(err)?;
+        let band = RGBColor(200, 230, 200);
+        for (v, c) in &ok {
+            for r in &c.stable_speed_ranges {
+                chart
+                    .draw_series(std::iter::once(PathElement::new(
+                        [(v[0], r[0]), (v[0], r[1])],
+                        band.stroke_width(4),
+                    )))
+                    .map_err(err)?;
+            }
+        }
+        for (name, colour, pick) in [
+            ("weave speed", RGBColor(31, 119, 180), 0usize),
+            ("capsize speed", RGBColor(214, 39, 40), 1usize),
+        ] {
+            let pts: Vec<(f64, f64)> = ok
+                .iter()
+                .filter_map(|(v, c)| {
+                    if pick == 0 {
+                        c.weave_speed
+                    } else {
+                        c.capsize_speed
+                    }
+                    .map(|y| (v[0], y))
+                })
+                .collect();
+            chart
+                .draw_series(LineSeries::new(pts, colour.stroke_width(2)))
+                .map_err(err)?
+                .label(name)
+                .legend(move |(x, y)| {
+                    PathElement::new([(x, y), (x + 20, y)], colour.stroke_width(2))
+                });
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 16))
+            .draw()
+            .map_err(err)?;
+    } else {
+        let ((x0, x1), (y0, y1)) = (range(0), range(1));
+        let widths: Vec<f64> = s
+            .points
+            .iter()
+            .map(|p| match &p.result {
+                Ok((_, c)) => c.stable_speed_ranges.iter().map(|r| r[1] - r[0]).sum(),
+                Err(_) => 0.0,
+            })
+            .collect();
+        let wmax = widths.iter().copied().fold(0.0f64, f64::max).max(1e-9);
+        let n1 = s
+            .points
+            .iter()
+            .filter(|p| p.values[0] == s.points[0].values[0])
+            .count()
+            .max(1);
+        let n0 = (s.points.len() / n1).max(1);
+        let dx = if n0 > 1 {
+            (x1 - x0) / (n0 - 1) as f64
+        } else {
+            1.0
+        };
+        let dy = if n1 > 1 {
+            (y1 - y0) / (n1 - 1) as f64
+        } else {
+            1.0
+        };
+        let mut chart = ChartBuilder::on(&root)
+            .caption(
+                format!("Width of the stable speed range (max {wmax:.3} m/s)"),
+                ("sans-serif", 24),
+            )
+            .margin(16)
+            .x_label_area_size(48)
+            .y_label_area_size(64)
+            .build_cartesian_2d(
+                (x0 - dx / 2.0)..(x1 + dx / 2.0),
+                (y0 - dy / 2.0)..(y1 + dy / 2.0),
+            )
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc(s.keys[0])
+            .y_desc(s.keys[1])
+            .label_style(("sans-serif", 16))
+            .axis_desc_style(("sans-serif", 18))
+            .draw()
+            .map_err(err)?;
+        chart
+            .draw_series(s.points.iter().zip(&widths).map(|(p, w)| {
+                let t = w / wmax;
+                let colour = RGBColor(
+                    (255.0 * (1.0 - 0.85 * t)) as u8,
+                    (255.0 * (1.0 - 0.55 * t)) as u8,
+                    (255.0 * (1.0 - 0.3 * t)) as u8,
+                );
+                let (x, y) = (p.values[0], p.values[1]);
+                Rectangle::new(
+                    [(x - dx / 2.0, y - dy / 2.0), (x + dx / 2.0, y + dy / 2.0)],
+                    colour.filled(),
+                )
+            }))
+            .map_err(err)?;
+    }
+    root.present().map_err(err)?;
+    Ok(())
+}

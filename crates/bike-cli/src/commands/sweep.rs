@@ -28,6 +28,9 @@ pub struct SweepArgs {
     /// Write to this file instead of stdout.
     #[arg(long)]
     output: Option<PathBuf>,
+    /// Plot: critical speeds against one parameter, or a stability map of two (.svg, .png).
+    #[arg(long)]
+    plot: Option<PathBuf>,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -45,6 +48,9 @@ fn parse_speeds(s: &str) -> Result<SpeedGrid, String> {
 }
 
 pub fn run(a: SweepArgs) -> Result<(), Failure> {
+    if let Some(path) = &a.plot {
+        crate::plot::check_plot_path(path)?;
+    }
     let p = load_bicycle(&a.bicycle)?;
     let speeds = a.speeds.speeds()?;
     let total: usize = a.vary.iter().map(|x| x.values.len()).product();
@@ -57,6 +63,9 @@ pub fn run(a: SweepArgs) -> Result<(), Failure> {
     let progress = |n: usize| bar.set_position(n as u64);
     let s = sweep(&p, &a.vary, &speeds, Some(&INTERRUPTED), Some(&progress))?;
     bar.finish_and_clear();
+    if let Some(path) = &a.plot {
+        crate::plot::sweep(path, &s)?;
+    }
     let text = match a.format {
         Format::Json => {
             let points: Vec<Value> = s
