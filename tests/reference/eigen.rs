@@ -237,3 +237,18 @@ proptest! {
         check_sweep_properties(&model, &grid("0:12:0.02"))?;
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(10_000))]
+
+    /// Routh–Hurwitz verdicts agree with the eigenvalues on random (bicycle, speed) pairs,
+    /// away from the boundary itself (|max Re λ| below 1e-9 is undecidable in round-off).
+    #[test]
+    fn routh_hurwitz_agrees_with_eigenvalues(p in strategies::parameters(), v in 0.0f64..15.0) {
+        let model = LinearModel::new(&p).unwrap();
+        let max_re = model.eigenvalues(v).unwrap().iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max);
+        if max_re.abs() > 1e-9 {
+            prop_assert_eq!(model.routh_hurwitz_stable(v), max_re < 0.0, "v = {}, max Re = {}", v, max_re);
+        }
+    }
+}

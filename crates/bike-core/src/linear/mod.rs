@@ -123,3 +123,23 @@ pub(crate) fn inverse2(m: &Matrix2<f64>) -> Matrix2<f64> {
     let det = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
     Matrix2::new(m[(1, 1)], -m[(0, 1)], -m[(1, 0)], m[(0, 0)]) / det
 }
+
+impl LinearModel {
+    /// Routh–Hurwitz verdict for straight running at speed `v` (m/s): `true` when every root of
+    /// the characteristic quartic `a4 s⁴ + a3 s³ + a2 s² + a1 s + a0` has a negative real part,
+    /// that is (with `a4 > 0`) all `a_i > 0`, `a3 a2 - a4 a1 > 0` and
+    /// `a3 a2 a1 - a4 a1² - a0 a3² > 0`.
+    pub fn routh_hurwitz_stable(&self, v: f64) -> bool {
+        let [a0, a1, a2, a3, a4] = self.characteristic_polynomial(v);
+        // Normalize the sign so that a4 > 0 (det M > 0 for a valid bicycle anyway).
+        let s = a4.signum();
+        let [a0, a1, a2, a3, a4] = [a0 * s, a1 * s, a2 * s, a3 * s, a4 * s];
+        a0 > 0.0
+            && a1 > 0.0
+            && a2 > 0.0
+            && a3 > 0.0
+            && a4 > 0.0
+            && a3 * a2 - a4 * a1 > 0.0
+            && a3 * a2 * a1 - a4 * a1 * a1 - a0 * a3 * a3 > 0.0
+    }
+}
