@@ -67,3 +67,51 @@ proptest! {
         }
     }
 }
+
+/// Gyroscopic options: scaling the spin terms equals scaling the wheels' polar moments (the
+/// only place they enter), gyros held at the speed v0 give the normal model at v = v0, and
+/// the benchmark with its gyroscopic effects cancelled has no self-stable speed up to 20 m/s
+/// (the first special case of Papadopoulos' lean and steer notes).
+#[test]
+fn gyroscopic_options() {
+    use bike_core::{Gyroscopic, SpeedGrid};
+    let p = Parameters::benchmark();
+    for f in [0.25, 0.5, 1.0] {
+        let mut q = p.clone();
+        q.IRyy *= f;
+        q.IFyy *= f;
+        let direct = LinearModel::new(&q).unwrap();
+        let scaled = LinearModel::with_gyroscopic(&p, Gyroscopic::Scaled(f)).unwrap();
+        for v in [0.0, 2.0, 7.0] {
+            let (a, _) = direct.state_space(v);
+            let (b, _) = scaled.state_space(v);
+            assert!(
+                (a - b).abs().max() < 1e-12 * a.abs().max(),
+                "f = {f}, v = {v}"
+            );
+        }
+    }
+    let normal = LinearModel::new(&p).unwrap();
+    let held = LinearModel::with_gyroscopic(&p, Gyroscopic::ConstantAt(5.0)).unwrap();
+    let (a, _) = normal.state_space(5.0);
+    let (b, _) = held.state_space(5.0);
+    assert!((a - b).abs().max() < 1e-12 * a.abs().max());
+    let (a, _) = normal.state_space(3.0);
+    let (b, _) = held.state_space(3.0);
+    assert!((a - b).abs().max() > 1e-3, "away from v0 the models differ");
+    let speeds = "0:20:0.01".parse::<SpeedGrid>().unwrap().speeds().unwrap();
+    let cancelled = LinearModel::with_gyroscopic(&p, Gyroscopic::Scaled(0.0)).unwrap();
+    let c = cancelled
+        .eigen_sweep(&speeds)
+        .unwrap()
+        .critical_speeds()
+        .unwrap();
+    assert!(
+        c.stable_speed_ranges.is_empty(),
+        "{:?}",
+        c.stable_speed_ranges
+    );
+    for v in [2.0, 5.0, 10.0, 20.0] {
+        assert!(!cancelled.routh_hurwitz_stable(v), "v = {v}");
+    }
+}

@@ -146,3 +146,16 @@ pub fn canonical_matrices(p: &Parameters) -> CanonicalMatrices {
     );
     CanonicalMatrices { m, c1, k0, k2 }
 }
+
+/// The parts of `C1` and `K2` that come from the wheels' spin angular momenta (the terms in
+/// `SR`, `SF`, `ST` of eqs. A24–A27): `C1g = [[0, mu ST + SF cos(lam)], [-(mu ST + SF
+/// cos(lam)), 0]]`, `K2g = [[0, ST cos(lam)/w], [0, SF sin(lam) cos(lam)/w]]`.
+pub fn gyroscopic_parts(p: &Parameters) -> (Matrix2<f64>, Matrix2<f64>) {
+    let q = AssemblyQuantities::new(p);
+    let (s, k) = p.lam.sin_cos();
+    let c = q.mu * q.ST + q.SF * k;
+    (
+        Matrix2::new(0.0, c, -c, 0.0),
+        Matrix2::new(0.0, q.ST * k / p.w, 0.0, q.SF * s * k / p.w),
+    )
+}

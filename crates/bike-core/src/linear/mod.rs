@@ -45,6 +45,24 @@ pub struct LinearModel {
     pub matrices: CanonicalMatrices,
     /// Gravitational acceleration, m/s².
     pub g: f64,
+    /// Speed-independent damping `C0` (kg m²/s), zero for the Whipple bicycle; nonzero only for
+    /// gyroscopes whose spin does not follow the speed ([`Gyroscopic::ConstantAt`]).
+    pub c0: Matrix2<f64>,
+    /// Speed-proportional stiffness `K1` (kg m/s), likewise zero for the Whipple bicycle.
+    pub k1: Matrix2<f64>,
+}
+
+/// How the wheels' spin angular momenta enter the linear model (Papadopoulos' lean and steer
+/// notes): as in the Whipple bicycle, scaled, or held at the value of a fixed speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Gyroscopic {
+    /// The wheels' own spin (the benchmark model).
+    Normal,
+    /// Spin angular momenta multiplied by a factor (0 cancels them, as counter-rotating
+    /// wheels would).
+    Scaled(f64),
+    /// Spin angular momenta those of the given speed (m/s) at every speed: extra gyros.
+    ConstantAt(f64),
 }
 
 impl LinearModel {
@@ -57,17 +75,51 @@ impl LinearModel {
     /// A linear model from given canonical matrices (for instance from the exact
     /// linearization of a nonlinear model).
     pub fn from_matrices(matrices: CanonicalMatrices, g: f64) -> Self {
-        LinearModel { matrices, g }
+        LinearModel {
+            matrices,
+            g,
+            c0: Matrix2::zeros(),
+            k1: Matrix2::zeros(),
+        }
     }
 
-    /// Damping matrix `v C1` at speed `v` (m/s).
+    /// Validate the parameters and build the linear model with the wheels' gyroscopic
+    /// terms modified as `gyro` says.
+    ///
+    /// ```
+    /// use bike_core::{Gyroscopic, LinearModel, Parameters};
+    /// let p = Parameters::benchmark();
+    /// let normal = LinearModel::new(&p).unwrap();
+    /// let same = LinearModel::with_gyroscopic(&p, Gyroscopic::Scaled(1.0)).unwrap();
+    /// assert!((normal.matrices.c1 - same.matrices.c1).norm() < 1e-14);
+    /// ```
+    pub fn with_gyroscopic(p: &Parameters, gyro: Gyroscopic) -> Result<Self, ParameterError> {
+        let mut model = Self::new(p)?;
+        let (c1g, k2g) = gyroscopic_parts(p);
+        match gyro {
+            Gyroscopic::Normal => {}
+            Gyroscopic::Scaled(f) => {
+                model.matrices.c1 -= c1g * (1.0 - f);
+                model.matrices.k2 -= k2g * (1.0 - f);
+            }
+            Gyroscopic::ConstantAt(v0) => {
+                model.matrices.c1 -= c1g;
+                model.matrices.k2 -= k2g;
+                model.c0 = c1g * v0;
+                model.k1 = k2g * v0;
+            }
+        }
+        Ok(model)
+    }
+
+    /// Damping matrix `v C1 + C0` at speed `v` (m/s).
     pub fn damping(&self, v: f64) -> Matrix2<f64> {
-        self.matrices.c1 * v
+        self.matrices.c1 * v + self.c0
     }
 
-    /// Stiffness matrix `g K0 + v² K2` at speed `v` (m/s).
+    /// Stiffness matrix `g K0 + v K1 + v² K2` at speed `v` (m/s).
     pub fn stiffness(&self, v: f64) -> Matrix2<f64> {
-        self.matrices.k0 * self.g + self.matrices.k2 * (v * v)
+        self.matrices.k0 * self.g + self.k1 * v + self.matrices.k2 * (v * v)
     }
 
     /// State-space matrices `(A, B)` for `x' = A x + B f`, state
