@@ -115,3 +115,41 @@ fn gyroscopic_options() {
         assert!(!cancelled.routh_hurwitz_stable(v), "v = {v}");
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+
+    /// The one-degree-of-freedom reductions (steer prescribed by lean, lean held) are stable
+    /// exactly when both roots of their quadratic have negative real parts, and those roots
+    /// satisfy the equation.
+    #[test]
+    fn reduced_equations_verdicts_match_their_roots(p in strategies::parameters(), v in 0.0f64..12.0, gain in -2.0f64..2.0) {
+        let model = LinearModel::new(&p).unwrap();
+        for eq in [model.prescribed_steer(gain, v), model.lean_held(v)] {
+            let roots = eq.roots();
+            for s in roots {
+                let r = s * s * eq.m + s * eq.c + eq.k;
+                prop_assert!(r.norm() < 1e-9 * (eq.m.abs() * s.norm_sqr() + eq.c.abs() * s.norm() + eq.k.abs()));
+            }
+            let max_re = roots.iter().map(|s| s.re).fold(f64::NEG_INFINITY, f64::max);
+            if max_re.abs() > 1e-9 {
+                prop_assert_eq!(eq.is_stable(), max_re < 0.0);
+            }
+        }
+    }
+}
+
+/// With the lean held (a tricycle) the benchmark's hands-free steer is stable at speed:
+/// M22 > 0, v C22 > 0 and K22 = g K0_22 + v² K2_22 > 0 once v² K2_22 beats g |K0_22|.
+#[test]
+fn tricycle_steer_is_stable_at_speed() {
+    let model = LinearModel::new(&Parameters::benchmark()).unwrap();
+    assert!(!model.lean_held(0.5).is_stable());
+    assert!(model.lean_held(5.0).is_stable());
+    // The threshold speed is sqrt(-g K0_22 / K2_22).
+    let m = model.matrices;
+    let v_star = (-model.g * m.k0[(1, 1)] / m.k2[(1, 1)]).sqrt();
+    assert!(
+        !model.lean_held(0.999 * v_star).is_stable() && model.lean_held(1.001 * v_star).is_stable()
+    );
+}

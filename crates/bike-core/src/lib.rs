@@ -54,7 +54,7 @@ pub use eigen::{
 pub use error::{BikeError, InputError, NumericalError, OutputError, ParameterError, StateError};
 pub use linear::{
     AssemblyQuantities, CanonicalMatrices, Gyroscopic, Handlebar, LinearModel, Linearization,
-    canonical_matrices,
+    SecondOrder, canonical_matrices,
 };
 /// The linear-algebra crate of the public API (matrices and complex numbers).
 pub use nalgebra;

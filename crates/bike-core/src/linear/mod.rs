@@ -195,3 +195,54 @@ impl LinearModel {
             && a3 * a2 * a1 - a4 * a1 * a1 - a0 * a3 * a3 > 0.0
     }
 }
+
+/// A one-degree-of-freedom linear equation `m x'' + c x' + k x = 0` (coefficients in SI).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SecondOrder {
+    /// Inertia coefficient.
+    pub m: f64,
+    /// Damping coefficient.
+    pub c: f64,
+    /// Stiffness coefficient.
+    pub k: f64,
+}
+
+impl SecondOrder {
+    /// Asymptotically stable: all three coefficients nonzero and of one sign.
+    pub fn is_stable(&self) -> bool {
+        (self.m > 0.0 && self.c > 0.0 && self.k > 0.0)
+            || (self.m < 0.0 && self.c < 0.0 && self.k < 0.0)
+    }
+
+    /// The two roots of `m s² + c s + k`, 1/s.
+    pub fn roots(&self) -> [crate::C64; 2] {
+        let disc = crate::C64::new(self.c * self.c - 4.0 * self.m * self.k, 0.0).sqrt();
+        let two_m = 2.0 * self.m;
+        [(-self.c + disc) / two_m, (-self.c - disc) / two_m]
+    }
+}
+
+impl LinearModel {
+    /// The lean equation alone when the steer is prescribed as `delta = -gain * lean`
+    /// (a skateboard-like linkage): `(M11 - gain M12) phi'' + v (C11 - gain C12) phi' +
+    /// (K11 - gain K12) phi = 0`, at speed `v` (m/s).
+    pub fn prescribed_steer(&self, gain: f64, v: f64) -> SecondOrder {
+        let (m, c, k) = (self.matrices.m, self.damping(v), self.stiffness(v));
+        SecondOrder {
+            m: m[(0, 0)] - gain * m[(0, 1)],
+            c: c[(0, 0)] - gain * c[(0, 1)],
+            k: k[(0, 0)] - gain * k[(0, 1)],
+        }
+    }
+
+    /// The steer equation alone with the lean held at zero (a tricycle), hands free:
+    /// `M22 delta'' + v C22 delta' + K22 delta = 0`, at speed `v` (m/s).
+    pub fn lean_held(&self, v: f64) -> SecondOrder {
+        let (m, c, k) = (self.matrices.m, self.damping(v), self.stiffness(v));
+        SecondOrder {
+            m: m[(1, 1)],
+            c: c[(1, 1)],
+            k: k[(1, 1)],
+        }
+    }
+}
