@@ -1,12 +1,26 @@
 """Type stubs of the compiled module ``bikedyn._bikedyn``."""
 
 from os import PathLike
-from typing import Any, Mapping, Optional, Sequence, Union
+from typing import Any, Mapping, Optional, Sequence, Union, final
 
 import numpy as np
 import numpy.typing as npt
 
 __version__: str
+__all__ = [
+    "Bicycle",
+    "Simulation",
+    "from_basu_mandal",
+    "to_basu_mandal",
+    "from_moore",
+    "to_moore",
+    "ParameterError",
+    "InputError",
+    "NumericalError",
+    "StateError",
+    "__version__",
+    "PRESETS",
+]
 PRESETS: list[str]
 
 class ParameterError(ValueError):
@@ -21,14 +35,14 @@ class StateError(ValueError):
 class NumericalError(RuntimeError):
     """A numerical method failed on valid input."""
 
-Speeds = Union[float, Sequence[float], npt.NDArray[np.float64]]
-Vector = Union[Sequence[float], npt.NDArray[np.float64]]
-StateLike = Union[Mapping[str, float], tuple[Vector, Vector]]
-Motion = tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]
+_Speeds = Union[float, Sequence[float], npt.NDArray[np.float64]]
+_Vector = Union[Sequence[float], npt.NDArray[np.float64]]
+_StateLike = Union[Mapping[str, float], tuple[_Vector, _Vector]]
+_Motion = tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]
 
 def from_basu_mandal(
-    q: Vector, qdot: Optional[Vector] = None, qddot: Optional[Vector] = None, *, lam: float, rR: float
-) -> Motion:
+    q: _Vector, qdot: Optional[_Vector] = None, qddot: Optional[_Vector] = None, *, lam: float, rR: float
+) -> _Motion:
     """Our ``(q, u, udot)`` (8 each) from Basu-Mandal et al.'s 9 coordinates and their derivatives.
 
     Their order is ``x, y, z, theta, psi, phi, psi_f, beta_r, beta_f`` (rear wheel centre,
@@ -36,20 +50,21 @@ def from_basu_mandal(
     """
 
 def to_basu_mandal(
-    q: Vector, u: Optional[Vector] = None, udot: Optional[Vector] = None, *, lam: float, rR: float
-) -> Motion:
+    q: _Vector, u: Optional[_Vector] = None, udot: Optional[_Vector] = None, *, lam: float, rR: float
+) -> _Motion:
     """Basu-Mandal et al.'s 9 coordinates, rates and accelerations from ours."""
 
 def from_moore(
-    q: Vector, u: Optional[Vector] = None, udot: Optional[Vector] = None, *, lam: float
-) -> Motion:
+    q: _Vector, u: Optional[_Vector] = None, udot: Optional[_Vector] = None, *, lam: float
+) -> _Motion:
     """Ours from Moore's ``q1..q8`` (``q5 = pitch + lam``) and derivatives."""
 
 def to_moore(
-    q: Vector, u: Optional[Vector] = None, udot: Optional[Vector] = None, *, lam: float
-) -> Motion:
+    q: _Vector, u: Optional[_Vector] = None, udot: Optional[_Vector] = None, *, lam: float
+) -> _Motion:
     """Moore's ``q1..q8`` and derivatives from ours."""
 
+@final
 class Simulation:
     """A simulated run: samples as numpy arrays, the end reason, and MCAP export.
 
@@ -92,10 +107,11 @@ class Simulation:
     @property
     def max_constraint_residual(self) -> float:
         """Largest constraint residual over the samples."""
-    def __getitem__(self, key: str) -> Any: ...
+    def __getitem__(self, key: str, /) -> Any: ...
     def to_mcap(self, path: Union[str, PathLike[str]]) -> None:
         """Write the run as an MCAP file that opens in Foxglove (written to a temporary name, then renamed)."""
 
+@final
 class Bicycle:
     """A validated benchmark parameter set and its linear model.
 
@@ -151,7 +167,7 @@ class Bicycle:
         self, v: float
     ) -> tuple[npt.NDArray[np.complex128], npt.NDArray[np.complex128]]:
         """Eigenvalues (4,) and unit eigenvectors (4, 4), ``vectors[:, i]`` for ``values[i]``."""
-    def eigenvalues(self, speeds: Speeds) -> npt.NDArray[np.complex128]:
+    def eigenvalues(self, speeds: _Speeds) -> npt.NDArray[np.complex128]:
         """Eigenvalues (1/s) at each speed, shape ``(n, 4)``, columns followed continuously.
 
         Examples
@@ -162,9 +178,9 @@ class Bicycle:
         >>> ev.shape, ev.dtype
         ((11, 4), dtype('complex128'))
         """
-    def modes(self, speeds: Speeds) -> list[list[str]]:
+    def modes(self, speeds: _Speeds) -> list[list[str]]:
         """Mode label (``weave``, ``capsize``, ``caster``) of each column at each speed."""
-    def critical_speeds(self, speeds: Optional[Speeds] = None) -> dict[str, Any]:
+    def critical_speeds(self, speeds: Optional[_Speeds] = None) -> dict[str, Any]:
         """Weave and capsize speeds (m/s), stable speed ranges, stability changes and double roots.
 
         The speed range defaults to 0 to 10 m/s in steps of 0.01 m/s; critical speeds are
@@ -196,7 +212,7 @@ class Bicycle:
         """
     def accelerations(
         self,
-        state: StateLike,
+        state: _StateLike,
         torques: Optional[tuple[float, float]] = None,
         method: str = "newton-euler",
     ) -> dict[str, Any]:
@@ -213,10 +229,10 @@ class Bicycle:
             No contact configuration, non-finite values, or speeds violating the constraints.
         """
     def contact_forces(
-        self, state: StateLike, torques: Optional[tuple[float, float]] = None
+        self, state: _StateLike, torques: Optional[tuple[float, float]] = None
     ) -> dict[str, npt.NDArray[np.float64]]:
         """Forces of the ground on the wheels (N, x forward, y right, z down): ``rear``, ``front``."""
-    def energy(self, state: StateLike) -> float:
+    def energy(self, state: _StateLike) -> float:
         """Total energy ``T + V`` (J)."""
     def linearize(
         self, v: float, handlebar: str = "forward", method: str = "newton-euler"
@@ -261,7 +277,7 @@ class Bicycle:
         ('end_time', (201, 8), True)
         """
     def sweep(
-        self, vary: Mapping[str, Vector], speeds: Optional[Vector] = None
+        self, vary: Mapping[str, _Vector], speeds: Optional[_Vector] = None
     ) -> dict[str, Any]:
         """Sweep one or two benchmark parameters (``{"c": [...], "lam": [...]}``).
 
