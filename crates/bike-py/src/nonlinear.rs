@@ -401,21 +401,12 @@ impl Bicycle {
     ) -> PyResult<Simulation> {
         use bike_core::simulate::{Controller, Inputs, SimOptions, dop853::Tolerances};
         let model = self.nonlinear().clone();
-        let feedback = match controller.parse::<Controller>().map_err(to_py)? {
-            Controller::None => None,
-            Controller::Gains(k) => Some((k, 0.0)),
-            Controller::Lqr => {
-                let lin = bike_core::LinearModel::new(model.parameters()).map_err(to_py)?;
-                let k = lin
-                    .lqr(
-                        speed,
-                        &bike_core::nalgebra::Matrix4::identity(),
-                        &bike_core::nalgebra::Matrix2::identity(),
-                    )
-                    .map_err(to_py)?;
-                Some((k, 0.0))
-            }
-        };
+        let linear = bike_core::LinearModel::new(model.parameters()).map_err(to_py)?;
+        let feedback = controller
+            .parse::<Controller>()
+            .map_err(to_py)?
+            .feedback(&linear, speed)
+            .map_err(to_py)?;
         let inputs = Inputs {
             lean: parse_signal(lean_torque, "lean_torque")?,
             steer: parse_signal(steer_torque, "steer_torque")?,
@@ -436,8 +427,7 @@ impl Bicycle {
             steer,
             lean_rate,
             steer_rate,
-            rear_wheel_rate: -speed / model.parameters().rR,
-            ..Default::default()
+            ..ReducedState::rolling(speed, model.parameters().rR)
         };
         let run = py
             .detach(|| model.simulate(&initial, &inputs, &opts))

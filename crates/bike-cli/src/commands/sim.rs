@@ -5,7 +5,6 @@ use crate::Failure;
 use crate::output::{emit, write_atomically};
 use crate::plot;
 use bike_core::kinematics::coordinate::*;
-use bike_core::nalgebra::{Matrix2, Matrix4};
 use bike_core::simulate::dop853::Tolerances;
 use bike_core::simulate::{Controller, Inputs, LinearTrajectory, Signal, SimOptions, Trajectory};
 use bike_core::{LinearModel, NonlinearModel, ReducedState};
@@ -104,14 +103,10 @@ pub fn run(a: SimArgs) -> Result<(), Failure> {
             a.speed
         )));
     }
-    let feedback = match a.controller.parse::<Controller>()? {
-        Controller::None => None,
-        Controller::Gains(k) => Some((k, 0.0)),
-        Controller::Lqr => Some((
-            linear.lqr(a.speed, &Matrix4::identity(), &Matrix2::identity())?,
-            0.0,
-        )),
-    };
+    let feedback = a
+        .controller
+        .parse::<Controller>()?
+        .feedback(&linear, a.speed)?;
     let inputs = Inputs {
         lean: signal(&a.lean_torque)?,
         steer: signal(&a.steer_torque)?,
@@ -132,8 +127,7 @@ pub fn run(a: SimArgs) -> Result<(), Failure> {
         steer: a.steer,
         lean_rate: a.lean_rate,
         steer_rate: a.steer_rate,
-        rear_wheel_rate: -a.speed / p.rR,
-        ..Default::default()
+        ..ReducedState::rolling(a.speed, p.rR)
     };
     // Ctrl-C stops the run after the current step; what was computed is still written.
     static INTERRUPTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);

@@ -80,6 +80,17 @@ pub struct ReducedState {
     pub rear_wheel_rate: f64,
 }
 
+impl ReducedState {
+    /// Upright straight rolling at forward speed `speed` (m/s) of the rear contact, for a rear
+    /// wheel of radius `r_r` (m): rear wheel rate `-speed / r_r`, everything else zero.
+    pub fn rolling(speed: f64, r_r: f64) -> Self {
+        ReducedState {
+            rear_wheel_rate: -speed / r_r,
+            ..Default::default()
+        }
+    }
+}
+
 /// Accelerations and, from Newton–Euler, the contact forces.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Accelerations {

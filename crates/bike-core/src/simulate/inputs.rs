@@ -307,3 +307,26 @@ impl std::str::FromStr for Controller {
         }
     }
 }
+
+impl Controller {
+    /// The feedback `(K, steer0)` for [`Inputs::feedback`]: none, the user gains, or the LQR
+    /// gain designed on `model` at `speed` (m/s) with `Q = I`, `R = I`, about steer 0.
+    pub fn feedback(
+        &self,
+        model: &crate::linear::LinearModel,
+        speed: f64,
+    ) -> Result<Option<(Matrix2x4<f64>, f64)>, crate::error::BikeError> {
+        Ok(match self {
+            Controller::None => None,
+            Controller::Gains(k) => Some((*k, 0.0)),
+            Controller::Lqr => Some((
+                model.lqr(
+                    speed,
+                    &nalgebra::Matrix4::identity(),
+                    &nalgebra::Matrix2::identity(),
+                )?,
+                0.0,
+            )),
+        })
+    }
+}
