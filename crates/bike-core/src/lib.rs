@@ -41,6 +41,7 @@ pub mod parameters;
 pub mod roots;
 pub mod scalar;
 pub mod simulate;
+pub mod steady;
 #[cfg(feature = "proptest-support")]
 pub mod strategies;
 pub mod sweep;

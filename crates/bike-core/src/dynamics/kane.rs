@@ -13,6 +13,7 @@
 //! in the tests; it does not compute contact forces.
 
 use super::{DEPENDENT_SPEEDS, INDEPENDENT_SPEEDS};
+use crate::kinematics::coordinate;
 use crate::kinematics::{Geometry, Motion, Pose, acceleration, motion};
 use crate::linalg::solve3;
 use crate::scalar::Real;
@@ -27,8 +28,50 @@ pub fn accelerations<T: Real>(
     w: [T; 3],
     torques: [T; 2],
 ) -> Option<([T; 8], [T; 8])> {
+    accelerations_in(Partition::REAR_WHEEL, geo, x, w, torques)
+}
+
+/// A choice of the three independent speeds (lean and steer rates and one wheel rate); the
+/// other five follow from the rolling constraints.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Partition {
+    /// Indices of the independent speeds (see [`coordinate`]).
+    pub independent: [usize; 3],
+    /// Indices of the dependent speeds.
+    pub dependent: [usize; 5],
+}
+
+impl Partition {
+    /// The default: lean, steer and rear wheel rates independent.
+    pub const REAR_WHEEL: Partition = Partition {
+        independent: INDEPENDENT_SPEEDS,
+        dependent: DEPENDENT_SPEEDS,
+    };
+    /// Lean, steer and front wheel rates independent: regular where the rear wheel pivots
+    /// about its contact (where [`Partition::REAR_WHEEL`] is singular), singular where the
+    /// front wheel does.
+    pub const FRONT_WHEEL: Partition = Partition {
+        independent: [coordinate::LEAN, coordinate::STEER, coordinate::FRONT_WHEEL],
+        dependent: [
+            coordinate::X,
+            coordinate::Y,
+            coordinate::YAW,
+            coordinate::PITCH,
+            coordinate::REAR_WHEEL,
+        ],
+    };
+}
+
+/// [`accelerations`] with the independent speeds `w` of `partition`.
+pub fn accelerations_in<T: Real>(
+    partition: Partition,
+    geo: &Geometry<T>,
+    x: &Pose<T>,
+    w: [T; 3],
+    torques: [T; 2],
+) -> Option<([T; 8], [T; 8])> {
     let zero = [T::zero(); 8];
-    let (n, lu) = speed_map(x)?;
+    let (n, lu) = speed_map(partition, x)?;
     let u: [T; 8] = std::array::from_fn(|k| n[k][0] * w[0] + n[k][1] * w[1] + n[k][2] * w[2]);
     let m = motion(x, &u);
     // Accelerations at wdot = 0: the dependent accelerations cancel the constraint bias.
@@ -37,7 +80,7 @@ pub fn accelerations<T: Real>(
     lu.solve_many(&mut b0);
     let [b0] = b0;
     let mut udot0 = zero;
-    for (i, &d) in DEPENDENT_SPEEDS.iter().enumerate() {
+    for (i, &d) in partition.dependent.iter().enumerate() {
         udot0[d] = b0[i];
     }
     // Partial velocities of each body per independent speed: the motion with speeds N[:, r].
@@ -93,22 +136,22 @@ pub fn accelerations<T: Real>(
 
 /// The map `N` (8×3) from independent to all speeds, `u = N w`, and the LU factors of the
 /// dependent block of the constraint matrix. `None` at a singular partition.
-fn speed_map<T: Real>(x: &Pose<T>) -> Option<([[T; 3]; 8], Lu5<T>)> {
+fn speed_map<T: Real>(partition: Partition, x: &Pose<T>) -> Option<([[T; 3]; 8], Lu5<T>)> {
     let a = constraint_columns(x);
     // Dependent speeds per independent speed: A_d C = -A_i (one LU, three right-hand sides).
     let mut ad = [T::zero(); 25];
     for r in 0..5 {
-        for (j, &c) in DEPENDENT_SPEEDS.iter().enumerate() {
+        for (j, &c) in partition.dependent.iter().enumerate() {
             ad[r * 5 + j] = a[c][r];
         }
     }
     let lu = Lu5::new(ad)?;
     let mut n = [[T::zero(); 3]; 8];
-    let mut rhs: [[T; 5]; 3] = std::array::from_fn(|j| a[INDEPENDENT_SPEEDS[j]].map(|v| -v));
+    let mut rhs: [[T; 5]; 3] = std::array::from_fn(|j| a[partition.independent[j]].map(|v| -v));
     lu.solve_many(&mut rhs);
-    for (j, &c) in INDEPENDENT_SPEEDS.iter().enumerate() {
+    for (j, &c) in partition.independent.iter().enumerate() {
         n[c][j] = T::one();
-        for (i, &d) in DEPENDENT_SPEEDS.iter().enumerate() {
+        for (i, &d) in partition.dependent.iter().enumerate() {
             n[d][j] = rhs[j][i];
         }
     }
@@ -118,7 +161,7 @@ fn speed_map<T: Real>(x: &Pose<T>) -> Option<([[T; 3]; 8], Lu5<T>)> {
 /// All speeds `u` from the independent ones `w` at configuration `x` (the rolling
 /// constraints solved through the default partition); `None` where it is singular.
 pub fn speeds<T: Real>(x: &Pose<T>, w: [T; 3]) -> Option<[T; 8]> {
-    let (n, _) = speed_map(x)?;
+    let (n, _) = speed_map(Partition::REAR_WHEEL, x)?;
     Some(std::array::from_fn(|k| {
         n[k][0] * w[0] + n[k][1] * w[1] + n[k][2] * w[2]
     }))

@@ -1,0 +1,738 @@
+//! Every family of hands-free steady turns, by a scan of the lean–steer torus and
+//! pseudo-arclength continuation (Basu-Mandal et al. 2007, §7; DESIGN.md §3).
+//!
+//! Hands-free turns are the zero set of `h(lean, steer)`
+//! ([`hands_free_function`](super::equations::hands_free_function)) where the speed it implies,
+//! `s² = -g (a·b)/(a·a)`, is real. A scan of `h` on a grid of the torus
+//! `(-pi/2, pi/2) × (-pi, pi]` brackets every curve; each is traced from a bracketed root in
+//! both directions by predictor (tangent `∇h⊥`) and corrector (Newton on `h = 0` and the
+//! arclength condition) with step-size control, until one of the limits of the paper:
+//!
+//! - **capsize bifurcation** (B with the handlebar forward, C reversed): the curve reaches
+//!   straight running at `(0, 0)` or `(0, pi)`; the speed tends to the capsize speed of the
+//!   linearized equations;
+//! - **static equilibrium** (A): `s² → 0` (then negative);
+//! - **infinite speed** (K): `s² → ∞`, where the inertial torques `a` vanish (the zero-gravity
+//!   solution);
+//! - **flat limit** (F forward, E reversed): lean reaches the ground, `|lean| → pi/2`; the
+//!   radius of the limit is extrapolated;
+//!
+//! or a closed loop, a lost contact, a step too small, too many points. Each family and its
+//! mirror image `(lean, steer) → (-lean, -steer)` are the same motions mirrored; one of each
+//! pair is reported: the one leaning right where it leans most. Every motion can also be run
+//! backwards (all speeds reversed): the reported motions roll the rear wheel forward, which
+//! is why the direction of motion flips where a family passes through pivoting about the rear
+//! contact (the rear wheel stops).
+
+use super::{HandlebarSide, SteadyTurn, SteadyTurns, wrap};
+use crate::error::{BikeError, InputError};
+use crate::kinematics::coordinate::*;
+use serde::Serialize;
+use std::f64::consts::{FRAC_PI_2, PI};
+
+/// Options of [`SteadyTurns::families`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FamilyOptions {
+    /// Largest continuation step in `(lean, steer)`, rad.
+    pub max_step: f64,
+    /// Fewest points per family: a family traced with fewer is traced again with a step that
+    /// gives this many.
+    pub min_points: usize,
+    /// Most points per family.
+    pub max_points: usize,
+    /// Scan grid `[lean nodes, steer nodes]`.
+    pub grid: [usize; 2],
+    /// The flat limit is declared this close to `|lean| = pi/2`, rad.
+    pub flat_margin: f64,
+    /// Compute the stability of every point (and locate its changes).
+    pub stability: bool,
+}
+
+impl Default for FamilyOptions {
+    fn default() -> Self {
+        FamilyOptions {
+            max_step: 0.01,
+            min_points: 500,
+            max_points: 20_000,
+            grid: [64, 128],
+            flat_margin: 2e-3,
+            stability: true,
+        }
+    }
+}
+
+/// Why a family ends.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum EndReason {
+    /// Bifurcation from straight running at the capsize speed (points B, C).
+    CapsizeBifurcation,
+    /// The speed vanishes: a static equilibrium (point A).
+    StaticEquilibrium,
+    /// The speed grows without bound (point K; the zero-gravity solution).
+    InfiniteSpeed,
+    /// Lean reaches the ground (points E, F).
+    FlatLimit,
+    /// The family closes on itself.
+    ClosedLoop,
+    /// No contact configuration beyond this point.
+    NoContact,
+    /// The continuation step fell below its minimum.
+    StepTooSmall,
+    /// The most points were reached.
+    MaxSteps,
+}
+
+/// One end of a family.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct End {
+    /// The paper's letter: B, C (capsize), A (static), K (infinite speed), E, F (flat, handlebar
+    /// reversed or forward); `?` otherwise.
+    pub label: String,
+    /// Why the family ends.
+    pub reason: EndReason,
+    /// Lean at the end (the limit where it is known), rad.
+    pub lean: f64,
+    /// Steer at the end, rad.
+    pub steer: f64,
+    /// Speed of the rear contact at the end, m/s: the capsize speed of the linearized
+    /// equations at B and C, zero at A, `None` where it is unbounded or unknown.
+    pub speed: Option<f64>,
+    /// Radius of the rear wheel centre's path at the end, m: exact at A and K, extrapolated at
+    /// E and F, `None` at B and C (infinite).
+    pub radius_rear_wheel_centre: Option<f64>,
+}
+
+/// Which handlebar side a family lies on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FamilyHandlebar {
+    /// Every point has `|steer| < pi/2`.
+    Forward,
+    /// Every point has `|steer| >= pi/2`.
+    Reversed,
+    /// The family crosses `|steer| = pi/2`.
+    Mixed,
+}
+
+/// A notable point inside a family.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SpecialPoint {
+    /// `upright` (lean zero: G/H of the paper), `pivot` (the rear wheel stops and the
+    /// reported direction of motion flips), `speed-fold`, `lean-fold`, `stability-change`.
+    pub kind: String,
+    /// Index of the family point just before it.
+    pub index: usize,
+    /// The steady turn there (exact for `upright`, `pivot` and `stability-change`, the
+    /// nearest point for folds).
+    pub turn: SteadyTurn,
+}
+
+/// One family of hands-free steady turns.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Family {
+    /// The letters of its ends, `"B-A"`.
+    pub label: String,
+    /// Handlebar side.
+    pub handlebar: FamilyHandlebar,
+    /// Its two ends, in the order of the points.
+    pub ends: [End; 2],
+    /// The steady turns along it.
+    pub points: Vec<SteadyTurn>,
+    /// Upright crossings, pivots, folds and stability changes.
+    pub special_points: Vec<SpecialPoint>,
+}
+
+/// A traced point of the hands-free curve.
+#[derive(Debug, Clone, Copy)]
+struct Node {
+    p: [f64; 2],
+    pitch: f64,
+    s2: f64,
+}
+
+fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - b[0]).hypot(wrap(a[1] - b[1]))
+}
+
+const TRIVIAL: [[f64; 2]; 2] = [[0.0, 0.0], [0.0, PI]];
+
+impl SteadyTurns {
+    /// Compact speed measure `s² / (|s²| + g w)` in `(-1, 1)`.
+    fn rho(&self, s2: f64) -> f64 {
+        let scale = self.gravity() * self.parameters().w;
+        if s2.is_finite() {
+            s2 / (s2.abs() + scale)
+        } else {
+            1.0
+        }
+    }
+
+    /// Newton correction onto `h = 0` with the condition `t·(x - q) = 0`.
+    fn correct(
+        &self,
+        q: [f64; 2],
+        t: [f64; 2],
+        pitch_guess: f64,
+    ) -> Option<(Node, [f64; 2], usize)> {
+        let mut x = q;
+        for it in 0..10 {
+            let (h, g, c) = self.curve(x, pitch_guess).ok()?;
+            let r2 = t[0] * (x[0] - q[0]) + t[1] * wrap(x[1] - q[1]);
+            let det = g[0] * t[1] - g[1] * t[0];
+            if !det.is_finite() || det == 0.0 {
+                return None;
+            }
+            let dx = (h * t[1] - r2 * g[1]) / det;
+            let dy = (r2 * g[0] - h * t[0]) / det;
+            x = [x[0] - dx, wrap(x[1] - dy)];
+            if dx.hypot(dy) < 1e-13 {
+                let (_, g, c2) = self.curve(x, c.pitch).ok()?;
+                let s2 = c2.hands_free_s2(self.gravity());
+                return Some((
+                    Node {
+                        p: x,
+                        pitch: c2.pitch,
+                        s2,
+                    },
+                    g,
+                    it + 1,
+                ));
+            }
+        }
+        None
+    }
+
+    /// Trace the curve from `start` in direction `dir` (±1) until one of its limits.
+    fn trace(&self, start: Node, grad: [f64; 2], dir: f64, o: &FamilyOptions) -> (Vec<Node>, End) {
+        let tangent = |g: [f64; 2]| {
+            let n = g[0].hypot(g[1]);
+            [-g[1] / n, g[0] / n]
+        };
+        let mut t = tangent(grad).map(|v| v * dir);
+        let mut nodes = vec![start];
+        let mut h = o.max_step * 0.25;
+        let min_step = 1e-9;
+        loop {
+            let last = *nodes.last().expect("start node");
+            if nodes.len() >= o.max_points {
+                return (nodes, self.plain_end(&last, EndReason::MaxSteps));
+            }
+            if h < min_step {
+                let reason = if self
+                    .coefficients(last.p[0] + t[0] * 1e-6, last.p[1] + t[1] * 1e-6)
+                    .is_err()
+                {
+                    EndReason::NoContact
+                } else {
+                    EndReason::StepTooSmall
+                };
+                return (nodes, self.plain_end(&last, reason));
+            }
+            let q = [last.p[0] + h * t[0], wrap(last.p[1] + h * t[1])];
+            if q[0].abs() >= FRAC_PI_2 {
+                h *= 0.5;
+                continue;
+            }
+            let Some((node, g, iterations)) = self.correct(q, t, last.pitch) else {
+                h *= 0.5;
+                continue;
+            };
+            let t_new = tangent(g);
+            let cos = t_new[0] * t[0] + t_new[1] * t[1];
+            if cos.abs() < 0.95 || dist(node.p, q) > 0.5 * h {
+                h *= 0.5;
+                continue;
+            }
+            let t_new = if cos < 0.0 { t_new.map(|v| -v) } else { t_new };
+            // The speed changes sign through zero (static) or through infinity.
+            if !(node.s2 >= 0.0) {
+                let (r0, r1) = (self.rho(last.s2), self.rho(node.s2));
+                let static_end = node.s2.is_finite() && r0.abs() + r1.abs() < 1.0;
+                return if static_end {
+                    let f = last.s2 / (last.s2 - node.s2);
+                    let guess = [
+                        last.p[0] + f * (node.p[0] - last.p[0]),
+                        last.p[1] + f * wrap(node.p[1] - last.p[1]),
+                    ];
+                    let end = self
+                        .static_point(guess)
+                        .filter(|a| dist(*a, guess) < 4.0 * h);
+                    match end {
+                        Some(a) => {
+                            let radius = self.static_radius(a);
+                            nodes.push(Node {
+                                p: a,
+                                pitch: self
+                                    .coefficients(a[0], a[1])
+                                    .map(|c| c.pitch)
+                                    .unwrap_or(last.pitch),
+                                s2: 0.0,
+                            });
+                            (
+                                nodes,
+                                End {
+                                    label: "A".into(),
+                                    reason: EndReason::StaticEquilibrium,
+                                    lean: a[0],
+                                    steer: a[1],
+                                    speed: Some(0.0),
+                                    radius_rear_wheel_centre: radius,
+                                },
+                            )
+                        }
+                        None => (nodes, self.plain_end(&last, EndReason::StaticEquilibrium)),
+                    }
+                } else {
+                    let guess = [
+                        0.5 * (last.p[0] + node.p[0]),
+                        wrap(last.p[1] + 0.5 * wrap(node.p[1] - last.p[1])),
+                    ];
+                    let k = self
+                        .zero_gravity_point(guess)
+                        .filter(|k| dist(*k, guess) < 4.0 * h);
+                    let mut end = self.plain_end(&last, EndReason::InfiniteSpeed);
+                    end.label = "K".into();
+                    end.speed = None;
+                    if let Some(k) = k {
+                        end.lean = k[0];
+                        end.steer = k[1];
+                        end.radius_rear_wheel_centre = self
+                            .solve_zero_gravity(k, 1.0)
+                            .ok()
+                            .map(|t| t.radius_rear_wheel_centre);
+                    }
+                    (nodes, end)
+                };
+            }
+            if (self.rho(node.s2) - self.rho(last.s2)).abs() > 0.02 && h > 1e-6 {
+                h *= 0.5;
+                continue;
+            }
+            nodes.push(node);
+            t = t_new;
+            // Straight running: the capsize bifurcations.
+            let near = TRIVIAL
+                .iter()
+                .map(|z| dist(node.p, *z))
+                .fold(f64::INFINITY, f64::min);
+            if near < 1e-4 {
+                return (nodes, self.capsize_end(&node));
+            }
+            if near < 4.0 * h {
+                h = near / 4.0;
+                continue;
+            }
+            if node.p[0].abs() > FRAC_PI_2 - o.flat_margin {
+                return (nodes.clone(), self.flat_end(&nodes));
+            }
+            if nodes.len() > 20 && dist(node.p, start.p) < 1.5 * h {
+                nodes.push(start);
+                return (nodes, self.plain_end(&start, EndReason::ClosedLoop));
+            }
+            if iterations <= 3 {
+                h = (h * 1.5).min(o.max_step);
+            }
+        }
+    }
+
+    fn plain_end(&self, n: &Node, reason: EndReason) -> End {
+        End {
+            label: "?".into(),
+            reason,
+            lean: n.p[0],
+            steer: n.p[1],
+            speed: self.hands_free_turn(n.p[0], n.p[1]).ok().map(|t| t.speed),
+            radius_rear_wheel_centre: None,
+        }
+    }
+
+    fn capsize_end(&self, n: &Node) -> End {
+        let reversed = HandlebarSide::of(n.p[1]) == HandlebarSide::Reversed;
+        End {
+            label: if reversed { "C" } else { "B" }.into(),
+            reason: EndReason::CapsizeBifurcation,
+            lean: 0.0,
+            steer: if reversed { PI } else { 0.0 },
+            speed: self.capsize_speed(reversed).ok().flatten(),
+            radius_rear_wheel_centre: None,
+        }
+    }
+
+    /// Radius of the rear wheel centre's path at a static equilibrium (the limit of the
+    /// motion at vanishing speed: the geometry of the rolling directions alone).
+    fn static_radius(&self, a: [f64; 2]) -> Option<f64> {
+        let c = self.coefficients(a[0], a[1]).ok()?;
+        let s = super::forward_scale(&c, 1.0);
+        self.turn_at(a[0], a[1], s)
+            .ok()
+            .map(|t| t.radius_rear_wheel_centre)
+    }
+
+    /// The flat end, with the radius extrapolated to `|lean| = pi/2` by a quadratic in the
+    /// distance to the flat limit through the last points.
+    fn flat_end(&self, nodes: &[Node]) -> End {
+        let last = nodes.last().expect("nodes");
+        let reversed = HandlebarSide::of(last.p[1]) == HandlebarSide::Reversed;
+        let sample: Vec<(f64, f64)> = nodes
+            .iter()
+            .rev()
+            .take(40)
+            .filter_map(|n| {
+                let t = self.hands_free_turn(n.p[0], n.p[1]).ok()?;
+                Some((FRAC_PI_2 - n.p[0].abs(), t.radius_rear_wheel_centre))
+            })
+            .collect();
+        let radius = quadratic_at_zero(&sample);
+        End {
+            label: if reversed { "E" } else { "F" }.into(),
+            reason: EndReason::FlatLimit,
+            lean: FRAC_PI_2.copysign(last.p[0]),
+            steer: if reversed {
+                PI.copysign(last.p[1])
+            } else {
+                0.0
+            },
+            speed: None,
+            radius_rear_wheel_centre: radius,
+        }
+    }
+
+    /// Bracketed roots of `h` on the scan grid where the speed is real.
+    fn seeds(&self, o: &FamilyOptions) -> Vec<[f64; 2]> {
+        let [nl, ns] = o.grid;
+        let margin = 2.0 * o.flat_margin;
+        let lean =
+            |i: usize| -FRAC_PI_2 + margin + (PI - 2.0 * margin) * (i as f64 + 0.5) / nl as f64;
+        let steer = |j: usize| -PI + 2.0 * PI * (j as f64 + 0.5) / ns as f64;
+        let eval = |p: [f64; 2]| -> Option<(f64, f64)> {
+            let c = self.coefficients(p[0], p[1]).ok()?;
+            let h = super::equations::hands_free_function(&c, p[1]);
+            h.is_finite().then(|| (h, c.hands_free_s2(self.gravity())))
+        };
+        let values: Vec<Option<(f64, f64)>> = (0..nl * ns)
+            .map(|k| eval([lean(k / ns), steer(k % ns)]))
+            .collect();
+        let at = |i: usize, j: usize| values[i * ns + (j % ns)];
+        let mut seeds = Vec::new();
+        let mut edge = |a: [f64; 2], b: [f64; 2], fa: f64, fb: f64| {
+            if (fa > 0.0) == (fb > 0.0) {
+                return;
+            }
+            // Bisection on the edge.
+            let (mut lo, mut hi, mut flo) = (0.0, 1.0, fa);
+            let point = |t: f64| [a[0] + t * (b[0] - a[0]), wrap(a[1] + t * wrap(b[1] - a[1]))];
+            for _ in 0..30 {
+                let mid = 0.5 * (lo + hi);
+                match eval(point(mid)) {
+                    Some((f, _)) if (f > 0.0) == (flo > 0.0) => {
+                        lo = mid;
+                        flo = f;
+                    }
+                    Some(_) => hi = mid,
+                    None => return,
+                }
+            }
+            let p = point(0.5 * (lo + hi));
+            if let Some((_, s2)) = eval(p) {
+                if s2 >= 0.0 && s2.is_finite() {
+                    seeds.push(p);
+                }
+            }
+        };
+        for i in 0..nl {
+            for j in 0..ns {
+                let Some((f, _)) = at(i, j) else { continue };
+                let p = [lean(i), steer(j)];
+                if let Some((fr, _)) = at(i, j + 1) {
+                    edge(p, [lean(i), steer(j + 1)], f, fr);
+                }
+                if i + 1 < nl {
+                    if let Some((fu, _)) = at(i + 1, j) {
+                        edge(p, [lean(i + 1), steer(j)], f, fu);
+                    }
+                }
+            }
+        }
+        seeds
+    }
+
+    /// Every family of hands-free steady turns (one of each mirror pair), with stability.
+    ///
+    /// ```
+    /// use bike_core::{Parameters, steady::{FamilyOptions, SteadyTurns}};
+    /// let turns = SteadyTurns::new(&Parameters::benchmark())?;
+    /// let families = turns.families(&FamilyOptions::default())?;
+    /// let labels: Vec<&str> = families.iter().map(|f| f.label.as_str()).collect();
+    /// assert_eq!(labels, ["B-A", "C-E", "F-K"]);
+    /// # Ok::<(), bike_core::BikeError>(())
+    /// ```
+    pub fn families(&self, o: &FamilyOptions) -> Result<Vec<Family>, BikeError> {
+        let bad = |reason: String| -> BikeError { InputError::InvalidOption { reason }.into() };
+        if self.gravity() == 0.0 {
+            return Err(bad("with zero gravity hands-free turns are isolated points, not families: solve them with solve_zero_gravity".into()));
+        }
+        if !(o.max_step > 0.0 && o.max_step <= 0.2) {
+            return Err(bad(format!(
+                "max_step must be in (0, 0.2] rad, got {}",
+                o.max_step
+            )));
+        }
+        if o.grid[0] < 4 || o.grid[1] < 8 || o.grid[0] * o.grid[1] > 4_000_000 {
+            return Err(bad(format!(
+                "scan grid must be at least 4 x 8 and at most 4e6 nodes, got {:?}",
+                o.grid
+            )));
+        }
+        if !(o.flat_margin > 0.0 && o.flat_margin < 0.5) {
+            return Err(bad(format!(
+                "flat_margin must be in (0, 0.5) rad, got {}",
+                o.flat_margin
+            )));
+        }
+        if o.max_points < 10 || o.min_points > o.max_points {
+            return Err(bad(format!(
+                "need 10 <= min_points <= max_points, got {} and {}",
+                o.min_points, o.max_points
+            )));
+        }
+        let seeds = self.seeds(o);
+        let cell = (PI / o.grid[0] as f64).hypot(2.0 * PI / o.grid[1] as f64);
+        let mut traced: Vec<(Vec<Node>, [End; 2])> = Vec::new();
+        for seed in seeds {
+            let covered = traced.iter().any(|(nodes, _)| {
+                nodes.iter().any(|n| {
+                    dist(n.p, seed) < 1.5 * cell || dist([-n.p[0], -n.p[1]], seed) < 1.5 * cell
+                })
+            });
+            if covered {
+                continue;
+            }
+            let Some(path) = self.trace_both(seed, o, o.max_step) else {
+                continue;
+            };
+            let path = if path.0.len() < o.min_points {
+                let length: f64 = path.0.windows(2).map(|w| dist(w[0].p, w[1].p)).sum();
+                let step = (length / (1.2 * o.min_points as f64)).min(o.max_step);
+                self.trace_both(seed, o, step).unwrap_or(path)
+            } else {
+                path
+            };
+            traced.push(path);
+        }
+        let mut families: Vec<Family> = traced
+            .into_iter()
+            .map(|(nodes, ends)| self.family(nodes, ends, o))
+            .collect::<Result<_, _>>()?;
+        families.sort_by(|a, b| a.label.cmp(&b.label));
+        Ok(families)
+    }
+
+    fn trace_both(
+        &self,
+        seed: [f64; 2],
+        o: &FamilyOptions,
+        step: f64,
+    ) -> Option<(Vec<Node>, [End; 2])> {
+        let o = FamilyOptions {
+            max_step: step,
+            ..*o
+        };
+        let (_, g, c) = self.curve(seed, 0.0).ok()?;
+        // Put the seed on the curve (orthogonally to the gradient).
+        let n = g[0].hypot(g[1]);
+        let start = self.correct(seed, [-g[1] / n, g[0] / n], c.pitch)?;
+        let (back, end0) = self.trace(start.0, start.1, -1.0, &o);
+        let (fwd, end1) = self.trace(start.0, start.1, 1.0, &o);
+        let mut nodes: Vec<Node> = back.into_iter().rev().collect();
+        nodes.extend(fwd.into_iter().skip(1));
+        Some((nodes, [end0, end1]))
+    }
+
+    /// Orient, mirror and evaluate a traced family.
+    fn family(
+        &self,
+        mut nodes: Vec<Node>,
+        mut ends: [End; 2],
+        o: &FamilyOptions,
+    ) -> Result<Family, BikeError> {
+        // Ends in the paper's order of letters.
+        let rank = |l: &str| "BCFEAK".find(l).unwrap_or(9);
+        if rank(&ends[1].label) < rank(&ends[0].label) {
+            nodes.reverse();
+            ends.swap(0, 1);
+        }
+        // The mirror image leaning right where the lean is largest.
+        let deepest = nodes
+            .iter()
+            .max_by(|a, b| a.p[0].abs().total_cmp(&b.p[0].abs()))
+            .map(|n| n.p[0])
+            .unwrap_or(0.0);
+        if deepest < 0.0 {
+            for n in nodes.iter_mut() {
+                n.p = [-n.p[0], wrap(-n.p[1])];
+            }
+            for e in ends.iter_mut() {
+                e.lean = -e.lean;
+                e.steer = wrap(-e.steer);
+                e.radius_rear_wheel_centre = e.radius_rear_wheel_centre.map(|r| -r);
+            }
+        }
+        let points: Vec<SteadyTurn> = nodes
+            .iter()
+            .map(|n| self.turn_on_curve(n))
+            .collect::<Result<_, _>>()?;
+        let handlebar = if points.iter().all(|p| p.handlebar == HandlebarSide::Forward) {
+            FamilyHandlebar::Forward
+        } else if points
+            .iter()
+            .all(|p| p.handlebar == HandlebarSide::Reversed)
+        {
+            FamilyHandlebar::Reversed
+        } else {
+            FamilyHandlebar::Mixed
+        };
+        let special_points = self.special_points(&nodes, &points, o);
+        Ok(Family {
+            label: format!("{}-{}", ends[0].label, ends[1].label),
+            handlebar,
+            ends,
+            points,
+            special_points,
+        })
+    }
+
+    fn turn_on_curve(&self, n: &Node) -> Result<SteadyTurn, BikeError> {
+        let c = super::equations::coefficients(self.geometry(), n.p[0], n.p[1], n.pitch)?;
+        let s = super::forward_scale(&c, n.s2.max(0.0).sqrt());
+        self.describe(n.p[0], n.p[1], &c, s)
+    }
+
+    /// The point of the curve on the chord between two nodes at fraction `f`.
+    fn between(&self, a: &Node, b: &Node, f: f64) -> Option<Node> {
+        let d = [b.p[0] - a.p[0], wrap(b.p[1] - a.p[1])];
+        let len = d[0].hypot(d[1]);
+        let t = [d[0] / len, d[1] / len];
+        let q = [a.p[0] + f * d[0], wrap(a.p[1] + f * d[1])];
+        self.correct(q, t, a.pitch).map(|x| x.0)
+    }
+
+    fn special_points(
+        &self,
+        nodes: &[Node],
+        points: &[SteadyTurn],
+        o: &FamilyOptions,
+    ) -> Vec<SpecialPoint> {
+        let mut out = Vec::new();
+        let rear_share: Vec<f64> = nodes
+            .iter()
+            .map(|n| {
+                super::equations::coefficients(self.geometry(), n.p[0], n.p[1], n.pitch)
+                    .map(|c| c.n[REAR_WHEEL])
+                    .unwrap_or(f64::NAN)
+            })
+            .collect();
+        let bisect = |i: usize, test: &dyn Fn(&Node) -> Option<bool>| -> Option<Node> {
+            let (a, b) = (&nodes[i], &nodes[i + 1]);
+            let side_a = test(a)?;
+            let (mut lo, mut hi) = (0.0, 1.0);
+            let mut best = None;
+            for _ in 0..40 {
+                let mid = 0.5 * (lo + hi);
+                let n = self.between(a, b, mid)?;
+                if test(&n)? == side_a {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+                best = Some(n);
+            }
+            best
+        };
+        for i in 0..nodes.len().saturating_sub(1) {
+            let (a, b) = (&points[i], &points[i + 1]);
+            let mut push = |kind: &str, node: Option<Node>| {
+                if let Some(t) = node.and_then(|n| self.turn_on_curve(&n).ok()) {
+                    out.push(SpecialPoint {
+                        kind: kind.into(),
+                        index: i,
+                        turn: t,
+                    });
+                }
+            };
+            if (a.lean > 0.0) != (b.lean > 0.0) {
+                // Upright exactly: Newton on h(0, steer) = 0.
+                let f = a.lean / (a.lean - b.lean);
+                let guess = a.steer + f * wrap(b.steer - a.steer);
+                push("upright", self.upright_point(guess, nodes[i].pitch));
+            }
+            if (rear_share[i] > 0.0) != (rear_share[i + 1] > 0.0) {
+                // The rear wheel's share of the (continuous) null vector changes sign.
+                let node = bisect(i, &|n: &Node| {
+                    let c =
+                        super::equations::coefficients(self.geometry(), n.p[0], n.p[1], n.pitch)
+                            .ok()?;
+                    Some(c.n[REAR_WHEEL] > 0.0)
+                });
+                push("pivot", node);
+            }
+            if o.stability && a.stable != b.stable {
+                let node = bisect(i, &|n: &Node| self.turn_on_curve(n).ok().map(|t| t.stable));
+                push("stability-change", node);
+            }
+            if i > 0 {
+                let p = &points[i - 1];
+                if (a.speed - p.speed) * (b.speed - a.speed) < 0.0 {
+                    out.push(SpecialPoint {
+                        kind: "speed-fold".into(),
+                        index: i,
+                        turn: *a,
+                    });
+                }
+                if (a.lean - p.lean) * (b.lean - a.lean) < 0.0 {
+                    out.push(SpecialPoint {
+                        kind: "lean-fold".into(),
+                        index: i,
+                        turn: *a,
+                    });
+                }
+            }
+        }
+        out
+    }
+
+    /// The hands-free turn with zero lean nearest steer `guess`.
+    fn upright_point(&self, guess: f64, pitch_guess: f64) -> Option<Node> {
+        let mut d = guess;
+        for _ in 0..40 {
+            let (h, g, _) = self.curve([0.0, d], pitch_guess).ok()?;
+            let step = h / g[1];
+            d = wrap(d - step);
+            if step.abs() < 1e-14 {
+                let (_, _, c) = self.curve([0.0, d], pitch_guess).ok()?;
+                let s2 = c.hands_free_s2(self.gravity());
+                return (s2 >= 0.0).then_some(Node {
+                    p: [0.0, d],
+                    pitch: c.pitch,
+                    s2,
+                });
+            }
+        }
+        None
+    }
+}
+
+/// Value at zero of the least-squares quadratic through `(x, y)` samples.
+fn quadratic_at_zero(samples: &[(f64, f64)]) -> Option<f64> {
+    if samples.len() < 3 {
+        return None;
+    }
+    let mut ata = nalgebra::Matrix3::<f64>::zeros();
+    let mut aty = nalgebra::Vector3::<f64>::zeros();
+    for &(x, y) in samples {
+        let row = nalgebra::Vector3::new(1.0, x, x * x);
+        ata += row * row.transpose();
+        aty += row * y;
+    }
+    ata.lu().solve(&aty).map(|c| c[0]).filter(|v| v.is_finite())
+}
