@@ -100,6 +100,7 @@ pub fn pitch<T: Real>(geo: &Geometry<T>, lean: T, steer: T, guess: f64) -> Resul
     let c64 = constraint.re();
     let f = |th: f64| c64.eval(th);
     let newton = |mut th: f64| -> Option<f64> {
+        let mut last_step = f64::INFINITY;
         for _ in 0..50 {
             let (v, d) = f(th);
             if !v.is_finite() || !d.is_finite() || d == 0.0 {
@@ -107,9 +108,14 @@ pub fn pitch<T: Real>(geo: &Geometry<T>, lean: T, steer: T, guess: f64) -> Resul
             }
             let step = v / d;
             th -= step;
-            if step.abs() <= 1e-15 * (1.0 + th.abs()) {
+            // Converged when the step is at round-off, or has stopped shrinking once small:
+            // near the flat limit `d` is small and the height's round-off keeps the step
+            // above 1e-15.
+            let stalled = step.abs() < 1e-9 && step.abs() >= 0.5 * last_step;
+            if step.abs() <= 1e-15 * (1.0 + th.abs()) || stalled {
                 return Some(th);
             }
+            last_step = step.abs();
         }
         None
     };

@@ -44,8 +44,6 @@ pub struct FamilyOptions {
     pub grid: [usize; 2],
     /// The flat limit is declared this close to `|lean| = pi/2`, rad.
     pub flat_margin: f64,
-    /// Compute the stability of every point (and locate its changes).
-    pub stability: bool,
 }
 
 impl Default for FamilyOptions {
@@ -56,7 +54,6 @@ impl Default for FamilyOptions {
             max_points: 20_000,
             grid: [64, 128],
             flat_margin: 2e-3,
-            stability: true,
         }
     }
 }
@@ -143,6 +140,13 @@ pub struct Family {
     pub special_points: Vec<SpecialPoint>,
 }
 
+/// A grid edge of the scan across which `h` changes sign (`fa` its value at `a`).
+struct Bracket {
+    a: [f64; 2],
+    b: [f64; 2],
+    fa: f64,
+}
+
 /// A traced point of the hands-free curve.
 #[derive(Debug, Clone, Copy)]
 struct Node {
@@ -154,6 +158,12 @@ struct Node {
 fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
     (a[0] - b[0]).hypot(wrap(a[1] - b[1]))
 }
+
+/// Largest speed-scale squared traced, m²/s² (speeds of 10 km/s): beyond it a curve has
+/// reached the infinite-speed limit. It also keeps the tracer off curves where the inertial
+/// torques vanish to round-off (on the benchmark, configurations near the edge of the contact
+/// domain where the hands-free condition holds at no finite speed).
+const MAX_S2: f64 = 1e8;
 
 const TRIVIAL: [[f64; 2]; 2] = [[0.0, 0.0], [0.0, PI]];
 
@@ -186,13 +196,15 @@ impl SteadyTurns {
             let dx = (h * t[1] - r2 * g[1]) / det;
             let dy = (r2 * g[0] - h * t[0]) / det;
             x = [x[0] - dx, wrap(x[1] - dy)];
-            if dx.hypot(dy) < 1e-13 {
-                let (_, g, c2) = self.curve(x, c.pitch).ok()?;
-                let s2 = c2.hands_free_s2(self.gravity());
+            // Quadratic convergence: after a step below 1e-10 rad the error is at round-off.
+            // The gradient, pitch and speed of the last iterate serve the step control only;
+            // reported turns are evaluated afresh at `x`.
+            if dx.hypot(dy) < 1e-10 {
+                let s2 = c.hands_free_s2(self.gravity());
                 return Some((
                     Node {
                         p: x,
-                        pitch: c2.pitch,
+                        pitch: c.pitch,
                         s2,
                     },
                     g,
@@ -238,6 +250,12 @@ impl SteadyTurns {
                 h *= 0.5;
                 continue;
             };
+            // Stay on the pitch branch of the start (another branch is another bicycle
+            // configuration, with its own hands-free curve).
+            if (node.pitch - last.pitch).abs() > 0.1 {
+                h *= 0.5;
+                continue;
+            }
             let t_new = tangent(g);
             let cos = t_new[0] * t[0] + t_new[1] * t[1];
             if cos.abs() < 0.95 || dist(node.p, q) > 0.5 * h {
@@ -246,9 +264,9 @@ impl SteadyTurns {
             }
             let t_new = if cos < 0.0 { t_new.map(|v| -v) } else { t_new };
             // The speed changes sign through zero (static) or through infinity.
-            if !(node.s2 >= 0.0) {
+            if !(node.s2 >= 0.0 && node.s2 <= MAX_S2) {
                 let (r0, r1) = (self.rho(last.s2), self.rho(node.s2));
-                let static_end = node.s2.is_finite() && r0.abs() + r1.abs() < 1.0;
+                let static_end = node.s2.is_finite() && node.s2 < 0.0 && r0.abs() + r1.abs() < 1.0;
                 return if static_end {
                     let f = last.s2 / (last.s2 - node.s2);
                     let guess = [
@@ -398,63 +416,65 @@ impl SteadyTurns {
         }
     }
 
-    /// Bracketed roots of `h` on the scan grid where the speed is real.
-    fn seeds(&self, o: &FamilyOptions) -> Vec<[f64; 2]> {
+    /// `h` and `s²` at a point of the torus (`None` where there is no contact).
+    fn scan_value(&self, p: [f64; 2]) -> Option<(f64, f64)> {
+        let c = self.coefficients(p[0], p[1]).ok()?;
+        let h = super::equations::hands_free_function(&c, p[1]);
+        h.is_finite().then(|| (h, c.hands_free_s2(self.gravity())))
+    }
+
+    /// Grid edges of the scan across which `h` changes sign.
+    fn brackets(&self, o: &FamilyOptions) -> Vec<Bracket> {
         let [nl, ns] = o.grid;
         let margin = 2.0 * o.flat_margin;
         let lean =
             |i: usize| -FRAC_PI_2 + margin + (PI - 2.0 * margin) * (i as f64 + 0.5) / nl as f64;
         let steer = |j: usize| -PI + 2.0 * PI * (j as f64 + 0.5) / ns as f64;
-        let eval = |p: [f64; 2]| -> Option<(f64, f64)> {
-            let c = self.coefficients(p[0], p[1]).ok()?;
-            let h = super::equations::hands_free_function(&c, p[1]);
-            h.is_finite().then(|| (h, c.hands_free_s2(self.gravity())))
-        };
-        let values: Vec<Option<(f64, f64)>> = (0..nl * ns)
-            .map(|k| eval([lean(k / ns), steer(k % ns)]))
+        let values: Vec<Option<f64>> = (0..nl * ns)
+            .map(|k| self.scan_value([lean(k / ns), steer(k % ns)]).map(|v| v.0))
             .collect();
         let at = |i: usize, j: usize| values[i * ns + (j % ns)];
-        let mut seeds = Vec::new();
+        let mut out = Vec::new();
         let mut edge = |a: [f64; 2], b: [f64; 2], fa: f64, fb: f64| {
-            if (fa > 0.0) == (fb > 0.0) {
-                return;
-            }
-            // Bisection on the edge.
-            let (mut lo, mut hi, mut flo) = (0.0, 1.0, fa);
-            let point = |t: f64| [a[0] + t * (b[0] - a[0]), wrap(a[1] + t * wrap(b[1] - a[1]))];
-            for _ in 0..30 {
-                let mid = 0.5 * (lo + hi);
-                match eval(point(mid)) {
-                    Some((f, _)) if (f > 0.0) == (flo > 0.0) => {
-                        lo = mid;
-                        flo = f;
-                    }
-                    Some(_) => hi = mid,
-                    None => return,
-                }
-            }
-            let p = point(0.5 * (lo + hi));
-            if let Some((_, s2)) = eval(p) {
-                if s2 >= 0.0 && s2.is_finite() {
-                    seeds.push(p);
-                }
+            if (fa > 0.0) != (fb > 0.0) {
+                out.push(Bracket { a, b, fa });
             }
         };
         for i in 0..nl {
             for j in 0..ns {
-                let Some((f, _)) = at(i, j) else { continue };
+                let Some(f) = at(i, j) else { continue };
                 let p = [lean(i), steer(j)];
-                if let Some((fr, _)) = at(i, j + 1) {
+                if let Some(fr) = at(i, j + 1) {
                     edge(p, [lean(i), steer(j + 1)], f, fr);
                 }
                 if i + 1 < nl {
-                    if let Some((fu, _)) = at(i + 1, j) {
+                    if let Some(fu) = at(i + 1, j) {
                         edge(p, [lean(i + 1), steer(j)], f, fu);
                     }
                 }
             }
         }
-        seeds
+        out
+    }
+
+    /// The root of `h` in a bracket by bisection, if the speed there is real.
+    fn refine(&self, k: &Bracket) -> Option<[f64; 2]> {
+        let (a, b) = (k.a, k.b);
+        let point = |t: f64| [a[0] + t * (b[0] - a[0]), wrap(a[1] + t * wrap(b[1] - a[1]))];
+        let (mut lo, mut hi, mut flo) = (0.0, 1.0, k.fa);
+        for _ in 0..30 {
+            let mid = 0.5 * (lo + hi);
+            let (f, _) = self.scan_value(point(mid))?;
+            if (f > 0.0) == (flo > 0.0) {
+                lo = mid;
+                flo = f;
+            } else {
+                hi = mid;
+            }
+        }
+        let p = point(0.5 * (lo + hi));
+        let (_, s2) = self.scan_value(p)?;
+        (s2 >= 0.0 && s2 <= MAX_S2).then_some(p)
     }
 
     /// Every family of hands-free steady turns (one of each mirror pair), with stability.
@@ -496,33 +516,40 @@ impl SteadyTurns {
                 o.min_points, o.max_points
             )));
         }
-        let seeds = self.seeds(o);
+        let brackets = self.brackets(o);
         let cell = (PI / o.grid[0] as f64).hypot(2.0 * PI / o.grid[1] as f64);
         let mut traced: Vec<(Vec<Node>, [End; 2])> = Vec::new();
-        for seed in seeds {
+        for bracket in &brackets {
             let covered = traced.iter().any(|(nodes, _)| {
                 nodes.iter().any(|n| {
-                    dist(n.p, seed) < 1.5 * cell || dist([-n.p[0], -n.p[1]], seed) < 1.5 * cell
+                    dist(n.p, bracket.a) < 1.5 * cell
+                        || dist([-n.p[0], -n.p[1]], bracket.a) < 1.5 * cell
                 })
             });
             if covered {
                 continue;
             }
+            let Some(seed) = self.refine(bracket) else {
+                continue;
+            };
             let Some(path) = self.trace_both(seed, o, o.max_step) else {
                 continue;
             };
-            let path = if path.0.len() < o.min_points {
-                let length: f64 = path.0.windows(2).map(|w| dist(w[0].p, w[1].p)).sum();
-                let step = (length / (1.2 * o.min_points as f64)).min(o.max_step);
-                self.trace_both(seed, o, step).unwrap_or(path)
-            } else {
-                path
-            };
+            let length =
+                |nodes: &[Node]| -> f64 { nodes.windows(2).map(|w| dist(w[0].p, w[1].p)).sum() };
+            let path = (self.densify(path.0, o.min_points), path.1);
+            // Isolated points where the inertial torques vanish identically (on the benchmark
+            // they sit where the pitch puts the steering axis vertical, at the edge of the
+            // contact domain) make sign changes of `h` with no curve of extent behind them:
+            // fragments shorter than a scan cell are not families.
+            if length(&path.0) < cell {
+                continue;
+            }
             traced.push(path);
         }
         let mut families: Vec<Family> = traced
             .into_iter()
-            .map(|(nodes, ends)| self.family(nodes, ends, o))
+            .map(|(nodes, ends)| self.family(nodes, ends))
             .collect::<Result<_, _>>()?;
         families.sort_by(|a, b| a.label.cmp(&b.label));
         Ok(families)
@@ -549,13 +576,98 @@ impl SteadyTurns {
         Some((nodes, [end0, end1]))
     }
 
-    /// Orient, mirror and evaluate a traced family.
-    fn family(
+    /// The turns of `family` (and of its mirror image) whose rear wheel centre runs on a
+    /// circle of `radius` (m, positive to the right): each sign change of the curvature
+    /// error between neighbouring points, refined by [`SteadyTurns::solve`]. Ordered along
+    /// the family.
+    pub fn on_family(&self, family: &Family, radius: f64) -> Vec<SteadyTurn> {
+        let mut out: Vec<SteadyTurn> = Vec::new();
+        if !radius.is_finite() || radius == 0.0 {
+            return out;
+        }
+        for mirror in [1.0, -1.0] {
+            let target = 1.0 / (mirror * radius);
+            for w in family.points.windows(2) {
+                let k = |t: &SteadyTurn| 1.0 / t.radius_rear_wheel_centre - target;
+                let (k0, k1) = (k(&w[0]), k(&w[1]));
+                if !(k0.is_finite() && k1.is_finite()) || (k0 > 0.0) == (k1 > 0.0) {
+                    continue;
+                }
+                let near = if k0.abs() < k1.abs() { &w[0] } else { &w[1] };
+                let guess = [mirror * near.lean, wrap(mirror * near.steer)];
+                if let Ok(t) = self.solve(radius, guess) {
+                    let fresh = out
+                        .iter()
+                        .all(|o| (o.lean - t.lean).abs() + wrap(o.steer - t.steer).abs() > 1e-8);
+                    if fresh && dist([t.lean, t.steer], guess) < 0.1 {
+                        out.push(t);
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// Every hands-free turn of rear wheel centre radius `radius` (m, positive to the right)
+    /// on the families, with the handlebar on `side` if given, ordered by increasing `|lean|`.
+    pub fn at_radius(
         &self,
-        mut nodes: Vec<Node>,
-        mut ends: [End; 2],
-        o: &FamilyOptions,
-    ) -> Result<Family, BikeError> {
+        radius: f64,
+        side: Option<HandlebarSide>,
+    ) -> Result<Vec<SteadyTurn>, BikeError> {
+        if !radius.is_finite() || radius == 0.0 {
+            return Err(InputError::InvalidOption {
+                reason: format!("radius must be finite and nonzero, got {radius} m"),
+            }
+            .into());
+        }
+        let families = self.families(&FamilyOptions::default())?;
+        let mut all: Vec<SteadyTurn> = families
+            .iter()
+            .flat_map(|f| self.on_family(f, radius))
+            .filter(|t| side.is_none_or(|s| s == t.handlebar))
+            .collect();
+        all.sort_by(|a, b| a.lean.abs().total_cmp(&b.lean.abs()));
+        Ok(all)
+    }
+
+    /// Insert points of the curve at the midpoints of the longest intervals until there are
+    /// `target` points (cheaper than tracing again with a smaller step).
+    fn densify(&self, mut nodes: Vec<Node>, target: usize) -> Vec<Node> {
+        for _ in 0..8 {
+            if nodes.len() >= target || nodes.len() < 2 {
+                break;
+            }
+            let mut order: Vec<(usize, f64)> = nodes
+                .windows(2)
+                .enumerate()
+                .map(|(i, w)| (i, dist(w[0].p, w[1].p)))
+                .collect();
+            order.sort_by(|a, b| b.1.total_cmp(&a.1));
+            let mut split: Vec<usize> = order
+                .iter()
+                .take(target - nodes.len())
+                .map(|&(i, _)| i)
+                .collect();
+            split.sort_unstable();
+            let mut out = Vec::with_capacity(nodes.len() + split.len());
+            let mut next = split.iter().peekable();
+            for i in 0..nodes.len() {
+                out.push(nodes[i]);
+                if next.peek() == Some(&&i) {
+                    next.next();
+                    if let Some(m) = self.between(&nodes[i], &nodes[i + 1], 0.5) {
+                        out.push(m);
+                    }
+                }
+            }
+            nodes = out;
+        }
+        nodes
+    }
+
+    /// Orient, mirror and evaluate a traced family.
+    fn family(&self, mut nodes: Vec<Node>, mut ends: [End; 2]) -> Result<Family, BikeError> {
         // Ends in the paper's order of letters.
         let rank = |l: &str| "BCFEAK".find(l).unwrap_or(9);
         if rank(&ends[1].label) < rank(&ends[0].label) {
@@ -592,7 +704,7 @@ impl SteadyTurns {
         } else {
             FamilyHandlebar::Mixed
         };
-        let special_points = self.special_points(&nodes, &points, o);
+        let special_points = self.special_points(&nodes, &points);
         Ok(Family {
             label: format!("{}-{}", ends[0].label, ends[1].label),
             handlebar,
@@ -604,7 +716,7 @@ impl SteadyTurns {
 
     fn turn_on_curve(&self, n: &Node) -> Result<SteadyTurn, BikeError> {
         let c = super::equations::coefficients(self.geometry(), n.p[0], n.p[1], n.pitch)?;
-        let s = super::forward_scale(&c, n.s2.max(0.0).sqrt());
+        let s = super::forward_scale(&c, c.hands_free_s2(self.gravity()).max(0.0).sqrt());
         self.describe(n.p[0], n.p[1], &c, s)
     }
 
@@ -617,12 +729,7 @@ impl SteadyTurns {
         self.correct(q, t, a.pitch).map(|x| x.0)
     }
 
-    fn special_points(
-        &self,
-        nodes: &[Node],
-        points: &[SteadyTurn],
-        o: &FamilyOptions,
-    ) -> Vec<SpecialPoint> {
+    fn special_points(&self, nodes: &[Node], points: &[SteadyTurn]) -> Vec<SpecialPoint> {
         let mut out = Vec::new();
         let rear_share: Vec<f64> = nodes
             .iter()
@@ -676,7 +783,7 @@ impl SteadyTurns {
                 });
                 push("pivot", node);
             }
-            if o.stability && a.stable != b.stable {
+            if a.stable != b.stable {
                 let node = bisect(i, &|n: &Node| self.turn_on_curve(n).ok().map(|t| t.stable));
                 push("stability-change", node);
             }
