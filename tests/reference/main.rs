@@ -7,4 +7,5 @@ mod linear;
 mod linearize;
 mod parameters;
 mod simulate;
+mod steady;
 mod sweep;

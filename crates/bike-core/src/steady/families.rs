@@ -53,7 +53,7 @@ impl Default for FamilyOptions {
             min_points: 500,
             max_points: 20_000,
             grid: [64, 128],
-            flat_margin: 2e-3,
+            flat_margin: 2e-2,
         }
     }
 }
@@ -264,7 +264,7 @@ impl SteadyTurns {
             }
             let t_new = if cos < 0.0 { t_new.map(|v| -v) } else { t_new };
             // The speed changes sign through zero (static) or through infinity.
-            if !(node.s2 >= 0.0 && node.s2 <= MAX_S2) {
+            if !(0.0..=MAX_S2).contains(&node.s2) {
                 let (r0, r1) = (self.rho(last.s2), self.rho(node.s2));
                 let static_end = node.s2.is_finite() && node.s2 < 0.0 && r0.abs() + r1.abs() < 1.0;
                 return if static_end {
@@ -324,6 +324,12 @@ impl SteadyTurns {
                 };
             }
             if (self.rho(node.s2) - self.rho(last.s2)).abs() > 0.02 && h > 1e-6 {
+                h *= 0.5;
+                continue;
+            }
+            // Land in the flat window `(pi/2 - margin, pi/2 - margin/2]`, not beyond: the
+            // contact conditioning degrades as cos(lean).
+            if node.p[0].abs() > FRAC_PI_2 - 0.5 * o.flat_margin {
                 h *= 0.5;
                 continue;
             }
@@ -474,7 +480,7 @@ impl SteadyTurns {
         }
         let p = point(0.5 * (lo + hi));
         let (_, s2) = self.scan_value(p)?;
-        (s2 >= 0.0 && s2 <= MAX_S2).then_some(p)
+        (0.0..=MAX_S2).contains(&s2).then_some(p)
     }
 
     /// Every family of hands-free steady turns (one of each mirror pair), with stability.

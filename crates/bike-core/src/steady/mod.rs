@@ -29,7 +29,7 @@ pub mod torque_map;
 pub use families::{End, EndReason, Family, FamilyHandlebar, FamilyOptions, SpecialPoint};
 pub use torque_map::TorqueMap;
 
-use crate::dynamics::{ContactForces, newton_euler};
+use crate::dynamics::{ContactForces, State, newton_euler};
 use crate::eigen::C64;
 use crate::error::{BikeError, InputError, NumericalError, ParameterError, StateError};
 use crate::kinematics::coordinate::*;
@@ -108,6 +108,10 @@ pub struct SteadyTurn {
     pub eigenvalues: [C64; 4],
     /// All four eigenvalues have negative real parts.
     pub stable: bool,
+    /// The full state of the motion at zero yaw, position and wheel angles (to start a
+    /// simulation from, or to check with the equations of motion).
+    #[serde(skip)]
+    pub state: State,
 }
 
 fn pairs<S: serde::Serializer>(v: &[C64; 4], s: S) -> Result<S::Ok, S::Error> {
@@ -207,7 +211,7 @@ impl SteadyTurns {
     pub fn hands_free_turn(&self, lean: f64, steer: f64) -> Result<SteadyTurn, BikeError> {
         let c = self.coefficients(lean, steer)?;
         let s2 = c.hands_free_s2(self.g);
-        if !(s2 >= 0.0) || !s2.is_finite() {
+        if s2.is_nan() || s2 < 0.0 || !s2.is_finite() {
             return Err(InputError::InvalidOption {
                 reason: format!(
                     "no hands-free turn at lean {lean} rad, steer {steer} rad: it needs speed-scale squared {s2} m²/s²"
@@ -230,7 +234,7 @@ impl SteadyTurns {
         let u: [f64; 8] = c.n.map(|v| v * s);
         let [lean_torque, steer_torque] = c.torques(s * s, self.g);
         let x = steady_pose(geo, lean, c.pitch, steer);
-        let mut g_geo = geo.clone();
+        let mut g_geo = *geo;
         g_geo.g = self.g;
         let (_, forces) = newton_euler::accelerations(&g_geo, &x, &u, [lean_torque, steer_torque])
             .ok_or_else(|| not_converged("Newton-Euler system of the steady turn"))?;
@@ -285,6 +289,10 @@ impl SteadyTurns {
             friction,
             eigenvalues,
             stable: eigenvalues.iter().all(|l| l.re < 0.0),
+            state: State {
+                q: [0.0, 0.0, 0.0, lean, c.pitch, steer, 0.0, 0.0],
+                u,
+            },
         })
     }
 
@@ -347,7 +355,9 @@ impl SteadyTurns {
         let n = &c.n;
         let vx = n[X] - n[YAW] * r.y;
         let vy = n[Y] + n[YAW] * r.x;
-        let radius = (vx * vx + vy * vy).sqrt() / n[YAW];
+        // Signed for the direction that rolls the rear wheel forward (as reported).
+        let forward = if n[REAR_WHEEL].re > 0.0 { -1.0 } else { 1.0 };
+        let radius = (vx * vx + vy * vy).sqrt() / n[YAW] * forward;
         let d = radius.eps.unwrap_generic(Const::<2>, U1);
         Some((radius.re, [d[0], d[1]], s, c))
     }
