@@ -482,3 +482,65 @@ fn bad_input_is_refused() {
     assert!(st.families(&bad).is_err());
     assert!(st.turn_at(0.1, 0.1, f64::NAN).is_err());
 }
+
+#[test]
+fn held_turns_through_a_hands_free_motion_need_no_steer_torque() {
+    // Table 2 no. 2 is hands-free: the rider-held turn at its speed and radius is the same
+    // motion, with zero steer torque (an identity between the two solvers).
+    let m = table2().into_iter().find(|m| m.no == 2).unwrap();
+    let free = turns().solve(m.radius, [m.lean, m.steer]).unwrap();
+    let held = turns()
+        .held_turn(free.speed, m.radius, [m.lean + 0.05, m.steer - 0.05])
+        .unwrap();
+    assert!((held.lean - m.lean).abs() < 1e-9 && wrap(held.steer - m.steer).abs() < 1e-9);
+    assert!(
+        held.steer_torque.abs() < 1e-9,
+        "steer torque {}",
+        held.steer_torque
+    );
+    // Elsewhere the steer torque is not zero, and the Lagrange equations with that torque
+    // applied hold the turn steady.
+    let bike = NonlinearModel::new(&Parameters::benchmark()).unwrap();
+    for (v, r) in [(3.0, 5.0), (5.0, -10.0), (7.0, 20.0)] {
+        let t = turns().held_turn(v, r, [0.0, 0.0]).unwrap();
+        assert!((t.speed - v).abs() < 1e-12 && (t.radius_rear_wheel_centre - r).abs() < 1e-9);
+        assert!(t.lean_torque.abs() < 1e-9 && t.steer_torque.abs() > 1e-3);
+        let torques = Torques {
+            lean: 0.0,
+            steer: t.steer_torque,
+        };
+        let a = bike
+            .accelerations(&t.state, torques, Method::Lagrange)
+            .unwrap();
+        for k in [LEAN, STEER, PITCH, REAR_WHEEL, FRONT_WHEEL, YAW] {
+            assert!(
+                a.udot[k].abs() < 1e-9,
+                "v {v} R {r}: udot[{k}] = {}",
+                a.udot[k]
+            );
+        }
+    }
+}
+
+#[test]
+fn held_turns_on_large_circles_tend_to_straight_running() {
+    // On a circle of 10 km the held turn's eigenvalues are the linear model's of upright
+    // straight running (Meijaard et al. 2007) to O(1/R).
+    let linear = bike_core::LinearModel::new(&Parameters::benchmark()).unwrap();
+    for v in [1.0, 3.0, 5.0, 8.0] {
+        let t = turns().held_turn(v, 1e4, [0.0, 0.0]).unwrap();
+        let straight = linear.eigenvalues(v).unwrap();
+        let d = multiset_distance(&t.eigenvalues, &straight);
+        assert!(d < 1e-3, "v {v}: {:?} vs {straight:?}", t.eigenvalues);
+    }
+    // The map fills every cell of a small grid, balanced in lean.
+    let map = turns()
+        .torque_map(&[2.0, 4.0, 6.0], &[-20.0, 5.0, 50.0])
+        .unwrap();
+    for row in &map.turns {
+        for t in row {
+            let t = t.as_ref().expect("a held turn in every cell");
+            assert!(t.lean_torque.abs() < 1e-9);
+        }
+    }
+}

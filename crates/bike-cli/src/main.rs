@@ -34,6 +34,9 @@ enum Command {
     Sim(commands::sim::SimArgs),
     /// Critical speeds and stable speed ranges over a grid of one or two parameters.
     Sweep(commands::sweep::SweepArgs),
+    /// Hands-free steady circular motions: families, one turn by radius, steer-torque map.
+    #[command(subcommand)]
+    Turns(commands::turns::TurnsCommand),
 }
 
 /// A failure, with the exit code it maps to.
@@ -115,6 +118,7 @@ fn main() -> ExitCode {
         Command::Linearize(a) => commands::linearize::run(a),
         Command::Sim(a) => commands::sim::run(a),
         Command::Sweep(a) => commands::sweep::run(a),
+        Command::Turns(c) => commands::turns::run(c),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -540,3 +540,121 @@ where
     root.present().map_err(err)?;
     Ok(())
 }
+
+/// The paper's Figure 6 (Basu-Mandal et al. 2007): lean and steer of every hands-free steady
+/// turn against arctan(front wheel speed / 4), with all four images of each family (mirror
+/// and time reversal), families coloured, stable parts thick.
+pub fn turns(
+    path: &Path,
+    p: &Parameters,
+    families: &[bike_core::steady::Family],
+) -> Result<(), Failure> {
+    render!(path, draw_turns, p, families)
+}
+
+fn draw_turns<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    p: &Parameters,
+    families: &[bike_core::steady::Family],
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    use std::f64::consts::{FRAC_PI_2, PI};
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    root.fill(&WHITE).map_err(err)?;
+    let root = root
+        .titled(
+            &format!(
+                "Hands-free steady turns of the {} bicycle (thick: stable)",
+                p.name.as_deref().unwrap_or("given")
+            ),
+            ("sans-serif", 22),
+        )
+        .map_err(err)?;
+    let panels = root.split_evenly((2, 1));
+    let colours = [
+        RGBColor(31, 119, 180),
+        RGBColor(214, 39, 40),
+        RGBColor(44, 160, 44),
+        RGBColor(148, 103, 189),
+        RGBColor(255, 127, 14),
+        RGBColor(140, 86, 75),
+    ];
+    for (panel, (label, limit, pick)) in panels.iter().zip([
+        ("lean [rad]", FRAC_PI_2, 0usize),
+        ("steer [rad]", PI, 1usize),
+    ]) {
+        let mut chart = ChartBuilder::on(panel)
+            .margin(10)
+            .x_label_area_size(36)
+            .y_label_area_size(60)
+            .build_cartesian_2d(-FRAC_PI_2..FRAC_PI_2, -limit..limit)
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("arctan(front wheel speed / 4 m/s) [rad]")
+            .y_desc(label)
+            .label_style(("sans-serif", 14))
+            .axis_desc_style(("sans-serif", 15))
+            .draw()
+            .map_err(err)?;
+        for (k, f) in families.iter().enumerate() {
+            let colour = colours[k % colours.len()];
+            // The four images: (lean, steer, speed) and its mirror, each run forwards and
+            // backwards.
+            for (mirror, reverse) in [(1.0, 1.0), (-1.0, 1.0), (1.0, -1.0), (-1.0, -1.0)] {
+                let point = |t: &bike_core::steady::SteadyTurn| {
+                    let y = if pick == 0 { t.lean } else { t.steer };
+                    (
+                        (reverse * t.front_contact_speed / 4.0).atan(),
+                        bike_core::steady::wrap(mirror * y),
+                        t.stable,
+                    )
+                };
+                let pts: Vec<(f64, f64, bool)> = f.points.iter().map(point).collect();
+                // Segments split where the steer wraps around or stability changes.
+                let mut start = 0;
+                for i in 1..=pts.len() {
+                    let split = i == pts.len()
+                        || (pts[i].1 - pts[i - 1].1).abs() > PI
+                        || (pts[i].0 - pts[i - 1].0).abs() > 1.0
+                        || pts[i].2 != pts[i - 1].2;
+                    if split {
+                        // Stable segments join their neighbours at the change.
+                        let seg: Vec<(f64, f64)> =
+                            pts[start..i].iter().map(|&(x, y, _)| (x, y)).collect();
+                        let width = if pts[start].2 { 5 } else { 1 };
+                        chart
+                            .draw_series(LineSeries::new(seg, colour.stroke_width(width)))
+                            .map_err(err)?;
+                        start = i;
+                    }
+                }
+            }
+            if pick == 0 {
+                chart
+                    .draw_series(std::iter::once(PathElement::new(
+                        Vec::<(f64, f64)>::new(),
+                        colour.stroke_width(2),
+                    )))
+                    .map_err(err)?
+                    .label(format!("{} ({:?})", f.label, f.handlebar).to_lowercase())
+                    .legend(move |(x, y)| {
+                        PathElement::new([(x, y), (x + 20, y)], colour.stroke_width(2))
+                    });
+            }
+        }
+        if pick == 0 {
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .label_font(("sans-serif", 14))
+                .draw()
+                .map_err(err)?;
+        }
+    }
+    root.present().map_err(err)?;
+    Ok(())
+}

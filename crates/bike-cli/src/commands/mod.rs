@@ -6,6 +6,7 @@ pub mod linearize;
 pub mod params;
 pub mod sim;
 pub mod sweep;
+pub mod turns;
 
 use crate::Failure;
 use bike_core::Parameters;

@@ -691,8 +691,9 @@ impl SteadyTurns {
                 n.p = [-n.p[0], wrap(-n.p[1])];
             }
             for e in ends.iter_mut() {
-                e.lean = -e.lean;
-                e.steer = wrap(-e.steer);
+                // `+ 0.0` keeps exact zeros positive.
+                e.lean = -e.lean + 0.0;
+                e.steer = wrap(-e.steer) + 0.0;
                 e.radius_rear_wheel_centre = e.radius_rear_wheel_centre.map(|r| -r);
             }
         }

@@ -343,8 +343,13 @@ impl SteadyTurns {
         (r[0].abs() < 1e-10 && r[1].abs() < 1e-10).then_some(p)
     }
 
-    /// Signed radius of the rear wheel centre's path and its gradient, by dual numbers.
-    fn radius_with_gradient(&self, p: [f64; 2]) -> Option<(f64, [f64; 2], D2, Coefficients<D2>)> {
+    /// Signed curvature (1/m, positive to the right) of the rear wheel centre's path for the
+    /// direction that rolls the rear wheel forward, with its gradient in `(lean, steer)`
+    /// (dual numbers); smooth through straight running, where the radius is infinite.
+    pub(crate) fn curvature_with_gradient(
+        &self,
+        p: [f64; 2],
+    ) -> Option<(f64, [f64; 2], Coefficients<D2>)> {
         let seed = |x: f64, i: usize| D2::new(x, Derivative::derivative_generic(Const::<2>, U1, i));
         let gd = self.geometry.lift(D2::from);
         let (l, s) = (seed(p[0], 0), seed(p[1], 1));
@@ -355,11 +360,10 @@ impl SteadyTurns {
         let n = &c.n;
         let vx = n[X] - n[YAW] * r.y;
         let vy = n[Y] + n[YAW] * r.x;
-        // Signed for the direction that rolls the rear wheel forward (as reported).
         let forward = if n[REAR_WHEEL].re > 0.0 { -1.0 } else { 1.0 };
-        let radius = (vx * vx + vy * vy).sqrt() / n[YAW] * forward;
-        let d = radius.eps.unwrap_generic(Const::<2>, U1);
-        Some((radius.re, [d[0], d[1]], s, c))
+        let curvature = n[YAW] / (vx * vx + vy * vy).sqrt() * forward;
+        let d = curvature.eps.unwrap_generic(Const::<2>, U1);
+        Some((curvature.re, [d[0], d[1]], c))
     }
 
     /// The hands-free turn whose rear wheel centre runs on a circle of `radius` (m, positive
@@ -390,10 +394,8 @@ impl SteadyTurns {
         let p = self
             .newton2(guess, |p| {
                 let (h, dh, _) = self.curve(p, 0.0).ok()?;
-                let (r, dr, _, _) = self.radius_with_gradient(p)?;
-                let k = 1.0 / r - 1.0 / radius;
-                let dk = [-dr[0] / (r * r), -dr[1] / (r * r)];
-                Some(([h, k * radius], [dh, [dk[0] * radius, dk[1] * radius]]))
+                let (k, dk, _) = self.curvature_with_gradient(p)?;
+                Some(([h, k * radius - 1.0], [dh, [dk[0] * radius, dk[1] * radius]]))
             })
             .ok_or_else(|| not_converged("hands-free steady turn at this radius (Newton did not converge; try other guesses)"))?;
         self.hands_free_turn(p[0], p[1])

@@ -56,14 +56,15 @@ impl SteadyTurns {
             g.max(1.0) * (self.parameters().mB + self.parameters().mH) * self.parameters().w;
         let p = self
             .newton2(guess, |p| {
-                let (r, dr, _, c) = self.radius_with_gradient(p)?;
+                let (k, dk, c) = self.curvature_with_gradient(p)?;
                 let scale = c.n[REAR_WHEEL] * rr;
                 let s2 = D2::from(speed * speed) / (scale * scale);
                 let t_phi = (s2 * c.a[0] + c.b[0] * g) / weight;
-                let k = 1.0 / r - 1.0 / radius;
-                let dk = [-dr[0] / (r * r) * radius, -dr[1] / (r * r) * radius];
                 let (v, j) = split([t_phi, t_phi]);
-                Some(([v[0], k * radius], [j[0], dk]))
+                Some((
+                    [v[0], k * radius - 1.0],
+                    [j[0], [dk[0] * radius, dk[1] * radius]],
+                ))
             })
             .ok_or_else(|| {
                 not_converged(

@@ -1,0 +1,514 @@
+//! `bike turns`: hands-free steady circular motions (Basu-Mandal et al. 2007) — every
+//! family, one turn by its radius, and the steer-torque map of rider-held turns.
+
+use super::load_bicycle;
+use crate::Failure;
+use crate::output::emit;
+use bike_core::SpeedGrid;
+use bike_core::steady::{Family, FamilyOptions, HandlebarSide, SteadyTurn, SteadyTurns};
+use clap::{Args, Subcommand, ValueEnum};
+use serde_json::{Value, json};
+use std::collections::BTreeMap;
+use std::fmt::Write;
+use std::path::PathBuf;
+
+#[derive(Debug, Subcommand)]
+pub enum TurnsCommand {
+    /// Every family of hands-free steady turns, by scan and continuation, with stability.
+    Families(FamiliesArgs),
+    /// The hands-free steady turn whose rear wheel centre runs on a circle of a given radius.
+    Solve(SolveArgs),
+    /// Rider-held steady turns (lean balanced, steer held) over speeds and radii: the steer
+    /// torque they need.
+    TorqueMap(TorqueMapArgs),
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum Format {
+    Table,
+    Csv,
+    Json,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, ValueEnum)]
+pub enum Side {
+    Forward,
+    Reversed,
+}
+
+impl From<Side> for HandlebarSide {
+    fn from(s: Side) -> Self {
+        match s {
+            Side::Forward => HandlebarSide::Forward,
+            Side::Reversed => HandlebarSide::Reversed,
+        }
+    }
+}
+
+#[derive(Debug, Args)]
+pub struct FamiliesArgs {
+    /// Preset name (`benchmark`) or parameter file.
+    #[arg(long, default_value = "benchmark")]
+    bicycle: String,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    format: Format,
+    /// Write to this file instead of stdout; a name ending in `.mcap` gets the families and
+    /// points as MCAP channels (`/steady/families`, `/steady/points`).
+    #[arg(long)]
+    output: Option<PathBuf>,
+    /// Plot of the paper's Figure 6: lean and steer against arctan(front wheel speed / 4),
+    /// all four symmetric images, families coloured, stable parts thick (.svg, .png).
+    #[arg(long)]
+    plot: Option<PathBuf>,
+    /// Largest continuation step, rad.
+    #[arg(long, default_value_t = FamilyOptions::default().max_step)]
+    max_step: f64,
+    /// Fewest points per family.
+    #[arg(long, default_value_t = FamilyOptions::default().min_points)]
+    min_points: usize,
+}
+
+#[derive(Debug, Args)]
+pub struct SolveArgs {
+    /// Preset name (`benchmark`) or parameter file.
+    #[arg(long, default_value = "benchmark")]
+    bicycle: String,
+    /// Radius of the rear wheel centre's path, m: positive for a turn to the right, negative
+    /// to the left.
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        required_unless_present = "zero_gravity"
+    )]
+    radius: Option<f64>,
+    /// Lean to start Newton's method from, rad. Without guesses the turn is looked up on the
+    /// traced families (the one leaning least, on the chosen handlebar side).
+    #[arg(long, allow_negative_numbers = true)]
+    lean_guess: Option<f64>,
+    /// Steer to start Newton's method from, rad.
+    #[arg(long, allow_negative_numbers = true)]
+    steer_guess: Option<f64>,
+    /// Handlebar side of the turn looked up on the families (and of the default steer guess).
+    #[arg(long, value_enum)]
+    handlebar: Option<Side>,
+    /// Solve with gravity set to zero: the infinite-speed limit K (any speed; `--radius` is
+    /// then not needed).
+    #[arg(long)]
+    zero_gravity: bool,
+    /// Rear contact speed of the zero-gravity turn, m/s.
+    #[arg(long, default_value_t = 1.0)]
+    speed: f64,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    format: Format,
+}
+
+#[derive(Debug, Args)]
+pub struct TorqueMapArgs {
+    /// Preset name (`benchmark`) or parameter file.
+    #[arg(long, default_value = "benchmark")]
+    bicycle: String,
+    /// Rear contact speeds, m/s: START:STOP:STEP or a comma-separated list.
+    #[arg(long, default_value = "2:8:1")]
+    speeds: String,
+    /// Radii of the rear wheel centre's path, m (positive right): START:STOP:STEP or a list.
+    #[arg(long, allow_hyphen_values = true, default_value = "5,10,20,50")]
+    radii: String,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Csv)]
+    format: Format,
+    /// Write to this file instead of stdout.
+    #[arg(long)]
+    output: Option<PathBuf>,
+}
+
+pub fn run(c: TurnsCommand) -> Result<(), Failure> {
+    match c {
+        TurnsCommand::Families(a) => families(a),
+        TurnsCommand::Solve(a) => solve(a),
+        TurnsCommand::TorqueMap(a) => torque_map(a),
+    }
+}
+
+fn families(a: FamiliesArgs) -> Result<(), Failure> {
+    if let Some(path) = &a.plot {
+        crate::plot::check_plot_path(path)?;
+    }
+    let p = load_bicycle(&a.bicycle)?;
+    let turns = SteadyTurns::new(&p)?;
+    let options = FamilyOptions {
+        max_step: a.max_step,
+        min_points: a.min_points,
+        max_points: FamilyOptions::default().max_points.max(a.min_points),
+        ..FamilyOptions::default()
+    };
+    let fams = turns.families(&options)?;
+    if let Some(path) = &a.plot {
+        crate::plot::turns(path, &p, &fams)?;
+    }
+    if let Some(path) = a.output.as_deref() {
+        if path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("mcap"))
+        {
+            let mut meta = BTreeMap::new();
+            meta.insert("command".into(), "turns families".into());
+            meta.insert("max_step".into(), options.max_step.to_string());
+            meta.insert("min_points".into(), options.min_points.to_string());
+            bike_core::io::mcap::write_steady_families(path, &turns, &fams, meta)?;
+            return Ok(());
+        }
+    }
+    let text = match a.format {
+        Format::Json => {
+            let list: Vec<Value> = fams.iter().map(family_json).collect();
+            serde_json::to_string(&json!({
+                "bicycle": p.name,
+                "gravity": turns.gravity(),
+                "families": list,
+            }))
+            .expect("finite JSON")
+                + "\n"
+        }
+        Format::Csv => {
+            let mut out = String::from(
+                "family,index,lean,steer,pitch,speed,front_contact_speed,rear_wheel_rate,front_wheel_rate,yaw_rate,radius_rear_wheel_centre,steer_torque,stable,eig1_re,eig1_im,eig2_re,eig2_im,eig3_re,eig3_im,eig4_re,eig4_im\n",
+            );
+            for f in &fams {
+                for (i, t) in f.points.iter().enumerate() {
+                    let eig: Vec<String> = t
+                        .eigenvalues
+                        .iter()
+                        .flat_map(|l| [l.re.to_string(), l.im.to_string()])
+                        .collect();
+                    let _ = writeln!(
+                        out,
+                        "{},{i},{},{},{},{},{},{},{},{},{},{},{},{}",
+                        f.label,
+                        t.lean,
+                        t.steer,
+                        t.pitch,
+                        t.speed,
+                        t.front_contact_speed,
+                        t.rear_wheel_rate,
+                        t.front_wheel_rate,
+                        t.yaw_rate,
+                        t.radius_rear_wheel_centre,
+                        t.steer_torque,
+                        t.stable,
+                        eig.join(",")
+                    );
+                }
+            }
+            out
+        }
+        Format::Table => families_table(&turns, &fams),
+    };
+    emit(&text, a.output.as_deref())
+}
+
+fn opt(x: Option<f64>, digits: usize) -> String {
+    match x {
+        Some(v) if v.is_finite() => format!("{v:.digits$}"),
+        _ => "-".into(),
+    }
+}
+
+fn families_table(turns: &SteadyTurns, fams: &[Family]) -> String {
+    let mut out = String::new();
+    let p = turns.parameters();
+    let _ = writeln!(
+        out,
+        "Hands-free steady turns of the {} bicycle: {} families (one of each mirror pair; \
+         lean and steer in rad, positive right; speeds m/s; radii m of the rear wheel centre)",
+        p.name.as_deref().unwrap_or("given"),
+        fams.len()
+    );
+    for f in fams {
+        let stable = f.points.iter().filter(|t| t.stable).count();
+        let _ = writeln!(
+            out,
+            "\n{}  handlebar {:?}, {} points, {} stable",
+            f.label,
+            f.handlebar,
+            f.points.len(),
+            stable
+        );
+        for e in &f.ends {
+            let _ = writeln!(
+                out,
+                "  end {:<2} {:<20} lean {:>13}  steer {:>13}  speed {:>10}  radius {:>13}",
+                e.label,
+                serde_json::to_value(e.reason)
+                    .ok()
+                    .and_then(|v| v.as_str().map(String::from))
+                    .unwrap_or_default(),
+                format!("{:.10}", e.lean),
+                format!("{:.10}", e.steer),
+                opt(e.speed, 4),
+                opt(e.radius_rear_wheel_centre, 10)
+            );
+        }
+        for s in &f.special_points {
+            let t = &s.turn;
+            let _ = writeln!(
+                out,
+                "  {:<17} lean {:>13.10}  steer {:>13.10}  speed {:>10.4}  rear wheel rate {:>13.10}  radius {:>13}",
+                s.kind,
+                t.lean,
+                t.steer,
+                t.speed,
+                t.rear_wheel_rate,
+                opt(Some(t.radius_rear_wheel_centre), 10)
+            );
+        }
+    }
+    out
+}
+
+/// The keys scripts rely on (`label`, `handlebar`, `ends[{label, reason}]`, `points{…}`), and
+/// more.
+fn family_json(f: &Family) -> Value {
+    let col = |g: &dyn Fn(&SteadyTurn) -> Value| -> Value {
+        Value::Array(f.points.iter().map(g).collect())
+    };
+    json!({
+        "label": f.label,
+        "handlebar": f.handlebar,
+        "ends": f.ends,
+        "special_points": f.special_points.iter().map(|s| json!({
+            "kind": s.kind,
+            "index": s.index,
+            "lean": s.turn.lean,
+            "steer": s.turn.steer,
+            "speed": s.turn.speed,
+            "rear_wheel_rate": s.turn.rear_wheel_rate,
+            "radius_rear_wheel_centre": s.turn.radius_rear_wheel_centre,
+            "stable": s.turn.stable,
+        })).collect::<Vec<_>>(),
+        "points": {
+            "lean": col(&|t| json!(t.lean)),
+            "steer": col(&|t| json!(t.steer)),
+            "pitch": col(&|t| json!(t.pitch)),
+            "speed": col(&|t| json!(t.speed)),
+            "front_contact_speed": col(&|t| json!(t.front_contact_speed)),
+            "rear_wheel_rate": col(&|t| json!(t.rear_wheel_rate)),
+            "front_wheel_rate": col(&|t| json!(t.front_wheel_rate)),
+            "yaw_rate": col(&|t| json!(t.yaw_rate)),
+            "radius_rear_wheel_centre": col(&|t| json!(t.radius_rear_wheel_centre)),
+            "steer_torque": col(&|t| json!(t.steer_torque)),
+            "stable": col(&|t| json!(t.stable)),
+            "eigenvalues": col(&|t| json!(t.eigenvalues.map(|l| [l.re, l.im]))),
+        },
+    })
+}
+
+fn solve(a: SolveArgs) -> Result<(), Failure> {
+    let p = load_bicycle(&a.bicycle)?;
+    let turns = SteadyTurns::new(&p)?;
+    let side = a.handlebar.map(HandlebarSide::from);
+    let t = if a.zero_gravity {
+        let guess = [a.lean_guess.unwrap_or(-0.1), a.steer_guess.unwrap_or(1.7)];
+        turns
+            .clone()
+            .with_gravity(0.0)?
+            .solve_zero_gravity(guess, a.speed)?
+    } else {
+        let radius = a
+            .radius
+            .expect("clap requires --radius without --zero-gravity");
+        match (a.lean_guess, a.steer_guess) {
+            (None, None) => {
+                let found = turns.at_radius(radius, side)?;
+                found.into_iter().next().ok_or_else(|| {
+                    Failure::input(format!(
+                        "no hands-free turn of radius {radius} m{} on the families",
+                        side.map(|s| format!(" with the handlebar {s:?}").to_lowercase())
+                            .unwrap_or_default()
+                    ))
+                })?
+            }
+            (lean, steer) => {
+                // Small-angle estimates for a missing guess: upright, kinematic steer.
+                let kinematic = (p.w / radius).atan() / p.lam.cos();
+                let steer = steer.unwrap_or(match side {
+                    Some(HandlebarSide::Reversed) => {
+                        bike_core::steady::wrap(kinematic + std::f64::consts::PI)
+                    }
+                    _ => kinematic,
+                });
+                turns.solve(radius, [lean.unwrap_or(0.0), steer])?
+            }
+        }
+    };
+    let text = match a.format {
+        Format::Json | Format::Csv => {
+            serde_json::to_string(&turn_json(&t)).expect("finite JSON") + "\n"
+        }
+        Format::Table => turn_table(&t),
+    };
+    emit(&text, None)
+}
+
+/// The keys of `turns solve --format json`.
+fn turn_json(t: &SteadyTurn) -> Value {
+    json!({
+        "lean": t.lean,
+        "steer": t.steer,
+        "pitch": t.pitch,
+        "handlebar": t.handlebar,
+        "rear_wheel_rate": t.rear_wheel_rate,
+        "front_wheel_rate": t.front_wheel_rate,
+        "yaw_rate": t.yaw_rate,
+        "speed": t.speed,
+        "front_contact_speed": t.front_contact_speed,
+        "radius_rear_contact": t.radius_rear_contact,
+        "radius_rear_wheel_centre": t.radius_rear_wheel_centre,
+        "radius_front_contact": t.radius_front_contact,
+        "lean_torque": t.lean_torque,
+        "steer_torque": t.steer_torque,
+        "eigenvalues": t.eigenvalues.map(|l| [l.re, l.im]),
+        "stable": t.stable,
+        "contact_forces": t.contact_forces,
+        "friction": t.friction,
+    })
+}
+
+fn turn_table(t: &SteadyTurn) -> String {
+    let mut out = String::new();
+    let rows: [(&str, String, &str); 14] = [
+        ("lean", format!("{:.12}", t.lean), "rad"),
+        ("steer", format!("{:.12}", t.steer), "rad"),
+        ("pitch", format!("{:.12}", t.pitch), "rad"),
+        ("handlebar", format!("{:?}", t.handlebar).to_lowercase(), ""),
+        ("speed", format!("{:.12}", t.speed), "m/s"),
+        (
+            "rear_wheel_rate",
+            format!("{:.12}", t.rear_wheel_rate),
+            "rad/s",
+        ),
+        (
+            "front_wheel_rate",
+            format!("{:.12}", t.front_wheel_rate),
+            "rad/s",
+        ),
+        ("yaw_rate", format!("{:.12}", t.yaw_rate), "rad/s"),
+        (
+            "radius_rear_wheel_centre",
+            format!("{:.12}", t.radius_rear_wheel_centre),
+            "m",
+        ),
+        (
+            "radius_rear_contact",
+            format!("{:.12}", t.radius_rear_contact),
+            "m",
+        ),
+        (
+            "radius_front_contact",
+            format!("{:.12}", t.radius_front_contact),
+            "m",
+        ),
+        ("steer_torque", format!("{:.3e}", t.steer_torque), "N m"),
+        (
+            "friction needed",
+            format!("rear {:.4}, front {:.4}", t.friction[0], t.friction[1]),
+            "",
+        ),
+        ("stable", t.stable.to_string(), ""),
+    ];
+    for (k, v, u) in rows {
+        let _ = writeln!(out, "{k:<25} {v:>22} {u}");
+    }
+    let eig: Vec<String> = t
+        .eigenvalues
+        .iter()
+        .map(|l| format!("{:.9}{:+.9}i", l.re, l.im))
+        .collect();
+    let _ = writeln!(out, "{:<25} {}", "eigenvalues [1/s]", eig.join("  "));
+    out
+}
+
+/// `START:STOP:STEP` or a comma-separated list of numbers.
+fn values(name: &str, s: &str) -> Result<Vec<f64>, Failure> {
+    if s.contains(':') {
+        let grid: SpeedGrid = s
+            .parse()
+            .map_err(|e| Failure::input(format!("--{name} {s}: {e}")))?;
+        Ok(grid.speeds()?)
+    } else {
+        s.split(',')
+            .map(|x| {
+                x.trim().parse::<f64>().map_err(|_| {
+                    Failure::input(format!(
+                        "--{name} {s}: expected START:STOP:STEP or numbers separated by commas"
+                    ))
+                })
+            })
+            .collect()
+    }
+}
+
+fn torque_map(a: TorqueMapArgs) -> Result<(), Failure> {
+    let p = load_bicycle(&a.bicycle)?;
+    let speeds = values("speeds", &a.speeds)?;
+    let radii = values("radii", &a.radii)?;
+    let turns = SteadyTurns::new(&p)?;
+    let map = turns.torque_map(&speeds, &radii)?;
+    let text = match a.format {
+        Format::Json => {
+            let cells: Vec<Value> = map
+                .turns
+                .iter()
+                .enumerate()
+                .flat_map(|(i, row)| {
+                    row.iter().enumerate().map(move |(j, t)| match t {
+                        Some(t) => {
+                            let mut v = turn_json(t);
+                            v["speed_index"] = json!(i);
+                            v["radius_index"] = json!(j);
+                            v
+                        }
+                        None => json!({"speed_index": i, "radius_index": j, "error": "not found"}),
+                    })
+                })
+                .collect();
+            serde_json::to_string(&json!({
+                "speeds": map.speeds,
+                "radii": map.radii,
+                "turns": cells,
+            }))
+            .expect("finite JSON")
+                + "\n"
+        }
+        Format::Csv | Format::Table => {
+            let mut out = String::from(
+                "speed,radius_rear_wheel_centre,lean,steer,handlebar,steer_torque,stable\n",
+            );
+            for (i, row) in map.turns.iter().enumerate() {
+                for (j, t) in row.iter().enumerate() {
+                    match t {
+                        Some(t) => {
+                            let _ = writeln!(
+                                out,
+                                "{},{},{},{},{},{},{}",
+                                map.speeds[i],
+                                map.radii[j],
+                                t.lean,
+                                t.steer,
+                                format!("{:?}", t.handlebar).to_lowercase(),
+                                t.steer_torque,
+                                t.stable
+                            );
+                        }
+                        None => {
+                            let _ = writeln!(out, "{},{},,,,,", map.speeds[i], map.radii[j]);
+                        }
+                    }
+                }
+            }
+            out
+        }
+    };
+    emit(&text, a.output.as_deref())
+}
