@@ -603,16 +603,33 @@ where
             let colour = colours[k % colours.len()];
             // The four images: (lean, steer, speed) and its mirror, each run forwards and
             // backwards.
+            // The reported turns roll the rear wheel forward, so their direction flips where a
+            // family passes through pivoting; the figure follows the motion continuously.
+            let mut direction = Vec::with_capacity(f.points.len());
+            let mut sign = 1.0;
+            for i in 0..f.points.len() {
+                direction.push(sign);
+                if f.special_points
+                    .iter()
+                    .any(|s| s.kind == "pivot" && s.index == i)
+                {
+                    sign = -sign;
+                }
+            }
             for (mirror, reverse) in [(1.0, 1.0), (-1.0, 1.0), (1.0, -1.0), (-1.0, -1.0)] {
-                let point = |t: &bike_core::steady::SteadyTurn| {
-                    let y = if pick == 0 { t.lean } else { t.steer };
-                    (
-                        (reverse * t.front_contact_speed / 4.0).atan(),
-                        bike_core::steady::wrap(mirror * y),
-                        t.stable,
-                    )
-                };
-                let pts: Vec<(f64, f64, bool)> = f.points.iter().map(point).collect();
+                let pts: Vec<(f64, f64, bool)> = f
+                    .points
+                    .iter()
+                    .zip(&direction)
+                    .map(|(t, d)| {
+                        let y = if pick == 0 { t.lean } else { t.steer };
+                        (
+                            (reverse * d * t.front_contact_speed / 4.0).atan(),
+                            bike_core::steady::wrap(mirror * y),
+                            t.stable,
+                        )
+                    })
+                    .collect();
                 // Segments split where the steer wraps around or stability changes.
                 let mut start = 0;
                 for i in 1..=pts.len() {
@@ -624,7 +641,7 @@ where
                         // Stable segments join their neighbours at the change.
                         let seg: Vec<(f64, f64)> =
                             pts[start..i].iter().map(|&(x, y, _)| (x, y)).collect();
-                        let width = if pts[start].2 { 5 } else { 1 };
+                        let width = if pts[start].2 { 6 } else { 2 };
                         chart
                             .draw_series(LineSeries::new(seg, colour.stroke_width(width)))
                             .map_err(err)?;
@@ -639,7 +656,11 @@ where
                         colour.stroke_width(2),
                     )))
                     .map_err(err)?
-                    .label(format!("{} ({:?})", f.label, f.handlebar).to_lowercase())
+                    .label(format!(
+                        "{} (handlebar {})",
+                        f.label,
+                        format!("{:?}", f.handlebar).to_lowercase()
+                    ))
                     .legend(move |(x, y)| {
                         PathElement::new([(x, y), (x + 20, y)], colour.stroke_width(2))
                     });

@@ -110,7 +110,7 @@ pub struct TorqueMapArgs {
     #[arg(long, default_value = "benchmark")]
     bicycle: String,
     /// Rear contact speeds, m/s: START:STOP:STEP or a comma-separated list.
-    #[arg(long, default_value = "2:8:1")]
+    #[arg(long, allow_hyphen_values = true, default_value = "2:8:1")]
     speeds: String,
     /// Radii of the rear wheel centre's path, m (positive right): START:STOP:STEP or a list.
     #[arg(long, allow_hyphen_values = true, default_value = "5,10,20,50")]

@@ -264,6 +264,11 @@ impl SteadyTurns {
             }
             let t_new = if cos < 0.0 { t_new.map(|v| -v) } else { t_new };
             // The speed changes sign through zero (static) or through infinity.
+            if !(0.0..=MAX_S2).contains(&node.s2) && h > 1e-4 {
+                // Close in on the limit before ending the family there.
+                h *= 0.5;
+                continue;
+            }
             if !(0.0..=MAX_S2).contains(&node.s2) {
                 let (r0, r1) = (self.rho(last.s2), self.rho(node.s2));
                 let static_end = node.s2.is_finite() && node.s2 < 0.0 && r0.abs() + r1.abs() < 1.0;
