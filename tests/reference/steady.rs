@@ -544,3 +544,20 @@ fn held_turns_on_large_circles_tend_to_straight_running() {
         }
     }
 }
+
+#[test]
+fn end_reason_names_match_their_serialization() {
+    use EndReason::*;
+    for r in [
+        CapsizeBifurcation,
+        StaticEquilibrium,
+        InfiniteSpeed,
+        FlatLimit,
+        ClosedLoop,
+        NoContact,
+        StepTooSmall,
+        MaxSteps,
+    ] {
+        assert_eq!(serde_json::to_value(r).unwrap(), r.as_str());
+    }
+}

@@ -7,6 +7,7 @@
 mod bicycle;
 mod errors;
 mod nonlinear;
+mod steady;
 
 use pyo3::prelude::*;
 

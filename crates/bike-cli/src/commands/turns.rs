@@ -93,7 +93,7 @@ pub struct SolveArgs {
     #[arg(long, value_enum)]
     handlebar: Option<Side>,
     /// Solve with gravity set to zero: the infinite-speed limit K (any speed; `--radius` is
-    /// then not needed).
+    /// then not needed; without guesses, from the K ends of the families).
     #[arg(long)]
     zero_gravity: bool,
     /// Rear contact speed of the zero-gravity turn, m/s.
@@ -240,10 +240,7 @@ fn families_table(turns: &SteadyTurns, fams: &[Family]) -> String {
                 out,
                 "  end {:<2} {:<20} lean {:>13}  steer {:>13}  speed {:>10}  radius {:>13}",
                 e.label,
-                serde_json::to_value(e.reason)
-                    .ok()
-                    .and_then(|v| v.as_str().map(String::from))
-                    .unwrap_or_default(),
+                e.reason.as_str(),
                 format!("{:.10}", e.lean),
                 format!("{:.10}", e.steer),
                 opt(e.speed, 4),
@@ -309,38 +306,16 @@ fn solve(a: SolveArgs) -> Result<(), Failure> {
     let turns = SteadyTurns::new(&p)?;
     let side = a.handlebar.map(HandlebarSide::from);
     let t = if a.zero_gravity {
-        let guess = [a.lean_guess.unwrap_or(-0.1), a.steer_guess.unwrap_or(1.7)];
-        turns
-            .clone()
-            .with_gravity(0.0)?
-            .solve_zero_gravity(guess, a.speed)?
+        let guess = match (a.lean_guess, a.steer_guess) {
+            (None, None) => None,
+            (l, s) => Some([l.unwrap_or(0.0), s.unwrap_or(0.0)]),
+        };
+        turns.find_zero_gravity(guess, a.speed)?
     } else {
         let radius = a
             .radius
             .expect("clap requires --radius without --zero-gravity");
-        match (a.lean_guess, a.steer_guess) {
-            (None, None) => {
-                let found = turns.at_radius(radius, side)?;
-                found.into_iter().next().ok_or_else(|| {
-                    Failure::input(format!(
-                        "no hands-free turn of radius {radius} m{} on the families",
-                        side.map(|s| format!(" with the handlebar {s:?}").to_lowercase())
-                            .unwrap_or_default()
-                    ))
-                })?
-            }
-            (lean, steer) => {
-                // Small-angle estimates for a missing guess: upright, kinematic steer.
-                let kinematic = (p.w / radius).atan() / p.lam.cos();
-                let steer = steer.unwrap_or(match side {
-                    Some(HandlebarSide::Reversed) => {
-                        bike_core::steady::wrap(kinematic + std::f64::consts::PI)
-                    }
-                    _ => kinematic,
-                });
-                turns.solve(radius, [lean.unwrap_or(0.0), steer])?
-            }
-        }
+        turns.find(radius, a.lean_guess, a.steer_guess, side)?
     };
     let text = match a.format {
         Format::Json | Format::Csv => {

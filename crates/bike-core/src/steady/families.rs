@@ -80,6 +80,22 @@ pub enum EndReason {
     MaxSteps,
 }
 
+impl EndReason {
+    /// The kebab-case name, as serialized (`capsize-bifurcation`, …).
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            EndReason::CapsizeBifurcation => "capsize-bifurcation",
+            EndReason::StaticEquilibrium => "static-equilibrium",
+            EndReason::InfiniteSpeed => "infinite-speed",
+            EndReason::FlatLimit => "flat-limit",
+            EndReason::ClosedLoop => "closed-loop",
+            EndReason::NoContact => "no-contact",
+            EndReason::StepTooSmall => "step-too-small",
+            EndReason::MaxSteps => "max-steps",
+        }
+    }
+}
+
 /// One end of a family.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct End {
@@ -640,6 +656,80 @@ impl SteadyTurns {
             .collect();
         all.sort_by(|a, b| a.lean.abs().total_cmp(&b.lean.abs()));
         Ok(all)
+    }
+
+    /// The hands-free turn of rear wheel centre radius `radius` (m, positive to the right):
+    /// by Newton's method from the guesses when any is given (a missing lean guess is
+    /// upright, a missing steer guess the kinematic `atan(w/R)/cos(lam)`, turned by pi for
+    /// the handlebar reversed), else looked up on the families — the one leaning least, on
+    /// the handlebar `side` if given.
+    pub fn find(
+        &self,
+        radius: f64,
+        lean_guess: Option<f64>,
+        steer_guess: Option<f64>,
+        side: Option<HandlebarSide>,
+    ) -> Result<SteadyTurn, BikeError> {
+        if lean_guess.is_none() && steer_guess.is_none() {
+            return self
+                .at_radius(radius, side)?
+                .into_iter()
+                .next()
+                .ok_or_else(|| {
+                    InputError::InvalidOption {
+                        reason: format!(
+                            "no hands-free turn of radius {radius} m{} on the families",
+                            match side {
+                                Some(HandlebarSide::Forward) => " with the handlebar forward",
+                                Some(HandlebarSide::Reversed) => " with the handlebar reversed",
+                                None => "",
+                            }
+                        ),
+                    }
+                    .into()
+                });
+        }
+        let p = self.parameters();
+        let kinematic = (p.w / radius).atan() / p.lam.cos();
+        let steer = steer_guess.unwrap_or(match side {
+            Some(HandlebarSide::Reversed) => wrap(kinematic + PI),
+            _ => kinematic,
+        });
+        self.solve(radius, [lean_guess.unwrap_or(0.0), steer])
+    }
+
+    /// The zero-gravity hands-free turn (the infinite-speed limit K) at rear contact speed
+    /// `speed` (m/s): by Newton's method from `guess = [lean, steer]` (rad) if given, else
+    /// from the K ends of the families (gravity as set).
+    pub fn find_zero_gravity(
+        &self,
+        guess: Option<[f64; 2]>,
+        speed: f64,
+    ) -> Result<SteadyTurn, BikeError> {
+        let zero_g = self.clone().with_gravity(0.0)?;
+        if let Some(g) = guess {
+            return zero_g.solve_zero_gravity(g, speed);
+        }
+        let with_g = if self.gravity() > 0.0 {
+            self.clone()
+        } else {
+            self.clone().with_gravity(self.parameters().g)?
+        };
+        let ends: Vec<[f64; 2]> = with_g
+            .families(&FamilyOptions::default())?
+            .iter()
+            .flat_map(|f| f.ends.clone())
+            .filter(|e| e.label == "K")
+            .map(|e| [e.lean, e.steer])
+            .collect();
+        ends.iter()
+            .find_map(|k| zero_g.solve_zero_gravity(*k, speed).ok())
+            .ok_or_else(|| {
+                InputError::InvalidOption {
+                    reason: "no family of this bicycle ends at infinite speed: give a guess".into(),
+                }
+                .into()
+            })
     }
 
     /// Insert points of the curve at the midpoints of the longest intervals until there are

@@ -293,4 +293,70 @@ class Bicycle:
         >>> s["eigenvalues"].shape, bool(np.all(np.diff(s["weave_speed"]) > 0))
         ((3, 101, 4), True)
         """
+    def steady_turn(
+        self,
+        radius: Optional[float] = None,
+        lean_guess: Optional[float] = None,
+        steer_guess: Optional[float] = None,
+        handlebar: Optional[str] = None,
+        zero_gravity: bool = False,
+        speed: float = 1.0,
+    ) -> dict[str, Any]:
+        """The hands-free steady turn whose rear wheel centre runs on a circle of ``radius``
+        (m, positive for a turn to the right).
+
+        Newton's method from the guesses (rad) when any is given; otherwise the turn is looked
+        up on the families (the one leaning least, on ``handlebar`` ``"forward"`` or
+        ``"reversed"`` if given). With ``zero_gravity=True`` it is the infinite-speed limit K
+        at rear contact ``speed`` (m/s). Keys: ``lean, steer, pitch`` (rad), ``handlebar``,
+        ``rear_wheel_rate, front_wheel_rate, yaw_rate`` (rad/s), ``speed,
+        front_contact_speed`` (m/s), ``radius_rear_contact, radius_rear_wheel_centre,
+        radius_front_contact`` (m), ``lean_torque, steer_torque`` (N m, zero to 1e-9),
+        ``eigenvalues`` (4, complex, 1/s), ``stable``, ``contact_forces`` (``rear``,
+        ``front``: N, x forward, y right, z down) and ``friction`` (needed at each wheel).
+
+        Examples
+        --------
+        >>> from bikedyn import Bicycle
+        >>> t = Bicycle.benchmark().steady_turn(-2.2588798195, lean_guess=-0.3, steer_guess=-0.4)
+        >>> round(t["rear_wheel_rate"], 9), t["stable"]
+        (-10.389925891, False)
+        """
+    def circular_families(
+        self, max_step: float = 0.01, min_points: int = 500
+    ) -> list[dict[str, Any]]:
+        """Every family of hands-free steady turns (Basu-Mandal et al. 2007), one of each
+        mirror pair, found by a scan of the lean-steer torus and continuation.
+
+        Each family has ``label`` (its two end letters, e.g. ``"B-A"``), ``handlebar``
+        (``"forward"``, ``"reversed"`` or ``"mixed"``), ``ends`` (two dicts: ``label``,
+        ``reason``, ``lean``, ``steer``, ``speed``, ``radius_rear_wheel_centre``; None where
+        unbounded), ``special_points`` (upright, pivot, folds, stability changes: turn dicts
+        with ``kind`` and ``index``) and ``points``, a dict of numpy arrays over the points
+        (the keys of :meth:`steady_turn`, ``stable`` as booleans, ``eigenvalues`` (n, 4)).
+
+        Examples
+        --------
+        >>> from bikedyn import Bicycle
+        >>> fams = Bicycle.benchmark().circular_families()
+        >>> [f["label"] for f in fams], [f["handlebar"] for f in fams]
+        (['B-A', 'C-E', 'F-K'], ['forward', 'reversed', 'mixed'])
+        """
+    def steer_torque_map(
+        self, speeds: Sequence[float], radii: Sequence[float]
+    ) -> dict[str, Any]:
+        """Rider-held steady turns: at each rear contact speed (m/s) and rear wheel centre
+        radius (m, positive right), the turn balanced in lean with the steer held, and the
+        steer torque (N m) that holds it.
+
+        Returns ``speeds``, ``radii``, and ``lean``, ``steer``, ``steer_torque``, ``found``,
+        ``stable`` shaped (n_speeds, n_radii); NaN where no turn was found.
+
+        Examples
+        --------
+        >>> from bikedyn import Bicycle
+        >>> m = Bicycle.benchmark().steer_torque_map([3.0, 5.0], [5.0, -10.0])
+        >>> m["steer_torque"].shape, bool(m["found"].all())
+        ((2, 2), True)
+        """
     def __reduce__(self) -> tuple[Any, ...]: ...
