@@ -195,5 +195,27 @@ fn sweeps(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, linear, eigen, dynamics, simulate, sweeps);
+/// Hands-free steady turns: every family of the benchmark with stability at >= 500 points
+/// per family (issue goal: under 1 s on one core; the family search is single-threaded).
+fn steady(c: &mut Criterion) {
+    use bike_core::steady::{FamilyOptions, SteadyTurns};
+    let turns = SteadyTurns::new(&bike_core::Parameters::benchmark()).unwrap();
+    let options = FamilyOptions::default();
+    let mut group = c.benchmark_group("steady");
+    group.sample_size(10);
+    group.bench_function("families_benchmark", |b| {
+        b.iter(|| {
+            let f = turns.families(black_box(&options)).unwrap();
+            assert!(f.len() == 3 && f.iter().all(|f| f.points.len() >= 500));
+            f
+        })
+    });
+    let row2 = [-0.3470328386, -0.4049333918];
+    group.bench_function("solve_table2_no2", |b| {
+        b.iter(|| turns.solve(black_box(-2.2588798195), row2).unwrap())
+    });
+    group.finish();
+}
+
+criterion_group!(benches, linear, eigen, dynamics, simulate, sweeps, steady);
 criterion_main!(benches);
