@@ -227,3 +227,116 @@ fn unknown_missing_and_non_numeric_keys_in_files() {
     let err = Parameters::from_bicycleparameters_str("w = abc\n").unwrap_err();
     assert!(err.to_string().contains("line 1"), "{err}");
 }
+
+mod conversions {
+    use bike_core::linear::AssemblyQuantities;
+    use bike_core::parameters::{
+        MooreParameters, WholeBicycle, mechanical_trail, offset_from_trail, trail_from_offset,
+    };
+    use bike_core::{PARAMETER_KEYS, Parameters, strategies};
+    use proptest::prelude::*;
+
+    fn max_difference(a: &Parameters, b: &Parameters) -> f64 {
+        PARAMETER_KEYS
+            .iter()
+            .map(|k| {
+                let (x, y) = (a.get(k).unwrap(), b.get(k).unwrap());
+                (x - y).abs() / (1.0 + y.abs())
+            })
+            .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn moore_set_of_the_benchmark_is_pydys() {
+        // PyDy's Carvallo-Whipple example (pydy.readthedocs.io): the benchmark in Moore's set.
+        let m = MooreParameters::from_benchmark(&Parameters::benchmark());
+        let published = [
+            (m.d1, 0.9534570696121849),
+            (m.d2, 0.2676445084476887),
+            (m.d3, 0.03207142672761929),
+            (m.l1, 0.4707271515135145),
+            (m.l2, -0.47792881146460797),
+            (m.l3, -0.00597083392418685),
+            (m.l4, -0.3699518200282974),
+            (m.ic11, 7.178169776497895),
+            (m.ic22, 11.0),
+            (m.ic31, 3.8225535938357873),
+            (m.ic33, 4.821830223502103),
+            (m.ie11, 0.05841337700152972),
+            (m.ie22, 0.06),
+            (m.ie31, 0.009119225261946298),
+            (m.ie33, 0.007586622998470264),
+            (m.mc, 85.0),
+            (m.md, 2.0),
+            (m.me, 4.0),
+            (m.mf, 3.0),
+            (m.id11, 0.0603),
+            (m.id22, 0.12),
+            (m.if11, 0.1405),
+            (m.if22, 0.28),
+            (m.rf, 0.35),
+            (m.rr, 0.3),
+        ];
+        for (i, (ours, theirs)) in published.iter().enumerate() {
+            // Theirs are printed to 16-17 digits: agreement to a few ulps.
+            assert!(
+                (ours - theirs).abs() <= 4e-15 * theirs.abs().max(1.0),
+                "entry {i}: {ours} vs {theirs}"
+            );
+        }
+        // Moore's d3 is the fork offset.
+        let p = Parameters::benchmark();
+        assert!((offset_from_trail(p.rF, p.lam, p.c) - m.d3).abs() < 1e-16);
+    }
+
+    #[test]
+    fn notes_quantities_agree_with_appendix_a() {
+        let p = Parameters::benchmark();
+        let n = WholeBicycle::from_benchmark(&p);
+        let a = AssemblyQuantities::new(&p);
+        for (ours, theirs) in [
+            (n.mT, a.mT),
+            (n.xT, a.xT),
+            (n.zT, a.zT),
+            (n.mA, a.mA),
+            (n.xA, a.xA),
+            (n.zA, a.zA),
+            (n.uA, a.uA),
+            (n.IAll, a.IAll),
+            (n.angular_momentum_per_speed[0], a.SR),
+            (n.angular_momentum_per_speed[1], a.SF),
+            // Appendix A's totals are about the rear contact: shift ours there.
+            (n.IT[0] + n.mT * n.zT * n.zT, a.ITxx),
+            (n.IT[2] + n.mT * n.xT * n.xT, a.ITzz),
+            (n.IT[3] - n.mT * n.xT * n.zT, a.ITxz),
+        ] {
+            assert!(
+                (ours - theirs).abs() < 1e-12 * (1.0 + theirs.abs()),
+                "{ours} vs {theirs}"
+            );
+        }
+        assert!((mechanical_trail(p.c, p.lam) - a.mu * p.w).abs() < 1e-15);
+    }
+
+    #[test]
+    fn bad_moore_geometry_is_refused() {
+        let mut m = MooreParameters::from_benchmark(&Parameters::benchmark());
+        m.rr = 5.0; // no tilt can put both wheels down
+        let e = m.to_benchmark(None).unwrap_err().to_string();
+        assert!(e.contains("d2"), "{e}");
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(500))]
+
+        #[test]
+        fn round_trips_to_1e_12(p in strategies::parameters()) {
+            let back = MooreParameters::from_benchmark(&p).to_benchmark(p.name.clone()).unwrap();
+            prop_assert!(max_difference(&back, &p) < 1e-12, "Moore: {}", max_difference(&back, &p));
+            let back = WholeBicycle::from_benchmark(&p).to_benchmark(p.name.clone()).unwrap();
+            prop_assert!(max_difference(&back, &p) < 1e-12, "notes: {}", max_difference(&back, &p));
+            let offset = offset_from_trail(p.rF, p.lam, p.c);
+            prop_assert!((trail_from_offset(p.rF, p.lam, offset) - p.c).abs() < 1e-14);
+        }
+    }
+}

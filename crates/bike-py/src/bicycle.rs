@@ -20,7 +20,7 @@ pub struct Bicycle {
 }
 
 impl Bicycle {
-    fn new(parameters: Parameters) -> PyResult<Self> {
+    pub(crate) fn new(parameters: Parameters) -> PyResult<Self> {
         let model = LinearModel::new(&parameters).map_err(to_py)?;
         let nonlinear = NonlinearModel::new(&parameters).map_err(to_py)?;
         Ok(Bicycle {

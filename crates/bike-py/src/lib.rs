@@ -5,6 +5,7 @@
 //! its docstrings, is the `bikedyn` package in `python/bikedyn`.
 
 mod bicycle;
+mod conversions;
 mod errors;
 mod nonlinear;
 mod steady;

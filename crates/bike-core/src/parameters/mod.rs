@@ -8,9 +8,11 @@
 //! Axes are those of the reference configuration (upright, steer zero): x forward, y right,
 //! z down, origin at the rear contact point. Mass centres above the ground have negative z.
 
+mod conversions;
 mod files;
 mod sets;
 
+pub use conversions::*;
 pub use files::*;
 pub use sets::*;
 

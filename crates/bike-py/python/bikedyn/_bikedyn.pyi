@@ -359,4 +359,40 @@ class Bicycle:
         >>> m["steer_torque"].shape, bool(m["found"].all())
         ((2, 2), True)
         """
+    def moore_parameters(self) -> dict[str, float]:
+        """Moore's (2012) parameter set of this bicycle, as used by SymPy and PyDy: ``rf, rr,
+        d1, d2, d3, l1..l4, mc, md, me, mf, id11, id22, if11, if22, ic11, ic22, ic33, ic31,
+        ie11, ie22, ie33, ie31, g`` (m, kg, kg m², m/s²; frame inertias in axes turned by the
+        steer axis tilt). ``d3`` is the fork offset.
+
+        Examples
+        --------
+        >>> from bikedyn import Bicycle
+        >>> m = Bicycle.benchmark().moore_parameters()
+        >>> round(m["d1"], 10), round(m["l2"], 10)
+        (0.9534570696, -0.4779288115)
+        """
+    @staticmethod
+    def from_moore_parameters(d: Mapping[str, float], name: Optional[str] = None) -> Bicycle:
+        """The bicycle of a Moore parameter set (the steer axis tilt follows from ``d1, d2,
+        d3, rr, rf``); the inverse of :meth:`moore_parameters`."""
+    def whole_bicycle(self) -> dict[str, Any]:
+        """The lean and steer equations notes' quantities: ``w, c, lam, g``; the whole bicycle
+        ``mT, xT, zT`` and ``IT`` (``[xx, yy, zz, xz]`` about its mass centre); the front
+        assembly ``mA, xA, zA, IA``, its offset ahead of the steer axis ``uA`` and inertia
+        about that axis ``IAll``; the wheels ``rR, rF``, ``wheel_mass``,
+        ``wheel_diametral_inertia``, ``wheel_polar_inertia`` and
+        ``angular_momentum_per_speed`` (``[IRyy/rR, IFyy/rF]``, kg m) — each ``[rear, front]``.
+
+        Examples
+        --------
+        >>> from bikedyn import Bicycle
+        >>> q = Bicycle.benchmark().whole_bicycle()
+        >>> q["mT"], round(q["xT"], 10)
+        (94.0, 0.3421276596)
+        """
+    @staticmethod
+    def from_whole_bicycle(d: Mapping[str, Any], name: Optional[str] = None) -> Bicycle:
+        """The bicycle of the notes' quantities (``uA``, ``IAll`` and the angular momenta are
+        derived and not read); the inverse of :meth:`whole_bicycle`."""
     def __reduce__(self) -> tuple[Any, ...]: ...
