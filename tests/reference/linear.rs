@@ -153,3 +153,69 @@ fn tricycle_steer_is_stable_at_speed() {
         !model.lean_held(0.999 * v_star).is_stable() && model.lean_held(1.001 * v_star).is_stable()
     );
 }
+
+#[test]
+fn steer_torque_responses_from_rest() {
+    use bike_core::nalgebra::Vector2;
+    use bike_core::simulate::{Inputs, Signal, SimOptions};
+    // The steer response of the linear model to a step and to a ramp of steer torque from
+    // rest (the notes' third special analysis), against two identities: the initial
+    // acceleration `M q'' = f` and, inside the stable speed range, the static response
+    // `K(v) q = f` it settles to.
+    let model = LinearModel::new(&Parameters::benchmark()).unwrap();
+    let v = 5.0; // stable (4.29 to 6.02 m/s)
+    let torque = 0.5;
+    for steer in [
+        Signal::Step {
+            start: 0.0,
+            value: torque,
+        },
+        Signal::Ramp {
+            start: 0.0,
+            end: 1.0,
+            value: torque,
+        },
+    ] {
+        let inputs = Inputs {
+            lean: Signal::Constant(0.0),
+            steer,
+            feedback: None,
+        };
+        let opts = SimOptions {
+            // The slowest mode decays at 0.32/s at 5 m/s: after 80 s it is below 1e-11.
+            duration: 80.0,
+            rate: 1000.0,
+            ..Default::default()
+        };
+        let run = model.simulate(v, [0.0; 4], &inputs, &opts).unwrap();
+        let settled = model
+            .stiffness(v)
+            .lu()
+            .solve(&Vector2::new(0.0, torque))
+            .unwrap();
+        let last = run.state.last().unwrap();
+        assert!(
+            (last[0] - settled[0]).abs() < 1e-8 && (last[1] - settled[1]).abs() < 1e-8,
+            "{:?} vs {settled:?}",
+            &last[..2]
+        );
+        // Settled: at rest in lean and steer rates.
+        assert!(last[2].abs() < 1e-8 && last[3].abs() < 1e-8);
+        if let Signal::Step { .. } = inputs.steer {
+            // Over the first millisecond the rates grow as q'' t + q''' t²/2, with
+            // M q'' = f and M q''' = -v C1 q'' from rest.
+            let m = model.matrices.m;
+            let qdd = m.lu().solve(&Vector2::new(0.0, torque)).unwrap();
+            let qddd = m.lu().solve(&(-(model.damping(v) * qdd))).unwrap();
+            let (t1, x1) = (run.time[1], run.state[1]);
+            for k in 0..2 {
+                let expected = qdd[k] + 0.5 * qddd[k] * t1;
+                let got = x1[2 + k] / t1;
+                assert!(
+                    (got - expected).abs() < 1e-3 * expected.abs(),
+                    "rate {k}: {got} vs {expected}"
+                );
+            }
+        }
+    }
+}
