@@ -33,6 +33,7 @@ pub mod coordinates;
 pub mod dynamics;
 pub mod eigen;
 pub mod error;
+pub mod geometry;
 pub mod io;
 pub mod kinematics;
 pub mod linalg;
