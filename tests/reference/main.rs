@@ -3,6 +3,7 @@
 
 mod dynamics;
 mod eigen;
+mod geometry;
 mod linear;
 mod linearize;
 mod parameters;

@@ -3,7 +3,10 @@
 //!
 //! [`solids`] has the solids (point, thin-walled tube, cylinder, torus, box, sphere) with
 //! closed-form inertias, checked against numerical quadrature, and their combination into
-//! bodies by the parallel-axis theorem. The frame-and-rider model that turns a
-//! manufacturer's dimensions into a parameter set is not built yet.
+//! bodies by the parallel-axis theorem. [`design`] builds a bicycle and rider from a frame
+//! builder's dimensions ([`Design`]) and reduces it to the benchmark parameters.
 
+pub mod design;
 pub mod solids;
+
+pub use design::Design;

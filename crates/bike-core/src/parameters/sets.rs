@@ -4,7 +4,7 @@ use super::Parameters;
 use crate::error::ParameterError;
 
 /// Names accepted by [`Parameters::preset`].
-pub const PRESETS: [&str; 1] = ["benchmark"];
+pub const PRESETS: [&str; 2] = ["benchmark", "road-bike"];
 
 impl Parameters {
     /// The benchmark bicycle of Meijaard, Papadopoulos, Ruina & Schwab (2007), Table 1,
@@ -45,6 +45,10 @@ impl Parameters {
     pub fn preset(name: &str) -> Option<Self> {
         match name {
             "benchmark" => Some(Self::benchmark()),
+            // Built from its dimensions by the geometric model (valid by construction).
+            "road-bike" => crate::geometry::Design::road_bike()
+                .parameters(Some("road-bike".to_string()))
+                .ok(),
             _ => None,
         }
     }
