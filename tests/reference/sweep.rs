@@ -111,3 +111,41 @@ fn a_sweep_can_be_cancelled() {
     .unwrap();
     assert!(s.cancelled && s.points.is_empty());
 }
+
+#[test]
+fn geometric_sweeps_rebuild_the_design_at_each_point() {
+    use bike_core::geometry::Design;
+    use bike_core::sweep::{Axis, sweep_design};
+    let d = Design::road_bike();
+    let speeds: Vec<f64> = (0..=100).map(|i| i as f64 * 0.1).collect();
+    let trail: Axis = "trail=0.03:0.09:0.03".parse().unwrap();
+    let head: Axis = "head_angle=1.22:1.30:0.04".parse().unwrap();
+    let s = sweep_design(&d, &[trail, head], &speeds, None, None).unwrap();
+    assert_eq!(s.keys, ["trail", "head_angle"]);
+    assert_eq!(s.points.len(), 9);
+    for pt in &s.points {
+        let rebuilt = d
+            .set("trail", pt.values[0])
+            .unwrap()
+            .set("head_angle", pt.values[1])
+            .unwrap();
+        let p = rebuilt.parameters(None).unwrap();
+        assert!((p.c - pt.values[0]).abs() < 1e-15);
+        let expected = bike_core::LinearModel::new(&p)
+            .unwrap()
+            .eigen_sweep(&speeds)
+            .unwrap();
+        let (got, _) = pt.result.as_ref().unwrap();
+        assert_eq!(got.eigenvalues, expected.eigenvalues);
+    }
+    // Geometric names need a design; an unknown name is refused at parse time.
+    let base = bike_core::Parameters::benchmark();
+    let trail: Axis = "trail=0.03:0.09:0.03".parse().unwrap();
+    let e = bike_core::sweep::sweep(&base, &[trail], &speeds, None, None).unwrap_err();
+    assert!(e.to_string().contains("geometric"), "{e}");
+    let e = "tyre_pressure=1:2:1"
+        .parse::<Axis>()
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("tyre_pressure") && e.contains("trail"), "{e}");
+}

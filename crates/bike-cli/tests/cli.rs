@@ -670,3 +670,31 @@ fn turns_families_write_mcap_and_plot() {
         .collect();
     assert!(left.is_empty());
 }
+
+#[test]
+fn sweep_takes_geometric_names_with_a_designed_bicycle() {
+    let o = bike(&[
+        "sweep",
+        "--bicycle",
+        "road-bike",
+        "--vary",
+        "trail=0.03:0.09:0.03",
+        "--format",
+        "json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["vary"][0], "trail");
+    let weave: Vec<f64> = v["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["weave_speed"].as_f64().unwrap())
+        .collect();
+    // Moore (2006): the weave speed rises with trail.
+    assert!(weave.windows(2).all(|w| w[1] > w[0]), "{weave:?}");
+    assert_input_error(
+        &bike(&["sweep", "--vary", "trail=0.03:0.09:0.03"]),
+        "--bicycle road-bike",
+    );
+}

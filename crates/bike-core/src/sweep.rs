@@ -8,6 +8,7 @@
 
 use crate::eigen::{CriticalSpeeds, EigenSweep};
 use crate::error::{BikeError, InputError};
+use crate::geometry::design::{DESIGN_KEYS, Design};
 use crate::linear::LinearModel;
 use crate::parameters::{PARAMETER_KEYS, Parameters};
 use rayon::prelude::*;
@@ -33,13 +34,15 @@ impl std::str::FromStr for Axis {
             .ok_or_else(|| bad(format!("expected KEY=START:STOP:STEP, got `{s}`")))?;
         let key = PARAMETER_KEYS
             .iter()
+            .chain(DESIGN_KEYS.iter())
             .copied()
             .find(|k| *k == key.trim())
             .ok_or_else(|| {
                 bad(format!(
-                    "unknown parameter `{}` (benchmark keys: {})",
+                    "unknown parameter `{}` (benchmark keys: {}; geometric names: {})",
                     key.trim(),
-                    PARAMETER_KEYS.join(", ")
+                    PARAMETER_KEYS.join(", "),
+                    DESIGN_KEYS.join(", ")
                 ))
             })?;
         let grid: crate::eigen::SpeedGrid = range.parse().map_err(|_| {
@@ -72,14 +75,67 @@ pub struct Sweep {
     pub cancelled: bool,
 }
 
-/// Sweep `axes` (one or two) around the `base` bicycle over `speeds` (m/s), in parallel.
-/// `cancel` stops the sweep early; `progress` is called with the number of points done.
+/// Sweep `axes` (one or two benchmark keys) around the `base` bicycle over `speeds` (m/s), in
+/// parallel. `cancel` stops the sweep early; `progress` is called with the number of points
+/// done.
 pub fn sweep(
     base: &Parameters,
     axes: &[Axis],
     speeds: &[f64],
     cancel: Option<&AtomicBool>,
     progress: Option<&(dyn Fn(usize) + Sync)>,
+) -> Result<Sweep, BikeError> {
+    if let Some(a) = axes.iter().find(|a| !PARAMETER_KEYS.contains(&a.key)) {
+        return Err(InputError::InvalidGrid {
+            reason: format!(
+                "`{}` is a geometric name: it needs a bicycle built from its geometry (--bicycle road-bike)",
+                a.key
+            ),
+        }
+        .into());
+    }
+    grid_sweep(axes, speeds, cancel, progress, |values| {
+        let mut p = base.clone();
+        for (axis, v) in axes.iter().zip(values) {
+            p.set(axis.key, *v).expect("keys are checked");
+        }
+        Ok(p)
+    })
+}
+
+/// Sweep `axes` (geometric names of [`DESIGN_KEYS`] and benchmark keys, one or two) around
+/// the `base` design: each point is the design with the geometric values set
+/// ([`Design::set`]), reduced to its benchmark parameters, then the benchmark keys set.
+pub fn sweep_design(
+    base: &Design,
+    axes: &[Axis],
+    speeds: &[f64],
+    cancel: Option<&AtomicBool>,
+    progress: Option<&(dyn Fn(usize) + Sync)>,
+) -> Result<Sweep, BikeError> {
+    grid_sweep(axes, speeds, cancel, progress, |values| {
+        let mut d = *base;
+        for (axis, v) in axes.iter().zip(values) {
+            if DESIGN_KEYS.contains(&axis.key) {
+                d = d.set(axis.key, *v)?;
+            }
+        }
+        let mut p = d.parameters(None)?;
+        for (axis, v) in axes.iter().zip(values) {
+            if PARAMETER_KEYS.contains(&axis.key) {
+                p.set(axis.key, *v).expect("keys are checked");
+            }
+        }
+        Ok(p)
+    })
+}
+
+fn grid_sweep(
+    axes: &[Axis],
+    speeds: &[f64],
+    cancel: Option<&AtomicBool>,
+    progress: Option<&(dyn Fn(usize) + Sync)>,
+    build: impl Fn(&[f64]) -> Result<Parameters, BikeError> + Sync,
 ) -> Result<Sweep, BikeError> {
     if axes.is_empty() || axes.len() > 2 {
         return Err(InputError::InvalidGrid {
@@ -116,12 +172,8 @@ pub fn sweep(
             if stopped() {
                 return None;
             }
-            let mut p = base.clone();
-            for (axis, v) in axes.iter().zip(&values) {
-                p.set(axis.key, *v).expect("keys are checked");
-            }
-            let result = LinearModel::new(&p)
-                .map_err(BikeError::from)
+            let result = build(&values)
+                .and_then(|p| LinearModel::new(&p).map_err(BikeError::from))
                 .and_then(|m| m.eigen_sweep(speeds))
                 .and_then(|s| s.critical_speeds().map(|c| (s, c)));
             let n = done.fetch_add(1, Ordering::Relaxed) + 1;

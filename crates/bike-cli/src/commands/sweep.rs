@@ -4,7 +4,8 @@ use super::load_bicycle;
 use crate::Failure;
 use crate::output::emit;
 use bike_core::SpeedGrid;
-use bike_core::sweep::{Axis, sweep};
+use bike_core::geometry::{Design, design::DESIGN_KEYS};
+use bike_core::sweep::{Axis, sweep, sweep_design};
 use clap::{Args, ValueEnum};
 use serde_json::{Value, json};
 use std::fmt::Write;
@@ -15,7 +16,10 @@ pub struct SweepArgs {
     /// Preset name (`benchmark`) or parameter file.
     #[arg(long, default_value = "benchmark")]
     bicycle: String,
-    /// A varied benchmark parameter, KEY=START:STOP:STEP (SI units); give it once or twice.
+    /// A varied parameter, KEY=START:STOP:STEP (SI units, rad); give it once or twice. KEY is a
+    /// benchmark key (`c`, `lam`, `w`, `rF`, ...) or, with a bicycle built from its geometry
+    /// (`--bicycle road-bike`), a geometric name: `trail`, `head_angle`, `wheelbase`,
+    /// `front_wheel_diameter`, `fork_offset`, `chainstay`, `rider_mass`, `rider_height`.
     #[arg(long, required = true, value_parser = parse_axis)]
     vary: Vec<Axis>,
     /// Speeds START:STOP:STEP in m/s at which each bicycle is analysed. The grid only brackets
@@ -61,7 +65,25 @@ pub fn run(a: SweepArgs) -> Result<(), Failure> {
         indicatif::ProgressDrawTarget::stderr(),
     );
     let progress = |n: usize| bar.set_position(n as u64);
-    let s = sweep(&p, &a.vary, &speeds, Some(&INTERRUPTED), Some(&progress))?;
+    let geometric = a.vary.iter().find(|x| DESIGN_KEYS.contains(&x.key));
+    let s = match geometric {
+        Some(axis) => {
+            let design = Design::preset(&a.bicycle).ok_or_else(|| {
+                Failure::input(format!(
+                    "--vary {}: a geometric name needs a bicycle built from its geometry (--bicycle road-bike), not `{}`",
+                    axis.key, a.bicycle
+                ))
+            })?;
+            sweep_design(
+                &design,
+                &a.vary,
+                &speeds,
+                Some(&INTERRUPTED),
+                Some(&progress),
+            )?
+        }
+        None => sweep(&p, &a.vary, &speeds, Some(&INTERRUPTED), Some(&progress))?,
+    };
     bar.finish_and_clear();
     if let Some(path) = &a.plot {
         crate::plot::sweep(path, &s)?;

@@ -19,6 +19,19 @@ use super::solids::{Body, Shape, Solid};
 use crate::error::ParameterError;
 use crate::parameters::Parameters;
 
+/// The dimensions a sweep can vary (`bike sweep --vary NAME=...`), SI units and radians:
+/// see [`Design::set`].
+pub const DESIGN_KEYS: [&str; 8] = [
+    "trail",
+    "head_angle",
+    "wheelbase",
+    "front_wheel_diameter",
+    "fork_offset",
+    "chainstay",
+    "rider_mass",
+    "rider_height",
+];
+
 /// A bicycle and rider by their dimensions, SI units and radians.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Design {
@@ -101,6 +114,14 @@ impl Design {
         }
     }
 
+    /// A design by preset name (`road-bike`), the presets built from their geometry.
+    pub fn preset(name: &str) -> Option<Self> {
+        match name {
+            "road-bike" => Some(Self::road_bike()),
+            _ => None,
+        }
+    }
+
     /// Steer axis tilt from vertical `pi/2 - head_angle`, rad.
     pub fn steer_axis_tilt(&self) -> f64 {
         std::f64::consts::FRAC_PI_2 - self.head_angle
@@ -137,6 +158,58 @@ impl Design {
             ..self
         }
         .with_trail(trail)
+    }
+
+    /// The design with one dimension of [`DESIGN_KEYS`] set: `trail` (m, through the fork
+    /// offset), `head_angle` (rad from horizontal, the trail kept), `wheelbase` (m),
+    /// `front_wheel_diameter` (m, see [`Design::with_front_wheel_diameter`]), `fork_offset`
+    /// (m), `chainstay` (m), `rider_mass` (kg), `rider_height` (m).
+    pub fn set(self, key: &str, value: f64) -> Result<Self, crate::error::InputError> {
+        if !value.is_finite() {
+            return Err(crate::error::InputError::InvalidGrid {
+                reason: format!("`{key}` must be finite, got {value}"),
+            });
+        }
+        Ok(match key {
+            "trail" => self.with_trail(value),
+            "head_angle" => {
+                let trail = self.trail();
+                Design {
+                    head_angle: value,
+                    ..self
+                }
+                .with_trail(trail)
+            }
+            "wheelbase" => Design {
+                wheelbase: value,
+                ..self
+            },
+            "front_wheel_diameter" => self.with_front_wheel_diameter(value),
+            "fork_offset" => Design {
+                fork_offset: value,
+                ..self
+            },
+            "chainstay" => Design {
+                chainstay: value,
+                ..self
+            },
+            "rider_mass" => Design {
+                rider_mass: value,
+                ..self
+            },
+            "rider_height" => Design {
+                rider_height: value,
+                ..self
+            },
+            other => {
+                return Err(crate::error::InputError::InvalidGrid {
+                    reason: format!(
+                        "unknown geometric name `{other}` (known: {})",
+                        DESIGN_KEYS.join(", ")
+                    ),
+                });
+            }
+        })
     }
 
     fn check(&self) -> Result<(), ParameterError> {

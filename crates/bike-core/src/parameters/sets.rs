@@ -46,8 +46,8 @@ impl Parameters {
         match name {
             "benchmark" => Some(Self::benchmark()),
             // Built from its dimensions by the geometric model (valid by construction).
-            "road-bike" => crate::geometry::Design::road_bike()
-                .parameters(Some("road-bike".to_string()))
+            "road-bike" => crate::geometry::Design::preset(name)?
+                .parameters(Some(name.to_string()))
                 .ok(),
             _ => None,
         }
