@@ -561,3 +561,23 @@ fn end_reason_names_match_their_serialization() {
         assert_eq!(serde_json::to_value(r).unwrap(), r.as_str());
     }
 }
+
+#[test]
+fn steady_turns_need_no_propulsion() {
+    // Along the motion itself the inertial and gravity forces do no work (kinetic and
+    // potential energy are constant), so no thrust is needed: the identity behind dropping
+    // the circumferential rear-wheel equation (Basu-Mandal et al. 2007, §8, l2 = 0).
+    for f in families() {
+        for t in f.points.iter().step_by(25) {
+            let c = turns().coefficients(t.lean, t.steer).unwrap();
+            let [inertial, gravity] = c.propulsion;
+            let scale = c.a[0].abs() + c.a[1].abs() + c.b[0].abs() + c.b[1].abs();
+            assert!(
+                inertial.abs() < 1e-12 * scale && gravity.abs() < 1e-12 * scale,
+                "{}: propulsion {inertial:e}, {gravity:e} (scale {scale:e}) at lean {}",
+                f.label,
+                t.lean
+            );
+        }
+    }
+}
