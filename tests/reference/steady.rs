@@ -6,7 +6,8 @@
 
 use bike_core::kinematics::coordinate::*;
 use bike_core::steady::{
-    EndReason, Family, FamilyHandlebar, FamilyOptions, HandlebarSide, SteadyTurn, SteadyTurns,
+    EndReason, Family, FamilyHandlebar, FamilyOptions, HandlebarSide, SpecialKind, SteadyTurn,
+    SteadyTurns, wrap,
 };
 use bike_core::{C64, Method, NonlinearModel, Parameters, Torques};
 use bike_tests::{basu_mandal2007, complex_list, multiset_distance};
@@ -29,11 +30,6 @@ fn family(label: &str) -> &'static Family {
         .iter()
         .find(|f| f.label == label)
         .unwrap_or_else(|| panic!("no family {label}"))
-}
-
-fn wrap(a: f64) -> f64 {
-    let r = a.rem_euclid(2.0 * PI);
-    if r > PI { r - 2.0 * PI } else { r }
 }
 
 /// A Table 2 motion in our coordinates (lean and steer positive right, z down): lean =
@@ -139,7 +135,7 @@ fn stable_motions_lie_on_the_reversed_handlebar_parts_only() {
         let changes: Vec<_> = f
             .special_points
             .iter()
-            .filter(|s| s.kind == "stability-change")
+            .filter(|s| s.kind == SpecialKind::StabilityChange)
             .collect();
         assert_eq!(changes.len(), 2, "{label}: stability changes {changes:?}");
         for c in changes {
@@ -232,7 +228,7 @@ fn pivoting_point_g_at_upright() {
     let g: Vec<_> = family("F-K")
         .special_points
         .iter()
-        .filter(|s| s.kind == "upright")
+        .filter(|s| s.kind == SpecialKind::Upright)
         .collect();
     assert_eq!(g.len(), 1, "upright crossings {g:?}");
     let t = &g[0].turn;
@@ -249,7 +245,7 @@ fn pivoting_point_g_at_upright() {
     let pivot: Vec<_> = family("F-K")
         .special_points
         .iter()
-        .filter(|s| s.kind == "pivot")
+        .filter(|s| s.kind == SpecialKind::Pivot)
         .collect();
     assert_eq!(pivot.len(), 1);
     assert!(pivot[0].turn.rear_wheel_rate.abs() < 1e-9);
@@ -546,7 +542,7 @@ fn held_turns_on_large_circles_tend_to_straight_running() {
 }
 
 #[test]
-fn end_reason_names_match_their_serialization() {
+fn enum_names_match_their_serialization() {
     use EndReason::*;
     for r in [
         CapsizeBifurcation,
@@ -559,6 +555,20 @@ fn end_reason_names_match_their_serialization() {
         MaxSteps,
     ] {
         assert_eq!(serde_json::to_value(r).unwrap(), r.as_str());
+    }
+    use SpecialKind::*;
+    for k in [Upright, Pivot, SpeedFold, LeanFold, StabilityChange] {
+        assert_eq!(serde_json::to_value(k).unwrap(), k.as_str());
+    }
+    for h in [HandlebarSide::Forward, HandlebarSide::Reversed] {
+        assert_eq!(serde_json::to_value(h).unwrap(), h.as_str());
+    }
+    for h in [
+        FamilyHandlebar::Forward,
+        FamilyHandlebar::Reversed,
+        FamilyHandlebar::Mixed,
+    ] {
+        assert_eq!(serde_json::to_value(h).unwrap(), h.as_str());
     }
 }
 

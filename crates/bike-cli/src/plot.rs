@@ -2,6 +2,7 @@
 
 use crate::Failure;
 use crate::output::temporary_sibling;
+use bike_core::steady::SpecialKind;
 use bike_core::{CriticalSpeeds, EigenSweep, Mode, Parameters};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -611,7 +612,7 @@ where
                 direction.push(sign);
                 if f.special_points
                     .iter()
-                    .any(|s| s.kind == "pivot" && s.index == i)
+                    .any(|s| s.kind == SpecialKind::Pivot && s.index == i)
                 {
                     sign = -sign;
                 }
@@ -656,11 +657,7 @@ where
                         colour.stroke_width(2),
                     )))
                     .map_err(err)?
-                    .label(format!(
-                        "{} (handlebar {})",
-                        f.label,
-                        format!("{:?}", f.handlebar).to_lowercase()
-                    ))
+                    .label(format!("{} (handlebar {})", f.label, f.handlebar.as_str()))
                     .legend(move |(x, y)| {
                         PathElement::new([(x, y), (x + 20, y)], colour.stroke_width(2))
                     });

@@ -581,25 +581,43 @@ fn turns_families_json_has_the_documented_keys() {
 
 #[test]
 fn turns_solve_reproduces_table_2_from_the_radius() {
-    // Basu-Mandal et al. (2007) Table 2 no. 2, in our coordinates (a left turn).
+    // Basu-Mandal et al. (2007) Table 2 no. 2, in our coordinates (lean and steer positive
+    // right, rolling forward a negative rate, radius positive right).
+    let data: serde_json::Value =
+        serde_json::from_str(include_str!("../../../tests/data/basu-mandal-2007.json")).unwrap();
+    let row = &data["table2"]["rows"][1];
+    assert_eq!(row["no"], 2);
+    let field = |k: &str| row[k].as_f64().unwrap();
+    let lean = std::f64::consts::FRAC_PI_2 - field("roll_psi");
+    let (steer, rate, radius) = (
+        -field("steer_psi_f"),
+        -field("rear_wheel_rate_beta_r_dot"),
+        -field("R"),
+    );
+    let radius_arg = radius.to_string();
+    // Guesses rounded to 0.1 rad.
+    let (lean_guess, steer_guess) = (
+        ((lean * 10.0).round() / 10.0).to_string(),
+        ((steer * 10.0).round() / 10.0).to_string(),
+    );
     let o = bike(&[
         "turns",
         "solve",
         "--radius",
-        "-2.2588798195",
+        &radius_arg,
         "--lean-guess",
-        "-0.3",
+        &lean_guess,
         "--steer-guess",
-        "-0.4",
+        &steer_guess,
         "--format",
         "json",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
     let num = |k: &str| v[k].as_f64().unwrap();
-    assert!((num("lean") - (std::f64::consts::FRAC_PI_2 - 1.9178291654)).abs() < 1e-9);
-    assert!((num("steer") + 0.4049333918).abs() < 1e-9);
-    assert!((num("rear_wheel_rate") + 10.3899258905).abs() < 1e-9);
+    assert!((num("lean") - lean).abs() < 1e-9);
+    assert!((num("steer") - steer).abs() < 1e-9);
+    assert!((num("rear_wheel_rate") - rate).abs() < 1e-9);
     for key in [
         "pitch",
         "front_wheel_rate",
@@ -617,7 +635,7 @@ fn turns_solve_reproduces_table_2_from_the_radius() {
         "turns",
         "solve",
         "--radius",
-        "-2.2588798195",
+        &radius_arg,
         "--handlebar",
         "forward",
         "--format",

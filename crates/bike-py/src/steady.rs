@@ -21,13 +21,6 @@ fn side(handlebar: Option<&str>) -> PyResult<Option<HandlebarSide>> {
     }
 }
 
-fn side_name(s: HandlebarSide) -> &'static str {
-    match s {
-        HandlebarSide::Forward => "forward",
-        HandlebarSide::Reversed => "reversed",
-    }
-}
-
 /// One steady turn as a dict: the keys of `bike turns solve --format json`.
 fn turn_dict<'py>(py: Python<'py>, t: &SteadyTurn) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
@@ -48,7 +41,7 @@ fn turn_dict<'py>(py: Python<'py>, t: &SteadyTurn) -> PyResult<Bound<'py, PyDict
     ] {
         d.set_item(k, v)?;
     }
-    d.set_item("handlebar", side_name(t.handlebar))?;
+    d.set_item("handlebar", t.handlebar.as_str())?;
     d.set_item("stable", t.stable)?;
     let eig: Vec<Complex64> = t
         .eigenvalues
@@ -76,14 +69,7 @@ fn turn_dict<'py>(py: Python<'py>, t: &SteadyTurn) -> PyResult<Bound<'py, PyDict
 fn family_dict<'py>(py: Python<'py>, f: &Family) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("label", &f.label)?;
-    d.set_item(
-        "handlebar",
-        match f.handlebar {
-            bike_core::steady::FamilyHandlebar::Forward => "forward",
-            bike_core::steady::FamilyHandlebar::Reversed => "reversed",
-            bike_core::steady::FamilyHandlebar::Mixed => "mixed",
-        },
-    )?;
+    d.set_item("handlebar", f.handlebar.as_str())?;
     let ends = PyList::empty(py);
     for e in &f.ends {
         let x = PyDict::new(py);
@@ -99,7 +85,7 @@ fn family_dict<'py>(py: Python<'py>, f: &Family) -> PyResult<Bound<'py, PyDict>>
     let special = PyList::empty(py);
     for s in &f.special_points {
         let x = turn_dict(py, &s.turn)?;
-        x.set_item("kind", &s.kind)?;
+        x.set_item("kind", s.kind.as_str())?;
         x.set_item("index", s.index)?;
         special.append(x)?;
     }

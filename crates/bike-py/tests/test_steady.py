@@ -85,9 +85,10 @@ def test_zero_gravity_point_k(bm):
     assert abs(t["speed"] - 2.0) < 1e-12
 
 
-def test_steer_torque_map_and_its_hands_free_zero():
+def test_steer_torque_map_and_its_hands_free_zero(bm):
     bike = Bicycle.benchmark()
-    free = bike.steady_turn(-2.2588798195, lean_guess=-0.3, steer_guess=-0.4)
+    lean, steer, _, radius = ours(bm["table2"]["rows"][1])
+    free = bike.steady_turn(radius, lean_guess=lean, steer_guess=steer)
     m = bike.steer_torque_map([free["speed"]], [free["radius_rear_wheel_centre"], 5.0])
     assert m["found"].all()
     # The held turn at a hands-free motion's speed and radius needs no steer torque.

@@ -252,7 +252,7 @@ fn families_table(turns: &SteadyTurns, fams: &[Family]) -> String {
             let _ = writeln!(
                 out,
                 "  {:<17} lean {:>13.10}  steer {:>13.10}  speed {:>10.4}  rear wheel rate {:>13.10}  radius {:>13}",
-                s.kind,
+                s.kind.as_str(),
                 t.lean,
                 t.steer,
                 t.speed,
@@ -326,64 +326,29 @@ fn solve(a: SolveArgs) -> Result<(), Failure> {
     emit(&text, None)
 }
 
-/// The keys of `turns solve --format json`.
+/// The keys of `turns solve --format json`: every field of the turn (its serialization).
 fn turn_json(t: &SteadyTurn) -> Value {
-    json!({
-        "lean": t.lean,
-        "steer": t.steer,
-        "pitch": t.pitch,
-        "handlebar": t.handlebar,
-        "rear_wheel_rate": t.rear_wheel_rate,
-        "front_wheel_rate": t.front_wheel_rate,
-        "yaw_rate": t.yaw_rate,
-        "speed": t.speed,
-        "front_contact_speed": t.front_contact_speed,
-        "radius_rear_contact": t.radius_rear_contact,
-        "radius_rear_wheel_centre": t.radius_rear_wheel_centre,
-        "radius_front_contact": t.radius_front_contact,
-        "lean_torque": t.lean_torque,
-        "steer_torque": t.steer_torque,
-        "eigenvalues": t.eigenvalues.map(|l| [l.re, l.im]),
-        "stable": t.stable,
-        "contact_forces": t.contact_forces,
-        "friction": t.friction,
-    })
+    serde_json::to_value(t).expect("serializable")
 }
 
 fn turn_table(t: &SteadyTurn) -> String {
-    let mut out = String::new();
-    let rows: [(&str, String, &str); 14] = [
-        ("lean", format!("{:.12}", t.lean), "rad"),
-        ("steer", format!("{:.12}", t.steer), "rad"),
-        ("pitch", format!("{:.12}", t.pitch), "rad"),
-        ("handlebar", format!("{:?}", t.handlebar).to_lowercase(), ""),
-        ("speed", format!("{:.12}", t.speed), "m/s"),
-        (
-            "rear_wheel_rate",
-            format!("{:.12}", t.rear_wheel_rate),
-            "rad/s",
-        ),
-        (
-            "front_wheel_rate",
-            format!("{:.12}", t.front_wheel_rate),
-            "rad/s",
-        ),
-        ("yaw_rate", format!("{:.12}", t.yaw_rate), "rad/s"),
+    let num = |v: f64| format!("{v:.12}");
+    let rows = [
+        ("lean", num(t.lean), "rad"),
+        ("steer", num(t.steer), "rad"),
+        ("pitch", num(t.pitch), "rad"),
+        ("handlebar", t.handlebar.as_str().to_string(), ""),
+        ("speed", num(t.speed), "m/s"),
+        ("rear_wheel_rate", num(t.rear_wheel_rate), "rad/s"),
+        ("front_wheel_rate", num(t.front_wheel_rate), "rad/s"),
+        ("yaw_rate", num(t.yaw_rate), "rad/s"),
         (
             "radius_rear_wheel_centre",
-            format!("{:.12}", t.radius_rear_wheel_centre),
+            num(t.radius_rear_wheel_centre),
             "m",
         ),
-        (
-            "radius_rear_contact",
-            format!("{:.12}", t.radius_rear_contact),
-            "m",
-        ),
-        (
-            "radius_front_contact",
-            format!("{:.12}", t.radius_front_contact),
-            "m",
-        ),
+        ("radius_rear_contact", num(t.radius_rear_contact), "m"),
+        ("radius_front_contact", num(t.radius_front_contact), "m"),
         ("steer_torque", format!("{:.3e}", t.steer_torque), "N m"),
         (
             "friction needed",
@@ -392,6 +357,7 @@ fn turn_table(t: &SteadyTurn) -> String {
         ),
         ("stable", t.stable.to_string(), ""),
     ];
+    let mut out = String::new();
     for (k, v, u) in rows {
         let _ = writeln!(out, "{k:<25} {v:>22} {u}");
     }
@@ -471,7 +437,7 @@ fn torque_map(a: TorqueMapArgs) -> Result<(), Failure> {
                                 map.radii[j],
                                 t.lean,
                                 t.steer,
-                                format!("{:?}", t.handlebar).to_lowercase(),
+                                t.handlebar.as_str(),
                                 t.steer_torque,
                                 t.stable
                             );

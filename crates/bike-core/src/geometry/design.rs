@@ -311,14 +311,11 @@ impl Design {
             head_top[1] - self.handlebar[1],
         ];
         let tube = |a: [f64; 2], b: [f64; 2], density: f64, radius: f64| -> Solid {
-            let (dx, dz) = (b[0] - a[0], b[1] - a[1]);
-            let length = dx.hypot(dz);
-            Solid {
-                shape: Shape::Tube { radius, length },
-                mass: density * length,
-                centre: [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0],
-                angle: (-dz).atan2(dx),
-            }
+            let length = (b[0] - a[0]).hypot(b[1] - a[1]);
+            Solid::along(a, b, density * length, |length| Shape::Tube {
+                radius,
+                length,
+            })
         };
         let frame_tube = |a, b| tube(a, b, self.tube_density, self.tube_radius);
         let mut rear = Body {
@@ -455,33 +452,18 @@ fn rider(height: f64, mass: f64, seat: [f64; 2], bb: [f64; 2], bar: [f64; 2]) ->
         ]
     };
     let segment = |a: [f64; 2], b: [f64; 2], m: f64, radius: f64| {
-        let (sx, sz) = (b[0] - a[0], b[1] - a[1]);
-        Solid {
-            shape: Shape::Cylinder {
-                radius,
-                length: sx.hypot(sz),
-            },
-            mass: m,
-            centre: [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0],
-            angle: (-sz).atan2(sx),
-        }
+        Solid::along(a, b, m, |length| Shape::Cylinder { radius, length })
     };
     let (tx, tz) = (shoulder[0] - hip[0], shoulder[1] - hip[1]);
-    let trunk_angle = (-tz).atan2(tx);
     let head_radius = 0.065 * height;
     let head = [
         shoulder[0] + (head_radius * 1.3) * tx / trunk_length,
         shoulder[1] + (head_radius * 1.3) * tz / trunk_length,
     ];
     let mut parts = vec![
-        Solid {
-            shape: Shape::Box {
-                edges: [trunk_length, 0.19 * height, 0.11 * height],
-            },
-            mass: 0.497 * mass,
-            centre: [(hip[0] + shoulder[0]) / 2.0, (hip[1] + shoulder[1]) / 2.0],
-            angle: trunk_angle,
-        },
+        Solid::along(hip, shoulder, 0.497 * mass, |length| Shape::Box {
+            edges: [length, 0.19 * height, 0.11 * height],
+        }),
         Solid {
             shape: Shape::Sphere {
                 radius: head_radius,

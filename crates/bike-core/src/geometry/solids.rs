@@ -97,6 +97,18 @@ impl Shape {
 }
 
 impl Solid {
+    /// A solid of `mass` (kg) whose axis runs from `a` to `b` (`(x, z)`, m), centred
+    /// between them; `shape` makes its shape from the length `|b - a|`.
+    pub fn along(a: [f64; 2], b: [f64; 2], mass: f64, shape: impl FnOnce(f64) -> Shape) -> Self {
+        let (dx, dz) = (b[0] - a[0], b[1] - a[1]);
+        Solid {
+            shape: shape(dx.hypot(dz)),
+            mass,
+            centre: [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0],
+            angle: (-dz).atan2(dx),
+        }
+    }
+
     /// Inertia about the solid's own centre in the benchmark axes, kg m².
     pub fn central_inertia(&self) -> Matrix3<f64> {
         let [a, l, t] = self.shape.moments_per_mass().map(|k| k * self.mass);

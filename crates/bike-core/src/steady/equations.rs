@@ -132,7 +132,7 @@ pub(crate) fn steady_speeds<T: Real>(geo: &Geometry<T>, x: &Pose<T>) -> Option<[
         if k % 2 == 0 { d } else { -d }
     });
     let norm = n.iter().fold(T::zero(), |s, v| s + *v * *v).sqrt();
-    if re(norm).is_nan() || re(norm) <= 0.0 || !re(norm).is_finite() {
+    if !re(norm).is_finite() || re(norm) <= 0.0 {
         return None;
     }
     let mut u = [T::zero(); 8];

@@ -128,12 +128,52 @@ pub enum FamilyHandlebar {
     Mixed,
 }
 
+impl FamilyHandlebar {
+    /// `forward`, `reversed` or `mixed`, as serialized.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            FamilyHandlebar::Forward => "forward",
+            FamilyHandlebar::Reversed => "reversed",
+            FamilyHandlebar::Mixed => "mixed",
+        }
+    }
+}
+
+/// The kinds of notable points inside a family.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SpecialKind {
+    /// Lean zero (G/H of the paper).
+    Upright,
+    /// The rear wheel stops: pivoting about the rear contact; the reported direction of
+    /// motion flips there.
+    Pivot,
+    /// The speed has a local extremum along the family.
+    SpeedFold,
+    /// The lean has a local extremum along the family.
+    LeanFold,
+    /// Stability changes.
+    StabilityChange,
+}
+
+impl SpecialKind {
+    /// The kebab-case name, as serialized (`upright`, `pivot`, …).
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            SpecialKind::Upright => "upright",
+            SpecialKind::Pivot => "pivot",
+            SpecialKind::SpeedFold => "speed-fold",
+            SpecialKind::LeanFold => "lean-fold",
+            SpecialKind::StabilityChange => "stability-change",
+        }
+    }
+}
+
 /// A notable point inside a family.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SpecialPoint {
-    /// `upright` (lean zero: G/H of the paper), `pivot` (the rear wheel stops and the
-    /// reported direction of motion flips), `speed-fold`, `lean-fold`, `stability-change`.
-    pub kind: String,
+    /// What is notable there.
+    pub kind: SpecialKind,
     /// Index of the family point just before it.
     pub index: usize,
     /// The steady turn there (exact for `upright`, `pivot` and `stability-change`, the
@@ -369,7 +409,8 @@ impl SteadyTurns {
                 continue;
             }
             if node.p[0].abs() > FRAC_PI_2 - o.flat_margin {
-                return (nodes.clone(), self.flat_end(&nodes));
+                let end = self.flat_end(&nodes);
+                return (nodes, end);
             }
             if nodes.len() > 20 && dist(node.p, start.p) < 1.5 * h {
                 nodes.push(start);
@@ -407,11 +448,7 @@ impl SteadyTurns {
     /// Radius of the rear wheel centre's path at a static equilibrium (the limit of the
     /// motion at vanishing speed: the geometry of the rolling directions alone).
     fn static_radius(&self, a: [f64; 2]) -> Option<f64> {
-        let c = self.coefficients(a[0], a[1]).ok()?;
-        let s = super::forward_scale(&c, 1.0);
-        self.turn_at(a[0], a[1], s)
-            .ok()
-            .map(|t| t.radius_rear_wheel_centre)
+        self.curvature_with_gradient(a).map(|(k, _, _)| 1.0 / k)
     }
 
     /// The flat end, with the radius extrapolated to `|lean| = pi/2` by a quadratic in the
@@ -860,10 +897,10 @@ impl SteadyTurns {
         };
         for i in 0..nodes.len().saturating_sub(1) {
             let (a, b) = (&points[i], &points[i + 1]);
-            let mut push = |kind: &str, node: Option<Node>| {
+            let mut push = |kind: SpecialKind, node: Option<Node>| {
                 if let Some(t) = node.and_then(|n| self.turn_on_curve(&n).ok()) {
                     out.push(SpecialPoint {
-                        kind: kind.into(),
+                        kind,
                         index: i,
                         turn: t,
                     });
@@ -873,7 +910,10 @@ impl SteadyTurns {
                 // Upright exactly: Newton on h(0, steer) = 0.
                 let f = a.lean / (a.lean - b.lean);
                 let guess = a.steer + f * wrap(b.steer - a.steer);
-                push("upright", self.upright_point(guess, nodes[i].pitch));
+                push(
+                    SpecialKind::Upright,
+                    self.upright_point(guess, nodes[i].pitch),
+                );
             }
             if (rear_share[i] > 0.0) != (rear_share[i + 1] > 0.0) {
                 // The rear wheel's share of the (continuous) null vector changes sign.
@@ -883,24 +923,24 @@ impl SteadyTurns {
                             .ok()?;
                     Some(c.n[REAR_WHEEL] > 0.0)
                 });
-                push("pivot", node);
+                push(SpecialKind::Pivot, node);
             }
             if a.stable != b.stable {
                 let node = bisect(i, &|n: &Node| self.turn_on_curve(n).ok().map(|t| t.stable));
-                push("stability-change", node);
+                push(SpecialKind::StabilityChange, node);
             }
             if i > 0 {
                 let p = &points[i - 1];
                 if (a.speed - p.speed) * (b.speed - a.speed) < 0.0 {
                     out.push(SpecialPoint {
-                        kind: "speed-fold".into(),
+                        kind: SpecialKind::SpeedFold,
                         index: i,
                         turn: *a,
                     });
                 }
                 if (a.lean - p.lean) * (b.lean - a.lean) < 0.0 {
                     out.push(SpecialPoint {
-                        kind: "lean-fold".into(),
+                        kind: SpecialKind::LeanFold,
                         index: i,
                         turn: *a,
                     });

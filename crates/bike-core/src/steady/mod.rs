@@ -26,14 +26,16 @@ pub mod families;
 pub mod stability;
 pub mod torque_map;
 
-pub use families::{End, EndReason, Family, FamilyHandlebar, FamilyOptions, SpecialPoint};
+pub use families::{
+    End, EndReason, Family, FamilyHandlebar, FamilyOptions, SpecialKind, SpecialPoint,
+};
 pub use torque_map::TorqueMap;
 
 use crate::dynamics::{ContactForces, State, newton_euler};
 use crate::eigen::C64;
 use crate::error::{BikeError, InputError, NumericalError, ParameterError, StateError};
+use crate::kinematics::Geometry;
 use crate::kinematics::coordinate::*;
-use crate::kinematics::{Geometry, pitch};
 use crate::parameters::Parameters;
 use equations::{Coefficients, coefficients, hands_free_function, steady_pose};
 use nalgebra::{Const, U1, Vector3};
@@ -61,6 +63,14 @@ impl HandlebarSide {
             HandlebarSide::Reversed
         }
     }
+
+    /// `forward` or `reversed`, as serialized.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            HandlebarSide::Forward => "forward",
+            HandlebarSide::Reversed => "reversed",
+        }
+    }
 }
 
 /// One steady circular motion, rolling the rear wheel forward.
@@ -74,12 +84,12 @@ pub struct SteadyTurn {
     pub pitch: f64,
     /// Handlebar side of the steer angle.
     pub handlebar: HandlebarSide,
-    /// Yaw rate, rad/s (positive turning right).
-    pub yaw_rate: f64,
     /// Rear wheel rate, rad/s (negative rolling forward).
     pub rear_wheel_rate: f64,
     /// Front wheel rate, rad/s (negative rolling forward with the handlebar forward).
     pub front_wheel_rate: f64,
+    /// Yaw rate, rad/s (positive turning right).
+    pub yaw_rate: f64,
     /// Forward speed of the rear contact, `-rR * rear_wheel_rate`, m/s.
     pub speed: f64,
     /// Rolling speed of the front contact along the front wheel's heading,
@@ -97,17 +107,17 @@ pub struct SteadyTurn {
     pub lean_torque: f64,
     /// Steer torque that holds the motion, N m.
     pub steer_torque: f64,
-    /// Forces of the ground on the wheels (Newton–Euler), N, inertial axes at zero yaw.
-    pub contact_forces: ContactForces,
-    /// Friction coefficients the contacts need, `|horizontal| / |normal|`, `[rear, front]`
-    /// (infinite where a wheel is not pressed on the ground).
-    pub friction: [f64; 2],
     /// The four non-trivial eigenvalues of the linearized reduced equations (the torques
     /// held fixed), 1/s, by decreasing real part; serialized as `[re, im]` pairs.
     #[serde(serialize_with = "pairs")]
     pub eigenvalues: [C64; 4],
     /// All four eigenvalues have negative real parts.
     pub stable: bool,
+    /// Forces of the ground on the wheels (Newton–Euler), N, inertial axes at zero yaw.
+    pub contact_forces: ContactForces,
+    /// Friction coefficients the contacts need, `|horizontal| / |normal|`, `[rear, front]`
+    /// (infinite where a wheel is not pressed on the ground).
+    pub friction: [f64; 2],
     /// The full state of the motion at zero yaw, position and wheel angles (to start a
     /// simulation from, or to check with the equations of motion).
     #[serde(skip)]
@@ -211,7 +221,7 @@ impl SteadyTurns {
     pub fn hands_free_turn(&self, lean: f64, steer: f64) -> Result<SteadyTurn, BikeError> {
         let c = self.coefficients(lean, steer)?;
         let s2 = c.hands_free_s2(self.g);
-        if s2.is_nan() || s2 < 0.0 || !s2.is_finite() {
+        if !s2.is_finite() || s2 < 0.0 {
             return Err(InputError::InvalidOption {
                 reason: format!(
                     "no hands-free turn at lean {lean} rad, steer {steer} rad: it needs speed-scale squared {s2} m²/s²"
@@ -303,18 +313,23 @@ impl SteadyTurns {
         p: [f64; 2],
         pitch_guess: f64,
     ) -> Result<(f64, [f64; 2], Coefficients<f64>), StateError> {
+        let (_, [_, steer], c) = self.dual_at(p, pitch_guess)?;
+        let (h, dh) = gradient(&hands_free_function(&c, steer));
+        Ok((h, dh, real_part(&c)))
+    }
+
+    /// The lifted geometry, lean and steer seeded for the gradient in `(lean, steer)`, and the
+    /// coefficients there in dual numbers (pitch on the branch nearest `pitch_guess`).
+    fn dual_at(
+        &self,
+        p: [f64; 2],
+        pitch_guess: f64,
+    ) -> Result<DualAt, StateError> {
         let seed = |x: f64, i: usize| D2::new(x, Derivative::derivative_generic(Const::<2>, U1, i));
         let gd = self.geometry.lift(D2::from);
         let (l, s) = (seed(p[0], 0), seed(p[1], 1));
-        let th = pitch(&gd, l, s, pitch_guess)?;
-        let c = equations::coefficients_at(&gd, l, s, th).ok_or(StateError::NoContact {
-            lean: p[0],
-            steer: p[1],
-            reason: "the rolling constraints lose rank (a wheel lies flat)",
-        })?;
-        let h = hands_free_function(&c, s);
-        let d = h.eps.unwrap_generic(Const::<2>, U1);
-        Ok((h.re, [d[0], d[1]], real_part(&c)))
+        let c = coefficients(&gd, l, s, pitch_guess)?;
+        Ok((gd, [l, s], c))
     }
 
     /// Newton's method for two equations `f(lean, steer) = 0` given with their Jacobian rows.
@@ -350,40 +365,21 @@ impl SteadyTurns {
         &self,
         p: [f64; 2],
     ) -> Option<(f64, [f64; 2], Coefficients<D2>)> {
-        let seed = |x: f64, i: usize| D2::new(x, Derivative::derivative_generic(Const::<2>, U1, i));
-        let gd = self.geometry.lift(D2::from);
-        let (l, s) = (seed(p[0], 0), seed(p[1], 1));
-        let th = pitch(&gd, l, s, 0.0).ok()?;
-        let c = equations::coefficients_at(&gd, l, s, th)?;
-        let x = steady_pose(&gd, l, th, s);
+        let (gd, [l, s], c) = self.dual_at(p, 0.0).ok()?;
+        let x = steady_pose(&gd, l, c.pitch, s);
         let r = x.rear_centre - x.rear_contact;
         let n = &c.n;
         let vx = n[X] - n[YAW] * r.y;
         let vy = n[Y] + n[YAW] * r.x;
-        let forward = if n[REAR_WHEEL].re > 0.0 { -1.0 } else { 1.0 };
-        let curvature = n[YAW] / (vx * vx + vy * vy).sqrt() * forward;
-        let d = curvature.eps.unwrap_generic(Const::<2>, U1);
-        Some((curvature.re, [d[0], d[1]], c))
+        let curvature = n[YAW] / (vx * vx + vy * vy).sqrt() * forward_sign(n[REAR_WHEEL].re);
+        let (k, dk) = gradient(&curvature);
+        Some((k, dk, c))
     }
 
     /// The hands-free turn whose rear wheel centre runs on a circle of `radius` (m, positive
     /// to the right), by Newton's method from `guess = [lean, steer]` (rad).
     pub fn solve(&self, radius: f64, guess: [f64; 2]) -> Result<SteadyTurn, BikeError> {
-        for (field, value) in [
-            ("radius", radius),
-            ("lean_guess", guess[0]),
-            ("steer_guess", guess[1]),
-        ] {
-            if !value.is_finite() {
-                return Err(StateError::NonFinite { field, value }.into());
-            }
-        }
-        if radius == 0.0 {
-            return Err(InputError::InvalidOption {
-                reason: "radius must be nonzero".into(),
-            }
-            .into());
-        }
+        check_radius_and_guess(radius, guess)?;
         if self.g == 0.0 {
             return Err(InputError::InvalidOption {
                 reason: "with zero gravity the hands-free turns are isolated points: use solve_zero_gravity".into(),
@@ -411,7 +407,7 @@ impl SteadyTurns {
             .zero_gravity_point(guess)
             .ok_or_else(|| not_converged("zero-gravity steady turn (Newton did not converge)"))?;
         let c = self.coefficients(p[0], p[1])?;
-        let s = -speed / (c.n[REAR_WHEEL] * self.geometry.rR);
+        let s = scale_for_speed(&c, speed, self.geometry.rR);
         let mut zero_g = self.clone();
         zero_g.g = 0.0;
         zero_g.describe(p[0], p[1], &c, s)
@@ -420,24 +416,14 @@ impl SteadyTurns {
     /// The point where the inertial torques `a / sin(steer)` both vanish, by Newton.
     pub(crate) fn zero_gravity_point(&self, guess: [f64; 2]) -> Option<[f64; 2]> {
         self.newton2(guess, |p| {
-            let c = self.dual_coefficients(p)?;
-            let s = D2::new(p[1], Derivative::derivative_generic(Const::<2>, U1, 1));
-            let f = [c.a[0] / s.sin(), c.a[1] / s.sin()];
-            Some(split(f))
+            let (_, [_, s], c) = self.dual_at(p, 0.0).ok()?;
+            Some(split([c.a[0] / s.sin(), c.a[1] / s.sin()]))
         })
     }
 
     /// The static equilibrium (`b_phi = b_delta = 0`) nearest `guess`, by Newton.
     pub(crate) fn static_point(&self, guess: [f64; 2]) -> Option<[f64; 2]> {
-        self.newton2(guess, |p| Some(split(self.dual_coefficients(p)?.b)))
-    }
-
-    fn dual_coefficients(&self, p: [f64; 2]) -> Option<Coefficients<D2>> {
-        let seed = |x: f64, i: usize| D2::new(x, Derivative::derivative_generic(Const::<2>, U1, i));
-        let gd = self.geometry.lift(D2::from);
-        let (l, s) = (seed(p[0], 0), seed(p[1], 1));
-        let th = pitch(&gd, l, s, 0.0).ok()?;
-        equations::coefficients_at(&gd, l, s, th)
+        self.newton2(guess, |p| Some(split(self.dual_at(p, 0.0).ok()?.2.b)))
     }
 
     /// Capsize speed of straight running with the handlebar forward (`reversed = false`) or
@@ -463,6 +449,9 @@ impl SteadyTurns {
     }
 }
 
+/// The lifted geometry, `[lean, steer]` seeded for the gradient, and the coefficients there.
+type DualAt = (Geometry<D2>, [D2; 2], Coefficients<D2>);
+
 /// Real parts of dual coefficients.
 fn real_part(c: &Coefficients<D2>) -> Coefficients<f64> {
     Coefficients {
@@ -474,16 +463,50 @@ fn real_part(c: &Coefficients<D2>) -> Coefficients<f64> {
     }
 }
 
-/// Values and Jacobian rows of two dual functions.
-fn split(f: [D2; 2]) -> ([f64; 2], [[f64; 2]; 2]) {
-    let row = |v: &D2| {
-        let d = v.eps.unwrap_generic(Const::<2>, U1);
-        [d[0], d[1]]
-    };
-    ([f[0].re, f[1].re], [row(&f[0]), row(&f[1])])
+/// Value and gradient in `(lean, steer)` of a dual number.
+fn gradient(v: &D2) -> (f64, [f64; 2]) {
+    let d = v.eps.unwrap_generic(Const::<2>, U1);
+    (v.re, [d[0], d[1]])
 }
 
-/// The sign of the speed scale that rolls the rear wheel forward.
+/// Values and Jacobian rows of two dual functions.
+fn split(f: [D2; 2]) -> ([f64; 2], [[f64; 2]; 2]) {
+    let ((v0, r0), (v1, r1)) = (gradient(&f[0]), gradient(&f[1]));
+    ([v0, v1], [r0, r1])
+}
+
+/// The sign of the speed scale that rolls the rear wheel forward, from the rear wheel's share
+/// `n[REAR_WHEEL]` of the steady motion (rolling forward is a negative rate).
+fn forward_sign(rear_share: f64) -> f64 {
+    if rear_share > 0.0 { -1.0 } else { 1.0 }
+}
+
+/// The speed scale `s` (of either sign) that rolls the rear wheel forward at magnitude `s`.
 pub(crate) fn forward_scale(c: &Coefficients<f64>, s: f64) -> f64 {
-    if c.n[REAR_WHEEL] > 0.0 { -s } else { s }
+    forward_sign(c.n[REAR_WHEEL]) * s
+}
+
+/// The speed scale at which the rear contact rolls forward at `speed` (m/s).
+pub(crate) fn scale_for_speed(c: &Coefficients<f64>, speed: f64, r_r: f64) -> f64 {
+    -speed / (c.n[REAR_WHEEL] * r_r)
+}
+
+/// Radius (m) and guesses must be finite, the radius nonzero.
+fn check_radius_and_guess(radius: f64, guess: [f64; 2]) -> Result<(), BikeError> {
+    for (field, value) in [
+        ("radius", radius),
+        ("lean_guess", guess[0]),
+        ("steer_guess", guess[1]),
+    ] {
+        if !value.is_finite() {
+            return Err(StateError::NonFinite { field, value }.into());
+        }
+    }
+    if radius == 0.0 {
+        return Err(InputError::InvalidOption {
+            reason: "radius must be nonzero".into(),
+        }
+        .into());
+    }
+    Ok(())
 }

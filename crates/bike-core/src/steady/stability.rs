@@ -23,7 +23,7 @@ use num_dual::{Derivative, DualVec};
 type D5 = DualVec<f64, Const<5>>;
 
 /// The partition whose wheel rate is independent: the wheel with the larger rolling speed.
-pub(crate) fn partition_for(geo: &Geometry<f64>, u: &[f64; 8]) -> Partition {
+fn partition_for(geo: &Geometry<f64>, u: &[f64; 8]) -> Partition {
     if (u[REAR_WHEEL] * geo.rR).abs() >= (u[FRONT_WHEEL] * geo.rF).abs() {
         Partition::REAR_WHEEL
     } else {

@@ -6,8 +6,8 @@
 //! where the torque changes sign and slope (Basu-Mandal et al. 2007, discussion after
 //! Fig. 5): zero torque is a hands-free turn.
 
-use super::{D2, SteadyTurn, SteadyTurns, not_converged, split};
-use crate::error::{BikeError, InputError, StateError};
+use super::{D2, SteadyTurn, SteadyTurns, gradient, not_converged};
+use crate::error::{BikeError, InputError};
 use crate::kinematics::coordinate::*;
 use serde::Serialize;
 
@@ -35,21 +35,7 @@ impl SteadyTurns {
         if !speed.is_finite() || speed <= 0.0 {
             return Err(InputError::InvalidSpeed { speed }.into());
         }
-        for (field, value) in [
-            ("radius", radius),
-            ("lean_guess", guess[0]),
-            ("steer_guess", guess[1]),
-        ] {
-            if !value.is_finite() {
-                return Err(StateError::NonFinite { field, value }.into());
-            }
-        }
-        if radius == 0.0 {
-            return Err(InputError::InvalidOption {
-                reason: "radius must be nonzero".into(),
-            }
-            .into());
-        }
+        super::check_radius_and_guess(radius, guess)?;
         let g = self.gravity();
         let rr = self.geometry().rR;
         let weight =
@@ -59,11 +45,10 @@ impl SteadyTurns {
                 let (k, dk, c) = self.curvature_with_gradient(p)?;
                 let scale = c.n[REAR_WHEEL] * rr;
                 let s2 = D2::from(speed * speed) / (scale * scale);
-                let t_phi = (s2 * c.a[0] + c.b[0] * g) / weight;
-                let (v, j) = split([t_phi, t_phi]);
+                let (t_phi, dt_phi) = gradient(&((s2 * c.a[0] + c.b[0] * g) / weight));
                 Some((
-                    [v[0], k * radius - 1.0],
-                    [j[0], [dk[0] * radius, dk[1] * radius]],
+                    [t_phi, k * radius - 1.0],
+                    [dt_phi, [dk[0] * radius, dk[1] * radius]],
                 ))
             })
             .ok_or_else(|| {
@@ -72,7 +57,7 @@ impl SteadyTurns {
                 )
             })?;
         let c = self.coefficients(p[0], p[1])?;
-        let s = -speed / (c.n[REAR_WHEEL] * rr);
+        let s = super::scale_for_speed(&c, speed, rr);
         self.describe(p[0], p[1], &c, s)
     }
 
