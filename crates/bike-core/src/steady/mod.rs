@@ -320,11 +320,7 @@ impl SteadyTurns {
 
     /// The lifted geometry, lean and steer seeded for the gradient in `(lean, steer)`, and the
     /// coefficients there in dual numbers (pitch on the branch nearest `pitch_guess`).
-    fn dual_at(
-        &self,
-        p: [f64; 2],
-        pitch_guess: f64,
-    ) -> Result<DualAt, StateError> {
+    fn dual_at(&self, p: [f64; 2], pitch_guess: f64) -> Result<DualAt, StateError> {
         let seed = |x: f64, i: usize| D2::new(x, Derivative::derivative_generic(Const::<2>, U1, i));
         let gd = self.geometry.lift(D2::from);
         let (l, s) = (seed(p[0], 0), seed(p[1], 1));
