@@ -115,7 +115,8 @@ fn simulate(c: &mut Criterion) {
     use bike_core::{NonlinearModel, ReducedState};
     let p = Parameters::benchmark();
     let bike = NonlinearModel::new(&p).unwrap();
-    // IFToMM manoeuvre: 4.6 m/s, lean rate 0.5 rad/s, 20 s, 100 Hz output, rtol 1e-10.
+    // IFToMM manoeuvre M2: 4.6 m/s, lean rate 0.5 rad/s, 20 s, 100 Hz output, at the peer's
+    // tolerances rtol = atol = 1e-10 (issue 4), and at the default atol = 1e-12.
     let start = ReducedState {
         lean_rate: 0.5,
         rear_wheel_rate: -4.6 / p.rR,
@@ -126,7 +127,7 @@ fn simulate(c: &mut Criterion) {
         rate: 100.0,
         tolerances: Tolerances {
             rtol: 1e-10,
-            atol: 1e-12,
+            atol: 1e-10,
             ..Default::default()
         },
         contact_forces: false,
@@ -148,6 +149,19 @@ fn simulate(c: &mut Criterion) {
     group.bench_function("iftomm_4p6_20s_100hz", |b| {
         b.iter(|| {
             bike.simulate(black_box(&start), &Inputs::default(), &opts)
+                .unwrap()
+        })
+    });
+    let tight = SimOptions {
+        tolerances: Tolerances {
+            atol: 1e-12,
+            ..opts.tolerances
+        },
+        ..opts
+    };
+    group.bench_function("iftomm_4p6_20s_100hz_atol_1e-12", |b| {
+        b.iter(|| {
+            bike.simulate(black_box(&start), &Inputs::default(), &tight)
                 .unwrap()
         })
     });

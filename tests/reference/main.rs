@@ -8,5 +8,6 @@ mod linear;
 mod linearize;
 mod parameters;
 mod simulate;
+mod special;
 mod steady;
 mod sweep;

@@ -205,8 +205,23 @@ fn params_check_names_the_bad_field_with_exit_code_2() {
         std::fs::write(&path, text).unwrap();
         let o = bike(&["params", "check", path.to_str().unwrap()]);
         assert_input_error(&o, fragment);
-        // The same file is refused by every command that reads a bicycle.
+        // The same file is refused by every command that reads a bicycle: the linear model
+        // (`bike eig`) admits zero masses and radii (skates), so it names the field in its
+        // own words there.
+        let linear = match name {
+            "mass" => "`mR` must not be negative, got -2",
+            "radius" => "`IFyy` = 0.28 is out of range: a wheel of zero radius",
+            _ => fragment,
+        };
         let o = bike(&["eig", "--bicycle", path.to_str().unwrap()]);
+        assert_input_error(&o, linear);
+        let o = bike(&[
+            "sim",
+            "--bicycle",
+            path.to_str().unwrap(),
+            "--duration",
+            "0.1",
+        ]);
         assert_input_error(&o, fragment);
     }
     std::fs::remove_dir_all(&dir).unwrap();

@@ -30,6 +30,27 @@ pub enum ParameterError {
         /// The offending value.
         value: f64,
     },
+    /// A mass, radius or inertia that may be zero (in the linear model) is negative.
+    #[error("parameter `{field}` must not be negative, got {value}")]
+    Negative {
+        /// Benchmark key of the parameter.
+        field: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// The mass matrix `M` of the linear model is not positive definite, so the lean and
+    /// steer accelerations are not determined.
+    #[error(
+        "the mass matrix M of the linear model is not positive definite (M = [[{m11}, {m12}], [{m12}, {m22}]] kg m^2)"
+    )]
+    MassMatrixNotPositiveDefinite {
+        /// `M_phi_phi`, kg m².
+        m11: f64,
+        /// `M_phi_delta`, kg m².
+        m12: f64,
+        /// `M_delta_delta`, kg m².
+        m22: f64,
+    },
     /// A parameter lies outside its admissible interval.
     #[error("parameter `{field}` = {value} is out of range: {requirement}")]
     OutOfRange {

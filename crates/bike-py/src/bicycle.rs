@@ -16,23 +16,46 @@ type Pair<'py, A, B> = (Bound<'py, A>, Bound<'py, B>);
 pub struct Bicycle {
     parameters: Parameters,
     model: LinearModel,
-    nonlinear: NonlinearModel,
+    /// The nonlinear model, or why there is none (a bicycle on skates has a linear model
+    /// only).
+    nonlinear: Result<NonlinearModel, bike_core::ParameterError>,
+    /// The dimensions it was built from, where it was (geometric sweeps need them).
+    design: Option<bike_core::geometry::Design>,
 }
 
 impl Bicycle {
     pub(crate) fn new(parameters: Parameters) -> PyResult<Self> {
         let model = LinearModel::new(&parameters).map_err(to_py)?;
-        let nonlinear = NonlinearModel::new(&parameters).map_err(to_py)?;
+        let nonlinear = NonlinearModel::new(&parameters);
         Ok(Bicycle {
             parameters,
             model,
             nonlinear,
+            design: None,
         })
     }
 
-    /// The nonlinear model of this bicycle.
-    pub fn nonlinear(&self) -> &NonlinearModel {
-        &self.nonlinear
+    /// The bicycle of a design, which it keeps for sweeps of geometric names.
+    pub(crate) fn from_design(
+        design: bike_core::geometry::Design,
+        name: Option<String>,
+    ) -> PyResult<Self> {
+        let p = design.parameters(name).map_err(to_py)?;
+        Ok(Bicycle {
+            design: Some(design),
+            ..Self::new(p)?
+        })
+    }
+
+    /// The design it was built from, if any.
+    pub fn design(&self) -> Option<&bike_core::geometry::Design> {
+        self.design.as_ref()
+    }
+
+    /// The nonlinear model of this bicycle; a `ParameterError` where the parameters define a
+    /// linear model only.
+    pub fn nonlinear(&self) -> PyResult<&NonlinearModel> {
+        self.nonlinear.as_ref().map_err(|e| to_py(e.clone()))
     }
 
     /// The parameters.
@@ -114,6 +137,9 @@ impl Bicycle {
     /// A preset by name (see `bikedyn.PRESETS`).
     #[staticmethod]
     fn preset(name: &str) -> PyResult<Self> {
+        if let Some(design) = bike_core::geometry::Design::preset(name) {
+            return Self::from_design(design, Some(name.to_string()));
+        }
         let p = Parameters::preset(name).ok_or_else(|| {
             to_py(bike_core::ParameterError::UnknownBicycle {
                 name: name.into(),
@@ -275,15 +301,29 @@ impl Bicycle {
             .unwrap_or(false)
     }
 
-    /// Pickle support: rebuilt from its parameter dict.
+    /// Pickle support: rebuilt from its parameter dict, or from its design where it has one.
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
         let py = slf.py();
+        if let Some(design) = slf.get().design {
+            let d = crate::geometry::Design::from(design).to_dict(py)?;
+            let name = slf.get().parameters.name.clone();
+            let ctor = py.get_type::<Bicycle>().getattr("_from_design")?;
+            let args = PyTuple::new(py, [d.into_any(), name.into_pyobject(py)?.into_any()])?;
+            return PyTuple::new(py, [ctor.into_any(), args.into_any()]);
+        }
         let d = slf.get().parameters(py)?;
         if let Some(n) = &slf.get().parameters.name {
             d.set_item("name", n)?;
         }
         let ctor = py.get_type::<Bicycle>().getattr("from_dict")?;
         PyTuple::new(py, [ctor.into_any(), PyTuple::new(py, [d])?.into_any()])
+    }
+
+    /// Unpickling of a bicycle built from a design (private).
+    #[staticmethod]
+    #[pyo3(signature = (design, name=None))]
+    fn _from_design(design: &Bound<'_, PyDict>, name: Option<String>) -> PyResult<Self> {
+        Self::from_design(crate::geometry::design_from_dict(design)?, name)
     }
 }
 

@@ -7,6 +7,7 @@
 mod bicycle;
 mod conversions;
 mod errors;
+mod geometry;
 mod nonlinear;
 mod steady;
 
@@ -17,6 +18,8 @@ use pyo3::prelude::*;
 fn _bikedyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<bicycle::Bicycle>()?;
     m.add_class::<nonlinear::Simulation>()?;
+    m.add_class::<geometry::Design>()?;
+    m.add("DESIGN_KEYS", bike_core::geometry::DESIGN_KEYS.to_vec())?;
     m.add_function(wrap_pyfunction!(nonlinear::from_basu_mandal_motion, m)?)?;
     m.add_function(wrap_pyfunction!(nonlinear::to_basu_mandal_motion, m)?)?;
     m.add_function(wrap_pyfunction!(nonlinear::from_moore_motion, m)?)?;

@@ -133,7 +133,7 @@ fn matrix<'py, const R: usize, const C: usize>(
 impl Bicycle {
     /// Pitch (rad) that puts the front wheel on the ground at ``lean``, ``steer`` (rad).
     fn pitch(&self, lean: f64, steer: f64) -> PyResult<f64> {
-        self.nonlinear().pitch(lean, steer).map_err(to_py)
+        self.nonlinear()?.pitch(lean, steer).map_err(to_py)
     }
 
     /// Complete a state from its independent quantities: returns ``(q, u)``.
@@ -145,7 +145,7 @@ impl Bicycle {
     ) -> PyResult<StatePair<'py>> {
         let empty = PyDict::new(py);
         let d = quantities.unwrap_or(&empty);
-        let s = state_from(self.nonlinear(), d.as_any())?;
+        let s = state_from(self.nonlinear()?, d.as_any())?;
         Ok((vec8(py, s.q), vec8(py, s.u)))
     }
 
@@ -158,7 +158,7 @@ impl Bicycle {
         torques: Option<&Bound<'py, PyAny>>,
         method: &str,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let model = self.nonlinear();
+        let model = self.nonlinear()?;
         let s = state_from(model, state)?;
         let tau = torques_from(torques)?;
         let a = model
@@ -193,7 +193,7 @@ impl Bicycle {
         state: &Bound<'py, PyAny>,
         torques: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let model = self.nonlinear();
+        let model = self.nonlinear()?;
         let s = state_from(model, state)?;
         let f = model
             .contact_forces(&s, torques_from(torques)?)
@@ -206,7 +206,7 @@ impl Bicycle {
 
     /// Total energy ``T + V`` (J) at a state.
     fn energy(&self, state: &Bound<'_, PyAny>) -> PyResult<f64> {
-        let model = self.nonlinear();
+        let model = self.nonlinear()?;
         let s = state_from(model, state)?;
         Ok(model.energy(&s))
     }
@@ -222,7 +222,7 @@ impl Bicycle {
     ) -> PyResult<Bound<'py, PyDict>> {
         let h = self::handlebar(handlebar)?;
         let m = self::method(method)?;
-        let model = self.nonlinear().clone();
+        let model = self.nonlinear()?.clone();
         let lin = py.detach(|| model.linearize(v, h, m)).map_err(to_py)?;
         let d = PyDict::new(py);
         d.set_item("M", matrix(py, &lin.matrices.m))?;
@@ -400,7 +400,7 @@ impl Bicycle {
         atol: f64,
     ) -> PyResult<Simulation> {
         use bike_core::simulate::{Controller, Inputs, SimOptions, dop853::Tolerances};
-        let model = self.nonlinear().clone();
+        let model = self.nonlinear()?.clone();
         let linear = bike_core::LinearModel::new(model.parameters()).map_err(to_py)?;
         let feedback = controller
             .parse::<Controller>()
@@ -559,8 +559,8 @@ fn serde_json_like(r: &bike_core::simulate::EndReason) -> &'static str {
 
 #[pymethods]
 impl Bicycle {
-    /// Sweep one or two benchmark parameters: ``vary`` maps each key to its values (one or
-    /// two keys); returns ``keys``, ``values`` (n_points, n_keys), ``eigenvalues``
+    /// Sweep one or two benchmark parameters, or geometric names (``DESIGN_KEYS``) for a
+    /// bicycle built from its design: ``vary`` maps each key to its values (one or two keys); returns ``keys``, ``values`` (n_points, n_keys), ``eigenvalues``
     /// (n_points, n_speeds, 4), ``weave_speed`` and ``capsize_speed`` (n_points,; NaN where
     /// none), and ``errors`` (a message per invalid point, else None).
     #[pyo3(signature = (vary, speeds=None))]
@@ -577,10 +577,22 @@ impl Bicycle {
             let values: Vec<f64> = v.extract().map_err(|_| {
                 PyTypeError::new_err(format!("vary[{key:?}] must be a sequence of floats"))
             })?;
+            let geometric = bike_core::geometry::DESIGN_KEYS
+                .iter()
+                .copied()
+                .find(|x| *x == key);
+            if geometric.is_some() && self.design().is_none() {
+                return Err(to_py(bike_core::InputError::InvalidGrid {
+                    reason: format!(
+                        "`{key}` is a geometric name: it needs a bicycle built from its geometry (Bicycle.preset(\"road-bike\") or bikedyn.geometry.Design(...).bicycle())"
+                    ),
+                }));
+            }
             let key = bike_core::PARAMETER_KEYS
                 .iter()
                 .copied()
                 .find(|x| *x == key)
+                .or(geometric)
                 .ok_or_else(|| {
                     to_py(bike_core::InputError::InvalidGrid {
                         reason: format!("unknown parameter `{key}`"),
@@ -600,8 +612,12 @@ impl Bicycle {
             None => (0..=100).map(|i| i as f64 * 0.1).collect(),
         };
         let base = self.parameters_ref().clone();
+        let design = self.design().copied();
         let s = py
-            .detach(|| sweep(&base, &axes, &speeds, None, None))
+            .detach(|| match design {
+                Some(d) => bike_core::sweep::sweep_design(&d, &axes, &speeds, None, None),
+                None => sweep(&base, &axes, &speeds, None, None),
+            })
             .map_err(to_py)?;
         let n = s.points.len();
         let m = speeds.len();

@@ -187,3 +187,20 @@ def test_bad_speeds_raise_value_error():
         bike.eigenvalues("fast")
     with pytest.raises(ValueError):
         bike.state_space(float("inf"))
+
+
+def test_two_mass_skate_has_a_linear_model_only():
+    """Kooijman et al. (2011): no gyroscopic, no caster effect, self-stable from a speed on.
+
+    The linear model is there (stable at 10 m/s, unstable at 1 m/s); the nonlinear methods
+    raise ParameterError naming the wheel radius instead of crashing.
+    """
+    skate = bikedyn.Bicycle.preset("two-mass-skate")
+    assert "two-mass-skate" in bikedyn.PRESETS
+    assert all(e.real < 0 for e in skate.eigen(10.0)[0])
+    assert any(e.real > 0 for e in skate.eigen(1.0)[0])
+    lo, hi = skate.critical_speeds()["stable_speed_ranges"][0]
+    assert 2.0 < lo < 4.0 and hi == 10.0
+    with pytest.raises(bikedyn.ParameterError, match="rR"):
+        skate.pitch(0.0, 0.0)
+    assert pickle.loads(pickle.dumps(skate)).parameters == skate.parameters

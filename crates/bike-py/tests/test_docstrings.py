@@ -28,3 +28,8 @@ def test_stub_docstring_examples():
                 runner.run(test)
     assert examples > 0, "the stubs carry examples"
     assert runner.failures == 0
+
+
+def test_geometry_module_docstrings():
+    failures, tried = doctest.testmod(bikedyn.geometry, verbose=False)
+    assert tried > 0 and failures == 0

@@ -1,6 +1,6 @@
 //! `bike accel`: accelerations, dependent rates, contact forces and energy at one state.
 
-use super::load_bicycle;
+use super::load_nonlinear_bicycle;
 use crate::Failure;
 use crate::output::emit;
 use bike_core::kinematics::coordinate::*;
@@ -71,7 +71,7 @@ pub enum Format {
 }
 
 pub fn run(a: AccelArgs) -> Result<(), Failure> {
-    let p = load_bicycle(&a.bicycle)?;
+    let p = load_nonlinear_bicycle(&a.bicycle)?;
     let bike = NonlinearModel::new(&p)?;
     let state = bike.state(&ReducedState {
         yaw: a.yaw,

@@ -1,6 +1,6 @@
 //! `bike linearize`: exact linearization of the nonlinear model about straight running.
 
-use super::load_bicycle;
+use super::load_nonlinear_bicycle;
 use crate::Failure;
 use crate::commands::accel::MethodArg;
 use crate::output::emit;
@@ -63,7 +63,7 @@ pub fn rows<R: Dim, C: Dim, S: RawStorage<f64, R, C>>(m: &Matrix<f64, R, C, S>) 
 }
 
 pub fn run(a: LinearizeArgs) -> Result<(), Failure> {
-    let p = load_bicycle(&a.bicycle)?;
+    let p = load_nonlinear_bicycle(&a.bicycle)?;
     let bike = NonlinearModel::new(&p)?;
     let lin = bike.linearize(a.speed, a.handlebar.into(), a.method.into())?;
     let c = &lin.matrices;

@@ -11,7 +11,19 @@ pub mod turns;
 use crate::Failure;
 use bike_core::Parameters;
 
-/// Resolve `--bicycle`: a preset name or a parameter file, validated.
+/// Resolve `--bicycle`: a preset name or a parameter file, validated for the linear model.
 pub fn load_bicycle(name: &str) -> Result<Parameters, Failure> {
     Ok(Parameters::from_preset_or_path(name)?)
+}
+
+/// Resolve `--bicycle` for the commands of the nonlinear model, validated for it (wheels of
+/// positive radius and mass, positive definite frames).
+pub fn load_nonlinear_bicycle(name: &str) -> Result<Parameters, Failure> {
+    let p = match Parameters::preset(name) {
+        Some(p) => p,
+        None if std::path::Path::new(name).exists() => Parameters::from_path(name)?,
+        None => Parameters::from_preset_or_path(name)?,
+    };
+    p.validate()?;
+    Ok(p)
 }

@@ -1,6 +1,6 @@
 //! `bike sim`: simulate the nonlinear bicycle (and optionally its linear companion).
 
-use super::load_bicycle;
+use super::load_nonlinear_bicycle;
 use crate::Failure;
 use crate::output::{emit, write_atomically};
 use crate::plot;
@@ -94,7 +94,7 @@ pub fn run(a: SimArgs) -> Result<(), Failure> {
     if let Some(path) = &a.plot {
         plot::check_plot_path(path)?;
     }
-    let p = load_bicycle(&a.bicycle)?;
+    let p = load_nonlinear_bicycle(&a.bicycle)?;
     let bike = NonlinearModel::new(&p)?;
     let linear = LinearModel::new(&p)?;
     if !a.speed.is_finite() {

@@ -1,7 +1,7 @@
 //! `bike turns`: hands-free steady circular motions (Basu-Mandal et al. 2007) — every
 //! family, one turn by its radius, and the steer-torque map of rider-held turns.
 
-use super::load_bicycle;
+use super::load_nonlinear_bicycle;
 use crate::Failure;
 use crate::output::emit;
 use bike_core::SpeedGrid;
@@ -135,7 +135,7 @@ fn families(a: FamiliesArgs) -> Result<(), Failure> {
     if let Some(path) = &a.plot {
         crate::plot::check_plot_path(path)?;
     }
-    let p = load_bicycle(&a.bicycle)?;
+    let p = load_nonlinear_bicycle(&a.bicycle)?;
     let turns = SteadyTurns::new(&p)?;
     let options = FamilyOptions {
         max_step: a.max_step,
@@ -302,7 +302,7 @@ fn family_json(f: &Family) -> Value {
 }
 
 fn solve(a: SolveArgs) -> Result<(), Failure> {
-    let p = load_bicycle(&a.bicycle)?;
+    let p = load_nonlinear_bicycle(&a.bicycle)?;
     let turns = SteadyTurns::new(&p)?;
     let side = a.handlebar.map(HandlebarSide::from);
     let t = if a.zero_gravity {
@@ -391,7 +391,7 @@ fn values(name: &str, s: &str) -> Result<Vec<f64>, Failure> {
 }
 
 fn torque_map(a: TorqueMapArgs) -> Result<(), Failure> {
-    let p = load_bicycle(&a.bicycle)?;
+    let p = load_nonlinear_bicycle(&a.bicycle)?;
     let speeds = values("speeds", &a.speeds)?;
     let radii = values("radii", &a.radii)?;
     let turns = SteadyTurns::new(&p)?;

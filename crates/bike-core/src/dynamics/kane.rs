@@ -36,12 +36,23 @@ pub fn accelerations<T: Real>(
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Partition {
     /// Indices of the independent speeds (see [`coordinate`]).
-    pub independent: [usize; 3],
-    /// Indices of the dependent speeds.
-    pub dependent: [usize; 5],
+    independent: [usize; 3],
+    /// Indices of the dependent speeds: always x and y first (the structure
+    /// [`DependentBlock`] uses), then three of yaw, pitch and the wheels.
+    dependent: [usize; 5],
 }
 
 impl Partition {
+    /// Indices of the independent speeds (see [`coordinate`]).
+    pub fn independent(&self) -> [usize; 3] {
+        self.independent
+    }
+
+    /// Indices of the dependent speeds.
+    pub fn dependent(&self) -> [usize; 5] {
+        self.dependent
+    }
+
     /// The default: lean, steer and rear wheel rates independent.
     pub const REAR_WHEEL: Partition = Partition {
         independent: INDEPENDENT_SPEEDS,
@@ -76,9 +87,7 @@ pub fn accelerations_in<T: Real>(
     let m = motion(x, &u);
     // Accelerations at wdot = 0: the dependent accelerations cancel the constraint bias.
     let bias = acceleration(geo, x, &m, &u, &zero);
-    let mut b0 = [bias.constraints.map(|c| -c)];
-    lu.solve_many(&mut b0);
-    let [b0] = b0;
+    let b0 = lu.solve(bias.constraints.map(|c| -c));
     let mut udot0 = zero;
     for (i, &d) in partition.dependent.iter().enumerate() {
         udot0[d] = b0[i];
@@ -86,28 +95,20 @@ pub fn accelerations_in<T: Real>(
     // Partial velocities of each body per independent speed: the motion with speeds N[:, r].
     let parts: [Motion<T>; 3] =
         std::array::from_fn(|r| motion(x, &std::array::from_fn(|k| n[k][r])));
-    // Accelerations at wdot = 0, the dependent part udot0 included.
-    let acc0 = acceleration(geo, x, &m, &u, &udot0);
-    // World inertia of the frames; the wheels are axisymmetric, so theirs is
-    // `Ixx 1 + (Iyy - Ixx) a aᵀ` with `a` the axle, applied without forming the matrix.
-    let frame_inertia = |r: &Matrix3<T>, i: &Matrix3<T>| r * i * r.transpose();
-    let inertia_b = frame_inertia(&x.rear_frame, &geo.inertias[1]);
-    let inertia_h = frame_inertia(&x.front_frame, &geo.inertias[2]);
-    let apply = |b: usize, v: &Vector3<T>| -> Vector3<T> {
-        match b {
-            1 => inertia_b * v,
-            2 => inertia_h * v,
-            _ => {
-                let (axle, i) = if b == 0 {
-                    (x.rear_axle, &geo.inertias[0])
-                } else {
-                    (x.front_axle, &geo.inertias[3])
-                };
-                let (ixx, iyy) = (i[(0, 0)], i[(1, 1)]);
-                v * ixx + axle * ((iyy - ixx) * axle.dot(v))
-            }
+    // Accelerations at wdot = 0, the dependent part udot0 included: the accelerations are
+    // affine in udot with the partial velocities as coefficients, so the udot0 part is the
+    // motion with speeds udot0.
+    let acc0 = {
+        let extra = motion(x, &udot0);
+        let mut a = bias;
+        for b in 0..4 {
+            a.centres[b] += extra.centres[b];
+            a.alpha[b] += extra.omega[b];
         }
+        a
     };
+    let inertia = WorldInertia::new(geo, x);
+    let apply = |b: usize, v: &Vector3<T>| inertia.apply(b, v);
     let gravity = Vector3::new(T::zero(), T::zero(), geo.g);
     let applied = super::applied_torques(x, torques);
     let mut mr = [T::zero(); 9];
@@ -122,9 +123,15 @@ pub fn accelerations_in<T: Real>(
         for r in 0..3 {
             let (v, o) = (parts[r].centres[b], parts[r].omega[b]);
             fr[r] += v.dot(&force) + o.dot(&moment);
-            for s in 0..3 {
+            // The generalized mass matrix is symmetric: the upper triangle, mirrored below.
+            for s in r..3 {
                 mr[r * 3 + s] += v.dot(&parts[s].centres[b]) * mass + o.dot(&iw[s]);
             }
+        }
+    }
+    for r in 1..3 {
+        for s in 0..r {
+            mr[r * 3 + s] = mr[s * 3 + r];
         }
     }
     let wdot = solve3(&mr, &fr)?;
@@ -134,28 +141,24 @@ pub fn accelerations_in<T: Real>(
     Some((u, udot))
 }
 
-/// The map `N` (8×3) from independent to all speeds, `u = N w`, and the LU factors of the
-/// dependent block of the constraint matrix. `None` at a singular partition.
-fn speed_map<T: Real>(partition: Partition, x: &Pose<T>) -> Option<([[T; 3]; 8], Lu5<T>)> {
+/// The map `N` (8×3) from independent to all speeds, `u = N w`, and the factored dependent
+/// block of the constraint matrix. `None` at a singular partition.
+fn speed_map<T: Real>(
+    partition: Partition,
+    x: &Pose<T>,
+) -> Option<([[T; 3]; 8], DependentBlock<T>)> {
     let a = constraint_columns(x);
-    // Dependent speeds per independent speed: A_d C = -A_i (one LU, three right-hand sides).
-    let mut ad = [T::zero(); 25];
-    for r in 0..5 {
-        for (j, &c) in partition.dependent.iter().enumerate() {
-            ad[r * 5 + j] = a[c][r];
-        }
-    }
-    let lu = Lu5::new(ad)?;
+    let block = DependentBlock::new(&a, &partition.dependent)?;
+    // Dependent speeds per independent speed: A_d C = -A_i.
     let mut n = [[T::zero(); 3]; 8];
-    let mut rhs: [[T; 5]; 3] = std::array::from_fn(|j| a[partition.independent[j]].map(|v| -v));
-    lu.solve_many(&mut rhs);
     for (j, &c) in partition.independent.iter().enumerate() {
+        let col = block.solve(a[c].map(|v| -v));
         n[c][j] = T::one();
         for (i, &d) in partition.dependent.iter().enumerate() {
-            n[d][j] = rhs[j][i];
+            n[d][j] = col[i];
         }
     }
-    Some((n, lu))
+    Some((n, block))
 }
 
 /// All speeds `u` from the independent ones `w` at configuration `x` (the rolling
@@ -210,69 +213,105 @@ fn constraint_columns<T: Real>(x: &Pose<T>) -> [[T; 5]; 8] {
     cols
 }
 
-/// LU factors of a 5×5 matrix with partial pivoting, for several right-hand sides.
-struct Lu5<T: Real> {
-    lu: [T; 25],
-    perm: [usize; 5],
+/// World inertia tensors of the four bodies at a pose. The frames' are `R I Rᵀ`; the wheels
+/// are axisymmetric, so theirs is `Ixx 1 + (Iyy - Ixx) a aᵀ` with `a` the axle, applied
+/// without forming the matrix.
+struct WorldInertia<T: Real> {
+    rear_frame: Matrix3<T>,
+    front_frame: Matrix3<T>,
+    axles: [Vector3<T>; 2],
+    wheels: [(T, T); 2],
 }
 
-impl<T: Real> Lu5<T> {
-    fn new(mut a: [T; 25]) -> Option<Self> {
-        use crate::scalar::re;
-        let scale = a.iter().map(|x| re(*x).abs()).fold(0.0, f64::max);
-        let mut perm = [0, 1, 2, 3, 4];
-        for col in 0..5 {
-            let (p, best) = (col..5)
-                .map(|r| (r, re(a[r * 5 + col]).abs()))
-                .fold((col, -1.0), |b, x| if x.1 > b.1 { x } else { b });
-            if best.is_nan() || best <= 1e-14 * scale {
-                return None;
-            }
-            if p != col {
-                for j in 0..5 {
-                    a.swap(col * 5 + j, p * 5 + j);
-                }
-                perm.swap(col, p);
-            }
-            let inv = a[col * 5 + col].recip();
-            for r in col + 1..5 {
-                let f = a[r * 5 + col] * inv;
-                a[r * 5 + col] = f;
-                for j in col + 1..5 {
-                    let v = a[col * 5 + j];
-                    a[r * 5 + j] -= f * v;
-                }
-            }
+impl<T: Real> WorldInertia<T> {
+    fn new(geo: &Geometry<T>, x: &Pose<T>) -> Self {
+        let world = |r: &Matrix3<T>, i: &Matrix3<T>| r * i * r.transpose();
+        let wheel = |i: &Matrix3<T>| (i[(0, 0)], i[(1, 1)] - i[(0, 0)]);
+        WorldInertia {
+            rear_frame: world(&x.rear_frame, &geo.inertias[1]),
+            front_frame: world(&x.front_frame, &geo.inertias[2]),
+            axles: [x.rear_axle, x.front_axle],
+            wheels: [wheel(&geo.inertias[0]), wheel(&geo.inertias[3])],
         }
-        Some(Lu5 { lu: a, perm })
     }
 
-    /// Solve for several right-hand sides at once.
-    fn solve_many<const K: usize>(&self, b: &mut [[T; 5]; K]) {
-        for rhs in b.iter_mut() {
-            *rhs = std::array::from_fn(|i| rhs[self.perm[i]]);
-        }
-        for i in 0..5 {
-            for j in 0..i {
-                let l = self.lu[i * 5 + j];
-                for rhs in b.iter_mut() {
-                    let v = rhs[j];
-                    rhs[i] -= l * v;
-                }
+    /// `I_b v` for body `b` of `[R, B, H, F]`.
+    #[inline(always)]
+    fn apply(&self, b: usize, v: &Vector3<T>) -> Vector3<T> {
+        match b {
+            1 => self.rear_frame * v,
+            2 => self.front_frame * v,
+            _ => {
+                let k = if b == 0 { 0 } else { 1 };
+                let (ixx, d) = self.wheels[k];
+                let axle = self.axles[k];
+                v * ixx + axle * (d * axle.dot(v))
             }
         }
-        for i in (0..5).rev() {
-            for j in i + 1..5 {
-                let u = self.lu[i * 5 + j];
-                for rhs in b.iter_mut() {
-                    let v = rhs[j];
-                    rhs[i] -= u * v;
-                }
+    }
+}
+
+/// The dependent block `A_d` of the rolling constraints, solved by its structure. The rows
+/// are the rear contact's x and y velocity and the front contact's x, y and z velocity; the x
+/// and y rates enter both horizontal pairs with unit coefficients and nothing else. Taking
+/// the rear rows from the front rows leaves three equations in the three other dependent
+/// speeds (a 3×3 system, inverted once by its adjugate), after which the rear rows give the
+/// x and y rates. `det A_d` equals the 3×3 determinant, so both are singular together.
+struct DependentBlock<T: Real> {
+    /// Inverse of the reduced 3×3 block, row-major.
+    inverse: [T; 9],
+    /// Coefficients of the three other dependent speeds in the two rear rows.
+    rear: [[T; 3]; 2],
+}
+
+impl<T: Real> DependentBlock<T> {
+    fn new(a: &[[T; 5]; 8], dependent: &[usize; 5]) -> Option<Self> {
+        use crate::kinematics::coordinate::{X, Y};
+        use crate::scalar::re;
+        debug_assert!(dependent[0] == X && dependent[1] == Y);
+        let others = [dependent[2], dependent[3], dependent[4]];
+        let m: [T; 9] = std::array::from_fn(|k| {
+            let (r, c) = (k / 3, others[k % 3]);
+            if r < 2 {
+                a[c][2 + r] - a[c][r]
+            } else {
+                a[c][4]
             }
-            let d = self.lu[i * 5 + i].recip();
-            for rhs in b.iter_mut() {
-                rhs[i] *= d;
-            }
+        });
+        let cof = [
+            m[4] * m[8] - m[5] * m[7],
+            m[2] * m[7] - m[1] * m[8],
+            m[1] * m[5] - m[2] * m[4],
+            m[5] * m[6] - m[3] * m[8],
+            m[0] * m[8] - m[2] * m[6],
+            m[2] * m[3] - m[0] * m[5],
+            m[3] * m[7] - m[4] * m[6],
+            m[1] * m[6] - m[0] * m[7],
+            m[0] * m[4] - m[1] * m[3],
+        ];
+        let det = m[0] * cof[0] + m[1] * cof[3] + m[2] * cof[6];
+        let row = |i: usize| (0..3).map(|j| re(m[3 * i + j]).powi(2)).sum::<f64>().sqrt();
+        let scale = row(0) * row(1) * row(2);
+        if re(det).is_nan() || re(det).abs() <= 1e-14 * scale {
+            return None;
         }
+        let inv = det.recip();
+        Some(DependentBlock {
+            inverse: cof.map(|c| c * inv),
+            rear: [0, 1].map(|r| others.map(|c| a[c][r])),
+        })
+    }
+
+    /// The dependent speeds `z` (in the partition's order) with `A_d z = r`.
+    fn solve(&self, r: [T; 5]) -> [T; 5] {
+        let reduced = [r[2] - r[0], r[3] - r[1], r[4]];
+        let m = &self.inverse;
+        let z: [T; 3] = std::array::from_fn(|i| {
+            m[3 * i] * reduced[0] + m[3 * i + 1] * reduced[1] + m[3 * i + 2] * reduced[2]
+        });
+        let rear = |k: usize| {
+            r[k] - (self.rear[k][0] * z[0] + self.rear[k][1] * z[1] + self.rear[k][2] * z[2])
+        };
+        [rear(0), rear(1), z[0], z[1], z[2]]
     }
 }

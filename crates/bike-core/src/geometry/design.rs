@@ -32,8 +32,10 @@ pub const DESIGN_KEYS: [&str; 8] = [
     "rider_height",
 ];
 
-/// A bicycle and rider by their dimensions, SI units and radians.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A bicycle and rider by their dimensions, SI units and radians. Serialized with the field
+/// names below (unknown names are rejected).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Design {
     /// Wheelbase, m.
     pub wheelbase: f64,

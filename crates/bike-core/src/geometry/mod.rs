@@ -9,4 +9,4 @@
 pub mod design;
 pub mod solids;
 
-pub use design::Design;
+pub use design::{DESIGN_KEYS, Design};

@@ -144,8 +144,21 @@ pub fn rot_z<T: Real>(a: T) -> Matrix3<T> {
 /// Rotation by `a` about the unit axis `k` (Rodrigues).
 pub fn rot_axis<T: Real>(k: &Vector3<T>, a: T) -> Matrix3<T> {
     let (s, c) = a.sin_cos();
-    let kx = skew(k);
-    Matrix3::identity() + kx * s + kx * kx * (T::one() - c)
+    // `I + sin K + (1 - cos) K²` with `K² = k kᵀ - I` for a unit `k`.
+    let v = T::one() - c;
+    let (x, y, z) = (k.x, k.y, k.z);
+    let (xv, yv, zv) = (x * v, y * v, z * v);
+    Matrix3::new(
+        c + x * xv,
+        y * xv - z * s,
+        z * xv + y * s,
+        x * yv + z * s,
+        c + y * yv,
+        z * yv - x * s,
+        x * zv - y * s,
+        y * zv + x * s,
+        c + z * zv,
+    )
 }
 
 /// Cross-product matrix: `skew(a) b = a × b`.
@@ -154,9 +167,6 @@ pub fn skew<T: Real>(a: &Vector3<T>) -> Matrix3<T> {
     Matrix3::new(o, -a.z, a.y, a.z, o, -a.x, -a.y, a.x, o)
 }
 
-fn e_x<T: Real>() -> Vector3<T> {
-    Vector3::new(T::one(), T::zero(), T::zero())
-}
 fn e_y<T: Real>() -> Vector3<T> {
     Vector3::new(T::zero(), T::one(), T::zero())
 }
@@ -254,18 +264,45 @@ impl<T: Real> Geometry<T> {
 /// Orientations and points at configuration `q`.
 pub fn pose<T: Real>(geo: &Geometry<T>, q: &[T; 8]) -> Pose<T> {
     use coordinate::*;
-    let yaw_frame = rot_z(q[YAW]);
-    let lean_frame = yaw_frame * rot_x(q[LEAN]);
-    let rear_frame = lean_frame * rot_y(q[PITCH]);
     let steer = rot_axis(&geo.steer_axis, q[STEER]);
+    pose_from(geo, q, q[LEAN].sin_cos(), q[PITCH].sin_cos(), &steer)
+}
+
+/// [`pose`] from the sines and cosines of lean and pitch and the steer rotation, where a
+/// pitch solve has computed them ([`PitchSolution`]).
+pub(crate) fn pose_from<T: Real>(
+    geo: &Geometry<T>,
+    q: &[T; 8],
+    (sl, cl): (T, T),
+    (sp, cp): (T, T),
+    steer: &Matrix3<T>,
+) -> Pose<T> {
+    use coordinate::*;
+    // The frames are written out from the sines and cosines (the products of elementary
+    // rotations, without multiplying by their zeros and ones), and the axes are their
+    // columns: this is the innermost function of every evaluation.
+    let (sy, cy) = q[YAW].sin_cos();
+    let o = T::zero();
+    let yaw_frame = Matrix3::new(cy, -sy, o, sy, cy, o, o, o, T::one());
+    // Rz(yaw) Rx(lean).
+    let lean_frame = Matrix3::new(cy, -(sy * cl), sy * sl, sy, cy * cl, -(cy * sl), o, sl, cl);
+    let (l0, l1, l2) = (
+        lean_frame.column(0).into_owned(),
+        lean_frame.column(1).into_owned(),
+        lean_frame.column(2).into_owned(),
+    );
+    // Rz Rx Ry(pitch): the columns 0 and 2 turn about column 1.
+    let r0 = l0 * cp - l2 * sp;
+    let r2 = l0 * sp + l2 * cp;
+    let rear_frame = Matrix3::from_columns(&[r0, l1, r2]);
     let front_frame = rear_frame * steer;
     let rear_contact = Vector3::new(q[X], q[Y], T::zero());
-    let rear_centre = rear_contact + lean_frame * geo.rear_centre;
+    let rear_centre = rear_contact + l2 * geo.rear_centre.z;
     let rear_body = |r: &Vector3<T>| rear_centre + rear_frame * (r - geo.rear_centre);
     let steer_point = rear_body(&geo.steer_point);
     let front_body = |r: &Vector3<T>| steer_point + front_frame * (r - geo.steer_point);
     let front_centre = front_body(&geo.front_centre);
-    let front_axle = front_frame * e_y::<T>();
+    let front_axle = front_frame.column(1).into_owned();
     let c = front_axle.z;
     let m = e_z::<T>() - front_axle * c;
     let front_down_norm = (T::one() - c * c).sqrt();
@@ -275,10 +312,10 @@ pub fn pose<T: Real>(geo: &Geometry<T>, q: &[T; 8]) -> Pose<T> {
         lean_frame,
         rear_frame,
         front_frame,
-        lean_axis: yaw_frame * e_x::<T>(),
-        pitch_axis: lean_frame * e_y::<T>(),
-        steer_axis: rear_frame * geo.steer_axis,
-        rear_axle: rear_frame * e_y::<T>(),
+        lean_axis: Vector3::new(cy, sy, o),
+        pitch_axis: l1,
+        steer_axis: r0 * geo.steer_axis.x + r2 * geo.steer_axis.z,
+        rear_axle: l1,
         front_axle,
         rear_contact,
         rear_centre,

@@ -88,8 +88,11 @@ impl AssemblyQuantities {
         let IAlx = -mA * uA * zA + IAxx * s + IAxz * k;
         let IAlz = mA * uA * xA + IAxz * s + IAzz * k;
         let mu = p.c / p.w * k;
-        let SR = p.IRyy / p.rR;
-        let SF = p.IFyy / p.rF;
+        // A wheel of zero radius is a skate: it does not spin (its polar moment is zero too,
+        // see `Parameters::validate_linear`), so it has no gyrostatic coefficient.
+        let gyrostatic = |iyy: f64, r: f64| if r == 0.0 { 0.0 } else { iyy / r };
+        let SR = gyrostatic(p.IRyy, p.rR);
+        let SF = gyrostatic(p.IFyy, p.rF);
         let ST = SR + SF;
         let SA = mA * uA + mu * mT * xT;
         AssemblyQuantities {

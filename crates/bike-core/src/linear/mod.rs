@@ -66,9 +66,10 @@ pub enum Gyroscopic {
 }
 
 impl LinearModel {
-    /// Validate the parameters and build the closed-form linear model.
+    /// Validate the parameters for the linear model ([`Parameters::validate_linear`], which
+    /// admits skates and point masses) and build the closed-form linear model.
     pub fn new(p: &Parameters) -> Result<Self, ParameterError> {
-        p.validate()?;
+        p.validate_linear()?;
         Ok(Self::from_matrices(canonical_matrices(p), p.g))
     }
 

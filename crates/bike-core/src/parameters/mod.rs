@@ -273,6 +273,130 @@ impl Parameters {
     }
 }
 
+impl Parameters {
+    /// Check that the parameters define a linear model (`M q'' + v C1 q' + (g K0 + v² K2) q
+    /// = f`), which admits more than the nonlinear model: wheels of zero radius (skates, with
+    /// no spin: `IRyy = 0` when `rR = 0`), zero wheel masses and inertias, and point-mass
+    /// frames, as in the two-mass-skate bicycle of Kooijman et al. (2011). Rejects, naming the
+    /// key and value: non-finite numbers; non-positive wheelbase or gravity; negative masses,
+    /// radii or moments; no front assembly mass (`mH + mF = 0`); `|lam| >= pi/2`; frame
+    /// tensors that are not positive semidefinite or break the triangle inequality; wheel
+    /// polar moments above twice the diametral one; and a mass matrix `M` that is not
+    /// positive definite. [`validate`](Self::validate) implies this.
+    ///
+    /// ```
+    /// let skate = bike_core::Parameters::two_mass_skate();
+    /// assert!(skate.validate_linear().is_ok());
+    /// assert!(skate.validate().is_err()); // no nonlinear model without wheel radii
+    /// ```
+    pub fn validate_linear(&self) -> Result<(), ParameterError> {
+        for (field, value) in self.entries() {
+            if !value.is_finite() {
+                return Err(ParameterError::NonFinite { field, value });
+            }
+        }
+        for (field, value) in [("w", self.w), ("g", self.g)] {
+            if value <= 0.0 {
+                return Err(ParameterError::NotPositive { field, value });
+            }
+        }
+        for (field, value) in [
+            ("rR", self.rR),
+            ("rF", self.rF),
+            ("mR", self.mR),
+            ("mB", self.mB),
+            ("mH", self.mH),
+            ("mF", self.mF),
+            ("IRxx", self.IRxx),
+            ("IRyy", self.IRyy),
+            ("IFxx", self.IFxx),
+            ("IFyy", self.IFyy),
+        ] {
+            if value < 0.0 {
+                return Err(ParameterError::Negative { field, value });
+            }
+        }
+        if self.mH + self.mF <= 0.0 {
+            return Err(ParameterError::NotPositive {
+                field: "mH",
+                value: self.mH,
+            });
+        }
+        if self.lam.abs() >= std::f64::consts::FRAC_PI_2 {
+            return Err(ParameterError::OutOfRange {
+                field: "lam",
+                value: self.lam,
+                requirement: "|lam| < pi/2",
+            });
+        }
+        for (body, fields, ixx, iyy, izz, ixz) in [
+            (
+                "B",
+                "IBxx, IByy, IBzz, IBxz",
+                self.IBxx,
+                self.IByy,
+                self.IBzz,
+                self.IBxz,
+            ),
+            (
+                "H",
+                "IHxx, IHyy, IHzz, IHxz",
+                self.IHxx,
+                self.IHyy,
+                self.IHzz,
+                self.IHxz,
+            ),
+        ] {
+            let moments = principal_moments(ixx, iyy, izz, ixz);
+            let size = moments[2].abs().max(f64::MIN_POSITIVE);
+            if moments[0] < -4.0 * f64::EPSILON * size {
+                return Err(ParameterError::InertiaNotPositiveDefinite {
+                    body,
+                    fields,
+                    moments,
+                });
+            }
+            if moments[2] > (moments[0] + moments[1]) * (1.0 + 4.0 * f64::EPSILON) {
+                return Err(ParameterError::InertiaTriangleInequality {
+                    body,
+                    fields,
+                    moments,
+                });
+            }
+        }
+        for (diametral_field, diametral, polar_field, polar, radius_field, radius) in [
+            ("IRxx", self.IRxx, "IRyy", self.IRyy, "rR", self.rR),
+            ("IFxx", self.IFxx, "IFyy", self.IFyy, "rF", self.rF),
+        ] {
+            if polar > 2.0 * diametral {
+                return Err(ParameterError::WheelInertia {
+                    field: polar_field,
+                    value: polar,
+                    diametral_field,
+                    limit: 2.0 * diametral,
+                });
+            }
+            if radius == 0.0 && polar != 0.0 {
+                let _ = radius_field;
+                return Err(ParameterError::OutOfRange {
+                    field: polar_field,
+                    value: polar,
+                    requirement: "a wheel of zero radius (a skate) has no spin: the polar moment must be 0",
+                });
+            }
+        }
+        let m = crate::linear::canonical_matrices(self).m;
+        if !(m[(0, 0)] > 0.0 && m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)] > 0.0) {
+            return Err(ParameterError::MassMatrixNotPositiveDefinite {
+                m11: m[(0, 0)],
+                m12: m[(0, 1)],
+                m22: m[(1, 1)],
+            });
+        }
+        Ok(())
+    }
+}
+
 /// Principal moments of `[[ixx, 0, ixz], [0, iyy, 0], [ixz, 0, izz]]`, ascending.
 pub fn principal_moments(ixx: f64, iyy: f64, izz: f64, ixz: f64) -> [f64; 3] {
     let mean = 0.5 * (ixx + izz);

@@ -17,9 +17,12 @@ mod tableau;
 pub use inputs::*;
 pub use linear::*;
 
+use crate::dynamics::energy::{kinetic_energy, potential_energy};
 use crate::dynamics::{ContactForces, NonlinearModel, ReducedState, State};
 use crate::error::{BikeError, InputError};
-use crate::kinematics::{contact_velocities, coordinate::*, motion, pitch, pose};
+use crate::kinematics::{
+    Geometry, Pose, contact_velocities, coordinate::*, motion, pitch_solution, pose_from,
+};
 use dop853::{Outcome, Statistics, Tolerances, integrate};
 use serde::Serialize;
 use std::cell::Cell;
@@ -138,14 +141,21 @@ fn reduced(s: &ReducedState) -> [f64; 10] {
     ]
 }
 
+/// Coordinates and pose of a reduced state vector, the pitch solved from `guess`.
+fn configuration(geo: &Geometry<f64>, y: &[f64; 10], guess: f64) -> Option<([f64; 8], Pose<f64>)> {
+    let p = pitch_solution(geo, y[3], y[4], guess).ok()?;
+    let q = [y[0], y[1], y[2], y[3], p.pitch, y[4], y[5], y[6]];
+    let x = pose_from(geo, &q, p.lean_sin_cos, p.pitch_sin_cos, &p.steer_rotation);
+    Some((q, x))
+}
+
 impl NonlinearModel {
-    /// Full state from a reduced state vector, with the pitch found from `guess`.
-    fn full_state(&self, y: &[f64; 10], guess: f64) -> Option<State> {
-        let th = pitch(self.geometry(), y[3], y[4], guess).ok()?;
-        let q = [y[0], y[1], y[2], y[3], th, y[4], y[5], y[6]];
-        let x = pose(self.geometry(), &q);
+    /// Full state from a reduced state vector, with the pitch found from `guess`, and its
+    /// pose.
+    fn full_state(&self, y: &[f64; 10], guess: f64) -> Option<(State, Pose<f64>)> {
+        let (q, x) = configuration(self.geometry(), y, guess)?;
         let u = crate::dynamics::kane::speeds(&x, [y[7], y[8], y[9]])?;
-        Some(State { q, u })
+        Some((State { q, u }, x))
     }
 
     /// Simulate from `initial` with the given input torques.
@@ -198,20 +208,15 @@ impl NonlinearModel {
         let last_pitch = Cell::new(start.q[PITCH]);
         let geo = *self.geometry();
         let rhs = |t: f64, y: &[f64; 10]| -> Option<[f64; 10]> {
-            let th = pitch(&geo, y[3], y[4], last_pitch.get()).ok()?;
-            last_pitch.set(th);
-            let q = [y[0], y[1], y[2], y[3], th, y[4], y[5], y[6]];
+            let (q, x) = configuration(&geo, y, last_pitch.get())?;
+            last_pitch.set(q[PITCH]);
             // Feedback needs the lean and steer rates only, which are states.
             let mut u_known = [0.0; 8];
             u_known[LEAN] = y[7];
             u_known[STEER] = y[8];
             let tau = inputs.torques(t, &q, &u_known);
-            let (u, udot) = crate::dynamics::kane::accelerations(
-                &geo,
-                &pose(&geo, &q),
-                [y[7], y[8], y[9]],
-                tau,
-            )?;
+            let (u, udot) =
+                crate::dynamics::kane::accelerations(&geo, &x, [y[7], y[8], y[9]], tau)?;
             Some([
                 u[X],
                 u[Y],
@@ -226,12 +231,15 @@ impl NonlinearModel {
             ])
         };
         let e0 = self.energy(&start);
+        // Samples at the rate, the start and a possible event time; capped so that a huge
+        // rate grows the vectors as it goes instead of reserving up front.
+        let expected = ((opts.duration * opts.rate).min(1e6) as usize) + 2;
         let mut out = Trajectory {
-            time: Vec::new(),
-            q: Vec::new(),
-            u: Vec::new(),
-            energy: Vec::new(),
-            speed: Vec::new(),
+            time: Vec::with_capacity(expected),
+            q: Vec::with_capacity(expected),
+            u: Vec::with_capacity(expected),
+            energy: Vec::with_capacity(expected),
+            speed: Vec::with_capacity(expected),
             end_reason: EndReason::EndTime,
             end_time: opts.duration,
             steps: 0,
@@ -239,16 +247,16 @@ impl NonlinearModel {
             evaluations: 0,
             energy_drift: 0.0,
             max_constraint_residual: 0.0,
-            inputs: Vec::new(),
-            contact_forces: Vec::new(),
+            inputs: Vec::with_capacity(expected),
+            contact_forces: Vec::with_capacity(if opts.contact_forces { expected } else { 0 }),
         };
         let mut sample_pitch = start.q[PITCH];
         let mut record = |out: &mut Trajectory, time: f64, y: &[f64; 10]| -> Sample {
             match self.full_state(y, sample_pitch) {
-                Some(s) => {
+                Some((s, x)) => {
                     sample_pitch = s.q[PITCH];
-                    let x = pose(self.geometry(), &s.q);
-                    let rolling = contact_velocities(&x, &motion(&x, &s.u))
+                    let m = motion(&x, &s.u);
+                    let rolling = contact_velocities(&x, &m)
                         .iter()
                         .map(|v| v.abs())
                         .fold(0.0, f64::max);
@@ -256,7 +264,8 @@ impl NonlinearModel {
                         .max_constraint_residual
                         .max(x.front_contact.z.abs())
                         .max(rolling);
-                    let e = self.energy(&s);
+                    let e = kinetic_energy(self.geometry(), &x, &m)
+                        + potential_energy(self.geometry(), &x);
                     out.energy_drift = out.energy_drift.max((e - e0).abs() / e0.abs().max(1e-300));
                     out.time.push(time);
                     out.q.push(s.q);

@@ -42,7 +42,7 @@ pub(crate) fn jacobian(
     torques: [f64; 2],
 ) -> Option<(SMatrix<f64, 5, 5>, [f64; 5])> {
     let partition = partition_for(geo, u);
-    let wheel = partition.independent[2];
+    let wheel = partition.independent()[2];
     let seed = |x: f64, i: usize| D5::new(x, Derivative::derivative_generic(Const::<5>, U1, i));
     let gd = geo.lift(D5::from);
     let (l, s) = (seed(lean, 0), seed(steer, 1));

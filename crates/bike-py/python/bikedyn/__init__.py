@@ -23,6 +23,7 @@ Examples
 0.947397
 """
 
+from . import geometry
 from ._bikedyn import (
     PRESETS,
     Bicycle,
@@ -40,6 +41,7 @@ from ._bikedyn import (
 
 __all__ = [
     "Bicycle",
+    "geometry",
     "InputError",
     "NumericalError",
     "ParameterError",

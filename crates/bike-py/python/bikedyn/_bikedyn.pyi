@@ -20,8 +20,11 @@ __all__ = [
     "StateError",
     "__version__",
     "PRESETS",
+    "Design",
+    "DESIGN_KEYS",
 ]
 PRESETS: list[str]
+DESIGN_KEYS: list[str]
 
 class ParameterError(ValueError):
     """Invalid bicycle parameters or parameter file."""
@@ -110,6 +113,45 @@ class Simulation:
     def __getitem__(self, key: str, /) -> Any: ...
     def to_mcap(self, path: Union[str, PathLike[str]]) -> None:
         """Write the run as an MCAP file that opens in Foxglove (written to a temporary name, then renamed)."""
+
+@final
+class Design:
+    """A bicycle and rider by the dimensions a frame builder uses (SI units, radians).
+
+    Examples
+    --------
+    >>> from bikedyn.geometry import Design
+    >>> d = Design.road_bike().set("trail", 0.06)
+    >>> round(d.trail, 12)
+    0.06
+    >>> round(d.parameters()["c"], 12)
+    0.06
+    """
+    @staticmethod
+    def road_bike() -> Design:
+        """A road bicycle (56 cm frame, 700x25c wheels) with a 1.80 m, 75 kg rider."""
+    @staticmethod
+    def preset(name: str) -> Design:
+        """A design by preset name (``road-bike``)."""
+    @staticmethod
+    def from_dict(d: Mapping[str, Any]) -> Design:
+        """From a dict of every field (see :meth:`to_dict`)."""
+    def to_dict(self) -> dict[str, Any]:
+        """Every field as a dict (SI units, radians)."""
+    def set(self, key: str, value: float) -> Design:
+        """The design with one of ``DESIGN_KEYS`` set (``trail`` through the fork offset,
+        ``head_angle`` keeping the trail, ...)."""
+    @property
+    def trail(self) -> float:
+        """Trail (m)."""
+    @property
+    def steer_axis_tilt(self) -> float:
+        """Steer axis tilt from vertical (rad)."""
+    def parameters(self) -> dict[str, float]:
+        """The 26 benchmark parameters of the design (parallel-axis sums of its solids)."""
+    def bicycle(self, name: Optional[str] = None) -> Bicycle:
+        """The bicycle of the design; it keeps the design, so its ``sweep`` takes geometric names."""
+    def __reduce__(self) -> tuple[Any, ...]: ...
 
 @final
 class Bicycle:
@@ -292,6 +334,14 @@ class Bicycle:
         >>> s = Bicycle.benchmark().sweep({"c": np.linspace(0.04, 0.12, 3)})
         >>> s["eigenvalues"].shape, bool(np.all(np.diff(s["weave_speed"]) > 0))
         ((3, 101, 4), True)
+
+        A bicycle built from its design also takes the geometric names of ``DESIGN_KEYS``
+        (Moore 2006: a larger front wheel lowers the weave speed):
+
+        >>> road = Bicycle.preset("road-bike")
+        >>> s = road.sweep({"front_wheel_diameter": [0.6, 0.7]})
+        >>> bool(s["weave_speed"][1] < s["weave_speed"][0])
+        True
         """
     def steady_turn(
         self,

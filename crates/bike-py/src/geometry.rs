@@ -1,0 +1,168 @@
+//! `Design`: a bicycle and rider by their dimensions (bike-core `geometry::Design`).
+
+use crate::bicycle::Bicycle;
+use crate::errors::to_py;
+use bike_core::geometry::Design as CoreDesign;
+use pyo3::exceptions::PyTypeError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+/// A bicycle and rider by the dimensions a frame builder uses (SI units, radians).
+#[pyclass(frozen, module = "bikedyn._bikedyn")]
+#[derive(Clone)]
+pub struct Design {
+    inner: CoreDesign,
+}
+
+impl From<CoreDesign> for Design {
+    fn from(inner: CoreDesign) -> Self {
+        Design { inner }
+    }
+}
+
+/// A core design from a dict of its fields (floats; `handlebar`, `rim_mass` and `hub_mass`
+/// are pairs); unknown or missing names raise `InputError`.
+pub fn design_from_dict(d: &Bound<'_, PyDict>) -> PyResult<CoreDesign> {
+    let mut map = serde_json::Map::new();
+    for (k, v) in d.iter() {
+        let key: String = k
+            .extract()
+            .map_err(|_| PyTypeError::new_err("design keys must be strings"))?;
+        let value = if let Ok(x) = v.extract::<f64>() {
+            serde_json::json!(x)
+        } else if let Ok(pair) = v.extract::<[f64; 2]>() {
+            serde_json::json!(pair)
+        } else {
+            return Err(PyTypeError::new_err(format!(
+                "design[{key:?}] must be a float or a pair of floats"
+            )));
+        };
+        map.insert(key, value);
+    }
+    serde_json::from_value(serde_json::Value::Object(map)).map_err(|e| {
+        to_py(bike_core::InputError::InvalidOption {
+            reason: format!("design: {e}"),
+        })
+    })
+}
+
+impl Design {
+    /// The fields as a dict.
+    pub fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        let value = serde_json::to_value(self.inner).expect("a design serializes");
+        for (k, v) in value.as_object().expect("a design is an object") {
+            match v {
+                serde_json::Value::Array(a) => {
+                    let pair: Vec<f64> = a.iter().filter_map(|x| x.as_f64()).collect();
+                    d.set_item(k, PyList::new(py, pair)?)?;
+                }
+                other => d.set_item(k, other.as_f64())?,
+            }
+        }
+        Ok(d)
+    }
+}
+
+#[pymethods]
+impl Design {
+    /// A road bicycle (56 cm frame, 700x25c wheels) with a 1.80 m, 75 kg rider.
+    #[staticmethod]
+    fn road_bike() -> Self {
+        CoreDesign::road_bike().into()
+    }
+
+    /// A design by preset name (``road-bike``).
+    #[staticmethod]
+    fn preset(name: &str) -> PyResult<Self> {
+        CoreDesign::preset(name).map(Into::into).ok_or_else(|| {
+            to_py(bike_core::InputError::InvalidOption {
+                reason: format!("no design preset `{name}` (there is `road-bike`)"),
+            })
+        })
+    }
+
+    /// From a dict of every field (see ``to_dict``).
+    #[staticmethod]
+    fn from_dict(d: &Bound<'_, PyDict>) -> PyResult<Self> {
+        Ok(design_from_dict(d)?.into())
+    }
+
+    /// Every field as a dict (SI units, radians).
+    #[pyo3(name = "to_dict")]
+    fn to_dict_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        self.to_dict(py)
+    }
+
+    /// The design with one of ``DESIGN_KEYS`` set (``trail`` through the fork offset,
+    /// ``head_angle`` keeping the trail, ...).
+    fn set(&self, key: &str, value: f64) -> PyResult<Self> {
+        if !bike_core::geometry::DESIGN_KEYS.contains(&key) {
+            return Err(to_py(bike_core::InputError::InvalidOption {
+                reason: format!(
+                    "unknown geometric name `{key}` (one of {})",
+                    bike_core::geometry::DESIGN_KEYS.join(", ")
+                ),
+            }));
+        }
+        self.inner.set(key, value).map(Into::into).map_err(to_py)
+    }
+
+    /// Trail (m).
+    #[getter]
+    fn trail(&self) -> f64 {
+        self.inner.trail()
+    }
+
+    /// Steer axis tilt from vertical (rad).
+    #[getter]
+    fn steer_axis_tilt(&self) -> f64 {
+        self.inner.steer_axis_tilt()
+    }
+
+    /// The 26 benchmark parameters of the design (parallel-axis sums of its solids).
+    fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let p = self.inner.parameters(None).map_err(to_py)?;
+        let d = PyDict::new(py);
+        for (k, v) in p.entries() {
+            d.set_item(k, v)?;
+        }
+        Ok(d)
+    }
+
+    /// The bicycle of the design; it keeps the design, so its ``sweep`` takes geometric names.
+    #[pyo3(signature = (name=None))]
+    fn bicycle(&self, name: Option<String>) -> PyResult<Bicycle> {
+        Bicycle::from_design(self.inner, name)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Design(wheelbase={}, head_angle={}, trail={})",
+            self.inner.wheelbase,
+            self.inner.head_angle,
+            self.inner.trail()
+        )
+    }
+
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<Design>()
+            .map(|o| o.get().inner == self.inner)
+            .unwrap_or(false)
+    }
+
+    /// Pickle support: rebuilt from its dict.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, pyo3::types::PyTuple>> {
+        let py = slf.py();
+        let d = slf.get().to_dict(py)?;
+        let ctor = py.get_type::<Design>().getattr("from_dict")?;
+        pyo3::types::PyTuple::new(
+            py,
+            [
+                ctor.into_any(),
+                pyo3::types::PyTuple::new(py, [d])?.into_any(),
+            ],
+        )
+    }
+}
