@@ -158,11 +158,16 @@ proptest! {
         prop_assert!(rel < 1e-11, "rel {rel:e}: {:?} vs {:?}", ne.udot, la.udot);
         // The fast path (Kane's equations in the independent speeds) agrees too. It goes
         // through the default speed partition, whose 5×5 block grows ill-conditioned towards
-        // pivoting (steer near a right angle) and amplifies round-off there, so its tolerance
-        // is 1e-9; the two full formulations above need no partition and agree to 1e-11.
+        // pivoting (steer near a right angle) and amplifies round-off there in proportion to
+        // its inverse determinant, so its tolerance is 1e-9 times the block's determinant
+        // upright over its determinant here (at least 1); the two full formulations above
+        // need no partition and agree to 1e-11.
         let ka = bike.accelerations(&s, tau, Method::Kane).unwrap();
         let rel = max_rel(&ka.udot, &ne.udot);
-        prop_assert!(rel < 1e-9, "Kane rel {rel:e}: {:?} vs {:?}", ka.udot, ne.udot);
+        let det = |q: &[f64; 8]| bike_core::dynamics::partition_determinant(bike.geometry(), q).abs();
+        let upright = bike.state(&ReducedState::default()).unwrap();
+        let tol = 1e-9 * (det(&upright.q) / det(&s.q)).max(1.0);
+        prop_assert!(rel < tol, "Kane rel {rel:e} (tol {tol:e}): {:?} vs {:?}", ka.udot, ne.udot);
         let (u, udot) = bike.fast_accelerations(&s.q, [s.u[LEAN], s.u[STEER], s.u[REAR_WHEEL]], tau).unwrap();
         prop_assert!(max_rel(&u, &s.u) < 1e-12 && udot == ka.udot);
     }

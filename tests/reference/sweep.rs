@@ -84,10 +84,12 @@ fn bad_grids_are_errors() {
         )
         .is_err()
     );
-    // Invalid bicycles inside the grid are reported per point, not as a failed sweep.
+    // Invalid bicycles inside the grid are reported per point, not as a failed sweep: a
+    // negative radius, and a zero radius with the benchmark's spinning wheel (the linear
+    // model takes zero radii only for skates, which do not spin).
     let s = sweep(
         &base,
-        &["mR=-1:1:1".parse().unwrap()],
+        &["rR=-0.1:0.1:0.1".parse().unwrap()],
         &speeds(),
         None,
         None,

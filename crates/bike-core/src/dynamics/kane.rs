@@ -255,11 +255,14 @@ impl<T: Real> WorldInertia<T> {
 /// are the rear contact's x and y velocity and the front contact's x, y and z velocity; the x
 /// and y rates enter both horizontal pairs with unit coefficients and nothing else. Taking
 /// the rear rows from the front rows leaves three equations in the three other dependent
-/// speeds (a 3×3 system, inverted once by its adjugate), after which the rear rows give the
-/// x and y rates. `det A_d` equals the 3×3 determinant, so both are singular together.
+/// speeds (a 3×3 system, factored once by Gaussian elimination with partial pivoting), after
+/// which the rear rows give the x and y rates. `det A_d` equals the 3×3 determinant, so both
+/// are singular together.
 struct DependentBlock<T: Real> {
-    /// Inverse of the reduced 3×3 block, row-major.
-    inverse: [T; 9],
+    /// LU factors of the row-permuted reduced 3×3 block, row-major (unit lower part below).
+    lu: [T; 9],
+    /// Row permutation.
+    perm: [usize; 3],
     /// Coefficients of the three other dependent speeds in the two rear rows.
     rear: [[T; 3]; 2],
 }
@@ -270,7 +273,7 @@ impl<T: Real> DependentBlock<T> {
         use crate::scalar::re;
         debug_assert!(dependent[0] == X && dependent[1] == Y);
         let others = [dependent[2], dependent[3], dependent[4]];
-        let m: [T; 9] = std::array::from_fn(|k| {
+        let mut m: [T; 9] = std::array::from_fn(|k| {
             let (r, c) = (k / 3, others[k % 3]);
             if r < 2 {
                 a[c][2 + r] - a[c][r]
@@ -278,26 +281,46 @@ impl<T: Real> DependentBlock<T> {
                 a[c][4]
             }
         });
-        let cof = [
-            m[4] * m[8] - m[5] * m[7],
-            m[2] * m[7] - m[1] * m[8],
-            m[1] * m[5] - m[2] * m[4],
-            m[5] * m[6] - m[3] * m[8],
-            m[0] * m[8] - m[2] * m[6],
-            m[2] * m[3] - m[0] * m[5],
-            m[3] * m[7] - m[4] * m[6],
-            m[1] * m[6] - m[0] * m[7],
-            m[0] * m[4] - m[1] * m[3],
-        ];
-        let det = m[0] * cof[0] + m[1] * cof[3] + m[2] * cof[6];
-        let row = |i: usize| (0..3).map(|j| re(m[3 * i + j]).powi(2)).sum::<f64>().sqrt();
-        let scale = row(0) * row(1) * row(2);
-        if re(det).is_nan() || re(det).abs() <= 1e-14 * scale {
+        let row =
+            |m: &[T; 9], i: usize| (0..3).map(|j| re(m[3 * i + j]).powi(2)).sum::<f64>().sqrt();
+        let scale = row(&m, 0) * row(&m, 1) * row(&m, 2);
+        let mut perm = [0, 1, 2];
+        let mut det = 1.0;
+        for col in 0..3 {
+            let p = (col..3)
+                .max_by(|&x, &y| {
+                    re(m[3 * x + col])
+                        .abs()
+                        .total_cmp(&re(m[3 * y + col]).abs())
+                })
+                .unwrap_or(col);
+            if p != col {
+                for j in 0..3 {
+                    m.swap(3 * col + j, 3 * p + j);
+                }
+                perm.swap(col, p);
+            }
+            let pivot = m[3 * col + col];
+            det *= re(pivot);
+            if re(pivot) == 0.0 || re(pivot).is_nan() {
+                return None;
+            }
+            let inv = pivot.recip();
+            for r in col + 1..3 {
+                let f = m[3 * r + col] * inv;
+                m[3 * r + col] = f;
+                for j in col + 1..3 {
+                    let v = m[3 * col + j];
+                    m[3 * r + j] -= f * v;
+                }
+            }
+        }
+        if det.abs() <= 1e-14 * scale {
             return None;
         }
-        let inv = det.recip();
         Some(DependentBlock {
-            inverse: cof.map(|c| c * inv),
+            lu: m,
+            perm,
             rear: [0, 1].map(|r| others.map(|c| a[c][r])),
         })
     }
@@ -305,10 +328,21 @@ impl<T: Real> DependentBlock<T> {
     /// The dependent speeds `z` (in the partition's order) with `A_d z = r`.
     fn solve(&self, r: [T; 5]) -> [T; 5] {
         let reduced = [r[2] - r[0], r[3] - r[1], r[4]];
-        let m = &self.inverse;
-        let z: [T; 3] = std::array::from_fn(|i| {
-            m[3 * i] * reduced[0] + m[3 * i + 1] * reduced[1] + m[3 * i + 2] * reduced[2]
-        });
+        let m = &self.lu;
+        let mut z: [T; 3] = self.perm.map(|p| reduced[p]);
+        for i in 1..3 {
+            for j in 0..i {
+                let v = z[j];
+                z[i] -= m[3 * i + j] * v;
+            }
+        }
+        for i in (0..3).rev() {
+            for j in i + 1..3 {
+                let v = z[j];
+                z[i] -= m[3 * i + j] * v;
+            }
+            z[i] /= m[3 * i + i];
+        }
         let rear = |k: usize| {
             r[k] - (self.rear[k][0] * z[0] + self.rear[k][1] * z[1] + self.rear[k][2] * z[2])
         };
