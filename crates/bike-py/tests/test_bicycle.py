@@ -141,23 +141,40 @@ def with_value(key, value):
 @pytest.mark.parametrize(
     "key, value, fragment",
     [
-        ("mR", -1.0, "`mR` must be positive"),
+        ("mR", -1.0, "`mR` must not be negative"),
         ("w", 0.0, "`w` must be positive"),
         ("g", -9.81, "`g` must be positive"),
-        ("rF", 0.0, "`rF` must be positive"),
+        ("rF", 0.0, "`IFyy` = 0.28 is out of range"),
         ("IBxx", float("nan"), "`IBxx` must be a finite number"),
         ("c", float("inf"), "`c` must be a finite number"),
         ("lam", 1.6, "`lam`"),
         ("IBxz", 6.0, "not positive definite"),
         ("IByy", 30.0, "triangle inequality"),
         ("IRyy", 0.2, "`IRyy`"),
-        ("IFyy", 0.0, "`IFyy`"),
     ],
 )
 def test_invalid_parameters_raise_value_error(key, value, fragment):
     with pytest.raises(ValueError, match=fragment.replace("(", r"\(")) as info:
         Bicycle.from_dict(with_value(key, value))
     assert isinstance(info.value, bikedyn.ParameterError)
+
+
+@pytest.mark.parametrize(
+    "key, value, fragment",
+    [
+        ("mR", 0.0, "`mR` must be positive"),
+        ("mF", 0.0, "`mF` must be positive"),
+        ("IFyy", 0.0, "`IFyy`"),
+    ],
+)
+def test_linear_only_parameters_refuse_the_nonlinear_model(key, value, fragment):
+    # Zero masses, radii and wheel moments define a linear model (as for the two-mass-skate
+    # bicycle), not a nonlinear one: the nonlinear methods raise ParameterError naming the
+    # field, and the linear ones work.
+    bike = Bicycle.from_dict(with_value(key, value))
+    assert bike.eigenvalues([1.0]).shape == (1, 4)
+    with pytest.raises(bikedyn.ParameterError, match=fragment):
+        bike.pitch(0.0, 0.0)
 
 
 def test_unknown_missing_and_non_numeric_keys():

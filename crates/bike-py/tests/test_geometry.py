@@ -48,7 +48,7 @@ def test_bad_geometric_input_raises():
         Design.from_dict({**Design.road_bike().to_dict(), "colour": 1.0})
     with pytest.raises(bikedyn.InputError, match="missing field"):
         Design.from_dict({"wheelbase": 1.0})
-    with pytest.raises(bikedyn.ParameterError):
-        # A frame that cannot close: the wheelbase shorter than the wheels allow.
-        Design.road_bike().set("wheelbase", 0.3).parameters()
+    with pytest.raises(bikedyn.ParameterError, match="bottom_bracket_drop"):
+        # A frame that cannot close: the bottom bracket dropped below the chainstay's reach.
+        Design.from_dict({**Design.road_bike().to_dict(), "bottom_bracket_drop": 0.5}).parameters()
     assert set(DESIGN_KEYS) >= {"trail", "head_angle", "wheelbase", "front_wheel_diameter"}

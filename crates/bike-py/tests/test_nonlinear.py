@@ -203,4 +203,6 @@ def test_sweep_equals_single_bicycles():
     assert bad["errors"][0] is not None and bad["errors"][1] is None
     assert np.isnan(bad["weave_speed"][0])
     with pytest.raises(ValueError, match="unknown parameter"):
+        bike.sweep({"colour": [0.1]})
+    with pytest.raises(bikedyn.InputError, match="geometric name"):
         bike.sweep({"trail": [0.1]})
