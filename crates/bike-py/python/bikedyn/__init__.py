@@ -23,7 +23,7 @@ Examples
 0.947397
 """
 
-from . import geometry
+from . import geometry, plot
 from ._bikedyn import (
     PRESETS,
     Bicycle,
@@ -42,6 +42,7 @@ from ._bikedyn import (
 __all__ = [
     "Bicycle",
     "geometry",
+    "plot",
     "InputError",
     "NumericalError",
     "ParameterError",

@@ -1,0 +1,88 @@
+"""Matplotlib figures of bikedyn results (optional: ``pip install bikedyn[plot]``).
+
+matplotlib is imported when a function is called, not when ``bikedyn`` is, so the package
+works without it. Each function draws on the given ``ax`` (or a new figure) and returns the
+axes it drew on.
+
+- :func:`eigenvalues`: real and imaginary parts of the eigenvalues against speed (the
+  benchmark paper's Figure 3), with the stable speed range shaded.
+- :func:`simulation`: lean, steer and forward speed of a :class:`bikedyn.Simulation`
+  against time.
+- :func:`families`: steady hands-free turns, lean against speed, stable parts thick
+  (Basu-Mandal et al. 2007, Figure 6).
+"""
+
+from typing import Any, Optional, Sequence
+
+import numpy as np
+
+
+def _pyplot() -> Any:
+    try:
+        import matplotlib.pyplot as plt
+    except ImportError as e:  # pragma: no cover - exercised without matplotlib only
+        raise ImportError(
+            "bikedyn.plot needs matplotlib: pip install 'bikedyn[plot]'"
+        ) from e
+    return plt
+
+
+def eigenvalues(bicycle: Any, speeds: Optional[Sequence[float]] = None, ax: Any = None) -> Any:
+    """Eigenvalues (1/s) of ``bicycle`` against speed (m/s, default 0 to 10 in 0.01).
+
+    Real parts solid, imaginary parts (positive) dotted, one colour per mode column; the
+    stable speed ranges are shaded. Returns the axes.
+    """
+    plt = _pyplot()
+    v = np.linspace(0.0, 10.0, 1001) if speeds is None else np.asarray(speeds, dtype=float)
+    ev = bicycle.eigenvalues(v)
+    if ax is None:
+        _, ax = plt.subplots()
+    for k in range(ev.shape[1]):
+        line = ax.plot(v, ev[:, k].real, label=f"Re, column {k}")[0]
+        imag = np.where(ev[:, k].imag > 0, ev[:, k].imag, np.nan)
+        ax.plot(v, imag, ":", color=line.get_color())
+    for lo, hi in bicycle.critical_speeds(v)["stable_speed_ranges"]:
+        ax.axvspan(lo, hi, color="0.9", zorder=0)
+    ax.axhline(0.0, color="k", lw=0.5)
+    ax.set_xlabel("speed v (m/s)")
+    ax.set_ylabel("eigenvalue (1/s)")
+    return ax
+
+
+def simulation(run: Any, axes: Any = None) -> Any:
+    """Lean and steer (deg) and forward speed (m/s) of a simulated ``run`` against time.
+
+    ``axes`` is a sequence of two axes (angles, speed) or None for a new figure. Returns the
+    two axes.
+    """
+    plt = _pyplot()
+    if axes is None:
+        _, axes = plt.subplots(2, 1, sharex=True)
+    t, q = run["time"], run["q"]
+    axes[0].plot(t, np.degrees(q[:, 3]), label="lean")
+    axes[0].plot(t, np.degrees(q[:, 5]), label="steer")
+    axes[0].set_ylabel("angle (deg)")
+    axes[0].legend()
+    axes[1].plot(t, run["speed"])
+    axes[1].set_ylabel("speed (m/s)")
+    axes[1].set_xlabel("time (s)")
+    return axes
+
+
+def families(families: Sequence[Any], ax: Any = None) -> Any:
+    """Steady hands-free turns (from :meth:`bikedyn.Bicycle.circular_families`): lean (rad)
+    against rear contact speed (m/s), one colour per family, stable points thick. Returns the
+    axes."""
+    plt = _pyplot()
+    if ax is None:
+        _, ax = plt.subplots()
+    for fam in families:
+        p = fam["points"]
+        line = ax.plot(p["speed"], p["lean"], lw=1, label=fam["label"])[0]
+        stable = np.where(p["stable"], p["lean"], np.nan)
+        ax.plot(p["speed"], stable, lw=3, color=line.get_color())
+    ax.set_xlabel("rear contact speed (m/s)")
+    ax.set_ylabel("lean (rad)")
+    ax.legend()
+    return ax

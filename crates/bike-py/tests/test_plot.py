@@ -1,0 +1,47 @@
+"""bikedyn.plot: the figures carry the data they claim (matplotlib, Agg backend)."""
+
+import sys
+
+import numpy as np
+import pytest
+
+matplotlib = pytest.importorskip("matplotlib")
+matplotlib.use("Agg")
+
+import bikedyn  # noqa: E402
+from bikedyn import plot  # noqa: E402
+
+
+def test_import_is_lazy():
+    # bikedyn.plot imports matplotlib only when a function is called.
+    code = "import sys, bikedyn, bikedyn.plot; print('matplotlib' in sys.modules)"
+    import subprocess
+
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
+
+
+def test_eigenvalue_plot_draws_the_eigenvalues():
+    bike = bikedyn.Bicycle.benchmark()
+    v = np.linspace(0, 10, 101)
+    ax = plot.eigenvalues(bike, v)
+    ev = bike.eigenvalues(v)
+    real = [line.get_ydata() for line in ax.get_lines()][0:8:2]
+    for k in range(4):
+        np.testing.assert_array_equal(real[k], ev[:, k].real)
+    # The stable range 4.29 to 6.02 m/s is shaded.
+    assert len(ax.patches) == 1
+
+
+def test_simulation_plot_draws_lean_steer_and_speed():
+    run = bikedyn.Bicycle.benchmark().simulate(4.6, lean_rate=0.5, duration=1.0)
+    top, bottom = plot.simulation(run)
+    np.testing.assert_allclose(top.get_lines()[0].get_ydata(), np.degrees(run["q"][:, 3]))
+    np.testing.assert_allclose(bottom.get_lines()[0].get_ydata(), run["speed"])
+
+
+def test_families_plot_has_one_line_pair_per_family():
+    fams = bikedyn.Bicycle.benchmark().circular_families()
+    ax = plot.families(fams)
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == [f["label"] for f in fams]
+    assert len(ax.get_lines()) == 2 * len(fams)
