@@ -50,12 +50,15 @@ def eigen_sweep():
     t_peer, (ev_peer, _) = best_time(lambda: model.calc_eigen(v=speeds), 3)
     t_ours, ev_ours = best_time(lambda: bike.eigenvalues(speeds), 10)
     diff = np.abs(sorted_eigenvalues(ev_ours) - sorted_eigenvalues(ev_peer))
-    # Near the double real root (0.684 m/s) the eigenvalues are sensitive as the square root
+    # Near the double real roots (0.684 m/s for the benchmark) the eigenvalues are sensitive as the square root
     # of any perturbation, so the comparison is relative to that sensitivity there: LAPACK's
     # eigenvalues of A carry errors of about sqrt(eps |A|) at a double root.
     scale = np.maximum(1.0, np.abs(ev_peer).max(axis=1, keepdims=True))
     err = (diff / scale).max()
-    near_double = np.abs(speeds - 0.6842830789) < 0.01
+    double_roots = [c["speed"] for c in bike.critical_speeds(speeds)["coalescences"]]
+    near_double = np.zeros(len(speeds), dtype=bool)
+    for v in double_roots:
+        near_double |= np.abs(speeds - v) < 0.01
     err_regular = (diff / scale)[~near_double].max()
     ok = err_regular <= 1e-10 and err <= 1e-7
     return {
@@ -67,7 +70,7 @@ def eigen_sweep():
         "t_ours": t_ours,
         "goal": 100.0,
         "agreement": f"largest eigenvalue difference over max(1, modulus) = {err_regular:.1e} "
-        f"(within 0.01 m/s of the double root: {err:.1e})",
+        f"(within 0.01 m/s of a double root: {err:.1e})",
         "ok": ok,
     }
 

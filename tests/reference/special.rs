@@ -18,8 +18,10 @@ fn two_mass_skate_is_self_stable_without_gyroscopic_or_caster_effect() {
         p.validate(),
         Err(ParameterError::NotPositive { field: "rR", .. })
     ));
-    // No gyroscopic terms: SR = SF = 0, so C1 and K2 equal those of the same bicycle whose
-    // wheels are given any polar moment and then cancelled.
+    // No gyroscopic and no caster effect: the wheels' gyrostatic coefficients and the trail
+    // ratio mu = c cos(lam) / w vanish.
+    let a = bike_core::linear::AssemblyQuantities::new(&p);
+    assert_eq!((a.SR, a.SF, a.mu), (0.0, 0.0, 0.0));
     let q = canonical_matrices(&p);
     let model = LinearModel::new(&p).unwrap();
     let speeds = "0:30:0.01".parse::<SpeedGrid>().unwrap().speeds().unwrap();
@@ -73,8 +75,8 @@ fn linear_only_validation_names_the_field() {
     let mut p = Parameters::two_mass_skate();
     p.mH = 0.0;
     assert!(p.validate_linear().unwrap_err().to_string().contains("mH"));
-    // Both point masses on the rear contact's vertical axis: nothing resists lean
-    // accelerations about the ground line... M is singular.
+    // Both point masses on the ground: they have no lever arm about the ground line, so the
+    // lean row of M vanishes and M is singular.
     let mut p = Parameters::two_mass_skate();
     p.zB = 0.0;
     p.zH = 0.0;

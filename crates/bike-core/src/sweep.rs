@@ -23,6 +23,35 @@ pub struct Axis {
     pub values: Vec<f64>,
 }
 
+impl Axis {
+    /// An axis of `values` (SI units) for `key`, a benchmark key or a geometric name
+    /// ([`DESIGN_KEYS`]); errors name an unknown key or a non-finite value.
+    pub fn new(key: &str, values: Vec<f64>) -> Result<Self, InputError> {
+        let key = Self::key(key)?;
+        if let Some(v) = values.iter().find(|v| !v.is_finite()) {
+            return Err(InputError::InvalidGrid {
+                reason: format!("`{key}` has a non-finite value {v}"),
+            });
+        }
+        Ok(Axis { key, values })
+    }
+
+    fn key(key: &str) -> Result<&'static str, InputError> {
+        PARAMETER_KEYS
+            .iter()
+            .chain(DESIGN_KEYS.iter())
+            .copied()
+            .find(|k| *k == key)
+            .ok_or_else(|| InputError::InvalidGrid {
+                reason: format!(
+                    "unknown parameter `{key}` (benchmark keys: {}; geometric names: {})",
+                    PARAMETER_KEYS.join(", "),
+                    DESIGN_KEYS.join(", ")
+                ),
+            })
+    }
+}
+
 impl std::str::FromStr for Axis {
     type Err = InputError;
 
@@ -32,19 +61,7 @@ impl std::str::FromStr for Axis {
         let (key, range) = s
             .split_once('=')
             .ok_or_else(|| bad(format!("expected KEY=START:STOP:STEP, got `{s}`")))?;
-        let key = PARAMETER_KEYS
-            .iter()
-            .chain(DESIGN_KEYS.iter())
-            .copied()
-            .find(|k| *k == key.trim())
-            .ok_or_else(|| {
-                bad(format!(
-                    "unknown parameter `{}` (benchmark keys: {}; geometric names: {})",
-                    key.trim(),
-                    PARAMETER_KEYS.join(", "),
-                    DESIGN_KEYS.join(", ")
-                ))
-            })?;
+        let key = Axis::key(key.trim())?;
         let grid: crate::eigen::SpeedGrid = range.parse().map_err(|_| {
             bad(format!(
                 "expected {key}=START:STOP:STEP with finite numbers and a positive step, got `{s}`"
@@ -88,7 +105,7 @@ pub fn sweep(
     if let Some(a) = axes.iter().find(|a| !PARAMETER_KEYS.contains(&a.key)) {
         return Err(InputError::InvalidGrid {
             reason: format!(
-                "`{}` is a geometric name: it needs a bicycle built from its geometry (--bicycle road-bike)",
+                "`{}` is a geometric name: it needs a bicycle built from its geometry (a design, such as the road-bike preset)",
                 a.key
             ),
         }

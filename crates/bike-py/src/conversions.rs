@@ -9,7 +9,7 @@ use pyo3::types::PyDict;
 use serde_json::Value;
 
 /// A flat serde value (numbers and lists of numbers) as a Python dict.
-fn to_dict<'py>(py: Python<'py>, v: Value) -> PyResult<Bound<'py, PyDict>> {
+pub(crate) fn to_dict<'py>(py: Python<'py>, v: Value) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     if let Value::Object(map) = v {
         for (k, x) in map {
@@ -27,7 +27,10 @@ fn to_dict<'py>(py: Python<'py>, v: Value) -> PyResult<Bound<'py, PyDict>> {
 
 /// A dict of floats (and float lists) as a serde value; unknown or missing keys are reported
 /// by the deserializer with their names.
-fn from_dict<T: serde::de::DeserializeOwned>(d: &Bound<'_, PyDict>, what: &str) -> PyResult<T> {
+pub(crate) fn from_dict<T: serde::de::DeserializeOwned>(
+    d: &Bound<'_, PyDict>,
+    what: &str,
+) -> PyResult<T> {
     let mut map = serde_json::Map::new();
     for (k, v) in d.iter() {
         let key: String = k.extract()?;

@@ -3,9 +3,8 @@
 use crate::bicycle::Bicycle;
 use crate::errors::to_py;
 use bike_core::geometry::Design as CoreDesign;
-use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::PyDict;
 
 /// A bicycle and rider by the dimensions a frame builder uses (SI units, radians).
 #[pyclass(frozen, module = "bikedyn._bikedyn")]
@@ -23,44 +22,13 @@ impl From<CoreDesign> for Design {
 /// A core design from a dict of its fields (floats; `handlebar`, `rim_mass` and `hub_mass`
 /// are pairs); unknown or missing names raise `InputError`.
 pub fn design_from_dict(d: &Bound<'_, PyDict>) -> PyResult<CoreDesign> {
-    let mut map = serde_json::Map::new();
-    for (k, v) in d.iter() {
-        let key: String = k
-            .extract()
-            .map_err(|_| PyTypeError::new_err("design keys must be strings"))?;
-        let value = if let Ok(x) = v.extract::<f64>() {
-            serde_json::json!(x)
-        } else if let Ok(pair) = v.extract::<[f64; 2]>() {
-            serde_json::json!(pair)
-        } else {
-            return Err(PyTypeError::new_err(format!(
-                "design[{key:?}] must be a float or a pair of floats"
-            )));
-        };
-        map.insert(key, value);
-    }
-    serde_json::from_value(serde_json::Value::Object(map)).map_err(|e| {
-        to_py(bike_core::InputError::InvalidOption {
-            reason: format!("design: {e}"),
-        })
-    })
+    crate::conversions::from_dict(d, "design")
 }
 
 impl Design {
     /// The fields as a dict.
     pub fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let d = PyDict::new(py);
-        let value = serde_json::to_value(self.inner).expect("a design serializes");
-        for (k, v) in value.as_object().expect("a design is an object") {
-            match v {
-                serde_json::Value::Array(a) => {
-                    let pair: Vec<f64> = a.iter().filter_map(|x| x.as_f64()).collect();
-                    d.set_item(k, PyList::new(py, pair)?)?;
-                }
-                other => d.set_item(k, other.as_f64())?,
-            }
-        }
-        Ok(d)
+        crate::conversions::to_dict(py, serde_json::to_value(self.inner).expect("plain numbers"))
     }
 }
 
@@ -97,14 +65,6 @@ impl Design {
     /// The design with one of ``DESIGN_KEYS`` set (``trail`` through the fork offset,
     /// ``head_angle`` keeping the trail, ...).
     fn set(&self, key: &str, value: f64) -> PyResult<Self> {
-        if !bike_core::geometry::DESIGN_KEYS.contains(&key) {
-            return Err(to_py(bike_core::InputError::InvalidOption {
-                reason: format!(
-                    "unknown geometric name `{key}` (one of {})",
-                    bike_core::geometry::DESIGN_KEYS.join(", ")
-                ),
-            }));
-        }
         self.inner.set(key, value).map(Into::into).map_err(to_py)
     }
 

@@ -577,33 +577,7 @@ impl Bicycle {
             let values: Vec<f64> = v.extract().map_err(|_| {
                 PyTypeError::new_err(format!("vary[{key:?}] must be a sequence of floats"))
             })?;
-            let geometric = bike_core::geometry::DESIGN_KEYS
-                .iter()
-                .copied()
-                .find(|x| *x == key);
-            if geometric.is_some() && self.design().is_none() {
-                return Err(to_py(bike_core::InputError::InvalidGrid {
-                    reason: format!(
-                        "`{key}` is a geometric name: it needs a bicycle built from its geometry (Bicycle.preset(\"road-bike\") or bikedyn.geometry.Design(...).bicycle())"
-                    ),
-                }));
-            }
-            let key = bike_core::PARAMETER_KEYS
-                .iter()
-                .copied()
-                .find(|x| *x == key)
-                .or(geometric)
-                .ok_or_else(|| {
-                    to_py(bike_core::InputError::InvalidGrid {
-                        reason: format!("unknown parameter `{key}`"),
-                    })
-                })?;
-            if values.iter().any(|x| !x.is_finite()) {
-                return Err(to_py(bike_core::InputError::InvalidGrid {
-                    reason: format!("`{key}` has non-finite values"),
-                }));
-            }
-            axes.push(Axis { key, values });
+            axes.push(Axis::new(&key, values).map_err(to_py)?);
         }
         let speeds: Vec<f64> = match speeds {
             Some(s) => s

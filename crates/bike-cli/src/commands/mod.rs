@@ -19,11 +19,7 @@ pub fn load_bicycle(name: &str) -> Result<Parameters, Failure> {
 /// Resolve `--bicycle` for the commands of the nonlinear model, validated for it (wheels of
 /// positive radius and mass, positive definite frames).
 pub fn load_nonlinear_bicycle(name: &str) -> Result<Parameters, Failure> {
-    let p = match Parameters::preset(name) {
-        Some(p) => p,
-        None if std::path::Path::new(name).exists() => Parameters::from_path(name)?,
-        None => Parameters::from_preset_or_path(name)?,
-    };
+    let p = Parameters::resolve(name)?;
     p.validate()?;
     Ok(p)
 }

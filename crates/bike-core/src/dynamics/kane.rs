@@ -48,11 +48,6 @@ impl Partition {
         self.independent
     }
 
-    /// Indices of the dependent speeds.
-    pub fn dependent(&self) -> [usize; 5] {
-        self.dependent
-    }
-
     /// The default: lean, steer and rear wheel rates independent.
     pub const REAR_WHEEL: Partition = Partition {
         independent: INDEPENDENT_SPEEDS,

@@ -225,11 +225,7 @@ impl Parameters {
     /// assert_eq!(err.to_string(), "parameter `mR` must be positive, got -1");
     /// ```
     pub fn validate(&self) -> Result<(), ParameterError> {
-        for (field, value) in self.entries() {
-            if !value.is_finite() {
-                return Err(ParameterError::NonFinite { field, value });
-            }
-        }
+        self.check_finite()?;
         for (field, value) in [
             ("w", self.w),
             ("g", self.g),
@@ -244,6 +240,23 @@ impl Parameters {
                 return Err(ParameterError::NotPositive { field, value });
             }
         }
+        self.check_tilt()?;
+        self.check_frame_inertias(Definiteness::Positive)?;
+        check_wheel_inertia("IRxx", self.IRxx, "IRyy", self.IRyy)?;
+        check_wheel_inertia("IFxx", self.IFxx, "IFyy", self.IFyy)?;
+        Ok(())
+    }
+
+    fn check_finite(&self) -> Result<(), ParameterError> {
+        for (field, value) in self.entries() {
+            if !value.is_finite() {
+                return Err(ParameterError::NonFinite { field, value });
+            }
+        }
+        Ok(())
+    }
+
+    fn check_tilt(&self) -> Result<(), ParameterError> {
         if self.lam.abs() >= std::f64::consts::FRAC_PI_2 {
             return Err(ParameterError::OutOfRange {
                 field: "lam",
@@ -251,25 +264,22 @@ impl Parameters {
                 requirement: "|lam| < pi/2",
             });
         }
+        Ok(())
+    }
+
+    fn check_frame_inertias(&self, definiteness: Definiteness) -> Result<(), ParameterError> {
         check_frame_inertia(
             "B",
             "IBxx, IByy, IBzz, IBxz",
-            self.IBxx,
-            self.IByy,
-            self.IBzz,
-            self.IBxz,
+            [self.IBxx, self.IByy, self.IBzz, self.IBxz],
+            definiteness,
         )?;
         check_frame_inertia(
             "H",
             "IHxx, IHyy, IHzz, IHxz",
-            self.IHxx,
-            self.IHyy,
-            self.IHzz,
-            self.IHxz,
-        )?;
-        check_wheel_inertia("IRxx", self.IRxx, "IRyy", self.IRyy)?;
-        check_wheel_inertia("IFxx", self.IFxx, "IFyy", self.IFyy)?;
-        Ok(())
+            [self.IHxx, self.IHyy, self.IHzz, self.IHxz],
+            definiteness,
+        )
     }
 }
 
@@ -290,11 +300,7 @@ impl Parameters {
     /// assert!(skate.validate().is_err()); // no nonlinear model without wheel radii
     /// ```
     pub fn validate_linear(&self) -> Result<(), ParameterError> {
-        for (field, value) in self.entries() {
-            if !value.is_finite() {
-                return Err(ParameterError::NonFinite { field, value });
-            }
-        }
+        self.check_finite()?;
         for (field, value) in [("w", self.w), ("g", self.g)] {
             if value <= 0.0 {
                 return Err(ParameterError::NotPositive { field, value });
@@ -322,51 +328,11 @@ impl Parameters {
                 value: self.mH,
             });
         }
-        if self.lam.abs() >= std::f64::consts::FRAC_PI_2 {
-            return Err(ParameterError::OutOfRange {
-                field: "lam",
-                value: self.lam,
-                requirement: "|lam| < pi/2",
-            });
-        }
-        for (body, fields, ixx, iyy, izz, ixz) in [
-            (
-                "B",
-                "IBxx, IByy, IBzz, IBxz",
-                self.IBxx,
-                self.IByy,
-                self.IBzz,
-                self.IBxz,
-            ),
-            (
-                "H",
-                "IHxx, IHyy, IHzz, IHxz",
-                self.IHxx,
-                self.IHyy,
-                self.IHzz,
-                self.IHxz,
-            ),
-        ] {
-            let moments = principal_moments(ixx, iyy, izz, ixz);
-            let size = moments[2].abs().max(f64::MIN_POSITIVE);
-            if moments[0] < -4.0 * f64::EPSILON * size {
-                return Err(ParameterError::InertiaNotPositiveDefinite {
-                    body,
-                    fields,
-                    moments,
-                });
-            }
-            if moments[2] > (moments[0] + moments[1]) * (1.0 + 4.0 * f64::EPSILON) {
-                return Err(ParameterError::InertiaTriangleInequality {
-                    body,
-                    fields,
-                    moments,
-                });
-            }
-        }
-        for (diametral_field, diametral, polar_field, polar, radius_field, radius) in [
-            ("IRxx", self.IRxx, "IRyy", self.IRyy, "rR", self.rR),
-            ("IFxx", self.IFxx, "IFyy", self.IFyy, "rF", self.rF),
+        self.check_tilt()?;
+        self.check_frame_inertias(Definiteness::Semi)?;
+        for (diametral_field, diametral, polar_field, polar, radius) in [
+            ("IRxx", self.IRxx, "IRyy", self.IRyy, self.rR),
+            ("IFxx", self.IFxx, "IFyy", self.IFyy, self.rF),
         ] {
             if polar > 2.0 * diametral {
                 return Err(ParameterError::WheelInertia {
@@ -377,7 +343,6 @@ impl Parameters {
                 });
             }
             if radius == 0.0 && polar != 0.0 {
-                let _ = radius_field;
                 return Err(ParameterError::OutOfRange {
                     field: polar_field,
                     value: polar,
@@ -397,6 +362,14 @@ impl Parameters {
     }
 }
 
+/// How definite a frame inertia tensor must be: positive definite for the nonlinear model,
+/// positive semidefinite (to round-off) for the linear model, which takes point masses.
+#[derive(Clone, Copy)]
+enum Definiteness {
+    Positive,
+    Semi,
+}
+
 /// Principal moments of `[[ixx, 0, ixz], [0, iyy, 0], [ixz, 0, izz]]`, ascending.
 pub fn principal_moments(ixx: f64, iyy: f64, izz: f64, ixz: f64) -> [f64; 3] {
     let mean = 0.5 * (ixx + izz);
@@ -409,13 +382,17 @@ pub fn principal_moments(ixx: f64, iyy: f64, izz: f64, ixz: f64) -> [f64; 3] {
 fn check_frame_inertia(
     body: &'static str,
     fields: &'static str,
-    ixx: f64,
-    iyy: f64,
-    izz: f64,
-    ixz: f64,
+    [ixx, iyy, izz, ixz]: [f64; 4],
+    definiteness: Definiteness,
 ) -> Result<(), ParameterError> {
     let moments = principal_moments(ixx, iyy, izz, ixz);
-    if moments[0] <= 0.0 {
+    let refused = match definiteness {
+        Definiteness::Positive => moments[0] <= 0.0,
+        Definiteness::Semi => {
+            moments[0] < -4.0 * f64::EPSILON * moments[2].abs().max(f64::MIN_POSITIVE)
+        }
+    };
+    if refused {
         return Err(ParameterError::InertiaNotPositiveDefinite {
             body,
             fields,

@@ -152,20 +152,24 @@ impl Parameters {
         }
     }
 
-    /// A preset name or the path of a parameter file (see [`Parameters::from_path`]),
-    /// validated for the linear model ([`Parameters::validate_linear`]; the nonlinear
-    /// model's constructors check the rest). This is what the CLI's `--bicycle` takes.
+    /// A preset name or the path of a parameter file (see [`Parameters::from_path`]), not
+    /// validated (an unknown name that is no file is an error).
+    pub fn resolve(name: &str) -> Result<Self, ParameterError> {
+        match Self::preset(name) {
+            Some(p) => Ok(p),
+            None if std::path::Path::new(name).exists() => Self::from_path(name),
+            None => Err(ParameterError::UnknownBicycle {
+                name: name.to_string(),
+                presets: PRESETS.join(", "),
+            }),
+        }
+    }
+
+    /// [`resolve`](Self::resolve), validated for the linear model
+    /// ([`Parameters::validate_linear`]; the nonlinear model's constructors check the rest).
+    /// This is what the CLI's `--bicycle` takes.
     pub fn from_preset_or_path(name: &str) -> Result<Self, ParameterError> {
-        let p = match Self::preset(name) {
-            Some(p) => p,
-            None if std::path::Path::new(name).exists() => Self::from_path(name)?,
-            None => {
-                return Err(ParameterError::UnknownBicycle {
-                    name: name.to_string(),
-                    presets: PRESETS.join(", "),
-                });
-            }
-        };
+        let p = Self::resolve(name)?;
         p.validate_linear()?;
         Ok(p)
     }
