@@ -75,12 +75,242 @@ def eigen_sweep():
     }
 
 
+class PeerModel:
+    """The SymPy ``KanesMethod`` Whipple model (``whipple_sympy``) and the functions generated
+    from it: ``lambdify`` with common subexpressions (vectorized over states) and PyDy's
+    Cython ODE function (one state at a time). Records the one-off generation times."""
+
+    def __init__(self, bike):
+        import sympy as sm
+        from pydy.codegen.ode_function_generators import generate_ode_function
+
+        import whipple_sympy
+
+        mp = bike.moore_parameters()
+        self.lam = bike.parameters["lam"]
+        self.constants = np.array([mp[k] for k in whipple_sympy.CONSTANTS])
+        t = time.perf_counter()
+        s = whipple_sympy.build()
+        self.t_kane = time.perf_counter() - t
+        mm, ff = s["mass_matrix_full"], s["forcing_full"]
+        self.entries = [(i, j) for i in range(16) for j in range(16) if mm[i, j] != 0]
+        args = [s["q"], s["u"], s["constants"], s["torques"]]
+        exprs = [mm[i, j] for i, j in self.entries] + list(ff)
+        t = time.perf_counter()
+        self._vectorized = sm.lambdify(args, exprs, cse=True, modules="numpy")
+        self.t_lambdify = time.perf_counter() - t
+        t = time.perf_counter()
+        self.rhs = generate_ode_function(
+            ff,
+            s["q"],
+            s["u"],
+            s["constants"] + s["torques"],
+            mass_matrix=mm,
+            generator="cython",
+            constants_arg_type="array",
+        )
+        self.t_cython = time.perf_counter() - t
+        self._energy = sm.lambdify([s["q"], s["u"], s["constants"]], s["energy"], cse=True)
+        self._holonomic = sm.lambdify([s["q"], s["constants"]], s["holonomic"], cse=True)
+
+    def udot_vectorized(self, qm, um, torques):
+        """All accelerations at states given as (n, 8) arrays: lambdified M and F, batched solve."""
+        n = len(qm)
+        vals = self._vectorized(list(qm.T), list(um.T), list(self.constants), list(torques.T))
+        full = np.zeros((n, 16, 16))
+        for (i, j), v in zip(self.entries, vals):
+            full[:, i, j] = v
+        forcing = np.stack([np.broadcast_to(v, (n,)) for v in vals[len(self.entries) :]], axis=1)
+        return np.linalg.solve(full, forcing[..., None])[:, 8:, 0]
+
+    def udot_cython(self, qm, um, torques):
+        """All accelerations, one PyDy right-hand side call per state."""
+        out = np.empty_like(qm)
+        p = np.concatenate([self.constants, [0.0, 0.0]])
+        for k in range(len(qm)):
+            p[-2:] = torques[k]
+            out[k] = self.rhs(np.concatenate([qm[k], um[k]]), 0.0, p)[8:]
+        return out
+
+    def energy(self, x):
+        """Total energy at states ``x`` of shape (16, n) (Moore's q and u), J."""
+        return self._energy(list(x[:8]), list(x[8:]), list(self.constants))
+
+    def holonomic(self, x):
+        """Height of the front contact above the ground at states (16, n), m."""
+        return self._holonomic(list(x[:8]), list(self.constants))
+
+
+def random_states(bike, n, seed):
+    """``n`` valid states of the benchmark and torques: lean and steer up to 0.6 rad, any yaw,
+    position and wheel angles, rates up to 2 rad/s and rear wheel rates for 0 to 6 m/s."""
+    rng = np.random.default_rng(seed)
+    q = np.empty((n, 8))
+    u = np.empty((n, 8))
+    for k in range(n):
+        q[k], u[k] = bike.state(
+            lean=rng.uniform(-0.6, 0.6),
+            steer=rng.uniform(-0.6, 0.6),
+            yaw=rng.uniform(-np.pi, np.pi),
+            x=rng.uniform(-10, 10),
+            y=rng.uniform(-10, 10),
+            rear_wheel=rng.uniform(-np.pi, np.pi),
+            front_wheel=rng.uniform(-np.pi, np.pi),
+            lean_rate=rng.uniform(-2, 2),
+            steer_rate=rng.uniform(-2, 2),
+            rear_wheel_rate=rng.uniform(-20, 0),
+        )
+    torques = rng.uniform(-5, 5, size=(n, 2))
+    return q, u, torques
+
+
+def moore(bike, q, u, udot=None):
+    """Rows of our (q, u[, udot]) in Moore's coordinates."""
+    lam = bike.parameters["lam"]
+    udot = np.zeros_like(q) if udot is None else udot
+    rows = [bikedyn.to_moore(a, b, c, lam=lam) for a, b, c in zip(q, u, udot)]
+    return tuple(np.array([r[i] for r in rows]) for i in range(3))
+
+
+def accelerations(bike, peer):
+    """Nonlinear accelerations at 10,000 random valid states with random torques."""
+    n = 10_000
+    q, u, torques = random_states(bike, n, seed=7)
+    qm, um, _ = moore(bike, q, u)
+    t_vec, peer_vec = best_time(lambda: peer.udot_vectorized(qm, um, torques), 3)
+    t_cy, peer_cy = best_time(lambda: peer.udot_cython(qm, um, torques), 3)
+    t_batch, ours = best_time(lambda: bike.accelerations_batch(q, u, torques), 10)
+
+    def one_at_a_time():
+        return [
+            bike.accelerations((q[k], u[k]), tuple(torques[k]), method="kane")["udot"]
+            for k in range(n)
+        ]
+
+    t_one, _ = best_time(one_at_a_time, 3)
+    _, _, ours_m = moore(bike, q, u, ours)
+    scale = np.maximum(1.0, np.abs(ours_m).max(axis=1))
+    err_vec = (np.abs(peer_vec - ours_m).max(axis=1) / scale).max()
+    err_cy = (np.abs(peer_cy - ours_m).max(axis=1) / scale).max()
+    gen = (
+        f"one-off generation: KanesMethod {peer.t_kane:.1f} s, lambdify (CSE) "
+        f"{peer.t_lambdify:.1f} s, PyDy Cython {peer.t_cython:.1f} s"
+    )
+    agree = "largest difference of the 8 accelerations over max(1, largest of them)"
+    common = {"work_detail": gen}
+    return [
+        {
+            **common,
+            "work": "nonlinear accelerations at 10,000 random valid states (one state at a time)",
+            "peer": f"PyDy {metadata.version('pydy')} generated Cython (`generate_ode_function`,"
+            " full 16-state mass matrix solved per call)",
+            "ours": "`Bicycle.accelerations_batch` (Kane's equations, GIL released)",
+            "t_peer": t_cy,
+            "t_ours": t_batch,
+            "goal": 9.0,
+            "agreement": f"{agree} = {err_cy:.1e}; bikedyn one state per Python call "
+            f"(`accelerations`, a dict of results each): {t_one * 1e3:.1f} ms, "
+            f"{t_cy / t_one:.1f}× the peer",
+            "ok": err_cy <= 1e-10,
+        },
+        {
+            **common,
+            "work": "nonlinear accelerations at 10,000 random valid states (vectorized)",
+            "peer": f"SymPy {metadata.version('sympy')} `KanesMethod`, `lambdify(cse=True)` over"
+            " numpy arrays, batched `numpy.linalg.solve`",
+            "ours": "`Bicycle.accelerations_batch`",
+            "t_peer": t_vec,
+            "t_ours": t_batch,
+            "goal": 3.0,
+            "agreement": f"{agree} = {err_vec:.1e}",
+            "ok": err_vec <= 1e-10,
+        },
+    ]
+
+
+#: The IFToMM uncontrolled-bicycle manoeuvres: forward speed (m/s) and initial lean rate (rad/s).
+MANOEUVRES = [("M1", 4.0, 0.05), ("M2", 4.6, 0.5), ("M3", 8.0, 0.05)]
+
+
+def simulations(bike, peer):
+    """20 s hands-free runs of the IFToMM manoeuvres at rtol = atol = 1e-10, 100 Hz output."""
+    from scipy.integrate import solve_ivp
+
+    tol = 1e-10
+    samples = np.linspace(0.0, 20.0, 2001)
+    p = np.concatenate([peer.constants, [0.0, 0.0]])
+    rows = []
+    for name, v, lean_rate in MANOEUVRES:
+
+        def ours_run(v=v, lean_rate=lean_rate, contact_forces=False):
+            return bike.simulate(
+                v,
+                lean_rate=lean_rate,
+                duration=20.0,
+                rate=100.0,
+                rtol=tol,
+                atol=tol,
+                contact_forces=contact_forces,
+            )
+
+        # The peer computes no contact forces, so neither does the timed run; the time with
+        # them (Newton-Euler at every sample) is reported beside it.
+        t_ours, run = best_time(ours_run, 5)
+        t_forces, _ = best_time(lambda: ours_run(contact_forces=True), 3)
+        qm, um, _ = moore(bike, run.q[:1], run.u[:1])
+        x0 = np.concatenate([qm[0], um[0]])
+
+        def peer_run(x0=x0):
+            return solve_ivp(
+                lambda t, x: peer.rhs(x, t, p),
+                (0.0, 20.0),
+                x0,
+                method="DOP853",
+                rtol=tol,
+                atol=tol,
+                t_eval=samples,
+            )
+
+        t_peer, sol = best_time(peer_run, 3)
+        e = peer.energy(sol.y)
+        drift_peer = np.abs(e - e[0]).max() / abs(e[0])
+        holonomic_peer = np.abs(peer.holonomic(sol.y)).max()
+        qm_end, _, _ = moore(bike, run.q[-1:], run.u[-1:])
+        d_lean = abs(sol.y[3, -1] - qm_end[0, 3])
+        d_steer = abs(sol.y[6, -1] - qm_end[0, 6])
+        rows.append(
+            {
+                "work": f"20 s hands-free simulation, IFToMM {name} ({v} m/s, lean rate "
+                f"{lean_rate} rad/s), rtol = atol = 1e-10, 100 Hz output",
+                "peer": f"SciPy {metadata.version('scipy')} `solve_ivp` DOP853 on the PyDy "
+                "Cython model (16 states, no projection)",
+                "ours": "`Bicycle.simulate(contact_forces=False)` (DOP853 on the reduced state, "
+                "pitch and dependent speeds solved at every evaluation)",
+                "t_peer": t_peer,
+                "t_ours": t_ours,
+                "goal": 9.0,
+                "agreement": f"final lean differs by {d_lean:.1e} rad, steer by {d_steer:.1e} "
+                f"rad; energy drift bikedyn {run.energy_drift:.1e} ({run.steps} steps), peer "
+                f"{drift_peer:.1e} ({sol.nfev} evaluations); peer's front contact height "
+                f"drifts to {holonomic_peer:.1e} m, ours {run.max_constraint_residual:.1e}; "
+                f"bikedyn with contact forces at the samples {t_forces * 1e3:.1f} ms",
+                "ok": bool(sol.success) and d_lean <= 1e-7 and d_steer <= 1e-7,
+            }
+        )
+    return rows
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--root", required=True)
     parser.add_argument("--no-write", action="store_true")
     args = parser.parse_args()
+    bike = bikedyn.Bicycle.benchmark()
     rows = [eigen_sweep()]
+    print("forming the peer's equations of motion and generating its code ...", file=sys.stderr)
+    peer = PeerModel(bike)
+    rows += accelerations(bike, peer)
+    rows += simulations(bike, peer)
     lines = [
         "# Performance against peer tools",
         "",
@@ -109,9 +339,18 @@ def main():
             failed.append(r["work"])
     lines += [
         "",
-        "Not yet compared (issue 7): nonlinear accelerations against a SymPy `KanesMethod`",
-        "model and PyDy's generated code, and the 20 s IFToMM simulations against SciPy's",
-        "DOP853 on the peer's model.",
+        "Notes:",
+        "",
+        "- The peer's nonlinear model is `benches/peers/whipple_sympy.py`: the Whipple bicycle",
+        "  in Moore's coordinates by SymPy's `KanesMethod` (independent speeds: lean, rear",
+        "  wheel and steer rates), written for this harness independently of bikedyn. Its",
+        "  full 16-state system `M x' = F` is what PyDy simulates. Our states are converted",
+        "  with `bikedyn.to_moore` before the comparison.",
+        f"- The peer's {peer.t_kane + peer.t_lambdify + peer.t_cython:.0f} s of "
+        f"{rows[1]['work_detail']}; bikedyn needs none.",
+        "- bikedyn's times are calls from Python, so they include converting the arrays.",
+        "- Simulation times: the best of several runs of the whole call, each including",
+        "  sampling at 100 Hz (`t_eval` for SciPy, dense output for bikedyn).",
         "",
     ]
     text = "\n".join(lines)

@@ -6,7 +6,7 @@ use bike_core::coordinates::{from_basu_mandal, from_moore, map_motion, to_basu_m
 use bike_core::kinematics::coordinate::*;
 use bike_core::{Handlebar, Method, NonlinearModel, ReducedState, State, Torques};
 use numpy::ndarray::{Array1, Array2};
-use numpy::{IntoPyArray, PyArray1};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray2};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
@@ -15,8 +15,9 @@ fn method(name: &str) -> PyResult<Method> {
     match name {
         "newton-euler" | "newton_euler" => Ok(Method::NewtonEuler),
         "lagrange" => Ok(Method::Lagrange),
+        "kane" => Ok(Method::Kane),
         _ => Err(PyValueError::new_err(format!(
-            "method must be 'newton-euler' or 'lagrange', got {name:?}"
+            "method must be 'newton-euler', 'lagrange' or 'kane', got {name:?}"
         ))),
     }
 }
@@ -185,6 +186,75 @@ impl Bicycle {
         Ok(d)
     }
 
+    /// Accelerations at many consistent states: ``q``, ``u`` of shape (n, 8), ``torques``
+    /// None, a pair or shape (n, 2); returns ``udot`` of shape (n, 8). The GIL is released.
+    #[pyo3(signature = (q, u, torques=None, method="kane"))]
+    fn accelerations_batch<'py>(
+        &self,
+        py: Python<'py>,
+        q: PyReadonlyArray2<'py, f64>,
+        u: PyReadonlyArray2<'py, f64>,
+        torques: Option<&Bound<'py, PyAny>>,
+        method: &str,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let model = self.nonlinear()?;
+        let method = self::method(method)?;
+        let (q, u) = (q.as_array(), u.as_array());
+        if q.ncols() != 8 || u.ncols() != 8 || q.nrows() != u.nrows() {
+            return Err(PyValueError::new_err(format!(
+                "q and u must both have shape (n, 8), got {:?} and {:?}",
+                q.shape(),
+                u.shape()
+            )));
+        }
+        let n = q.nrows();
+        let tau: Vec<Torques> = match torques {
+            Some(t) if t.hasattr("ndim")? && t.getattr("ndim")?.extract::<usize>()? == 2 => {
+                let t: PyReadonlyArray2<'py, f64> = t.extract()?;
+                let t = t.as_array();
+                if t.shape() != [n, 2] {
+                    return Err(PyValueError::new_err(format!(
+                        "torques must have shape ({n}, 2), got {:?}",
+                        t.shape()
+                    )));
+                }
+                t.rows()
+                    .into_iter()
+                    .map(|r| Torques {
+                        lean: r[0],
+                        steer: r[1],
+                    })
+                    .collect()
+            }
+            other => vec![torques_from(other)?; n],
+        };
+        let states: Vec<State> = (0..n)
+            .map(|i| State {
+                q: std::array::from_fn(|k| q[(i, k)]),
+                u: std::array::from_fn(|k| u[(i, k)]),
+            })
+            .collect();
+        let udot = py.detach(|| {
+            states
+                .iter()
+                .zip(&tau)
+                .enumerate()
+                .map(|(i, (s, t))| {
+                    model
+                        .accelerations(s, *t, method)
+                        .map(|a| a.udot)
+                        .map_err(|e| (i, e))
+                })
+                .collect::<Result<Vec<_>, _>>()
+        });
+        let udot = udot.map_err(|(i, e)| {
+            let err = to_py(e);
+            let message = format!("state {i}: {}", err.value(py));
+            let err_type = err.get_type(py);
+            PyErr::from_type(err_type, message)
+        })?;
+        Ok(Array2::from_shape_fn((n, 8), |(i, k)| udot[i][k]).into_pyarray(py))
+    }
     /// Forces of the ground on the wheels (N, inertial axes x forward, y right, z down).
     #[pyo3(signature = (state, torques=None))]
     fn contact_forces<'py>(
@@ -381,7 +451,7 @@ impl Bicycle {
     /// Simulate the nonlinear bicycle; returns a dict of numpy arrays and the end reason.
     #[pyo3(signature = (speed, lean=0.0, steer=0.0, lean_rate=0.0, steer_rate=0.0, duration=10.0,
                         rate=100.0, steer_torque=None, lean_torque=None, controller="none",
-                        rtol=1e-10, atol=1e-12))]
+                        rtol=1e-10, atol=1e-12, contact_forces=true))]
     #[allow(clippy::too_many_arguments)]
     fn simulate<'py>(
         &self,
@@ -398,6 +468,7 @@ impl Bicycle {
         controller: &str,
         rtol: f64,
         atol: f64,
+        contact_forces: bool,
     ) -> PyResult<Simulation> {
         use bike_core::simulate::{Controller, Inputs, SimOptions, dop853::Tolerances};
         let model = self.nonlinear()?.clone();
@@ -420,6 +491,7 @@ impl Bicycle {
                 atol,
                 ..Default::default()
             },
+            contact_forces,
             ..Default::default()
         };
         let initial = ReducedState {
@@ -436,7 +508,7 @@ impl Bicycle {
             model,
             run,
             options: format!(
-                "speed={speed} lean={lean} steer={steer} lean_rate={lean_rate} steer_rate={steer_rate} duration={duration} rate={rate} controller={controller} rtol={rtol} atol={atol}"
+                "speed={speed} lean={lean} steer={steer} lean_rate={lean_rate} steer_rate={steer_rate} duration={duration} rate={rate} controller={controller} rtol={rtol} atol={atol} contact_forces={contact_forces}"
             ),
         })
     }
@@ -485,7 +557,8 @@ impl Simulation {
         let r = &self.run.inputs;
         Array2::from_shape_fn((r.len(), 2), |(i, j)| r[i][j]).into_pyarray(py)
     }
-    /// Ground forces on the wheels, N, shape (n, 2, 3): ``[:, 0]`` rear, ``[:, 1]`` front.
+    /// Ground forces on the wheels, N, shape (n, 2, 3): ``[:, 0]`` rear, ``[:, 1]`` front
+    /// (shape (0, 2, 3) for a run with ``contact_forces=False``).
     #[getter]
     fn contact_forces<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray3<f64>> {
         let r = &self.run.contact_forces;

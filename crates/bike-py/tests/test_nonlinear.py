@@ -103,7 +103,7 @@ def test_bad_states_raise_value_errors():
     with pytest.raises(bikedyn.StateError, match="rolling constraints"):
         bike.accelerations((q, u))
     with pytest.raises(ValueError, match="method"):
-        bike.accelerations({}, method="kane")
+        bike.accelerations({}, method="euler")
     with pytest.raises(ValueError, match="handlebar"):
         bike.linearize(1.0, handlebar="sideways")
     with pytest.raises(TypeError):
@@ -123,6 +123,55 @@ def test_simulate_matches_the_cli(bike_bin):
     assert run["q"][-1, 3] == cli["final"]["lean"]
     assert run["steps"] == cli["steps"]
     assert run["inputs"][60, 1] == 1.0 and run["inputs"][100, 1] == 0.0
+
+
+def test_three_methods_and_the_batch_agree():
+    # Newton-Euler, Lagrange and Kane are independent derivations; the batch call must give
+    # each state's accelerations exactly as one call does (same code path, same numbers).
+    bike = Bicycle.benchmark()
+    rng = np.random.default_rng(3)
+    states = [
+        bike.state(lean=a, steer=b, lean_rate=c, steer_rate=d, rear_wheel_rate=e)
+        for a, b, c, d, e in rng.uniform([-0.5, -0.5, -1, -1, -15], [0.5, 0.5, 1, 1, 0], (20, 5))
+    ]
+    q = np.array([s[0] for s in states])
+    u = np.array([s[1] for s in states])
+    tau = rng.uniform(-3, 3, (20, 2))
+    batch = bike.accelerations_batch(q, u, tau)
+    assert batch.shape == (20, 8)
+    for k in range(20):
+        one = {m: bike.accelerations((q[k], u[k]), tuple(tau[k]), method=m)["udot"]
+               for m in ("kane", "newton-euler", "lagrange")}
+        assert np.array_equal(batch[k], one["kane"])
+        scale = max(1.0, np.abs(one["kane"]).max())
+        assert np.abs(one["newton-euler"] - one["kane"]).max() < 1e-9 * scale
+        assert np.abs(one["lagrange"] - one["kane"]).max() < 1e-9 * scale
+    same = bike.accelerations_batch(q, u, (1.0, -2.0), method="lagrange")
+    assert np.allclose(same[4], bike.accelerations((q[4], u[4]), (1.0, -2.0), "lagrange")["udot"])
+
+
+def test_batch_errors_name_the_row():
+    bike = Bicycle.benchmark()
+    q, u = bike.state(lean=0.2, rear_wheel_rate=-8.0)
+    qs, us = np.array([q, q, q]), np.array([u, u, u])
+    us[2, 2] += 1.0
+    with pytest.raises(bikedyn.StateError, match="state 2: .*rolling constraints"):
+        bike.accelerations_batch(qs, us)
+    with pytest.raises(ValueError, match=r"shape \(n, 8\)"):
+        bike.accelerations_batch(qs[:, :7], us)
+    with pytest.raises(ValueError, match=r"torques must have shape \(3, 2\)"):
+        bike.accelerations_batch(np.array([q] * 3), np.array([u] * 3), np.zeros((2, 2)))
+    with pytest.raises(ValueError, match="method"):
+        bike.accelerations_batch(qs, us, method="euler")
+
+
+def test_simulate_without_contact_forces():
+    bike = Bicycle.benchmark()
+    full = bike.simulate(4.6, lean_rate=0.5, duration=1.0)
+    lean = bike.simulate(4.6, lean_rate=0.5, duration=1.0, contact_forces=False)
+    assert full["contact_forces"].shape == (101, 2, 3)
+    assert lean["contact_forces"].shape == (0, 2, 3)
+    assert np.array_equal(full["q"], lean["q"]) and np.array_equal(full["u"], lean["u"])
 
 
 def test_simulate_bad_options():

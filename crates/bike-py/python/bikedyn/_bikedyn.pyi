@@ -94,7 +94,8 @@ class Simulation:
         """Input torques ``[T_phi, T_delta]``, N m, shape (n, 2)."""
     @property
     def contact_forces(self) -> npt.NDArray[np.float64]:
-        """Ground forces on the wheels, N, shape (n, 2, 3) (rear, front; x forward, y right, z down)."""
+        """Ground forces on the wheels, N, shape (n, 2, 3) (rear, front; x forward, y right, z down);
+        shape (0, 2, 3) when the run was made with ``contact_forces=False``."""
     @property
     def end_reason(self) -> str:
         """``end_time``, ``fell``, ``wheel_lift``, ``invalid_state``, ``interrupted``, ..."""
@@ -258,7 +259,8 @@ class Bicycle:
         torques: Optional[tuple[float, float]] = None,
         method: str = "newton-euler",
     ) -> dict[str, Any]:
-        """Accelerations of the nonlinear model (``method`` ``"newton-euler"`` or ``"lagrange"``).
+        """Accelerations of the nonlinear model (``method`` ``"newton-euler"``, ``"lagrange"`` or
+        ``"kane"``).
 
         ``state`` is a dict of independent quantities (see :meth:`state`) or a ``(q, u)`` pair
         that satisfies the constraints; ``torques`` is ``(T_phi, T_delta)`` in N m. Returns
@@ -269,6 +271,36 @@ class Bicycle:
         ------
         StateError
             No contact configuration, non-finite values, or speeds violating the constraints.
+        """
+    def accelerations_batch(
+        self,
+        q: npt.NDArray[np.float64],
+        u: npt.NDArray[np.float64],
+        torques: Optional[Union[tuple[float, float], npt.NDArray[np.float64]]] = None,
+        method: str = "kane",
+    ) -> npt.NDArray[np.float64]:
+        """Accelerations ``udot`` (shape (n, 8)) at ``n`` consistent states at once.
+
+        ``q`` and ``u`` have shape (n, 8) (each row as in :meth:`state`); ``torques`` is None,
+        one pair ``(T_phi, T_delta)`` for all states, or shape (n, 2), in N m. ``method`` is
+        ``"kane"`` (the fast path, default), ``"newton-euler"`` or ``"lagrange"``. The GIL is
+        released while the states are evaluated.
+
+        Raises
+        ------
+        StateError
+            A state that is not consistent; the message names its row.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from bikedyn import Bicycle
+        >>> bike = Bicycle.benchmark()
+        >>> q, u = bike.state(lean=0.1, steer=0.2, rear_wheel_rate=-15.0)
+        >>> udot = bike.accelerations_batch(np.array([q, q]), np.array([u, u]))
+        >>> one = bike.accelerations((q, u), method="lagrange")["udot"]
+        >>> udot.shape, bool(np.allclose(udot[1], one, rtol=1e-9, atol=1e-9))
+        ((2, 8), True)
         """
     def contact_forces(
         self, state: _StateLike, torques: Optional[tuple[float, float]] = None
@@ -304,12 +336,15 @@ class Bicycle:
         controller: str = "none",
         rtol: float = 1e-10,
         atol: float = 1e-12,
+        contact_forces: bool = True,
     ) -> Simulation:
         """Simulate the nonlinear bicycle from upright-ish initial conditions.
 
         Torques are floats or signal strings (``"step:START:VALUE"``, ``"ramp:START:END:VALUE"``,
         ``"pulse:START:DURATION:VALUE"``, ``"sine:AMPLITUDE:FREQUENCY[:PHASE]"``); ``controller``
-        is ``"none"``, ``"lqr"`` or ``"gains:K11,...,K24"``. Returns a :class:`Simulation`.
+        is ``"none"``, ``"lqr"`` or ``"gains:K11,...,K24"``. ``contact_forces=False`` skips the
+        Newton-Euler contact forces at the samples (most of the cost of a short run; the
+        ``contact_forces`` array is then empty). Returns a :class:`Simulation`.
 
         Examples
         --------
