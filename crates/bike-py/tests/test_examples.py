@@ -1,4 +1,5 @@
-"""The Python examples in examples/python run to completion (their own asserts check them)."""
+"""The Python examples (examples/python, and examples/dask_sweep.py) run to completion; their
+own asserts check their numbers."""
 
 import pathlib
 import subprocess
@@ -6,11 +7,12 @@ import sys
 
 import pytest
 
-EXAMPLES = sorted((pathlib.Path(__file__).parents[3] / "examples" / "python").glob("*.py"))
+_DIR = pathlib.Path(__file__).parents[3] / "examples"
+EXAMPLES = sorted(_DIR.glob("python/*.py")) + sorted(_DIR.glob("*.py"))
 
 
 def test_there_are_examples():
-    assert len(EXAMPLES) >= 2
+    assert len(EXAMPLES) >= 3 and any(p.name == "dask_sweep.py" for p in EXAMPLES)
 
 
 @pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)

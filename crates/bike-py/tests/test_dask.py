@@ -1,0 +1,55 @@
+"""bikedyn inside Dask workers: a 2-D sweep split over a LocalCluster of two worker processes
+equals the single-process sweep exactly (same inputs, same code, so bit for bit)."""
+
+import importlib.util
+import pathlib
+
+import numpy as np
+import pytest
+from dask.distributed import Client, LocalCluster
+
+from bikedyn import Bicycle
+
+_PATH = pathlib.Path(__file__).parents[3] / "examples" / "dask_sweep.py"
+_SPEC = importlib.util.spec_from_file_location("dask_sweep", _PATH)
+dask_sweep = importlib.util.module_from_spec(_SPEC)
+_SPEC.loader.exec_module(dask_sweep)
+
+
+@pytest.fixture(scope="module")
+def client():
+    with LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as cluster, Client(cluster) as c:
+        yield c
+
+
+def assert_same(a, b):
+    assert a["keys"] == b["keys"]
+    for key in ("values", "eigenvalues", "weave_speed", "capsize_speed"):
+        assert a[key].shape == b[key].shape, key
+        assert np.array_equal(a[key], b[key], equal_nan=True), key
+    assert a["errors"] == b["errors"]
+
+
+def test_two_workers(client):
+    assert len(client.scheduler_info()["workers"]) == 2
+
+
+def test_benchmark_sweep_on_the_cluster_equals_one_process(client):
+    bike = Bicycle.benchmark()
+    vary = {"w": np.linspace(0.9, 1.3, 5), "mB": np.linspace(60.0, 100.0, 4)}
+    speeds = np.linspace(0.0, 12.0, 121)
+    assert_same(dask_sweep.sweep_on_cluster(client, bike, vary, speeds), bike.sweep(vary, speeds))
+
+
+def test_designed_bicycle_and_failed_points_travel(client):
+    # A bicycle built from its geometry keeps its design in the workers, and grid points that
+    # cannot be built come back as the same errors.
+    bike = Bicycle.preset("road-bike")
+    vary = {"trail": [0.03, 0.06, 0.09], "wheelbase": [0.0, 0.98, 1.05]}
+    distributed = dask_sweep.sweep_on_cluster(client, bike, vary, None)
+    single = bike.sweep(vary)
+    assert_same(distributed, single)
+    assert any(e is not None for e in single["errors"])
+    assert sum(e is None for e in single["errors"]) == 6
