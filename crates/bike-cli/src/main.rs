@@ -101,13 +101,19 @@ fn main() -> ExitCode {
                     ExitCode::SUCCESS
                 };
             }
-            // One line: clap's first line, without its usage and help hints.
+            // One line: clap's first line, without its usage and help hints; a line that
+            // introduces a list ("required arguments were not provided:") takes the list.
             let text = e.to_string();
-            let line = text
+            let mut lines = text
                 .lines()
-                .find(|l| !l.trim().is_empty())
-                .unwrap_or("invalid arguments");
-            eprintln!("{}", line.trim());
+                .map(str::trim)
+                .filter(|l| !l.is_empty() && !l.starts_with("Usage:"));
+            let mut line = lines.next().unwrap_or("invalid arguments").to_string();
+            if line.ends_with(':') {
+                let items: Vec<&str> = lines.take_while(|l| !l.starts_with("For more")).collect();
+                line = format!("{line} {}", items.join(", "));
+            }
+            eprintln!("{line}");
             return ExitCode::from(2);
         }
     };

@@ -184,8 +184,8 @@ pub enum InputError {
         /// What is wrong with it.
         reason: String,
     },
-    /// A simulation option out of range.
-    #[error("invalid simulation option: {reason}")]
+    /// An option out of range (of a simulation, a steady-turn search, a controller design).
+    #[error("invalid option: {reason}")]
     InvalidOption {
         /// What is wrong with it.
         reason: String,

@@ -72,6 +72,36 @@ impl std::str::FromStr for Axis {
     }
 }
 
+/// Values given on a command line: `START:STOP:STEP` (a grid as [`crate::eigen::SpeedGrid`]
+/// takes it, STOP included when on the grid) or finite numbers separated by commas
+/// (`3.0, 5.0, -10`). Units are the caller's.
+///
+/// ```
+/// use bike_core::sweep::parse_values;
+/// assert_eq!(parse_values("1:2:0.5").unwrap(), vec![1.0, 1.5, 2.0]);
+/// assert_eq!(parse_values("3, -10").unwrap(), vec![3.0, -10.0]);
+/// assert!(parse_values("1,nan").is_err() && parse_values("").is_err());
+/// ```
+pub fn parse_values(s: &str) -> Result<Vec<f64>, InputError> {
+    let bad = || InputError::InvalidGrid {
+        reason: format!(
+            "expected START:STOP:STEP (finite, STOP >= START, a positive step, at most {} \
+             values) or finite numbers separated by commas, got `{s}`",
+            crate::eigen::SpeedGrid::MAX_POINTS
+        ),
+    };
+    if s.contains(':') {
+        let grid: crate::eigen::SpeedGrid = s.parse().map_err(|_| bad())?;
+        return grid.speeds().map_err(|_| bad());
+    }
+    s.split(',')
+        .map(|x| match x.trim().parse::<f64>() {
+            Ok(v) if v.is_finite() => Ok(v),
+            _ => Err(bad()),
+        })
+        .collect()
+}
+
 /// The result at one grid point.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepPoint {

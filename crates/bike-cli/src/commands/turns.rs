@@ -4,7 +4,6 @@
 use super::load_nonlinear_bicycle;
 use crate::Failure;
 use crate::output::emit;
-use bike_core::SpeedGrid;
 use bike_core::steady::{Family, FamilyOptions, HandlebarSide, SteadyTurn, SteadyTurns};
 use clap::{Args, Subcommand, ValueEnum};
 use serde_json::{Value, json};
@@ -372,22 +371,7 @@ fn turn_table(t: &SteadyTurn) -> String {
 
 /// `START:STOP:STEP` or a comma-separated list of numbers.
 fn values(name: &str, s: &str) -> Result<Vec<f64>, Failure> {
-    if s.contains(':') {
-        let grid: SpeedGrid = s
-            .parse()
-            .map_err(|e| Failure::input(format!("--{name} {s}: {e}")))?;
-        Ok(grid.speeds()?)
-    } else {
-        s.split(',')
-            .map(|x| {
-                x.trim().parse::<f64>().map_err(|_| {
-                    Failure::input(format!(
-                        "--{name} {s}: expected START:STOP:STEP or numbers separated by commas"
-                    ))
-                })
-            })
-            .collect()
-    }
+    bike_core::sweep::parse_values(s).map_err(|e| Failure::input(format!("--{name} {s}: {e}")))
 }
 
 fn torque_map(a: TorqueMapArgs) -> Result<(), Failure> {

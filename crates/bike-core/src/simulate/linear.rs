@@ -28,6 +28,18 @@ impl LinearModel {
         inputs: &Inputs,
         opts: &SimOptions,
     ) -> Result<LinearTrajectory, BikeError> {
+        opts.validate()?;
+        if !v.is_finite() {
+            return Err(crate::error::InputError::InvalidSpeed { speed: v }.into());
+        }
+        for (field, value) in ["lean", "steer", "lean_rate", "steer_rate"]
+            .into_iter()
+            .zip(x0)
+        {
+            if !value.is_finite() {
+                return Err(crate::error::StateError::NonFinite { field, value }.into());
+            }
+        }
         let (a, b) = self.state_space(v);
         let torques = |t: f64, x: &[f64; 4]| {
             let mut q = [0.0; 8];

@@ -27,6 +27,10 @@ use dop853::{Outcome, Statistics, Tolerances, integrate};
 use serde::Serialize;
 use std::cell::Cell;
 
+/// Most output samples one run records (`duration × rate + 1`): ten million samples of
+/// every series take a few gigabytes.
+pub const MAX_SAMPLES: usize = 10_000_000;
+
 /// Options of a simulation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SimOptions {
@@ -40,6 +44,49 @@ pub struct SimOptions {
     pub fall_angle: f64,
     /// Record the contact forces at every sample (Newton–Euler, about 4 µs a sample).
     pub contact_forces: bool,
+}
+
+impl SimOptions {
+    /// Check the options: a finite positive duration and rate, at most [`MAX_SAMPLES`]
+    /// samples, positive tolerances.
+    ///
+    /// ```
+    /// use bike_core::simulate::SimOptions;
+    /// assert!(SimOptions::default().validate().is_ok());
+    /// let e = SimOptions { rate: 1e9, duration: 100.0, ..Default::default() }.validate();
+    /// assert!(e.unwrap_err().to_string().contains("more than the limit"));
+    /// ```
+    pub fn validate(&self) -> Result<(), InputError> {
+        let bad = |reason: String| InputError::InvalidOption { reason };
+        if !(self.duration.is_finite() && self.duration > 0.0) {
+            return Err(bad(format!(
+                "duration must be positive, got {}",
+                self.duration
+            )));
+        }
+        if !(self.rate.is_finite() && self.rate > 0.0) {
+            return Err(bad(format!(
+                "sample rate must be positive, got {}",
+                self.rate
+            )));
+        }
+        let samples = (self.duration * self.rate).floor() + 1.0;
+        if samples > MAX_SAMPLES as f64 {
+            return Err(bad(format!(
+                "duration {} s at {} Hz gives {samples} samples, more than the limit of \
+                 {MAX_SAMPLES}",
+                self.duration, self.rate
+            )));
+        }
+        let t = &self.tolerances;
+        if !(t.rtol > 0.0 && t.atol > 0.0) {
+            return Err(bad(format!(
+                "rtol and atol must be positive, got {} and {}",
+                t.rtol, t.atol
+            )));
+        }
+        Ok(())
+    }
 }
 
 impl Default for SimOptions {
@@ -188,21 +235,7 @@ impl NonlinearModel {
         opts: &SimOptions,
         control: &RunControl<'_>,
     ) -> Result<Trajectory, BikeError> {
-        let bad = |reason: String| InputError::InvalidOption { reason };
-        if !(opts.duration.is_finite() && opts.duration > 0.0) {
-            return Err(bad(format!("duration must be positive, got {}", opts.duration)).into());
-        }
-        if !(opts.rate.is_finite() && opts.rate > 0.0) {
-            return Err(bad(format!("sample rate must be positive, got {}", opts.rate)).into());
-        }
-        let t = &opts.tolerances;
-        if !(t.rtol > 0.0 && t.atol > 0.0) {
-            return Err(bad(format!(
-                "rtol and atol must be positive, got {} and {}",
-                t.rtol, t.atol
-            ))
-            .into());
-        }
+        opts.validate()?;
         let start = self.state(initial)?;
         let y0 = reduced(initial);
         let last_pitch = Cell::new(start.q[PITCH]);
@@ -304,7 +337,7 @@ impl NonlinearModel {
         let mut next_sample = 1usize;
         let mut end: Option<(EndReason, f64)> = None;
         let (outcome, stats): (Outcome, Statistics) =
-            integrate(rhs, 0.0, y0, opts.duration, t, |step| {
+            integrate(rhs, 0.0, y0, opts.duration, &opts.tolerances, |step| {
                 let t1 = step.t0 + step.h;
                 // Fall: |lean| reaching the fall angle inside the step, located by bisection
                 // on the interpolant.

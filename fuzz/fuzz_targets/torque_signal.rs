@@ -1,0 +1,19 @@
+//! `--steer-torque SPEC` and `csv:` torque tables: parsing never panics, and an accepted
+//! signal is finite at every time, including before, inside and after its table.
+#![no_main]
+
+use bike_core::simulate::Signal;
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| {
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    for parsed in [text.parse::<Signal>(), Signal::from_csv(text)] {
+        let Ok(signal) = parsed else { continue };
+        for t in [-1.0, 0.0, 1e-9, 0.5, 1.0, 2.5, 10.0, 1e6] {
+            let value = signal.at(t);
+            assert!(value.is_finite(), "signal {signal:?} at {t} is {value}");
+        }
+    }
+});
