@@ -7,6 +7,7 @@ mod geometry;
 mod linear;
 mod linearize;
 mod parameters;
+mod robustness;
 mod simulate;
 mod special;
 mod steady;

@@ -166,6 +166,12 @@ pub enum NumericalError {
         /// Which system.
         system: &'static str,
     },
+    /// A result overflowed double precision (for instance speeds near 1e150 squared).
+    #[error("the {quantity} are not finite at this state (its speeds are too large)")]
+    Overflow {
+        /// Which result.
+        quantity: &'static str,
+    },
 }
 
 /// A request (speed, grid, option) that cannot be carried out as given.

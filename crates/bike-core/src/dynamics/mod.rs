@@ -372,7 +372,29 @@ impl NonlinearModel {
     }
 
     /// Accelerations at a consistent state; with Newton–Euler also the contact forces.
+    /// A state whose accelerations overflow is an error ([`NumericalError::Overflow`]).
     pub fn accelerations(
+        &self,
+        s: &State,
+        torques: Torques,
+        method: Method,
+    ) -> Result<Accelerations, BikeError> {
+        let a = self.accelerations_unchecked(s, torques, method)?;
+        let forces = a
+            .contact_forces
+            .iter()
+            .flat_map(|f| f.rear.iter().chain(&f.front));
+        if a.udot.iter().chain(forces).all(|x| x.is_finite()) {
+            Ok(a)
+        } else {
+            Err(NumericalError::Overflow {
+                quantity: "accelerations",
+            }
+            .into())
+        }
+    }
+
+    fn accelerations_unchecked(
         &self,
         s: &State,
         torques: Torques,
