@@ -362,3 +362,43 @@ fn a_run_can_be_interrupted() {
     );
     assert!(calls.get() > 1);
 }
+
+/// A steer-torque pulse applied to a bicycle running straight and undisturbed. Before the
+/// pulse nothing moves, so an adaptive integrator takes long steps and could step over a
+/// pulse shorter than them; the run must see it. Checked by the energy balance: the torque
+/// is constant while it acts, so the work it does is T (steer(1.1) - steer(1.0)), and
+/// T + V after the pulse must exceed its initial value by exactly that work, to 1e-12 of
+/// the energy (torque-free runs keep it to about 1e-12 at these tolerances; a missed pulse
+/// would be off by the whole work, 4e-5 of the energy). The linear companion's steer
+/// response must start at the pulse too.
+#[test]
+fn a_short_pulse_from_rest_is_not_stepped_over() {
+    let (p, bike) = benchmark();
+    let inputs = Inputs {
+        steer: "pulse:1:0.1:2".parse().unwrap(),
+        ..Default::default()
+    };
+    let opts = SimOptions {
+        duration: 5.0,
+        ..Default::default()
+    };
+    let run = bike.simulate(&start(&p, 5.0, 0.0), &inputs, &opts).unwrap();
+    assert_eq!(run.end_reason, EndReason::EndTime);
+    let at = |t: f64| run.time.iter().position(|&s| (s - t).abs() < 1e-9).unwrap();
+    let (i0, i1) = (at(1.0), at(1.1));
+    assert_eq!(run.q[i0 - 1][STEER], 0.0);
+    let work = 2.0 * (run.q[i1][STEER] - run.q[i0][STEER]);
+    assert!(work.abs() > 1e-3, "the pulse moved the steer: work {work}");
+    let gained = run.energy[run.energy.len() - 1] - run.energy[0];
+    assert!(
+        (gained - work).abs() < 1e-12 * run.energy[0].abs(),
+        "energy gained {gained} J, work {work} J, energy {} J",
+        run.energy[0]
+    );
+    let linear = LinearModel::new(&p)
+        .unwrap()
+        .simulate(5.0, [0.0; 4], &inputs, &opts)
+        .unwrap();
+    assert_eq!(linear.state[i0][1], 0.0);
+    assert!(linear.state[i1][1].abs() > 1e-4);
+}

@@ -61,3 +61,18 @@ pub use linear::{
 /// The linear-algebra crate of the public API (matrices and complex numbers).
 pub use nalgebra;
 pub use parameters::{PARAMETER_KEYS, PRESETS, Parameters};
+
+/// The Rust code blocks of the guides in `docs/`, compiled and run as doc tests.
+#[cfg(doctest)]
+mod guides {
+    #[doc = include_str!("../../../docs/getting-started.md")]
+    struct GettingStarted;
+    #[doc = include_str!("../../../docs/linear-analysis.md")]
+    struct LinearAnalysis;
+    #[doc = include_str!("../../../docs/simulation.md")]
+    struct Simulation;
+    #[doc = include_str!("../../../docs/steady-turns.md")]
+    struct SteadyTurns;
+    #[doc = include_str!("../../../docs/design-studies.md")]
+    struct DesignStudies;
+}

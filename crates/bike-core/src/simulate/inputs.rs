@@ -54,6 +54,27 @@ impl Default for Signal {
 }
 
 impl Signal {
+    /// Times (s) where the signal or its slope jumps: a step's start, a ramp's start and
+    /// end, a pulse's edges, a table's rows. An integrator must not step across them
+    /// (from a state at rest it would take steps long enough to miss a pulse entirely).
+    ///
+    /// ```
+    /// use bike_core::simulate::Signal;
+    /// let s: Signal = "pulse:1:0.1:2".parse().unwrap();
+    /// assert_eq!(s.breakpoints(), vec![1.0, 1.1]);
+    /// ```
+    pub fn breakpoints(&self) -> Vec<f64> {
+        match self {
+            Signal::Constant(_) | Signal::Sine { .. } => Vec::new(),
+            Signal::Step { start, .. } => vec![*start],
+            Signal::Ramp { start, end, .. } => vec![*start, *end],
+            Signal::Pulse {
+                start, duration, ..
+            } => vec![*start, start + duration],
+            Signal::Table(rows) => rows.iter().map(|r| r.0).collect(),
+        }
+    }
+
     /// Value at time `t` (s), N m.
     pub fn at(&self, t: f64) -> f64 {
         match self {
@@ -209,7 +230,32 @@ pub struct Inputs {
 }
 
 impl Inputs {
-    /// Torques `[T_phi, T_delta]` at time `t` for coordinates `q` and speeds `u`.
+    /// The integration segments of `[0, duration]` (s) between the signals' breakpoints,
+    /// in order. Within a segment `(a, b)` the signals are smooth; evaluate them at
+    /// [`segment_time`] so that the end `b` sees the value from the left.
+    pub fn segments(&self, duration: f64) -> Vec<(f64, f64)> {
+        let mut cuts: Vec<f64> = self
+            .lean
+            .breakpoints()
+            .into_iter()
+            .chain(self.steer.breakpoints())
+            .filter(|t| *t > 0.0 && *t < duration)
+            .collect();
+        cuts.sort_by(f64::total_cmp);
+        cuts.dedup();
+        let mut out = Vec::with_capacity(cuts.len() + 1);
+        let mut a = 0.0;
+        for b in cuts.into_iter().chain([duration]) {
+            if b > a {
+                out.push((a, b));
+                a = b;
+            }
+        }
+        out
+    }
+
+    /// Torques `[T_phi, T_delta]` at time `t` for coordinates `q` and speeds `u`, from the
+    /// signals and the feedback (N m).
     pub fn torques(&self, t: f64, q: &[f64; 8], u: &[f64; 8]) -> [f64; 2] {
         use crate::kinematics::coordinate::*;
         let mut tau = [self.lean.at(t), self.steer.at(t)];
@@ -223,8 +269,40 @@ impl Inputs {
     }
 }
 
+/// The time at which to evaluate the signals for a right-hand side at `t` in the segment
+/// `(a, b)`: `t` itself, except at the segment's end, which takes the value from the left
+/// (the signals are right-continuous, so `b` itself already belongs to the next segment).
+pub fn segment_time(t: f64, (a, b): (f64, f64)) -> f64 {
+    if t >= b && b > a && b > 0.0 && b.is_finite() {
+        // The double just below b (b > 0: one less in the bit pattern).
+        f64::from_bits(b.to_bits() - 1)
+    } else {
+        t
+    }
+}
+
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn segments_split_at_the_signals_jumps() {
+        let inputs = Inputs {
+            steer: "pulse:1:0.1:2".parse().unwrap(),
+            lean: "step:3:1".parse().unwrap(),
+            feedback: None,
+        };
+        assert_eq!(
+            inputs.segments(5.0),
+            vec![(0.0, 1.0), (1.0, 1.1), (1.1, 3.0), (3.0, 5.0)]
+        );
+        assert_eq!(inputs.segments(0.5), vec![(0.0, 0.5)]);
+        // The end of a segment sees the signal from the left, its start from the right.
+        let (a, b) = (1.0, 1.1);
+        assert_eq!(inputs.steer.at(segment_time(b, (a, b))), 2.0);
+        assert_eq!(inputs.steer.at(segment_time(a, (a, b))), 2.0);
+        assert_eq!(inputs.steer.at(segment_time(a, (0.0, a))), 0.0);
+        assert_eq!(inputs.steer.at(b), 0.0);
+    }
     use super::*;
 
     #[test]

@@ -2,7 +2,7 @@
 //! perturbation, for comparison with the nonlinear run.
 
 use super::dop853::{Outcome, integrate};
-use super::{Inputs, SimOptions};
+use super::{Inputs, SimOptions, segment_time};
 use crate::error::{BikeError, NumericalError};
 use crate::linear::LinearModel;
 use nalgebra::{Vector2, Vector4};
@@ -57,27 +57,39 @@ impl LinearModel {
             state: vec![x0],
         };
         let mut next = 1usize;
-        let (outcome, _) = integrate(
-            |t, x: &[f64; 4]| {
-                let f = torques(t, x);
-                let d = a * Vector4::from_column_slice(x) + b * Vector2::new(f[0], f[1]);
-                Some([d[0], d[1], d[2], d[3]])
-            },
-            0.0,
-            x0,
-            opts.duration,
-            &opts.tolerances,
-            |s| {
-                let t1 = s.t0 + s.h;
-                while (next as f64) * dt <= t1 + 1e-12 * t1.max(1.0) {
-                    let ts = (next as f64 * dt).min(opts.duration);
-                    out.time.push(ts);
-                    out.state.push(s.at(ts.min(t1)));
-                    next += 1;
-                }
-                true
-            },
-        );
+        // As for the nonlinear run: one integration per smooth stretch of the signals.
+        let mut outcome = Outcome::Finished;
+        let mut y = x0;
+        for (ta, tb) in inputs.segments(opts.duration) {
+            let mut y_end = y;
+            let (o, _) = integrate(
+                |t, x: &[f64; 4]| {
+                    let f = torques(segment_time(t, (ta, tb)), x);
+                    let d = a * Vector4::from_column_slice(x) + b * Vector2::new(f[0], f[1]);
+                    Some([d[0], d[1], d[2], d[3]])
+                },
+                ta,
+                y,
+                tb,
+                &opts.tolerances,
+                |s| {
+                    y_end = s.y1;
+                    let t1 = s.t0 + s.h;
+                    while (next as f64) * dt <= t1 + 1e-12 * t1.max(1.0) {
+                        let ts = (next as f64 * dt).min(opts.duration);
+                        out.time.push(ts);
+                        out.state.push(s.at(ts.min(t1)));
+                        next += 1;
+                    }
+                    true
+                },
+            );
+            outcome = o;
+            if !matches!(outcome, Outcome::Finished) {
+                break;
+            }
+            y = y_end;
+        }
         match outcome {
             Outcome::Finished => Ok(out),
             _ => Err(NumericalError::Singular {

@@ -240,6 +240,7 @@ impl NonlinearModel {
         let y0 = reduced(initial);
         let last_pitch = Cell::new(start.q[PITCH]);
         let geo = *self.geometry();
+        let segment = Cell::new((0.0, opts.duration));
         let rhs = |t: f64, y: &[f64; 10]| -> Option<[f64; 10]> {
             let (q, x) = configuration(&geo, y, last_pitch.get())?;
             last_pitch.set(q[PITCH]);
@@ -247,7 +248,7 @@ impl NonlinearModel {
             let mut u_known = [0.0; 8];
             u_known[LEAN] = y[7];
             u_known[STEER] = y[8];
-            let tau = inputs.torques(t, &q, &u_known);
+            let tau = inputs.torques(segment_time(t, segment.get()), &q, &u_known);
             let (u, udot) =
                 crate::dynamics::kane::accelerations(&geo, &x, [y[7], y[8], y[9]], tau)?;
             Some([
@@ -336,8 +337,16 @@ impl NonlinearModel {
         let dt = 1.0 / opts.rate;
         let mut next_sample = 1usize;
         let mut end: Option<(EndReason, f64)> = None;
-        let (outcome, stats): (Outcome, Statistics) =
-            integrate(rhs, 0.0, y0, opts.duration, &opts.tolerances, |step| {
+        // One integration per smooth stretch of the input signals, so that no step crosses
+        // a jump of a torque (a pulse shorter than the steps would otherwise be missed).
+        let mut stats = Statistics::default();
+        let mut outcome = Outcome::Finished;
+        let mut y = y0;
+        for (a, b) in inputs.segments(opts.duration) {
+            segment.set((a, b));
+            let mut y_end = y;
+            let (o, s) = integrate(&rhs, a, y, b, &opts.tolerances, |step| {
+                y_end = step.y1;
                 let t1 = step.t0 + step.h;
                 // Fall: |lean| reaching the fall angle inside the step, located by bisection
                 // on the interpolant.
@@ -394,6 +403,15 @@ impl NonlinearModel {
                 }
                 true
             });
+            stats.accepted += s.accepted;
+            stats.rejected += s.rejected;
+            stats.evaluations += s.evaluations;
+            outcome = o;
+            if end.is_some() || !matches!(outcome, Outcome::Finished) {
+                break;
+            }
+            y = y_end;
+        }
         out.steps = stats.accepted;
         out.rejected_steps = stats.rejected;
         out.evaluations = stats.evaluations;

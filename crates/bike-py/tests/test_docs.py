@@ -1,0 +1,53 @@
+"""The guides in docs/ are tested: their Python blocks run (each guide's blocks in order, in
+one namespace, their asserts checking the numbers the text quotes), and every `bike ...`
+line of their shell blocks runs with the built binary and exits 0. Their Rust blocks are
+bike-core doc tests (see `guides` in crates/bike-core/src/lib.rs)."""
+
+import os
+import pathlib
+import re
+import subprocess
+
+import pytest
+
+DOCS = pathlib.Path(__file__).parents[3] / "docs"
+GUIDES = ["getting-started", "linear-analysis", "simulation", "steady-turns", "design-studies"]
+BLOCK = re.compile(r"^```(\w+)\n(.*?)^```", re.S | re.M)
+
+
+def blocks(name, language):
+    text = (DOCS / f"{name}.md").read_text()
+    return [body for lang, body in BLOCK.findall(text) if lang == language]
+
+
+def test_every_guide_exists_and_has_code():
+    for name in GUIDES:
+        assert blocks(name, "python"), name
+        assert blocks(name, "sh"), name
+    for name in GUIDES[1:]:
+        assert blocks(name, "rust"), name
+
+
+@pytest.mark.parametrize("name", GUIDES)
+def test_python_blocks(name, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    namespace = {"__name__": f"docs_{name}"}
+    for i, code in enumerate(blocks(name, "python")):
+        exec(compile(code, f"docs/{name}.md[python {i}]", "exec"), namespace)
+
+
+@pytest.mark.parametrize("name", GUIDES)
+def test_shell_commands(name, tmp_path, bike_bin):
+    env = dict(os.environ, PATH=f"{pathlib.Path(bike_bin).parent}{os.pathsep}{os.environ['PATH']}")
+    ran = 0
+    for code in blocks(name, "sh"):
+        for line in code.splitlines():
+            command = line.split("#")[0].strip()
+            # Build and install lines (cargo, pip, maturin, scripts) are for the reader.
+            if not (command.startswith("bike ") or command.startswith("printf ")):
+                continue
+            out = subprocess.run(command, shell=True, cwd=tmp_path, env=env,
+                                 capture_output=True, text=True)
+            assert out.returncode == 0, f"{command}: {out.stderr}"
+            ran += 1
+    assert ran > 0
