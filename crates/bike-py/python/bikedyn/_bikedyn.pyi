@@ -60,7 +60,21 @@ def to_basu_mandal(
 def from_moore(
     q: _Vector, u: Optional[_Vector] = None, udot: Optional[_Vector] = None, *, lam: float
 ) -> _Motion:
-    """Ours from Moore's ``q1..q8`` (``q5 = pitch + lam``) and derivatives."""
+    """Ours from Moore's ``q1..q8`` (``q5 = pitch + lam``) and derivatives.
+
+    Examples
+    --------
+    >>> import bikedyn
+    >>> bike = bikedyn.Bicycle.benchmark()
+    >>> q, u = bike.state(lean=0.1, rear_wheel_rate=-10.0)
+    >>> lam = bike.parameters["lam"]
+    >>> qm, um, _ = bikedyn.to_moore(q, u, lam=lam)
+    >>> bool(abs(qm[4] - (q[4] + lam)) < 1e-15)
+    True
+    >>> back, _, _ = bikedyn.from_moore(qm, um, lam=lam)
+    >>> bool(abs(back - q).max() < 1e-15)
+    True
+    """
 
 def to_moore(
     q: _Vector, u: Optional[_Vector] = None, udot: Optional[_Vector] = None, *, lam: float
@@ -113,7 +127,21 @@ class Simulation:
         """Largest constraint residual over the samples."""
     def __getitem__(self, key: str, /) -> Any: ...
     def to_mcap(self, path: Union[str, PathLike[str]]) -> None:
-        """Write the run as an MCAP file that opens in Foxglove (written to a temporary name, then renamed)."""
+        """Write the run as an MCAP file that opens in Foxglove (written to a temporary name, then renamed).
+
+        Channels ``/bicycle/state``, ``/bicycle/contact_forces``, ``/bicycle/inputs`` (JSON),
+        ``/tf`` (``foxglove.FrameTransforms``) and ``/scene`` (``foxglove.SceneUpdate``).
+
+        Examples
+        --------
+        >>> import os, tempfile
+        >>> from bikedyn import Bicycle
+        >>> run = Bicycle.benchmark().simulate(4.6, lean_rate=0.5, duration=0.5)
+        >>> path = os.path.join(tempfile.mkdtemp(), "run.mcap")
+        >>> run.to_mcap(path)
+        >>> os.path.getsize(path) > 0
+        True
+        """
 
 @final
 class Design:
@@ -130,7 +158,14 @@ class Design:
     """
     @staticmethod
     def road_bike() -> Design:
-        """A road bicycle (56 cm frame, 700x25c wheels) with a 1.80 m, 75 kg rider."""
+        """A road bicycle (56 cm frame, 700x25c wheels) with a 1.80 m, 75 kg rider.
+
+        Examples
+        --------
+        >>> from bikedyn.geometry import Design
+        >>> round(Design.road_bike().trail, 4)
+        0.0557
+        """
     @staticmethod
     def preset(name: str) -> Design:
         """A design by preset name (``road-bike``)."""
@@ -151,7 +186,15 @@ class Design:
     def parameters(self) -> dict[str, float]:
         """The 26 benchmark parameters of the design (parallel-axis sums of its solids)."""
     def bicycle(self, name: Optional[str] = None) -> Bicycle:
-        """The bicycle of the design; it keeps the design, so its ``sweep`` takes geometric names."""
+        """The bicycle of the design; it keeps the design, so its ``sweep`` takes geometric names.
+
+        Examples
+        --------
+        >>> from bikedyn.geometry import Design
+        >>> bike = Design.road_bike().bicycle("road")
+        >>> round(bike.critical_speeds()["weave_speed"], 4)
+        5.1477
+        """
     def __reduce__(self) -> tuple[Any, ...]: ...
 
 @final
@@ -168,10 +211,30 @@ class Bicycle:
 
     @staticmethod
     def benchmark() -> Bicycle:
-        """The benchmark bicycle of Meijaard et al. (2007), Table 1 (``lam = pi/10``)."""
+        """The benchmark bicycle of Meijaard et al. (2007), Table 1 (``lam = pi/10``).
+
+        Examples
+        --------
+        >>> from bikedyn import Bicycle
+        >>> p = Bicycle.benchmark().parameters
+        >>> p["w"], p["c"], p["mB"]
+        (1.02, 0.08, 85.0)
+        """
     @staticmethod
     def preset(name: str) -> Bicycle:
-        """A preset by name (see ``bikedyn.PRESETS``)."""
+        """A preset by name (see ``bikedyn.PRESETS``).
+
+        Raises
+        ------
+        ParameterError
+            An unknown name; the message lists the presets.
+
+        Examples
+        --------
+        >>> from bikedyn import Bicycle
+        >>> Bicycle.preset("two-mass-skate").parameters["rR"]
+        0.0
+        """
     @staticmethod
     def from_file(path: Union[str, PathLike[str]]) -> Bicycle:
         """Read a parameter file: TOML, JSON or BicycleParameters text (``key = value+/-sigma``).
@@ -180,6 +243,16 @@ class Bicycle:
         ------
         ParameterError
             Unreadable file, unknown or missing keys, or parameters that fail validation.
+
+        Examples
+        --------
+        >>> import os, tempfile
+        >>> from bikedyn import Bicycle
+        >>> path = os.path.join(tempfile.mkdtemp(), "bike.toml")
+        >>> with open(path, "w") as f:
+        ...     _ = f.write(Bicycle.benchmark().to_toml())
+        >>> Bicycle.from_file(path).parameters == Bicycle.benchmark().parameters
+        True
         """
     @staticmethod
     def from_dict(d: Mapping[str, Any]) -> Bicycle:
@@ -189,6 +262,18 @@ class Bicycle:
         ------
         ParameterError
             Unknown or missing keys, non-numbers, or parameters that fail validation.
+
+        Examples
+        --------
+        >>> import bikedyn
+        >>> p = bikedyn.Bicycle.benchmark().parameters
+        >>> bikedyn.Bicycle.from_dict({**p, "c": 0.1, "name": "more trail"}).name
+        'more trail'
+        >>> try:
+        ...     bikedyn.Bicycle.from_dict({**p, "mR": -2.0})
+        ... except bikedyn.ParameterError as e:
+        ...     print(e)
+        parameter `mR` must not be negative, got -2
         """
     @property
     def name(self) -> Optional[str]:
@@ -201,15 +286,42 @@ class Bicycle:
     def to_json(self) -> str:
         """JSON text of the parameters."""
     def canonical(self) -> dict[str, npt.NDArray[np.float64]]:
-        """Canonical matrices ``M, C1, K0, K2`` (2x2) from the closed forms of the benchmark paper."""
+        """Canonical matrices ``M, C1, K0, K2`` (2x2) from the closed forms of the benchmark paper.
+
+        Examples
+        --------
+        >>> from bikedyn import Bicycle
+        >>> m = Bicycle.benchmark().canonical()
+        >>> [round(float(x), 8) for x in m["M"].ravel()]
+        [80.81722, 2.31941332, 2.31941332, 0.29784188]
+        """
     def state_space(
         self, v: float
     ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-        """``(A, B)`` at speed ``v`` (m/s): state ``[phi, delta, phi_dot, delta_dot]``, inputs ``[T_phi, T_delta]``."""
+        """``(A, B)`` at speed ``v`` (m/s): state ``[phi, delta, phi_dot, delta_dot]``, inputs ``[T_phi, T_delta]``.
+
+        Examples
+        --------
+        >>> from bikedyn import Bicycle
+        >>> A, B = Bicycle.benchmark().state_space(5.0)
+        >>> A.shape, B.shape, float(A[0, 2])
+        ((4, 4), (4, 2), 1.0)
+        """
     def eigen(
         self, v: float
     ) -> tuple[npt.NDArray[np.complex128], npt.NDArray[np.complex128]]:
-        """Eigenvalues (4,) and unit eigenvectors (4, 4), ``vectors[:, i]`` for ``values[i]``."""
+        """Eigenvalues (4,) and unit eigenvectors (4, 4), ``vectors[:, i]`` for ``values[i]``.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from bikedyn import Bicycle
+        >>> bike = Bicycle.benchmark()
+        >>> values, vectors = bike.eigen(5.0)
+        >>> A, _ = bike.state_space(5.0)
+        >>> bool(np.allclose(A @ vectors, vectors * values, atol=1e-12))
+        True
+        """
     def eigenvalues(self, speeds: _Speeds) -> npt.NDArray[np.complex128]:
         """Eigenvalues (1/s) at each speed, shape ``(n, 4)``, columns followed continuously.
 
@@ -222,7 +334,14 @@ class Bicycle:
         ((11, 4), dtype('complex128'))
         """
     def modes(self, speeds: _Speeds) -> list[list[str]]:
-        """Mode label (``weave``, ``capsize``, ``caster``) of each column at each speed."""
+        """Mode label (``weave``, ``capsize``, ``caster``) of each column at each speed.
+
+        Examples
+        --------
+        >>> from bikedyn import Bicycle
+        >>> Bicycle.benchmark().modes([5.0])
+        [['weave', 'weave', 'capsize', 'caster']]
+        """
     def critical_speeds(self, speeds: Optional[_Speeds] = None) -> dict[str, Any]:
         """Weave and capsize speeds (m/s), stable speed ranges, stability changes and double roots.
 
@@ -237,7 +356,22 @@ class Bicycle:
         [4.2924, 6.0243]
         """
     def pitch(self, lean: float, steer: float) -> float:
-        """Pitch (rad) that puts the front wheel on the ground at ``lean``, ``steer`` (rad)."""
+        """Pitch (rad) that puts the front wheel on the ground at ``lean``, ``steer`` (rad).
+
+        Raises
+        ------
+        StateError
+            No contact configuration (for instance lean beyond the flat limit).
+
+        Examples
+        --------
+        >>> from bikedyn import Bicycle
+        >>> bike = Bicycle.benchmark()
+        >>> bike.pitch(0.0, 0.0)
+        0.0
+        >>> bike.pitch(0.2, 0.4) < 0.0
+        True
+        """
     def state(self, **quantities: float) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """Complete a state from independent quantities (``lean, steer, lean_rate, steer_rate,
         rear_wheel_rate, yaw, x, y, rear_wheel, front_wheel``): returns ``(q, u)``.
@@ -305,9 +439,29 @@ class Bicycle:
     def contact_forces(
         self, state: _StateLike, torques: Optional[tuple[float, float]] = None
     ) -> dict[str, npt.NDArray[np.float64]]:
-        """Forces of the ground on the wheels (N, x forward, y right, z down): ``rear``, ``front``."""
+        """Forces of the ground on the wheels (N, x forward, y right, z down): ``rear``, ``front``.
+
+        Examples
+        --------
+        >>> from bikedyn import Bicycle
+        >>> bike = Bicycle.benchmark()
+        >>> f = bike.contact_forces({})
+        >>> total = f["rear"][2] + f["front"][2]    # standing still: the weight, upwards
+        >>> weight = sum(bike.parameters[k] for k in ("mR", "mB", "mH", "mF")) * 9.81
+        >>> bool(abs(total + weight) < 1e-9)
+        True
+        """
     def energy(self, state: _StateLike) -> float:
-        """Total energy ``T + V`` (J)."""
+        """Total energy ``T + V`` (J), potential energy zero with the mass centres on the ground.
+
+        Examples
+        --------
+        >>> from bikedyn import Bicycle
+        >>> bike = Bicycle.benchmark()
+        >>> moving = bike.energy({"rear_wheel_rate": -10.0})
+        >>> moving > bike.energy({})
+        True
+        """
     def linearize(
         self, v: float, handlebar: str = "forward", method: str = "newton-euler"
     ) -> dict[str, Any]:
@@ -460,7 +614,16 @@ class Bicycle:
     @staticmethod
     def from_moore_parameters(d: Mapping[str, float], name: Optional[str] = None) -> Bicycle:
         """The bicycle of a Moore parameter set (the steer axis tilt follows from ``d1, d2,
-        d3, rr, rf``); the inverse of :meth:`moore_parameters`."""
+        d3, rr, rf``); the inverse of :meth:`moore_parameters`.
+
+        Examples
+        --------
+        >>> from bikedyn import Bicycle
+        >>> bike = Bicycle.benchmark()
+        >>> back = Bicycle.from_moore_parameters(bike.moore_parameters())
+        >>> max(abs(back.parameters[k] - v) for k, v in bike.parameters.items()) < 1e-12
+        True
+        """
     def whole_bicycle(self) -> dict[str, Any]:
         """The lean and steer equations notes' quantities: ``w, c, lam, g``; the whole bicycle
         ``mT, xT, zT`` and ``IT`` (``[xx, yy, zz, xz]`` about its mass centre); the front
