@@ -165,6 +165,21 @@ fn simulate(c: &mut Criterion) {
                 .unwrap()
         })
     });
+    // Plain DOP853 step control, the interpolant unchecked (what SciPy does): fewer steps,
+    // samples ten times less accurate than the steps.
+    let steps_only = SimOptions {
+        tolerances: Tolerances {
+            dense_output_control: false,
+            ..opts.tolerances
+        },
+        ..opts
+    };
+    group.bench_function("iftomm_4p6_20s_100hz_step_control_only", |b| {
+        b.iter(|| {
+            bike.simulate(black_box(&start), &Inputs::default(), &steps_only)
+                .unwrap()
+        })
+    });
     group.finish();
 }
 

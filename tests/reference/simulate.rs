@@ -60,6 +60,49 @@ fn iftomm_manoeuvres_conserve_energy() {
     }
 }
 
+/// The speed goal's run (issue 4): the three manoeuvres at rtol = atol = 1e-10 keep the
+/// energy to 1e-12 at every 100 Hz sample, because the interpolant's error is controlled
+/// with the steps' (`Tolerances::dense_output_control`). Plain step control samples the
+/// interpolant unchecked, and there M2 drifts ten times more (measured 1.7e-11): the check
+/// that the control is what makes the difference.
+#[test]
+fn samples_are_as_accurate_as_steps() {
+    let (p, bike) = benchmark();
+    let opts = SimOptions {
+        duration: 20.0,
+        rate: 100.0,
+        tolerances: Tolerances {
+            rtol: 1e-10,
+            atol: 1e-10,
+            ..Default::default()
+        },
+        contact_forces: false,
+        ..Default::default()
+    };
+    for (speed, lean_rate) in [(4.0, 0.05), (4.6, 0.5), (8.0, 0.05)] {
+        let run = bike
+            .simulate(&start(&p, speed, lean_rate), &Inputs::default(), &opts)
+            .unwrap();
+        assert_eq!(run.end_reason, EndReason::EndTime);
+        assert!(
+            run.energy_drift < 1e-12,
+            "{speed} m/s: drift {:e}",
+            run.energy_drift
+        );
+    }
+    let plain = SimOptions {
+        tolerances: Tolerances {
+            dense_output_control: false,
+            ..opts.tolerances
+        },
+        ..opts
+    };
+    let run = bike
+        .simulate(&start(&p, 4.6, 0.5), &Inputs::default(), &plain)
+        .unwrap();
+    assert!(run.energy_drift > 5e-12, "drift {:e}", run.energy_drift);
+}
+
 /// The nonlinear run follows the linear model with an error that shrinks at least
 /// quadratically with the disturbance. By mirror symmetry the lean response is odd in the
 /// disturbance, so the second-order terms vanish and the error is cubic: halving the initial

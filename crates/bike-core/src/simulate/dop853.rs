@@ -1,6 +1,7 @@
 //! An adaptive explicit Runge–Kutta integrator of order 8: Dormand–Prince 8(5,3) with
 //! error control by the combined 5th/3rd-order estimate and a 7th-order dense output
-//! (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.10).
+//! (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.10). Optionally (the default) the
+//! interpolant's error is controlled too ([`Tolerances::dense_output_control`]).
 //!
 //! Written for small fixed-size states (`[f64; N]`): the bicycle's reduced state has ten
 //! entries. Steps are taken between `t0` and `t_end`; after every accepted step the caller
@@ -21,6 +22,11 @@ pub struct Tolerances {
     pub min_step_factor: f64,
     /// Largest number of steps.
     pub max_steps: usize,
+    /// Also hold the dense output's error estimate within the tolerances, rejecting a step
+    /// whose interpolant is not, so that samples between steps are as accurate as the steps
+    /// themselves (default). Without it DOP853 controls the steps only, and its 7th-order
+    /// interpolant can be ten times less accurate than they are.
+    pub dense_output_control: bool,
 }
 
 impl Default for Tolerances {
@@ -31,6 +37,7 @@ impl Default for Tolerances {
             max_step: f64::INFINITY,
             min_step_factor: 1e-14,
             max_steps: 1_000_000,
+            dense_output_control: true,
         }
     }
 }
@@ -192,7 +199,6 @@ pub fn integrate<const N: usize>(
             0.0
         };
         if error <= 1.0 {
-            stats.accepted += 1;
             // Dense output: three extra stages.
             for s in 13..16 {
                 let ys: [f64; N] = std::array::from_fn(|i| {
@@ -214,6 +220,21 @@ pub fn integrate<const N: usize>(
                     fd[3 + r][i] = h * (0..16).map(|j| row[j] * k[j][i]).sum::<f64>();
                 }
             }
+            // Error of the interpolant, estimated by its last (7th-order) term where that is
+            // largest, x^4 (1 - x)^3 at x = 4/7, in the same norm as the step's error.
+            let dense_error = if tol.dense_output_control {
+                const TAIL_MAX: f64 = 6912.0 / 823_543.0;
+                let tail: [f64; N] = std::array::from_fn(|i| fd[6][i] * TAIL_MAX);
+                rms(&tail, &scale)
+            } else {
+                0.0
+            };
+            if dense_error > 1.0 {
+                stats.rejected += 1;
+                h *= (0.9 * dense_error.powf(-1.0 / 8.0)).clamp(0.2, 1.0);
+                continue;
+            }
+            stats.accepted += 1;
             let step = DenseStep {
                 t0: t,
                 h,
@@ -227,6 +248,7 @@ pub fn integrate<const N: usize>(
             if !observe(&step) {
                 return (Outcome::Stopped, stats);
             }
+            let error = error.max(dense_error);
             let factor = if error == 0.0 {
                 10.0
             } else {
