@@ -196,11 +196,15 @@ impl std::str::FromStr for Signal {
                 end: *end,
                 value: *value,
             },
-            ("pulse", [start, duration, value]) if *duration > 0.0 => Signal::Pulse {
-                start: *start,
-                duration: *duration,
-                value: *value,
-            },
+            ("pulse", [start, duration, value])
+                if *duration > 0.0 && (start + duration).is_finite() =>
+            {
+                Signal::Pulse {
+                    start: *start,
+                    duration: *duration,
+                    value: *value,
+                }
+            }
             ("sine", [amplitude, frequency]) => Signal::Sine {
                 amplitude: *amplitude,
                 frequency: *frequency,
@@ -302,6 +306,8 @@ mod tests {
         assert_eq!(inputs.steer.at(segment_time(a, (a, b))), 2.0);
         assert_eq!(inputs.steer.at(segment_time(a, (0.0, a))), 0.0);
         assert_eq!(inputs.steer.at(b), 0.0);
+        // A pulse must end at a finite time.
+        assert!("pulse:1e308:1e308:1".parse::<Signal>().is_err());
     }
     use super::*;
 
