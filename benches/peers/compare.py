@@ -192,15 +192,9 @@ def accelerations(bike, peer):
     scale = np.maximum(1.0, np.abs(ours_m).max(axis=1))
     err_vec = (np.abs(peer_vec - ours_m).max(axis=1) / scale).max()
     err_cy = (np.abs(peer_cy - ours_m).max(axis=1) / scale).max()
-    gen = (
-        f"one-off generation: KanesMethod {peer.t_kane:.1f} s, lambdify (CSE) "
-        f"{peer.t_lambdify:.1f} s, PyDy Cython {peer.t_cython:.1f} s"
-    )
     agree = "largest difference of the 8 accelerations over max(1, largest of them)"
-    common = {"work_detail": gen}
     return [
         {
-            **common,
             "work": "nonlinear accelerations at 10,000 random valid states (one state at a time)",
             "peer": f"PyDy {metadata.version('pydy')} generated Cython (`generate_ode_function`,"
             " full 16-state mass matrix solved per call)",
@@ -214,7 +208,6 @@ def accelerations(bike, peer):
             "ok": err_cy <= 1e-10,
         },
         {
-            **common,
             "work": "nonlinear accelerations at 10,000 random valid states (vectorized)",
             "peer": f"SymPy {metadata.version('sympy')} `KanesMethod`, `lambdify(cse=True)` over"
             " numpy arrays, batched `numpy.linalg.solve`",
@@ -346,8 +339,9 @@ def main():
         "  wheel and steer rates), written for this harness independently of bikedyn. Its",
         "  full 16-state system `M x' = F` is what PyDy simulates. Our states are converted",
         "  with `bikedyn.to_moore` before the comparison.",
-        f"- The peer's {peer.t_kane + peer.t_lambdify + peer.t_cython:.0f} s of "
-        f"{rows[1]['work_detail']}; bikedyn needs none.",
+        f"- The peer's {peer.t_kane + peer.t_lambdify + peer.t_cython:.0f} s of one-off "
+        f"generation: KanesMethod {peer.t_kane:.1f} s, lambdify (CSE) {peer.t_lambdify:.1f} s, "
+        f"PyDy Cython {peer.t_cython:.1f} s; bikedyn needs none.",
         "- bikedyn's times are calls from Python, so they include converting the arrays.",
         "- Simulation times: the best of several runs of the whole call, each including",
         "  sampling at 100 Hz (`t_eval` for SciPy, dense output for bikedyn).",
