@@ -266,6 +266,43 @@ pub fn integrate<const N: usize>(
     (Outcome::Finished, stats)
 }
 
+/// [`integrate`] over consecutive pieces `[(t0, t1), (t1, t2), ...]`, restarting at each
+/// joint from where the last piece ended (for right-hand sides that jump there, such as
+/// input torques). `f` receives the current piece with each evaluation. Stops at the first
+/// piece that does not finish; the counters are summed over the pieces.
+pub fn integrate_pieces<const N: usize>(
+    mut f: impl FnMut((f64, f64), f64, &[f64; N]) -> Option<[f64; N]>,
+    pieces: &[(f64, f64)],
+    y0: [f64; N],
+    tol: &Tolerances,
+    mut observe: impl FnMut(&DenseStep<N>) -> bool,
+) -> (Outcome, Statistics) {
+    let mut stats = Statistics::default();
+    let mut y = y0;
+    for &piece in pieces {
+        let mut y_end = y;
+        let (outcome, s) = integrate(
+            |t, x: &[f64; N]| f(piece, t, x),
+            piece.0,
+            y,
+            piece.1,
+            tol,
+            |step| {
+                y_end = step.y1;
+                observe(step)
+            },
+        );
+        stats.accepted += s.accepted;
+        stats.rejected += s.rejected;
+        stats.evaluations += s.evaluations;
+        if outcome != Outcome::Finished {
+            return (outcome, stats);
+        }
+        y = y_end;
+    }
+    (Outcome::Finished, stats)
+}
+
 /// Starting step (Hairer, Nørsett & Wanner, §II.4).
 fn initial_step<const N: usize>(
     f: &mut impl FnMut(f64, &[f64; N]) -> Option<[f64; N]>,

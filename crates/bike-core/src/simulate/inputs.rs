@@ -287,6 +287,7 @@ pub fn segment_time(t: f64, (a, b): (f64, f64)) -> f64 {
 
 #[cfg(test)]
 mod tests {
+    use super::*;
 
     #[test]
     fn segments_split_at_the_signals_jumps() {
@@ -309,7 +310,6 @@ mod tests {
         // A pulse must end at a finite time.
         assert!("pulse:1e308:1e308:1".parse::<Signal>().is_err());
     }
-    use super::*;
 
     #[test]
     fn signals_parse_and_evaluate() {

@@ -1,7 +1,7 @@
 //! The linear companion of a simulation: `x' = A(v) x + B f(t, x)` from the same initial
 //! perturbation, for comparison with the nonlinear run.
 
-use super::dop853::{Outcome, integrate};
+use super::dop853::{Outcome, integrate_pieces};
 use super::{Inputs, SimOptions, segment_time};
 use crate::error::{BikeError, NumericalError};
 use crate::linear::LinearModel;
@@ -58,38 +58,26 @@ impl LinearModel {
         };
         let mut next = 1usize;
         // As for the nonlinear run: one integration per smooth stretch of the signals.
-        let mut outcome = Outcome::Finished;
-        let mut y = x0;
-        for (ta, tb) in inputs.segments(opts.duration) {
-            let mut y_end = y;
-            let (o, _) = integrate(
-                |t, x: &[f64; 4]| {
-                    let f = torques(segment_time(t, (ta, tb)), x);
-                    let d = a * Vector4::from_column_slice(x) + b * Vector2::new(f[0], f[1]);
-                    Some([d[0], d[1], d[2], d[3]])
-                },
-                ta,
-                y,
-                tb,
-                &opts.tolerances,
-                |s| {
-                    y_end = s.y1;
-                    let t1 = s.t0 + s.h;
-                    while (next as f64) * dt <= t1 + 1e-12 * t1.max(1.0) {
-                        let ts = (next as f64 * dt).min(opts.duration);
-                        out.time.push(ts);
-                        out.state.push(s.at(ts.min(t1)));
-                        next += 1;
-                    }
-                    true
-                },
-            );
-            outcome = o;
-            if !matches!(outcome, Outcome::Finished) {
-                break;
-            }
-            y = y_end;
-        }
+        let (outcome, _) = integrate_pieces(
+            |segment, t, x: &[f64; 4]| {
+                let f = torques(segment_time(t, segment), x);
+                let d = a * Vector4::from_column_slice(x) + b * Vector2::new(f[0], f[1]);
+                Some([d[0], d[1], d[2], d[3]])
+            },
+            &inputs.segments(opts.duration),
+            x0,
+            &opts.tolerances,
+            |s| {
+                let t1 = s.t0 + s.h;
+                while (next as f64) * dt <= t1 + 1e-12 * t1.max(1.0) {
+                    let ts = (next as f64 * dt).min(opts.duration);
+                    out.time.push(ts);
+                    out.state.push(s.at(ts.min(t1)));
+                    next += 1;
+                }
+                true
+            },
+        );
         match outcome {
             Outcome::Finished => Ok(out),
             _ => Err(NumericalError::Singular {

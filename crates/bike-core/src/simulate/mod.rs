@@ -23,7 +23,7 @@ use crate::error::{BikeError, InputError};
 use crate::kinematics::{
     Geometry, Pose, contact_velocities, coordinate::*, motion, pitch_solution, pose_from,
 };
-use dop853::{Outcome, Statistics, Tolerances, integrate};
+use dop853::{Outcome, Statistics, Tolerances, integrate_pieces};
 use serde::Serialize;
 use std::cell::Cell;
 
@@ -240,15 +240,14 @@ impl NonlinearModel {
         let y0 = reduced(initial);
         let last_pitch = Cell::new(start.q[PITCH]);
         let geo = *self.geometry();
-        let segment = Cell::new((0.0, opts.duration));
-        let rhs = |t: f64, y: &[f64; 10]| -> Option<[f64; 10]> {
+        let rhs = |segment: (f64, f64), t: f64, y: &[f64; 10]| -> Option<[f64; 10]> {
             let (q, x) = configuration(&geo, y, last_pitch.get())?;
             last_pitch.set(q[PITCH]);
             // Feedback needs the lean and steer rates only, which are states.
             let mut u_known = [0.0; 8];
             u_known[LEAN] = y[7];
             u_known[STEER] = y[8];
-            let tau = inputs.torques(segment_time(t, segment.get()), &q, &u_known);
+            let tau = inputs.torques(segment_time(t, segment), &q, &u_known);
             let (u, udot) =
                 crate::dynamics::kane::accelerations(&geo, &x, [y[7], y[8], y[9]], tau)?;
             Some([
@@ -339,14 +338,9 @@ impl NonlinearModel {
         let mut end: Option<(EndReason, f64)> = None;
         // One integration per smooth stretch of the input signals, so that no step crosses
         // a jump of a torque (a pulse shorter than the steps would otherwise be missed).
-        let mut stats = Statistics::default();
-        let mut outcome = Outcome::Finished;
-        let mut y = y0;
-        for (a, b) in inputs.segments(opts.duration) {
-            segment.set((a, b));
-            let mut y_end = y;
-            let (o, s) = integrate(&rhs, a, y, b, &opts.tolerances, |step| {
-                y_end = step.y1;
+        let segments = inputs.segments(opts.duration);
+        let (outcome, stats): (Outcome, Statistics) =
+            integrate_pieces(rhs, &segments, y0, &opts.tolerances, |step| {
                 let t1 = step.t0 + step.h;
                 // Fall: |lean| reaching the fall angle inside the step, located by bisection
                 // on the interpolant.
@@ -403,15 +397,6 @@ impl NonlinearModel {
                 }
                 true
             });
-            stats.accepted += s.accepted;
-            stats.rejected += s.rejected;
-            stats.evaluations += s.evaluations;
-            outcome = o;
-            if end.is_some() || !matches!(outcome, Outcome::Finished) {
-                break;
-            }
-            y = y_end;
-        }
         out.steps = stats.accepted;
         out.rejected_steps = stats.rejected;
         out.evaluations = stats.evaluations;
