@@ -334,14 +334,7 @@ impl Parameters {
             ("IRxx", self.IRxx, "IRyy", self.IRyy, self.rR),
             ("IFxx", self.IFxx, "IFyy", self.IFyy, self.rF),
         ] {
-            if polar > 2.0 * diametral {
-                return Err(ParameterError::WheelInertia {
-                    field: polar_field,
-                    value: polar,
-                    diametral_field,
-                    limit: 2.0 * diametral,
-                });
-            }
+            check_polar_limit(diametral_field, diametral, polar_field, polar)?;
             if radius == 0.0 && polar != 0.0 {
                 return Err(ParameterError::OutOfRange {
                     field: polar_field,
@@ -423,8 +416,26 @@ fn check_wheel_inertia(
             value: diametral,
         });
     }
+    if polar <= 0.0 {
+        return Err(ParameterError::WheelInertia {
+            field: polar_field,
+            value: polar,
+            diametral_field,
+            limit: 2.0 * diametral,
+        });
+    }
+    check_polar_limit(diametral_field, diametral, polar_field, polar)
+}
+
+/// A wheel's polar moment is at most twice its diametral one (equality for a thin ring).
+fn check_polar_limit(
+    diametral_field: &'static str,
+    diametral: f64,
+    polar_field: &'static str,
+    polar: f64,
+) -> Result<(), ParameterError> {
     let limit = 2.0 * diametral;
-    if polar <= 0.0 || polar > limit {
+    if polar > limit {
         return Err(ParameterError::WheelInertia {
             field: polar_field,
             value: polar,
