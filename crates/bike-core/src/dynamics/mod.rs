@@ -322,6 +322,13 @@ impl NonlinearModel {
             r.front_wheel,
         ];
         let u = dependent_speeds(g, &q, [r.lean_rate, r.steer_rate, r.rear_wheel_rate])?;
+        // Finite rates near the largest double can give dependent speeds that overflow.
+        if u.iter().any(|x| !x.is_finite()) {
+            return Err(NumericalError::Overflow {
+                quantity: "dependent speeds",
+            }
+            .into());
+        }
         Ok(State { q, u })
     }
 
