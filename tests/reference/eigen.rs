@@ -2,7 +2,7 @@
 //! random bicycles.
 
 use bike_core::eigen::schur_eigenvalues;
-use bike_core::{C64, Crossing, LinearModel, Mode, Parameters, SpeedGrid, strategies};
+use bike_core::{C64, Crossing, LinearModel, Mode, Parameters, SpeedGrid, StableRange, strategies};
 use bike_tests::{complex_list, meijaard2007, multiset_distance};
 use proptest::prelude::*;
 
@@ -57,7 +57,13 @@ fn weave_and_capsize_speeds_equal_the_published_ones() {
         (capsize - cs["capsize_speed"].as_f64().unwrap()).abs() < 1e-10,
         "{capsize}"
     );
-    assert_eq!(c.stable_speed_ranges, vec![[weave, capsize]]);
+    assert_eq!(
+        c.stable_speed_ranges,
+        vec![StableRange {
+            from: Some(weave),
+            to: Some(capsize)
+        }]
+    );
     assert_eq!(c.changes.len(), 2);
     let w = c.changes[0];
     assert_eq!(
@@ -162,7 +168,9 @@ fn check_sweep_properties(model: &LinearModel, speeds: &[f64]) -> Result<(), Tes
     // column's previous value than to its own, which is the signature of two branches
     // swapped. Where two eigenvalues nearly meet (gap below 0.5 1/s on this 0.02 m/s grid)
     // the pairing is genuinely ambiguous (coalescences, real roots passing each other) and
-    // the step is not judged.
+    // the step is not judged; likewise where a column turns from real to complex or back
+    // inside the step (a pair can split and another form within one step, as when a weave
+    // root merges with the capsize root, and the step then holds several events).
     let gap = |row: &[C64; 4]| {
         let mut g = f64::INFINITY;
         for i in 0..4 {
@@ -174,7 +182,8 @@ fn check_sweep_properties(model: &LinearModel, speeds: &[f64]) -> Result<(), Tes
     };
     for (i, w) in sweep.eigenvalues.windows(2).enumerate() {
         let g = gap(&w[0]).min(gap(&w[1]));
-        if g < 0.5 {
+        let complex = |row: &[C64; 4]| row.map(|l| l.im != 0.0);
+        if g < 0.5 || complex(&w[0]) != complex(&w[1]) {
             continue;
         }
         for k in 0..4 {
@@ -210,7 +219,8 @@ fn check_sweep_properties(model: &LinearModel, speeds: &[f64]) -> Result<(), Tes
         );
     }
     for r in &c.stable_speed_ranges {
-        let mid = 0.5 * (r[0] + r[1]);
+        let [lo, hi] = r.within(speeds[0], speeds[speeds.len() - 1]);
+        let mid = 0.5 * (lo + hi);
         prop_assert!(model.eigenvalues(mid).unwrap().iter().all(|l| l.re < 0.0));
     }
     Ok(())
@@ -251,4 +261,87 @@ proptest! {
             prop_assert_eq!(model.routh_hurwitz_stable(v), max_re < 0.0, "v = {}, max Re = {}", v, max_re);
         }
     }
+}
+
+/// Riding backwards: the eigenvalues at `-v` are the negatives of those at `v` (time
+/// reversal), each keeping its forward mode; straight running is unstable at every negative
+/// speed, so grids on both sides of zero report the forward critical speeds only, and a grid
+/// of negative speeds none.
+#[test]
+fn backward_speeds_mirror_the_forward_ones() {
+    let model = LinearModel::new(&Parameters::benchmark()).unwrap();
+    let both = grid("-10:10:0.01");
+    let sweep = model.eigen_sweep(&both).unwrap();
+    let forward = model.eigen_sweep(&grid("0:10:0.01")).unwrap();
+    for (i, &v) in both.iter().enumerate().filter(|(_, v)| **v < 0.0) {
+        let j = forward
+            .speeds
+            .iter()
+            .position(|&u| (u + v).abs() < 1e-9)
+            .unwrap();
+        for k in 0..4 {
+            let (back, ahead) = (sweep.eigenvalues[i][k], forward.eigenvalues[j][k]);
+            assert!(
+                (back + ahead.conj()).norm() < 1e-12 * (1.0 + ahead.norm()),
+                "{v}: {k}"
+            );
+        }
+        assert_eq!(sweep.labels[i], forward.labels[j], "{v}");
+        // Independently: the negated values are the eigenvalues of A(v) itself.
+        let (a, _) = model.state_space(v);
+        let schur = schur_eigenvalues(&a, v).unwrap();
+        assert!(
+            multiset_distance(&schur, &sweep.eigenvalues[i]) < 1e-9,
+            "{v}"
+        );
+        assert!(
+            sweep.eigenvalues[i].iter().any(|l| l.re > 0.0),
+            "{v} is unstable"
+        );
+    }
+    let c = sweep.critical_speeds().unwrap();
+    let f = forward.critical_speeds().unwrap();
+    assert_eq!(c.changes, f.changes);
+    assert_eq!(c.weave_speed, f.weave_speed);
+    assert_eq!(c.capsize_speed, f.capsize_speed);
+    assert_eq!(c.stable_speed_ranges, f.stable_speed_ranges);
+    let back = model
+        .eigen_sweep(&grid("-10:0:0.01"))
+        .unwrap()
+        .critical_speeds()
+        .unwrap();
+    assert!(back.changes.is_empty(), "{:?}", back.changes);
+    assert!(back.stable_speed_ranges.is_empty());
+    assert_eq!((back.weave_speed, back.capsize_speed), (None, None));
+    // The weave pair's double real root is mirrored too.
+    assert!(
+        back.coalescences
+            .iter()
+            .any(|co| (co.speed + 0.684283078892).abs() < 1e-9 && !co.real_to_complex)
+    );
+}
+
+/// A complex pair on the imaginary axis at zero speed (the optimized sets of BicycleParameters
+/// have one) is no stability change: its real part is zero there, not positive.
+#[test]
+fn a_pair_on_the_imaginary_axis_at_rest_is_no_crossing() {
+    let mut p = Parameters::benchmark();
+    // Stiffen the steer so the weave roots at rest are an imaginary pair: K0 gains a large
+    // positive steer stiffness through trail, and lean stays unstable.
+    p.c = -0.2;
+    let model = LinearModel::new(&p).unwrap();
+    let rest = model.eigenvalues(0.0).unwrap();
+    let imaginary = rest
+        .iter()
+        .filter(|l| l.im != 0.0 && l.re.abs() < 1e-12)
+        .count();
+    assert_eq!(imaginary, 2, "an imaginary pair at rest: {rest:?}");
+    let sweep = model.eigen_sweep(&grid("0:10:0.01")).unwrap();
+    assert!(sweep.eigenvalues[1][..2].iter().all(|l| l.re < 0.0));
+    let c = sweep.critical_speeds().unwrap();
+    assert!(
+        c.changes.iter().all(|ch| ch.speed > 1e-6),
+        "{:?}",
+        c.changes
+    );
 }

@@ -6,6 +6,7 @@ mod eigen;
 mod geometry;
 mod linear;
 mod linearize;
+mod measured;
 mod parameters;
 mod robustness;
 mod simulate;

@@ -137,60 +137,74 @@ fn frame_inertias_must_be_positive_definite() {
     );
 }
 
+/// The triangle inequality of principal moments is a warning naming the body, its keys and
+/// the margin (the models need only positive definite tensors); the strict check refuses it.
 #[test]
-fn frame_inertias_must_obey_the_triangle_inequality() {
-    // IByy = 30 exceeds the sum of the xz principal moments (~ 9.2 + 2.8 = 12).
-    let err = with("IByy", 30.0).validate().unwrap_err();
-    assert!(
-        matches!(
-            err,
-            ParameterError::InertiaTriangleInequality { body: "B", .. }
-        ),
-        "{err}"
-    );
-    let err = with("IHxx", 1.0).validate().unwrap_err();
-    assert!(
-        matches!(
-            err,
-            ParameterError::InertiaTriangleInequality { body: "H", .. }
-        ),
-        "{err}"
-    );
+fn the_triangle_inequality_warns_and_strict_refuses() {
+    // IByy = 30 exceeds the sum of the xz principal moments (9.2 + 2.8 = 12 for the trace).
+    for (key, value, body) in [
+        ("IByy", 30.0, "B"),
+        ("IHxx", 1.0, "H"),
+        ("IRyy", 0.1207, "R"),
+        ("IFyy", 0.2811, "F"),
+    ] {
+        let p = with(key, value);
+        let warnings = p.validate().unwrap();
+        assert_eq!(warnings.len(), 1, "{key}");
+        let bike_core::ParameterWarning::TriangleInequality {
+            body: b,
+            fields,
+            moments,
+            margin,
+            ..
+        } = &warnings[0]
+        else {
+            panic!("{:?}", warnings[0]);
+        };
+        assert_eq!(*b, body);
+        assert!(fields.contains(key));
+        assert!((margin - (moments[2] - moments[0] - moments[1])).abs() < 1e-15 && *margin > 0.0);
+        let text = warnings[0].to_string();
+        assert!(
+            text.contains(&format!("body {body}")) && text.contains(key) && text.contains("kg m^2"),
+            "{text}"
+        );
+        assert_eq!(p.validate_linear().unwrap(), warnings);
+        assert!(
+            matches!(
+                p.validate_strict(),
+                Err(ParameterError::InertiaTriangleInequality { body: b, .. }) if b == body
+            ),
+            "{key}"
+        );
+        // Both models are built and agree with each other as for any bicycle.
+        assert!(bike_core::NonlinearModel::new(&p).is_ok());
+    }
+    // A thin ring (polar exactly twice diametral) and planar bodies are no violation.
+    assert!(with("IRyy", 0.1206).validate().unwrap().is_empty());
+    Parameters::benchmark().validate_strict().unwrap();
 }
 
 #[test]
-fn wheel_polar_moments_must_lie_in_zero_to_twice_the_diametral() {
-    for (key, bad) in [
-        ("IRyy", 0.0),
-        ("IRyy", -0.1),
-        ("IRyy", 0.1207),
-        ("IFyy", 0.2811),
-        ("IFyy", 0.0),
-    ] {
+fn wheel_moments_must_be_positive() {
+    for (key, bad) in [("IRyy", 0.0), ("IRyy", -0.1), ("IFyy", 0.0), ("IFxx", 0.0)] {
         let err = with(key, bad).validate().unwrap_err();
         assert!(
-            matches!(err, ParameterError::WheelInertia { field, .. } if field == key),
+            matches!(err, ParameterError::NotPositive { field, .. } if field == key),
             "{key} = {bad}: {err}"
         );
     }
-    // A thin ring: polar exactly twice diametral is allowed.
-    assert!(with("IRyy", 0.1206).validate().is_ok());
-    let err = with("IFxx", 0.0).validate().unwrap_err();
-    assert!(
-        matches!(err, ParameterError::NotPositive { field: "IFxx", .. }),
-        "{err}"
-    );
 }
 
 #[test]
 fn unknown_missing_and_non_numeric_keys_in_files() {
     let p = Parameters::benchmark();
     let text = p.to_toml_string();
-    let err = Parameters::from_toml_str(&format!("{text}IBxy = 1.0\n")).unwrap_err();
+    let err = Parameters::from_toml_str(&format!("{text}IBxq = 1.0\n")).unwrap_err();
     assert_eq!(
         err,
         ParameterError::UnknownKey {
-            key: "IBxy".into(),
+            key: "IBxq".into(),
             location: String::new()
         }
     );

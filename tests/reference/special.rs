@@ -36,9 +36,12 @@ fn two_mass_skate_is_self_stable_without_gyroscopic_or_caster_effect() {
         "{:?}",
         c.stable_speed_ranges
     );
-    let [from, to] = c.stable_speed_ranges[0];
+    let from = c.stable_speed_ranges[0].from.unwrap();
     assert!(from > 0.5 && from < 5.0, "stable from {from}");
-    assert_eq!(to, 30.0, "stable to the end of the grid");
+    assert_eq!(
+        c.stable_speed_ranges[0].to, None,
+        "stable to the end of the grid: open there"
+    );
     for &v in &speeds {
         if (v - from).abs() > 0.02 {
             assert_eq!(model.routh_hurwitz_stable(v), v > from, "v = {v}");
@@ -81,7 +84,7 @@ fn linear_only_validation_names_the_field() {
     p.zB = 0.0;
     p.zH = 0.0;
     assert!(matches!(
-        p.validate_linear(),
+        bike_core::LinearModel::new(&p),
         Err(ParameterError::MassMatrixNotPositiveDefinite { .. })
     ));
     // Every valid bicycle is a valid linear model.

@@ -1,7 +1,6 @@
 //! Figures: the classic eigenvalues-against-speed plot of Meijaard et al. (2007), Fig. 3.
 
 use crate::Failure;
-use crate::output::temporary_sibling;
 use bike_core::steady::SpecialKind;
 use bike_core::{CriticalSpeeds, EigenSweep, Mode, Parameters};
 use plotters::coord::Shift;
@@ -43,22 +42,27 @@ fn register_font() {
     });
 }
 
-/// Draw with `$draw(area, args...)` on the backend the extension of `$path` selects, into a
-/// temporary file renamed over `$path` when complete; evaluates to a `Result<(), Failure>`.
+/// Draw with `$draw(area, args...)` on the backend the extension of `$path` selects, into an
+/// output file written whole (`bike_core::io::output::write_with`); evaluates to a
+/// `Result<(), Failure>`.
 macro_rules! render {
     ($path:expr, $draw:ident, $($arg:expr),*) => {{
         let path: &Path = $path;
         register_font();
-        let tmp = temporary_sibling(path);
-        let result = match kind(path) {
-            Some(Kind::Svg) => $draw(SVGBackend::new(&tmp, SIZE).into_drawing_area(), $($arg),*),
-            Some(Kind::Png) => $draw(BitMapBackend::new(&tmp, SIZE).into_drawing_area(), $($arg),*),
+        match kind(path) {
+            Some(Kind::Svg) => bike_core::io::output::write_with(path, |tmp| {
+                $draw(SVGBackend::new(tmp, SIZE).into_drawing_area(), $($arg),*)
+            }),
+            Some(Kind::Png) => bike_core::io::output::write_with(path, |tmp| {
+                $draw(BitMapBackend::new(tmp, SIZE).into_drawing_area(), $($arg),*)
+            }),
             None => return check_plot_path(path),
-        };
-        let result = result.and_then(|_| std::fs::rename(&tmp, path).map_err(|e| e.to_string()));
-        result.map_err(|e| {
-            let _ = std::fs::remove_file(&tmp);
-            Failure::input(format!("cannot write plot {}: {e}", path.display()))
+        }
+        .map_err(|e| match e {
+            bike_core::OutputError::Write { source, .. } => {
+                Failure::input(format!("cannot write plot {}: {source}", path.display()))
+            }
+            other => Failure::from(other),
         })
     }};
 }
@@ -68,6 +72,9 @@ fn mode_colour(m: Mode) -> RGBColor {
         Mode::Weave => RGBColor(31, 119, 180),
         Mode::Capsize => RGBColor(214, 39, 40),
         Mode::Caster => RGBColor(44, 160, 44),
+        Mode::CapsizeCaster => RGBColor(148, 103, 189),
+        Mode::WeaveCapsize => RGBColor(255, 127, 14),
+        Mode::WeaveCaster => RGBColor(140, 86, 75),
     }
 }
 
@@ -125,6 +132,7 @@ where
         .draw()
         .map_err(err)?;
     for r in &critical.stable_speed_ranges {
+        let r = r.within(x0, x1);
         chart
             .draw_series(std::iter::once(Rectangle::new(
                 [(r[0], y0), (r[1], y1)],
@@ -433,8 +441,15 @@ where
             .draw()
             .map_err(err)?;
         let band = RGBColor(200, 230, 200);
+        let speed_range = s
+            .points
+            .iter()
+            .find_map(|p| p.result.as_ref().ok())
+            .map(|(e, _)| (e.speeds[0], e.speeds[e.speeds.len() - 1]))
+            .unwrap_or((0.0, 0.0));
         for (v, c) in &ok {
             for r in &c.stable_speed_ranges {
+                let r = r.within(speed_range.0, speed_range.1);
                 chart
                     .draw_series(std::iter::once(PathElement::new(
                         [(v[0], r[0]), (v[0], r[1])],
@@ -479,7 +494,14 @@ where
             .points
             .iter()
             .map(|p| match &p.result {
-                Ok((_, c)) => c.stable_speed_ranges.iter().map(|r| r[1] - r[0]).sum(),
+                Ok((e, c)) => c
+                    .stable_speed_ranges
+                    .iter()
+                    .map(|r| {
+                        let r = r.within(e.speeds[0], e.speeds[e.speeds.len() - 1]);
+                        r[1] - r[0]
+                    })
+                    .sum(),
                 Err(_) => 0.0,
             })
             .collect();

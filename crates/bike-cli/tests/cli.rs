@@ -153,6 +153,52 @@ fn params_show_round_trips_through_check() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// Inertias that break the triangle inequality of principal moments are accepted with one
+/// warning line on stderr naming body, fields and margin; `--strict` refuses them (exit 2).
+#[test]
+fn triangle_inequality_warns_and_strict_refuses() {
+    let dir = scratch("triangle");
+    let good = stdout(&bike(&["params", "show"]));
+    for (name, text, body) in [
+        (
+            "frame",
+            good.replace("IByy = 11.0", "IByy = 30.0"),
+            "body B (IBxx, IByy, IBzz, IBxz)",
+        ),
+        (
+            "wheel",
+            good.replace("IRyy = 0.12", "IRyy = 0.5"),
+            "body R (IRxx, IRyy)",
+        ),
+    ] {
+        let path = dir.join(format!("{name}.toml"));
+        std::fs::write(&path, text).unwrap();
+        let file = path.to_str().unwrap();
+        let o = bike(&["params", "check", file]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let e = stderr(&o);
+        assert_eq!(e.lines().count(), 1, "{e}");
+        assert!(
+            e.starts_with("warning: ") && e.contains(body) && e.contains(" by "),
+            "{e}"
+        );
+        assert!(stdout(&o).contains(": valid"), "{}", stdout(&o));
+        let o = bike(&["params", "check", "--strict", file]);
+        assert_input_error(&o, "triangle inequality");
+        for command in [["eig", "--speeds"], ["sim", "--duration"]] {
+            let o = bike(&[command[0], "--bicycle", file, command[1], "1:1.5:0.5"]);
+            let o = if command[0] == "sim" {
+                bike(&["sim", "--bicycle", file, "--duration", "0.1"])
+            } else {
+                o
+            };
+            assert!(o.status.success(), "{command:?}: {}", stderr(&o));
+            assert!(stderr(&o).contains(body), "{}", stderr(&o));
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 #[test]
 fn params_check_names_the_bad_field_with_exit_code_2() {
     let dir = scratch("check");
@@ -184,15 +230,19 @@ fn params_check_names_the_bad_field_with_exit_code_2() {
             "not positive definite",
         ),
         (
-            "triangle",
-            good.replace("IByy = 11.0", "IByy = 30.0"),
-            "triangle inequality",
+            "wheel",
+            good.replace("IRyy = 0.12", "IRyy = -0.1"),
+            "`IRyy` must be positive",
         ),
-        ("wheel", good.replace("IRyy = 0.12", "IRyy = 0.5"), "`IRyy`"),
+        (
+            "redundant",
+            format!("{good}IRzz = 0.07\n"),
+            "`IRzz` = 0.07 must equal IRxx = 0.0603",
+        ),
         (
             "unknown",
-            format!("{good}IBxy = 1.0\n"),
-            "unknown parameter `IBxy`",
+            format!("{good}IBxq = 1.0\n"),
+            "unknown parameter `IBxq`",
         ),
         (
             "missing",
@@ -211,6 +261,7 @@ fn params_check_names_the_bad_field_with_exit_code_2() {
         let linear = match name {
             "mass" => "`mR` must not be negative, got -2",
             "radius" => "`IFyy` = 0.28 is out of range: a wheel of zero radius",
+            "wheel" => "`IRyy` must not be negative",
             _ => fragment,
         };
         let o = bike(&["eig", "--bicycle", path.to_str().unwrap()]);

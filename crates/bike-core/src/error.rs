@@ -61,7 +61,8 @@ pub enum ParameterError {
         /// The admissible range, in words.
         requirement: &'static str,
     },
-    /// A frame inertia tensor (about the body's mass centre) is not positive definite.
+    /// A frame inertia tensor (about the body's mass centre) is not positive definite
+    /// (semidefinite, for the linear model, which admits point masses).
     #[error(
         "inertia tensor of body {body} ({fields}) is not positive definite: principal moments {moments:?} kg m^2"
     )]
@@ -73,32 +74,20 @@ pub enum ParameterError {
         /// Principal moments of inertia, kg m².
         moments: [f64; 3],
     },
-    /// A frame inertia tensor whose principal moments break the triangle inequality
-    /// (`I1 <= I2 + I3` for every ordering), which no mass distribution can produce.
+    /// An inertia whose principal moments break the triangle inequality (`I1 <= I2 + I3` for
+    /// every ordering), which no mass distribution can produce. The models accept it with a
+    /// [`ParameterWarning`](crate::ParameterWarning); only a strict check
+    /// ([`Parameters::validate_strict`](crate::Parameters::validate_strict)) refuses it.
     #[error(
         "inertia tensor of body {body} ({fields}) breaks the triangle inequality of principal moments: {moments:?} kg m^2"
     )]
     InertiaTriangleInequality {
-        /// Body label (`B` rear frame, `H` front frame).
+        /// Body label (`R` rear wheel, `B` rear frame, `H` front frame, `F` front wheel).
         body: &'static str,
         /// The keys that make up the tensor.
         fields: &'static str,
         /// Principal moments of inertia, kg m².
         moments: [f64; 3],
-    },
-    /// A wheel's polar moment lies outside `(0, 2 * diametral]`.
-    #[error(
-        "wheel polar moment `{field}` = {value} kg m^2 must lie in (0, 2 * {diametral_field}] = (0, {limit}]"
-    )]
-    WheelInertia {
-        /// Key of the polar moment (`IRyy` or `IFyy`).
-        field: &'static str,
-        /// The offending value, kg m².
-        value: f64,
-        /// Key of the diametral moment (`IRxx` or `IFxx`).
-        diametral_field: &'static str,
-        /// Twice the diametral moment, kg m².
-        limit: f64,
     },
     /// A key in a parameter file that is not a benchmark parameter.
     #[error("unknown parameter `{key}`{location}")]
@@ -124,21 +113,45 @@ pub enum ParameterError {
         /// Where it was found (`" (line 3)"`), or empty.
         location: String,
     },
-    /// A parameter file that is not valid TOML, JSON or BicycleParameters text.
-    #[error("cannot parse {format} parameter file: {message}")]
+    /// A parameter file that is not valid TOML, JSON, YAML or BicycleParameters text.
+    #[error("cannot parse {format} parameter file{location}: {message}")]
     Syntax {
-        /// `TOML`, `JSON` or `BicycleParameters text`.
+        /// `TOML`, `JSON`, `YAML` or `BicycleParameters text`.
         format: &'static str,
+        /// The file and line (`" bike.toml (line 3)"`), as far as known, or empty.
+        location: String,
         /// The parser's message.
         message: String,
     },
+    /// A key given twice in a parameter file.
+    #[error("parameter `{key}` is given twice{location}")]
+    Repeated {
+        /// The key as written.
+        key: String,
+        /// Where it was found the second time (`" (line 3)"`), or empty.
+        location: String,
+    },
+    /// A redundant key (`IRzz`, `yB`, …) whose value is not the one the model assumes.
+    #[error("parameter `{key}` = {value}{location} must equal {expected}: {assumption}")]
+    Redundant {
+        /// The key as written.
+        key: String,
+        /// Its value in the file.
+        value: f64,
+        /// Where it was found (`" (line 3)"`), or empty.
+        location: String,
+        /// What it must equal (`IRxx = 0.0603`, `0`).
+        expected: String,
+        /// The model's assumption that fixes it.
+        assumption: &'static str,
+    },
     /// A parameter file that cannot be read.
-    #[error("cannot read parameter file {path}: {message}")]
+    #[error("cannot read parameter file {path}: {source}")]
     Io {
         /// Path as given.
         path: String,
-        /// The operating system's message.
-        message: String,
+        /// The operating system's error.
+        source: IoError,
     },
     /// A name that is neither a preset nor an existing file.
     #[error("no bicycle preset or file named `{name}` (presets: {presets})")]
@@ -258,13 +271,49 @@ pub enum StateError {
 #[non_exhaustive]
 pub enum OutputError {
     /// Writing failed.
-    #[error("cannot write {path}: {message}")]
+    #[error("cannot write {path}: {source}")]
     Write {
         /// Path as given.
         path: String,
-        /// What failed.
-        message: String,
+        /// The operating system's error (or the encoder's).
+        source: IoError,
     },
+}
+
+/// An operating-system error kept as the source of a file error: cloneable and comparable
+/// (by kind and message) so that the error types stay `Clone + PartialEq`.
+#[derive(Debug, Clone)]
+pub struct IoError(std::sync::Arc<std::io::Error>);
+
+impl IoError {
+    /// The operating system's error.
+    pub fn get(&self) -> &std::io::Error {
+        &self.0
+    }
+}
+
+impl From<std::io::Error> for IoError {
+    fn from(e: std::io::Error) -> Self {
+        IoError(std::sync::Arc::new(e))
+    }
+}
+
+impl PartialEq for IoError {
+    fn eq(&self, other: &Self) -> bool {
+        self.0.kind() == other.0.kind() && self.0.to_string() == other.0.to_string()
+    }
+}
+
+impl std::fmt::Display for IoError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.0.fmt(f)
+    }
+}
+
+impl std::error::Error for IoError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        self.0.source()
+    }
 }
 
 /// Any error of the library.

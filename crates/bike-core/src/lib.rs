@@ -51,7 +51,8 @@ pub use dynamics::{
     Accelerations, ContactForces, Method, NonlinearModel, ReducedState, State, Torques,
 };
 pub use eigen::{
-    C64, Coalescence, CriticalSpeeds, Crossing, Eigen, EigenSweep, Mode, SpeedGrid, StabilityChange,
+    C64, Coalescence, CriticalSpeeds, Crossing, Eigen, EigenSweep, Mode, SpeedGrid,
+    StabilityChange, StableRange,
 };
 pub use error::{BikeError, InputError, NumericalError, OutputError, ParameterError, StateError};
 pub use linear::{
@@ -60,7 +61,10 @@ pub use linear::{
 };
 /// The linear-algebra crate of the public API (matrices and complex numbers).
 pub use nalgebra;
-pub use parameters::{PARAMETER_KEYS, PRESETS, Parameters};
+pub use parameters::{
+    FileFormat, FileNote, PARAMETER_KEYS, PRESETS, ParameterFile, ParameterWarning, Parameters,
+    PrincipalParameters,
+};
 
 /// The Rust code blocks of the guides in `docs/`, compiled and run as doc tests.
 #[cfg(doctest)]

@@ -24,8 +24,16 @@ pub struct Bicycle {
 }
 
 impl Bicycle {
+    /// Validate the parameters (warnings become `bikedyn.ParameterWarning`) and build both
+    /// models.
     pub(crate) fn new(parameters: Parameters) -> PyResult<Self> {
+        let warnings = parameters.validate_linear().map_err(to_py)?;
         let model = LinearModel::new(&parameters).map_err(to_py)?;
+        Python::attach(|py| {
+            warnings.iter().try_for_each(|w| {
+                crate::errors::warn::<crate::errors::ParameterWarning>(py, &w.to_string())
+            })
+        })?;
         let nonlinear = NonlinearModel::new(&parameters);
         Ok(Bicycle {
             parameters,
@@ -94,7 +102,11 @@ fn critical_dict<'py>(py: Python<'py>, c: &CriticalSpeeds) -> PyResult<Bound<'py
     let d = PyDict::new(py);
     d.set_item("weave_speed", c.weave_speed)?;
     d.set_item("capsize_speed", c.capsize_speed)?;
-    let ranges: Vec<(f64, f64)> = c.stable_speed_ranges.iter().map(|r| (r[0], r[1])).collect();
+    let ranges: Vec<(Option<f64>, Option<f64>)> = c
+        .stable_speed_ranges
+        .iter()
+        .map(|r| (r.from, r.to))
+        .collect();
     d.set_item("stable_speed_ranges", ranges)?;
     let changes = PyList::empty(py);
     for ch in &c.changes {
@@ -149,11 +161,20 @@ impl Bicycle {
         Self::new(p)
     }
 
-    /// Read a parameter file (.toml, .json, or BicycleParameters .txt).
+    /// Read a parameter file (.toml, .json, .yml, or BicycleParameters .txt); what it set
+    /// aside is said as a `bikedyn.FileWarning`.
     #[staticmethod]
     fn from_file(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Self> {
-        let p = py.detach(|| Parameters::from_path(&path)).map_err(to_py)?;
-        Self::new(p)
+        let file = py
+            .detach(|| bike_core::ParameterFile::read(&path))
+            .map_err(to_py)?;
+        for note in &file.notes {
+            crate::errors::warn::<crate::errors::FileWarning>(
+                py,
+                &format!("{}: {note}", path.display()),
+            )?;
+        }
+        Self::new(file.parameters)
     }
 
     /// From a mapping of the 26 benchmark keys to floats (plus an optional ``name``).
@@ -260,12 +281,16 @@ impl Bicycle {
         )
     }
 
-    /// Mode label of each column of ``eigenvalues(speeds)`` at each speed.
+    /// Mode label of each column of ``eigenvalues(speeds)`` at each speed: ``weave``,
+    /// ``capsize``, ``caster``, or a merged pair such as ``capsize-caster``.
     fn modes(&self, py: Python<'_>, speeds: &Bound<'_, PyAny>) -> PyResult<Vec<Vec<&'static str>>> {
         let speeds = speeds_from(speeds)?;
         let sweep = self.eigen_sweep_of(py, &speeds)?;
-        let labels: Vec<&'static str> = sweep.modes.iter().map(|m| m.as_str()).collect();
-        Ok(vec![labels; sweep.speeds.len()])
+        Ok(sweep
+            .labels
+            .iter()
+            .map(|row| row.iter().map(|m| m.as_str()).collect())
+            .collect())
     }
 
     /// Weave and capsize speeds, stable speed ranges, every stability change and double

@@ -2,7 +2,7 @@
 
 use bike_core::BikeError;
 use pyo3::create_exception;
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyRuntimeError, PyUserWarning, PyValueError};
 use pyo3::prelude::*;
 
 create_exception!(
@@ -30,6 +30,25 @@ create_exception!(
     "A numerical method failed on valid input (a RuntimeError)."
 );
 
+create_exception!(
+    bikedyn,
+    ParameterWarning,
+    PyUserWarning,
+    "Parameters no rigid body can have but the models accept: a body whose principal moments of inertia break the triangle inequality. Make it an error with warnings.simplefilter('error', bikedyn.ParameterWarning)."
+);
+create_exception!(
+    bikedyn,
+    FileWarning,
+    PyUserWarning,
+    "Something a parameter file held that was set aside or converted while reading it (a speed `v`, bodies the benchmark model does not have, a principal parameterization)."
+);
+
+/// Issue a Python warning of `category` with `message` (pointing at the caller's line).
+pub fn warn<C: pyo3::PyTypeInfo>(py: Python<'_>, message: &str) -> PyResult<()> {
+    let text = std::ffi::CString::new(message.replace('\0', " ")).expect("no NUL left");
+    PyErr::warn(py, &py.get_type::<C>().into_any(), &text, 2)
+}
+
 /// Convert a core error into the matching Python exception, keeping the core's message.
 pub fn to_py(e: impl Into<BikeError>) -> PyErr {
     let e = e.into();
@@ -50,5 +69,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("InputError", py.get_type::<InputError>())?;
     m.add("NumericalError", py.get_type::<NumericalError>())?;
     m.add("StateError", py.get_type::<StateError>())?;
+    m.add("ParameterWarning", py.get_type::<ParameterWarning>())?;
+    m.add("FileWarning", py.get_type::<FileWarning>())?;
     Ok(())
 }

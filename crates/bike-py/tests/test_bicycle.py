@@ -5,6 +5,7 @@ import math
 import pickle
 import subprocess
 import threading
+import warnings
 
 import numpy as np
 import pytest
@@ -149,8 +150,7 @@ def with_value(key, value):
         ("c", float("inf"), "`c` must be a finite number"),
         ("lam", 1.6, "`lam`"),
         ("IBxz", 6.0, "not positive definite"),
-        ("IByy", 30.0, "triangle inequality"),
-        ("IRyy", 0.2, "`IRyy`"),
+        ("IRyy", -0.2, "`IRyy` must not be negative"),
     ],
 )
 def test_invalid_parameters_raise_value_error(key, value, fragment):
@@ -217,7 +217,36 @@ def test_two_mass_skate_has_a_linear_model_only():
     assert all(e.real < 0 for e in skate.eigen(10.0)[0])
     assert any(e.real > 0 for e in skate.eigen(1.0)[0])
     lo, hi = skate.critical_speeds()["stable_speed_ranges"][0]
-    assert 2.0 < lo < 4.0 and hi == 10.0
+    # Still stable at 10 m/s, the end of the grid: the range is open there.
+    assert 2.0 < lo < 4.0 and hi is None
     with pytest.raises(bikedyn.ParameterError, match="rR"):
         skate.pitch(0.0, 0.0)
     assert pickle.loads(pickle.dumps(skate)).parameters == skate.parameters
+
+
+@pytest.mark.parametrize(
+    "key, value, body",
+    [("IByy", 30.0, "body B (IBxx, IByy, IBzz, IBxz)"), ("IRyy", 0.2, "body R (IRxx, IRyy)")],
+)
+def test_the_triangle_inequality_warns_and_can_be_made_an_error(key, value, body):
+    with pytest.warns(bikedyn.ParameterWarning, match=body.replace("(", r"\(").replace(")", r"\)")):
+        bike = Bicycle.from_dict(with_value(key, value))
+    assert bike.eigenvalues([5.0]).shape == (1, 4)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", bikedyn.ParameterWarning)
+        with pytest.raises(bikedyn.ParameterWarning, match="triangle inequality"):
+            Bicycle.from_dict(with_value(key, value))
+
+
+def test_bicycleparameters_files_load_with_file_warnings(tmp_path):
+    text = Bicycle.benchmark().to_toml() + "v = 5.0\nIRzz = 0.0603\nmG = 3.6\n"
+    path = tmp_path / "bike.toml"
+    path.write_text(text)
+    with pytest.warns(bikedyn.FileWarning) as record:
+        bike = Bicycle.from_file(path)
+    messages = [str(w.message) for w in record]
+    assert any("ignored v" in m for m in messages) and any("mG" in m for m in messages)
+    assert bike.parameters == Bicycle.benchmark().parameters
+    path.write_text(Bicycle.benchmark().to_toml() + "IRzz = 0.07\n")
+    with pytest.raises(bikedyn.ParameterError, match="`IRzz` = 0.07 must equal IRxx = 0.0603"):
+        Bicycle.from_file(path)

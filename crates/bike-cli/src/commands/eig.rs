@@ -6,7 +6,7 @@ use crate::commands::linearize::HandlebarArg;
 use crate::output::emit;
 use crate::plot;
 use bike_core::{
-    CriticalSpeeds, EigenSweep, Handlebar, LinearModel, Method, NonlinearModel, Parameters,
+    CriticalSpeeds, EigenSweep, Handlebar, LinearModel, Method, Mode, NonlinearModel, Parameters,
     SpeedGrid,
 };
 use clap::{Args, ValueEnum};
@@ -105,16 +105,37 @@ fn table(p: &Parameters, sweep: &EigenSweep, critical: &CriticalSpeeds) -> Strin
         let _ = write!(out, "  {n:>23}");
     }
     out.push('\n');
-    for (v, row) in sweep.speeds.iter().zip(&sweep.eigenvalues) {
+    for ((v, row), labels) in sweep
+        .speeds
+        .iter()
+        .zip(&sweep.eigenvalues)
+        .zip(&sweep.labels)
+    {
         let _ = write!(out, "{v:>9.4}");
         for l in row {
             let _ = write!(out, "  {:>11.6} {:>+10.6}i", l.re, l.im);
         }
+        out.push_str(&merged_note(&sweep.modes, labels));
         out.push('\n');
     }
     out.push('\n');
     out.push_str(&summary(sweep, critical));
     out
+}
+
+/// `"  (capsize-caster pair)"` where columns of two modes form one complex pair, else empty.
+fn merged_note(modes: &[Mode; 4], labels: &[Mode; 4]) -> String {
+    let mut merged: Vec<&str> = Vec::new();
+    for (m, l) in modes.iter().zip(labels) {
+        if m != l && !merged.contains(&l.as_str()) {
+            merged.push(l.as_str());
+        }
+    }
+    if merged.is_empty() {
+        String::new()
+    } else {
+        format!("  ({} pair)", merged.join(", "))
+    }
 }
 
 fn fmt_speed(v: Option<f64>) -> String {
@@ -143,7 +164,15 @@ fn summary(sweep: &EigenSweep, critical: &CriticalSpeeds) -> String {
         let _ = writeln!(out, "stable speed range: none in range");
     }
     for r in &critical.stable_speed_ranges {
-        let _ = writeln!(out, "stable speed range: {:.12} to {:.12} m/s", r[0], r[1]);
+        let from = match r.from {
+            Some(v) => format!("{v:.12}"),
+            None => format!("at most {lo}"),
+        };
+        let to = match r.to {
+            Some(v) => format!("{v:.12} m/s"),
+            None => format!("at least {hi} m/s (the end of the speed grid)"),
+        };
+        let _ = writeln!(out, "stable speed range: {from} to {to}");
     }
     for c in &critical.changes {
         let _ = writeln!(
@@ -180,16 +209,30 @@ fn summary(sweep: &EigenSweep, critical: &CriticalSpeeds) -> String {
     out
 }
 
+/// Columns `speed`, then `NAME_re, NAME_im` per branch, then `NAME_mode` per branch: what
+/// the branch is at that speed (its mode, or a merged pair such as `capsize-caster`).
 fn csv(sweep: &EigenSweep) -> String {
+    let names = column_names(sweep);
     let mut out = String::from("speed");
-    for n in column_names(sweep) {
+    for n in &names {
         let _ = write!(out, ",{n}_re,{n}_im");
     }
+    for n in &names {
+        let _ = write!(out, ",{n}_mode");
+    }
     out.push('\n');
-    for (v, row) in sweep.speeds.iter().zip(&sweep.eigenvalues) {
+    for ((v, row), labels) in sweep
+        .speeds
+        .iter()
+        .zip(&sweep.eigenvalues)
+        .zip(&sweep.labels)
+    {
         let _ = write!(out, "{v}");
         for l in row {
             let _ = write!(out, ",{},{}", l.re, l.im);
+        }
+        for m in labels {
+            let _ = write!(out, ",{m}");
         }
         out.push('\n');
     }
@@ -198,7 +241,6 @@ fn csv(sweep: &EigenSweep) -> String {
 
 /// The `--format json` object; its keys are an interface (README, "bike eig").
 fn json_report(p: &Parameters, sweep: &EigenSweep, critical: &CriticalSpeeds) -> Value {
-    let modes: Vec<&str> = sweep.modes.iter().map(|m| m.as_str()).collect();
     json!({
         "bicycle": p.to_json_value(),
         "speeds": sweep.speeds,
@@ -207,7 +249,7 @@ fn json_report(p: &Parameters, sweep: &EigenSweep, critical: &CriticalSpeeds) ->
             .iter()
             .map(|row| row.iter().map(|l| [l.re, l.im]).collect::<Vec<_>>())
             .collect::<Vec<_>>(),
-        "modes": vec![modes; sweep.speeds.len()],
+        "modes": sweep.labels,
         "weave_speed": critical.weave_speed,
         "capsize_speed": critical.capsize_speed,
         "stable_speed_ranges": critical.stable_speed_ranges,

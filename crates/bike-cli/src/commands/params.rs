@@ -3,7 +3,7 @@
 use super::load_bicycle;
 use crate::Failure;
 use crate::output::emit;
-use bike_core::Parameters;
+use bike_core::{LinearModel, ParameterFile};
 use clap::{Subcommand, ValueEnum};
 use std::path::PathBuf;
 
@@ -11,7 +11,8 @@ use std::path::PathBuf;
 pub enum ParamsCommand {
     /// Print a parameter set (benchmark keys, SI units, radians).
     Show {
-        /// Preset name (`benchmark`) or parameter file (.toml, .json, BicycleParameters .txt).
+        /// Preset name (`benchmark`) or parameter file (.toml, .json, .yml, BicycleParameters
+        /// .txt).
         #[arg(long, default_value = "benchmark")]
         bicycle: String,
         /// Output format.
@@ -21,10 +22,15 @@ pub enum ParamsCommand {
         #[arg(long)]
         output: Option<PathBuf>,
     },
-    /// Check a parameter file; exit 2 with a message naming the field when it is invalid.
+    /// Check a parameter file: exit 2 with a message naming the field when no model can use
+    /// it; warnings (a triangle inequality broken) and notes (keys set aside) on stderr.
     Check {
-        /// Parameter file (.toml, .json, BicycleParameters .txt).
+        /// Parameter file (.toml, .json, .yml, BicycleParameters .txt).
         file: PathBuf,
+        /// Refuse inertias no rigid body can have (the triangle inequality of principal
+        /// moments), which the models accept with a warning.
+        #[arg(long)]
+        strict: bool,
     },
 }
 
@@ -48,14 +54,36 @@ pub fn run(command: ParamsCommand) -> Result<(), Failure> {
             };
             emit(&text, output.as_deref())
         }
-        ParamsCommand::Check { file } => {
-            let p = Parameters::from_path(&file)?;
-            p.validate()?;
-            println!(
-                "{}: valid{}",
-                file.display(),
-                p.name.map(|n| format!(" ({n})")).unwrap_or_default()
-            );
+        ParamsCommand::Check { file, strict } => {
+            let shown = file.display().to_string();
+            let parsed = ParameterFile::read(&file)?;
+            for note in &parsed.notes {
+                eprintln!("note: {shown}: {note}");
+            }
+            let p = parsed.parameters;
+            // Valid for both models, or for the linear one only (which admits skates and
+            // point masses); where neither takes it, the nonlinear model's reason is the one
+            // that names what a bicycle needs.
+            let (warnings, linear_only) = match p.validate() {
+                Ok(w) => (w, None),
+                Err(e) => (p.validate_linear().map_err(|_| e.clone())?, Some(e)),
+            };
+            LinearModel::new(&p)?;
+            if let (true, Some(w)) = (strict, warnings.first()) {
+                return Err(w.to_error().into());
+            }
+            super::print_warnings(&shown, &warnings);
+            let name = p
+                .name
+                .as_ref()
+                .map(|n| format!(" ({n})"))
+                .unwrap_or_default();
+            match linear_only {
+                None => println!("{shown}: valid{name}"),
+                Some(e) => println!(
+                    "{shown}: valid for the linear model only{name}; the nonlinear model refuses it: {e}"
+                ),
+            }
             Ok(())
         }
     }

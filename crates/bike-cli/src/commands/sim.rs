@@ -2,7 +2,7 @@
 
 use super::load_nonlinear_bicycle;
 use crate::Failure;
-use crate::output::{emit, write_atomically};
+use crate::output::{emit, write_file};
 use crate::plot;
 use bike_core::kinematics::coordinate::*;
 use bike_core::simulate::dop853::Tolerances;
@@ -180,7 +180,7 @@ pub fn run(a: SimArgs) -> Result<(), Failure> {
         bike_core::io::mcap::write_simulation(path, &bike, &run, meta)?;
     }
     if let Some(path) = &a.csv {
-        write_atomically(path, &csv(&run, lin.as_ref()))?;
+        write_file(path, &csv(&run, lin.as_ref()))?;
     }
     if let Some(path) = &a.plot {
         plot::simulation(path, &p, &run, lin.as_ref())?;

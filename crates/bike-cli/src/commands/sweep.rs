@@ -130,8 +130,8 @@ pub fn run(a: SweepArgs) -> Result<(), Failure> {
                             values.join(","),
                             num(c.weave_speed),
                             num(c.capsize_speed),
-                            num(first.map(|r| r[0])),
-                            num(first.map(|r| r[1]))
+                            num(first.and_then(|r| r.from)),
+                            num(first.and_then(|r| r.to))
                         );
                     }
                     Err(e) => {

@@ -1,6 +1,13 @@
 //! Critical speeds: where the stability of straight running changes.
+//!
+//! At forward speeds every mode's crossing of the imaginary axis is reported (the weave and
+//! capsize speeds of Meijaard et al. 2007 and Moore 2006 are those of the weave and capsize
+//! modes, whatever the other modes do). At negative speeds (riding backwards, where the
+//! eigenvalues are the negatives of those at `|v|`) only changes of straight running itself
+//! are: where the largest real part of all four changes sign. A real part of round-off size
+//! counts as zero, so a pair on the imaginary axis at zero speed is no crossing.
 
-use super::tracking::{newton_factors, track_branches};
+use super::tracking::{is_complex, newton_factors, track_branches};
 use super::{C64, EigenSweep, Mode};
 use crate::error::{BikeError, InputError};
 use crate::linear::LinearModel;
@@ -55,17 +62,62 @@ pub struct CriticalSpeeds {
     pub changes: Vec<StabilityChange>,
     /// Every real–complex transition of a pair of eigenvalues, by increasing speed.
     pub coalescences: Vec<Coalescence>,
-    /// Speed intervals `[from, to]` (m/s) in which every eigenvalue has a negative real part,
-    /// bounded by critical speeds or by the ends of the sweep.
-    pub stable_speed_ranges: Vec<[f64; 2]>,
-    /// Lowest speed at which the weave mode becomes stable, m/s.
+    /// Speed intervals in which every eigenvalue has a negative real part, bounded by
+    /// critical speeds; an end where the bicycle is still stable at the end of the speed
+    /// grid is open ([`StableRange`]).
+    pub stable_speed_ranges: Vec<StableRange>,
+    /// Lowest forward speed (`>= 0`) at which the weave mode becomes stable, m/s.
     pub weave_speed: Option<f64>,
-    /// Lowest speed at which the capsize mode becomes unstable, m/s.
+    /// Lowest forward speed (`>= 0`) at which the capsize mode becomes unstable, m/s.
     pub capsize_speed: Option<f64>,
 }
 
-fn is_complex(l: C64) -> bool {
-    l.im != 0.0 && l.im.abs() > 1e-12 * (l.re.abs() + l.im.abs())
+/// A speed interval of stable straight running, m/s. An end is `None` where the interval
+/// is open at the end of the speed grid: the bicycle is still stable at the grid's last (or
+/// first) speed, so the range extends at least that far and its bound is not known.
+/// Serialized as `[from, to]`, an open end as `null`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StableRange {
+    /// Lowest speed, m/s, or `None` when stable at the grid's first speed.
+    pub from: Option<f64>,
+    /// Highest speed, m/s, or `None` when stable at the grid's last speed.
+    pub to: Option<f64>,
+}
+
+impl StableRange {
+    /// The bounds with each open end replaced by the grid's end (`first`, `last`), m/s.
+    pub fn within(&self, first: f64, last: f64) -> [f64; 2] {
+        [self.from.unwrap_or(first), self.to.unwrap_or(last)]
+    }
+}
+
+impl Serialize for StableRange {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        [self.from, self.to].serialize(s)
+    }
+}
+
+/// The sign of an eigenvalue's real part, with real parts of round-off size (relative to
+/// its magnitude) counted as zero: a pair on the imaginary axis at zero speed is neither
+/// stable nor unstable.
+fn side(l: C64) -> i8 {
+    let tol = 1e-12 * l.norm();
+    if l.re > tol {
+        1
+    } else if l.re < -tol {
+        -1
+    } else {
+        0
+    }
+}
+
+/// The side of a whole row: stable (-1) when every eigenvalue is, unstable (+1) when one is,
+/// marginal (0) otherwise.
+fn row_side(row: &[C64; 4]) -> i8 {
+    row.iter()
+        .map(|l| side(*l))
+        .max()
+        .expect("four eigenvalues")
 }
 
 /// Hurwitz determinant `a1 a2 a3 - a0 a3² - a4 a1²` of the quartic: zero when a pair of
@@ -201,32 +253,67 @@ impl EigenSweep {
         let model = &self.model;
         let mut changes = Vec::new();
         let mut coalescences = Vec::new();
+        // The last sample at or above zero speed where each column was clearly on one side.
+        let mut last: [Option<(usize, i8)>; 4] = [None; 4];
         for i in 0..self.speeds.len().saturating_sub(1) {
             let (v0, v1) = (self.speeds[i], self.speeds[i + 1]);
             let (row0, row1) = (&self.eigenvalues[i], &self.eigenvalues[i + 1]);
+            if v0 < 0.0 {
+                // Backwards (mirrored branches): only where straight running itself changes
+                // stability, and not across zero speed, where the mirrored columns meet.
+                if v1 <= 0.0 {
+                    changes.extend(self.backward_change(i)?);
+                }
+                continue;
+            }
             for k in 0..4 {
+                if last[k].is_none() {
+                    let s = side(row0[k]);
+                    if s != 0 {
+                        last[k] = Some((i, s));
+                    }
+                }
+                let s1 = side(row1[k]);
                 let (l0, l1) = (row0[k], row1[k]);
                 let (c0, c1) = (is_complex(l0), is_complex(l1));
-                if (l0.re > 0.0) != (l1.re > 0.0) {
-                    // A complex pair crosses together: record it once, for its upper member.
-                    if c0 && c1 && l0.im < 0.0 {
-                        continue;
-                    }
-                    let (speed, crossing) = locate_crossing(model, v0, v1, row0, k, 0)?;
-                    let frequency = match crossing {
-                        Crossing::Oscillatory => {
-                            let [_, a1, _, a3, _] = model.characteristic_polynomial(speed);
-                            (a1 / a3).max(0.0).sqrt()
+                if let Some((from, s0)) = last[k] {
+                    if s1 != 0 && s1 != s0 {
+                        // A complex pair crosses together: record it once, for its upper
+                        // member.
+                        let upper = self.eigenvalues[from][k];
+                        if !(is_complex(upper) && c1 && upper.im < 0.0) {
+                            let (speed, crossing) = locate_crossing(
+                                model,
+                                self.speeds[from],
+                                v1,
+                                &self.eigenvalues[from],
+                                k,
+                                0,
+                            )?;
+                            let frequency = match crossing {
+                                Crossing::Oscillatory => {
+                                    let [_, a1, _, a3, _] = model.characteristic_polynomial(speed);
+                                    (a1 / a3).max(0.0).sqrt()
+                                }
+                                Crossing::Real => 0.0,
+                            };
+                            let label = if c1 || !is_complex(upper) {
+                                self.labels[i + 1][k]
+                            } else {
+                                self.labels[from][k]
+                            };
+                            changes.push(StabilityChange {
+                                speed,
+                                mode: label,
+                                crossing,
+                                becomes_stable: s1 < 0,
+                                frequency,
+                            });
                         }
-                        Crossing::Real => 0.0,
-                    };
-                    changes.push(StabilityChange {
-                        speed,
-                        mode: self.modes[k],
-                        crossing,
-                        becomes_stable: l1.re <= 0.0,
-                        frequency,
-                    });
+                    }
+                }
+                if s1 != 0 {
+                    last[k] = Some((i + 1, s1));
                 }
                 if c0 != c1 {
                     // Record once per pair, for the member with positive imaginary part.
@@ -240,15 +327,31 @@ impl EigenSweep {
                 }
             }
         }
+        for i in 0..self.speeds.len().saturating_sub(1) {
+            // Coalescences backwards: the branches keep their character under mirroring.
+            let (v0, v1) = (self.speeds[i], self.speeds[i + 1]);
+            if v0 < 0.0 && v1 <= 0.0 {
+                for k in 0..4 {
+                    let (l0, l1) = (self.eigenvalues[i][k], self.eigenvalues[i + 1][k]);
+                    let (c0, c1) = (is_complex(l0), is_complex(l1));
+                    if c0 != c1 && (if c1 { l1 } else { l0 }).im > 0.0 {
+                        coalescences.extend(self.coalescence(i, k, c1));
+                    }
+                }
+            }
+        }
         changes.sort_by(|a, b| a.speed.total_cmp(&b.speed));
         coalescences.sort_by(|a, b| a.speed.total_cmp(&b.speed));
         let stable_speed_ranges = self.stable_ranges(&changes)?;
+        let forward = |c: &&StabilityChange| c.speed >= 0.0;
         let weave_speed = changes
             .iter()
+            .filter(forward)
             .find(|c| c.mode == Mode::Weave && c.becomes_stable)
             .map(|c| c.speed);
         let capsize_speed = changes
             .iter()
+            .filter(forward)
             .find(|c| c.mode == Mode::Capsize && !c.becomes_stable)
             .map(|c| c.speed);
         Ok(CriticalSpeeds {
@@ -258,6 +361,45 @@ impl EigenSweep {
             weave_speed,
             capsize_speed,
         })
+    }
+
+    /// A stability change of straight running between samples `i` and `i + 1` at negative
+    /// speeds: where the spectral abscissa (the largest real part, continuous in speed)
+    /// changes sign, located by Brent's method on it.
+    fn backward_change(&self, i: usize) -> Result<Option<StabilityChange>, BikeError> {
+        let (v0, v1) = (self.speeds[i], self.speeds[i + 1]);
+        let (s0, s1) = (
+            row_side(&self.eigenvalues[i]),
+            row_side(&self.eigenvalues[i + 1]),
+        );
+        if s0 == 0 || s1 == 0 || s0 == s1 {
+            return Ok(None);
+        }
+        let model = &self.model;
+        let abscissa = |v: f64| model.eigenvalues(v).map_or(f64::NAN, |ev| ev[0].re);
+        let speed = brent(abscissa, v0, v1, SPEED_TOLERANCE).unwrap_or(0.5 * (v0 + v1));
+        // The crossing column: the one on the unstable side at the unstable end.
+        let unstable = if s0 > 0 { i } else { i + 1 };
+        let row = &self.eigenvalues[unstable];
+        let k = (0..4)
+            .max_by(|&a, &b| row[a].re.total_cmp(&row[b].re))
+            .expect("four eigenvalues");
+        let oscillatory = is_complex(row[k]);
+        Ok(Some(StabilityChange {
+            speed,
+            mode: self.labels[unstable][k],
+            crossing: if oscillatory {
+                Crossing::Oscillatory
+            } else {
+                Crossing::Real
+            },
+            becomes_stable: s1 < 0,
+            frequency: if oscillatory {
+                model.eigenvalues(speed)?[0].im.abs()
+            } else {
+                0.0
+            },
+        }))
     }
 
     /// Locate where branch `k` turns from real to complex (or back) between samples `i` and
@@ -307,12 +449,12 @@ impl EigenSweep {
         Some(Coalescence {
             speed,
             value,
-            mode: self.modes[k],
+            mode: Mode::merged(self.modes[k], self.modes[partner]),
             real_to_complex,
         })
     }
 
-    fn stable_ranges(&self, changes: &[StabilityChange]) -> Result<Vec<[f64; 2]>, BikeError> {
+    fn stable_ranges(&self, changes: &[StabilityChange]) -> Result<Vec<StableRange>, BikeError> {
         let (first, last) = match (self.speeds.first(), self.speeds.last()) {
             (Some(a), Some(b)) => (*a, *b),
             _ => return Ok(Vec::new()),
@@ -320,7 +462,6 @@ impl EigenSweep {
         let mut bounds = vec![first];
         bounds.extend(changes.iter().map(|c| c.speed));
         bounds.push(last);
-        let all_stable = |row: &[C64; 4]| row.iter().all(|l| l.re < 0.0);
         let mut ranges: Vec<[f64; 2]> = Vec::new();
         for w in bounds.windows(2) {
             let (a, b) = (w[0], w[1]);
@@ -331,10 +472,13 @@ impl EigenSweep {
                 .speeds
                 .iter()
                 .position(|&v| v > a && v < b)
-                .map(|i| all_stable(&self.eigenvalues[i]));
+                .map(|i| row_side(&self.eigenvalues[i]) < 0);
             let stable = match inside {
                 Some(s) => s,
-                None => all_stable(&self.model.eigenvalues(0.5 * (a + b))?),
+                None => {
+                    let ev = self.model.eigenvalues(0.5 * (a + b))?;
+                    row_side(&ev) < 0
+                }
             };
             if stable {
                 match ranges.last_mut() {
@@ -343,6 +487,15 @@ impl EigenSweep {
                 }
             }
         }
-        Ok(ranges)
+        // An end of the grid bounds a range only where the bicycle is not stable there.
+        let stable_at = |i: usize| row_side(&self.eigenvalues[i]) < 0;
+        let n = self.speeds.len();
+        Ok(ranges
+            .into_iter()
+            .map(|[a, b]| StableRange {
+                from: (a != first || !stable_at(0)).then_some(a),
+                to: (b != last || !stable_at(n - 1)).then_some(b),
+            })
+            .collect())
     }
 }

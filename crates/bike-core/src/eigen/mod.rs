@@ -33,14 +33,20 @@ use serde::Serialize;
 /// Complex number type of eigenvalues and eigenvectors.
 pub type C64 = Complex<f64>;
 
-/// The classic modes of the benchmark bicycle (Meijaard et al. 2007, §5).
+/// The classic modes of the benchmark bicycle (Meijaard et al. 2007, §5), and the pairs
+/// they form where two of them merge.
 ///
 /// *Weave*: the oscillatory pair (lean and steer out of phase), which at very low speeds is
 /// the two unstable real eigenvalues that later coalesce into it. *Capsize*: the real
 /// eigenvalue closest to zero at speed, a slow fall dominated by lean. *Caster*: the fast,
 /// strongly negative real eigenvalue dominated by steer.
+///
+/// Where the real eigenvalues of two different modes meet and continue as a complex pair
+/// (measured bicycles such as BicycleParameters' Fisher or Pista do this with capsize and
+/// caster at low speed), the pair is neither mode: both members carry the merged label
+/// ([`Mode::CapsizeCaster`], and likewise for weave).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
-#[serde(rename_all = "lowercase")]
+#[serde(rename_all = "kebab-case")]
 pub enum Mode {
     /// Weave mode.
     Weave,
@@ -48,15 +54,45 @@ pub enum Mode {
     Capsize,
     /// Caster (castor) mode.
     Caster,
+    /// A complex pair formed by the capsize and caster eigenvalues.
+    CapsizeCaster,
+    /// A complex pair formed by one weave eigenvalue and the capsize eigenvalue.
+    WeaveCapsize,
+    /// A complex pair formed by one weave eigenvalue and the caster eigenvalue.
+    WeaveCaster,
 }
 
 impl Mode {
-    /// Lowercase label: `"weave"`, `"capsize"` or `"caster"`.
+    /// Label: `"weave"`, `"capsize"`, `"caster"`, `"capsize-caster"`, `"weave-capsize"` or
+    /// `"weave-caster"`.
     pub fn as_str(self) -> &'static str {
         match self {
             Mode::Weave => "weave",
             Mode::Capsize => "capsize",
             Mode::Caster => "caster",
+            Mode::CapsizeCaster => "capsize-caster",
+            Mode::WeaveCapsize => "weave-capsize",
+            Mode::WeaveCaster => "weave-caster",
+        }
+    }
+
+    /// The label of a complex pair whose members belong to modes `a` and `b`: the mode itself
+    /// when they agree, the merged pair otherwise.
+    ///
+    /// ```
+    /// use bike_core::Mode;
+    /// assert_eq!(Mode::merged(Mode::Caster, Mode::Capsize), Mode::CapsizeCaster);
+    /// assert_eq!(Mode::merged(Mode::Weave, Mode::Weave), Mode::Weave);
+    /// ```
+    pub fn merged(a: Mode, b: Mode) -> Mode {
+        use Mode::*;
+        match (a, b) {
+            _ if a == b => a,
+            (Capsize, Caster) | (Caster, Capsize) => CapsizeCaster,
+            (Weave, Capsize) | (Capsize, Weave) => WeaveCapsize,
+            (Weave, Caster) | (Caster, Weave) => WeaveCaster,
+            // Merged labels only arise from the three modes; keep the first.
+            _ => a,
         }
     }
 }

@@ -14,9 +14,13 @@ pub struct EigenSweep {
     pub speeds: Vec<f64>,
     /// Eigenvalues (1/s) at each speed; column `k` follows one branch continuously.
     pub eigenvalues: Vec<[C64; 4]>,
-    /// Mode of each column (the same at every speed). Columns are ordered weave, weave,
-    /// capsize, caster where the sweep shows one oscillatory pair.
+    /// Mode of each column's branch (the same at every speed). Columns are ordered weave,
+    /// weave, capsize, caster where the sweep shows one oscillatory pair.
     pub modes: [Mode; 4],
+    /// What each column is at each speed: its branch's mode, or the merged label of a
+    /// complex pair formed by branches of two modes ([`Mode::CapsizeCaster`], …) where they
+    /// have merged.
+    pub labels: Vec<[Mode; 4]>,
     /// Number of speeds at which the quadratic-factor step fell back to a Schur
     /// decomposition (a diagnostic; zero for the benchmark on a fine grid).
     pub fallbacks: usize,
@@ -171,6 +175,22 @@ fn clearly_matched(predicted: &[C64; 4], values: &[C64; 4]) -> bool {
     (0..4).all(|k| (values[k] - predicted[k]).norm_sqr() * 16.0 < gap)
 }
 
+/// How one step of the branch follower matched the new values to the branches.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Step {
+    /// Each value is clearly nearest its own branch's prediction.
+    Clear,
+    /// The quadratic factors converged, but the values are not clearly nearest their own
+    /// predictions (branches close together, or several events within the step).
+    Ambiguous,
+    /// The factorization failed and a Schur decomposition was matched to the predictions.
+    Fallback,
+}
+
+/// Steps a step that [`leaps`] is split into, and how often a part may be split again.
+const SUBSTEPS: usize = 8;
+const SPLITS: usize = 2;
+
 /// State of the branch follower between two speeds.
 #[derive(Debug, Clone, Copy)]
 struct Tracker {
@@ -211,15 +231,15 @@ impl Tracker {
         })
     }
 
-    /// Advance to speed `v`, given predicted branch values and factors there. Returns whether
-    /// the Schur fallback was used.
+    /// Advance to speed `v`, given predicted branch values and factors there. Returns how the
+    /// new values were matched to the branches.
     fn step(
         &mut self,
         model: &LinearModel,
         v: f64,
         predicted: &[C64; 4],
         predicted_factors: Factors,
-    ) -> Result<bool, BikeError> {
+    ) -> Result<Step, BikeError> {
         let b = monic(model, v);
         if let Some(f) = newton_factors(&b, predicted_factors) {
             let mut values = [C64::new(0.0, 0.0); 4];
@@ -235,20 +255,20 @@ impl Tracker {
             if clearly_matched(predicted, &values) {
                 self.factors = f;
                 self.values = values;
-                return Ok(false);
+                return Ok(Step::Clear);
             }
             let matched = match_to(predicted, &values);
             if matched == values {
                 self.factors = f;
                 self.values = values;
-                return Ok(false);
+                return Ok(Step::Ambiguous);
             }
             // The factorization converged to a pairing that swaps branches: regroup.
             if let Some(groups) = regroup(&matched, self.groups) {
                 self.groups = groups;
                 self.factors = factors_of(&matched, groups);
                 self.values = matched;
-                return Ok(false);
+                return Ok(Step::Ambiguous);
             }
         }
         // Fallback: Schur, matched to the predictions, then regrouped and polished.
@@ -279,7 +299,7 @@ impl Tracker {
                 }
             }
         }
-        Ok(true)
+        Ok(Step::Fallback)
     }
 }
 
@@ -287,6 +307,49 @@ impl Tracker {
 /// conjugate (Schur, then Newton polish of the quadratic factors).
 pub(super) fn factored_eigenvalues(model: &LinearModel, v: f64) -> Result<[C64; 4], BikeError> {
     Ok(Tracker::start(model, v)?.values)
+}
+
+/// Whether a step looks like branches swapped: some column lands clearly closer (by half) to
+/// another column's previous value than to its own, and by more than round-off.
+fn leaps(previous: &[C64; 4], values: &[C64; 4]) -> bool {
+    (0..4).any(|k| {
+        let own = (values[k] - previous[k]).norm_sqr();
+        own > 1e-18 * (1.0 + previous[k].norm_sqr())
+            && (0..4)
+                .filter(|&j| j != k && previous[j] != previous[k].conj())
+                .any(|j| (values[k] - previous[j]).norm_sqr() < 0.25 * own)
+    })
+}
+
+/// Advance `tracker` from speed `from` to `to` in [`SUBSTEPS`] equal steps predicted by the
+/// last values, splitting a step that still [`leaps`] up to `depth` more times. Returns the
+/// number of Schur fallbacks.
+fn refine(
+    tracker: &mut Tracker,
+    model: &LinearModel,
+    from: f64,
+    to: f64,
+    depth: usize,
+) -> Result<usize, BikeError> {
+    let mut fallbacks = 0;
+    let at = |j: usize| {
+        if j == SUBSTEPS {
+            to
+        } else {
+            from + (to - from) * j as f64 / SUBSTEPS as f64
+        }
+    };
+    for j in 1..=SUBSTEPS {
+        let before = *tracker;
+        let step = tracker.step(model, at(j), &before.values, before.factors)?;
+        if depth > 0 && step != Step::Clear && leaps(&before.values, &tracker.values) {
+            *tracker = before;
+            fallbacks += refine(tracker, model, at(j - 1), at(j), depth - 1)?;
+        } else if step == Step::Fallback {
+            fallbacks += 1;
+        }
+    }
+    Ok(fallbacks)
 }
 
 fn extrapolate<const N: usize>(x1: [f64; N], x2: [f64; N], t: f64) -> [f64; N] {
@@ -303,12 +366,19 @@ impl LinearModel {
     /// Speeds may be in any order, but branches are followed in the order given, so a
     /// monotone, reasonably fine grid gives the most meaningful branches.
     ///
+    /// Negative speeds are riding backwards: `A(-v)` is similar to `-A(v)` (time reversal),
+    /// so the eigenvalues at `-v` are the negatives of those at `v`, and each keeps the mode
+    /// of its forward counterpart (the same motion run backwards). The branches are followed
+    /// in `|v|` and mirrored.
+    ///
     /// ```
     /// use bike_core::{LinearModel, Mode, Parameters};
     /// let model = LinearModel::new(&Parameters::benchmark()).unwrap();
     /// let speeds: Vec<f64> = (0..=1000).map(|i| i as f64 * 0.01).collect();
     /// let sweep = model.eigen_sweep(&speeds).unwrap();
     /// assert_eq!(sweep.modes, [Mode::Weave, Mode::Weave, Mode::Capsize, Mode::Caster]);
+    /// let back = model.eigen_sweep(&[-5.0, 5.0]).unwrap();
+    /// assert!((back.eigenvalues[0][2] + back.eigenvalues[1][2]).norm() < 1e-12);
     /// ```
     pub fn eigen_sweep(&self, speeds: &[f64]) -> Result<EigenSweep, BikeError> {
         if speeds.is_empty() {
@@ -320,19 +390,53 @@ impl LinearModel {
         for &v in speeds {
             check_speed(v)?;
         }
-        let (mut eigenvalues, fallbacks) = track_branches(self, speeds, None)?;
+        let forward: Vec<f64> = speeds.iter().map(|v| v.abs()).collect();
+        let (mut eigenvalues, fallbacks) = track_branches(self, &forward, None)?;
         let (modes, order) = label_modes(&eigenvalues);
-        for row in eigenvalues.iter_mut() {
+        for (row, &v) in eigenvalues.iter_mut().zip(speeds) {
             *row = order.map(|k| row[k]);
+            if v < 0.0 {
+                // Negated and conjugated, so each pair keeps its positive member first.
+                *row = row.map(|l| -l.conj());
+            }
         }
+        let labels = eigenvalues
+            .iter()
+            .map(|row| merged_labels(row, &modes))
+            .collect();
         Ok(EigenSweep {
             model: *self,
             speeds: speeds.to_vec(),
             eigenvalues,
             modes,
+            labels,
             fallbacks,
         })
     }
+}
+
+/// Whether an eigenvalue is complex beyond round-off.
+pub(super) fn is_complex(l: C64) -> bool {
+    l.im != 0.0 && l.im.abs() > 1e-12 * (l.re.abs() + l.im.abs())
+}
+
+/// The label of each column at one speed: its branch's mode, or, for a complex value whose
+/// conjugate sits in a column of another mode, the merged label of the two.
+fn merged_labels(row: &[C64; 4], modes: &[Mode; 4]) -> [Mode; 4] {
+    std::array::from_fn(|k| {
+        if !is_complex(row[k]) {
+            return modes[k];
+        }
+        let partner = (0..4).filter(|&j| j != k).min_by(|&a, &b| {
+            (row[a] - row[k].conj())
+                .norm()
+                .total_cmp(&(row[b] - row[k].conj()).norm())
+        });
+        match partner {
+            Some(j) => Mode::merged(modes[k], modes[j]),
+            None => modes[k],
+        }
+    })
 }
 
 /// Follow the four branches over `speeds` (finite, non-empty). With `start`, the columns
@@ -380,8 +484,17 @@ pub(super) fn track_branches(
                 (tracker.values, tracker.factors)
             };
             previous_factors = tracker.factors;
-            let fell_back = tracker.step(this, v, &predicted, predicted_factors)?;
-            if fell_back {
+            let before = tracker;
+            let step = tracker.step(this, v, &predicted, predicted_factors)?;
+            let mut fell_back = step == Step::Fallback;
+            if step != Step::Clear && leaps(&before.values, &tracker.values) {
+                // Several events within the step (a pair splitting while another forms):
+                // follow the branches through finer steps instead.
+                tracker = before;
+                let n = refine(&mut tracker, this, speeds[i - 1], v, SPLITS)?;
+                fell_back = n > 0;
+                fallbacks += n;
+            } else if fell_back {
                 fallbacks += 1;
             }
             let now = signature(&tracker);

@@ -12,7 +12,7 @@
 //!   centres as spheres, all locked to their frames.
 //!
 //! A metadata record `bike` holds the parameters, the options and the tool version. The file
-//! is written under a temporary name and renamed when complete.
+//! is written whole or not at all ([`super::output`]).
 
 use crate::dynamics::NonlinearModel;
 use crate::error::OutputError;
@@ -87,7 +87,7 @@ fn object_schema(title: &str, properties: &[&str]) -> Vec<u8> {
         .expect("schema")
 }
 
-/// Write an MCAP file at `path` through a temporary sibling renamed when complete: `body`
+/// Write an MCAP file at `path` ([`super::output::write_with`]: whole or not at all): `body`
 /// builds its channels on the context and logs, and returns the `bike` metadata record.
 fn write_atomically(
     path: &Path,
@@ -98,32 +98,34 @@ fn write_atomically(
 ) -> Result<(), OutputError> {
     let fail = |e: &dyn std::fmt::Display| OutputError::Write {
         path: path.display().to_string(),
-        message: e.to_string(),
+        source: std::io::Error::other(e.to_string()).into(),
     };
-    let tmp = path.with_file_name(format!(
-        ".{}.tmp-{}",
-        path.file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default(),
-        std::process::id()
-    ));
-    let result = (|| -> Result<(), OutputError> {
-        let file = std::fs::File::create(&tmp).map_err(|e| fail(&e))?;
-        let ctx = Context::new();
-        let writer = McapWriter::new()
-            .context(&ctx)
-            .create(std::io::BufWriter::new(file))
-            .map_err(|e| fail(&e))?;
-        let mut meta = body(&ctx, &fail)?;
-        meta.insert("version".into(), env!("CARGO_PKG_VERSION").into());
-        writer.write_metadata("bike", meta).map_err(|e| fail(&e))?;
-        writer.close().map_err(|e| fail(&e))?;
-        std::fs::rename(&tmp, path).map_err(|e| fail(&e))
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
+    let mut inner = None;
+    let written = super::output::write_with(path, |tmp| {
+        let result = (|| -> Result<(), OutputError> {
+            let file = std::fs::File::create(tmp).map_err(|e| fail(&e))?;
+            let ctx = Context::new();
+            let writer = McapWriter::new()
+                .context(&ctx)
+                .create(std::io::BufWriter::new(file))
+                .map_err(|e| fail(&e))?;
+            let mut meta = body(&ctx, &fail)?;
+            meta.insert("version".into(), env!("CARGO_PKG_VERSION").into());
+            writer.write_metadata("bike", meta).map_err(|e| fail(&e))?;
+            writer.close().map_err(|e| fail(&e))?;
+            Ok(())
+        })();
+        // Keep the body's own error (it names what failed) rather than a wrapped copy.
+        result.map_err(|e| {
+            let text = e.to_string();
+            inner = Some(e);
+            text
+        })
+    });
+    match (written, inner) {
+        (Err(_), Some(e)) => Err(e),
+        (result, _) => result,
     }
-    result
 }
 
 /// A JSON channel with a JSON schema.

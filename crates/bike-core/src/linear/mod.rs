@@ -67,10 +67,21 @@ pub enum Gyroscopic {
 
 impl LinearModel {
     /// Validate the parameters for the linear model ([`Parameters::validate_linear`], which
-    /// admits skates and point masses) and build the closed-form linear model.
+    /// admits skates and point masses) and build the closed-form linear model; its mass
+    /// matrix `M` must be positive definite, or the lean and steer accelerations are not
+    /// determined.
     pub fn new(p: &Parameters) -> Result<Self, ParameterError> {
         p.validate_linear()?;
-        Ok(Self::from_matrices(canonical_matrices(p), p.g))
+        let matrices = canonical_matrices(p);
+        let m = matrices.m;
+        if !(m[(0, 0)] > 0.0 && m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)] > 0.0) {
+            return Err(ParameterError::MassMatrixNotPositiveDefinite {
+                m11: m[(0, 0)],
+                m12: m[(0, 1)],
+                m22: m[(1, 1)],
+            });
+        }
+        Ok(Self::from_matrices(matrices, p.g))
     }
 
     /// A linear model from given canonical matrices (for instance from the exact

@@ -20,13 +20,13 @@ use nalgebra::Matrix3;
 use serde::{Deserialize, Serialize};
 
 /// Rotation about y by `a` (columns are the rotated x, y, z axes in the benchmark axes).
-fn rot_y(a: f64) -> Matrix3<f64> {
+pub(super) fn rot_y(a: f64) -> Matrix3<f64> {
     let (s, k) = a.sin_cos();
     Matrix3::new(k, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, k)
 }
 
 /// The planar inertia tensor `[[xx, 0, xz], [0, yy, 0], [xz, 0, zz]]`.
-fn tensor(xx: f64, yy: f64, zz: f64, xz: f64) -> Matrix3<f64> {
+pub(super) fn tensor(xx: f64, yy: f64, zz: f64, xz: f64) -> Matrix3<f64> {
     Matrix3::new(xx, 0.0, xz, 0.0, yy, 0.0, xz, 0.0, zz)
 }
 

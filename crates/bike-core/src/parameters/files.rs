@@ -1,11 +1,27 @@
-//! Parameter files: TOML, JSON and BicycleParameters text.
+//! Parameter files: TOML, JSON, YAML and BicycleParameters text.
 //!
-//! TOML and JSON files hold the 26 benchmark keys (and an optional `name`) at top level;
-//! unknown and missing keys are errors. BicycleParameters' text files hold one
-//! `key = value+/-sigma` per line; the uncertainty is ignored.
+//! TOML and JSON files hold the 26 benchmark keys (and an optional `name`) at top level.
+//! BicycleParameters' text files hold one `key = value+/-sigma` per line (the uncertainty is
+//! ignored); its YAML parameter sets hold a `values:` map under a `parameterization:` of
+//! `benchmark` or `principal` (Moore & Hubbard 2019, converted by
+//! [`PrincipalParameters::to_benchmark`]), or the map alone at top level.
+//!
+//! Every format is read as BicycleParameters writes it, whole ([`ParameterFile`] says what
+//! was set aside):
+//! - a forward speed `v` is ignored (analyses take their speeds from their own arguments);
+//! - keys of bodies the benchmark model does not have (BicycleParameters' `G` and `S`:
+//!   `IGxx, mG, xG, …`) are ignored;
+//! - redundant keys are accepted when they equal what the model assumes and refused when
+//!   they do not: `IRzz = IRxx` and `IFzz = IFxx` (axisymmetric wheels), `yB = yH = 0` and
+//!   the products `IBxy, IByz, IHxy, IHyz = 0` (a bicycle symmetric about its x-z plane).
+//!   Equal means within `1e-9` of the assumed value's magnitude, or `1e-12` (SI units) of
+//!   zero, which absorbs the rounding of printed numbers and nothing physical.
+//!
+//! Other keys, missing benchmark keys and keys given twice are errors.
 
-use super::{PARAMETER_KEYS, Parameters};
+use super::{PARAMETER_KEYS, Parameters, PrincipalParameters};
 use crate::error::ParameterError;
+use std::path::Path;
 
 /// A parameter file format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -14,43 +30,173 @@ pub enum FileFormat {
     Toml,
     /// JSON (`.json`).
     Json,
+    /// YAML (`.yml`, `.yaml`): BicycleParameters' parameter sets.
+    Yaml,
     /// BicycleParameters text (`.txt`): `key = value+/-sigma` per line.
     BicycleParametersText,
 }
 
 impl FileFormat {
     /// The format implied by a file name's extension, if any.
-    pub fn from_path(path: &std::path::Path) -> Option<Self> {
+    pub fn from_path(path: &Path) -> Option<Self> {
         match path.extension()?.to_str()?.to_ascii_lowercase().as_str() {
             "toml" => Some(Self::Toml),
             "json" => Some(Self::Json),
+            "yml" | "yaml" => Some(Self::Yaml),
             "txt" => Some(Self::BicycleParametersText),
             _ => None,
+        }
+    }
+
+    /// Its name in messages.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            FileFormat::Toml => "TOML",
+            FileFormat::Json => "JSON",
+            FileFormat::Yaml => "YAML",
+            FileFormat::BicycleParametersText => "BicycleParameters text",
+        }
+    }
+}
+
+impl std::fmt::Display for FileFormat {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// What a parameter file held besides the benchmark parameters, set aside while reading it.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum FileNote {
+    /// Keys read and ignored, and why.
+    Ignored {
+        /// The keys, in file order.
+        keys: Vec<String>,
+        /// Why they are ignored.
+        reason: &'static str,
+    },
+    /// The file holds another parameterization, converted to the benchmark one.
+    Converted {
+        /// The parameterization it holds.
+        from: &'static str,
+    },
+}
+
+impl std::fmt::Display for FileNote {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            FileNote::Ignored { keys, reason } => {
+                write!(f, "ignored {}: {reason}", keys.join(", "))
+            }
+            FileNote::Converted { from } => {
+                write!(f, "converted from the {from} parameterization")
+            }
+        }
+    }
+}
+
+/// A parameter set as read from a file, with what was set aside.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParameterFile {
+    /// The benchmark parameters (not validated).
+    pub parameters: Parameters,
+    /// What was ignored or converted, in the order met.
+    pub notes: Vec<FileNote>,
+}
+
+impl ParameterFile {
+    /// Read a parameter file; the format follows the extension (`.toml`, `.json`, `.yml`,
+    /// `.yaml`, `.txt`), and a file without a known extension is tried as TOML, then JSON.
+    /// A BicycleParameters file (text or YAML) without a name is named after the file
+    /// (`BrowserBenchmark.txt` is `Browser`, `benchmark-pista.yml` is `benchmark-pista`).
+    /// Not validated.
+    pub fn read(path: impl AsRef<Path>) -> Result<Self, ParameterError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|e| ParameterError::Io {
+            path: path.display().to_string(),
+            source: e.into(),
+        })?;
+        let at_path = |e: ParameterError| match e {
+            ParameterError::Syntax {
+                format,
+                location,
+                message,
+            } => ParameterError::Syntax {
+                format,
+                location: format!(" {}{location}", path.display()),
+                message,
+            },
+            other => other,
+        };
+        let mut file = match FileFormat::from_path(path) {
+            Some(format) => Self::parse(&text, format).map_err(at_path)?,
+            None => Self::parse(&text, FileFormat::Toml)
+                .or_else(|e| {
+                    if text.trim_start().starts_with('{') {
+                        Self::parse(&text, FileFormat::Json)
+                    } else {
+                        Err(e)
+                    }
+                })
+                .map_err(at_path)?,
+        };
+        // BicycleParameters' files name the bicycle in the file name only.
+        if file.parameters.name.is_none()
+            && matches!(
+                FileFormat::from_path(path),
+                Some(FileFormat::BicycleParametersText | FileFormat::Yaml)
+            )
+        {
+            file.parameters.name = path.file_stem().map(|s| {
+                let stem = s.to_string_lossy();
+                let bicycle = stem.strip_suffix("Benchmark").unwrap_or(&stem);
+                if bicycle.is_empty() { &stem } else { bicycle }.to_string()
+            });
+        }
+        Ok(file)
+    }
+
+    /// Parse text of the given format. Not validated.
+    ///
+    /// ```
+    /// use bike_core::parameters::{FileFormat, ParameterFile};
+    /// let mut text = bike_core::Parameters::benchmark().to_toml_string();
+    /// text.push_str("v = 5.0\nIRzz = 0.0603\n");
+    /// let file = ParameterFile::parse(&text, FileFormat::Toml).unwrap();
+    /// assert_eq!(file.parameters, bike_core::Parameters::benchmark());
+    /// assert_eq!(file.notes.len(), 1); // v is ignored; IRzz equals IRxx
+    /// ```
+    pub fn parse(text: &str, format: FileFormat) -> Result<Self, ParameterError> {
+        match format {
+            FileFormat::Toml => parse_toml(text),
+            FileFormat::Json => parse_json(text),
+            FileFormat::Yaml => parse_yaml(text),
+            FileFormat::BicycleParametersText => parse_text(text),
+        }
+    }
+
+    /// A preset name ([`Parameters::preset`], no notes) or the path of a parameter file
+    /// ([`read`](Self::read)), not validated; an unknown name that is no file is an error.
+    pub fn resolve(name: &str) -> Result<Self, ParameterError> {
+        match Parameters::preset(name) {
+            Some(parameters) => Ok(ParameterFile {
+                parameters,
+                notes: Vec::new(),
+            }),
+            None if Path::new(name).exists() => Self::read(name),
+            None => Err(ParameterError::UnknownBicycle {
+                name: name.to_string(),
+                presets: super::PRESETS.join(", "),
+            }),
         }
     }
 }
 
 impl Parameters {
-    /// Read a parameter file; the format follows the extension (`.toml`, `.json`, `.txt`),
-    /// and a file without a known extension is tried as TOML, then JSON. Not validated.
-    pub fn from_path(path: impl AsRef<std::path::Path>) -> Result<Self, ParameterError> {
-        let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| ParameterError::Io {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
-        match FileFormat::from_path(path) {
-            Some(FileFormat::Toml) => Self::from_toml_str(&text),
-            Some(FileFormat::Json) => Self::from_json_str(&text),
-            Some(FileFormat::BicycleParametersText) => Self::from_bicycleparameters_str(&text),
-            None => Self::from_toml_str(&text).or_else(|e| {
-                if text.trim_start().starts_with('{') {
-                    Self::from_json_str(&text)
-                } else {
-                    Err(e)
-                }
-            }),
-        }
+    /// Read a parameter file ([`ParameterFile::read`]), dropping its notes. Not validated.
+    pub fn from_path(path: impl AsRef<Path>) -> Result<Self, ParameterError> {
+        ParameterFile::read(path).map(|f| f.parameters)
     }
 
     /// Parse TOML with the benchmark keys at top level. Not validated.
@@ -61,69 +207,29 @@ impl Parameters {
     /// assert_eq!(p, q);
     /// ```
     pub fn from_toml_str(text: &str) -> Result<Self, ParameterError> {
-        let table: toml::Table =
-            text.parse()
-                .map_err(|e: toml::de::Error| ParameterError::Syntax {
-                    format: "TOML",
-                    message: e.message().to_string(),
-                })?;
-        let mut name = None;
-        let mut entries = Vec::with_capacity(26);
-        for (key, value) in &table {
-            if key == "name" {
-                name = Some(match value {
-                    toml::Value::String(s) => s.clone(),
-                    other => other.to_string(),
-                });
-                continue;
-            }
-            check_known(key, "")?;
-            let number = match value {
-                toml::Value::Float(x) => *x,
-                toml::Value::Integer(i) => *i as f64,
-                other => {
-                    return Err(ParameterError::NotANumber {
-                        key: key.clone(),
-                        value: other.to_string(),
-                        location: String::new(),
-                    });
-                }
-            };
-            entries.push((key.as_str(), number));
-        }
-        Parameters::from_entries(entries, name)
+        parse_toml(text).map(|f| f.parameters)
     }
 
     /// Parse a JSON object with the benchmark keys. Not validated.
     pub fn from_json_str(text: &str) -> Result<Self, ParameterError> {
-        let value: serde_json::Value =
-            serde_json::from_str(text).map_err(|e| ParameterError::Syntax {
-                format: "JSON",
-                message: e.to_string(),
-            })?;
-        let object = value.as_object().ok_or_else(|| ParameterError::Syntax {
-            format: "JSON",
-            message: "the top level must be an object".to_string(),
-        })?;
-        let mut name = None;
-        let mut entries = Vec::with_capacity(26);
-        for (key, value) in object {
-            if key == "name" {
-                name = Some(match value {
-                    serde_json::Value::String(s) => s.clone(),
-                    other => other.to_string(),
-                });
-                continue;
-            }
-            check_known(key, "")?;
-            let number = value.as_f64().ok_or_else(|| ParameterError::NotANumber {
-                key: key.clone(),
-                value: value.to_string(),
-                location: String::new(),
-            })?;
-            entries.push((key.as_str(), number));
-        }
-        Parameters::from_entries(entries, name)
+        parse_json(text).map(|f| f.parameters)
+    }
+
+    /// Parse a BicycleParameters YAML parameter set (benchmark or principal
+    /// parameterization). Not validated.
+    ///
+    /// ```
+    /// let text = "parameterization: benchmark\nvalues:\n".to_string()
+    ///     + &bike_core::Parameters::benchmark()
+    ///         .entries()
+    ///         .iter()
+    ///         .map(|(k, v)| format!("  {k}: {v}\n"))
+    ///         .collect::<String>();
+    /// let p = bike_core::Parameters::from_yaml_str(&text).unwrap();
+    /// assert_eq!(p.IBxz, 2.4);
+    /// ```
+    pub fn from_yaml_str(text: &str) -> Result<Self, ParameterError> {
+        parse_yaml(text).map(|f| f.parameters)
     }
 
     /// Parse a BicycleParameters text file (`key = value+/-sigma` or `key = value` per line;
@@ -140,30 +246,7 @@ impl Parameters {
     /// assert_eq!(p.IBxz, 2.4);
     /// ```
     pub fn from_bicycleparameters_str(text: &str) -> Result<Self, ParameterError> {
-        let mut entries = Vec::with_capacity(26);
-        for (i, line) in text.lines().enumerate() {
-            let line = line.trim();
-            if line.is_empty() || line.starts_with('#') {
-                continue;
-            }
-            let location = format!(" (line {})", i + 1);
-            let (key, value) = line.split_once('=').ok_or_else(|| ParameterError::Syntax {
-                format: "BicycleParameters text",
-                message: format!("line {}: expected `key = value`, got `{line}`", i + 1),
-            })?;
-            let key = key.trim();
-            check_known(key, &location)?;
-            let nominal = value.split("+/-").next().unwrap_or("").trim();
-            let number = nominal
-                .parse::<f64>()
-                .map_err(|_| ParameterError::NotANumber {
-                    key: key.to_string(),
-                    value: value.trim().to_string(),
-                    location: location.clone(),
-                })?;
-            entries.push((key, number));
-        }
-        Parameters::from_entries(entries, None)
+        parse_text(text).map(|f| f.parameters)
     }
 
     /// TOML text with the `name` (if any) and the 26 keys in [`PARAMETER_KEYS`] order. Floats
@@ -202,13 +285,397 @@ impl Parameters {
     }
 }
 
-fn check_known(key: &str, location: &str) -> Result<(), ParameterError> {
-    if PARAMETER_KEYS.contains(&key) {
+/// One `key = value` of a file and where it was (`" (line 3)"`, or empty).
+pub(super) struct Entry {
+    pub(super) key: String,
+    pub(super) value: f64,
+    pub(super) location: String,
+}
+
+/// Why a forward speed in a file is ignored.
+pub(super) const SPEED_IGNORED: &str = "a forward speed (m/s) is no parameter of the bicycle; analyses take their speeds from their arguments";
+
+/// Collects the keys a reader sets aside and checks for repeats.
+#[derive(Default)]
+pub(super) struct Aside {
+    seen: Vec<String>,
+    speed: Vec<String>,
+    bodies: Vec<String>,
+    other: Vec<(String, &'static str)>,
+}
+
+impl Aside {
+    /// Refuse a key given twice.
+    pub(super) fn first_time(&mut self, e: &Entry) -> Result<(), ParameterError> {
+        if self.seen.contains(&e.key) {
+            return Err(ParameterError::Repeated {
+                key: e.key.clone(),
+                location: e.location.clone(),
+            });
+        }
+        self.seen.push(e.key.clone());
         Ok(())
+    }
+
+    /// Set a key aside with the reason given.
+    pub(super) fn ignore(&mut self, key: &str, reason: &'static str) {
+        self.other.push((key.to_string(), reason));
+    }
+
+    pub(super) fn notes(self, mut notes: Vec<FileNote>) -> Vec<FileNote> {
+        if !self.bodies.is_empty() {
+            notes.push(FileNote::Ignored {
+                keys: self.bodies,
+                reason: "bodies the benchmark model does not have",
+            });
+        }
+        if !self.speed.is_empty() {
+            notes.push(FileNote::Ignored {
+                keys: self.speed,
+                reason: SPEED_IGNORED,
+            });
+        }
+        let mut reasons: Vec<&'static str> = Vec::new();
+        for (_, r) in &self.other {
+            if !reasons.contains(r) {
+                reasons.push(r);
+            }
+        }
+        for reason in reasons {
+            notes.push(FileNote::Ignored {
+                keys: self
+                    .other
+                    .iter()
+                    .filter(|(_, r)| *r == reason)
+                    .map(|(k, _)| k.clone())
+                    .collect(),
+                reason,
+            });
+        }
+        notes
+    }
+}
+
+/// A redundant benchmark-model key: the key it must equal (or `None` for zero) and the
+/// assumption that makes it redundant.
+fn redundant(key: &str) -> Option<(Option<&'static str>, &'static str)> {
+    const SYMMETRIC: &str = "the benchmark bicycle is symmetric about its x-z plane";
+    Some(match key {
+        "IRzz" => (
+            Some("IRxx"),
+            "the benchmark model's wheels are axisymmetric",
+        ),
+        "IFzz" => (
+            Some("IFxx"),
+            "the benchmark model's wheels are axisymmetric",
+        ),
+        "yB" | "yH" | "IBxy" | "IByz" | "IHxy" | "IHyz" => (None, SYMMETRIC),
+        _ => return None,
+    })
+}
+
+/// A key of a rigid body other than the benchmark's four (`IGxx`, `mS`, `xG`, …).
+fn other_body(key: &str) -> bool {
+    let b = key.as_bytes();
+    let foreign = |c: u8| c.is_ascii_uppercase() && !b"RBHF".contains(&c);
+    match b {
+        [b'm' | b'x' | b'y' | b'z', c] => foreign(*c),
+        [b'I', c, rest @ ..] => {
+            foreign(*c) && matches!(rest, b"xx" | b"yy" | b"zz" | b"xz" | b"xy" | b"yz")
+        }
+        _ => false,
+    }
+}
+
+/// Whether a redundant value equals the one the model assumes (see the module docs).
+pub(super) fn agrees(value: f64, assumed: f64) -> bool {
+    if assumed == 0.0 {
+        value.abs() <= 1e-12
     } else {
-        Err(ParameterError::UnknownKey {
+        (value - assumed).abs() <= 1e-9 * assumed.abs()
+    }
+}
+
+/// The benchmark parameters from a file's entries, with the redundant keys checked.
+fn benchmark_set(
+    entries: Vec<Entry>,
+    name: Option<String>,
+) -> Result<ParameterFile, ParameterError> {
+    let mut aside = Aside::default();
+    let mut values = Vec::with_capacity(26);
+    let mut redundants = Vec::new();
+    for e in entries {
+        aside.first_time(&e)?;
+        if PARAMETER_KEYS.contains(&e.key.as_str()) {
+            values.push(e);
+        } else if e.key == "v" {
+            aside.speed.push(e.key);
+        } else if let Some((equal_to, why)) = redundant(&e.key) {
+            redundants.push((e, equal_to, why));
+        } else if other_body(&e.key) {
+            aside.bodies.push(e.key);
+        } else {
+            return Err(ParameterError::UnknownKey {
+                key: e.key,
+                location: e.location,
+            });
+        }
+    }
+    let parameters =
+        Parameters::from_entries(values.iter().map(|e| (e.key.as_str(), e.value)), name)?;
+    for (e, equal_to, assumption) in redundants {
+        let assumed = equal_to.map_or(0.0, |k| parameters.get(k).expect("a benchmark key"));
+        if !agrees(e.value, assumed) {
+            return Err(ParameterError::Redundant {
+                key: e.key,
+                value: e.value,
+                location: e.location,
+                expected: match equal_to {
+                    Some(k) => format!("{k} = {assumed}"),
+                    None => "0".to_string(),
+                },
+                assumption,
+            });
+        }
+    }
+    Ok(ParameterFile {
+        parameters,
+        notes: aside.notes(Vec::new()),
+    })
+}
+
+fn syntax(format: FileFormat, location: String, message: impl Into<String>) -> ParameterError {
+    ParameterError::Syntax {
+        format: format.as_str(),
+        location,
+        message: message.into(),
+    }
+}
+
+/// `" (line N)"` of a byte offset in `text`.
+fn line_of(text: &str, offset: usize) -> String {
+    let line = text[..offset.min(text.len())].matches('\n').count() + 1;
+    format!(" (line {line})")
+}
+
+fn parse_toml(text: &str) -> Result<ParameterFile, ParameterError> {
+    let table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+        let location = e.span().map(|s| line_of(text, s.start)).unwrap_or_default();
+        syntax(FileFormat::Toml, location, e.message())
+    })?;
+    let mut name = None;
+    let mut entries = Vec::with_capacity(26);
+    for (key, value) in &table {
+        if key == "name" {
+            name = Some(match value {
+                toml::Value::String(s) => s.clone(),
+                other => other.to_string(),
+            });
+            continue;
+        }
+        let value = match value {
+            toml::Value::Float(x) => *x,
+            toml::Value::Integer(i) => *i as f64,
+            other => return Err(not_a_number(key, other.to_string())),
+        };
+        entries.push(Entry {
+            key: key.clone(),
+            value,
+            location: String::new(),
+        });
+    }
+    benchmark_set(entries, name)
+}
+
+fn not_a_number(key: &str, value: String) -> ParameterError {
+    ParameterError::NotANumber {
+        key: key.to_string(),
+        value,
+        location: String::new(),
+    }
+}
+
+fn parse_json(text: &str) -> Result<ParameterFile, ParameterError> {
+    let value: serde_json::Value = serde_json::from_str(text).map_err(|e| {
+        syntax(
+            FileFormat::Json,
+            format!(" (line {})", e.line()),
+            e.to_string(),
+        )
+    })?;
+    let object = value.as_object().ok_or_else(|| {
+        syntax(
+            FileFormat::Json,
+            String::new(),
+            "the top level must be an object",
+        )
+    })?;
+    let mut name = None;
+    let mut entries = Vec::with_capacity(26);
+    for (key, value) in object {
+        if key == "name" {
+            name = Some(match value {
+                serde_json::Value::String(s) => s.clone(),
+                other => other.to_string(),
+            });
+            continue;
+        }
+        let number = value
+            .as_f64()
+            .ok_or_else(|| not_a_number(key, value.to_string()))?;
+        entries.push(Entry {
+            key: key.clone(),
+            value: number,
+            location: String::new(),
+        });
+    }
+    benchmark_set(entries, name)
+}
+
+fn parse_text(text: &str) -> Result<ParameterFile, ParameterError> {
+    let mut entries = Vec::with_capacity(40);
+    for (i, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let location = format!(" (line {})", i + 1);
+        let (key, value) = line.split_once('=').ok_or_else(|| {
+            syntax(
+                FileFormat::BicycleParametersText,
+                location.clone(),
+                format!("expected `key = value`, got `{line}`"),
+            )
+        })?;
+        let key = key.trim();
+        let nominal = value.split("+/-").next().unwrap_or("").trim();
+        let number = nominal
+            .parse::<f64>()
+            .map_err(|_| ParameterError::NotANumber {
+                key: key.to_string(),
+                value: value.trim().to_string(),
+                location: location.clone(),
+            })?;
+        entries.push(Entry {
             key: key.to_string(),
-            location: location.to_string(),
-        })
+            value: number,
+            location,
+        });
+    }
+    benchmark_set(entries, None)
+}
+
+/// Top-level keys of a BicycleParameters YAML set that describe it rather than hold values.
+const YAML_METADATA: [&str; 4] = ["parameterization", "parameters", "rider", "description"];
+
+fn parse_yaml(text: &str) -> Result<ParameterFile, ParameterError> {
+    use serde_norway::Value;
+    let bad = |message: String| syntax(FileFormat::Yaml, String::new(), message);
+    let doc: Value = serde_norway::from_str(text).map_err(|e| {
+        let location = e
+            .location()
+            .map(|l| format!(" (line {})", l.line()))
+            .unwrap_or_default();
+        syntax(FileFormat::Yaml, location, e.to_string())
+    })?;
+    let top = doc
+        .as_mapping()
+        .ok_or_else(|| bad("the top level must be a mapping".into()))?;
+    let text_of = |key: &str| top.get(key).and_then(Value::as_str).map(str::to_string);
+    let (values, name) = match top.get("values") {
+        Some(v) => (
+            v.as_mapping().ok_or_else(|| {
+                bad("`values` must be a mapping of parameter names to numbers".into())
+            })?,
+            text_of("parameters"),
+        ),
+        None => (top, None),
+    };
+    let mut entries = Vec::with_capacity(values.len());
+    for (key, value) in values {
+        let key = key
+            .as_str()
+            .ok_or_else(|| bad(format!("parameter names must be text, got {key:?}")))?;
+        if top.get("values").is_none() && YAML_METADATA.contains(&key) {
+            continue;
+        }
+        let number = value
+            .as_f64()
+            .ok_or_else(|| not_a_number(key, format!("{value:?}")))?;
+        entries.push(Entry {
+            key: key.to_string(),
+            value: number,
+            location: String::new(),
+        });
+    }
+    let principal = match text_of("parameterization").as_deref() {
+        Some("benchmark") => false,
+        Some("principal") => true,
+        Some(other) => {
+            return Err(bad(format!(
+                "parameterization `{other}` is not supported (benchmark, principal)"
+            )));
+        }
+        // A bare map: principal sets have the rear frame `D` and rider `P` in place of `B`.
+        None => entries.iter().any(|e| e.key == "mD"),
+    };
+    if principal {
+        PrincipalParameters::from_file_entries(entries, name)
+    } else {
+        benchmark_set(entries, name)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn other_bodies_are_recognized_by_their_key_shape() {
+        for k in ["IGxx", "ISxz", "mG", "xS", "zG", "yG"] {
+            assert!(other_body(k), "{k}");
+        }
+        for k in ["IBxx", "mR", "xH", "IGab", "mass", "v", "IG", "Ixx"] {
+            assert!(!other_body(k), "{k}");
+        }
+    }
+
+    #[test]
+    fn redundant_keys_must_agree() {
+        let text = Parameters::benchmark().to_toml_string();
+        let ok = ParameterFile::parse(
+            &format!("{text}IRzz = 0.0603\nyB = 0.0\nIFzz = 0.14050000000001\n"),
+            FileFormat::Toml,
+        )
+        .unwrap();
+        assert!(ok.notes.is_empty(), "{:?}", ok.notes);
+        let err =
+            ParameterFile::parse(&format!("{text}IRzz = 0.07\n"), FileFormat::Toml).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "parameter `IRzz` = 0.07 must equal IRxx = 0.0603: the benchmark model's wheels are axisymmetric"
+        );
+        let err =
+            ParameterFile::parse(&format!("{text}yH = 0.01\n"), FileFormat::Toml).unwrap_err();
+        assert!(
+            err.to_string().contains("`yH` = 0.01 must equal 0"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn repeated_keys_are_refused_with_their_line() {
+        let err = parse_text("w = 1.0\nc = 0.08\nw = 1.1\n").unwrap_err();
+        assert_eq!(err.to_string(), "parameter `w` is given twice (line 3)");
+    }
+
+    #[test]
+    fn syntax_errors_name_the_line() {
+        let err = Parameters::from_toml_str("w = 1.0\nc = = 1\n").unwrap_err();
+        assert!(err.to_string().contains("(line 2)"), "{err}");
+        let err = Parameters::from_json_str("{\n\"w\": 1.0,\n}").unwrap_err();
+        assert!(err.to_string().contains("(line 3)"), "{err}");
+        let err = Parameters::from_yaml_str("w: 1.0\nc: [\n").unwrap_err();
+        assert!(err.to_string().contains("line"), "{err}");
     }
 }

@@ -10,11 +10,15 @@
 
 mod conversions;
 mod files;
+mod principal;
 mod sets;
+mod validation;
 
 pub use conversions::*;
 pub use files::*;
+pub use principal::*;
 pub use sets::*;
+pub use validation::*;
 
 use crate::error::ParameterError;
 use serde::{Deserialize, Serialize};
@@ -210,240 +214,6 @@ impl Parameters {
         }
         Ok(p)
     }
-
-    /// Check that the parameters describe a physical bicycle.
-    ///
-    /// Rejects, naming the key and value: non-finite numbers; non-positive masses, wheel
-    /// radii, wheelbase or gravity; `|lam| >= pi/2`; frame inertia tensors (`IB*`, `IH*`) that
-    /// are not positive definite or whose principal moments break the triangle inequality;
-    /// wheel polar moments outside `(0, 2 * diametral]` (with a positive diametral moment).
-    ///
-    /// ```
-    /// let mut p = bike_core::Parameters::benchmark();
-    /// p.mR = -1.0;
-    /// let err = p.validate().unwrap_err();
-    /// assert_eq!(err.to_string(), "parameter `mR` must be positive, got -1");
-    /// ```
-    pub fn validate(&self) -> Result<(), ParameterError> {
-        self.check_finite()?;
-        for (field, value) in [
-            ("w", self.w),
-            ("g", self.g),
-            ("rR", self.rR),
-            ("rF", self.rF),
-            ("mR", self.mR),
-            ("mB", self.mB),
-            ("mH", self.mH),
-            ("mF", self.mF),
-        ] {
-            if value <= 0.0 {
-                return Err(ParameterError::NotPositive { field, value });
-            }
-        }
-        self.check_tilt()?;
-        self.check_frame_inertias(Definiteness::Positive)?;
-        check_wheel_inertia("IRxx", self.IRxx, "IRyy", self.IRyy)?;
-        check_wheel_inertia("IFxx", self.IFxx, "IFyy", self.IFyy)?;
-        Ok(())
-    }
-
-    fn check_finite(&self) -> Result<(), ParameterError> {
-        for (field, value) in self.entries() {
-            if !value.is_finite() {
-                return Err(ParameterError::NonFinite { field, value });
-            }
-        }
-        Ok(())
-    }
-
-    fn check_tilt(&self) -> Result<(), ParameterError> {
-        if self.lam.abs() >= std::f64::consts::FRAC_PI_2 {
-            return Err(ParameterError::OutOfRange {
-                field: "lam",
-                value: self.lam,
-                requirement: "|lam| < pi/2",
-            });
-        }
-        Ok(())
-    }
-
-    fn check_frame_inertias(&self, definiteness: Definiteness) -> Result<(), ParameterError> {
-        check_frame_inertia(
-            "B",
-            "IBxx, IByy, IBzz, IBxz",
-            [self.IBxx, self.IByy, self.IBzz, self.IBxz],
-            definiteness,
-        )?;
-        check_frame_inertia(
-            "H",
-            "IHxx, IHyy, IHzz, IHxz",
-            [self.IHxx, self.IHyy, self.IHzz, self.IHxz],
-            definiteness,
-        )
-    }
-}
-
-impl Parameters {
-    /// Check that the parameters define a linear model (`M q'' + v C1 q' + (g K0 + v² K2) q
-    /// = f`), which admits more than the nonlinear model: wheels of zero radius (skates, with
-    /// no spin: `IRyy = 0` when `rR = 0`), zero wheel masses and inertias, and point-mass
-    /// frames, as in the two-mass-skate bicycle of Kooijman et al. (2011). Rejects, naming the
-    /// key and value: non-finite numbers; non-positive wheelbase or gravity; negative masses,
-    /// radii or moments; no front assembly mass (`mH + mF = 0`); `|lam| >= pi/2`; frame
-    /// tensors that are not positive semidefinite or break the triangle inequality; wheel
-    /// polar moments above twice the diametral one; and a mass matrix `M` that is not
-    /// positive definite. [`validate`](Self::validate) implies this.
-    ///
-    /// ```
-    /// let skate = bike_core::Parameters::two_mass_skate();
-    /// assert!(skate.validate_linear().is_ok());
-    /// assert!(skate.validate().is_err()); // no nonlinear model without wheel radii
-    /// ```
-    pub fn validate_linear(&self) -> Result<(), ParameterError> {
-        self.check_finite()?;
-        for (field, value) in [("w", self.w), ("g", self.g)] {
-            if value <= 0.0 {
-                return Err(ParameterError::NotPositive { field, value });
-            }
-        }
-        for (field, value) in [
-            ("rR", self.rR),
-            ("rF", self.rF),
-            ("mR", self.mR),
-            ("mB", self.mB),
-            ("mH", self.mH),
-            ("mF", self.mF),
-            ("IRxx", self.IRxx),
-            ("IRyy", self.IRyy),
-            ("IFxx", self.IFxx),
-            ("IFyy", self.IFyy),
-        ] {
-            if value < 0.0 {
-                return Err(ParameterError::Negative { field, value });
-            }
-        }
-        if self.mH + self.mF <= 0.0 {
-            return Err(ParameterError::NotPositive {
-                field: "mH",
-                value: self.mH,
-            });
-        }
-        self.check_tilt()?;
-        self.check_frame_inertias(Definiteness::Semi)?;
-        for (diametral_field, diametral, polar_field, polar, radius) in [
-            ("IRxx", self.IRxx, "IRyy", self.IRyy, self.rR),
-            ("IFxx", self.IFxx, "IFyy", self.IFyy, self.rF),
-        ] {
-            check_polar_limit(diametral_field, diametral, polar_field, polar)?;
-            if radius == 0.0 && polar != 0.0 {
-                return Err(ParameterError::OutOfRange {
-                    field: polar_field,
-                    value: polar,
-                    requirement: "a wheel of zero radius (a skate) has no spin: the polar moment must be 0",
-                });
-            }
-        }
-        let m = crate::linear::canonical_matrices(self).m;
-        if !(m[(0, 0)] > 0.0 && m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)] > 0.0) {
-            return Err(ParameterError::MassMatrixNotPositiveDefinite {
-                m11: m[(0, 0)],
-                m12: m[(0, 1)],
-                m22: m[(1, 1)],
-            });
-        }
-        Ok(())
-    }
-}
-
-/// How definite a frame inertia tensor must be: positive definite for the nonlinear model,
-/// positive semidefinite (to round-off) for the linear model, which takes point masses.
-#[derive(Clone, Copy)]
-enum Definiteness {
-    Positive,
-    Semi,
-}
-
-/// Principal moments of `[[ixx, 0, ixz], [0, iyy, 0], [ixz, 0, izz]]`, ascending.
-pub fn principal_moments(ixx: f64, iyy: f64, izz: f64, ixz: f64) -> [f64; 3] {
-    let mean = 0.5 * (ixx + izz);
-    let radius = (0.25 * (ixx - izz) * (ixx - izz) + ixz * ixz).sqrt();
-    let mut m = [mean - radius, mean + radius, iyy];
-    m.sort_by(f64::total_cmp);
-    m
-}
-
-fn check_frame_inertia(
-    body: &'static str,
-    fields: &'static str,
-    [ixx, iyy, izz, ixz]: [f64; 4],
-    definiteness: Definiteness,
-) -> Result<(), ParameterError> {
-    let moments = principal_moments(ixx, iyy, izz, ixz);
-    let refused = match definiteness {
-        Definiteness::Positive => moments[0] <= 0.0,
-        Definiteness::Semi => {
-            moments[0] < -4.0 * f64::EPSILON * moments[2].abs().max(f64::MIN_POSITIVE)
-        }
-    };
-    if refused {
-        return Err(ParameterError::InertiaNotPositiveDefinite {
-            body,
-            fields,
-            moments,
-        });
-    }
-    // Ascending order: the only inequality that can fail is I3 <= I1 + I2. Allow round-off
-    // for planar bodies, which satisfy it with equality.
-    if moments[2] > (moments[0] + moments[1]) * (1.0 + 4.0 * f64::EPSILON) {
-        return Err(ParameterError::InertiaTriangleInequality {
-            body,
-            fields,
-            moments,
-        });
-    }
-    Ok(())
-}
-
-fn check_wheel_inertia(
-    diametral_field: &'static str,
-    diametral: f64,
-    polar_field: &'static str,
-    polar: f64,
-) -> Result<(), ParameterError> {
-    if diametral <= 0.0 {
-        return Err(ParameterError::NotPositive {
-            field: diametral_field,
-            value: diametral,
-        });
-    }
-    if polar <= 0.0 {
-        return Err(ParameterError::WheelInertia {
-            field: polar_field,
-            value: polar,
-            diametral_field,
-            limit: 2.0 * diametral,
-        });
-    }
-    check_polar_limit(diametral_field, diametral, polar_field, polar)
-}
-
-/// A wheel's polar moment is at most twice its diametral one (equality for a thin ring).
-fn check_polar_limit(
-    diametral_field: &'static str,
-    diametral: f64,
-    polar_field: &'static str,
-    polar: f64,
-) -> Result<(), ParameterError> {
-    let limit = 2.0 * diametral;
-    if polar > limit {
-        return Err(ParameterError::WheelInertia {
-            field: polar_field,
-            value: polar,
-            diametral_field,
-            limit,
-        });
-    }
-    Ok(())
 }
 
 #[cfg(test)]
@@ -464,19 +234,5 @@ mod tests {
             p.set("IBxy", 1.0),
             Err(ParameterError::UnknownKey { .. })
         ));
-    }
-
-    #[test]
-    fn principal_moments_of_rotated_tensor() {
-        // diag(1, 2, 3) rotated about y by 0.3 rad.
-        let (s, c) = 0.3f64.sin_cos();
-        let (a, b) = (1.0, 3.0);
-        let ixx = a * c * c + b * s * s;
-        let izz = a * s * s + b * c * c;
-        let ixz = (b - a) * s * c;
-        let m = principal_moments(ixx, 2.0, izz, ixz);
-        for (x, y) in m.iter().zip([1.0, 2.0, 3.0]) {
-            assert!((x - y).abs() < 1e-14);
-        }
     }
 }

@@ -1,6 +1,6 @@
 //! Named, published parameter sets ("presets").
 
-use super::Parameters;
+use super::{ParameterFile, Parameters};
 use crate::error::ParameterError;
 
 /// Names accepted by [`Parameters::preset`].
@@ -152,17 +152,10 @@ impl Parameters {
         }
     }
 
-    /// A preset name or the path of a parameter file (see [`Parameters::from_path`]), not
-    /// validated (an unknown name that is no file is an error).
+    /// A preset name or the path of a parameter file ([`ParameterFile::resolve`], dropping
+    /// its notes), not validated.
     pub fn resolve(name: &str) -> Result<Self, ParameterError> {
-        match Self::preset(name) {
-            Some(p) => Ok(p),
-            None if std::path::Path::new(name).exists() => Self::from_path(name),
-            None => Err(ParameterError::UnknownBicycle {
-                name: name.to_string(),
-                presets: PRESETS.join(", "),
-            }),
-        }
+        ParameterFile::resolve(name).map(|f| f.parameters)
     }
 
     /// [`resolve`](Self::resolve), validated for the linear model

@@ -27,9 +27,11 @@ from . import geometry, plot
 from ._bikedyn import (
     PRESETS,
     Bicycle,
+    FileWarning,
     InputError,
     NumericalError,
     ParameterError,
+    ParameterWarning,
     Simulation,
     StateError,
     __version__,
@@ -41,11 +43,13 @@ from ._bikedyn import (
 
 __all__ = [
     "Bicycle",
+    "FileWarning",
     "geometry",
     "plot",
     "InputError",
     "NumericalError",
     "ParameterError",
+    "ParameterWarning",
     "PRESETS",
     "Simulation",
     "StateError",

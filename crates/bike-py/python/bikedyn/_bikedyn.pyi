@@ -18,6 +18,8 @@ __all__ = [
     "InputError",
     "NumericalError",
     "StateError",
+    "ParameterWarning",
+    "FileWarning",
     "__version__",
     "PRESETS",
     "Design",
@@ -37,6 +39,16 @@ class StateError(ValueError):
 
 class NumericalError(RuntimeError):
     """A numerical method failed on valid input."""
+
+class ParameterWarning(UserWarning):
+    """Parameters no rigid body can have but the models accept: a body whose principal
+    moments of inertia break the triangle inequality (measured bicycles do, within their
+    measurement error). Make it an error with
+    ``warnings.simplefilter("error", bikedyn.ParameterWarning)``."""
+
+class FileWarning(UserWarning):
+    """Something a parameter file held that was set aside or converted while reading it (a
+    speed ``v``, bodies the benchmark model does not have, a principal parameterization)."""
 
 _Speeds = Union[float, Sequence[float], npt.NDArray[np.float64]]
 _Vector = Union[Sequence[float], npt.NDArray[np.float64]]
@@ -237,12 +249,25 @@ class Bicycle:
         """
     @staticmethod
     def from_file(path: Union[str, PathLike[str]]) -> Bicycle:
-        """Read a parameter file: TOML, JSON or BicycleParameters text (``key = value+/-sigma``).
+        """Read a parameter file: TOML, JSON, BicycleParameters text (``key = value+/-sigma``)
+        or a BicycleParameters YAML set (``parameterization: benchmark`` or ``principal``).
+
+        Keys the benchmark model does not use (a speed ``v``, other bodies) are set aside
+        with a :class:`FileWarning`; redundant keys (``IRzz``, ``yB``, ...) must equal what
+        the model assumes.
 
         Raises
         ------
         ParameterError
-            Unreadable file, unknown or missing keys, or parameters that fail validation.
+            Unreadable file, unknown, missing or repeated keys, redundant keys that disagree,
+            or parameters that fail validation.
+
+        Warns
+        -----
+        ParameterWarning
+            A body's principal moments break the triangle inequality.
+        FileWarning
+            Keys were set aside or the set was converted.
 
         Examples
         --------
@@ -334,7 +359,9 @@ class Bicycle:
         ((11, 4), dtype('complex128'))
         """
     def modes(self, speeds: _Speeds) -> list[list[str]]:
-        """Mode label (``weave``, ``capsize``, ``caster``) of each column at each speed.
+        """Mode label of each column at each speed: ``weave``, ``capsize``, ``caster``, or,
+        where eigenvalues of two modes have merged into one complex pair, the pair's label
+        (``capsize-caster``, ``weave-capsize``, ``weave-caster``) for both members.
 
         Examples
         --------
@@ -346,7 +373,10 @@ class Bicycle:
         """Weave and capsize speeds (m/s), stable speed ranges, stability changes and double roots.
 
         The speed range defaults to 0 to 10 m/s in steps of 0.01 m/s; critical speeds are
-        refined to 1e-13 m/s within it.
+        refined to 1e-13 m/s within it. Each stable range is a tuple ``(from, to)`` whose end
+        is ``None`` where the bicycle is still stable at the end of the speed grid (the range
+        extends at least that far). Negative speeds (riding backwards) mirror the forward
+        eigenvalues; the weave and capsize speeds are forward speeds.
 
         Examples
         --------

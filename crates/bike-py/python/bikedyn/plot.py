@@ -38,12 +38,14 @@ def eigenvalues(bicycle: Any, speeds: Optional[Sequence[float]] = None, ax: Any 
     ev = bicycle.eigenvalues(v)
     if ax is None:
         _, ax = plt.subplots()
+    modes = bicycle.modes(v)
     for k in range(ev.shape[1]):
-        line = ax.plot(v, ev[:, k].real, label=f"Re, column {k}")[0]
+        line = ax.plot(v, ev[:, k].real, label=f"Re, {modes[-1][k]} column {k}")[0]
         imag = np.where(ev[:, k].imag > 0, ev[:, k].imag, np.nan)
         ax.plot(v, imag, ":", color=line.get_color())
     for lo, hi in bicycle.critical_speeds(v)["stable_speed_ranges"]:
-        ax.axvspan(lo, hi, color="0.9", zorder=0)
+        # An end of None: still stable at the end of the grid.
+        ax.axvspan(v[0] if lo is None else lo, v[-1] if hi is None else hi, color="0.9", zorder=0)
     ax.axhline(0.0, color="k", lw=0.5)
     ax.set_xlabel("speed v (m/s)")
     ax.set_ylabel("eigenvalue (1/s)")

@@ -1,0 +1,250 @@
+//! The measured bicycles that ship with BicycleParameters 1.5.2 (its app-data text files and
+//! its YAML parameter sets, copied into `tests/data/bicycleparameters/`), read as they are and
+//! compared with what BicycleParameters itself makes of them
+//! (`tests/data/bicycleparameters/reference.json`, written by
+//! `benches/peers/bicycleparameters_reference.py`).
+//!
+//! Tolerances: the parameters are the same decimal numbers read by two parsers, so they agree
+//! exactly, except the principal sets, whose conversion (rotations and the parallel-axis
+//! theorem) is computed twice in a different order: 1e-13 relative. Eigenvalues of the same
+//! 4x4 matrix from two eigensolvers (numpy's LAPACK, our quadratic factors) agree to about
+//! 1e-14 relative; the critical speeds are roots refined to 1e-13 m/s by us and to ~1e-15
+//! by SciPy's brentq on the peer's real parts. 1e-10 leaves room for neither more.
+
+use bike_core::{
+    FileNote, LinearModel, Mode, PARAMETER_KEYS, ParameterFile, Parameters, SpeedGrid,
+};
+use serde_json::Value;
+use std::path::PathBuf;
+
+fn data() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("data/bicycleparameters")
+}
+
+fn reference() -> Value {
+    let text = std::fs::read_to_string(data().join("reference.json")).expect("reference file");
+    serde_json::from_str(&text).expect("valid JSON")
+}
+
+/// Every file of the reference, with its entry.
+fn files() -> Vec<(String, Value)> {
+    let r = reference();
+    let bicycles = r["bicycles"].as_object().expect("bicycles").clone();
+    assert_eq!(bicycles.len(), 19, "10 text files and 9 YAML sets");
+    bicycles.into_iter().collect()
+}
+
+fn speeds() -> Vec<f64> {
+    "0:10:0.01".parse::<SpeedGrid>().unwrap().speeds().unwrap()
+}
+
+#[test]
+fn every_file_loads_with_the_parameters_bicycleparameters_reads() {
+    for (file, entry) in files() {
+        let read =
+            ParameterFile::read(data().join(&file)).unwrap_or_else(|e| panic!("{file}: {e}"));
+        let p = &read.parameters;
+        p.validate_linear()
+            .unwrap_or_else(|e| panic!("{file}: {e}"));
+        let tolerance = if entry["read_as"] == "principal" {
+            1e-13
+        } else {
+            0.0
+        };
+        for k in PARAMETER_KEYS {
+            let theirs = entry["parameters"][k].as_f64().unwrap();
+            let ours = p.get(k).unwrap();
+            assert!(
+                (ours - theirs).abs() <= tolerance * theirs.abs(),
+                "{file}: {k} = {ours}, BicycleParameters {theirs}"
+            );
+        }
+        // What was set aside is said: the speed of the YAML sets, the extra bodies of Rigid,
+        // the conversion of the principal sets.
+        let ignored: Vec<&str> = read
+            .notes
+            .iter()
+            .filter_map(|n| match n {
+                FileNote::Ignored { keys, .. } => Some(keys),
+                _ => None,
+            })
+            .flatten()
+            .map(String::as_str)
+            .collect();
+        if file.ends_with(".yml") {
+            assert!(ignored.contains(&"v"), "{file}: {:?}", read.notes);
+        }
+        if file.contains("Rigid") {
+            assert!(
+                ignored.contains(&"IGxx") && ignored.contains(&"mS"),
+                "{:?}",
+                read.notes
+            );
+        }
+        if entry["read_as"] == "principal" {
+            assert!(
+                matches!(read.notes[0], FileNote::Converted { .. }),
+                "{:?}",
+                read.notes
+            );
+        }
+    }
+}
+
+#[test]
+fn eigenvalues_and_critical_speeds_equal_bicycleparameters() {
+    let r = reference();
+    let at: Vec<f64> = r["speeds"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let grid = speeds();
+    for (file, entry) in files() {
+        let p = Parameters::from_path(data().join(&file)).unwrap();
+        let model = LinearModel::new(&p).unwrap();
+        for (v, theirs) in at.iter().zip(entry["eigenvalues"].as_array().unwrap()) {
+            let theirs = bike_tests::complex_list(theirs);
+            let ours = model.eigenvalues(*v).unwrap();
+            let scale = theirs.iter().map(|l| l.norm()).fold(1.0, f64::max);
+            let d = bike_tests::multiset_distance(&ours, &theirs);
+            assert!(d <= 1e-10 * scale, "{file} at {v} m/s: {d:e}");
+        }
+        let c = model.eigen_sweep(&grid).unwrap().critical_speeds().unwrap();
+        for (name, ours) in [
+            ("weave_speed", c.weave_speed),
+            ("capsize_speed", c.capsize_speed),
+        ] {
+            match (ours, entry[name].as_f64()) {
+                (Some(a), Some(b)) => {
+                    assert!(
+                        (a - b).abs() <= 1e-10,
+                        "{file}: {name} {a}, BicycleParameters {b}"
+                    )
+                }
+                (None, None) => {}
+                (a, b) => panic!("{file}: {name} {a:?}, BicycleParameters {b:?}"),
+            }
+        }
+    }
+}
+
+/// Capsize and caster merge into a complex pair at low speed on Browserins, Crescendo, Fisher
+/// and Pista (and Browser, Yellow, Yellowrev and the Browser and Pista YAML sets); on the
+/// optimized `extendedoptc` set one weave root and the caster root merge at high speed. For
+/// every merged label, exactly two columns carry it at exactly the grid speeds between the
+/// double real roots that bound its stretch (found independently, as zeros of the
+/// discriminant of the pair's quadratic factor), and no column carries it elsewhere.
+#[test]
+fn merged_pairs_are_labelled_where_complex() {
+    let grid = speeds();
+    let mut merged_bicycles = Vec::new();
+    for (file, _) in files() {
+        let p = Parameters::from_path(data().join(&file)).unwrap();
+        let sweep = LinearModel::new(&p).unwrap().eigen_sweep(&grid).unwrap();
+        let c = sweep.critical_speeds().unwrap();
+        for merged in [Mode::CapsizeCaster, Mode::WeaveCapsize, Mode::WeaveCaster] {
+            let bounds: Vec<(f64, bool)> = c
+                .coalescences
+                .iter()
+                .filter(|co| co.mode == merged)
+                .map(|co| (co.speed, co.real_to_complex))
+                .collect();
+            // Complex after a real-to-complex root until the next complex-to-real one.
+            let inside = |v: f64| {
+                bounds
+                    .iter()
+                    .rfind(|(s, _)| v > *s)
+                    .is_some_and(|(_, to_complex)| *to_complex)
+            };
+            for ((v, labels), row) in grid.iter().zip(&sweep.labels).zip(&sweep.eigenvalues) {
+                let columns: Vec<usize> = (0..4).filter(|&k| labels[k] == merged).collect();
+                if inside(*v) {
+                    assert_eq!(columns.len(), 2, "{file} at {v} m/s: {labels:?} {row:?}");
+                    // The pair is exactly conjugate there.
+                    let (a, b) = (row[columns[0]], row[columns[1]]);
+                    assert!(a.im != 0.0 && a == b.conj(), "{file} {v}: {row:?}");
+                } else {
+                    assert!(columns.is_empty(), "{file} at {v} m/s: {labels:?} {row:?}");
+                }
+            }
+            if merged == Mode::CapsizeCaster && !bounds.is_empty() {
+                merged_bicycles.push(file.clone());
+            }
+        }
+    }
+    for name in ["Browserins", "Crescendo", "Fisher", "Pista"] {
+        assert!(
+            merged_bicycles
+                .iter()
+                .any(|f| f.contains(&format!("/{name}Benchmark"))),
+            "{name}: {merged_bicycles:?}"
+        );
+    }
+    for name in [
+        "BenchmarkBenchmark",
+        "Rigid",
+        "Silver",
+        "benchmark-benchmark",
+    ] {
+        assert!(!merged_bicycles.iter().any(|f| f.contains(name)), "{name}");
+    }
+}
+
+/// A bicycle stable at the last speed of the grid has a stable range open there: Yellowrev on
+/// 0 to 10 m/s (and up to 200 m/s), the benchmark on 0 to 5 m/s; on 0 to 10 m/s the
+/// benchmark's range closes at its capsize speed.
+#[test]
+fn a_range_stable_to_the_end_of_the_grid_is_open() {
+    let critical = |p: &Parameters, grid: &str| {
+        let speeds = grid.parse::<SpeedGrid>().unwrap().speeds().unwrap();
+        let model = LinearModel::new(p).unwrap();
+        model
+            .eigen_sweep(&speeds)
+            .unwrap()
+            .critical_speeds()
+            .unwrap()
+    };
+    let yellowrev = Parameters::from_path(data().join("text/YellowrevBenchmark.txt")).unwrap();
+    for grid in ["0:10:0.01", "0:200:1"] {
+        let c = critical(&yellowrev, grid);
+        assert_eq!(c.stable_speed_ranges.len(), 1, "{grid}");
+        let r = c.stable_speed_ranges[0];
+        assert_eq!((r.from, r.to), (c.weave_speed, None), "{grid}");
+    }
+    let benchmark = Parameters::benchmark();
+    let c = critical(&benchmark, "0:5:0.01");
+    assert_eq!(c.stable_speed_ranges.len(), 1);
+    assert_eq!(c.stable_speed_ranges[0].to, None);
+    let c = critical(&benchmark, "0:10:0.01");
+    assert_eq!(c.stable_speed_ranges[0].to, c.capsize_speed);
+    // Stable at the first speed of the grid: open below.
+    let c = critical(&benchmark, "5:10:0.01");
+    assert_eq!(c.stable_speed_ranges[0].from, None);
+    assert_eq!(c.stable_speed_ranges[0].to, c.capsize_speed);
+}
+
+/// The principal parameterization of Moore & Hubbard (2019): BicycleParameters' own
+/// conversion of `principal-browserjason.yml` (in the reference file) to 1e-13.
+#[test]
+fn principal_sets_convert_as_bicycleparameters_converts_them() {
+    let r = reference();
+    let theirs = &r["bicycles"]["yaml/principal-browserjason.yml"];
+    assert_eq!(theirs["read_as"], "principal");
+    let ours = Parameters::from_path(data().join("yaml/principal-browserjason.yml")).unwrap();
+    assert_eq!(ours.name.as_deref(), Some("browserjason"));
+    for k in PARAMETER_KEYS {
+        let b = theirs["parameters"][k].as_f64().unwrap();
+        let a = ours.get(k).unwrap();
+        assert!(
+            (a - b).abs() <= 1e-13 * b.abs().max(1e-3),
+            "{k}: {a} vs {b}"
+        );
+    }
+    // A redundant key that disagrees with the minimal set is refused, naming it.
+    let text = std::fs::read_to_string(data().join("yaml/principal-browserjason.yml")).unwrap();
+    let bad = text.replace("xF: 1.1210", "xF: 1.2");
+    let e = Parameters::from_yaml_str(&bad).unwrap_err().to_string();
+    assert!(e.contains("`xF` = 1.2 must equal w = 1.121"), "{e}");
+}
