@@ -1075,3 +1075,276 @@ fn remaining_error_paths_exit_with_their_codes() {
     assert!(!missing.exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+fn measured_files() -> Vec<PathBuf> {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/bicycleparameters");
+    let mut files: Vec<PathBuf> = ["text", "yaml"]
+        .iter()
+        .flat_map(|d| std::fs::read_dir(root.join(d)).unwrap())
+        .map(|e| e.unwrap().path())
+        .collect();
+    files.sort();
+    files
+}
+
+/// Every measured bicycle of BicycleParameters 1.5.2 loads with `params check` and `eig`,
+/// and `eig`'s weave and capsize speeds are BicycleParameters' (reference file) to 1e-10.
+#[test]
+fn every_measured_bicycle_loads_and_matches_bicycleparameters() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/bicycleparameters");
+    let reference: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(root.join("reference.json")).unwrap())
+            .unwrap();
+    let files = measured_files();
+    assert_eq!(files.len(), 19);
+    for file in files {
+        let path = file.to_str().unwrap();
+        let o = bike(&["params", "check", path]);
+        assert!(o.status.success(), "{path}: {}", stderr(&o));
+        assert!(stdout(&o).contains(": valid"), "{path}: {}", stdout(&o));
+        let o = bike(&["eig", "--bicycle", path, "--format", "json"]);
+        assert!(o.status.success(), "{path}: {}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let key = format!(
+            "{}/{}",
+            file.parent()
+                .unwrap()
+                .file_name()
+                .unwrap()
+                .to_str()
+                .unwrap(),
+            file.file_name().unwrap().to_str().unwrap()
+        );
+        for speed in ["weave_speed", "capsize_speed"] {
+            let (ours, theirs) = (&v[speed], &reference["bicycles"][&key][speed]);
+            match (ours.as_f64(), theirs.as_f64()) {
+                (Some(a), Some(b)) => assert!((a - b).abs() < 1e-10, "{key} {speed}: {a} {b}"),
+                _ => assert_eq!(ours, theirs, "{key} {speed}"),
+            }
+        }
+    }
+}
+
+/// On Fisher the capsize and caster roots form one complex pair from 0.22 to 2.57 m/s: the
+/// table notes it, the CSV's mode columns and the JSON's `modes` say `capsize-caster` for both
+/// columns there, and `capsize` and `caster` elsewhere.
+#[test]
+fn merged_modes_are_labelled_in_every_format() {
+    let file = measured_files()
+        .into_iter()
+        .find(|f| f.ends_with("FisherBenchmark.txt"))
+        .unwrap();
+    let path = file.to_str().unwrap();
+    let o = bike(&[
+        "eig",
+        "--bicycle",
+        path,
+        "--speeds",
+        "0:4:0.5",
+        "--format",
+        "json",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let merged = serde_json::json!(["weave", "weave", "capsize-caster", "capsize-caster"]);
+    let apart = serde_json::json!(["weave", "weave", "capsize", "caster"]);
+    for (i, s) in v["speeds"].as_array().unwrap().iter().enumerate() {
+        let s = s.as_f64().unwrap();
+        let expect = if s > 0.22 && s < 2.57 {
+            &merged
+        } else {
+            &apart
+        };
+        assert_eq!(&v["modes"][i], expect, "{s} m/s");
+    }
+    let o = bike(&[
+        "eig",
+        "--bicycle",
+        path,
+        "--speeds",
+        "0:4:0.5",
+        "--format",
+        "csv",
+    ]);
+    let out = stdout(&o);
+    let mut lines = out.lines();
+    let header = lines.next().unwrap();
+    assert!(
+        header.ends_with(",weave_a_mode,weave_b_mode,capsize_mode,caster_mode"),
+        "{header}"
+    );
+    let row = lines.nth(2).unwrap(); // 1 m/s
+    assert!(
+        row.ends_with(",weave,weave,capsize-caster,capsize-caster"),
+        "{row}"
+    );
+    let o = bike(&["eig", "--bicycle", path, "--speeds", "0:4:0.5"]);
+    let table = stdout(&o);
+    let one = table
+        .lines()
+        .find(|l| l.trim_start().starts_with("1.0000"))
+        .unwrap();
+    assert!(one.ends_with("(capsize-caster pair)"), "{one}");
+    let four = table
+        .lines()
+        .find(|l| l.trim_start().starts_with("4.0000"))
+        .unwrap();
+    assert!(!four.contains("pair"), "{four}");
+    assert!(table.contains("double real root:   0.220340630735 m/s, -3.7052093227 1/s (capsize-caster pair turns complex)"), "{table}");
+}
+
+/// Stable to the end of the grid: JSON `null`, and the table says "to at least".
+#[test]
+fn open_stable_ranges_are_said_open() {
+    let o = bike(&["eig", "--speeds", "0:5:0.01", "--format", "json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let w = v["weave_speed"].as_f64().unwrap();
+    assert_eq!(v["stable_speed_ranges"], serde_json::json!([[w, null]]));
+    let o = bike(&["eig", "--speeds", "0:5:0.01"]);
+    assert!(
+        stdout(&o).contains("stable speed range: 4.292382536341 to at least 5 m/s"),
+        "{}",
+        stdout(&o)
+    );
+    let o = bike(&[
+        "sweep",
+        "--vary",
+        "c=0.08:0.08:0.01",
+        "--speeds",
+        "0:5:0.1",
+        "--format",
+        "json",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["points"][0]["stable_speed_ranges"][0][1].is_null(), "{v}");
+}
+
+/// Grids on both sides of zero: the forward critical speeds, nothing reported backwards.
+#[test]
+fn backward_speeds_report_no_stability_change() {
+    let o = bike(&["eig", "--speeds=-10:10:0.01", "--format", "json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!((v["weave_speed"].as_f64().unwrap() - 4.29238253634111).abs() < 1e-10);
+    assert!((v["capsize_speed"].as_f64().unwrap() - 6.02426201538837).abs() < 1e-10);
+    let changes = v["stability_changes"].as_array().unwrap();
+    assert_eq!(changes.len(), 2);
+    assert!(changes.iter().all(|c| c["speed"].as_f64().unwrap() > 0.0));
+    assert_eq!(changes[0]["mode"], "weave");
+    assert_eq!(changes[1]["mode"], "capsize");
+    // At -5 m/s the modes keep their forward names.
+    let i = v["speeds"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .position(|s| s.as_f64() == Some(-5.0))
+        .unwrap();
+    assert_eq!(
+        v["modes"][i],
+        serde_json::json!(["weave", "weave", "capsize", "caster"])
+    );
+    let o = bike(&["eig", "--speeds=-10:0:0.01"]);
+    let out = stdout(&o);
+    assert!(!out.contains("stability change"), "{out}");
+    assert!(out.contains("weave speed:        none in range"), "{out}");
+}
+
+/// `--output`, `--csv` and `--plot` write through links, to FIFOs and to `-` without
+/// replacing them; regular files are replaced whole.
+#[test]
+fn output_paths_that_are_not_plain_files() {
+    let dir = scratch("paths");
+    // `-` is standard output.
+    let o = bike(&[
+        "eig", "--speeds", "0:1:0.5", "--format", "csv", "--output", "-",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).starts_with("speed,weave_a_re"), "{}", stdout(&o));
+    assert!(!std::path::Path::new("-").exists());
+    // A link is written through; it stays a link.
+    let target = dir.join("target.csv");
+    std::fs::write(&target, "stale").unwrap();
+    let link = dir.join("link.csv");
+    std::os::unix::fs::symlink(&target, &link).unwrap();
+    let o = bike(&[
+        "eig",
+        "--speeds",
+        "0:1:0.5",
+        "--format",
+        "csv",
+        "--output",
+        link.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    assert!(
+        std::fs::read_to_string(&target)
+            .unwrap()
+            .starts_with("speed,")
+    );
+    // A plot through a link.
+    let plot_target = dir.join("figure.svg");
+    let plot_link = dir.join("plot-link.svg");
+    std::os::unix::fs::symlink(&plot_target, &plot_link).unwrap();
+    let o = bike(&[
+        "eig",
+        "--speeds",
+        "0:1:0.5",
+        "--plot",
+        plot_link.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        std::fs::read_to_string(&plot_target)
+            .unwrap()
+            .contains("<svg")
+    );
+    assert!(
+        std::fs::symlink_metadata(&plot_link)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    // A FIFO gets the output and stays a FIFO.
+    let fifo = dir.join("pipe.csv");
+    assert!(
+        Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap()
+            .success()
+    );
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || std::fs::read_to_string(&fifo).unwrap())
+    };
+    let o = bike(&["sim", "--duration", "0.2", "--csv", fifo.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(reader.join().unwrap().starts_with("time,"));
+    assert!(!std::fs::metadata(&fifo).unwrap().is_file());
+    // /dev/stdout is written to, not replaced.
+    let o = bike(&[
+        "sim",
+        "--duration",
+        "0.2",
+        "--format",
+        "json",
+        "--csv",
+        "/dev/stdout",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("time,"), "{}", stdout(&o));
+    assert!(!std::fs::symlink_metadata("/dev/stdout").unwrap().is_file());
+    // No temporary files left behind.
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains(".tmp-"))
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
