@@ -2,7 +2,7 @@
 //!
 //! `cargo run --release -p bike-tests --example critical_speeds`
 
-use bike_core::{LinearModel, PRESETS, Parameters, SpeedGrid};
+use bike_core::{LinearModel, PRESETS, Parameters, SpeedGrid, bicycles};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let speeds = "0:30:0.01".parse::<SpeedGrid>()?.speeds()?;
@@ -11,7 +11,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "bicycle", "weave", "capsize"
     );
     for name in PRESETS {
-        let p = Parameters::from_preset_or_path(name)?;
+        let p = bicycles::resolve(name)?.parameters;
         let c = LinearModel::new(&p)?
             .eigen_sweep(&speeds)?
             .critical_speeds()?;

@@ -3,7 +3,7 @@
 //! as signs of slopes.
 
 use bike_core::geometry::Design;
-use bike_core::{LinearModel, PARAMETER_KEYS, Parameters, SpeedGrid};
+use bike_core::{LinearModel, PARAMETER_KEYS, SpeedGrid};
 use std::f64::consts::FRAC_PI_2;
 
 fn critical(d: &Design) -> (f64, f64) {
@@ -52,7 +52,12 @@ fn road_bike_parameters_follow_from_its_dimensions() {
         "{p:?}"
     );
     // And the preset is this design.
-    assert_eq!(Parameters::preset("road-bike").unwrap().w, p.w);
+    let preset = bike_core::bicycles::preset("road-bike").unwrap();
+    assert_eq!(preset.parameters.w, p.w);
+    assert_eq!(
+        preset.design,
+        Some(bike_core::geometry::Design::road_bike())
+    );
 }
 
 #[test]

@@ -47,12 +47,14 @@ fn files_are_read_by_extension() {
     std::fs::write(&json, p.to_json_string()).unwrap();
     assert_eq!(Parameters::from_path(&toml).unwrap(), p);
     assert_eq!(
-        Parameters::from_preset_or_path(json.to_str().unwrap()).unwrap(),
+        bike_core::bicycles::resolve(json.to_str().unwrap())
+            .unwrap()
+            .parameters,
         p
     );
     let missing = dir.join("nope.toml");
     assert!(matches!(
-        Parameters::from_preset_or_path(missing.to_str().unwrap()),
+        bike_core::bicycles::resolve(missing.to_str().unwrap()),
         Err(ParameterError::UnknownBicycle { .. })
     ));
     std::fs::remove_dir_all(&dir).unwrap();

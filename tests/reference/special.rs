@@ -131,7 +131,8 @@ fn projection_method_bicycle_matches_its_table() {
 #[test]
 fn every_preset_loads() {
     for name in bike_core::PRESETS {
-        let p = Parameters::from_preset_or_path(name).unwrap();
+        let p = bike_core::bicycles::resolve(name).unwrap().parameters;
+        p.validate_linear().unwrap();
         assert_eq!(p.name.as_deref(), Some(name));
         let back: Parameters = Parameters::from_toml_str(&p.to_toml_string()).unwrap();
         assert_eq!(back, p, "{name}");

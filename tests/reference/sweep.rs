@@ -151,3 +151,29 @@ fn geometric_sweeps_rebuild_the_design_at_each_point() {
         .to_string();
     assert!(e.contains("tyre_pressure") && e.contains("trail"), "{e}");
 }
+
+/// An angle grid written in degrees is the same grid as written in radians, point for point
+/// and result for result.
+#[test]
+fn degree_grids_equal_radian_grids() {
+    let degrees: Axis = "head_angle=68deg:75deg:1deg".parse().unwrap();
+    let radians: Axis = format!(
+        "head_angle={}:{}:{}",
+        68f64.to_radians(),
+        75f64.to_radians(),
+        1f64.to_radians()
+    )
+    .parse()
+    .unwrap();
+    assert_eq!(degrees, radians);
+    assert_eq!(degrees.values.len(), 8);
+    let design = bike_core::geometry::Design::road_bike();
+    let speeds: Vec<f64> = (0..=100).map(|i| i as f64 * 0.1).collect();
+    let a = bike_core::sweep::sweep_design(&design, &[degrees], &speeds, None, None).unwrap();
+    let b = bike_core::sweep::sweep_design(&design, &[radians], &speeds, None, None).unwrap();
+    assert_eq!(a, b);
+    assert!(a.points.iter().all(|p| p.result.is_ok()));
+    // Degrees on a key that is no angle are refused.
+    let e = "c=1deg:2deg:1deg".parse::<Axis>().unwrap_err().to_string();
+    assert!(e.contains("not an angle"), "{e}");
+}

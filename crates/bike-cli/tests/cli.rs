@@ -1348,3 +1348,76 @@ fn output_paths_that_are_not_plain_files() {
     assert!(left.is_empty(), "{left:?}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Angles typed in degrees: `--vary head_angle=68deg:75deg:1deg` is the radian grid, `--lean
+/// 5deg` the radian lean; design files take `"71deg"`; a sweep whose every point fails exits
+/// 2 with one line and a hint about radians.
+#[test]
+fn angles_may_be_typed_in_degrees() {
+    let degrees = bike(&[
+        "sweep",
+        "--bicycle",
+        "road-bike",
+        "--vary",
+        "head_angle=68deg:75deg:1deg",
+    ]);
+    assert!(degrees.status.success(), "{}", stderr(&degrees));
+    let grid = format!(
+        "head_angle={}:{}:{}",
+        68f64.to_radians(),
+        75f64.to_radians(),
+        1f64.to_radians()
+    );
+    let radians = bike(&["sweep", "--bicycle", "road-bike", "--vary", &grid]);
+    assert_eq!(stdout(&degrees), stdout(&radians));
+    assert_eq!(stdout(&degrees).lines().count(), 9);
+    assert!(!stdout(&degrees).contains("out of range"));
+    let o = bike(&[
+        "sweep",
+        "--bicycle",
+        "road-bike",
+        "--vary",
+        "head_angle=68:75:1",
+    ]);
+    assert_input_error(&o, "angles are in radians");
+    assert!(stdout(&o).is_empty());
+    let lean = |text: &str| {
+        let o = bike(&[
+            "accel",
+            "--lean",
+            text,
+            "--rear-wheel-rate=-15",
+            "--format",
+            "json",
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        stdout(&o)
+    };
+    assert_eq!(lean("5deg"), lean(&5f64.to_radians().to_string()));
+    assert_eq!(lean("-5deg"), lean(&(-5f64).to_radians().to_string()));
+    let o = bike(&["sim", "--lean", "5 degrees", "--duration", "0.1"]);
+    assert_input_error(&o, "invalid angle `5 degrees`");
+    // A design file in degrees, swept by its own geometric names.
+    let dir = scratch("degrees");
+    let design = dir.join("touring.toml");
+    std::fs::write(&design, "wheelbase = 1.06\nhead_angle = \"71deg\"\n").unwrap();
+    let path = design.to_str().unwrap();
+    let o = bike(&["eig", "--bicycle", path, "--speeds", "0:10:0.1"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("# eigenvalues of touring"),
+        "{}",
+        stdout(&o)
+    );
+    let o = bike(&[
+        "sweep",
+        "--bicycle",
+        path,
+        "--vary",
+        "head_angle=70deg:72deg:1deg",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let shown = bike(&["params", "show", "--bicycle", path, "--design"]);
+    assert!(stdout(&shown).contains("# 71°"), "{}", stdout(&shown));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -153,6 +153,14 @@ pub enum ParameterError {
         /// The operating system's error.
         source: IoError,
     },
+    /// A name that is not a preset, where only presets are taken.
+    #[error("no preset named `{name}` (presets: {presets})")]
+    UnknownPreset {
+        /// The name as given.
+        name: String,
+        /// The preset names, comma separated.
+        presets: String,
+    },
     /// A name that is neither a preset nor an existing file.
     #[error("no bicycle preset or file named `{name}` (presets: {presets})")]
     UnknownBicycle {
@@ -196,6 +204,12 @@ pub enum InputError {
     InvalidSpeed {
         /// The offending speed, m/s.
         speed: f64,
+    },
+    /// An angle that cannot be read.
+    #[error("invalid angle `{text}`: expected radians (1.27, 1.27rad) or degrees (73deg)")]
+    InvalidAngle {
+        /// The text as given.
+        text: String,
     },
     /// A torque signal that cannot be parsed or used.
     #[error("invalid torque signal: {reason}")]

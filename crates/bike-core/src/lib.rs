@@ -28,6 +28,7 @@
 //! ```
 #![deny(missing_docs)]
 
+pub mod bicycles;
 pub mod control;
 pub mod coordinates;
 pub mod dynamics;
@@ -46,7 +47,9 @@ pub mod steady;
 #[cfg(feature = "proptest-support")]
 pub mod strategies;
 pub mod sweep;
+pub mod units;
 
+pub use bicycles::PRESETS;
 pub use dynamics::{
     Accelerations, ContactForces, Method, NonlinearModel, ReducedState, State, Torques,
 };
@@ -62,7 +65,7 @@ pub use linear::{
 /// The linear-algebra crate of the public API (matrices and complex numbers).
 pub use nalgebra;
 pub use parameters::{
-    FileFormat, FileNote, PARAMETER_KEYS, PRESETS, ParameterFile, ParameterWarning, Parameters,
+    FileFormat, FileNote, PARAMETER_KEYS, ParameterFile, ParameterWarning, Parameters,
     PrincipalParameters,
 };
 

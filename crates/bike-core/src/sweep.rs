@@ -52,21 +52,42 @@ impl Axis {
     }
 }
 
+/// The keys that are angles (rad): the steer axis tilt and the head angle. Their grids may
+/// be written in degrees.
+pub const ANGLE_KEYS: [&str; 2] = ["lam", "head_angle"];
+
 impl std::str::FromStr for Axis {
     type Err = InputError;
 
-    /// `KEY=START:STOP:STEP`, e.g. `c=0:0.15:0.005` (STOP included when on the grid).
+    /// `KEY=START:STOP:STEP`, e.g. `c=0:0.15:0.005` (STOP included when on the grid); the
+    /// angles of [`ANGLE_KEYS`] may be written in degrees, `head_angle=68deg:75deg:1deg`
+    /// ([`crate::units::parse_angle`] for each part).
+    ///
+    /// ```
+    /// use bike_core::sweep::Axis;
+    /// let degrees: Axis = "head_angle=68deg:70deg:1deg".parse().unwrap();
+    /// assert_eq!(degrees.values.len(), 3);
+    /// assert!((degrees.values[2] - 70f64.to_radians()).abs() < 1e-15);
+    /// assert!("c=1deg:2deg:1deg".parse::<Axis>().is_err()); // trail is no angle
+    /// ```
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let bad = |reason: String| InputError::InvalidGrid { reason };
         let (key, range) = s
             .split_once('=')
             .ok_or_else(|| bad(format!("expected KEY=START:STOP:STEP, got `{s}`")))?;
         let key = Axis::key(key.trim())?;
-        let grid: crate::eigen::SpeedGrid = range.parse().map_err(|_| {
+        let units = range.split(':').any(crate::units::in_degrees);
+        if units && !ANGLE_KEYS.contains(&key) {
+            return Err(bad(format!(
+                "`{key}` is not an angle: give it without deg, in its SI unit ({s})"
+            )));
+        }
+        let [start, stop, step] = crate::units::parse_angle_grid(range).map_err(|_| {
             bad(format!(
                 "expected {key}=START:STOP:STEP with finite numbers and a positive step, got `{s}`"
             ))
         })?;
+        let grid = crate::eigen::SpeedGrid { start, stop, step };
         let values = grid.speeds().map_err(|e| bad(e.to_string()))?;
         Ok(Axis { key, values })
     }

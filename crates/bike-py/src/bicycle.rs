@@ -55,6 +55,15 @@ impl Bicycle {
         })
     }
 
+    /// The bicycle of a resolved name, keeping its design where it has one.
+    fn from_named(b: bike_core::bicycles::Bicycle) -> PyResult<Self> {
+        let design = b.design;
+        Ok(Bicycle {
+            design,
+            ..Self::new(b.parameters)?
+        })
+    }
+
     /// The design it was built from, if any.
     pub fn design(&self) -> Option<&bike_core::geometry::Design> {
         self.design.as_ref()
@@ -149,32 +158,33 @@ impl Bicycle {
     /// A preset by name (see `bikedyn.PRESETS`).
     #[staticmethod]
     fn preset(name: &str) -> PyResult<Self> {
-        if let Some(design) = bike_core::geometry::Design::preset(name) {
-            return Self::from_design(design, Some(name.to_string()));
-        }
-        let p = Parameters::preset(name).ok_or_else(|| {
-            to_py(bike_core::ParameterError::UnknownBicycle {
+        let b = bike_core::bicycles::preset(name).ok_or_else(|| {
+            to_py(bike_core::ParameterError::UnknownPreset {
                 name: name.into(),
                 presets: bike_core::PRESETS.join(", "),
             })
         })?;
-        Self::new(p)
+        Self::from_named(b)
     }
 
-    /// Read a parameter file (.toml, .json, .yml, or BicycleParameters .txt); what it set
-    /// aside is said as a `bikedyn.FileWarning`.
+    /// Read a parameter file (.toml, .json, .yml, or BicycleParameters .txt) or a design
+    /// file; what it set aside is said as a `bikedyn.FileWarning`.
     #[staticmethod]
     fn from_file(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Self> {
-        let file = py
-            .detach(|| bike_core::ParameterFile::read(&path))
-            .map_err(to_py)?;
-        for note in &file.notes {
-            crate::errors::warn::<crate::errors::FileWarning>(
-                py,
-                &format!("{}: {note}", path.display()),
-            )?;
+        if !path.exists() {
+            // Through the reader, for the operating system's message (never a preset name).
+            if let Err(e) = bike_core::ParameterFile::read(&path) {
+                return Err(to_py(e));
+            }
         }
-        Self::new(file.parameters)
+        let shown = path.display().to_string();
+        let b = py
+            .detach(|| bike_core::bicycles::resolve(&shown))
+            .map_err(to_py)?;
+        for note in &b.notes {
+            crate::errors::warn::<crate::errors::FileWarning>(py, &format!("{shown}: {note}"))?;
+        }
+        Self::from_named(b)
     }
 
     /// From a mapping of the 26 benchmark keys to floats (plus an optional ``name``).

@@ -63,8 +63,27 @@ impl Design {
     }
 
     /// The design with one of ``DESIGN_KEYS`` set (``trail`` through the fork offset,
-    /// ``head_angle`` keeping the trail, ...).
-    fn set(&self, key: &str, value: f64) -> PyResult<Self> {
+    /// ``head_angle`` keeping the trail, ...); ``head_angle`` in radians, or degrees as a
+    /// string (``"73deg"``).
+    fn set(&self, key: &str, value: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let value = match value.extract::<f64>() {
+            Ok(v) => v,
+            Err(_) => match value.extract::<String>() {
+                Ok(text) if key == "head_angle" => {
+                    bike_core::units::parse_angle(&text).map_err(to_py)?
+                }
+                _ => {
+                    return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+                        "the value of `{key}` must be a float{}",
+                        if key == "head_angle" {
+                            " (radians) or a string such as \"73deg\""
+                        } else {
+                            ""
+                        }
+                    )));
+                }
+            },
+        };
         self.inner.set(key, value).map(Into::into).map_err(to_py)
     }
 
@@ -98,9 +117,9 @@ impl Design {
 
     fn __repr__(&self) -> String {
         format!(
-            "Design(wheelbase={}, head_angle={}, trail={})",
+            "Design(wheelbase={} m, head_angle={}deg, trail={} m)",
             self.inner.wheelbase,
-            self.inner.head_angle,
+            bike_core::units::degrees(self.inner.head_angle),
             self.inner.trail()
         )
     }

@@ -186,7 +186,7 @@ def test_unknown_missing_and_non_numeric_keys():
         Bicycle.from_dict(p)
     with pytest.raises(bikedyn.ParameterError, match="`w` must be a number"):
         Bicycle.from_dict({**Bicycle.benchmark().parameters, "w": "wide"})
-    with pytest.raises(bikedyn.ParameterError, match="no bicycle preset"):
+    with pytest.raises(bikedyn.ParameterError, match=r"no preset named `penny-farthing` \(presets: benchmark, road-bike"):
         Bicycle.preset("penny-farthing")
     with pytest.raises(bikedyn.ParameterError, match="cannot read"):
         Bicycle.from_file("/nonexistent/bike.toml")

@@ -14,11 +14,11 @@ pub struct AccelArgs {
     /// Preset name (`benchmark`) or parameter file.
     #[arg(long, default_value = "benchmark")]
     bicycle: String,
-    /// Lean angle, rad (positive to the right).
-    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
+    /// Lean angle, rad, or degrees with deg (positive to the right).
+    #[arg(long, allow_hyphen_values = true, value_parser = super::angle, default_value_t = 0.0)]
     lean: f64,
-    /// Steer angle, rad (positive to the right).
-    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
+    /// Steer angle, rad, or degrees with deg (positive to the right).
+    #[arg(long, allow_hyphen_values = true, value_parser = super::angle, default_value_t = 0.0)]
     steer: f64,
     /// Lean rate, rad/s.
     #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
@@ -29,8 +29,8 @@ pub struct AccelArgs {
     /// Rear wheel rate, rad/s (negative when rolling forward: speed = -rR * rate).
     #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
     rear_wheel_rate: f64,
-    /// Yaw angle, rad.
-    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
+    /// Yaw angle, rad, or degrees with deg.
+    #[arg(long, allow_hyphen_values = true, value_parser = super::angle, default_value_t = 0.0)]
     yaw: f64,
     /// Steer torque T_delta, N m (on the front frame about the steer axis).
     #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
@@ -71,7 +71,8 @@ pub enum Format {
 }
 
 pub fn run(a: AccelArgs) -> Result<(), Failure> {
-    let p = load_nonlinear_bicycle(&a.bicycle)?;
+    let bicycle = load_nonlinear_bicycle(&a.bicycle)?;
+    let p = &bicycle.parameters;
     let bike = NonlinearModel::new(&p)?;
     let state = bike.state(&ReducedState {
         yaw: a.yaw,

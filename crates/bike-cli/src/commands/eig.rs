@@ -52,7 +52,8 @@ pub fn run(args: EigArgs) -> Result<(), Failure> {
     if let Some(path) = &args.plot {
         plot::check_plot_path(path)?;
     }
-    let p = load_bicycle(&args.bicycle)?;
+    let bicycle = load_bicycle(&args.bicycle)?;
+    let p = &bicycle.parameters;
     let model = match args.handlebar {
         HandlebarArg::Forward => LinearModel::new(&p)?,
         HandlebarArg::Reversed => NonlinearModel::new(&p)?

@@ -9,16 +9,22 @@ pub mod sweep;
 pub mod turns;
 
 use crate::Failure;
-use bike_core::{ParameterFile, ParameterWarning, Parameters};
+use bike_core::ParameterWarning;
+use bike_core::bicycles::{self, Bicycle};
 
-/// Read `--bicycle` (a preset name or a parameter file), printing what the file set aside on
-/// stderr as notes.
-fn read_bicycle(name: &str) -> Result<Parameters, Failure> {
-    let file = ParameterFile::resolve(name)?;
-    for note in &file.notes {
+/// Resolve `--bicycle` (a preset name, a parameter file or a design file), printing what
+/// the file set aside on stderr as notes.
+fn read_bicycle(name: &str) -> Result<Bicycle, Failure> {
+    let bicycle = bicycles::resolve(name)?;
+    for note in &bicycle.notes {
         eprintln!("note: {name}: {note}");
     }
-    Ok(file.parameters)
+    Ok(bicycle)
+}
+
+/// An angle typed by a user: radians, or degrees with `deg` (`--lean 5deg`).
+pub fn angle(s: &str) -> Result<f64, String> {
+    bike_core::units::parse_angle(s).map_err(|e| e.to_string())
 }
 
 /// Print the warnings of a validation on stderr.
@@ -28,18 +34,17 @@ pub fn print_warnings(name: &str, warnings: &[ParameterWarning]) {
     }
 }
 
-/// Resolve `--bicycle`: a preset name or a parameter file, validated for the linear model;
-/// notes and warnings go to stderr.
-pub fn load_bicycle(name: &str) -> Result<Parameters, Failure> {
-    let p = read_bicycle(name)?;
-    print_warnings(name, &p.validate_linear()?);
-    Ok(p)
+/// Resolve `--bicycle`, validated for the linear model; notes and warnings go to stderr.
+pub fn load_bicycle(name: &str) -> Result<Bicycle, Failure> {
+    let b = read_bicycle(name)?;
+    print_warnings(name, &b.parameters.validate_linear()?);
+    Ok(b)
 }
 
 /// Resolve `--bicycle` for the commands of the nonlinear model, validated for it (wheels of
 /// positive radius and mass, positive definite frames).
-pub fn load_nonlinear_bicycle(name: &str) -> Result<Parameters, Failure> {
-    let p = read_bicycle(name)?;
-    print_warnings(name, &p.validate()?);
-    Ok(p)
+pub fn load_nonlinear_bicycle(name: &str) -> Result<Bicycle, Failure> {
+    let b = read_bicycle(name)?;
+    print_warnings(name, &b.parameters.validate()?);
+    Ok(b)
 }

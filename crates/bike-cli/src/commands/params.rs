@@ -3,7 +3,8 @@
 use super::load_bicycle;
 use crate::Failure;
 use crate::output::emit;
-use bike_core::{LinearModel, ParameterFile};
+use bike_core::LinearModel;
+use bike_core::geometry::files::DesignFile;
 use clap::{Subcommand, ValueEnum};
 use std::path::PathBuf;
 
@@ -11,8 +12,8 @@ use std::path::PathBuf;
 pub enum ParamsCommand {
     /// Print a parameter set (benchmark keys, SI units, radians).
     Show {
-        /// Preset name (`benchmark`) or parameter file (.toml, .json, .yml, BicycleParameters
-        /// .txt).
+        /// Preset name (`benchmark`), parameter file (.toml, .json, .yml, BicycleParameters
+        /// .txt) or design file.
         #[arg(long, default_value = "benchmark")]
         bicycle: String,
         /// Output format.
@@ -21,11 +22,15 @@ pub enum ParamsCommand {
         /// Write to this file instead of stdout.
         #[arg(long)]
         output: Option<PathBuf>,
+        /// Show the dimensions of a bicycle built from its geometry (`road-bike`, a design
+        /// file) instead of its benchmark parameters; in TOML, angles also in degrees.
+        #[arg(long)]
+        design: bool,
     },
     /// Check a parameter file: exit 2 with a message naming the field when no model can use
     /// it; warnings (a triangle inequality broken) and notes (keys set aside) on stderr.
     Check {
-        /// Parameter file (.toml, .json, .yml, BicycleParameters .txt).
+        /// Parameter file (.toml, .json, .yml, BicycleParameters .txt) or design file.
         file: PathBuf,
         /// Refuse inertias no rigid body can have (the triangle inequality of principal
         /// moments), which the models accept with a warning.
@@ -43,20 +48,35 @@ pub enum ParamsFormat {
 pub fn run(command: ParamsCommand) -> Result<(), Failure> {
     match command {
         ParamsCommand::Show {
-            bicycle,
+            bicycle: name,
             format,
             output,
+            design,
         } => {
-            let p = load_bicycle(&bicycle)?;
-            let text = match format {
-                ParamsFormat::Toml => p.to_toml_string(),
-                ParamsFormat::Json => p.to_json_string() + "\n",
+            let bicycle = load_bicycle(&name)?;
+            let p = &bicycle.parameters;
+            let text = match (design, &bicycle.design, format) {
+                (false, _, ParamsFormat::Toml) => p.to_toml_string(),
+                (false, _, ParamsFormat::Json) => p.to_json_string() + "\n",
+                (true, None, _) => {
+                    return Err(Failure::input(format!(
+                        "--design: `{name}` is not built from its geometry (road-bike or a design file)"
+                    )));
+                }
+                (true, Some(d), ParamsFormat::Toml) => {
+                    DesignFile::to_toml_string(d, Some(&bicycle.label))
+                }
+                (true, Some(d), ParamsFormat::Json) => {
+                    let mut v = serde_json::to_value(d).expect("a design serializes");
+                    v["name"] = bicycle.label.clone().into();
+                    serde_json::to_string_pretty(&v).expect("JSON") + "\n"
+                }
             };
             emit(&text, output.as_deref())
         }
         ParamsCommand::Check { file, strict } => {
             let shown = file.display().to_string();
-            let parsed = ParameterFile::read(&file)?;
+            let parsed = bike_core::bicycles::resolve(&shown)?;
             for note in &parsed.notes {
                 eprintln!("note: {shown}: {note}");
             }

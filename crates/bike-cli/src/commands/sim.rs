@@ -21,11 +21,11 @@ pub struct SimArgs {
     /// Initial forward speed of the rear contact, m/s.
     #[arg(long, allow_negative_numbers = true, default_value_t = 4.6)]
     speed: f64,
-    /// Initial lean, rad.
-    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
+    /// Initial lean, rad, or degrees with deg (5deg).
+    #[arg(long, allow_hyphen_values = true, value_parser = super::angle, default_value_t = 0.0)]
     lean: f64,
-    /// Initial steer, rad.
-    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
+    /// Initial steer, rad, or degrees with deg.
+    #[arg(long, allow_hyphen_values = true, value_parser = super::angle, default_value_t = 0.0)]
     steer: f64,
     /// Initial lean rate, rad/s.
     #[arg(long, allow_negative_numbers = true, default_value_t = 0.5)]
@@ -94,7 +94,8 @@ pub fn run(a: SimArgs) -> Result<(), Failure> {
     if let Some(path) = &a.plot {
         plot::check_plot_path(path)?;
     }
-    let p = load_nonlinear_bicycle(&a.bicycle)?;
+    let bicycle = load_nonlinear_bicycle(&a.bicycle)?;
+    let p = &bicycle.parameters;
     let bike = NonlinearModel::new(&p)?;
     let linear = LinearModel::new(&p)?;
     if !a.speed.is_finite() {

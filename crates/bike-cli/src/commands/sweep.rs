@@ -4,8 +4,8 @@ use super::load_bicycle;
 use crate::Failure;
 use crate::output::emit;
 use bike_core::SpeedGrid;
-use bike_core::geometry::{Design, design::DESIGN_KEYS};
-use bike_core::sweep::{Axis, sweep, sweep_design};
+use bike_core::geometry::design::DESIGN_KEYS;
+use bike_core::sweep::{ANGLE_KEYS, Axis, sweep, sweep_design};
 use clap::{Args, ValueEnum};
 use serde_json::{Value, json};
 use std::fmt::Write;
@@ -16,7 +16,8 @@ pub struct SweepArgs {
     /// Preset name (`benchmark`) or parameter file.
     #[arg(long, default_value = "benchmark")]
     bicycle: String,
-    /// A varied parameter, KEY=START:STOP:STEP (SI units, rad); give it once or twice. KEY is a
+    /// A varied parameter, KEY=START:STOP:STEP (SI units; angles in rad, or degrees with deg:
+    /// head_angle=68deg:75deg:1deg); give it once or twice. KEY is a
     /// benchmark key (`c`, `lam`, `w`, `rF`, ...) or, with a bicycle built from its geometry
     /// (`--bicycle road-bike`), a geometric name: `trail`, `head_angle`, `wheelbase`,
     /// `front_wheel_diameter`, `fork_offset`, `chainstay`, `rider_mass`, `rider_height`.
@@ -51,11 +52,37 @@ fn parse_speeds(s: &str) -> Result<SpeedGrid, String> {
     s.parse::<SpeedGrid>().map_err(|e| e.to_string())
 }
 
+/// A sweep in which no bicycle could be analysed is bad input: its first error, with a hint
+/// where an angle was given in degrees as if radians.
+fn every_point_failed(s: &bike_core::sweep::Sweep) -> Option<Failure> {
+    let first = s.points.iter().find_map(|p| p.result.as_ref().err())?;
+    if s.points.iter().any(|p| p.result.is_ok()) {
+        return None;
+    }
+    let degrees = s.keys.iter().enumerate().find(|(i, k)| {
+        ANGLE_KEYS.contains(k)
+            && s.points
+                .iter()
+                .any(|p| p.values[*i].abs() > std::f64::consts::PI)
+    });
+    let hint = match degrees {
+        Some((_, k)) => format!(
+            " (angles are in radians; for degrees write e.g. {k}={}deg:...)",
+            s.points[0].values.first().map_or(0.0, |v| v.round())
+        ),
+        None => String::new(),
+    };
+    Some(Failure::input(format!(
+        "no point of the sweep could be analysed; the first: {first}{hint}"
+    )))
+}
+
 pub fn run(a: SweepArgs) -> Result<(), Failure> {
     if let Some(path) = &a.plot {
         crate::plot::check_plot_path(path)?;
     }
-    let p = load_bicycle(&a.bicycle)?;
+    let bicycle = load_bicycle(&a.bicycle)?;
+    let p = &bicycle.parameters;
     let speeds = a.speeds.speeds()?;
     let total: usize = a.vary.iter().map(|x| x.values.len()).product();
     static INTERRUPTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
@@ -68,14 +95,14 @@ pub fn run(a: SweepArgs) -> Result<(), Failure> {
     let geometric = a.vary.iter().find(|x| DESIGN_KEYS.contains(&x.key));
     let s = match geometric {
         Some(axis) => {
-            let design = Design::preset(&a.bicycle).ok_or_else(|| {
+            let design = bicycle.design.as_ref().ok_or_else(|| {
                 Failure::input(format!(
-                    "--vary {}: a geometric name needs a bicycle built from its geometry (--bicycle road-bike), not `{}`",
+                    "--vary {}: a geometric name needs a bicycle built from its geometry (--bicycle road-bike or a design file), not `{}`",
                     axis.key, a.bicycle
                 ))
             })?;
             sweep_design(
-                &design,
+                design,
                 &a.vary,
                 &speeds,
                 Some(&INTERRUPTED),
@@ -85,6 +112,9 @@ pub fn run(a: SweepArgs) -> Result<(), Failure> {
         None => sweep(&p, &a.vary, &speeds, Some(&INTERRUPTED), Some(&progress))?,
     };
     bar.finish_and_clear();
+    if let Some(e) = every_point_failed(&s) {
+        return Err(e);
+    }
     if let Some(path) = &a.plot {
         crate::plot::sweep(path, &s)?;
     }

@@ -60,8 +60,8 @@ pub struct FamiliesArgs {
     /// all four symmetric images, families coloured, stable parts thick (.svg, .png).
     #[arg(long)]
     plot: Option<PathBuf>,
-    /// Largest continuation step, rad.
-    #[arg(long, default_value_t = FamilyOptions::default().max_step)]
+    /// Largest continuation step, rad, or degrees with deg.
+    #[arg(long, value_parser = super::angle, default_value_t = FamilyOptions::default().max_step)]
     max_step: f64,
     /// Fewest points per family.
     #[arg(long, default_value_t = FamilyOptions::default().min_points)]
@@ -81,12 +81,12 @@ pub struct SolveArgs {
         required_unless_present = "zero_gravity"
     )]
     radius: Option<f64>,
-    /// Lean to start Newton's method from, rad. Without guesses the turn is looked up on the
+    /// Lean to start Newton's method from, rad, or degrees with deg. Without guesses the turn is looked up on the
     /// traced families (the one leaning least, on the chosen handlebar side).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::angle)]
     lean_guess: Option<f64>,
-    /// Steer to start Newton's method from, rad.
-    #[arg(long, allow_negative_numbers = true)]
+    /// Steer to start Newton's method from, rad, or degrees with deg.
+    #[arg(long, allow_hyphen_values = true, value_parser = super::angle)]
     steer_guess: Option<f64>,
     /// Handlebar side of the turn looked up on the families (and of the default steer guess).
     #[arg(long, value_enum)]
@@ -134,7 +134,8 @@ fn families(a: FamiliesArgs) -> Result<(), Failure> {
     if let Some(path) = &a.plot {
         crate::plot::check_plot_path(path)?;
     }
-    let p = load_nonlinear_bicycle(&a.bicycle)?;
+    let bicycle = load_nonlinear_bicycle(&a.bicycle)?;
+    let p = &bicycle.parameters;
     let turns = SteadyTurns::new(&p)?;
     let options = FamilyOptions {
         max_step: a.max_step,
@@ -301,7 +302,8 @@ fn family_json(f: &Family) -> Value {
 }
 
 fn solve(a: SolveArgs) -> Result<(), Failure> {
-    let p = load_nonlinear_bicycle(&a.bicycle)?;
+    let bicycle = load_nonlinear_bicycle(&a.bicycle)?;
+    let p = &bicycle.parameters;
     let turns = SteadyTurns::new(&p)?;
     let side = a.handlebar.map(HandlebarSide::from);
     let t = if a.zero_gravity {
@@ -375,7 +377,8 @@ fn values(name: &str, s: &str) -> Result<Vec<f64>, Failure> {
 }
 
 fn torque_map(a: TorqueMapArgs) -> Result<(), Failure> {
-    let p = load_nonlinear_bicycle(&a.bicycle)?;
+    let bicycle = load_nonlinear_bicycle(&a.bicycle)?;
+    let p = &bicycle.parameters;
     let speeds = values("speeds", &a.speeds)?;
     let radii = values("radii", &a.radii)?;
     let turns = SteadyTurns::new(&p)?;

@@ -81,6 +81,13 @@ pub enum FileNote {
         /// The parameterization it holds.
         from: &'static str,
     },
+    /// Keys the file does not give, taken from a preset (design files).
+    Defaulted {
+        /// The keys, in declaration order.
+        keys: Vec<String>,
+        /// The preset they come from.
+        from: &'static str,
+    },
 }
 
 impl std::fmt::Display for FileNote {
@@ -91,6 +98,9 @@ impl std::fmt::Display for FileNote {
             }
             FileNote::Converted { from } => {
                 write!(f, "converted from the {from} parameterization")
+            }
+            FileNote::Defaulted { keys, from } => {
+                write!(f, "not given, so the {from} preset's: {}", keys.join(", "))
             }
         }
     }
@@ -173,22 +183,6 @@ impl ParameterFile {
             FileFormat::Json => parse_json(text),
             FileFormat::Yaml => parse_yaml(text),
             FileFormat::BicycleParametersText => parse_text(text),
-        }
-    }
-
-    /// A preset name ([`Parameters::preset`], no notes) or the path of a parameter file
-    /// ([`read`](Self::read)), not validated; an unknown name that is no file is an error.
-    pub fn resolve(name: &str) -> Result<Self, ParameterError> {
-        match Parameters::preset(name) {
-            Some(parameters) => Ok(ParameterFile {
-                parameters,
-                notes: Vec::new(),
-            }),
-            None if Path::new(name).exists() => Self::read(name),
-            None => Err(ParameterError::UnknownBicycle {
-                name: name.to_string(),
-                presets: super::PRESETS.join(", "),
-            }),
         }
     }
 }

@@ -17,7 +17,6 @@ mod validation;
 pub use conversions::*;
 pub use files::*;
 pub use principal::*;
-pub use sets::*;
 pub use validation::*;
 
 use crate::error::ParameterError;

@@ -1,15 +1,6 @@
 //! Named, published parameter sets ("presets").
 
-use super::{ParameterFile, Parameters};
-use crate::error::ParameterError;
-
-/// Names accepted by [`Parameters::preset`].
-pub const PRESETS: [&str; 4] = [
-    "benchmark",
-    "road-bike",
-    "two-mass-skate",
-    "projection-method",
-];
+use super::Parameters;
 
 impl Parameters {
     /// The benchmark bicycle of Meijaard, Papadopoulos, Ruina & Schwab (2007), Table 1,
@@ -138,32 +129,15 @@ impl Parameters {
         }
     }
 
-    /// A preset by name (see [`PRESETS`]).
+    /// A published parameter set by name: `benchmark`, `two-mass-skate` or
+    /// `projection-method` (presets built from their geometry, such as `road-bike`, are in
+    /// [`bicycles::preset`](crate::bicycles::preset)).
     pub fn preset(name: &str) -> Option<Self> {
         match name {
             "benchmark" => Some(Self::benchmark()),
-            // Built from its dimensions by the geometric model (valid by construction).
-            "road-bike" => crate::geometry::Design::preset(name)?
-                .parameters(Some(name.to_string()))
-                .ok(),
             "two-mass-skate" => Some(Self::two_mass_skate()),
             "projection-method" => Some(Self::projection_method()),
             _ => None,
         }
-    }
-
-    /// A preset name or the path of a parameter file ([`ParameterFile::resolve`], dropping
-    /// its notes), not validated.
-    pub fn resolve(name: &str) -> Result<Self, ParameterError> {
-        ParameterFile::resolve(name).map(|f| f.parameters)
-    }
-
-    /// [`resolve`](Self::resolve), validated for the linear model
-    /// ([`Parameters::validate_linear`]; the nonlinear model's constructors check the rest).
-    /// This is what the CLI's `--bicycle` takes.
-    pub fn from_preset_or_path(name: &str) -> Result<Self, ParameterError> {
-        let p = Self::resolve(name)?;
-        p.validate_linear()?;
-        Ok(p)
     }
 }

@@ -186,9 +186,17 @@ class Design:
         """From a dict of every field (see :meth:`to_dict`)."""
     def to_dict(self) -> dict[str, Any]:
         """Every field as a dict (SI units, radians)."""
-    def set(self, key: str, value: float) -> Design:
+    def set(self, key: str, value: Union[float, str]) -> Design:
         """The design with one of ``DESIGN_KEYS`` set (``trail`` through the fork offset,
-        ``head_angle`` keeping the trail, ...)."""
+        ``head_angle`` keeping the trail, ...); ``head_angle`` in radians, or degrees as a
+        string (``"73deg"``).
+
+        Examples
+        --------
+        >>> from bikedyn.geometry import Design
+        >>> Design.road_bike().set("head_angle", "72deg")
+        Design(wheelbase=0.99 m, head_angle=72deg, trail=0.05566937992818822 m)
+        """
     @property
     def trail(self) -> float:
         """Trail (m)."""
