@@ -73,7 +73,7 @@ pub enum Format {
 pub fn run(a: AccelArgs) -> Result<(), Failure> {
     let bicycle = load_nonlinear_bicycle(&a.bicycle)?;
     let p = &bicycle.parameters;
-    let bike = NonlinearModel::new(&p)?;
+    let bike = NonlinearModel::new(p)?;
     let state = bike.state(&ReducedState {
         yaw: a.yaw,
         lean: a.lean,

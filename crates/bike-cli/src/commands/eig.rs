@@ -55,8 +55,8 @@ pub fn run(args: EigArgs) -> Result<(), Failure> {
     let bicycle = load_bicycle(&args.bicycle)?;
     let p = &bicycle.parameters;
     let model = match args.handlebar {
-        HandlebarArg::Forward => LinearModel::new(&p)?,
-        HandlebarArg::Reversed => NonlinearModel::new(&p)?
+        HandlebarArg::Forward => LinearModel::new(p)?,
+        HandlebarArg::Reversed => NonlinearModel::new(p)?
             .linearize(0.0, Handlebar::Reversed, Method::NewtonEuler)?
             .model(p.g),
     };
@@ -64,14 +64,14 @@ pub fn run(args: EigArgs) -> Result<(), Failure> {
     let sweep = model.eigen_sweep(&speeds)?;
     let critical = sweep.critical_speeds()?;
     let text = match args.format {
-        EigFormat::Table => table(&p, &sweep, &critical),
+        EigFormat::Table => table(p, &sweep, &critical),
         EigFormat::Csv => csv(&sweep),
         EigFormat::Json => {
-            serde_json::to_string(&json_report(&p, &sweep, &critical)).expect("finite JSON") + "\n"
+            serde_json::to_string(&json_report(p, &sweep, &critical)).expect("finite JSON") + "\n"
         }
     };
     if let Some(path) = &args.plot {
-        plot::eigenvalues(path, &p, &sweep, &critical)?;
+        plot::eigenvalues(path, p, &sweep, &critical)?;
     }
     emit(&text, args.output.as_deref())
 }

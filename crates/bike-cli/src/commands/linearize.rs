@@ -65,7 +65,7 @@ pub fn rows<R: Dim, C: Dim, S: RawStorage<f64, R, C>>(m: &Matrix<f64, R, C, S>) 
 pub fn run(a: LinearizeArgs) -> Result<(), Failure> {
     let bicycle = load_nonlinear_bicycle(&a.bicycle)?;
     let p = &bicycle.parameters;
-    let bike = NonlinearModel::new(&p)?;
+    let bike = NonlinearModel::new(p)?;
     let lin = bike.linearize(a.speed, a.handlebar.into(), a.method.into())?;
     let c = &lin.matrices;
     let text = match a.format {

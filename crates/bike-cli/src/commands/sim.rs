@@ -96,8 +96,8 @@ pub fn run(a: SimArgs) -> Result<(), Failure> {
     }
     let bicycle = load_nonlinear_bicycle(&a.bicycle)?;
     let p = &bicycle.parameters;
-    let bike = NonlinearModel::new(&p)?;
-    let linear = LinearModel::new(&p)?;
+    let bike = NonlinearModel::new(p)?;
+    let linear = LinearModel::new(p)?;
     if !a.speed.is_finite() {
         return Err(Failure::input(format!(
             "--speed must be finite, got {}",
@@ -184,7 +184,7 @@ pub fn run(a: SimArgs) -> Result<(), Failure> {
         write_file(path, &csv(&run, lin.as_ref()))?;
     }
     if let Some(path) = &a.plot {
-        plot::simulation(path, &p, &run, lin.as_ref())?;
+        plot::simulation(path, p, &run, lin.as_ref())?;
     }
     let text = match a.format {
         Format::Json => {

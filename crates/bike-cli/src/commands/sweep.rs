@@ -109,7 +109,7 @@ pub fn run(a: SweepArgs) -> Result<(), Failure> {
                 Some(&progress),
             )?
         }
-        None => sweep(&p, &a.vary, &speeds, Some(&INTERRUPTED), Some(&progress))?,
+        None => sweep(p, &a.vary, &speeds, Some(&INTERRUPTED), Some(&progress))?,
     };
     bar.finish_and_clear();
     if let Some(e) = every_point_failed(&s) {

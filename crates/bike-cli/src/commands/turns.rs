@@ -136,7 +136,7 @@ fn families(a: FamiliesArgs) -> Result<(), Failure> {
     }
     let bicycle = load_nonlinear_bicycle(&a.bicycle)?;
     let p = &bicycle.parameters;
-    let turns = SteadyTurns::new(&p)?;
+    let turns = SteadyTurns::new(p)?;
     let options = FamilyOptions {
         max_step: a.max_step,
         min_points: a.min_points,
@@ -145,7 +145,7 @@ fn families(a: FamiliesArgs) -> Result<(), Failure> {
     };
     let fams = turns.families(&options)?;
     if let Some(path) = &a.plot {
-        crate::plot::turns(path, &p, &fams)?;
+        crate::plot::turns(path, p, &fams)?;
     }
     if let Some(path) = a.output.as_deref() {
         if path
@@ -304,7 +304,7 @@ fn family_json(f: &Family) -> Value {
 fn solve(a: SolveArgs) -> Result<(), Failure> {
     let bicycle = load_nonlinear_bicycle(&a.bicycle)?;
     let p = &bicycle.parameters;
-    let turns = SteadyTurns::new(&p)?;
+    let turns = SteadyTurns::new(p)?;
     let side = a.handlebar.map(HandlebarSide::from);
     let t = if a.zero_gravity {
         let guess = match (a.lean_guess, a.steer_guess) {
@@ -381,7 +381,7 @@ fn torque_map(a: TorqueMapArgs) -> Result<(), Failure> {
     let p = &bicycle.parameters;
     let speeds = values("speeds", &a.speeds)?;
     let radii = values("radii", &a.radii)?;
-    let turns = SteadyTurns::new(&p)?;
+    let turns = SteadyTurns::new(p)?;
     let map = turns.torque_map(&speeds, &radii)?;
     let text = match a.format {
         Format::Json => {
