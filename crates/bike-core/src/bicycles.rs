@@ -75,10 +75,16 @@ pub fn resolve(name: &str) -> Result<Bicycle, ParameterError> {
             presets: PRESETS.join(", "),
         });
     }
+    read(path)
+}
+
+/// A parameter or design file (never a preset name); not validated.
+pub fn read(path: impl AsRef<Path>) -> Result<Bicycle, ParameterError> {
+    let path = path.as_ref();
     let stem = path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| name.to_string());
+        .unwrap_or_else(|| path.display().to_string());
     if let Some(file) = read_design(path)? {
         let label = file.name.clone().unwrap_or(stem);
         let parameters = file.design.parameters(Some(label.clone()))?;

@@ -171,15 +171,9 @@ impl Bicycle {
     /// file; what it set aside is said as a `bikedyn.FileWarning`.
     #[staticmethod]
     fn from_file(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Self> {
-        if !path.exists() {
-            // Through the reader, for the operating system's message (never a preset name).
-            if let Err(e) = bike_core::ParameterFile::read(&path) {
-                return Err(to_py(e));
-            }
-        }
         let shown = path.display().to_string();
         let b = py
-            .detach(|| bike_core::bicycles::resolve(&shown))
+            .detach(|| bike_core::bicycles::read(&path))
             .map_err(to_py)?;
         for note in &b.notes {
             crate::errors::warn::<crate::errors::FileWarning>(py, &format!("{shown}: {note}"))?;

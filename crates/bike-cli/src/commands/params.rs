@@ -76,7 +76,7 @@ pub fn run(command: ParamsCommand) -> Result<(), Failure> {
         }
         ParamsCommand::Check { file, strict } => {
             let shown = file.display().to_string();
-            let parsed = bike_core::bicycles::resolve(&shown)?;
+            let parsed = bike_core::bicycles::read(&file)?;
             for note in &parsed.notes {
                 eprintln!("note: {shown}: {note}");
             }
