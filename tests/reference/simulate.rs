@@ -3,7 +3,7 @@
 
 use bike_core::kinematics::coordinate::*;
 use bike_core::simulate::dop853::Tolerances;
-use bike_core::simulate::{EndReason, Inputs, SimOptions};
+use bike_core::simulate::{Inputs, SimOptions, SimulationEnd};
 use bike_core::{LinearModel, NonlinearModel, Parameters, ReducedState};
 
 fn benchmark() -> (Parameters, NonlinearModel) {
@@ -42,7 +42,7 @@ fn iftomm_manoeuvres_conserve_energy() {
             .unwrap();
         assert_eq!(
             run.end_reason,
-            EndReason::EndTime,
+            SimulationEnd::EndTime,
             "{speed} m/s: {:?}",
             run.end_reason
         );
@@ -83,7 +83,7 @@ fn samples_are_as_accurate_as_steps() {
         let run = bike
             .simulate(&start(&p, speed, lean_rate), &Inputs::default(), &opts)
             .unwrap();
-        assert_eq!(run.end_reason, EndReason::EndTime);
+        assert_eq!(run.end_reason, SimulationEnd::EndTime);
         assert!(
             run.energy_drift < 1e-12,
             "{speed} m/s: drift {:e}",
@@ -155,7 +155,7 @@ fn above_the_capsize_speed_the_bicycle_falls() {
         ..start(&p, 10.0, 0.0)
     };
     let run = bike.simulate(&initial, &Inputs::default(), &opts).unwrap();
-    assert_eq!(run.end_reason, EndReason::Fell);
+    assert_eq!(run.end_reason, SimulationEnd::Fell);
     let lean = run.q.last().unwrap()[LEAN].abs();
     assert!((lean - 60f64.to_radians()).abs() < 1e-9, "{lean}");
     assert_eq!(*run.time.last().unwrap(), run.end_time);
@@ -179,7 +179,7 @@ fn a_slow_bicycle_stops_where_the_partition_fails() {
     let run = bike
         .simulate(&start(&p, 2.0, 0.5), &Inputs::default(), &opts)
         .unwrap();
-    assert_eq!(run.end_reason, EndReason::InvalidState);
+    assert_eq!(run.end_reason, SimulationEnd::InvalidState);
     let steer = run.q.last().unwrap()[STEER];
     assert!(steer.abs() > 1.0, "{steer}");
     let checked = bike
@@ -189,7 +189,7 @@ fn a_slow_bicycle_stops_where_the_partition_fails() {
             &SimOptions::default(),
         )
         .unwrap();
-    assert_eq!(checked.end_reason, EndReason::WheelLift);
+    assert_eq!(checked.end_reason, SimulationEnd::WheelLift);
     assert!(checked.end_time <= run.end_time);
 }
 
@@ -225,7 +225,7 @@ fn lqr_balances_the_benchmark_at_2_m_per_s() {
         ..Default::default()
     };
     let run = bike.simulate(&initial, &inputs, &opts).unwrap();
-    assert_eq!(run.end_reason, EndReason::EndTime);
+    assert_eq!(run.end_reason, SimulationEnd::EndTime);
     let last = run.q.last().unwrap();
     assert!(
         last[LEAN].abs() < 1e-3 && last[STEER].abs() < 1e-3,
@@ -233,7 +233,7 @@ fn lqr_balances_the_benchmark_at_2_m_per_s() {
     );
     // Without the controller it does not stay up.
     let free = bike.simulate(&initial, &Inputs::default(), &opts).unwrap();
-    assert_ne!(free.end_reason, EndReason::EndTime);
+    assert_ne!(free.end_reason, SimulationEnd::EndTime);
 }
 
 /// The stable circular motions of Basu-Mandal et al. (2007) Table 2 (rows 6 and 7, reversed
@@ -266,7 +266,7 @@ fn basu_mandal_stable_circles_stay_steady() {
             ..Default::default()
         };
         let run = bike.simulate(&initial, &Inputs::default(), &opts).unwrap();
-        assert_eq!(run.end_reason, EndReason::EndTime, "row {no}");
+        assert_eq!(run.end_reason, SimulationEnd::EndTime, "row {no}");
         let change = run
             .q
             .iter()
@@ -332,7 +332,7 @@ fn disturbances_decay_and_grow_at_the_linear_rates() {
         let run = bike
             .simulate(&start(&p, speed, 1e-4), &Inputs::default(), &opts(window.1))
             .unwrap();
-        assert_eq!(run.end_reason, EndReason::EndTime);
+        assert_eq!(run.end_reason, SimulationEnd::EndTime);
         let slope = log_lean_slope(&run.time, &run.q, window.0, window.1);
         assert!(
             (slope - rate).abs() < 0.01 * rate.abs(),
@@ -364,7 +364,7 @@ fn a_violent_steer_step_lifts_a_wheel() {
             },
         )
         .unwrap();
-    assert_eq!(run.end_reason, EndReason::WheelLift);
+    assert_eq!(run.end_reason, SimulationEnd::WheelLift);
     let last = run.contact_forces.last().unwrap();
     assert!(last.rear[2] > 0.0 || last.front[2] > 0.0, "{last:?}");
     let before = &run.contact_forces[run.contact_forces.len() - 2];
@@ -397,7 +397,7 @@ fn a_run_can_be_interrupted() {
     let run = bike
         .simulate_with(&start(&p, 4.6, 0.5), &Inputs::default(), &opts, &control)
         .unwrap();
-    assert_eq!(run.end_reason, EndReason::Interrupted);
+    assert_eq!(run.end_reason, SimulationEnd::Interrupted);
     assert!(
         run.end_time > 2.5 && run.end_time < 10.0,
         "{}",
@@ -426,7 +426,7 @@ fn a_short_pulse_from_rest_is_not_stepped_over() {
         ..Default::default()
     };
     let run = bike.simulate(&start(&p, 5.0, 0.0), &inputs, &opts).unwrap();
-    assert_eq!(run.end_reason, EndReason::EndTime);
+    assert_eq!(run.end_reason, SimulationEnd::EndTime);
     let at = |t: f64| run.time.iter().position(|&s| (s - t).abs() < 1e-9).unwrap();
     let (i0, i1) = (at(1.0), at(1.1));
     assert_eq!(run.q[i0 - 1][STEER], 0.0);

@@ -6,7 +6,7 @@
 
 use bike_core::kinematics::coordinate::*;
 use bike_core::steady::{
-    EndReason, Family, FamilyHandlebar, FamilyOptions, HandlebarSide, SpecialKind, SteadyTurn,
+    Family, FamilyEnd, FamilyHandlebar, FamilyOptions, HandlebarSide, SpecialKind, SteadyTurn,
     SteadyTurns, wrap,
 };
 use bike_core::{C64, Method, NonlinearModel, Parameters, Torques};
@@ -93,15 +93,15 @@ fn benchmark_has_the_three_families_of_the_paper() {
     let reasons = |f: &Family| [f.ends[0].reason, f.ends[1].reason];
     assert_eq!(
         reasons(family("B-A")),
-        [EndReason::CapsizeBifurcation, EndReason::StaticEquilibrium]
+        [FamilyEnd::CapsizeBifurcation, FamilyEnd::StaticEquilibrium]
     );
     assert_eq!(
         reasons(family("C-E")),
-        [EndReason::CapsizeBifurcation, EndReason::FlatLimit]
+        [FamilyEnd::CapsizeBifurcation, FamilyEnd::FlatLimit]
     );
     assert_eq!(
         reasons(family("F-K")),
-        [EndReason::FlatLimit, EndReason::InfiniteSpeed]
+        [FamilyEnd::FlatLimit, FamilyEnd::InfiniteSpeed]
     );
     // Handlebar forward, reversed, and the family that changes side through pivoting.
     assert_eq!(family("B-A").handlebar, FamilyHandlebar::Forward);
@@ -268,7 +268,7 @@ fn infinite_speed_point_k_with_zero_gravity() {
     let end = &family("F-K").ends[1];
     assert_eq!(
         (end.label.as_str(), end.reason),
-        ("K", EndReason::InfiniteSpeed)
+        ("K", FamilyEnd::InfiniteSpeed)
     );
     assert!((end.lean - lean).abs() < 1e-9 && (end.steer - steer).abs() < 1e-9);
 }
@@ -458,7 +458,7 @@ fn changed_bicycles_give_classified_families() {
         let capsizes = fams
             .iter()
             .flat_map(|f| &f.ends)
-            .filter(|e| e.reason == EndReason::CapsizeBifurcation)
+            .filter(|e| e.reason == FamilyEnd::CapsizeBifurcation)
             .count();
         assert_eq!(capsizes, 2, "{name}");
     }
@@ -543,7 +543,7 @@ fn held_turns_on_large_circles_tend_to_straight_running() {
 
 #[test]
 fn enum_names_match_their_serialization() {
-    use EndReason::*;
+    use FamilyEnd::*;
     for r in [
         CapsizeBifurcation,
         StaticEquilibrium,

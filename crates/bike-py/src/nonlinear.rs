@@ -570,7 +570,7 @@ impl Simulation {
     /// Why the run ended: ``end_time``, ``fell``, ``wheel_lift``, ``invalid_state``, ...
     #[getter]
     fn end_reason(&self) -> &'static str {
-        serde_json_like(&self.run.end_reason)
+        self.run.end_reason.as_str()
     }
     /// When it ended, s.
     #[getter]
@@ -609,24 +609,10 @@ impl Simulation {
     fn __repr__(&self) -> String {
         format!(
             "Simulation(end_reason={:?}, end_time={}, samples={})",
-            serde_json_like(&self.run.end_reason),
+            self.run.end_reason.as_str(),
             self.run.end_time,
             self.run.time.len()
         )
-    }
-}
-
-/// The snake_case name of an end reason, as in the CLI's JSON.
-fn serde_json_like(r: &bike_core::simulate::EndReason) -> &'static str {
-    use bike_core::simulate::EndReason::*;
-    match r {
-        EndTime => "end_time",
-        Fell => "fell",
-        WheelLift => "wheel_lift",
-        Interrupted => "interrupted",
-        InvalidState => "invalid_state",
-        StepTooSmall => "step_too_small",
-        TooManySteps => "too_many_steps",
     }
 }
 

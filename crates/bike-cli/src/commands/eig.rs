@@ -64,14 +64,14 @@ pub fn run(args: EigArgs) -> Result<(), Failure> {
     let sweep = model.eigen_sweep(&speeds)?;
     let critical = sweep.critical_speeds()?;
     let text = match args.format {
-        EigFormat::Table => table(p, &sweep, &critical),
+        EigFormat::Table => table(&bicycle.label, &sweep, &critical),
         EigFormat::Csv => csv(&sweep),
         EigFormat::Json => {
             serde_json::to_string(&json_report(p, &sweep, &critical)).expect("finite JSON") + "\n"
         }
     };
     if let Some(path) = &args.plot {
-        plot::eigenvalues(path, p, &sweep, &critical)?;
+        plot::eigenvalues(path, &bicycle.label, &sweep, &critical)?;
     }
     emit(&text, args.output.as_deref())
 }
@@ -93,13 +93,12 @@ fn column_names(sweep: &EigenSweep) -> [String; 4] {
     })
 }
 
-fn table(p: &Parameters, sweep: &EigenSweep, critical: &CriticalSpeeds) -> String {
+fn table(label: &str, sweep: &EigenSweep, critical: &CriticalSpeeds) -> String {
     let mut out = String::new();
     let names = column_names(sweep);
     let _ = writeln!(
         out,
-        "# eigenvalues of {} [1/s] (re, im) against forward speed",
-        p.name.as_deref().unwrap_or("bicycle")
+        "# eigenvalues of {label} [1/s] (re, im) against forward speed"
     );
     let _ = write!(out, "{:>9}", "v [m/s]");
     for n in &names {

@@ -85,7 +85,7 @@ pub fn run(a: LinearizeArgs) -> Result<(), Failure> {
         }
         Format::Table => {
             let mut out = format!(
-                "# linearization about upright straight running, handlebar {:?}, v = {} m/s, pitch {} rad\n",
+                "# linearization about upright straight running, handlebar {}, v = {} m/s, pitch {} rad\n",
                 lin.handlebar, lin.speed, lin.pitch
             );
             for (name, m) in [("M", c.m), ("C1", c.c1), ("K0", c.k0), ("K2", c.k2)] {

@@ -184,7 +184,7 @@ pub fn run(a: SimArgs) -> Result<(), Failure> {
         write_file(path, &csv(&run, lin.as_ref()))?;
     }
     if let Some(path) = &a.plot {
-        plot::simulation(path, p, &run, lin.as_ref())?;
+        plot::simulation(path, &bicycle.label, &run, lin.as_ref())?;
     }
     let text = match a.format {
         Format::Json => {
@@ -232,7 +232,7 @@ fn summary_table(run: &Trajectory) -> String {
     let u = run.u.last().copied().unwrap_or([0.0; 8]);
     let _ = writeln!(
         out,
-        "end reason:               {:?} at {:.6} s",
+        "end reason:               {} at {:.6} s",
         run.end_reason, run.end_time
     );
     let _ = writeln!(

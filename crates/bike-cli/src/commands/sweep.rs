@@ -116,7 +116,7 @@ pub fn run(a: SweepArgs) -> Result<(), Failure> {
         return Err(e);
     }
     if let Some(path) = &a.plot {
-        crate::plot::sweep(path, &s)?;
+        crate::plot::sweep(path, &bicycle.label, &s)?;
     }
     let text = match a.format {
         Format::Json => {

@@ -145,7 +145,7 @@ fn families(a: FamiliesArgs) -> Result<(), Failure> {
     };
     let fams = turns.families(&options)?;
     if let Some(path) = &a.plot {
-        crate::plot::turns(path, p, &fams)?;
+        crate::plot::turns(path, &bicycle.label, &fams)?;
     }
     if let Some(path) = a.output.as_deref() {
         if path
@@ -203,7 +203,7 @@ fn families(a: FamiliesArgs) -> Result<(), Failure> {
             }
             out
         }
-        Format::Table => families_table(&turns, &fams),
+        Format::Table => families_table(&bicycle.label, &fams),
     };
     emit(&text, a.output.as_deref())
 }
@@ -215,21 +215,19 @@ fn opt(x: Option<f64>, digits: usize) -> String {
     }
 }
 
-fn families_table(turns: &SteadyTurns, fams: &[Family]) -> String {
+fn families_table(label: &str, fams: &[Family]) -> String {
     let mut out = String::new();
-    let p = turns.parameters();
     let _ = writeln!(
         out,
-        "Hands-free steady turns of the {} bicycle: {} families (one of each mirror pair; \
+        "Hands-free steady turns of {label}: {} families (one of each mirror pair; \
          lean and steer in rad, positive right; speeds m/s; radii m of the rear wheel centre)",
-        p.name.as_deref().unwrap_or("given"),
         fams.len()
     );
     for f in fams {
         let stable = f.points.iter().filter(|t| t.stable).count();
         let _ = writeln!(
             out,
-            "\n{}  handlebar {:?}, {} points, {} stable",
+            "\n{}  handlebar {}, {} points, {} stable",
             f.label,
             f.handlebar,
             f.points.len(),

@@ -32,6 +32,16 @@ pub const DESIGN_KEYS: [&str; 8] = [
     "rider_height",
 ];
 
+/// Unit of each of [`DESIGN_KEYS`]: `m`, `rad` (`head_angle`) or `kg` (`rider_mass`).
+pub fn design_unit(key: &str) -> Option<&'static str> {
+    Some(match key {
+        "head_angle" => "rad",
+        "rider_mass" => "kg",
+        k if DESIGN_KEYS.contains(&k) => "m",
+        _ => return None,
+    })
+}
+
 /// A bicycle and rider by their dimensions, SI units and radians. Serialized with the field
 /// names below (unknown names are rejected).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]

@@ -18,6 +18,13 @@ use nalgebra::{Const, Matrix2, Matrix4, Matrix4x2, U1};
 use num_dual::{Derivative, Dual64, DualVec};
 use serde::Serialize;
 
+/// `forward` or `reversed`.
+impl std::fmt::Display for Handlebar {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
 /// Which straight-running equilibrium: handlebar forward (steer 0) or reversed (steer pi).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -30,6 +37,14 @@ pub enum Handlebar {
 }
 
 impl Handlebar {
+    /// `forward` or `reversed`, as serialized.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Handlebar::Forward => "forward",
+            Handlebar::Reversed => "reversed",
+        }
+    }
+
     /// The steer angle of the equilibrium, rad.
     pub fn steer(self) -> f64 {
         match self {

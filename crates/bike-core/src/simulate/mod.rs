@@ -120,7 +120,7 @@ pub struct RunControl<'a> {
 /// Why a simulation ended.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(rename_all = "snake_case")]
-pub enum EndReason {
+pub enum SimulationEnd {
     /// The end time was reached.
     EndTime,
     /// `|lean|` reached the fall angle.
@@ -139,6 +139,35 @@ pub enum EndReason {
     TooManySteps,
 }
 
+impl SimulationEnd {
+    /// Its name in JSON and files: `end_time`, `fell`, `wheel_lift`, `interrupted`,
+    /// `invalid_state`, `step_too_small`, `too_many_steps`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            SimulationEnd::EndTime => "end_time",
+            SimulationEnd::Fell => "fell",
+            SimulationEnd::WheelLift => "wheel_lift",
+            SimulationEnd::Interrupted => "interrupted",
+            SimulationEnd::InvalidState => "invalid_state",
+            SimulationEnd::StepTooSmall => "step_too_small",
+            SimulationEnd::TooManySteps => "too_many_steps",
+        }
+    }
+}
+
+/// In words, for people: `end time`, `fell`, `wheel lift`, …
+///
+/// ```
+/// use bike_core::simulate::SimulationEnd;
+/// assert_eq!(SimulationEnd::EndTime.to_string(), "end time");
+/// assert_eq!(SimulationEnd::EndTime.as_str(), "end_time");
+/// ```
+impl std::fmt::Display for SimulationEnd {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.as_str().replace('_', " "))
+    }
+}
+
 /// A simulated motion sampled at a fixed rate (plus the end point).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Trajectory {
@@ -153,7 +182,7 @@ pub struct Trajectory {
     /// Forward speed of the rear contact at each sample, m/s.
     pub speed: Vec<f64>,
     /// Why it ended.
-    pub end_reason: EndReason,
+    pub end_reason: SimulationEnd,
     /// When it ended, s.
     pub end_time: f64,
     /// Integrator counters.
@@ -226,7 +255,7 @@ impl NonlinearModel {
     }
 
     /// [`simulate`](Self::simulate) with a cancellation flag (checked after every step; the
-    /// run then ends with [`EndReason::Interrupted`] and keeps what was computed) and a
+    /// run then ends with [`SimulationEnd::Interrupted`] and keeps what was computed) and a
     /// progress callback (fraction of the duration done).
     pub fn simulate_with(
         &self,
@@ -273,7 +302,7 @@ impl NonlinearModel {
             u: Vec::with_capacity(expected),
             energy: Vec::with_capacity(expected),
             speed: Vec::with_capacity(expected),
-            end_reason: EndReason::EndTime,
+            end_reason: SimulationEnd::EndTime,
             end_time: opts.duration,
             steps: 0,
             rejected_steps: 0,
@@ -335,7 +364,7 @@ impl NonlinearModel {
         record(&mut out, 0.0, &y0);
         let dt = 1.0 / opts.rate;
         let mut next_sample = 1usize;
-        let mut end: Option<(EndReason, f64)> = None;
+        let mut end: Option<(SimulationEnd, f64)> = None;
         // One integration per smooth stretch of the input signals, so that no step crosses
         // a jump of a torque (a pulse shorter than the steps would otherwise be missed).
         let segments = inputs.segments(opts.duration);
@@ -365,11 +394,11 @@ impl NonlinearModel {
                     match record(&mut out, ts, &step.at(ts.min(t1))) {
                         Sample::Ok => {}
                         Sample::Invalid => {
-                            end = Some((EndReason::InvalidState, ts));
+                            end = Some((SimulationEnd::InvalidState, ts));
                             return false;
                         }
                         Sample::WheelLift => {
-                            end = Some((EndReason::WheelLift, ts));
+                            end = Some((SimulationEnd::WheelLift, ts));
                             return false;
                         }
                     }
@@ -380,7 +409,7 @@ impl NonlinearModel {
                     .is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed))
                 {
                     end = Some((
-                        EndReason::Interrupted,
+                        SimulationEnd::Interrupted,
                         out.time.last().copied().unwrap_or(0.0),
                     ));
                     return false;
@@ -392,7 +421,7 @@ impl NonlinearModel {
                     if out.time.last().is_none_or(|&l| l < tf) {
                         record(&mut out, tf, &step.at(tf));
                     }
-                    end = Some((EndReason::Fell, tf));
+                    end = Some((SimulationEnd::Fell, tf));
                     return false;
                 }
                 true
@@ -402,12 +431,12 @@ impl NonlinearModel {
         out.evaluations = stats.evaluations;
         let (reason, time) = match (end, outcome) {
             (Some(e), _) => e,
-            (None, Outcome::Finished) => (EndReason::EndTime, opts.duration),
-            (None, Outcome::RhsFailed { time }) => (EndReason::InvalidState, time),
-            (None, Outcome::StepTooSmall { time }) => (EndReason::StepTooSmall, time),
-            (None, Outcome::TooManySteps { time }) => (EndReason::TooManySteps, time),
+            (None, Outcome::Finished) => (SimulationEnd::EndTime, opts.duration),
+            (None, Outcome::RhsFailed { time }) => (SimulationEnd::InvalidState, time),
+            (None, Outcome::StepTooSmall { time }) => (SimulationEnd::StepTooSmall, time),
+            (None, Outcome::TooManySteps { time }) => (SimulationEnd::TooManySteps, time),
             (None, Outcome::Stopped) => (
-                EndReason::InvalidState,
+                SimulationEnd::InvalidState,
                 out.time.last().copied().unwrap_or(0.0),
             ),
         };

@@ -61,7 +61,7 @@ impl Default for FamilyOptions {
 /// Why a family ends.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
-pub enum EndReason {
+pub enum FamilyEnd {
     /// Bifurcation from straight running at the capsize speed (points B, C).
     CapsizeBifurcation,
     /// The speed vanishes: a static equilibrium (point A).
@@ -80,18 +80,25 @@ pub enum EndReason {
     MaxSteps,
 }
 
-impl EndReason {
+/// In words, for people (the serialized name without its hyphens).
+impl std::fmt::Display for FamilyEnd {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.as_str().replace('-', " "))
+    }
+}
+
+impl FamilyEnd {
     /// The kebab-case name, as serialized (`capsize-bifurcation`, …).
     pub fn as_str(&self) -> &'static str {
         match self {
-            EndReason::CapsizeBifurcation => "capsize-bifurcation",
-            EndReason::StaticEquilibrium => "static-equilibrium",
-            EndReason::InfiniteSpeed => "infinite-speed",
-            EndReason::FlatLimit => "flat-limit",
-            EndReason::ClosedLoop => "closed-loop",
-            EndReason::NoContact => "no-contact",
-            EndReason::StepTooSmall => "step-too-small",
-            EndReason::MaxSteps => "max-steps",
+            FamilyEnd::CapsizeBifurcation => "capsize-bifurcation",
+            FamilyEnd::StaticEquilibrium => "static-equilibrium",
+            FamilyEnd::InfiniteSpeed => "infinite-speed",
+            FamilyEnd::FlatLimit => "flat-limit",
+            FamilyEnd::ClosedLoop => "closed-loop",
+            FamilyEnd::NoContact => "no-contact",
+            FamilyEnd::StepTooSmall => "step-too-small",
+            FamilyEnd::MaxSteps => "max-steps",
         }
     }
 }
@@ -103,7 +110,7 @@ pub struct End {
     /// reversed or forward); `?` otherwise.
     pub label: String,
     /// Why the family ends.
-    pub reason: EndReason,
+    pub reason: FamilyEnd,
     /// Lean at the end (the limit where it is known), rad.
     pub lean: f64,
     /// Steer at the end, rad.
@@ -126,6 +133,13 @@ pub enum FamilyHandlebar {
     Reversed,
     /// The family crosses `|steer| = pi/2`.
     Mixed,
+}
+
+/// In words, for people (the serialized name without its hyphens).
+impl std::fmt::Display for FamilyHandlebar {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.as_str().replace('-', " "))
+    }
 }
 
 impl FamilyHandlebar {
@@ -154,6 +168,13 @@ pub enum SpecialKind {
     LeanFold,
     /// Stability changes.
     StabilityChange,
+}
+
+/// In words, for people (the serialized name without its hyphens).
+impl std::fmt::Display for SpecialKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.as_str().replace('-', " "))
+    }
 }
 
 impl SpecialKind {
@@ -284,16 +305,16 @@ impl SteadyTurns {
         loop {
             let last = *nodes.last().expect("start node");
             if nodes.len() >= o.max_points {
-                return (nodes, self.plain_end(&last, EndReason::MaxSteps));
+                return (nodes, self.plain_end(&last, FamilyEnd::MaxSteps));
             }
             if h < min_step {
                 let reason = if self
                     .coefficients(last.p[0] + t[0] * 1e-6, last.p[1] + t[1] * 1e-6)
                     .is_err()
                 {
-                    EndReason::NoContact
+                    FamilyEnd::NoContact
                 } else {
-                    EndReason::StepTooSmall
+                    FamilyEnd::StepTooSmall
                 };
                 return (nodes, self.plain_end(&last, reason));
             }
@@ -352,7 +373,7 @@ impl SteadyTurns {
                                 nodes,
                                 End {
                                     label: "A".into(),
-                                    reason: EndReason::StaticEquilibrium,
+                                    reason: FamilyEnd::StaticEquilibrium,
                                     lean: a[0],
                                     steer: a[1],
                                     speed: Some(0.0),
@@ -360,7 +381,7 @@ impl SteadyTurns {
                                 },
                             )
                         }
-                        None => (nodes, self.plain_end(&last, EndReason::StaticEquilibrium)),
+                        None => (nodes, self.plain_end(&last, FamilyEnd::StaticEquilibrium)),
                     }
                 } else {
                     let guess = [
@@ -370,7 +391,7 @@ impl SteadyTurns {
                     let k = self
                         .zero_gravity_point(guess)
                         .filter(|k| dist(*k, guess) < 4.0 * h);
-                    let mut end = self.plain_end(&last, EndReason::InfiniteSpeed);
+                    let mut end = self.plain_end(&last, FamilyEnd::InfiniteSpeed);
                     end.label = "K".into();
                     end.speed = None;
                     if let Some(k) = k {
@@ -414,7 +435,7 @@ impl SteadyTurns {
             }
             if nodes.len() > 20 && dist(node.p, start.p) < 1.5 * h {
                 nodes.push(start);
-                return (nodes, self.plain_end(&start, EndReason::ClosedLoop));
+                return (nodes, self.plain_end(&start, FamilyEnd::ClosedLoop));
             }
             if iterations <= 3 {
                 h = (h * 1.5).min(o.max_step);
@@ -422,7 +443,7 @@ impl SteadyTurns {
         }
     }
 
-    fn plain_end(&self, n: &Node, reason: EndReason) -> End {
+    fn plain_end(&self, n: &Node, reason: FamilyEnd) -> End {
         End {
             label: "?".into(),
             reason,
@@ -437,7 +458,7 @@ impl SteadyTurns {
         let reversed = HandlebarSide::of(n.p[1]) == HandlebarSide::Reversed;
         End {
             label: if reversed { "C" } else { "B" }.into(),
-            reason: EndReason::CapsizeBifurcation,
+            reason: FamilyEnd::CapsizeBifurcation,
             lean: 0.0,
             steer: if reversed { PI } else { 0.0 },
             speed: self.capsize_speed(reversed).ok().flatten(),
@@ -468,7 +489,7 @@ impl SteadyTurns {
         let radius = quadratic_at_zero(&sample);
         End {
             label: if reversed { "E" } else { "F" }.into(),
-            reason: EndReason::FlatLimit,
+            reason: FamilyEnd::FlatLimit,
             lean: FRAC_PI_2.copysign(last.p[0]),
             steer: if reversed {
                 PI.copysign(last.p[1])

@@ -27,7 +27,7 @@ pub mod stability;
 pub mod torque_map;
 
 pub use families::{
-    End, EndReason, Family, FamilyHandlebar, FamilyOptions, SpecialKind, SpecialPoint,
+    End, Family, FamilyEnd, FamilyHandlebar, FamilyOptions, SpecialKind, SpecialPoint,
 };
 pub use torque_map::TorqueMap;
 
@@ -52,6 +52,13 @@ pub enum HandlebarSide {
     Forward,
     /// `|steer| >= pi/2`.
     Reversed,
+}
+
+/// `forward` or `reversed`.
+impl std::fmt::Display for HandlebarSide {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
 }
 
 impl HandlebarSide {
