@@ -116,7 +116,8 @@ fn simulate(c: &mut Criterion) {
     let p = Parameters::benchmark();
     let bike = NonlinearModel::new(&p).unwrap();
     // IFToMM manoeuvre M2: 4.6 m/s, lean rate 0.5 rad/s, 20 s, 100 Hz output, at the peer's
-    // tolerances rtol = atol = 1e-10 (issue 4), and at the default atol = 1e-12.
+    // tolerances rtol = atol = 1e-10 (the speed goal of docs/performance.md), and at the
+    // default atol = 1e-12.
     let start = ReducedState {
         lean_rate: 0.5,
         rear_wheel_rate: -4.6 / p.rR,
@@ -225,7 +226,7 @@ fn sweeps(c: &mut Criterion) {
 }
 
 /// Hands-free steady turns: every family of the benchmark with stability at >= 500 points
-/// per family (issue goal: under 1 s on one core; the family search is single-threaded).
+/// per family (goal: under 1 s on one core; the family search is single-threaded).
 fn steady(c: &mut Criterion) {
     use bike_core::steady::{FamilyOptions, SteadyTurns};
     let turns = SteadyTurns::new(&bike_core::Parameters::benchmark()).unwrap();

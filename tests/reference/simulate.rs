@@ -60,7 +60,7 @@ fn iftomm_manoeuvres_conserve_energy() {
     }
 }
 
-/// The speed goal's run (issue 4): the three manoeuvres at rtol = atol = 1e-10 keep the
+/// The speed goal's run (docs/performance.md): the three manoeuvres at rtol = atol = 1e-10 keep the
 /// energy to 1e-12 at every 100 Hz sample, because the interpolant's error is controlled
 /// with the steps' (`Tolerances::dense_output_control`). Plain step control samples the
 /// interpolant unchecked, and there M2 drifts ten times more (measured 1.7e-11): the check

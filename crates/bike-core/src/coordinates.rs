@@ -1,4 +1,4 @@
-//! Conversions to and from the coordinates of published models (reference/coordinates.md).
+//! Conversions to and from the coordinates of published models (`docs/conventions.md`).
 //!
 //! - Moore (2012), used by SymPy/PyDy/SymBRiM Whipple models: `q1..q8` with `q5 = pitch + lam`.
 //! - Basu-Mandal, Chatterjee & Papadopoulos (2007): rear wheel centre `x, y, z` (Z up), 3-1-3

@@ -2,7 +2,7 @@
 //!
 //! - [`MooreParameters`]: Moore's (2012) set used by SymPy, PyDy and SymBRiM (`d1, d2, d3`,
 //!   `l1..l4`, inertias in frames whose z axis is the steer axis); see
-//!   `reference/coordinates.md` and PyDy's Carvallo–Whipple example, whose numbers for the
+//!   `docs/conventions.md` and PyDy's Carvallo–Whipple example, whose numbers for the
 //!   benchmark the tests reproduce.
 //! - [`WholeBicycle`]: the quantities of the lean and steer equations notes (Papadopoulos):
 //!   the whole bicycle (mass, mass centre, inertia about it), the front assembly (the same,

@@ -1,4 +1,5 @@
-//! The inverse dynamics of steady turns (DESIGN.md §3).
+//! The inverse dynamics of steady turns (the reasoning is in the steady module docs and
+//! `docs/conventions.md`).
 //!
 //! In a steady circular motion lean, steer and pitch are constant and every speed is the
 //! speed scale `s` times the null vector `n(lean, steer)` of the rolling constraints with zero

@@ -1,5 +1,5 @@
 //! Every family of hands-free steady turns, by a scan of the lean–steer torus and
-//! pseudo-arclength continuation (Basu-Mandal et al. 2007, §7; DESIGN.md §3).
+//! pseudo-arclength continuation (Basu-Mandal et al. 2007, §7).
 //!
 //! Hands-free turns are the zero set of `h(lean, steer)`
 //! ([`hands_free_function`](super::equations::hands_free_function)) where the speed it implies,
