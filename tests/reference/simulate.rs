@@ -3,7 +3,7 @@
 
 use bike_core::kinematics::coordinate::*;
 use bike_core::simulate::dop853::Tolerances;
-use bike_core::simulate::{Inputs, SimOptions, SimulationEnd};
+use bike_core::simulate::{Inputs, Signal, SimOptions, SimulationEnd};
 use bike_core::{LinearModel, NonlinearModel, Parameters, ReducedState};
 
 fn benchmark() -> (Parameters, NonlinearModel) {
@@ -444,4 +444,64 @@ fn a_short_pulse_from_rest_is_not_stepped_over() {
         .unwrap();
     assert_eq!(linear.state[i0][1], 0.0);
     assert!(linear.state[i1][1].abs() > 1e-4);
+}
+
+/// Signals built in Rust meet the parser's rules: a simulation refuses a NaN constant,
+/// repeated table times and a ramp that ends before it starts, naming what is wrong.
+#[test]
+fn signals_built_in_rust_are_validated() {
+    let p = Parameters::benchmark();
+    let bike = NonlinearModel::new(&p).unwrap();
+    let start = ReducedState::rolling(4.6, p.rR);
+    let opts = SimOptions {
+        duration: 0.1,
+        ..Default::default()
+    };
+    for (signal, fragment) in [
+        (Signal::Constant(f64::NAN), "finite"),
+        (
+            Signal::Table(vec![(0.0, 1.0), (0.5, 2.0), (0.5, 3.0)]),
+            "times must increase",
+        ),
+        (
+            Signal::Ramp {
+                start: 1.0,
+                end: 0.5,
+                value: 1.0,
+            },
+            "end after it starts",
+        ),
+        (
+            Signal::Pulse {
+                start: 0.0,
+                duration: 0.0,
+                value: 1.0,
+            },
+            "positive time",
+        ),
+        (Signal::Table(vec![]), "no rows"),
+    ] {
+        let inputs = Inputs {
+            steer: signal.clone(),
+            ..Default::default()
+        };
+        let e = bike
+            .simulate(&start, &inputs, &opts)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(fragment), "{signal:?}: {e}");
+        let model = bike_core::LinearModel::new(&p).unwrap();
+        assert!(model.simulate(4.6, [0.0; 4], &inputs, &opts).is_err());
+    }
+    // The parser applies the same rules, and takes a phase in degrees.
+    assert!("ramp:2:1:5".parse::<Signal>().is_err());
+    let s: Signal = "sine:1:0.5:90deg".parse().unwrap();
+    assert_eq!(
+        s,
+        Signal::Sine {
+            amplitude: 1.0,
+            frequency: 0.5,
+            phase: std::f64::consts::FRAC_PI_2
+        }
+    );
 }

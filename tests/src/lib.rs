@@ -75,3 +75,19 @@ fn permute(idx: &mut Vec<usize>, k: usize, f: &mut impl FnMut(&[usize])) {
         idx.swap(k, i);
     }
 }
+
+/// The Rust code blocks of the guides in `docs/`, compiled and run as doc tests of this
+/// (unpublished) crate, so the published `bike-core` package needs no files outside it.
+#[cfg(doctest)]
+mod guides {
+    #[doc = include_str!("../../docs/getting-started.md")]
+    struct GettingStarted;
+    #[doc = include_str!("../../docs/linear-analysis.md")]
+    struct LinearAnalysis;
+    #[doc = include_str!("../../docs/simulation.md")]
+    struct Simulation;
+    #[doc = include_str!("../../docs/steady-turns.md")]
+    struct SteadyTurns;
+    #[doc = include_str!("../../docs/design-studies.md")]
+    struct DesignStudies;
+}

@@ -1,4 +1,4 @@
-//! Dense linear solves generic over [`Real`](crate::scalar::Real) scalars.
+//! Dense linear solves generic over [`Real`] scalars.
 //!
 //! Gaussian elimination with partial pivoting on the real part, so that the same code runs on
 //! `f64` and on dual numbers (whose derivative parts then follow exactly). Used for the small

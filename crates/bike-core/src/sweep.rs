@@ -2,7 +2,7 @@
 //! parameters, computed in parallel (rayon) and cancellable.
 //!
 //! A varied parameter is a benchmark key (`c`, `lam`, `w`, `rF`, …; see
-//! [`PARAMETER_KEYS`](crate::PARAMETER_KEYS)). Each grid point is an independent
+//! [`PARAMETER_KEYS`]). Each grid point is an independent
 //! [`LinearModel::eigen_sweep`] and [`EigenSweep::critical_speeds`](crate::EigenSweep::critical_speeds) over
 //! the same speed grid, so a sweep point equals the `bike eig` result for that bicycle exactly.
 

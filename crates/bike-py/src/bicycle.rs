@@ -334,7 +334,7 @@ impl Bicycle {
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
         let py = slf.py();
         if let Some(design) = slf.get().design {
-            let d = crate::geometry::Design::from(design).to_dict(py)?;
+            let d = crate::dicts::design_to_dict(py, &design)?;
             let name = slf.get().parameters.name.clone();
             let ctor = py.get_type::<Bicycle>().getattr("_from_design")?;
             let args = PyTuple::new(py, [d.into_any(), name.into_pyobject(py)?.into_any()])?;
@@ -352,7 +352,7 @@ impl Bicycle {
     #[staticmethod]
     #[pyo3(signature = (design, name=None))]
     fn _from_design(design: &Bound<'_, PyDict>, name: Option<String>) -> PyResult<Self> {
-        Self::from_design(crate::geometry::design_from_dict(design)?, name)
+        Self::from_design(crate::dicts::design_from_dict(design)?, name)
     }
 }
 

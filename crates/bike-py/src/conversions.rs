@@ -2,66 +2,11 @@
 //! sets of bike-core's `parameters` module as flat dicts of floats (and float lists).
 
 use crate::bicycle::Bicycle;
-use crate::errors::{InputError, to_py};
+use crate::dicts::{from_dict, to_dict};
+use crate::errors::to_py;
 use bike_core::parameters::{MooreParameters, WholeBicycle};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use serde_json::Value;
-
-/// A flat serde value (numbers and lists of numbers) as a Python dict.
-pub(crate) fn to_dict<'py>(py: Python<'py>, v: Value) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    if let Value::Object(map) = v {
-        for (k, x) in map {
-            match x {
-                Value::Array(items) => {
-                    let list: Vec<f64> = items.iter().filter_map(Value::as_f64).collect();
-                    d.set_item(k, list)?;
-                }
-                other => d.set_item(k, other.as_f64().unwrap_or(f64::NAN))?,
-            }
-        }
-    }
-    Ok(d)
-}
-
-/// A dict of floats (and float lists) as a serde value; unknown or missing keys are reported
-/// by the deserializer with their names.
-pub(crate) fn from_dict<T: serde::de::DeserializeOwned>(
-    d: &Bound<'_, PyDict>,
-    what: &str,
-) -> PyResult<T> {
-    let mut map = serde_json::Map::new();
-    for (k, v) in d.iter() {
-        let key: String = k.extract()?;
-        let value = if let Ok(x) = v.extract::<f64>() {
-            serde_json::Number::from_f64(x)
-                .map(Value::Number)
-                .ok_or_else(|| {
-                    InputError::new_err(format!("{what}: `{key}` must be finite, got {x}"))
-                })?
-        } else if let Ok(xs) = v.extract::<Vec<f64>>() {
-            Value::Array(
-                xs.iter()
-                    .map(|x| {
-                        serde_json::Number::from_f64(*x)
-                            .map(Value::Number)
-                            .ok_or_else(|| {
-                                InputError::new_err(format!("{what}: `{key}` must be finite"))
-                            })
-                    })
-                    .collect::<PyResult<_>>()?,
-            )
-        } else {
-            return Err(InputError::new_err(format!(
-                "{what}: `{key}` must be a float or a list of floats"
-            )));
-        };
-        map.insert(key, value);
-    }
-    serde_json::from_value(Value::Object(map))
-        .map_err(|e| InputError::new_err(format!("{what}: {e}")))
-}
 
 #[pymethods]
 impl Bicycle {

@@ -19,16 +19,10 @@ impl From<CoreDesign> for Design {
     }
 }
 
-/// A core design from a dict of its fields (floats; `handlebar`, `rim_mass` and `hub_mass`
-/// are pairs); unknown or missing names raise `InputError`.
-pub fn design_from_dict(d: &Bound<'_, PyDict>) -> PyResult<CoreDesign> {
-    crate::conversions::from_dict(d, "design")
-}
-
 impl Design {
     /// The fields as a dict.
     pub fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        crate::conversions::to_dict(py, serde_json::to_value(self.inner).expect("plain numbers"))
+        crate::dicts::design_to_dict(py, &self.inner)
     }
 }
 
@@ -53,7 +47,7 @@ impl Design {
     /// From a dict of every field (see ``to_dict``).
     #[staticmethod]
     fn from_dict(d: &Bound<'_, PyDict>) -> PyResult<Self> {
-        Ok(design_from_dict(d)?.into())
+        Ok(crate::dicts::design_from_dict(d)?.into())
     }
 
     /// Every field as a dict (SI units, radians).

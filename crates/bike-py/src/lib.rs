@@ -6,6 +6,7 @@
 
 mod bicycle;
 mod conversions;
+mod dicts;
 mod errors;
 mod geometry;
 mod nonlinear;

@@ -5,7 +5,7 @@
 //! orientation `R_B = Rz(yaw) Rx(lean) Ry(pitch)`; steer `delta` of the front frame about the
 //! steer axis (positive turns the front wheel to the right); wheel angles about the axles.
 //! Speeds `u` are the time derivatives of `q`. Everything is generic over
-//! [`Real`](crate::scalar::Real) so that derivatives are exact.
+//! [`Real`] so that derivatives are exact.
 //!
 //! Reference configuration (all coordinates zero): rear contact at the origin, rear wheel
 //! centre at `(0, 0, -rR)`, front wheel centre at `(w, 0, -rF)`, steer axis through

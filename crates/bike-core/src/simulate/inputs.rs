@@ -126,6 +126,60 @@ impl Signal {
         }
     }
 
+    /// Check that the signal can be integrated: every number finite, a ramp that ends
+    /// after it starts, a pulse of positive finite length, a table with rows at strictly
+    /// increasing times. The parsers ([`str::parse`], [`Signal::from_csv`]) and the
+    /// simulations check it, so a signal built in Rust is held to the same rules.
+    ///
+    /// ```
+    /// use bike_core::Signal;
+    /// assert!(Signal::Constant(f64::NAN).validate().is_err());
+    /// assert!(Signal::Ramp { start: 2.0, end: 1.0, value: 1.0 }.validate().is_err());
+    /// assert!(Signal::Table(vec![(0.0, 1.0), (0.0, 2.0)]).validate().is_err());
+    /// assert!(Signal::Table(vec![(0.0, 1.0), (1.0, 2.0)]).validate().is_ok());
+    /// ```
+    pub fn validate(&self) -> Result<(), InputError> {
+        let bad = |reason: String| Err(InputError::InvalidSignal { reason });
+        let numbers: Vec<f64> = match self {
+            Signal::Constant(v) => vec![*v],
+            Signal::Step { start, value } => vec![*start, *value],
+            Signal::Ramp { start, end, value } => vec![*start, *end, *value],
+            Signal::Pulse {
+                start,
+                duration,
+                value,
+            } => vec![*start, *duration, *value, start + duration],
+            Signal::Sine {
+                amplitude,
+                frequency,
+                phase,
+            } => vec![*amplitude, *frequency, *phase],
+            Signal::Table(rows) => rows.iter().flat_map(|r| [r.0, r.1]).collect(),
+        };
+        if let Some(x) = numbers.iter().find(|x| !x.is_finite()) {
+            return bad(format!("every number must be finite, got {x} in {self:?}"));
+        }
+        match self {
+            Signal::Ramp { start, end, .. } if end <= start => bad(format!(
+                "a ramp must end after it starts (start {start} s, end {end} s)"
+            )),
+            Signal::Pulse { duration, .. } if *duration <= 0.0 => bad(format!(
+                "a pulse must last a positive time, got {duration} s"
+            )),
+            Signal::Table(rows) if rows.is_empty() => bad("the table has no rows".into()),
+            Signal::Table(rows) => match rows.windows(2).position(|w| w[1].0 <= w[0].0) {
+                Some(i) => bad(format!(
+                    "table times must increase: row {} at {} s follows {} s",
+                    i + 2,
+                    rows[i + 1].0,
+                    rows[i].0
+                )),
+                None => Ok(()),
+            },
+            _ => Ok(()),
+        }
+    }
+
     /// A table from CSV text: two columns `time,value` (s, N m), an optional header line.
     pub fn from_csv(text: &str) -> Result<Self, InputError> {
         let bad = |reason: String| InputError::InvalidSignal { reason };
@@ -155,10 +209,9 @@ impl Signal {
                 }
             }
         }
-        if rows.is_empty() {
-            return Err(bad("the table has no rows".into()));
-        }
-        Ok(Signal::Table(rows))
+        let table = Signal::Table(rows);
+        table.validate()?;
+        Ok(table)
     }
 }
 
@@ -166,8 +219,8 @@ impl std::str::FromStr for Signal {
     type Err = InputError;
 
     /// `VALUE`, `step:START:VALUE`, `ramp:START:END:VALUE`, `pulse:START:DURATION:VALUE`,
-    /// `sine:AMPLITUDE:FREQUENCY[:PHASE]` (s, N m, Hz, rad). Tables come from
-    /// [`Signal::from_csv`].
+    /// `sine:AMPLITUDE:FREQUENCY[:PHASE]` (s, N m, Hz, rad or degrees with `deg`). Tables come
+    /// from [`Signal::from_csv`].
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let bad = || InputError::InvalidSignal {
             reason: format!(
@@ -175,7 +228,18 @@ impl std::str::FromStr for Signal {
             ),
         };
         let parts: Vec<&str> = s.split(':').map(str::trim).collect();
-        let nums: Result<Vec<f64>, _> = parts[1..].iter().map(|x| x.parse::<f64>()).collect();
+        // A sine's phase is an angle, in radians or degrees (`sine:1:0.5:90deg`).
+        let nums: Result<Vec<f64>, _> = parts[1..]
+            .iter()
+            .enumerate()
+            .map(|(i, x)| {
+                if parts[0] == "sine" && i == 2 {
+                    crate::units::parse_angle(x).map_err(|_| ())
+                } else {
+                    x.parse::<f64>().map_err(|_| ())
+                }
+            })
+            .collect();
         let nums = nums.map_err(|_| bad())?;
         if nums.iter().any(|x| !x.is_finite()) {
             return Err(bad());
@@ -217,6 +281,7 @@ impl std::str::FromStr for Signal {
             },
             _ => return Err(bad()),
         };
+        signal.validate()?;
         Ok(signal)
     }
 }
@@ -234,6 +299,20 @@ pub struct Inputs {
 }
 
 impl Inputs {
+    /// Check both signals ([`Signal::validate`]) and that the feedback gains are finite.
+    pub fn validate(&self) -> Result<(), InputError> {
+        self.lean.validate()?;
+        self.steer.validate()?;
+        if let Some((k, steer0)) = &self.feedback {
+            if !(k.iter().all(|x| x.is_finite()) && steer0.is_finite()) {
+                return Err(InputError::InvalidOption {
+                    reason: format!("feedback gains must be finite, got {k}"),
+                });
+            }
+        }
+        Ok(())
+    }
+
     /// The integration segments of `[0, duration]` (s) between the signals' breakpoints,
     /// in order. Within a segment `(a, b)` the signals are smooth; evaluate them at
     /// [`segment_time`] so that the end `b` sees the value from the left.

@@ -29,6 +29,7 @@ impl LinearModel {
         opts: &SimOptions,
     ) -> Result<LinearTrajectory, BikeError> {
         opts.validate()?;
+        inputs.validate()?;
         if !v.is_finite() {
             return Err(crate::error::InputError::InvalidSpeed { speed: v }.into());
         }

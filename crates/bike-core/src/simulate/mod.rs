@@ -265,6 +265,7 @@ impl NonlinearModel {
         control: &RunControl<'_>,
     ) -> Result<Trajectory, BikeError> {
         opts.validate()?;
+        inputs.validate()?;
         let start = self.state(initial)?;
         let y0 = reduced(initial);
         let last_pitch = Cell::new(start.q[PITCH]);

@@ -3,7 +3,7 @@
 //! The reduced equations keep lean, steer, their rates and one wheel rate; position, yaw and
 //! the wheel angles are ignorable and pitch follows from the holonomic constraint. A steady
 //! turn is an equilibrium `f(z*) = 0` of `z' = f(z)`, `z = [lean, steer, lean_rate,
-//! steer_rate, wheel_rate]`, with `f` from Kane's equations ([`kane::accelerations_in`]). Its
+//! steer_rate, wheel_rate]`, with `f` from Kane's equations ([`kane::accelerations_in`](crate::dynamics::kane::accelerations_in)). Its
 //! Jacobian comes from one pass of a five-component dual number (exact). The neighbouring
 //! steady turns of the same family make one eigenvalue exactly zero, with the family's
 //! tangent as its eigenvector; that direction is removed by a Householder similarity, which
