@@ -11,7 +11,7 @@ use pyo3::types::{PyDict, PyList, PyTuple};
 /// Two Python objects returned as a tuple.
 type Pair<'py, A, B> = (Bound<'py, A>, Bound<'py, B>);
 
-/// A bicycle: the 26 benchmark parameters (validated) and its linear model.
+/// A validated benchmark parameter set and its linear model.
 #[pyclass(frozen, module = "bikedyn._bikedyn")]
 pub struct Bicycle {
     parameters: Parameters,
@@ -149,13 +149,13 @@ fn critical_dict<'py>(py: Python<'py>, c: &CriticalSpeeds) -> PyResult<Bound<'py
 
 #[pymethods]
 impl Bicycle {
-    /// The benchmark bicycle of Meijaard et al. (2007), Table 1.
+    /// The benchmark bicycle of Meijaard et al. (2007), Table 1 (``lam = pi/10``).
     #[staticmethod]
     fn benchmark() -> PyResult<Self> {
         Self::new(Parameters::benchmark())
     }
 
-    /// A preset by name (see `bikedyn.PRESETS`).
+    /// A preset by name (see ``bikedyn.PRESETS``).
     #[staticmethod]
     fn preset(name: &str) -> PyResult<Self> {
         let b = bike_core::bicycles::preset(name).ok_or_else(|| {
@@ -167,8 +167,8 @@ impl Bicycle {
         Self::from_named(b)
     }
 
-    /// Read a parameter file (.toml, .json, .yml, or BicycleParameters .txt) or a design
-    /// file; what it set aside is said as a `bikedyn.FileWarning`.
+    /// Read a parameter file: TOML, JSON, BicycleParameters text (``key = value+/-sigma``) or a
+    /// BicycleParameters YAML set (``parameterization: benchmark`` or ``principal``).
     #[staticmethod]
     fn from_file(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Self> {
         let shown = path.display().to_string();
@@ -181,7 +181,7 @@ impl Bicycle {
         Self::from_named(b)
     }
 
-    /// From a mapping of the 26 benchmark keys to floats (plus an optional ``name``).
+    /// From the 26 benchmark keys (floats) and an optional ``name``.
     #[staticmethod]
     fn from_dict(d: &Bound<'_, PyDict>) -> PyResult<Self> {
         let mut name = None;
@@ -214,7 +214,7 @@ impl Bicycle {
         self.parameters.name.clone()
     }
 
-    /// The 26 benchmark parameters as a dict (SI units, radians).
+    /// The 26 benchmark parameters (SI units, radians).
     #[getter]
     fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
@@ -234,7 +234,7 @@ impl Bicycle {
         self.parameters.to_json_string()
     }
 
-    /// Canonical matrices ``{"M", "C1", "K0", "K2"}`` as 2x2 arrays.
+    /// Canonical matrices ``M, C1, K0, K2`` (2x2) from the closed forms of the benchmark paper.
     fn canonical<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let c = &self.model.matrices;
         let d = PyDict::new(py);
@@ -245,7 +245,8 @@ impl Bicycle {
         Ok(d)
     }
 
-    /// State-space matrices ``(A, B)`` at speed ``v`` (m/s).
+    /// ``(A, B)`` at speed ``v`` (m/s): state ``[phi, delta, phi_dot, delta_dot]``, inputs
+    /// ``[T_phi, T_delta]``.
     fn state_space<'py>(
         &self,
         py: Python<'py>,
@@ -258,8 +259,7 @@ impl Bicycle {
         Ok((matrix(py, &a), matrix(py, &b)))
     }
 
-    /// Eigenvalues and eigenvectors at one speed: ``(values (4,), vectors (4, 4))`` with
-    /// ``vectors[:, i]`` belonging to ``values[i]``.
+    /// Eigenvalues (4,) and unit eigenvectors (4, 4), ``vectors[:, i]`` for ``values[i]``.
     fn eigen<'py>(
         &self,
         py: Python<'py>,
@@ -271,7 +271,7 @@ impl Bicycle {
         Ok((values, vectors))
     }
 
-    /// Eigenvalues at each speed, followed continuously: complex array of shape (n, 4).
+    /// Eigenvalues (1/s) at each speed, shape ``(n, 4)``, columns followed continuously.
     fn eigenvalues<'py>(
         &self,
         py: Python<'py>,
@@ -285,8 +285,9 @@ impl Bicycle {
         )
     }
 
-    /// Mode label of each column of ``eigenvalues(speeds)`` at each speed: ``weave``,
-    /// ``capsize``, ``caster``, or a merged pair such as ``capsize-caster``.
+    /// Mode label of each column at each speed: ``weave``, ``capsize``, ``caster``, or, where
+    /// eigenvalues of two modes have merged into one complex pair, the pair's label
+    /// (``capsize-caster``, ``weave-capsize``, ``weave-caster``) for both members.
     fn modes(&self, py: Python<'_>, speeds: &Bound<'_, PyAny>) -> PyResult<Vec<Vec<&'static str>>> {
         let speeds = speeds_from(speeds)?;
         let sweep = self.eigen_sweep_of(py, &speeds)?;
@@ -297,8 +298,7 @@ impl Bicycle {
             .collect())
     }
 
-    /// Weave and capsize speeds, stable speed ranges, every stability change and double
-    /// real root in the range of ``speeds`` (default 0 to 10 m/s in steps of 0.01).
+    /// Weave and capsize speeds (m/s), stable speed ranges, stability changes and double roots.
     #[pyo3(signature = (speeds=None))]
     fn critical_speeds<'py>(
         &self,

@@ -9,38 +9,38 @@ create_exception!(
     bikedyn,
     ParameterError,
     PyValueError,
-    "Invalid bicycle parameters or parameter file (a ValueError)."
+    "Invalid bicycle parameters or parameter file."
 );
 create_exception!(
     bikedyn,
     InputError,
     PyValueError,
-    "A request that cannot be carried out as given, e.g. a bad speed grid (a ValueError)."
+    "A request that cannot be carried out as given (e.g. a bad speed grid)."
 );
 create_exception!(
     bikedyn,
     StateError,
     PyValueError,
-    "A state of the nonlinear model that cannot be used, e.g. lean past the flat limit (a ValueError)."
+    "A state of the nonlinear model that cannot be used (no contact, non-finite, inconsistent)."
 );
 create_exception!(
     bikedyn,
     NumericalError,
     PyRuntimeError,
-    "A numerical method failed on valid input (a RuntimeError)."
+    "A numerical method failed on valid input."
 );
 
 create_exception!(
     bikedyn,
     ParameterWarning,
     PyUserWarning,
-    "Parameters no rigid body can have but the models accept: a body whose principal moments of inertia break the triangle inequality. Make it an error with warnings.simplefilter('error', bikedyn.ParameterWarning)."
+    "Parameters no rigid body can have but the models accept: a body whose principal moments of inertia break the triangle inequality (measured bicycles do, within their measurement error). Make it an error with ``warnings.simplefilter(\"error\", bikedyn.ParameterWarning)``."
 );
 create_exception!(
     bikedyn,
     FileWarning,
     PyUserWarning,
-    "Something a parameter file held that was set aside or converted while reading it (a speed `v`, bodies the benchmark model does not have, a principal parameterization)."
+    "Something a parameter file held that was set aside or converted while reading it (a speed ``v``, bodies the benchmark model does not have, a principal parameterization)."
 );
 
 /// Issue a Python warning of `category` with `message` (pointing at the caller's line).

@@ -44,7 +44,7 @@ impl Design {
         })
     }
 
-    /// From a dict of every field (see ``to_dict``).
+    /// From a dict of every field (see :meth:`to_dict`).
     #[staticmethod]
     fn from_dict(d: &Bound<'_, PyDict>) -> PyResult<Self> {
         Ok(crate::dicts::design_from_dict(d)?.into())

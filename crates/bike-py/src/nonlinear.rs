@@ -137,7 +137,8 @@ impl Bicycle {
         self.nonlinear()?.pitch(lean, steer).map_err(to_py)
     }
 
-    /// Complete a state from its independent quantities: returns ``(q, u)``.
+    /// Complete a state from independent quantities (``lean, steer, lean_rate, steer_rate,
+    /// rear_wheel_rate, yaw, x, y, rear_wheel, front_wheel``): returns ``(q, u)``.
     #[pyo3(signature = (**quantities))]
     fn state<'py>(
         &self,
@@ -150,7 +151,8 @@ impl Bicycle {
         Ok((vec8(py, s.q), vec8(py, s.u)))
     }
 
-    /// Accelerations at a state (dict of independent quantities, or ``(q, u)``).
+    /// Accelerations of the nonlinear model (``method`` ``"newton-euler"``, ``"lagrange"`` or
+    /// ``"kane"``).
     #[pyo3(signature = (state, torques=None, method="newton-euler"))]
     fn accelerations<'py>(
         &self,
@@ -186,8 +188,7 @@ impl Bicycle {
         Ok(d)
     }
 
-    /// Accelerations at many consistent states: ``q``, ``u`` of shape (n, 8), ``torques``
-    /// None, a pair or shape (n, 2); returns ``udot`` of shape (n, 8). The GIL is released.
+    /// Accelerations ``udot`` (shape (n, 8)) at ``n`` consistent states at once.
     #[pyo3(signature = (q, u, torques=None, method="kane"))]
     fn accelerations_batch<'py>(
         &self,
@@ -255,7 +256,7 @@ impl Bicycle {
         })?;
         Ok(Array2::from_shape_fn((n, 8), |(i, k)| udot[i][k]).into_pyarray(py))
     }
-    /// Forces of the ground on the wheels (N, inertial axes x forward, y right, z down).
+    /// Forces of the ground on the wheels (N, x forward, y right, z down): ``rear``, ``front``.
     #[pyo3(signature = (state, torques=None))]
     fn contact_forces<'py>(
         &self,
@@ -274,14 +275,14 @@ impl Bicycle {
         Ok(c)
     }
 
-    /// Total energy ``T + V`` (J) at a state.
+    /// Total energy ``T + V`` (J), potential energy zero with the mass centres on the ground.
     fn energy(&self, state: &Bound<'_, PyAny>) -> PyResult<f64> {
         let model = self.nonlinear()?;
         let s = state_from(model, state)?;
         Ok(model.energy(&s))
     }
 
-    /// Exact linearization about upright straight running at speed ``v`` (m/s).
+    /// Exact linearization about upright straight running: ``M, C1, K0, K2, A, B, pitch``.
     #[pyo3(signature = (v, handlebar="forward", method="newton-euler"))]
     fn linearize<'py>(
         &self,
@@ -343,7 +344,7 @@ fn out<'py, const M: usize>(py: Python<'py>, r: ([f64; M], [f64; M], [f64; M])) 
     )
 }
 
-/// Our ``(q, u, udot)`` from Basu-Mandal's 9 coordinates, rates and accelerations.
+/// Our ``(q, u, udot)`` (8 each) from Basu-Mandal et al.'s 9 coordinates and their derivatives.
 #[pyfunction(name = "from_basu_mandal")]
 #[pyo3(signature = (q, qdot=None, qddot=None, *, lam, rR))]
 #[allow(non_snake_case)]
@@ -366,7 +367,7 @@ pub fn from_basu_mandal_motion<'py>(
     ))
 }
 
-/// Basu-Mandal's 9 coordinates, rates and accelerations from our ``(q, u, udot)``.
+/// Basu-Mandal et al.'s 9 coordinates, rates and accelerations from ours.
 #[pyfunction(name = "to_basu_mandal")]
 #[pyo3(signature = (q, u=None, udot=None, *, lam, rR))]
 #[allow(non_snake_case)]
@@ -389,7 +390,7 @@ pub fn to_basu_mandal_motion<'py>(
     ))
 }
 
-/// Our ``(q, u, udot)`` from Moore's ``q1..q8`` and their derivatives.
+/// Ours from Moore's ``q1..q8`` (``q5 = pitch + lam``) and derivatives.
 #[pyfunction(name = "from_moore")]
 #[pyo3(signature = (q, u=None, udot=None, *, lam))]
 pub fn from_moore_motion<'py>(
@@ -407,7 +408,7 @@ pub fn from_moore_motion<'py>(
     Ok(out(py, map_motion(|x| from_moore(x, lam), &q, &u, &a)))
 }
 
-/// Moore's ``q1..q8`` and their derivatives from our ``(q, u, udot)``.
+/// Moore's ``q1..q8`` and derivatives from ours.
 #[pyfunction(name = "to_moore")]
 #[pyo3(signature = (q, u=None, udot=None, *, lam))]
 pub fn to_moore_motion<'py>(
@@ -448,7 +449,7 @@ fn parse_signal(
 
 #[pymethods]
 impl Bicycle {
-    /// Simulate the nonlinear bicycle; returns a dict of numpy arrays and the end reason.
+    /// Simulate the nonlinear bicycle from upright-ish initial conditions.
     #[pyo3(signature = (speed, lean=0.0, steer=0.0, lean_rate=0.0, steer_rate=0.0, duration=10.0,
                         rate=100.0, steer_torque=None, lean_torque=None, controller="none",
                         rtol=1e-10, atol=1e-12, contact_forces=true))]
@@ -471,6 +472,10 @@ impl Bicycle {
         contact_forces: bool,
     ) -> PyResult<Simulation> {
         use bike_core::simulate::{Controller, Inputs, SimOptions, dop853::Tolerances};
+        // Named as the caller passed it (the state's rear wheel rate is derived from it).
+        if !speed.is_finite() {
+            return Err(to_py(bike_core::InputError::InvalidSpeed { speed }));
+        }
         let model = self.nonlinear()?.clone();
         let linear = bike_core::LinearModel::new(model.parameters()).map_err(to_py)?;
         let feedback = controller
@@ -514,7 +519,7 @@ impl Bicycle {
     }
 }
 
-/// A simulated run: numpy arrays of the samples and the end reason.
+/// A simulated run: samples as numpy arrays, the end reason, and MCAP export.
 #[pyclass(frozen, module = "bikedyn._bikedyn")]
 pub struct Simulation {
     model: NonlinearModel,
@@ -535,7 +540,7 @@ impl Simulation {
         let r = &self.run.q;
         Array2::from_shape_fn((r.len(), 8), |(i, j)| r[i][j]).into_pyarray(py)
     }
-    /// Their rates, shape (n, 8).
+    /// Rates of the coordinates, shape (n, 8).
     #[getter]
     fn u<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray2<f64>> {
         let r = &self.run.u;
@@ -557,8 +562,8 @@ impl Simulation {
         let r = &self.run.inputs;
         Array2::from_shape_fn((r.len(), 2), |(i, j)| r[i][j]).into_pyarray(py)
     }
-    /// Ground forces on the wheels, N, shape (n, 2, 3): ``[:, 0]`` rear, ``[:, 1]`` front
-    /// (shape (0, 2, 3) for a run with ``contact_forces=False``).
+    /// Ground forces on the wheels, N, shape (n, 2, 3) (rear, front; x forward, y right, z
+    /// down); shape (0, 2, 3) when the run was made with ``contact_forces=False``.
     #[getter]
     fn contact_forces<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray3<f64>> {
         let r = &self.run.contact_forces;
@@ -567,12 +572,12 @@ impl Simulation {
         })
         .into_pyarray(py)
     }
-    /// Why the run ended: ``end_time``, ``fell``, ``wheel_lift``, ``invalid_state``, ...
+    /// ``end_time``, ``fell``, ``wheel_lift``, ``invalid_state``, ``interrupted``, ...
     #[getter]
     fn end_reason(&self) -> &'static str {
         self.run.end_reason.as_str()
     }
-    /// When it ended, s.
+    /// When the run ended, s.
     #[getter]
     fn end_time(&self) -> f64 {
         self.run.end_time
@@ -582,7 +587,7 @@ impl Simulation {
     fn steps(&self) -> usize {
         self.run.steps
     }
-    /// Largest relative change of the energy.
+    /// Largest relative change of ``T + V`` over the samples.
     #[getter]
     fn energy_drift(&self) -> f64 {
         self.run.energy_drift
@@ -597,7 +602,8 @@ impl Simulation {
         slf.getattr(key)
             .map_err(|_| pyo3::exceptions::PyKeyError::new_err(key.to_string()))
     }
-    /// Write the run as an MCAP file (state, contact forces, inputs, /tf, /scene).
+    /// Write the run as an MCAP file that opens in Foxglove (written to a temporary name, then
+    /// renamed).
     fn to_mcap(&self, py: Python<'_>, path: std::path::PathBuf) -> PyResult<()> {
         let mut meta = std::collections::BTreeMap::new();
         meta.insert("options".to_string(), self.options.clone());
@@ -618,10 +624,7 @@ impl Simulation {
 
 #[pymethods]
 impl Bicycle {
-    /// Sweep one or two benchmark parameters, or geometric names (``DESIGN_KEYS``) for a
-    /// bicycle built from its design: ``vary`` maps each key to its values (one or two keys); returns ``keys``, ``values`` (n_points, n_keys), ``eigenvalues``
-    /// (n_points, n_speeds, 4), ``weave_speed`` and ``capsize_speed`` (n_points,; NaN where
-    /// none), and ``errors`` (a message per invalid point, else None).
+    /// Sweep one or two benchmark parameters (``{"c": [...], "lam": [...]}``).
     #[pyo3(signature = (vary, speeds=None))]
     fn sweep<'py>(
         &self,

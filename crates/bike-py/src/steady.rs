@@ -123,7 +123,7 @@ fn family_dict<'py>(py: Python<'py>, f: &Family) -> PyResult<Bound<'py, PyDict>>
 #[pymethods]
 impl Bicycle {
     /// The hands-free steady turn whose rear wheel centre runs on a circle of ``radius`` (m,
-    /// positive right); see the stub for the keys.
+    /// positive for a turn to the right).
     #[pyo3(signature = (radius=None, lean_guess=None, steer_guess=None, handlebar=None,
                         zero_gravity=false, speed=1.0))]
     #[allow(clippy::too_many_arguments)]
@@ -157,7 +157,8 @@ impl Bicycle {
         turn_dict(py, &t)
     }
 
-    /// Every family of hands-free steady turns, with stability; see the stub.
+    /// Every family of hands-free steady turns (Basu-Mandal et al. 2007), one of each mirror
+    /// pair, found by a scan of the lean-steer torus and continuation.
     #[pyo3(signature = (max_step=0.01, min_points=500))]
     fn circular_families<'py>(
         &self,
@@ -180,7 +181,9 @@ impl Bicycle {
         Ok(out)
     }
 
-    /// Rider-held steady turns over speeds and radii; see the stub.
+    /// Rider-held steady turns: at each rear contact speed (m/s) and rear wheel centre radius
+    /// (m, positive right), the turn balanced in lean with the steer held, and the steer torque
+    /// (N m) that holds it.
     fn steer_torque_map<'py>(
         &self,
         py: Python<'py>,

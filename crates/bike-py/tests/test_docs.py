@@ -1,7 +1,8 @@
 """The guides in docs/ are tested: their Python blocks run (each guide's blocks in order, in
 one namespace, their asserts checking the numbers the text quotes), and every `bike ...`
 line of their shell blocks runs with the built binary and exits 0. Their Rust blocks are
-bike-core doc tests (see `guides` in crates/bike-core/src/lib.rs)."""
+doc tests of the test crate (see `guides` in tests/src/lib.rs). The package's own README
+(its page on a package index) runs too."""
 
 import os
 import pathlib
@@ -51,3 +52,15 @@ def test_shell_commands(name, tmp_path, bike_bin):
             assert out.returncode == 0, f"{command}: {out.stderr}"
             ran += 1
     assert ran > 0
+
+
+def test_package_readme_runs(tmp_path, monkeypatch):
+    readme = pathlib.Path(__file__).parents[1] / "README.md"
+    code = [body for lang, body in BLOCK.findall(readme.read_text()) if lang == "python"]
+    assert code
+    monkeypatch.chdir(tmp_path)
+    namespace = {"__name__": "bikedyn_readme"}
+    for i, body in enumerate(code):
+        exec(compile(body, f"crates/bike-py/README.md[python {i}]", "exec"), namespace)
+    assert abs(namespace["c"]["weave_speed"] - 4.2923825) < 1e-6
+    assert namespace["run"].end_reason == "end_time"

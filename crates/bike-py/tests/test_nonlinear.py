@@ -255,3 +255,10 @@ def test_sweep_equals_single_bicycles():
         bike.sweep({"colour": [0.1]})
     with pytest.raises(bikedyn.InputError, match="geometric name"):
         bike.sweep({"trail": [0.1]})
+
+
+def test_errors_name_the_argument_the_caller_passed():
+    bike = bikedyn.Bicycle.benchmark()
+    for bad in (float("nan"), float("inf")):
+        with pytest.raises(bikedyn.InputError, match="speed must be a finite number"):
+            bike.simulate(bad)
