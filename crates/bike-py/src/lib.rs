@@ -10,7 +10,9 @@ mod dicts;
 mod errors;
 mod geometry;
 mod nonlinear;
+mod simulation;
 mod steady;
+mod sweep;
 
 use pyo3::prelude::*;
 
@@ -18,7 +20,7 @@ use pyo3::prelude::*;
 #[pymodule]
 fn _bikedyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<bicycle::Bicycle>()?;
-    m.add_class::<nonlinear::Simulation>()?;
+    m.add_class::<simulation::Simulation>()?;
     m.add_class::<geometry::Design>()?;
     m.add("DESIGN_KEYS", bike_core::geometry::DESIGN_KEYS.to_vec())?;
     m.add_function(wrap_pyfunction!(nonlinear::from_basu_mandal_motion, m)?)?;

@@ -20,9 +20,11 @@
 //! and leaving as a complex pair.
 
 mod critical;
+mod grid;
 mod tracking;
 
 pub use critical::*;
+pub use grid::*;
 pub use tracking::*;
 
 use crate::error::{BikeError, InputError, NumericalError};

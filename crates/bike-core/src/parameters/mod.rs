@@ -9,6 +9,7 @@
 //! z down, origin at the rear contact point. Mass centres above the ground have negative z.
 
 mod conversions;
+mod entries;
 mod files;
 mod principal;
 mod sets;

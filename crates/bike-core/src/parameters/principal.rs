@@ -13,7 +13,8 @@
 
 use super::Parameters;
 use super::conversions::{rot_y, tensor};
-use super::files::{Aside, Entry, FileNote, ParameterFile, SPEED_IGNORED, agrees};
+use super::entries::{Aside, Entry, SPEED_IGNORED, agrees};
+use super::files::{FileNote, ParameterFile};
 use crate::error::ParameterError;
 use nalgebra::{Matrix3, Vector3};
 
