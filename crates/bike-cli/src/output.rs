@@ -23,3 +23,22 @@ pub fn emit(text: &str, output: Option<&Path>) -> Result<(), Failure> {
         }
     }
 }
+
+/// A stable speed range in words, `A to B m/s` with `digits` decimals; an open end reads
+/// `at most FIRST` or `at least LAST m/s (the end of the speed grid)`.
+pub fn stable_range_text(
+    r: &bike_core::StableRange,
+    first: f64,
+    last: f64,
+    digits: usize,
+) -> String {
+    let from = match r.from {
+        Some(v) => format!("{v:.digits$}"),
+        None => format!("at most {first}"),
+    };
+    let to = match r.to {
+        Some(v) => format!("{v:.digits$} m/s"),
+        None => format!("at least {last} m/s (the end of the speed grid)"),
+    };
+    format!("{from} to {to}")
+}

@@ -164,15 +164,8 @@ fn summary(sweep: &EigenSweep, critical: &CriticalSpeeds) -> String {
         let _ = writeln!(out, "stable speed range: none in range");
     }
     for r in &critical.stable_speed_ranges {
-        let from = match r.from {
-            Some(v) => format!("{v:.12}"),
-            None => format!("at most {lo}"),
-        };
-        let to = match r.to {
-            Some(v) => format!("{v:.12} m/s"),
-            None => format!("at least {hi} m/s (the end of the speed grid)"),
-        };
-        let _ = writeln!(out, "stable speed range: {from} to {to}");
+        let text = crate::output::stable_range_text(r, lo, hi, 12);
+        let _ = writeln!(out, "stable speed range: {text}");
     }
     for c in &critical.changes {
         let _ = writeln!(

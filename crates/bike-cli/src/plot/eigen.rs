@@ -60,15 +60,8 @@ where
                 STABLE.mix(0.7).filled(),
             )))
             .map_err(failed)?;
-        let to = match r.to {
-            Some(v) => format!("{v:.4} m/s"),
-            None => format!("at least {x1} m/s (the end of the grid)"),
-        };
-        let from = match r.from {
-            Some(v) => format!("{v:.4}"),
-            None => format!("at most {x0}"),
-        };
-        legend.add(Key::Band(STABLE), format!("stable from {from} to {to}"));
+        let text = crate::output::stable_range_text(r, x0, x1, 4);
+        legend.add(Key::Band(STABLE), format!("stable from {text}"));
     }
     chart
         .draw_series(LineSeries::new(

@@ -21,7 +21,7 @@ use nalgebra::{Matrix3, Vector3};
 /// The principal parameters of Moore & Hubbard (2019), SI units and radians: the minimal set
 /// (BicycleParameters' `Moore2019ParameterSet` without the speed `v` and the rider's drawing
 /// dimensions `lP`, `wP`).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PrincipalParameters {
     /// Wheelbase, m.
     pub w: f64,
@@ -106,96 +106,30 @@ fn inertia(m: f64, kaa: f64, kyy: f64, kbb: f64, alpha: f64) -> Matrix3<f64> {
 }
 
 impl PrincipalParameters {
-    /// Build from `(key, value)` pairs with every key of [`PRINCIPAL_KEYS`] exactly once.
+    /// Build from `(key, value)` pairs with every key of [`PRINCIPAL_KEYS`] exactly once
+    /// (finite values).
     pub fn from_entries<'a>(
         entries: impl IntoIterator<Item = (&'a str, f64)>,
     ) -> Result<Self, ParameterError> {
-        let mut v = [f64::NAN; 33];
+        let mut map = serde_json::Map::new();
         for (key, value) in entries {
-            let i = PRINCIPAL_KEYS
+            let field = PRINCIPAL_KEYS
                 .iter()
-                .position(|k| *k == key)
+                .copied()
+                .find(|k| *k == key)
                 .ok_or_else(|| ParameterError::UnknownKey {
                     key: key.to_string(),
                     location: String::new(),
                 })?;
-            v[i] = value;
+            let number = serde_json::Number::from_f64(value)
+                .ok_or(ParameterError::NonFinite { field, value })?;
+            map.insert(field.to_string(), number.into());
         }
-        if let Some(i) = v.iter().position(|x| x.is_nan()) {
-            return Err(ParameterError::MissingKey {
-                key: PRINCIPAL_KEYS[i],
-            });
+        if let Some(key) = PRINCIPAL_KEYS.iter().find(|k| !map.contains_key(**k)) {
+            return Err(ParameterError::MissingKey { key });
         }
-        let [
-            w,
-            c,
-            lam,
-            g,
-            rR,
-            mR,
-            kRaa,
-            kRyy,
-            mD,
-            xD,
-            zD,
-            kDaa,
-            kDbb,
-            kDyy,
-            alphaD,
-            mP,
-            xP,
-            zP,
-            kPaa,
-            kPbb,
-            kPyy,
-            alphaP,
-            mH,
-            xH,
-            zH,
-            kHaa,
-            kHbb,
-            kHyy,
-            alphaH,
-            rF,
-            mF,
-            kFaa,
-            kFyy,
-        ] = v;
-        Ok(PrincipalParameters {
-            w,
-            c,
-            lam,
-            g,
-            rR,
-            mR,
-            kRaa,
-            kRyy,
-            mD,
-            xD,
-            zD,
-            kDaa,
-            kDbb,
-            kDyy,
-            alphaD,
-            mP,
-            xP,
-            zP,
-            kPaa,
-            kPbb,
-            kPyy,
-            alphaP,
-            mH,
-            xH,
-            zH,
-            kHaa,
-            kHbb,
-            kHyy,
-            alphaH,
-            rF,
-            mF,
-            kFaa,
-            kFyy,
-        })
+        Ok(serde_json::from_value(serde_json::Value::Object(map))
+            .expect("every field is present and a finite number"))
     }
 
     /// The benchmark parameters of the same bicycle: the rear frame and rider lumped into
@@ -330,6 +264,26 @@ mod tests {
         let b = inertia(2.0, 0.3, 0.4, 0.3, 1.1);
         assert!((a - b).norm() < 1e-15);
         assert!((a[(0, 0)] - 0.18).abs() < 1e-15 && (a[(1, 1)] - 0.32).abs() < 1e-15);
+    }
+
+    /// The key list names exactly the struct's fields.
+    #[test]
+    fn the_keys_are_the_fields() {
+        let set =
+            PrincipalParameters::from_entries(PRINCIPAL_KEYS.iter().map(|k| (*k, 1.0))).unwrap();
+        let serde_json::Value::Object(map) = serde_json::to_value(set).unwrap() else {
+            panic!("an object");
+        };
+        let mut fields: Vec<&str> = map.keys().map(String::as_str).collect();
+        let mut keys = PRINCIPAL_KEYS.to_vec();
+        fields.sort();
+        keys.sort();
+        assert_eq!(fields, keys);
+        let e = PrincipalParameters::from_entries([("w", f64::NAN)]).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "parameter `w` must be a finite number, got NaN"
+        );
     }
 
     /// Turning by alpha keeps the principal moments (the tensor's invariants).

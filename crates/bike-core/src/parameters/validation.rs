@@ -160,20 +160,8 @@ impl Parameters {
     /// ```
     pub fn validate(&self) -> Result<Vec<ParameterWarning>, ParameterError> {
         self.check_finite()?;
-        for (field, value) in [
-            ("w", self.w),
-            ("g", self.g),
-            ("rR", self.rR),
-            ("rF", self.rF),
-            ("mR", self.mR),
-            ("mB", self.mB),
-            ("mH", self.mH),
-            ("mF", self.mF),
-            ("IRxx", self.IRxx),
-            ("IRyy", self.IRyy),
-            ("IFxx", self.IFxx),
-            ("IFyy", self.IFyy),
-        ] {
+        let scales = [("w", self.w), ("g", self.g)];
+        for (field, value) in scales.into_iter().chain(self.bodies_sizes()) {
             if value <= 0.0 {
                 return Err(ParameterError::NotPositive { field, value });
             }
@@ -221,18 +209,7 @@ impl Parameters {
                 return Err(ParameterError::NotPositive { field, value });
             }
         }
-        for (field, value) in [
-            ("rR", self.rR),
-            ("rF", self.rF),
-            ("mR", self.mR),
-            ("mB", self.mB),
-            ("mH", self.mH),
-            ("mF", self.mF),
-            ("IRxx", self.IRxx),
-            ("IRyy", self.IRyy),
-            ("IFxx", self.IFxx),
-            ("IFyy", self.IFyy),
-        ] {
+        for (field, value) in self.bodies_sizes() {
             if value < 0.0 {
                 return Err(ParameterError::Negative { field, value });
             }
@@ -257,6 +234,23 @@ impl Parameters {
             }
         }
         Ok(self.warnings())
+    }
+
+    /// The wheel radii, the four masses and the wheel moments: positive for the nonlinear
+    /// model, not negative for the linear one.
+    fn bodies_sizes(&self) -> [(&'static str, f64); 10] {
+        [
+            ("rR", self.rR),
+            ("rF", self.rF),
+            ("mR", self.mR),
+            ("mB", self.mB),
+            ("mH", self.mH),
+            ("mF", self.mF),
+            ("IRxx", self.IRxx),
+            ("IRyy", self.IRyy),
+            ("IFxx", self.IFxx),
+            ("IFyy", self.IFyy),
+        ]
     }
 
     /// Bodies whose principal moments break the triangle inequality `I3 <= I1 + I2`, with a
