@@ -356,3 +356,30 @@ mod conversions {
         }
     }
 }
+
+/// File errors keep what a user needs: a syntax error names the file and the line, an
+/// unreadable file keeps the operating system's error as its source.
+#[test]
+fn file_errors_name_the_file_and_keep_their_cause() {
+    let dir = std::env::temp_dir().join(format!("bike-file-errors-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("bad.toml");
+    std::fs::write(&path, "w = 1.02\nc = = 0.08\n").unwrap();
+    let e = Parameters::from_path(&path).unwrap_err().to_string();
+    assert!(
+        e.contains(&format!("{} (line 2)", path.display())) && e.starts_with("cannot parse TOML"),
+        "{e}"
+    );
+    let missing = dir.join("missing.toml");
+    let e = Parameters::from_path(&missing).unwrap_err();
+    let source = std::error::Error::source(&e).expect("the OS error is the source");
+    let io = source
+        .downcast_ref::<bike_core::error::IoError>()
+        .expect("an IoError");
+    assert_eq!(io.get().kind(), std::io::ErrorKind::NotFound);
+    assert!(
+        e.to_string().contains(&missing.display().to_string()),
+        "{e}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -280,8 +280,8 @@ impl EigenSweep {
                     if s1 != 0 && s1 != s0 {
                         // A complex pair crosses together: record it once, for its upper
                         // member.
-                        let upper = self.eigenvalues[from][k];
-                        if !(is_complex(upper) && c1 && upper.im < 0.0) {
+                        let before = self.eigenvalues[from][k];
+                        if !(is_complex(before) && c1 && before.im < 0.0) {
                             let (speed, crossing) = locate_crossing(
                                 model,
                                 self.speeds[from],
@@ -297,7 +297,7 @@ impl EigenSweep {
                                 }
                                 Crossing::Real => 0.0,
                             };
-                            let label = if c1 || !is_complex(upper) {
+                            let label = if c1 || !is_complex(before) {
                                 self.labels[i + 1][k]
                             } else {
                                 self.labels[from][k]
