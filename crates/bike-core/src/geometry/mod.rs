@@ -5,10 +5,12 @@
 //! closed-form inertias, checked against numerical quadrature, and their combination into
 //! bodies by the parallel-axis theorem. [`design`] builds a bicycle and rider from a frame
 //! builder's dimensions ([`Design`]) and reduces it to the benchmark parameters; [`files`]
-//! reads designs from TOML or JSON (angles in radians or degrees).
+//! reads designs from TOML or JSON (angles in radians or degrees); [`side_view`] draws any
+//! bicycle to scale.
 
 pub mod design;
 pub mod files;
+pub mod side_view;
 pub mod solids;
 
 pub use design::{DESIGN_KEYS, Design};

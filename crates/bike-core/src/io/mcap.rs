@@ -102,19 +102,10 @@ fn write_atomically(
     };
     let mut inner = None;
     let written = super::output::write_with(path, |tmp| {
-        let result = (|| -> Result<(), OutputError> {
-            let file = std::fs::File::create(tmp).map_err(|e| fail(&e))?;
-            let ctx = Context::new();
-            let writer = McapWriter::new()
-                .context(&ctx)
-                .create(std::io::BufWriter::new(file))
-                .map_err(|e| fail(&e))?;
-            let mut meta = body(&ctx, &fail)?;
-            meta.insert("version".into(), env!("CARGO_PKG_VERSION").into());
-            writer.write_metadata("bike", meta).map_err(|e| fail(&e))?;
-            writer.close().map_err(|e| fail(&e))?;
-            Ok(())
-        })();
+        let result = std::fs::File::create(tmp)
+            .map_err(|e| fail(&e))
+            .and_then(|file| write_into(std::io::BufWriter::new(file), &fail, body))
+            .map(|_| ());
         // Keep the body's own error (it names what failed) rather than a wrapped copy.
         result.map_err(|e| {
             let text = e.to_string();
@@ -126,6 +117,27 @@ fn write_atomically(
         (Err(_), Some(e)) => Err(e),
         (result, _) => result,
     }
+}
+
+/// Write an MCAP stream into `writer`: `body` builds its channels on the context and logs,
+/// and returns the `bike` metadata record (the version is added). Returns the writer.
+fn write_into<W: std::io::Write + std::io::Seek + Send + 'static>(
+    writer: W,
+    fail: &dyn Fn(&dyn std::fmt::Display) -> OutputError,
+    body: impl FnOnce(
+        &std::sync::Arc<Context>,
+        &dyn Fn(&dyn std::fmt::Display) -> OutputError,
+    ) -> Result<BTreeMap<String, String>, OutputError>,
+) -> Result<W, OutputError> {
+    let ctx = Context::new();
+    let handle = McapWriter::new()
+        .context(&ctx)
+        .create(writer)
+        .map_err(|e| fail(&e))?;
+    let mut meta = body(&ctx, fail)?;
+    meta.insert("version".into(), env!("CARGO_PKG_VERSION").into());
+    handle.write_metadata("bike", meta).map_err(|e| fail(&e))?;
+    handle.close().map_err(|e| fail(&e))
 }
 
 /// A JSON channel with a JSON schema.
@@ -151,6 +163,35 @@ pub fn write_simulation(
     metadata: BTreeMap<String, String>,
 ) -> Result<(), OutputError> {
     write_atomically(path, |ctx, fail| {
+        simulation_channels(ctx, fail, model, run, metadata)
+    })
+}
+
+/// The MCAP file of [`write_simulation`] as bytes in memory (for a server to send).
+pub fn simulation_bytes(
+    model: &NonlinearModel,
+    run: &Trajectory,
+    metadata: BTreeMap<String, String>,
+) -> Result<Vec<u8>, OutputError> {
+    let fail = |e: &dyn std::fmt::Display| OutputError::Write {
+        path: "(memory)".to_string(),
+        source: std::io::Error::other(e.to_string()).into(),
+    };
+    write_into(std::io::Cursor::new(Vec::new()), &fail, |ctx, fail| {
+        simulation_channels(ctx, fail, model, run, metadata)
+    })
+    .map(std::io::Cursor::into_inner)
+}
+
+/// The channels and messages of a simulated run; returns the `bike` metadata record.
+fn simulation_channels(
+    ctx: &std::sync::Arc<Context>,
+    fail: &dyn Fn(&dyn std::fmt::Display) -> OutputError,
+    model: &NonlinearModel,
+    run: &Trajectory,
+    metadata: BTreeMap<String, String>,
+) -> Result<BTreeMap<String, String>, OutputError> {
+    {
         let raw = |topic: &str, name: &str, props: &[&str]| {
             json_channel(ctx, topic, name, object_schema(name, props))
         };
@@ -362,7 +403,7 @@ pub fn write_simulation(
         meta.insert("parameters".into(), p.to_json_value().to_string());
         meta.insert("end_reason".into(), format!("{:?}", run.end_reason));
         Ok(meta)
-    })
+    }
 }
 
 /// Write hands-free steady-turn families as an MCAP file at `path`:
@@ -475,4 +516,34 @@ pub fn write_steady_families(
         meta.insert("gravity".into(), turns.gravity().to_string());
         Ok(meta)
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Inputs, Parameters, ReducedState, SimOptions};
+
+    /// The MCAP bytes made in memory are the file written to disk, byte for byte.
+    #[test]
+    fn bytes_in_memory_equal_the_file() {
+        let p = Parameters::benchmark();
+        let model = NonlinearModel::new(&p).unwrap();
+        let start = ReducedState {
+            lean_rate: 0.5,
+            ..ReducedState::rolling(4.6, p.rR)
+        };
+        let opts = SimOptions {
+            duration: 0.5,
+            ..Default::default()
+        };
+        let run = model.simulate(&start, &Inputs::default(), &opts).unwrap();
+        let meta = BTreeMap::from([("options".to_string(), "test".to_string())]);
+        let bytes = simulation_bytes(&model, &run, meta.clone()).unwrap();
+        let path = std::env::temp_dir().join(format!("bike-mcap-{}.mcap", std::process::id()));
+        write_simulation(&path, &model, &run, meta).unwrap();
+        let file = std::fs::read(&path).unwrap();
+        std::fs::remove_file(&path).unwrap();
+        assert!(bytes.starts_with(b"\x89MCAP0\r\n"));
+        assert_eq!(bytes, file);
+    }
 }

@@ -4,13 +4,16 @@
 //! N m), `v` the forward speed of the rear contact (m/s), `g` gravity (m/s²). The canonical
 //! matrices come from the closed forms of Meijaard et al. (2007), appendix A
 //! ([`canonical_matrices`]); [`LinearModel`] adds the state-space form and the
-//! characteristic polynomial used by the eigenanalysis ([`crate::eigen`]).
+//! characteristic polynomial used by the eigenanalysis ([`crate::eigen`]), and the transfer
+//! functions from the torques to lean and steer ([`LinearModel::transfer_functions`]).
 
 mod canonical;
 mod linearize;
+mod response;
 
 pub use canonical::*;
 pub use linearize::*;
+pub use response::*;
 
 use crate::error::ParameterError;
 use crate::parameters::Parameters;
