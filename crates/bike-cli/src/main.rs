@@ -7,6 +7,7 @@
 mod commands;
 mod output;
 mod plot;
+mod serve;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -37,6 +38,8 @@ enum Command {
     /// Hands-free steady circular motions: families, one turn by radius, steer-torque map.
     #[command(subcommand)]
     Turns(commands::turns::TurnsCommand),
+    /// The design explorer: a page in the browser, over a JSON API, on loopback.
+    Serve(serve::ServeArgs),
 }
 
 /// A failure, with the exit code it maps to.
@@ -125,6 +128,7 @@ fn main() -> ExitCode {
         Command::Sim(a) => commands::sim::run(a),
         Command::Sweep(a) => commands::sweep::run(a),
         Command::Turns(c) => commands::turns::run(c),
+        Command::Serve(a) => serve::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

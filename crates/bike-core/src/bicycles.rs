@@ -81,11 +81,22 @@ pub fn resolve(name: &str) -> Result<Bicycle, ParameterError> {
 /// A parameter or design file (never a preset name); not validated.
 pub fn read(path: impl AsRef<Path>) -> Result<Bicycle, ParameterError> {
     let path = path.as_ref();
+    let text = std::fs::read_to_string(path).map_err(|e| ParameterError::Io {
+        path: path.display().to_string(),
+        source: e.into(),
+    })?;
+    from_text(path, &text)
+}
+
+/// A parameter or design file's contents, `text`, read as the file `name` would be (its
+/// extension gives the format; its stem names the bicycle if the file does not), in memory.
+pub fn from_text(name: impl AsRef<Path>, text: &str) -> Result<Bicycle, ParameterError> {
+    let path = name.as_ref();
     let stem = path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| path.display().to_string());
-    if let Some(file) = read_design(path)? {
+    if let Some(file) = design_of(path, text)? {
         let label = file.name.clone().unwrap_or(stem);
         let parameters = file.design.parameters(Some(label.clone()))?;
         let mut notes = vec![FileNote::Converted {
@@ -104,7 +115,7 @@ pub fn read(path: impl AsRef<Path>) -> Result<Bicycle, ParameterError> {
             label,
         });
     }
-    let file = ParameterFile::read(path)?;
+    let file = ParameterFile::from_text(path, text)?;
     let label = file.parameters.name.clone().unwrap_or(stem);
     Ok(Bicycle {
         parameters: file.parameters,
@@ -116,26 +127,169 @@ pub fn read(path: impl AsRef<Path>) -> Result<Bicycle, ParameterError> {
 
 /// A design file's contents, or `None` for a file that holds no design (wrong format, or
 /// benchmark keys).
-fn read_design(path: &Path) -> Result<Option<DesignFile>, ParameterError> {
+fn design_of(path: &Path, text: &str) -> Result<Option<DesignFile>, ParameterError> {
     let format = FileFormat::from_path(path);
     if !matches!(format, Some(FileFormat::Toml | FileFormat::Json) | None) {
         return Ok(None);
     }
-    let Ok(text) = std::fs::read_to_string(path) else {
-        return Ok(None); // the parameter reader reports the error with its cause
-    };
     let map = match format {
-        Some(FileFormat::Json) => serde_json::from_str::<serde_json::Value>(&text).ok(),
-        _ => toml::from_str::<serde_json::Value>(&text).ok(),
+        Some(FileFormat::Json) => serde_json::from_str::<serde_json::Value>(text).ok(),
+        _ => toml::from_str::<serde_json::Value>(text)
+            .ok()
+            .or_else(|| serde_json::from_str::<serde_json::Value>(text).ok()),
     };
-    let Some(serde_json::Value::Object(map)) = map else {
-        return Ok(None);
-    };
+    match map {
+        Some(serde_json::Value::Object(map)) => design_map(&map),
+        _ => Ok(None),
+    }
+}
+
+/// A design from a map of design fields, or `None` when the map holds none.
+fn design_map(
+    map: &serde_json::Map<String, serde_json::Value>,
+) -> Result<Option<DesignFile>, ParameterError> {
     let keys: Vec<String> = map.keys().cloned().collect();
     if !is_design(&keys) {
         return Ok(None);
     }
-    DesignFile::from_map(&map).map(Some)
+    DesignFile::from_map(map).map(Some)
+}
+
+/// A bicycle named in JSON, as the explorer's API takes it: a preset name
+/// (`"benchmark"`; never a path), the benchmark keys (`{"w": 1.02, …}`), a design over a
+/// preset (`{"base": "road-bike", "design": {"head_angle": "71deg", …}, "set": {"trail":
+/// 0.05}}`: the design file's fields, then the geometric names of
+/// [`DESIGN_KEYS`](crate::DESIGN_KEYS) set as sweeps set them), or a file's contents
+/// (`{"file": {"name": "mine.txt", "text": "…"}}`). Not validated.
+///
+/// ```
+/// use serde_json::json;
+/// let b = bike_core::bicycles::from_spec(&json!("road-bike"))?;
+/// let d = bike_core::bicycles::from_spec(&json!({"base": "road-bike", "design": {"head_angle": "72deg"}}))?;
+/// assert!(d.design.unwrap().head_angle < b.design.unwrap().head_angle);
+/// assert!(bike_core::bicycles::from_spec(&json!("/etc/passwd")).is_err());
+/// # Ok::<(), bike_core::ParameterError>(())
+/// ```
+pub fn from_spec(spec: &serde_json::Value) -> Result<Bicycle, ParameterError> {
+    use serde_json::Value;
+    let unknown = |name: &str| ParameterError::UnknownPreset {
+        name: name.to_string(),
+        presets: PRESETS.join(", "),
+    };
+    match spec {
+        Value::String(name) => preset(name).ok_or_else(|| unknown(name)),
+        Value::Object(map) if map.contains_key("file") => {
+            let file = map["file"].as_object();
+            let name = file.and_then(|f| f.get("name")).and_then(Value::as_str);
+            let text = file.and_then(|f| f.get("text")).and_then(Value::as_str);
+            match (name, text) {
+                (Some(name), Some(text)) => {
+                    // Only the file name counts: it gives the format, never a path to read.
+                    let name = Path::new(name)
+                        .file_name()
+                        .map_or("file".into(), |n| n.to_owned());
+                    from_text(Path::new(&name), text)
+                }
+                _ => Err(ParameterError::Syntax {
+                    format: "bicycle",
+                    location: String::new(),
+                    message: "`file` needs a `name` and a `text`".into(),
+                }),
+            }
+        }
+        Value::Object(map)
+            if map.contains_key("design")
+                || map.contains_key("base")
+                || map.contains_key("set") =>
+        {
+            let base = map
+                .get("base")
+                .and_then(Value::as_str)
+                .unwrap_or("road-bike");
+            if Design::preset(base).is_none() {
+                return Err(ParameterError::UnknownPreset {
+                    name: base.to_string(),
+                    presets: "road-bike".into(),
+                });
+            }
+            let fields = match map.get("design") {
+                Some(Value::Object(fields)) => fields.clone(),
+                None => serde_json::Map::new(),
+                Some(other) => {
+                    return Err(ParameterError::NotANumber {
+                        key: "design".into(),
+                        value: other.to_string(),
+                        location: " (a map of design dimensions)".into(),
+                    });
+                }
+            };
+            let mut fields = fields;
+            if let Some(name) = map.get("name") {
+                fields.insert("name".into(), name.clone());
+            }
+            // An empty design is the base itself.
+            let file = DesignFile::from_map(&fields)?;
+            let mut design = file.design;
+            // Then the geometric names, as sweeps set them (`trail` through the fork offset,
+            // `head_angle` keeping the trail, …), in order.
+            if let Some(set) = map.get("set") {
+                let set = set.as_object().ok_or_else(|| ParameterError::NotANumber {
+                    key: "set".into(),
+                    value: set.to_string(),
+                    location: " (a map of geometric names to values)".into(),
+                })?;
+                for (key, value) in set {
+                    let number = match value {
+                        Value::String(text) if key == "head_angle" => {
+                            crate::units::parse_angle(text).ok()
+                        }
+                        other => other.as_f64(),
+                    }
+                    .ok_or_else(|| ParameterError::NotANumber {
+                        key: key.clone(),
+                        value: value.to_string(),
+                        location: String::new(),
+                    })?;
+                    design = design
+                        .set(key, number)
+                        .map_err(|e| ParameterError::Syntax {
+                            format: "design",
+                            location: String::new(),
+                            message: e.to_string(),
+                        })?;
+                }
+            }
+            let label = file.name.clone().unwrap_or_else(|| base.to_string());
+            let parameters = design.parameters(Some(label.clone()))?;
+            Ok(Bicycle {
+                parameters,
+                design: Some(design),
+                notes: Vec::new(),
+                label,
+            })
+        }
+        Value::Object(_) => {
+            let file = ParameterFile::parse(&spec.to_string(), FileFormat::Json)?;
+            let label = file
+                .parameters
+                .name
+                .clone()
+                .unwrap_or_else(|| "bicycle".into());
+            Ok(Bicycle {
+                parameters: file.parameters,
+                design: None,
+                notes: file.notes,
+                label,
+            })
+        }
+        other => Err(ParameterError::Syntax {
+            format: "bicycle",
+            location: String::new(),
+            message: format!(
+                "expected a preset name, the benchmark keys, a design or a file, got {other}"
+            ),
+        }),
+    }
 }
 
 #[cfg(test)]

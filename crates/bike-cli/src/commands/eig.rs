@@ -54,15 +54,7 @@ pub fn run(args: EigArgs) -> Result<(), Failure> {
     }
     let bicycle = load_bicycle(&args.bicycle)?;
     let p = &bicycle.parameters;
-    let model = match args.handlebar {
-        HandlebarArg::Forward => LinearModel::new(p)?,
-        HandlebarArg::Reversed => NonlinearModel::new(p)?
-            .linearize(0.0, Handlebar::Reversed, Method::NewtonEuler)?
-            .model(p.g),
-    };
-    let speeds = args.speeds.speeds()?;
-    let sweep = model.eigen_sweep(&speeds)?;
-    let critical = sweep.critical_speeds()?;
+    let (sweep, critical) = analyse(p, &args)?;
     let text = match args.format {
         EigFormat::Table => table(&bicycle.label, &sweep, &critical),
         EigFormat::Csv => csv(&sweep),
@@ -74,6 +66,25 @@ pub fn run(args: EigArgs) -> Result<(), Failure> {
         plot::eigenvalues(path, &bicycle.label, &sweep, &critical)?;
     }
     emit(&text, args.output.as_deref())
+}
+
+/// The eigenvalue sweep and critical speeds of `p` as `args` ask (speeds, handlebar).
+pub fn analyse(p: &Parameters, args: &EigArgs) -> Result<(EigenSweep, CriticalSpeeds), Failure> {
+    let model = match args.handlebar {
+        HandlebarArg::Forward => LinearModel::new(p)?,
+        HandlebarArg::Reversed => NonlinearModel::new(p)?
+            .linearize(0.0, Handlebar::Reversed, Method::NewtonEuler)?
+            .model(p.g),
+    };
+    let speeds = args.speeds.speeds()?;
+    let sweep = model.eigen_sweep(&speeds)?;
+    let critical = sweep.critical_speeds()?;
+    Ok((sweep, critical))
+}
+
+/// The number of speeds `args` asks for (the work of one request).
+pub fn speed_count(args: &EigArgs) -> usize {
+    args.speeds.speeds().map_or(0, |v| v.len())
 }
 
 /// Column names: the mode label, with a/b for the two members of a pair.
@@ -233,7 +244,7 @@ fn csv(sweep: &EigenSweep) -> String {
 }
 
 /// The `--format json` object; its keys are an interface (README, "bike eig").
-fn json_report(p: &Parameters, sweep: &EigenSweep, critical: &CriticalSpeeds) -> Value {
+pub fn json_report(p: &Parameters, sweep: &EigenSweep, critical: &CriticalSpeeds) -> Value {
     json!({
         "bicycle": p.to_json_value(),
         "speeds": sweep.speeds,

@@ -90,12 +90,22 @@ fn signal(spec: &str) -> Result<Signal, Failure> {
     }
 }
 
-pub fn run(a: SimArgs) -> Result<(), Failure> {
-    if let Some(path) = &a.plot {
-        plot::check_plot_path(path)?;
-    }
-    let bicycle = load_nonlinear_bicycle(&a.bicycle)?;
-    let p = &bicycle.parameters;
+/// A simulated run of the nonlinear model, and of the linear one when `--linear` asks.
+pub struct SimRun {
+    /// The model simulated.
+    pub bike: NonlinearModel,
+    /// The nonlinear run.
+    pub run: Trajectory,
+    /// The linear companion run.
+    pub linear: Option<LinearTrajectory>,
+}
+
+/// Simulate `p` as `a` asks; `control` may stop the run and reports its progress.
+pub fn simulate(
+    p: &bike_core::Parameters,
+    a: &SimArgs,
+    control: &bike_core::simulate::RunControl<'_>,
+) -> Result<SimRun, Failure> {
     let bike = NonlinearModel::new(p)?;
     let linear = LinearModel::new(p)?;
     if !a.speed.is_finite() {
@@ -130,6 +140,47 @@ pub fn run(a: SimArgs) -> Result<(), Failure> {
         steer_rate: a.steer_rate,
         ..ReducedState::rolling(a.speed, p.rR)
     };
+    let run = bike.simulate_with(&initial, &inputs, &opts, control)?;
+    let linear = if a.linear {
+        Some(linear.simulate(
+            a.speed,
+            [a.lean, a.steer, a.lean_rate, a.steer_rate],
+            &inputs,
+            &SimOptions {
+                duration: run.end_time.max(1.0 / a.rate),
+                ..opts
+            },
+        )?)
+    } else {
+        None
+    };
+    Ok(SimRun { bike, run, linear })
+}
+
+/// The samples a run with these options asks for (the work of one request).
+pub fn samples(a: &SimArgs) -> f64 {
+    (a.duration * a.rate).abs()
+}
+
+/// The torque signals name a file (`csv:PATH`), which a server must not read.
+pub fn reads_files(a: &SimArgs) -> bool {
+    a.steer_torque.starts_with("csv:") || a.lean_torque.starts_with("csv:")
+}
+
+/// The options as the MCAP file's metadata records them.
+pub fn options_json(a: &SimArgs) -> serde_json::Value {
+    json!({"duration": a.duration, "rate": a.rate, "rtol": a.rtol, "atol": a.atol,
+           "speed": a.speed, "lean": a.lean, "steer": a.steer, "lean_rate": a.lean_rate,
+           "steer_rate": a.steer_rate, "steer_torque": a.steer_torque,
+           "lean_torque": a.lean_torque, "controller": a.controller})
+}
+
+pub fn run(a: SimArgs) -> Result<(), Failure> {
+    if let Some(path) = &a.plot {
+        plot::check_plot_path(path)?;
+    }
+    let bicycle = load_nonlinear_bicycle(&a.bicycle)?;
+    let p = &bicycle.parameters;
     // Ctrl-C stops the run after the current step; what was computed is still written.
     static INTERRUPTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
     let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, std::sync::atomic::Ordering::Relaxed));
@@ -149,35 +200,19 @@ pub fn run(a: SimArgs) -> Result<(), Failure> {
         cancel: Some(&INTERRUPTED),
         progress: Some(&progress),
     };
-    let run = bike.simulate_with(&initial, &inputs, &opts, &control)?;
+    let SimRun {
+        bike,
+        run,
+        linear: lin,
+    } = simulate(p, &a, &control)?;
     bar.finish_and_clear();
-    let lin = if a.linear {
-        Some(linear.simulate(
-            a.speed,
-            [a.lean, a.steer, a.lean_rate, a.steer_rate],
-            &inputs,
-            &SimOptions {
-                duration: run.end_time.max(1.0 / a.rate),
-                ..opts
-            },
-        )?)
-    } else {
-        None
-    };
     if let Some(path) = &a.output {
         let mut meta = std::collections::BTreeMap::new();
         meta.insert(
             "command_line".to_string(),
             std::env::args().collect::<Vec<_>>().join(" "),
         );
-        meta.insert(
-            "options".to_string(),
-            json!({"duration": a.duration, "rate": a.rate, "rtol": a.rtol, "atol": a.atol,
-                   "speed": a.speed, "lean": a.lean, "steer": a.steer, "lean_rate": a.lean_rate,
-                   "steer_rate": a.steer_rate, "steer_torque": a.steer_torque,
-                   "lean_torque": a.lean_torque, "controller": a.controller})
-            .to_string(),
-        );
+        meta.insert("options".to_string(), options_json(&a).to_string());
         bike_core::io::mcap::write_simulation(path, &bike, &run, meta)?;
     }
     if let Some(path) = &a.csv {
@@ -206,7 +241,7 @@ fn final_state(run: &Trajectory) -> serde_json::Value {
 }
 
 /// The `--format json` summary; its keys are an interface (README, "bike sim").
-fn summary_json(run: &Trajectory, lin: Option<&LinearTrajectory>) -> serde_json::Value {
+pub fn summary_json(run: &Trajectory, lin: Option<&LinearTrajectory>) -> serde_json::Value {
     let mut v = json!({
         "end_reason": run.end_reason,
         "end_time": run.end_time,
@@ -222,6 +257,24 @@ fn summary_json(run: &Trajectory, lin: Option<&LinearTrajectory>) -> serde_json:
         let x = l.state.last().copied().unwrap_or([0.0; 4]);
         v["linear_final"] =
             json!({"lean": x[0], "steer": x[1], "lean_rate": x[2], "steer_rate": x[3]});
+    }
+    v
+}
+
+/// The samples for plots: time, lean, steer, yaw, the rear contact's path `x, y` and the
+/// speed (and the linear run's lean and steer), SI units.
+pub fn trajectory_json(run: &Trajectory, lin: Option<&LinearTrajectory>) -> serde_json::Value {
+    let of = |k: usize| run.q.iter().map(|q| q[k]).collect::<Vec<_>>();
+    let mut v = json!({
+        "time": run.time, "lean": of(LEAN), "steer": of(STEER), "yaw": of(YAW),
+        "x": of(X), "y": of(Y), "speed": run.speed,
+    });
+    if let Some(l) = lin {
+        v["linear"] = json!({
+            "time": l.time,
+            "lean": l.state.iter().map(|x| x[0]).collect::<Vec<_>>(),
+            "steer": l.state.iter().map(|x| x[1]).collect::<Vec<_>>(),
+        });
     }
     v
 }

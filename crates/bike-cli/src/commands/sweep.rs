@@ -77,13 +77,47 @@ fn every_point_failed(s: &bike_core::sweep::Sweep) -> Option<Failure> {
     )))
 }
 
+/// The sweep `a` asks for around `bicycle` (its design for geometric names); `cancel` stops
+/// it, `progress` hears the points done. A sweep in which no point could be analysed is an
+/// error.
+pub fn compute(
+    bicycle: &bike_core::Bicycle,
+    a: &SweepArgs,
+    cancel: Option<&std::sync::atomic::AtomicBool>,
+    progress: Option<&(dyn Fn(usize) + Sync)>,
+) -> Result<bike_core::Sweep, Failure> {
+    let speeds = a.speeds.speeds()?;
+    let geometric = a.vary.iter().find(|x| DESIGN_KEYS.contains(&x.key));
+    let s = match geometric {
+        Some(axis) => {
+            let design = bicycle.design.as_ref().ok_or_else(|| {
+                Failure::input(format!(
+                    "--vary {}: a geometric name needs a bicycle built from its geometry (--bicycle road-bike or a design file), not `{}`",
+                    axis.key, bicycle.label
+                ))
+            })?;
+            sweep_design(design, &a.vary, &speeds, cancel, progress)?
+        }
+        None => sweep(&bicycle.parameters, &a.vary, &speeds, cancel, progress)?,
+    };
+    match every_point_failed(&s) {
+        Some(e) => Err(e),
+        None => Ok(s),
+    }
+}
+
+/// The number of bicycles times speeds a sweep asks for (the work of one request).
+pub fn work(a: &SweepArgs) -> usize {
+    let points: usize = a.vary.iter().map(|x| x.values.len()).product();
+    let speeds = a.speeds.speeds().map_or(0, |v| v.len());
+    points.saturating_mul(speeds)
+}
+
 pub fn run(a: SweepArgs) -> Result<(), Failure> {
     if let Some(path) = &a.plot {
         crate::plot::check_plot_path(path)?;
     }
     let bicycle = load_bicycle(&a.bicycle)?;
-    let p = &bicycle.parameters;
-    let speeds = a.speeds.speeds()?;
     let total: usize = a.vary.iter().map(|x| x.values.len()).product();
     static INTERRUPTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
     let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, std::sync::atomic::Ordering::Relaxed));
@@ -92,59 +126,14 @@ pub fn run(a: SweepArgs) -> Result<(), Failure> {
         indicatif::ProgressDrawTarget::stderr(),
     );
     let progress = |n: usize| bar.set_position(n as u64);
-    let geometric = a.vary.iter().find(|x| DESIGN_KEYS.contains(&x.key));
-    let s = match geometric {
-        Some(axis) => {
-            let design = bicycle.design.as_ref().ok_or_else(|| {
-                Failure::input(format!(
-                    "--vary {}: a geometric name needs a bicycle built from its geometry (--bicycle road-bike or a design file), not `{}`",
-                    axis.key, a.bicycle
-                ))
-            })?;
-            sweep_design(
-                design,
-                &a.vary,
-                &speeds,
-                Some(&INTERRUPTED),
-                Some(&progress),
-            )?
-        }
-        None => sweep(p, &a.vary, &speeds, Some(&INTERRUPTED), Some(&progress))?,
-    };
+    let s = compute(&bicycle, &a, Some(&INTERRUPTED), Some(&progress));
     bar.finish_and_clear();
-    if let Some(e) = every_point_failed(&s) {
-        return Err(e);
-    }
+    let s = s?;
     if let Some(path) = &a.plot {
         crate::plot::sweep(path, &bicycle.label, &s)?;
     }
     let text = match a.format {
-        Format::Json => {
-            let points: Vec<Value> = s
-                .points
-                .iter()
-                .map(|pt| match &pt.result {
-                    Ok((_, c)) => json!({
-                        "values": pt.values,
-                        "weave_speed": c.weave_speed,
-                        "capsize_speed": c.capsize_speed,
-                        "stable_speed_ranges": if c.stable_speed_ranges.is_empty() { Value::Null } else { json!(c.stable_speed_ranges) },
-                    }),
-                    Err(e) => json!({
-                        "values": pt.values,
-                        "weave_speed": Value::Null,
-                        "capsize_speed": Value::Null,
-                        "stable_speed_ranges": Value::Null,
-                        "error": e.to_string(),
-                    }),
-                })
-                .collect();
-            serde_json::to_string(
-                &json!({"vary": s.keys, "points": points, "cancelled": s.cancelled}),
-            )
-            .expect("finite JSON")
-                + "\n"
-        }
+        Format::Json => serde_json::to_string(&json(&s)).expect("finite JSON") + "\n",
         Format::Csv => {
             let mut out = s.keys.join(",");
             out.push_str(",weave_speed,capsize_speed,stable_from,stable_to,error\n");
@@ -178,4 +167,28 @@ pub fn run(a: SweepArgs) -> Result<(), Failure> {
         }
     };
     emit(&text, a.output.as_deref())
+}
+
+/// The `--format json` object; its keys are an interface (README, "bike sweep").
+pub fn json(s: &bike_core::Sweep) -> Value {
+    let points: Vec<Value> = s
+        .points
+        .iter()
+        .map(|pt| match &pt.result {
+            Ok((_, c)) => json!({
+                "values": pt.values,
+                "weave_speed": c.weave_speed,
+                "capsize_speed": c.capsize_speed,
+                "stable_speed_ranges": if c.stable_speed_ranges.is_empty() { Value::Null } else { json!(c.stable_speed_ranges) },
+            }),
+            Err(e) => json!({
+                "values": pt.values,
+                "weave_speed": Value::Null,
+                "capsize_speed": Value::Null,
+                "stable_speed_ranges": Value::Null,
+                "error": e.to_string(),
+            }),
+        })
+        .collect();
+    json!({"vary": s.keys, "points": points, "cancelled": s.cancelled})
 }

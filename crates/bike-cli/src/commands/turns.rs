@@ -136,14 +136,7 @@ fn families(a: FamiliesArgs) -> Result<(), Failure> {
     }
     let bicycle = load_nonlinear_bicycle(&a.bicycle)?;
     let p = &bicycle.parameters;
-    let turns = SteadyTurns::new(p)?;
-    let options = FamilyOptions {
-        max_step: a.max_step,
-        min_points: a.min_points,
-        max_points: FamilyOptions::default().max_points.max(a.min_points),
-        ..FamilyOptions::default()
-    };
-    let fams = turns.families(&options)?;
+    let (turns, fams, options) = families_of(p, &a)?;
     if let Some(path) = &a.plot {
         crate::plot::turns(path, &bicycle.label, &fams)?;
     }
@@ -162,14 +155,7 @@ fn families(a: FamiliesArgs) -> Result<(), Failure> {
     }
     let text = match a.format {
         Format::Json => {
-            let list: Vec<Value> = fams.iter().map(family_json).collect();
-            serde_json::to_string(&json!({
-                "bicycle": p.name,
-                "gravity": turns.gravity(),
-                "families": list,
-            }))
-            .expect("finite JSON")
-                + "\n"
+            serde_json::to_string(&families_json(p, &turns, &fams)).expect("finite JSON") + "\n"
         }
         Format::Csv => {
             let mut out = String::from(
@@ -206,6 +192,37 @@ fn families(a: FamiliesArgs) -> Result<(), Failure> {
         Format::Table => families_table(&bicycle.label, &fams),
     };
     emit(&text, a.output.as_deref())
+}
+
+/// The families of hands-free steady turns of `p` with the options of `a`.
+pub fn families_of(
+    p: &bike_core::Parameters,
+    a: &FamiliesArgs,
+) -> Result<(SteadyTurns, Vec<Family>, FamilyOptions), Failure> {
+    let turns = SteadyTurns::new(p)?;
+    let options = FamilyOptions {
+        max_step: a.max_step,
+        min_points: a.min_points,
+        max_points: FamilyOptions::default().max_points.max(a.min_points),
+        ..FamilyOptions::default()
+    };
+    let fams = turns.families(&options)?;
+    Ok((turns, fams, options))
+}
+
+/// The `--format json` object of `bike turns families`; its keys are an interface.
+pub fn families_json(p: &bike_core::Parameters, turns: &SteadyTurns, fams: &[Family]) -> Value {
+    let list: Vec<Value> = fams.iter().map(family_json).collect();
+    json!({
+        "bicycle": p.name,
+        "gravity": turns.gravity(),
+        "families": list,
+    })
+}
+
+/// The points a families request may trace (the work of one request).
+pub fn family_points(a: &FamiliesArgs) -> usize {
+    a.min_points
 }
 
 fn opt(x: Option<f64>, digits: usize) -> String {

@@ -5,6 +5,7 @@ mod errors;
 mod nonlinear;
 mod outputs;
 mod params;
+mod serve;
 mod sweep;
 mod turns;
 

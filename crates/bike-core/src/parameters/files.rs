@@ -128,6 +128,13 @@ impl ParameterFile {
             path: path.display().to_string(),
             source: e.into(),
         })?;
+        Self::from_text(path, &text)
+    }
+
+    /// A file's contents `text`, read as the file at `path` would be ([`read`](Self::read))
+    /// without touching the file system.
+    pub fn from_text(path: impl AsRef<Path>, text: &str) -> Result<Self, ParameterError> {
+        let path = path.as_ref();
         let at_path = |e: ParameterError| match e {
             ParameterError::Syntax {
                 format,
@@ -141,11 +148,11 @@ impl ParameterFile {
             other => other,
         };
         let mut file = match FileFormat::from_path(path) {
-            Some(format) => Self::parse(&text, format).map_err(at_path)?,
-            None => Self::parse(&text, FileFormat::Toml)
+            Some(format) => Self::parse(text, format).map_err(at_path)?,
+            None => Self::parse(text, FileFormat::Toml)
                 .or_else(|e| {
                     if text.trim_start().starts_with('{') {
-                        Self::parse(&text, FileFormat::Json)
+                        Self::parse(text, FileFormat::Json)
                     } else {
                         Err(e)
                     }

@@ -1,0 +1,525 @@
+//! The JSON API of the explorer. Each endpoint takes a JSON object naming the bicycle
+//! (`"bicycle"`: see `bike_core::bicycles::from_spec`) and the options of the CLI command of
+//! its name, runs that command's own analysis and JSON (so a response is what
+//! `bike CMD --format json` prints for the same input), off the async runtime with at most
+//! one job per core, and answers 400 with `{"error": "one line"}` for bad input.
+
+use super::AppState;
+use crate::Failure;
+use crate::commands::{eig, sim, sweep, turns};
+use axum::body::Bytes;
+use axum::extract::State;
+use axum::extract::rejection::BytesRejection;
+use axum::http::{StatusCode, header};
+use axum::response::{IntoResponse, Response};
+use bike_core::Bicycle;
+use clap::{Args, FromArgMatches};
+use serde_json::{Map, Value, json};
+use std::sync::Arc;
+
+/// The largest request body, bytes.
+pub const MAX_BODY: usize = 1 << 20;
+/// The most speeds an eigenvalue request may ask for.
+pub const MAX_SPEEDS: usize = 100_001;
+/// The most samples a simulation request may ask for.
+pub const MAX_SAMPLES: f64 = 100_000.0;
+/// The most bicycle-speed pairs a sweep request may ask for.
+pub const MAX_SWEEP_WORK: usize = 2_000_000;
+/// The most points per family a steady-turn request may ask for.
+pub const MAX_FAMILY_POINTS: usize = 5_000;
+/// The most frequencies of a frequency response.
+pub const MAX_FREQUENCIES: usize = 10_000;
+
+/// A JSON body with its status.
+pub fn json_response(status: StatusCode, value: &Value) -> Response {
+    (
+        status,
+        [(header::CONTENT_TYPE, "application/json")],
+        serde_json::to_vec(value).expect("JSON of finite numbers"),
+    )
+        .into_response()
+}
+
+/// An answer that is not a success: its status and one line.
+#[derive(Debug)]
+pub struct ApiError {
+    status: StatusCode,
+    message: String,
+}
+
+impl ApiError {
+    /// Bad input (400).
+    pub fn bad(message: impl Into<String>) -> Self {
+        ApiError {
+            status: StatusCode::BAD_REQUEST,
+            message: message.into(),
+        }
+    }
+}
+
+impl From<Failure> for ApiError {
+    fn from(f: Failure) -> Self {
+        ApiError {
+            // Numerical failures on valid input are no bad request, but no server fault
+            // either: the request cannot be answered.
+            status: if f.code == 1 {
+                StatusCode::UNPROCESSABLE_ENTITY
+            } else {
+                StatusCode::BAD_REQUEST
+            },
+            message: f.message.replace('\n', " "),
+        }
+    }
+}
+
+impl From<bike_core::ParameterError> for ApiError {
+    fn from(e: bike_core::ParameterError) -> Self {
+        Failure::from(e).into()
+    }
+}
+
+impl From<bike_core::BikeError> for ApiError {
+    fn from(e: bike_core::BikeError) -> Self {
+        Failure::from(e).into()
+    }
+}
+
+impl IntoResponse for ApiError {
+    fn into_response(self) -> Response {
+        json_response(self.status, &json!({"error": self.message}))
+    }
+}
+
+/// What an endpoint answers: JSON, or a file to download.
+pub enum Reply {
+    /// A JSON body.
+    Json(Value),
+    /// A file: its bytes, content type and name.
+    File(Vec<u8>, &'static str, String),
+}
+
+impl IntoResponse for Reply {
+    fn into_response(self) -> Response {
+        match self {
+            Reply::Json(v) => json_response(StatusCode::OK, &v),
+            Reply::File(bytes, kind, name) => (
+                [
+                    (header::CONTENT_TYPE, kind.to_string()),
+                    (
+                        header::CONTENT_DISPOSITION,
+                        format!("attachment; filename=\"{name}\""),
+                    ),
+                ],
+                bytes,
+            )
+                .into_response(),
+        }
+    }
+}
+
+/// Parse the body as a JSON object.
+fn object(body: Result<Bytes, BytesRejection>) -> Result<Map<String, Value>, ApiError> {
+    let body = body.map_err(|e| match e {
+        BytesRejection::FailedToBufferBody(_) => ApiError {
+            status: StatusCode::PAYLOAD_TOO_LARGE,
+            message: format!("the request body is larger than the limit of {MAX_BODY} bytes"),
+        },
+        other => ApiError::bad(format!("cannot read the request body: {other}")),
+    })?;
+    let text = std::str::from_utf8(&body).map_err(|_| ApiError::bad("the body is not UTF-8"))?;
+    let text = if text.trim().is_empty() { "{}" } else { text };
+    match serde_json::from_str::<Value>(text) {
+        Ok(Value::Object(map)) => Ok(map),
+        Ok(_) => Err(ApiError::bad("the body must be a JSON object")),
+        Err(e) => Err(ApiError::bad(format!("malformed JSON: {e}"))),
+    }
+}
+
+/// Run `work` on a blocking thread once a job slot is free.
+async fn job(
+    state: Arc<AppState>,
+    body: Result<Bytes, BytesRejection>,
+    work: fn(Map<String, Value>) -> Result<Reply, ApiError>,
+) -> Response {
+    let request = match object(body) {
+        Ok(r) => r,
+        Err(e) => return e.into_response(),
+    };
+    let Ok(_permit) = state.jobs.acquire().await else {
+        return ApiError::bad("the server is shutting down").into_response();
+    };
+    match tokio::task::spawn_blocking(move || work(request)).await {
+        Ok(Ok(reply)) => reply.into_response(),
+        Ok(Err(e)) => e.into_response(),
+        Err(_) => ApiError {
+            status: StatusCode::INTERNAL_SERVER_ERROR,
+            message: "the computation failed unexpectedly".into(),
+        }
+        .into_response(),
+    }
+}
+
+/// The request's bicycle (the benchmark when it names none).
+fn bicycle(request: &Map<String, Value>) -> Result<Bicycle, ApiError> {
+    let spec = request
+        .get("bicycle")
+        .cloned()
+        .unwrap_or_else(|| Value::String("benchmark".into()));
+    Ok(bike_core::bicycles::from_spec(&spec)?)
+}
+
+/// The command-line arguments of a request's options: `{"speeds": "0:10:0.01"}` becomes
+/// `--speeds=0:10:0.01`, `true` a flag, an array a repeated option. Only the `allowed` keys
+/// (and `bicycle` and the server's own `extra` keys) may appear.
+fn flags(
+    request: &Map<String, Value>,
+    allowed: &[&str],
+    extra: &[&str],
+) -> Result<Vec<String>, ApiError> {
+    let mut out = vec!["bike".to_string()];
+    for (key, value) in request {
+        if key == "bicycle" || extra.contains(&key.as_str()) {
+            continue;
+        }
+        if !allowed.contains(&key.as_str()) {
+            return Err(ApiError::bad(format!(
+                "unknown option `{key}` (options: {})",
+                allowed.join(", ")
+            )));
+        }
+        let flag = format!("--{}", key.replace('_', "-"));
+        let values = match value {
+            Value::Array(items) => items.clone(),
+            other => vec![other.clone()],
+        };
+        for v in values {
+            match v {
+                Value::Bool(true) => out.push(flag.clone()),
+                Value::Bool(false) => {}
+                Value::String(s) => out.push(format!("{flag}={s}")),
+                Value::Number(n) => out.push(format!("{flag}={n}")),
+                other => {
+                    return Err(ApiError::bad(format!(
+                        "option `{key}` must be a string, number or boolean, got {other}"
+                    )));
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// A command's arguments from a request, parsed by the command's own parser (defaults,
+/// units and checks exactly as on the command line).
+fn arguments<A: Args + FromArgMatches>(
+    request: &Map<String, Value>,
+    allowed: &[&str],
+    extra: &[&str],
+) -> Result<A, ApiError> {
+    let command = A::augment_args(clap::Command::new("bike").no_binary_name(false));
+    let matches = command
+        .try_get_matches_from(flags(request, allowed, extra)?)
+        .map_err(|e| {
+            let text = e.to_string();
+            let line = text
+                .lines()
+                .map(str::trim)
+                .find(|l| !l.is_empty())
+                .unwrap_or("invalid options")
+                .trim_start_matches("error: ")
+                .replace("--", "");
+            ApiError::bad(line)
+        })?;
+    A::from_arg_matches(&matches).map_err(|e| ApiError::bad(e.to_string()))
+}
+
+fn limit(what: &str, asked: f64, most: f64) -> Result<(), ApiError> {
+    if asked > most {
+        return Err(ApiError::bad(format!(
+            "{what}: {asked} is more than the limit of {most} for one request"
+        )));
+    }
+    Ok(())
+}
+
+/// `GET /api/presets`: the presets, the server's default bicycle (as a spec), the keys.
+pub async fn presets(State(state): State<Arc<AppState>>) -> Response {
+    let list: Vec<Value> = bike_core::PRESETS
+        .iter()
+        .filter_map(|name| bike_core::bicycles::preset(name))
+        .map(|b| json!({"name": b.label, "design": b.design.is_some()}))
+        .collect();
+    let units: Map<String, Value> = bike_core::PARAMETER_KEYS
+        .iter()
+        .map(|k| {
+            (
+                k.to_string(),
+                bike_core::parameters::parameter_unit(k).into(),
+            )
+        })
+        .collect();
+    let design_units: Map<String, Value> = bike_core::DESIGN_KEYS
+        .iter()
+        .map(|k| {
+            (
+                k.to_string(),
+                bike_core::geometry::design::design_unit(k).into(),
+            )
+        })
+        .collect();
+    json_response(
+        StatusCode::OK,
+        &json!({
+            "presets": list,
+            "default": state.default_spec,
+            "parameter_keys": bike_core::PARAMETER_KEYS,
+            "parameter_units": units,
+            "design_keys": bike_core::DESIGN_KEYS,
+            "design_units": design_units,
+            "limits": {
+                "body_bytes": MAX_BODY, "speeds": MAX_SPEEDS, "samples": MAX_SAMPLES,
+                "sweep_work": MAX_SWEEP_WORK, "family_points": MAX_FAMILY_POINTS,
+                "frequencies": MAX_FREQUENCIES,
+            },
+        }),
+    )
+}
+
+/// `POST /api/eig`: `bike eig --format json`.
+pub async fn eig(state: State<Arc<AppState>>, body: Result<Bytes, BytesRejection>) -> Response {
+    job(state.0, body, eig_work).await
+}
+
+fn eig_work(request: Map<String, Value>) -> Result<Reply, ApiError> {
+    let b = bicycle(&request)?;
+    b.parameters.validate_linear()?;
+    let args: eig::EigArgs = arguments(&request, &["speeds", "handlebar"], &[])?;
+    limit("speeds", eig::speed_count(&args) as f64, MAX_SPEEDS as f64)?;
+    let (sweep, critical) = eig::analyse(&b.parameters, &args)?;
+    Ok(Reply::Json(eig::json_report(
+        &b.parameters,
+        &sweep,
+        &critical,
+    )))
+}
+
+/// `POST /api/sim`: `bike sim --format json`; `"trajectory": true` adds the samples for
+/// plots, `"format": "mcap"` answers the run as an MCAP file.
+pub async fn sim(state: State<Arc<AppState>>, body: Result<Bytes, BytesRejection>) -> Response {
+    job(state.0, body, sim_work).await
+}
+
+const SIM_OPTIONS: [&str; 13] = [
+    "speed",
+    "lean",
+    "steer",
+    "lean_rate",
+    "steer_rate",
+    "duration",
+    "rate",
+    "steer_torque",
+    "lean_torque",
+    "controller",
+    "rtol",
+    "atol",
+    "linear",
+];
+
+fn sim_work(request: Map<String, Value>) -> Result<Reply, ApiError> {
+    let b = bicycle(&request)?;
+    b.parameters.validate()?;
+    let args: sim::SimArgs = arguments(&request, &SIM_OPTIONS, &["trajectory", "format"])?;
+    limit(
+        "samples (duration times rate)",
+        sim::samples(&args),
+        MAX_SAMPLES,
+    )?;
+    if sim::reads_files(&args) {
+        return Err(ApiError::bad(
+            "torque tables (csv:PATH) name files on the server: give the torque as a value or a signal",
+        ));
+    }
+    let format = request
+        .get("format")
+        .and_then(Value::as_str)
+        .unwrap_or("json");
+    let control = bike_core::simulate::RunControl::default();
+    let run = sim::simulate(&b.parameters, &args, &control)?;
+    match format {
+        "mcap" => {
+            let meta = std::collections::BTreeMap::from([(
+                "options".to_string(),
+                sim::options_json(&args).to_string(),
+            )]);
+            let bytes = bike_core::io::mcap::simulation_bytes(&run.bike, &run.run, meta)
+                .map_err(|e| ApiError::bad(e.to_string()))?;
+            Ok(Reply::File(
+                bytes,
+                "application/octet-stream",
+                format!("{}.mcap", b.label),
+            ))
+        }
+        "json" => {
+            let mut v = sim::summary_json(&run.run, run.linear.as_ref());
+            if request.get("trajectory") == Some(&Value::Bool(true)) {
+                v["trajectory"] = sim::trajectory_json(&run.run, run.linear.as_ref());
+            }
+            Ok(Reply::Json(v))
+        }
+        other => Err(ApiError::bad(format!(
+            "format `{other}` is not offered (json, mcap)"
+        ))),
+    }
+}
+
+/// `POST /api/turns`: `bike turns families --format json`.
+pub async fn turns(state: State<Arc<AppState>>, body: Result<Bytes, BytesRejection>) -> Response {
+    job(state.0, body, turns_work).await
+}
+
+fn turns_work(request: Map<String, Value>) -> Result<Reply, ApiError> {
+    let b = bicycle(&request)?;
+    b.parameters.validate()?;
+    let args: turns::FamiliesArgs = arguments(&request, &["max_step", "min_points"], &[])?;
+    limit(
+        "min_points",
+        turns::family_points(&args) as f64,
+        MAX_FAMILY_POINTS as f64,
+    )?;
+    let (t, fams, _) = turns::families_of(&b.parameters, &args)?;
+    Ok(Reply::Json(turns::families_json(&b.parameters, &t, &fams)))
+}
+
+/// `POST /api/sweep`: `bike sweep --format json`.
+pub async fn sweep(state: State<Arc<AppState>>, body: Result<Bytes, BytesRejection>) -> Response {
+    job(state.0, body, sweep_work).await
+}
+
+fn sweep_work(request: Map<String, Value>) -> Result<Reply, ApiError> {
+    let b = bicycle(&request)?;
+    b.parameters.validate_linear()?;
+    let args: sweep::SweepArgs = arguments(&request, &["vary", "speeds"], &[])?;
+    limit(
+        "bicycles times speeds",
+        sweep::work(&args) as f64,
+        MAX_SWEEP_WORK as f64,
+    )?;
+    let s = sweep::compute(&b, &args, None, None)?;
+    Ok(Reply::Json(sweep::json(&s)))
+}
+
+/// `POST /api/design`: the bicycle as the page shows it — its parameters (and TOML), its
+/// dimensions where it has them, the whole-bicycle and front-assembly quantities, a side view
+/// to scale, and what validation warns about.
+pub async fn design(state: State<Arc<AppState>>, body: Result<Bytes, BytesRejection>) -> Response {
+    job(state.0, body, design_work).await
+}
+
+fn design_work(request: Map<String, Value>) -> Result<Reply, ApiError> {
+    if let Some(key) = request.keys().find(|k| *k != "bicycle") {
+        return Err(ApiError::bad(format!(
+            "unknown option `{key}` (options: bicycle)"
+        )));
+    }
+    let b = bicycle(&request)?;
+    let warnings = b.parameters.validate_linear()?;
+    bike_core::LinearModel::new(&b.parameters)?;
+    let nonlinear = b.parameters.validate().err().map(|e| e.to_string());
+    let side_view = match &b.design {
+        Some(d) => bike_core::geometry::side_view::SideView::of_design(d)?,
+        None => bike_core::geometry::side_view::SideView::of_parameters(&b.parameters),
+    };
+    let design = b.design.map(|d| {
+        let mut v = serde_json::to_value(d).expect("a design serializes");
+        v["trail"] = d.trail().into();
+        v
+    });
+    Ok(Reply::Json(json!({
+        "label": b.label,
+        "bicycle": b.parameters.to_json_value(),
+        "toml": b.parameters.to_toml_string(),
+        "design": design,
+        "design_toml": b.design.as_ref().map(|d| {
+            bike_core::geometry::files::DesignFile::to_toml_string(d, Some(&b.label))
+        }),
+        "whole_bicycle": bike_core::parameters::WholeBicycle::from_benchmark(&b.parameters),
+        "side_view": side_view,
+        "warnings": warnings.iter().map(|w| w.to_string()).collect::<Vec<_>>(),
+        "notes": b.notes.iter().map(|n| n.to_string()).collect::<Vec<_>>(),
+        "nonlinear": nonlinear,
+    })))
+}
+
+/// `POST /api/response`: at one speed, the transfer functions from the steer torque to lean
+/// and steer with their frequency response (`"frequencies": "FROM:TO:POINTS"`, rad/s, log
+/// spaced; default `0.1:100:200`) and the eigenvalues and eigenvectors (mode shapes).
+pub async fn response(
+    state: State<Arc<AppState>>,
+    body: Result<Bytes, BytesRejection>,
+) -> Response {
+    job(state.0, body, response_work).await
+}
+
+fn response_work(request: Map<String, Value>) -> Result<Reply, ApiError> {
+    if let Some(key) = request
+        .keys()
+        .find(|k| !["bicycle", "speed", "frequencies"].contains(&k.as_str()))
+    {
+        return Err(ApiError::bad(format!(
+            "unknown option `{key}` (options: bicycle, speed, frequencies)"
+        )));
+    }
+    let b = bicycle(&request)?;
+    let model = bike_core::LinearModel::new(&b.parameters)?;
+    let speed = match request.get("speed") {
+        None => 5.0,
+        Some(v) => v
+            .as_f64()
+            .ok_or_else(|| ApiError::bad(format!("speed must be a number, got {v}")))?,
+    };
+    if !speed.is_finite() {
+        return Err(ApiError::bad(format!("speed must be finite, got {speed}")));
+    }
+    let spec = request
+        .get("frequencies")
+        .and_then(Value::as_str)
+        .unwrap_or("0.1:100:200");
+    let omegas = log_frequencies(spec)?;
+    let eigen = model.eigen(speed)?;
+    let pair = |z: bike_core::C64| [z.re, z.im];
+    let response = model.steer_response(speed, &omegas);
+    Ok(Reply::Json(json!({
+        "speed": speed,
+        "transfer_functions": model.transfer_functions(speed),
+        "omega": omegas,
+        "lean": response.iter().map(|r| pair(r.lean)).collect::<Vec<_>>(),
+        "steer": response.iter().map(|r| pair(r.steer)).collect::<Vec<_>>(),
+        "eigenvalues": eigen.values.iter().map(|l| pair(*l)).collect::<Vec<_>>(),
+        "eigenvectors": eigen.vectors.iter().map(|v| v.iter().map(|z| pair(*z)).collect::<Vec<_>>()).collect::<Vec<_>>(),
+    })))
+}
+
+/// `FROM:TO:POINTS` frequencies (rad/s), log spaced.
+fn log_frequencies(spec: &str) -> Result<Vec<f64>, ApiError> {
+    let bad = || {
+        ApiError::bad(format!(
+            "frequencies: expected FROM:TO:POINTS with 0 < FROM < TO (rad/s) and 2 to {MAX_FREQUENCIES} points, got `{spec}`"
+        ))
+    };
+    let parts: Vec<&str> = spec.split(':').collect();
+    let [from, to, n] = parts[..] else {
+        return Err(bad());
+    };
+    let (from, to, n) = (
+        from.trim().parse::<f64>().map_err(|_| bad())?,
+        to.trim().parse::<f64>().map_err(|_| bad())?,
+        n.trim().parse::<usize>().map_err(|_| bad())?,
+    );
+    if !(from > 0.0 && to > from && to.is_finite() && (2..=MAX_FREQUENCIES).contains(&n)) {
+        return Err(bad());
+    }
+    let (a, b) = (from.ln(), to.ln());
+    Ok((0..n)
+        .map(|i| (a + (b - a) * i as f64 / (n - 1) as f64).exp())
+        .collect())
+}
