@@ -1,0 +1,173 @@
+// Hand-written SVG plots: axes with ticks and labels, lines, bands, markers, text.
+// No library: a chart is a function of its data, redrawn whole on every update.
+
+const SVG = "http://www.w3.org/2000/svg";
+
+/** Create an SVG element with attributes. */
+export function el(name, attrs = {}, parent = null) {
+  const e = document.createElementNS(SVG, name);
+  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
+  if (parent) parent.appendChild(e);
+  return e;
+}
+
+/** Round ticks covering [lo, hi], about n of them. */
+export function ticks(lo, hi, n = 6) {
+  if (!(hi > lo)) return [lo];
+  const raw = (hi - lo) / n;
+  const base = Math.pow(10, Math.floor(Math.log10(raw)));
+  const step = [1, 2, 5, 10].map((m) => m * base).find((s) => s >= raw);
+  const out = [];
+  for (let k = Math.ceil(lo / step); k * step <= hi + 1e-9 * step; k++) out.push(k * step);
+  return out;
+}
+
+function fmt(x) {
+  if (x === 0) return "0";
+  const a = Math.abs(x);
+  if (a >= 1e4 || a < 1e-3) return x.toExponential(1);
+  return String(Number(x.toPrecision(6)));
+}
+
+/**
+ * A chart in `svg` (emptied): `x`, `y` ranges, axis labels with units, optional log x.
+ * Returns drawing functions in data coordinates.
+ */
+export function chart(svg, { x, y, xLabel, yLabel, logX = false, title = null }) {
+  while (svg.firstChild) svg.removeChild(svg.firstChild);
+  const width = svg.clientWidth || Number(svg.getAttribute("width")) || 480;
+  const height = svg.clientHeight || Number(svg.getAttribute("height")) || 300;
+  svg.setAttribute("viewBox", `0 0 ${width} ${height}`);
+  const m = { left: 62, right: 12, top: title ? 26 : 12, bottom: 44 };
+  const w = width - m.left - m.right;
+  const h = height - m.top - m.bottom;
+  const tx = logX ? (v) => Math.log10(v) : (v) => v;
+  const [x0, x1] = [tx(x[0]), tx(x[1])];
+  const sx = (v) => m.left + ((tx(v) - x0) / (x1 - x0 || 1)) * w;
+  const sy = (v) => m.top + h - ((v - y[0]) / (y[1] - y[0] || 1)) * h;
+  const plot = el("g", { class: "plot" }, svg);
+  const clipId = `clip-${svg.id}`;
+  const defs = el("defs", {}, svg);
+  const clip = el("clipPath", { id: clipId }, defs);
+  el("rect", { x: m.left, y: m.top, width: w, height: h }, clip);
+  const data = el("g", { "clip-path": `url(#${clipId})` }, svg);
+  el("rect", { x: m.left, y: m.top, width: w, height: h, class: "frame" }, plot);
+  // Ticks and grid.
+  const xt = logX
+    ? ticks(x0, x1, 5).filter((k) => Number.isInteger(k)).map((k) => Math.pow(10, k))
+    : ticks(x[0], x[1]);
+  for (const t of xt) {
+    el("line", { x1: sx(t), x2: sx(t), y1: m.top, y2: m.top + h, class: "grid" }, plot);
+    el("text", { x: sx(t), y: m.top + h + 16, class: "tick", "text-anchor": "middle" }, plot)
+      .textContent = fmt(t);
+  }
+  for (const t of ticks(y[0], y[1], 5)) {
+    el("line", { x1: m.left, x2: m.left + w, y1: sy(t), y2: sy(t), class: "grid" }, plot);
+    el("text", { x: m.left - 6, y: sy(t) + 4, class: "tick", "text-anchor": "end" }, plot)
+      .textContent = fmt(t);
+  }
+  el("text", { x: m.left + w / 2, y: height - 8, class: "label", "text-anchor": "middle" }, plot)
+    .textContent = xLabel;
+  el("text", {
+    x: 14, y: m.top + h / 2, class: "label", "text-anchor": "middle",
+    transform: `rotate(-90 14 ${m.top + h / 2})`,
+  }, plot).textContent = yLabel;
+  if (title) {
+    el("text", { x: m.left, y: 16, class: "title" }, plot).textContent = title;
+  }
+  const path = (points) => points
+    .filter(([a, b]) => Number.isFinite(a) && Number.isFinite(b) && (!logX || a > 0))
+    .map(([a, b]) => `${sx(a).toFixed(1)},${sy(b).toFixed(1)}`).join(" ");
+  return {
+    sx, sy, svg, data,
+    /** A polyline through [x, y] points; NaN breaks it. */
+    line(points, { color = "#1f77b4", width = 2, dash = null, opacity = 1, cls = "" } = {}) {
+      let run = [];
+      const flush = () => {
+        if (run.length > 1) {
+          const a = { points: path(run), fill: "none", stroke: color, "stroke-width": width, opacity, class: cls };
+          if (dash) a["stroke-dasharray"] = dash;
+          el("polyline", a, data);
+        }
+        run = [];
+      };
+      for (const p of points) {
+        if (Number.isFinite(p[0]) && Number.isFinite(p[1])) run.push(p); else flush();
+      }
+      flush();
+    },
+    /** A filled polygon through [x, y] points. */
+    polygon(points, { color = "#bee4be", opacity = 1 } = {}) {
+      el("polygon", { points: path(points), fill: color, opacity }, data);
+    },
+    /** A vertical band from x = a to x = b. */
+    band(a, b, { color = "#bee4be", opacity = 0.7 } = {}) {
+      el("rect", {
+        x: Math.min(sx(a), sx(b)), y: m.top, width: Math.abs(sx(b) - sx(a)), height: h,
+        fill: color, opacity, class: "band",
+      }, data);
+    },
+    /** A vertical line at x. */
+    vline(v, { color = "#000", dash = "4 3", width = 1 } = {}) {
+      el("line", { x1: sx(v), x2: sx(v), y1: m.top, y2: m.top + h, stroke: color, "stroke-dasharray": dash, "stroke-width": width }, data);
+    },
+    /** A horizontal line at y. */
+    hline(v, { color = "#000", width = 1 } = {}) {
+      el("line", { x1: m.left, x2: m.left + w, y1: sy(v), y2: sy(v), stroke: color, "stroke-width": width }, data);
+    },
+    /** A circle of data radius r (x and y scales equal where this is used). */
+    circle([cx, cz], r, { stroke = "#333", fill = "none", width = 2, opacity = 1 } = {}) {
+      el("ellipse", {
+        cx: sx(cx), cy: sy(cz), rx: Math.abs(sx(cx + r) - sx(cx)), ry: Math.abs(sy(cz + r) - sy(cz)),
+        stroke, fill, "stroke-width": width, opacity,
+      }, data);
+    },
+    /** An ellipse with data semi-axes [a, b], turned by `angle` (rad, counterclockwise). */
+    ellipse([cx, cz], [a, b], angle, { stroke = "#888", fill = "none", opacity = 1 } = {}) {
+      const px = Math.abs(sx(cx + 1) - sx(cx));
+      el("ellipse", {
+        cx: sx(cx), cy: sy(cz), rx: a * px, ry: b * px, stroke, fill, opacity,
+        transform: `rotate(${(-angle * 180) / Math.PI} ${sx(cx)} ${sy(cz)})`,
+      }, data);
+    },
+    /** A marker dot. */
+    dot([px, py], { color = "#000", r = 4, label = null } = {}) {
+      el("circle", { cx: sx(px), cy: sy(py), r, fill: color }, data);
+      if (label) el("text", { x: sx(px) + 6, y: sy(py) - 6, class: "note" }, data).textContent = label;
+    },
+    /** Text at a data point. */
+    text([px, py], s, { cls = "note", anchor = "start" } = {}) {
+      el("text", { x: sx(px), y: sy(py), class: cls, "text-anchor": anchor }, data).textContent = s;
+    },
+  };
+}
+
+/** A legend of [label, color, dashed] entries under or beside a chart. */
+export function legend(div, entries) {
+  div.innerHTML = "";
+  for (const [label, color, dashed] of entries) {
+    const item = document.createElement("span");
+    item.className = "key";
+    const swatch = document.createElement("i");
+    swatch.style.borderTop = `3px ${dashed ? "dashed" : "solid"} ${color}`;
+    item.appendChild(swatch);
+    item.appendChild(document.createTextNode(label));
+    div.appendChild(item);
+  }
+}
+
+/** Extent [lo, hi] of finite values, padded. */
+export function extent(values, pad = 0.05) {
+  let lo = Infinity;
+  let hi = -Infinity;
+  for (const v of values) {
+    if (Number.isFinite(v)) {
+      lo = Math.min(lo, v);
+      hi = Math.max(hi, v);
+    }
+  }
+  if (!Number.isFinite(lo)) return [0, 1];
+  if (hi === lo) return [lo - 1, hi + 1];
+  const d = (hi - lo) * pad;
+  return [lo - d, hi + d];
+}

@@ -10,7 +10,7 @@ use bike_core::{
     SpeedGrid,
 };
 use clap::{Args, ValueEnum};
-use serde_json::{Value, json};
+use serde_json::Value;
 use std::fmt::Write;
 use std::path::PathBuf;
 
@@ -243,21 +243,41 @@ fn csv(sweep: &EigenSweep) -> String {
     out
 }
 
-/// The `--format json` object; its keys are an interface (README, "bike eig").
-pub fn json_report(p: &Parameters, sweep: &EigenSweep, critical: &CriticalSpeeds) -> Value {
-    json!({
-        "bicycle": p.to_json_value(),
-        "speeds": sweep.speeds,
-        "eigenvalues": sweep
+/// The `--format json` object; its keys are an interface (README, "bike eig"). Serialized
+/// straight from the sweep (no intermediate JSON tree): the explorer answers it for every
+/// slider move.
+#[derive(serde::Serialize)]
+pub struct EigReport<'a> {
+    bicycle: Value,
+    speeds: &'a [f64],
+    eigenvalues: Vec<[[f64; 2]; 4]>,
+    modes: &'a [[Mode; 4]],
+    weave_speed: Option<f64>,
+    capsize_speed: Option<f64>,
+    stable_speed_ranges: &'a [bike_core::StableRange],
+    stability_changes: &'a [bike_core::StabilityChange],
+    coalescences: &'a [bike_core::Coalescence],
+}
+
+/// The report of `p`'s sweep and critical speeds.
+pub fn json_report<'a>(
+    p: &Parameters,
+    sweep: &'a EigenSweep,
+    critical: &'a CriticalSpeeds,
+) -> EigReport<'a> {
+    EigReport {
+        bicycle: p.to_json_value(),
+        speeds: &sweep.speeds,
+        eigenvalues: sweep
             .eigenvalues
             .iter()
-            .map(|row| row.iter().map(|l| [l.re, l.im]).collect::<Vec<_>>())
-            .collect::<Vec<_>>(),
-        "modes": sweep.labels,
-        "weave_speed": critical.weave_speed,
-        "capsize_speed": critical.capsize_speed,
-        "stable_speed_ranges": critical.stable_speed_ranges,
-        "stability_changes": critical.changes,
-        "coalescences": critical.coalescences,
-    })
+            .map(|row| row.map(|l| [l.re, l.im]))
+            .collect(),
+        modes: &sweep.labels,
+        weave_speed: critical.weave_speed,
+        capsize_speed: critical.capsize_speed,
+        stable_speed_ranges: &critical.stable_speed_ranges,
+        stability_changes: &critical.changes,
+        coalescences: &critical.coalescences,
+    }
 }

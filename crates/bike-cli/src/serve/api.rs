@@ -94,6 +94,8 @@ impl IntoResponse for ApiError {
 pub enum Reply {
     /// A JSON body.
     Json(Value),
+    /// A JSON body already serialized.
+    Serialized(Vec<u8>),
     /// A file: its bytes, content type and name.
     File(Vec<u8>, &'static str, String),
 }
@@ -102,6 +104,12 @@ impl IntoResponse for Reply {
     fn into_response(self) -> Response {
         match self {
             Reply::Json(v) => json_response(StatusCode::OK, &v),
+            Reply::Serialized(bytes) => (
+                StatusCode::OK,
+                [(header::CONTENT_TYPE, "application/json")],
+                bytes,
+            )
+                .into_response(),
             Reply::File(bytes, kind, name) => (
                 [
                     (header::CONTENT_TYPE, kind.to_string()),
@@ -296,11 +304,10 @@ fn eig_work(request: Map<String, Value>) -> Result<Reply, ApiError> {
     let args: eig::EigArgs = arguments(&request, &["speeds", "handlebar"], &[])?;
     limit("speeds", eig::speed_count(&args) as f64, MAX_SPEEDS as f64)?;
     let (sweep, critical) = eig::analyse(&b.parameters, &args)?;
-    Ok(Reply::Json(eig::json_report(
-        &b.parameters,
-        &sweep,
-        &critical,
-    )))
+    let report = eig::json_report(&b.parameters, &sweep, &critical);
+    Ok(Reply::Serialized(
+        serde_json::to_vec(&report).expect("JSON of finite numbers"),
+    ))
 }
 
 /// `POST /api/sim`: `bike sim --format json`; `"trajectory": true` adds the samples for

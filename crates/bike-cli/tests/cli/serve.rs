@@ -423,3 +423,82 @@ fn serve_prints_its_address_and_stops_on_interrupt() {
     reader.read_line(&mut err).unwrap();
     assert!(err.contains("warning: listening on 0.0.0.0"), "{err}");
 }
+
+/// 500 concurrent eigenvalue requests at the page's size (1,001 speeds), each for its own
+/// bicycle, while a families request runs: every answer arrives, each is the answer to its
+/// own request, and the latencies are reported.
+#[test]
+fn the_server_answers_every_request_under_load() {
+    let server = std::sync::Arc::new(Server::start(&[]));
+    let families = {
+        let server = server.clone();
+        std::thread::spawn(move || server.post("/api/turns", &json!({"bicycle": "benchmark"})))
+    };
+    std::thread::sleep(std::time::Duration::from_millis(100));
+    let n = 500;
+    let barrier = std::sync::Arc::new(std::sync::Barrier::new(n));
+    let workers: Vec<_> = (0..n)
+        .map(|i| {
+            let (server, barrier) = (server.clone(), barrier.clone());
+            std::thread::spawn(move || {
+                let trail = 0.04 + 0.0001 * i as f64;
+                let body = json!({"bicycle": {"base": "road-bike", "set": {"trail": trail}},
+                                  "speeds": "0:10:0.01"});
+                barrier.wait();
+                let start = std::time::Instant::now();
+                let (status, v) = server.post("/api/eig", &body);
+                (i, trail, status, v, start.elapsed().as_secs_f64())
+            })
+        })
+        .collect();
+    let mut latencies = Vec::new();
+    let mut answers = Vec::new();
+    for w in workers {
+        let (i, trail, status, v, t) = w.join().unwrap();
+        assert_eq!(status, 200, "request {i}: {v}");
+        // The answer is for this request's bicycle.
+        assert!(
+            (v["bicycle"]["c"].as_f64().unwrap() - trail).abs() < 1e-12,
+            "request {i}"
+        );
+        assert_eq!(v["speeds"].as_array().unwrap().len(), 1001);
+        latencies.push(t);
+        answers.push((i, v));
+    }
+    let (status, f) = families.join().unwrap();
+    assert_eq!(status, 200);
+    assert_eq!(f["families"].as_array().unwrap().len(), 3);
+    // A few answers again, one at a time: the same numbers.
+    for (i, v) in answers.iter().step_by(97) {
+        let trail = 0.04 + 0.0001 * *i as f64;
+        let (_, again) = server.post(
+            "/api/eig",
+            &json!({"bicycle": {"base": "road-bike", "set": {"trail": trail}}, "speeds": "0:10:0.01"}),
+        );
+        assert_eq!(&again, v, "request {i}");
+    }
+    latencies.sort_by(f64::total_cmp);
+    let pick = |q: f64| latencies[((latencies.len() - 1) as f64 * q) as usize] * 1e3;
+    eprintln!(
+        "500 concurrent /api/eig (1,001 speeds) with families running: p50 {:.1} ms, p95 {:.1} ms, max {:.1} ms",
+        pick(0.5),
+        pick(0.95),
+        pick(1.0)
+    );
+    // One request at a time, as the page sends them while a slider moves.
+    let mut single = Vec::new();
+    for k in 0..50 {
+        let body = json!({"bicycle": {"base": "road-bike", "set": {"trail": 0.05 + 0.001 * k as f64}},
+                          "speeds": "0:10:0.01"});
+        let start = std::time::Instant::now();
+        let (status, _) = server.post("/api/eig", &body);
+        assert_eq!(status, 200);
+        single.push(start.elapsed().as_secs_f64() * 1e3);
+    }
+    single.sort_by(f64::total_cmp);
+    eprintln!(
+        "one slider request at a time: p50 {:.2} ms, p95 {:.2} ms",
+        single[25], single[47]
+    );
+    assert!(single[47] < 50.0, "{single:?}");
+}

@@ -1,0 +1,223 @@
+"""The explorer (`bike serve`) in a real headless Chromium, driven by Selenium: the page
+loads without console errors, sliders redraw with the numbers `bike sweep` gives, an
+impossible design says why and keeps the plots, files round-trip, a shared link restores the
+design. Screenshots go to target/explorer/. Slider-to-plot times (request and redraw, measured
+in the page with performance.now()) are printed.
+
+Needs Debian's chromium and chromium-driver; scripts/test installs them when it runs as root.
+"""
+
+import json
+import os
+import pathlib
+import shutil
+import signal
+import subprocess
+import time
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[4]
+SHOTS = ROOT / "target" / "explorer"
+DATA = ROOT / "tests" / "data" / "bicycleparameters"
+CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+DRIVER = shutil.which("chromedriver") or "/usr/bin/chromedriver"
+
+webdriver = pytest.importorskip("selenium.webdriver")
+from selenium.webdriver.chrome.service import Service  # noqa: E402
+from selenium.webdriver.common.by import By  # noqa: E402
+from selenium.webdriver.support.ui import WebDriverWait  # noqa: E402
+
+if not (os.path.exists(CHROMIUM) and os.path.exists(DRIVER)):
+    if os.environ.get("CI") == "true":
+        raise RuntimeError("the browser tests must run under CI: chromium or chromedriver is missing")
+    pytest.skip("chromium and chromedriver are not installed", allow_module_level=True)
+
+
+def bike_bin():
+    return os.environ.get("BIKE_BIN") or str(ROOT / "target" / "release" / "bike")
+
+
+@pytest.fixture(scope="module")
+def server():
+    proc = subprocess.Popen([bike_bin(), "serve", "--port", "0"], stdout=subprocess.PIPE, text=True)
+    line = proc.stdout.readline()
+    assert line.startswith("serving on http://"), line
+    yield line.split()[-1]
+    proc.send_signal(signal.SIGINT)
+    assert proc.wait(timeout=10) == 0
+
+
+@pytest.fixture(scope="module")
+def downloads(tmp_path_factory):
+    return tmp_path_factory.mktemp("downloads")
+
+
+@pytest.fixture(scope="module")
+def driver(downloads):
+    options = webdriver.ChromeOptions()
+    options.binary_location = CHROMIUM
+    for arg in ["--headless=new", "--no-sandbox", "--disable-gpu", "--window-size=1500,1900"]:
+        options.add_argument(arg)
+    options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
+    options.add_experimental_option("prefs", {
+        "download.default_directory": str(downloads), "download.prompt_for_download": False,
+    })
+    d = webdriver.Chrome(options=options, service=Service(DRIVER))
+    d.set_script_timeout(30)
+    SHOTS.mkdir(parents=True, exist_ok=True)
+    yield d
+    d.quit()
+
+
+def ready(driver, url):
+    driver.get(url)
+    WebDriverWait(driver, 20).until(lambda d: d.find_element(By.TAG_NAME, "body").get_attribute("data-ready") == "true")
+
+
+def idle(driver):
+    """Wait until no request is in flight."""
+    WebDriverWait(driver, 30).until(lambda d: not d.find_element(By.ID, "busy").is_displayed())
+    time.sleep(0.05)
+
+
+def text(driver, element_id):
+    return driver.find_element(By.ID, element_id).text
+
+
+def move(driver, key, value):
+    """Move a geometric slider as a user would: set it and fire its input event."""
+    driver.execute_script(
+        "const e = document.getElementById(arguments[0]); e.value = arguments[1];"
+        "e.dispatchEvent(new Event('input', {bubbles: true}));",
+        f"slider-{key}", str(value))
+
+
+def console_errors(driver):
+    return [e for e in driver.get_log("browser") if e["level"] == "SEVERE"]
+
+
+def bike(*args):
+    out = subprocess.run([bike_bin(), *args], check=True, capture_output=True, text=True)
+    return out.stdout
+
+
+def test_the_page_loads_without_console_errors(driver, server):
+    ready(driver, server)
+    idle(driver)
+    assert text(driver, "weave-speed") == "4.2924 m/s"
+    assert text(driver, "capsize-speed") == "6.0243 m/s"
+    # Every plot is drawn, with axis labels.
+    for plot in ["eig-plot", "side-view", "mode-plot", "bode-magnitude", "bode-phase"]:
+        svg = driver.find_element(By.ID, plot)
+        assert svg.find_elements(By.CSS_SELECTOR, "polyline, ellipse"), plot
+        assert svg.find_elements(By.CSS_SELECTOR, "text.label"), plot
+    driver.save_screenshot(str(SHOTS / "benchmark.png"))
+    assert console_errors(driver) == []
+
+
+def test_the_trail_slider_gives_the_sweeps_weave_speed(driver, server):
+    ready(driver, server)
+    driver.find_element(By.CSS_SELECTOR, "#preset option[value='road-bike']").click()
+    WebDriverWait(driver, 20).until(lambda d: d.find_element(By.ID, "geometry").is_displayed())
+    idle(driver)
+    before = text(driver, "weave-speed")
+    driver.execute_script("window.bikeTimings.length = 0")
+    # A drag: many small moves, then the value checked.
+    for trail in [0.060, 0.062, 0.064, 0.066, 0.068, 0.070]:
+        move(driver, "trail", trail)
+        time.sleep(0.08)
+    idle(driver)
+    after = text(driver, "weave-speed")
+    assert after != before
+    sweep = json.loads(bike("sweep", "--bicycle", "road-bike", "--vary", "trail=0.07:0.07:0.01",
+                            "--speeds", "0:10:0.01", "--format", "json"))
+    assert after == f"{sweep['points'][0]['weave_speed']:.4f} m/s"
+    # Slider to redrawn plot at 1,001 speeds, measured in the page.
+    for trail in [0.05 + 0.001 * k for k in range(40)]:
+        move(driver, "trail", round(trail, 4))
+        time.sleep(0.06)
+    idle(driver)
+    timings = sorted(driver.execute_script("return window.bikeTimings"))
+    assert len(timings) >= 30
+    p95 = timings[int(0.95 * (len(timings) - 1))]
+    print(f"slider to redrawn eigenvalue plot: median {timings[len(timings) // 2]:.1f} ms, "
+          f"p95 {p95:.1f} ms over {len(timings)} moves")
+    assert p95 < 50, timings
+    driver.save_screenshot(str(SHOTS / "road-bike-trail.png"))
+    assert console_errors(driver) == []
+
+
+def test_an_impossible_design_says_why_and_keeps_the_plots(driver, server):
+    ready(driver, server)
+    driver.find_element(By.CSS_SELECTOR, "#preset option[value='road-bike']").click()
+    WebDriverWait(driver, 20).until(lambda d: d.find_element(By.ID, "geometry").is_displayed())
+    idle(driver)
+    weave = text(driver, "weave-speed")
+    lines = len(driver.find_elements(By.CSS_SELECTOR, "#eig-plot polyline"))
+    # Chainstays too short to reach the bottom bracket: the frame cannot close.
+    driver.execute_script(
+        "const e = document.getElementById('number-chainstay'); e.value = '0.05';"
+        "e.dispatchEvent(new Event('input', {bubbles: true}));")
+    WebDriverWait(driver, 10).until(lambda d: d.find_element(By.ID, "chainstay-error").is_displayed())
+    message = text(driver, "chainstay-error")
+    assert "chainstay" in message and "\n" not in message
+    assert text(driver, "weave-speed") == weave
+    assert len(driver.find_elements(By.CSS_SELECTOR, "#eig-plot polyline")) == lines
+    driver.save_screenshot(str(SHOTS / "impossible-design.png"))
+    # The refused requests are the browser's only complaints: their 400 answers.
+    errors = console_errors(driver)
+    assert errors and all("status of 400" in e["message"] for e in errors), errors
+
+
+def test_upload_and_download_round_trip(driver, server, downloads):
+    ready(driver, server)
+    fisher = DATA / "text" / "FisherBenchmark.txt"
+    driver.find_element(By.ID, "upload").send_keys(str(fisher))
+    WebDriverWait(driver, 20).until(lambda d: text(d, "bicycle-name") == "Fisher")
+    idle(driver)
+    driver.find_element(By.ID, "download-toml").click()
+    target = downloads / "Fisher.toml"
+    WebDriverWait(driver, 10).until(lambda d: target.exists() and target.stat().st_size > 0)
+    import tomllib
+    ours = tomllib.loads(target.read_text())
+    theirs = tomllib.loads(bike("params", "show", "--bicycle", str(fisher)))
+    assert ours == theirs
+    # The capsize-caster pair of this bicycle is drawn in its own colour.
+    assert driver.find_elements(By.CSS_SELECTOR, "#eig-plot polyline.mode-capsize-caster")
+    # And the downloaded file loads back as the same bicycle.
+    driver.find_element(By.ID, "upload").send_keys(str(target))
+    idle(driver)
+    assert text(driver, "bicycle-name") == "Fisher"
+    assert text(driver, "weave-speed") == "3.7981 m/s"
+
+
+def test_a_shared_link_restores_the_design(driver, server):
+    ready(driver, server)
+    driver.find_element(By.CSS_SELECTOR, "#preset option[value='road-bike']").click()
+    WebDriverWait(driver, 20).until(lambda d: d.find_element(By.ID, "geometry").is_displayed())
+    idle(driver)
+    move(driver, "head_angle", 71.5)
+    idle(driver)
+    move(driver, "rider_mass", 60)
+    idle(driver)
+    url = driver.current_url
+    weave = text(driver, "weave-speed")
+    head = driver.find_element(By.ID, "number-head_angle").get_attribute("value")
+    driver.get("about:blank")
+    ready(driver, url)
+    idle(driver)
+    assert text(driver, "weave-speed") == weave
+    assert driver.find_element(By.ID, "number-head_angle").get_attribute("value") == head
+    assert float(driver.find_element(By.ID, "number-rider_mass").get_attribute("value")) == 60
+    # Pin it, change it, and the reference stays drawn in grey.
+    driver.find_element(By.ID, "pin").click()
+    move(driver, "trail", 0.09)
+    idle(driver)
+    assert driver.find_elements(By.CSS_SELECTOR, "#eig-plot polyline[stroke='#b0b0b0']")
+    driver.find_element(By.ID, "turns-run").click()
+    WebDriverWait(driver, 60).until(lambda d: d.find_elements(By.CSS_SELECTOR, "#turns-lean polyline"))
+    driver.find_element(By.ID, "sim-run").click()
+    WebDriverWait(driver, 30).until(lambda d: d.find_elements(By.CSS_SELECTOR, "#path-plot polyline"))
+    driver.save_screenshot(str(SHOTS / "compare.png"))
+    assert console_errors(driver) == []
