@@ -1,5 +1,8 @@
 //! The explorer's API over loopback: one `POST /api/eig` at the page's size (1,001 speeds)
 //! to a running `bike serve`, answered and read whole (request, analysis, JSON, transfer).
+//! Each request is for a new bicycle, as a moving slider sends them (the server keeps its
+//! last answers, so a repeated request would measure only the transfer: that is the
+//! `cached` case).
 //!
 //! Run with `cargo bench -p bike-cli --bench api`.
 
@@ -42,16 +45,32 @@ fn api(c: &mut Criterion) {
         .trim_end_matches('/')
         .to_string();
     let mut group = c.benchmark_group("api");
-    for (name, bicycle) in [
-        ("eig_1001_speeds_benchmark", "\"benchmark\""),
-        (
-            "eig_1001_speeds_road_bike_trail_set",
-            "{\"base\": \"road-bike\", \"set\": {\"trail\": 0.07}}",
-        ),
-    ] {
-        let body = format!("{{\"bicycle\": {bicycle}, \"speeds\": \"0:10:0.01\"}}");
-        group.bench_function(name, |b| b.iter(|| post(&address, &body)));
-    }
+    let mut k = 0u64;
+    let mut new_trail = move || {
+        k += 1;
+        format!(
+            "{{\"bicycle\": {{\"base\": \"road-bike\", \"set\": {{\"trail\": {}}}}}, \"speeds\": \"0:10:0.01\"}}",
+            0.07 + 1e-9 * k as f64
+        )
+    };
+    group.bench_function("eig_1001_speeds_road_bike_new_trail", |b| {
+        b.iter(|| post(&address, &new_trail()))
+    });
+    let mut n = 0u64;
+    let mut new_benchmark = move || {
+        n += 1;
+        format!(
+            "{{\"bicycle\": \"benchmark\", \"speeds\": \"0:{}:0.01\"}}",
+            10.0 + 1e-9 * n as f64
+        )
+    };
+    group.bench_function("eig_1001_speeds_benchmark_new_grid", |b| {
+        b.iter(|| post(&address, &new_benchmark()))
+    });
+    let body = "{\"bicycle\": \"benchmark\", \"speeds\": \"0:10:0.01\"}";
+    group.bench_function("eig_1001_speeds_cached", |b| {
+        b.iter(|| post(&address, body))
+    });
     group.finish();
     let _ = server.kill();
     let _ = server.wait();

@@ -94,8 +94,6 @@ impl IntoResponse for ApiError {
 pub enum Reply {
     /// A JSON body.
     Json(Value),
-    /// A JSON body already serialized.
-    Serialized(Vec<u8>),
     /// A file: its bytes, content type and name.
     File(Vec<u8>, &'static str, String),
 }
@@ -104,12 +102,6 @@ impl IntoResponse for Reply {
     fn into_response(self) -> Response {
         match self {
             Reply::Json(v) => json_response(StatusCode::OK, &v),
-            Reply::Serialized(bytes) => (
-                StatusCode::OK,
-                [(header::CONTENT_TYPE, "application/json")],
-                bytes,
-            )
-                .into_response(),
             Reply::File(bytes, kind, name) => (
                 [
                     (header::CONTENT_TYPE, kind.to_string()),
@@ -149,21 +141,69 @@ async fn job(
     body: Result<Bytes, BytesRejection>,
     work: fn(Map<String, Value>) -> Result<Reply, ApiError>,
 ) -> Response {
-    let request = match object(body) {
-        Ok(r) => r,
-        Err(e) => return e.into_response(),
-    };
+    match object(body) {
+        Ok(request) => run(state, move || work(request)).await,
+        Err(e) => e.into_response(),
+    }
+}
+
+/// Run a closure on a blocking thread once a job slot is free.
+async fn run(
+    state: Arc<AppState>,
+    work: impl FnOnce() -> Result<Reply, ApiError> + Send + 'static,
+) -> Response {
+    match compute(&state, work).await {
+        Ok(reply) => reply.into_response(),
+        Err(e) => e.into_response(),
+    }
+}
+
+/// [`run`]'s work, with its answer or error.
+async fn compute<T: Send + 'static>(
+    state: &AppState,
+    work: impl FnOnce() -> Result<T, ApiError> + Send + 'static,
+) -> Result<T, ApiError> {
     let Ok(_permit) = state.jobs.acquire().await else {
-        return ApiError::bad("the server is shutting down").into_response();
+        return Err(ApiError::bad("the server is shutting down"));
     };
-    match tokio::task::spawn_blocking(move || work(request)).await {
-        Ok(Ok(reply)) => reply.into_response(),
-        Ok(Err(e)) => e.into_response(),
-        Err(_) => ApiError {
+    tokio::task::spawn_blocking(work).await.unwrap_or_else(|_| {
+        Err(ApiError {
             status: StatusCode::INTERNAL_SERVER_ERROR,
             message: "the computation failed unexpectedly".into(),
+        })
+    })
+}
+
+/// The last answers of `/api/eig`, by request: page loads and many viewers of one bicycle
+/// ask the same again. A request that arrives while its answer is being computed waits for
+/// that computation instead of queueing for one of its own. Bounded, oldest first out.
+#[derive(Default)]
+pub struct AnswerCache {
+    entries: std::sync::Mutex<std::collections::VecDeque<(String, Answer)>>,
+}
+
+/// One request's answer, computed once.
+type Answer = Arc<tokio::sync::OnceCell<Bytes>>;
+
+impl AnswerCache {
+    /// How many answers are kept (each about 180 kB at 1,001 speeds).
+    const CAPACITY: usize = 64;
+
+    /// The cell of `key`'s answer, new and empty if it has none.
+    fn cell(&self, key: &str) -> Answer {
+        let mut entries = self
+            .entries
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        if let Some((_, cell)) = entries.iter().find(|(k, _)| k == key) {
+            return cell.clone();
         }
-        .into_response(),
+        if entries.len() == Self::CAPACITY {
+            entries.pop_front();
+        }
+        let cell = Answer::default();
+        entries.push_back((key.to_string(), cell.clone()));
+        cell
     }
 }
 
@@ -293,19 +333,42 @@ pub async fn presets(State(state): State<Arc<AppState>>) -> Response {
     )
 }
 
-/// `POST /api/eig`: `bike eig --format json`.
-pub async fn eig(state: State<Arc<AppState>>, body: Result<Bytes, BytesRejection>) -> Response {
-    job(state.0, body, eig_work).await
+/// `POST /api/eig`: `bike eig --format json`. An answer asked for again (the same request)
+/// comes from the cache, also for requests that arrive while it is computed. Refusals are
+/// not kept: each is computed again (they are cheap).
+pub async fn eig(
+    State(state): State<Arc<AppState>>,
+    body: Result<Bytes, BytesRejection>,
+) -> Response {
+    let request = match object(body) {
+        Ok(r) => r,
+        Err(e) => return e.into_response(),
+    };
+    let cell = state
+        .answers
+        .cell(&Value::Object(request.clone()).to_string());
+    let answer = cell
+        .get_or_try_init(|| compute(&state, move || eig_work(request)))
+        .await;
+    match answer {
+        Ok(bytes) => (
+            StatusCode::OK,
+            [(header::CONTENT_TYPE, "application/json")],
+            bytes.clone(),
+        )
+            .into_response(),
+        Err(e) => e.into_response(),
+    }
 }
 
-fn eig_work(request: Map<String, Value>) -> Result<Reply, ApiError> {
+fn eig_work(request: Map<String, Value>) -> Result<Bytes, ApiError> {
     let b = bicycle(&request)?;
     b.parameters.validate_linear()?;
     let args: eig::EigArgs = arguments(&request, &["speeds", "handlebar"], &[])?;
     limit("speeds", eig::speed_count(&args) as f64, MAX_SPEEDS as f64)?;
     let (sweep, critical) = eig::analyse(&b.parameters, &args)?;
     let report = eig::json_report(&b.parameters, &sweep, &critical);
-    Ok(Reply::Serialized(
+    Ok(Bytes::from(
         serde_json::to_vec(&report).expect("JSON of finite numbers"),
     ))
 }
@@ -529,4 +592,24 @@ fn log_frequencies(spec: &str) -> Result<Vec<f64>, ApiError> {
     Ok((0..n)
         .map(|i| (a + (b - a) * i as f64 / (n - 1) as f64).exp())
         .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A request's answer is kept under its own key, the same cell for the same request,
+    /// and the oldest is let go when the cache is full.
+    #[test]
+    fn the_answer_cache_keeps_the_latest_requests() {
+        let cache = AnswerCache::default();
+        let first = cache.cell("a");
+        first.set(Bytes::from_static(b"1")).unwrap();
+        assert_eq!(cache.cell("a").get(), Some(&Bytes::from_static(b"1")));
+        assert_eq!(cache.cell("b").get(), None);
+        for k in 0..AnswerCache::CAPACITY {
+            cache.cell(&k.to_string());
+        }
+        assert_eq!(cache.cell("a").get(), None);
+    }
 }

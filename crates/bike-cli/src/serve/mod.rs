@@ -40,6 +40,8 @@ pub struct AppState {
     pub jobs: tokio::sync::Semaphore,
     /// The bicycle the page opens with, as a request names it.
     pub default_spec: serde_json::Value,
+    /// The last eigenvalue answers.
+    pub answers: api::AnswerCache,
 }
 
 /// The explorer's routes: the page and its assets, and the API.
@@ -76,7 +78,31 @@ pub fn state(bicycle: &str) -> Result<Arc<AppState>, Failure> {
     Ok(Arc::new(AppState {
         jobs: tokio::sync::Semaphore::new(cores),
         default_spec,
+        answers: api::AnswerCache::default(),
     }))
+}
+
+/// Connections that may wait to be accepted. The operating system's default of 128 drops
+/// the rest of a burst (its clients retry a second later); a page with several viewers, or a
+/// script, sends hundreds at once.
+const BACKLOG: u32 = 1024;
+
+/// A listener on the first address `host` resolves to that takes it.
+async fn listen_on(host: &str, port: u16) -> std::io::Result<tokio::net::TcpListener> {
+    let mut last = None;
+    for address in tokio::net::lookup_host((host, port)).await? {
+        let socket = if address.is_ipv4() {
+            tokio::net::TcpSocket::new_v4()?
+        } else {
+            tokio::net::TcpSocket::new_v6()?
+        };
+        socket.set_reuseaddr(true)?;
+        match socket.bind(address).and_then(|()| socket.listen(BACKLOG)) {
+            Ok(listener) => return Ok(listener),
+            Err(e) => last = Some(e),
+        }
+    }
+    Err(last.unwrap_or_else(|| std::io::Error::other("the host has no address")))
 }
 
 pub fn run(a: ServeArgs) -> Result<(), Failure> {
@@ -86,7 +112,7 @@ pub fn run(a: ServeArgs) -> Result<(), Failure> {
         .build()
         .map_err(|e| Failure::input(format!("cannot start the server: {e}")))?;
     runtime.block_on(async move {
-        let listener = tokio::net::TcpListener::bind((a.host.as_str(), a.port))
+        let listener = listen_on(&a.host, a.port)
             .await
             .map_err(|e| Failure::input(format!("cannot listen on {}:{}: {e}", a.host, a.port)))?;
         let address = listener

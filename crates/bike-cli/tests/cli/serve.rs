@@ -36,33 +36,25 @@ impl Server {
         Server { child, address }
     }
 
+    /// The head of a request with a body of `length` bytes.
+    fn head(&self, method: &str, path: &str, length: usize) -> String {
+        format!(
+            "{method} {path} HTTP/1.1\r\nHost: {}\r\nContent-Type: application/json\r\nContent-Length: {length}\r\nConnection: close\r\n\r\n",
+            self.address
+        )
+    }
+
     /// A request: `(status, body)`.
     pub fn request(&self, method: &str, path: &str, body: &[u8]) -> (u16, Vec<u8>) {
         let mut stream = TcpStream::connect(&self.address).unwrap();
-        let head = format!(
-            "{method} {path} HTTP/1.1\r\nHost: {}\r\nContent-Type: application/json\r\nContent-Length: {}\r\nConnection: close\r\n\r\n",
-            self.address,
-            body.len()
-        );
-        stream.write_all(head.as_bytes()).unwrap();
+        stream
+            .write_all(self.head(method, path, body.len()).as_bytes())
+            .unwrap();
         // A refused body may be answered before it is all sent.
         let _ = stream.write_all(body);
         let mut reply = Vec::new();
         let _ = stream.read_to_end(&mut reply);
-        let split = reply
-            .windows(4)
-            .position(|w| w == b"\r\n\r\n")
-            .unwrap_or_else(|| panic!("no head in {:?}", String::from_utf8_lossy(&reply)));
-        let head = String::from_utf8_lossy(&reply[..split]).to_string();
-        let status = head.split_whitespace().nth(1).unwrap().parse().unwrap();
-        let mut content = reply[split + 4..].to_vec();
-        if head
-            .to_ascii_lowercase()
-            .contains("transfer-encoding: chunked")
-        {
-            content = unchunk(&content);
-        }
-        (status, content)
+        split_reply(&reply)
     }
 
     /// A JSON request: `(status, parsed body)`.
@@ -71,6 +63,22 @@ impl Server {
         let value = serde_json::from_slice(&bytes)
             .unwrap_or_else(|e| panic!("{path}: {e}: {}", String::from_utf8_lossy(&bytes)));
         (status, value)
+    }
+}
+
+/// The status and body of an HTTP/1.1 reply.
+fn split_reply(reply: &[u8]) -> (u16, Vec<u8>) {
+    let split = reply
+        .windows(4)
+        .position(|w| w == b"\r\n\r\n")
+        .unwrap_or_else(|| panic!("no head in {:?}", String::from_utf8_lossy(reply)));
+    let head = String::from_utf8_lossy(&reply[..split]).to_ascii_lowercase();
+    let status = head.split_whitespace().nth(1).unwrap().parse().unwrap();
+    let content = &reply[split + 4..];
+    if head.contains("transfer-encoding: chunked") {
+        (status, unchunk(content))
+    } else {
+        (status, content.to_vec())
     }
 }
 
@@ -424,81 +432,167 @@ fn serve_prints_its_address_and_stops_on_interrupt() {
     assert!(err.contains("warning: listening on 0.0.0.0"), "{err}");
 }
 
-/// 500 concurrent eigenvalue requests at the page's size (1,001 speeds), each for its own
-/// bicycle, while a families request runs: every answer arrives, each is the answer to its
-/// own request, and the latencies are reported.
+/// 500 concurrent `/api/eig` requests (`bicycle(i)` names request `i`'s bicycle) fired at
+/// once while a families request runs: the latencies, and each answer checked by `check`.
+fn storm(
+    server: &std::sync::Arc<Server>,
+    bicycle: fn(usize) -> Value,
+    check: fn(usize, &Value),
+) -> Vec<f64> {
+    let families = families(server);
+    std::thread::sleep(std::time::Duration::from_millis(100));
+    // One client thread drives all 500 connections, so the load generator does not take
+    // the server's cores from it; answers are parsed after the last has arrived.
+    let runtime = tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+        .unwrap();
+    let replies: Vec<(f64, Vec<u8>)> = runtime.block_on(async {
+        let tasks: Vec<_> = (0..500)
+            .map(|i| {
+                let body = json!({"bicycle": bicycle(i), "speeds": "0:10:0.01"}).to_string();
+                let request = [server.head("POST", "/api/eig", body.len()), body].concat();
+                let address = server.address.clone();
+                tokio::spawn(async move {
+                    use tokio::io::{AsyncReadExt, AsyncWriteExt};
+                    let start = std::time::Instant::now();
+                    let mut stream = tokio::net::TcpStream::connect(address).await.unwrap();
+                    stream.write_all(request.as_bytes()).await.unwrap();
+                    let mut reply = Vec::new();
+                    stream.read_to_end(&mut reply).await.unwrap();
+                    (start.elapsed().as_secs_f64() * 1e3, reply)
+                })
+            })
+            .collect();
+        let mut replies = Vec::new();
+        for task in tasks {
+            replies.push(task.await.unwrap());
+        }
+        replies
+    });
+    let mut latencies = Vec::new();
+    for (i, (t, reply)) in replies.into_iter().enumerate() {
+        let (status, bytes) = split_reply(&reply);
+        let v: Value = serde_json::from_slice(&bytes).unwrap();
+        assert_eq!(status, 200, "request {i}: {v}");
+        assert_eq!(v["speeds"].as_array().unwrap().len(), 1001);
+        check(i, &v);
+        latencies.push(t);
+    }
+    families.join().unwrap();
+    latencies.sort_by(f64::total_cmp);
+    latencies
+}
+
+/// A families request finer than the page's (about a second here, five times the page's),
+/// checked when it ends: the time it ended.
+fn families(server: &std::sync::Arc<Server>) -> std::thread::JoinHandle<std::time::Instant> {
+    let server = server.clone();
+    std::thread::spawn(move || {
+        let (status, f) = server.post(
+            "/api/turns",
+            &json!({"bicycle": "benchmark", "max_step": "0.001", "min_points": 5000}),
+        );
+        assert_eq!(status, 200, "{f}");
+        assert_eq!(f["families"].as_array().unwrap().len(), 3);
+        std::time::Instant::now()
+    })
+}
+
+fn quantile(sorted: &[f64], q: f64) -> f64 {
+    sorted[((sorted.len() - 1) as f64 * q) as usize]
+}
+
+/// Under load. A slider's requests (1,001 speeds, one at a time, each for a new bicycle as
+/// the page sends them) stay under 50 ms at the 95th percentile while a families request
+/// runs: it takes one core's job slot and leaves the other. Then 500 concurrent eigenvalue
+/// requests at the page's size with a families request running: every answer arrives and
+/// is the answer to its own request, and the latencies are reported. These cannot all be
+/// answered within 50 ms here: each answer is 176 kB and even cached ones (one bicycle for
+/// all, computed once) take about 0.3 ms apiece to send over loopback on two cores.
 #[test]
 fn the_server_answers_every_request_under_load() {
     let server = std::sync::Arc::new(Server::start(&[]));
-    let families = {
-        let server = server.clone();
-        std::thread::spawn(move || server.post("/api/turns", &json!({"bicycle": "benchmark"})))
-    };
+    let busy = families(&server);
     std::thread::sleep(std::time::Duration::from_millis(100));
-    let n = 500;
-    let barrier = std::sync::Arc::new(std::sync::Barrier::new(n));
-    let workers: Vec<_> = (0..n)
-        .map(|i| {
-            let (server, barrier) = (server.clone(), barrier.clone());
-            std::thread::spawn(move || {
-                let trail = 0.04 + 0.0001 * i as f64;
-                let body = json!({"bicycle": {"base": "road-bike", "set": {"trail": trail}},
-                                  "speeds": "0:10:0.01"});
-                barrier.wait();
-                let start = std::time::Instant::now();
-                let (status, v) = server.post("/api/eig", &body);
-                (i, trail, status, v, start.elapsed().as_secs_f64())
-            })
-        })
-        .collect();
-    let mut latencies = Vec::new();
-    let mut answers = Vec::new();
-    for w in workers {
-        let (i, trail, status, v, t) = w.join().unwrap();
-        assert_eq!(status, 200, "request {i}: {v}");
-        // The answer is for this request's bicycle.
-        assert!(
-            (v["bicycle"]["c"].as_f64().unwrap() - trail).abs() < 1e-12,
-            "request {i}"
-        );
-        assert_eq!(v["speeds"].as_array().unwrap().len(), 1001);
-        latencies.push(t);
-        answers.push((i, v));
+    let mut single = Vec::new();
+    for k in 0..50 {
+        let body = json!({"bicycle": {"base": "road-bike", "set": {"trail": 0.1 + 0.001 * k as f64}},
+                          "speeds": "0:10:0.01"});
+        let start = std::time::Instant::now();
+        let (status, v) = server.post("/api/eig", &body);
+        single.push(start.elapsed().as_secs_f64() * 1e3);
+        assert_eq!(status, 200, "{v}");
     }
-    let (status, f) = families.join().unwrap();
-    assert_eq!(status, 200);
-    assert_eq!(f["families"].as_array().unwrap().len(), 3);
-    // A few answers again, one at a time: the same numbers.
-    for (i, v) in answers.iter().step_by(97) {
-        let trail = 0.04 + 0.0001 * *i as f64;
+    let probed = std::time::Instant::now();
+    assert!(
+        busy.join().unwrap() > probed,
+        "the families request ended before the slider's requests did: it ran beside only some"
+    );
+    single.sort_by(f64::total_cmp);
+    eprintln!(
+        "a slider's requests one at a time, families running: p50 {:.2} ms, p95 {:.2} ms",
+        quantile(&single, 0.5),
+        quantile(&single, 0.95)
+    );
+    assert!(quantile(&single, 0.95) < 50.0, "{single:?}");
+
+    let same = storm(
+        &server,
+        |_| json!({"base": "road-bike", "set": {"trail": 0.065}}),
+        |i, v| {
+            assert!(
+                (v["bicycle"]["c"].as_f64().unwrap() - 0.065).abs() < 1e-12,
+                "{i}"
+            )
+        },
+    );
+    let distinct = storm(
+        &server,
+        |i| json!({"base": "road-bike", "set": {"trail": 0.04 + 0.0001 * i as f64}}),
+        |i, v| {
+            let trail = 0.04 + 0.0001 * i as f64;
+            assert!(
+                (v["bicycle"]["c"].as_f64().unwrap() - trail).abs() < 1e-12,
+                "request {i}"
+            );
+        },
+    );
+    eprintln!(
+        "500 concurrent /api/eig (1,001 speeds), families running: one bicycle p50 {:.1} ms, \
+         p95 {:.1} ms, max {:.1} ms; 500 bicycles p50 {:.1} ms, p95 {:.1} ms, max {:.1} ms",
+        quantile(&same, 0.5),
+        quantile(&same, 0.95),
+        quantile(&same, 1.0),
+        quantile(&distinct, 0.5),
+        quantile(&distinct, 0.95),
+        quantile(&distinct, 1.0)
+    );
+    // A connection the listener had no room for is retried by the client a second later:
+    // none may be.
+    assert!(quantile(&same, 1.0) < 1000.0, "{same:?}");
+    // A few of the distinct answers again, one at a time: the weave speed the CLI's sweep
+    // computes afresh at that trail.
+    for i in [0, 250, 499] {
+        let trail = 0.04 + 0.0001 * i as f64;
         let (_, again) = server.post(
             "/api/eig",
             &json!({"bicycle": {"base": "road-bike", "set": {"trail": trail}}, "speeds": "0:10:0.01"}),
         );
-        assert_eq!(&again, v, "request {i}");
+        let s = cli_json(&[
+            "sweep",
+            "--bicycle",
+            "road-bike",
+            "--vary",
+            &format!("trail={trail}:{trail}:0.01"),
+            "--speeds",
+            "0:10:0.01",
+            "--format",
+            "json",
+        ]);
+        assert_eq!(
+            again["weave_speed"], s["points"][0]["weave_speed"],
+            "request {i}"
+        );
     }
-    latencies.sort_by(f64::total_cmp);
-    let pick = |q: f64| latencies[((latencies.len() - 1) as f64 * q) as usize] * 1e3;
-    eprintln!(
-        "500 concurrent /api/eig (1,001 speeds) with families running: p50 {:.1} ms, p95 {:.1} ms, max {:.1} ms",
-        pick(0.5),
-        pick(0.95),
-        pick(1.0)
-    );
-    // One request at a time, as the page sends them while a slider moves.
-    let mut single = Vec::new();
-    for k in 0..50 {
-        let body = json!({"bicycle": {"base": "road-bike", "set": {"trail": 0.05 + 0.001 * k as f64}},
-                          "speeds": "0:10:0.01"});
-        let start = std::time::Instant::now();
-        let (status, _) = server.post("/api/eig", &body);
-        assert_eq!(status, 200);
-        single.push(start.elapsed().as_secs_f64() * 1e3);
-    }
-    single.sort_by(f64::total_cmp);
-    eprintln!(
-        "one slider request at a time: p50 {:.2} ms, p95 {:.2} ms",
-        single[25], single[47]
-    );
-    assert!(single[47] < 50.0, "{single:?}");
 }
