@@ -205,6 +205,22 @@ impl AnswerCache {
         entries.push_back((key.to_string(), cell.clone()));
         cell
     }
+
+    /// Let go of `key`'s answer (those waiting for it still get it).
+    fn forget(&self, key: &str) {
+        let mut entries = self
+            .entries
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        entries.retain(|(k, _)| k != key);
+    }
+
+    /// Whether a request of `key` and its answer of `answer` bytes are kept: those of the
+    /// page's size are (about 180 kB at 1,001 speeds); a large upload or grid is not, so the
+    /// cache holds at most `CAPACITY` MiB.
+    fn keeps(key: &str, answer: usize) -> bool {
+        key.len() <= 64 * 1024 && answer <= 1024 * 1024 - 64 * 1024
+    }
 }
 
 /// The request's bicycle (the benchmark when it names none).
@@ -335,7 +351,7 @@ pub async fn presets(State(state): State<Arc<AppState>>) -> Response {
 
 /// `POST /api/eig`: `bike eig --format json`. An answer asked for again (the same request)
 /// comes from the cache, also for requests that arrive while it is computed. Refusals are
-/// not kept: each is computed again (they are cheap).
+/// not kept: each is checked again (that is cheap).
 pub async fn eig(
     State(state): State<Arc<AppState>>,
     body: Result<Bytes, BytesRejection>,
@@ -344,20 +360,27 @@ pub async fn eig(
         Ok(r) => r,
         Err(e) => return e.into_response(),
     };
-    let cell = state
-        .answers
-        .cell(&Value::Object(request.clone()).to_string());
+    let key = Value::Object(request.clone()).to_string();
+    let cell = state.answers.cell(&key);
     let answer = cell
         .get_or_try_init(|| compute(&state, move || eig_work(request)))
         .await;
     match answer {
-        Ok(bytes) => (
-            StatusCode::OK,
-            [(header::CONTENT_TYPE, "application/json")],
-            bytes.clone(),
-        )
-            .into_response(),
-        Err(e) => e.into_response(),
+        Ok(bytes) => {
+            if !AnswerCache::keeps(&key, bytes.len()) {
+                state.answers.forget(&key);
+            }
+            (
+                StatusCode::OK,
+                [(header::CONTENT_TYPE, "application/json")],
+                bytes.clone(),
+            )
+                .into_response()
+        }
+        Err(e) => {
+            state.answers.forget(&key);
+            e.into_response()
+        }
     }
 }
 
@@ -611,5 +634,10 @@ mod tests {
             cache.cell(&k.to_string());
         }
         assert_eq!(cache.cell("a").get(), None);
+        cache.forget("0");
+        assert!(cache.entries.lock().unwrap().iter().all(|(k, _)| k != "0"));
+        assert!(AnswerCache::keeps("{}", 180_000));
+        assert!(!AnswerCache::keeps("{}", 17_600_000));
+        assert!(!AnswerCache::keeps(&"x".repeat(100_000), 180_000));
     }
 }
