@@ -101,6 +101,7 @@ fn eigenvalues_and_critical_speeds_equal_bicycleparameters() {
         .map(|v| v.as_f64().unwrap())
         .collect();
     let grid = speeds();
+    let (mut worst_eigenvalue, mut worst_speed) = (0.0f64, 0.0f64);
     for (file, entry) in files() {
         let p = Parameters::from_path(data().join(&file)).unwrap();
         let model = LinearModel::new(&p).unwrap();
@@ -110,6 +111,7 @@ fn eigenvalues_and_critical_speeds_equal_bicycleparameters() {
             let scale = theirs.iter().map(|l| l.norm()).fold(1.0, f64::max);
             let d = bike_tests::multiset_distance(&ours, &theirs);
             assert!(d <= 1e-10 * scale, "{file} at {v} m/s: {d:e}");
+            worst_eigenvalue = worst_eigenvalue.max(d / scale);
         }
         let c = model.eigen_sweep(&grid).unwrap().critical_speeds().unwrap();
         for (name, ours) in [
@@ -121,13 +123,19 @@ fn eigenvalues_and_critical_speeds_equal_bicycleparameters() {
                     assert!(
                         (a - b).abs() <= 1e-10,
                         "{file}: {name} {a}, BicycleParameters {b}"
-                    )
+                    );
+                    worst_speed = worst_speed.max((a - b).abs());
                 }
                 (None, None) => {}
                 (a, b) => panic!("{file}: {name} {a:?}, BicycleParameters {b:?}"),
             }
         }
     }
+    eprintln!(
+        "against BicycleParameters, {} files: eigenvalues within {worst_eigenvalue:.1e} of \
+         max(1, |lambda|), weave and capsize speeds within {worst_speed:.1e} m/s",
+        files().len()
+    );
 }
 
 /// Capsize and caster merge into a complex pair at low speed on Browserins, Crescendo, Fisher
