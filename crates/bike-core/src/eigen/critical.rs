@@ -101,13 +101,13 @@ impl Serialize for StableRange {
 /// its magnitude) counted as zero: a pair on the imaginary axis at zero speed is neither
 /// stable nor unstable.
 fn side(l: C64) -> i8 {
-    let tol = 1e-12 * l.norm();
-    if l.re > tol {
-        1
-    } else if l.re < -tol {
-        -1
-    } else {
+    // |Re λ| > 1e-12 |λ|, compared in squares (no square root: this runs at every sample).
+    if l.re * l.re <= 1e-24 * l.norm_sqr() {
         0
+    } else if l.re > 0.0 {
+        1
+    } else {
+        -1
     }
 }
 
@@ -414,8 +414,8 @@ impl EigenSweep {
         };
         let partner = (0..4).filter(|&m| m != k).min_by(|&a, &b| {
             (complex_row[a] - complex_row[k].conj())
-                .norm()
-                .total_cmp(&(complex_row[b] - complex_row[k].conj()).norm())
+                .norm_sqr()
+                .total_cmp(&(complex_row[b] - complex_row[k].conj()).norm_sqr())
         })?;
         let others: Vec<usize> = (0..4).filter(|&m| m != k && m != partner).collect();
         let factors_at = |row: &[C64; 4]| {

@@ -3,7 +3,7 @@
 use super::{C64, Mode, check_speed, schur_eigenvalues};
 use crate::error::{BikeError, InputError};
 use crate::linear::LinearModel;
-use nalgebra::{Matrix4, Vector4};
+use nalgebra::Vector4;
 
 /// Eigenvalues over a sequence of speeds, with each column one continuous branch.
 #[derive(Debug, Clone, PartialEq)]
@@ -47,14 +47,7 @@ pub(super) fn newton_factors(b: &[f64; 4], start: Factors) -> Option<Factors> {
             p1 * q2 + p2 * q1 - b[2],
             q1 * q2 - b[3],
         );
-        #[rustfmt::skip]
-        let j = Matrix4::new(
-            1.0, 0.0, 1.0, 0.0,
-            p2, 1.0, p1, 1.0,
-            q2, p2, q1, p1,
-            0.0, q2, 0.0, q1,
-        );
-        let d = j.lu().solve(&(-r))?;
+        let d = solve_factor_jacobian(p1, q1, p2, q2, &r)?;
         p1 += d[0];
         q1 += d[1];
         p2 += d[2];
@@ -79,6 +72,37 @@ pub(super) fn newton_factors(b: &[f64; 4], start: Factors) -> Option<Factors> {
     None
 }
 
+/// The Newton correction `d = -J⁻¹ r` of the factorization, `J` the Jacobian of the residual
+/// `r` with respect to `(p1, q1, p2, q2)`:
+///
+/// ```text
+/// J = | 1   0   1   0  |
+///     | p2  1   p1  1  |
+///     | q2  p2  q1  p1 |
+///     | 0   q2  0   q1 |
+/// ```
+///
+/// Eliminating `d2 = -r0 - d0` leaves a 3×3 system whose determinant is the resultant
+/// `(p2 - p1)(p2 q1 - p1 q2) + (q2 - q1)²` of the two factors, zero when they share a root;
+/// it is solved by Cramer's rule. `None` when the resultant vanishes.
+fn solve_factor_jacobian(p1: f64, q1: f64, p2: f64, q2: f64, r: &Vector4<f64>) -> Option<[f64; 4]> {
+    let e = -r[0];
+    // Rows of the reduced system in (d0, d1, d3): [a 1 1 | f1], [b p2 p1 | f2], [0 q2 q1 | f3].
+    let (a, b) = (p2 - p1, q2 - q1);
+    let f1 = -r[1] - p1 * e;
+    let f2 = -r[2] - q1 * e;
+    let f3 = -r[3];
+    let minor = p2 * q1 - p1 * q2;
+    let det = a * minor + b * (q2 - q1);
+    if det == 0.0 || !det.is_finite() {
+        return None;
+    }
+    let d0 = (f1 * minor - (f2 * q1 - p1 * f3) + (f2 * q2 - p2 * f3)) / det;
+    let d1 = (a * (f2 * q1 - p1 * f3) - f1 * (b * q1) + (b * f3)) / det;
+    let d3 = (a * (p2 * f3 - f2 * q2) - (b * f3) + f1 * (b * q2)) / det;
+    Some([d0, d1, e - d0, d3])
+}
+
 /// Roots of `s² + p s + q`: exactly real, or an exactly conjugate pair (positive imaginary
 /// part first).
 pub(super) fn quadratic_roots(p: f64, q: f64) -> [C64; 2] {
@@ -98,9 +122,9 @@ pub(super) fn quadratic_roots(p: f64, q: f64) -> [C64; 2] {
 
 /// Whether two branch values can form one real quadratic factor.
 fn conjugate_or_real(a: C64, b: C64) -> bool {
-    let scale = a.norm().max(b.norm()).max(1.0);
+    let scale = a.norm_sqr().max(b.norm_sqr()).max(1.0).sqrt();
     let tol = 1e-8 * scale;
-    (a.im.abs() <= tol && b.im.abs() <= tol) || (a - b.conj()).norm() <= tol
+    (a.im.abs() <= tol && b.im.abs() <= tol) || (a - b.conj()).norm_sqr() <= tol * tol
 }
 
 /// The three ways of splitting four branches into two groups of two.
@@ -429,8 +453,8 @@ fn merged_labels(row: &[C64; 4], modes: &[Mode; 4]) -> [Mode; 4] {
         }
         let partner = (0..4).filter(|&j| j != k).min_by(|&a, &b| {
             (row[a] - row[k].conj())
-                .norm()
-                .total_cmp(&(row[b] - row[k].conj()).norm())
+                .norm_sqr()
+                .total_cmp(&(row[b] - row[k].conj()).norm_sqr())
         });
         match partner {
             Some(j) => Mode::merged(modes[k], modes[j]),
@@ -561,6 +585,44 @@ mod tests {
         let f = newton_factors(&b, [[-2.9, 2.1], [2.1, 4.8]]).unwrap();
         assert!((f[0][0] + 3.0).abs() < 1e-14 && (f[0][1] - 2.0).abs() < 1e-14);
         assert!((f[1][0] - 2.0).abs() < 1e-14 && (f[1][1] - 5.0).abs() < 1e-14);
+    }
+
+    /// The closed-form Newton correction solves the Jacobian system as an LU factorization
+    /// does, to round-off of its condition.
+    #[test]
+    fn the_factor_jacobian_is_solved_as_lu_solves_it() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut uniform = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 20.0 - 10.0
+        };
+        for _ in 0..1000 {
+            let [p1, q1, p2, q2] = [uniform(), uniform(), uniform(), uniform()];
+            let r = Vector4::new(uniform(), uniform(), uniform(), uniform());
+            #[rustfmt::skip]
+            let j = nalgebra::Matrix4::new(
+                1.0, 0.0, 1.0, 0.0,
+                p2, 1.0, p1, 1.0,
+                q2, p2, q1, p1,
+                0.0, q2, 0.0, q1,
+            );
+            let lu = j.lu().solve(&(-r)).unwrap();
+            let ours = solve_factor_jacobian(p1, q1, p2, q2, &r).unwrap();
+            let condition = j.norm() * j.try_inverse().unwrap().norm();
+            let scale = lu.norm();
+            for k in 0..4 {
+                assert!(
+                    (ours[k] - lu[k]).abs() <= 1e-13 * condition * scale,
+                    "{k}: {} vs {} (condition {condition:e})",
+                    ours[k],
+                    lu[k]
+                );
+            }
+        }
+        // Factors with a common root: no correction.
+        assert!(solve_factor_jacobian(-3.0, 2.0, -3.0, 2.0, &Vector4::zeros()).is_none());
     }
 
     #[test]
