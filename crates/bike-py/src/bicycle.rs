@@ -93,6 +93,10 @@ fn speeds_from(obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
     if let Ok(v) = obj.extract::<f64>() {
         return Ok(vec![v]);
     }
+    // A float64 array is read as it lies in memory; other sequences element by element.
+    if let Ok(array) = obj.extract::<numpy::PyReadonlyArray1<'_, f64>>() {
+        return Ok(array.as_array().to_vec());
+    }
     obj.extract::<Vec<f64>>()
         .map_err(|_| PyTypeError::new_err("speeds must be a float or a 1-D sequence of floats"))
 }
