@@ -172,6 +172,41 @@ proptest! {
         prop_assert!(max_rel(&u, &s.u) < 1e-12 && udot == ka.udot);
     }
 
+    /// The closed form of the contact forces from the accelerations, fed with Newton–Euler's
+    /// accelerations, gives Newton–Euler's forces (which it solves for together with the
+    /// accelerations) to 1e-11 of the largest force, on random bicycles, states and torques.
+    /// Through Kane's accelerations (`Method::Kane`) the forces agree to 1e-10 where the
+    /// speed partition is conditioned about as well as upright (its determinant at least half
+    /// the upright one); towards pivoting Kane's accelerations carry the round-off the test
+    /// above allows, and the forces follow them.
+    #[test]
+    fn contact_forces_from_the_accelerations_equal_newton_euler(
+        p in strategies::parameters(), x in state_strategy(),
+        tl in -20.0f64..20.0, ts in -10.0f64..10.0) {
+        let bike = NonlinearModel::new(&p).unwrap();
+        let Some(s) = random_state(&bike, x) else { return Ok(()); };
+        let tau = Torques { lean: tl, steer: ts };
+        let ne = bike.accelerations(&s, tau, Method::NewtonEuler).unwrap();
+        let f = ne.contact_forces.unwrap();
+        let theirs = [f.rear, f.front].concat();
+        let scale = theirs.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let worst = |ours: &[f64]| {
+            ours.iter().zip(&theirs).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / scale
+        };
+        let geo = bike.geometry();
+        let x = bike_core::kinematics::pose(geo, &s.q);
+        let closed = bike_core::dynamics::kane::contact_forces(geo, &x, &s.u, &ne.udot, [tl, ts]);
+        let closed: Vec<f64> = closed.iter().flat_map(|v| [v.x, v.y, v.z]).collect();
+        prop_assert!(worst(&closed) <= 1e-11, "{:e}: {closed:?} vs {theirs:?}", worst(&closed));
+        let det = |q: &[f64; 8]| bike_core::dynamics::partition_determinant(geo, q).abs();
+        let upright = bike.state(&ReducedState::default()).unwrap();
+        if 2.0 * det(&s.q) >= det(&upright.q) {
+            let k = bike.accelerations(&s, tau, Method::Kane).unwrap().contact_forces.unwrap();
+            let kane = [k.rear, k.front].concat();
+            prop_assert!(worst(&kane) <= 1e-10, "{:e}: {kane:?} vs {theirs:?}", worst(&kane));
+        }
+    }
+
     /// dE/dt along the accelerations equals the power of the input torques.
     #[test]
     fn energy_rate_is_input_power(p in strategies::parameters(), x in state_strategy(),

@@ -372,6 +372,74 @@ fn a_violent_steer_step_lifts_a_wheel() {
     assert_eq!(run.contact_forces.len(), run.time.len());
 }
 
+/// The contact forces recorded at the samples (Kane's accelerations, the forces in closed
+/// form) are Newton–Euler's at the recorded states and torques to 1e-10 of the largest force,
+/// on M2 and on a run with a steer-torque pulse and a lean torque, up to the wheel lift of
+/// the violent steer step.
+#[test]
+fn recorded_contact_forces_are_newton_euler_s() {
+    use bike_core::dynamics::{Method, State, Torques};
+    let (p, bike) = benchmark();
+    let pulse = Inputs {
+        steer: Signal::Pulse {
+            start: 0.5,
+            duration: 0.2,
+            value: 2.0,
+        },
+        lean: Signal::Constant(1.5),
+        ..Default::default()
+    };
+    let lift = Inputs {
+        steer: Signal::Step {
+            start: 0.1,
+            value: 20.0,
+        },
+        ..Default::default()
+    };
+    let runs = [
+        (start(&p, 4.6, 0.5), Inputs::default(), 20.0),
+        (start(&p, 5.0, 0.0), pulse, 5.0),
+        (start(&p, 8.0, 0.0), lift, 3.0),
+    ];
+    let mut worst = 0.0f64;
+    for (initial, inputs, duration) in runs {
+        let opts = SimOptions {
+            duration,
+            ..Default::default()
+        };
+        let run = bike.simulate(&initial, &inputs, &opts).unwrap();
+        assert_eq!(run.contact_forces.len(), run.time.len());
+        for i in 0..run.time.len() {
+            let s = State {
+                q: run.q[i],
+                u: run.u[i],
+            };
+            let [lean, steer] = run.inputs[i];
+            let ne = bike
+                .accelerations(&s, Torques { lean, steer }, Method::NewtonEuler)
+                .unwrap()
+                .contact_forces
+                .unwrap();
+            let (ours, theirs) = (
+                [run.contact_forces[i].rear, run.contact_forces[i].front].concat(),
+                [ne.rear, ne.front].concat(),
+            );
+            let scale = theirs.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let d = ours
+                .iter()
+                .zip(&theirs)
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            assert!(
+                d <= 1e-10 * scale,
+                "t = {}: {ours:?} vs {theirs:?}",
+                run.time[i]
+            );
+            worst = worst.max(d / scale);
+        }
+    }
+    eprintln!("recorded contact forces against Newton-Euler: within {worst:.1e} of the largest");
+}
+
 /// A cancellation flag stops the run after the current step, keeping what was computed.
 #[test]
 fn a_run_can_be_interrupted() {

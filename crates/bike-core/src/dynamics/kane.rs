@@ -10,7 +10,9 @@
 //!
 //! with `V_b`, `Ω_b` the partial linear and angular velocities of body `b` and `a_b0`, `α_b0`
 //! its accelerations at `wdot = 0`. It is a third derivation, checked against the other two
-//! in the tests; it does not compute contact forces.
+//! in the tests. The contact forces follow from its accelerations in closed form
+//! ([`accelerations_and_contact_forces`]), from the momentum balances of the whole bicycle
+//! and of the front wheel about its axle.
 
 use super::{DEPENDENT_SPEEDS, INDEPENDENT_SPEEDS};
 use crate::kinematics::coordinate;
@@ -76,6 +78,120 @@ pub fn accelerations_in<T: Real>(
     w: [T; 3],
     torques: [T; 2],
 ) -> Option<([T; 8], [T; 8])> {
+    let s = solve(partition, geo, x, w, torques)?;
+    Some((s.u, s.udot))
+}
+
+/// The forces of the ground on the wheels, `[rear at P, front at Q]` (N, inertial axes, z
+/// down).
+pub type ContactForces<T> = [Vector3<T>; 2];
+
+/// Speeds, accelerations and the forces of the ground on the wheels `[rear at P, front at
+/// Q]` (N, inertial axes, z down), the forces from the accelerations in closed form
+/// ([`contact_forces`]), the bodies' accelerations assembled from what the fast path already
+/// has (the accelerations at `wdot = 0` and the partial velocities).
+pub fn accelerations_and_contact_forces<T: Real>(
+    geo: &Geometry<T>,
+    x: &Pose<T>,
+    w: [T; 3],
+    torques: [T; 2],
+) -> Option<([T; 8], [T; 8], ContactForces<T>)> {
+    let s = solve(Partition::REAR_WHEEL, geo, x, w, torques)?;
+    let mut acc = s.acc0;
+    for b in 0..4 {
+        for r in 0..3 {
+            acc.centres[b] += s.parts[r].centres[b] * s.wdot[r];
+            acc.alpha[b] += s.parts[r].omega[b] * s.wdot[r];
+        }
+    }
+    let forces = balance(geo, x, &s.m, &acc, &s.inertia, torques);
+    Some((s.u, s.udot, forces))
+}
+
+/// The forces of the ground on the wheels `[rear at P, front at Q]` (N, inertial axes, z
+/// down) at configuration `x` with speeds `u` and accelerations `udot` (any that satisfy
+/// the constraints: Kane's, Newton–Euler's or Lagrange's), in closed form.
+///
+/// With every body's acceleration known, the momentum balance of the whole bicycle gives the
+/// sum of the two forces, `F_P + F_Q = Σ_b m_b (a_b - g)`, and its moment balance about P
+/// gives `(Q - P) × F_Q = Σ_b [(c_b - P) × m_b (a_b - g) + I_b α_b + ω_b × I_b ω_b] - Σ_b τ_b`
+/// (the steer torque is internal and cancels; the lean torque acts on the ground). That fixes
+/// `F_Q` but for its component along `Q - P`, which the front wheel's moment balance about
+/// its axle supplies: the hub transmits no moment about the axle, so `((Q - c_F) × F_Q)·a_F`
+/// is the axle component of `I_F α_F + ω_F × I_F ω_F`. Checked against the Newton–Euler
+/// formulation, which solves for the forces together with the accelerations, in the tests.
+pub fn contact_forces<T: Real>(
+    geo: &Geometry<T>,
+    x: &Pose<T>,
+    u: &[T; 8],
+    udot: &[T; 8],
+    torques: [T; 2],
+) -> [Vector3<T>; 2] {
+    let m = motion(x, u);
+    let acc = acceleration(geo, x, &m, u, udot);
+    balance(geo, x, &m, &acc, &WorldInertia::new(geo, x), torques)
+}
+
+/// [`contact_forces`] from the bodies' motion and accelerations.
+fn balance<T: Real>(
+    geo: &Geometry<T>,
+    x: &Pose<T>,
+    m: &Motion<T>,
+    acc: &crate::kinematics::Acceleration<T>,
+    inertia: &WorldInertia<T>,
+    torques: [T; 2],
+) -> [Vector3<T>; 2] {
+    let gravity = Vector3::new(T::zero(), T::zero(), geo.g);
+    let centres = [
+        x.rear_centre,
+        x.rear_frame_centre,
+        x.front_frame_centre,
+        x.front_centre,
+    ];
+    let applied = super::applied_torques(x, torques);
+    let (p, q) = (x.rear_contact, x.front_contact);
+    let mut total = Vector3::zeros();
+    let mut moment = Vector3::zeros();
+    let mut front_wheel_moment = Vector3::zeros();
+    for b in 0..4 {
+        let net = (acc.centres[b] - gravity) * geo.masses[b];
+        let om = m.omega[b];
+        let spin = inertia.apply(b, &acc.alpha[b]) + om.cross(&inertia.apply(b, &om));
+        total += net;
+        moment += (centres[b] - p).cross(&net) + spin - applied[b];
+        if b == 3 {
+            front_wheel_moment = spin - applied[b];
+        }
+    }
+    let d = q - p;
+    let across = moment.cross(&d) / d.dot(&d);
+    let radius = q - x.front_centre;
+    let axle = x.front_axle;
+    let along = (front_wheel_moment.dot(&axle) - radius.cross(&across).dot(&axle))
+        / radius.cross(&d).dot(&axle);
+    let front = across + d * along;
+    [total - front, front]
+}
+
+/// What the fast path computes at one state, kept for the contact forces.
+struct Solution<T: Real> {
+    u: [T; 8],
+    udot: [T; 8],
+    wdot: [T; 3],
+    m: Motion<T>,
+    parts: [Motion<T>; 3],
+    acc0: crate::kinematics::Acceleration<T>,
+    inertia: WorldInertia<T>,
+}
+
+#[inline(always)]
+fn solve<T: Real>(
+    partition: Partition,
+    geo: &Geometry<T>,
+    x: &Pose<T>,
+    w: [T; 3],
+    torques: [T; 2],
+) -> Option<Solution<T>> {
     let zero = [T::zero(); 8];
     let (n, lu) = speed_map(partition, x)?;
     let u: [T; 8] = std::array::from_fn(|k| n[k][0] * w[0] + n[k][1] * w[1] + n[k][2] * w[2]);
@@ -133,7 +249,15 @@ pub fn accelerations_in<T: Real>(
     let udot: [T; 8] = std::array::from_fn(|k| {
         udot0[k] + n[k][0] * wdot[0] + n[k][1] * wdot[1] + n[k][2] * wdot[2]
     });
-    Some((u, udot))
+    Some(Solution {
+        u,
+        udot,
+        wdot,
+        m,
+        parts,
+        acc0,
+        inertia,
+    })
 }
 
 /// The map `N` (8×3) from independent to all speeds, `u = N w`, and the factored dependent

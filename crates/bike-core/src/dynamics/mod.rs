@@ -30,7 +30,9 @@ pub enum Method {
     NewtonEuler,
     /// Lagrange's equations by automatic differentiation, constraints adjoined.
     Lagrange,
-    /// Kane's equations in the three independent speeds: the fast path (no contact forces).
+    /// Kane's equations in the three independent speeds: the fast path; the contact forces
+    /// follow from its accelerations in closed form
+    /// ([`kane::accelerations_and_contact_forces`]).
     Kane,
 }
 
@@ -91,12 +93,13 @@ impl ReducedState {
     }
 }
 
-/// Accelerations and, from Newton–Euler, the contact forces.
+/// Accelerations and, from Newton–Euler and Kane, the contact forces.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Accelerations {
     /// `udot`, in the order of the coordinates (m/s², rad/s²).
     pub udot: [f64; 8],
-    /// Forces of the ground on the wheels, inertial axes, N (Newton–Euler only).
+    /// Forces of the ground on the wheels, inertial axes, N (Newton–Euler and Kane; the
+    /// Lagrange formulation eliminates them).
     pub contact_forces: Option<ContactForces>,
 }
 
@@ -378,7 +381,8 @@ impl NonlinearModel {
         Ok(())
     }
 
-    /// Accelerations at a consistent state; with Newton–Euler also the contact forces.
+    /// Accelerations at a consistent state; with Newton–Euler and Kane also the contact
+    /// forces.
     /// A state whose accelerations overflow is an error ([`NumericalError::Overflow`]).
     pub fn accelerations(
         &self,
@@ -437,16 +441,21 @@ impl NonlinearModel {
             }
             Method::Kane => {
                 let w = INDEPENDENT_SPEEDS.map(|k| s.u[k]);
-                let (_, udot) =
-                    kane::accelerations(&self.geometry, &pose(&self.geometry, &s.q), w, tau)
-                        .ok_or(StateError::SingularPartition {
+                let x = pose(&self.geometry, &s.q);
+                let (_, udot, f) =
+                    kane::accelerations_and_contact_forces(&self.geometry, &x, w, tau).ok_or(
+                        StateError::SingularPartition {
                             lean: s.q[coordinate::LEAN],
                             steer: s.q[coordinate::STEER],
                             pitch: s.q[coordinate::PITCH],
-                        })?;
+                        },
+                    )?;
                 Ok(Accelerations {
                     udot,
-                    contact_forces: None,
+                    contact_forces: Some(ContactForces {
+                        rear: [f[0].x, f[0].y, f[0].z],
+                        front: [f[1].x, f[1].y, f[1].z],
+                    }),
                 })
             }
         }

@@ -18,7 +18,7 @@ pub use inputs::*;
 pub use linear::*;
 
 use crate::dynamics::energy::{kinetic_energy, potential_energy};
-use crate::dynamics::{ContactForces, NonlinearModel, ReducedState, State};
+use crate::dynamics::{ContactForces, NonlinearModel, ReducedState};
 use crate::error::{BikeError, InputError};
 use crate::kinematics::{
     Geometry, Pose, contact_velocities, coordinate::*, motion, pitch_solution, pose_from,
@@ -42,7 +42,8 @@ pub struct SimOptions {
     pub tolerances: Tolerances,
     /// Lean angle beyond which the bicycle has fallen, rad (default 60°).
     pub fall_angle: f64,
-    /// Record the contact forces at every sample (Newton–Euler, about 4 µs a sample).
+    /// Record the contact forces at every sample (from Kane's accelerations in closed form,
+    /// [`kane::accelerations_and_contact_forces`](crate::dynamics::kane::accelerations_and_contact_forces)).
     pub contact_forces: bool,
 }
 
@@ -226,14 +227,6 @@ fn configuration(geo: &Geometry<f64>, y: &[f64; 10], guess: f64) -> Option<([f64
 }
 
 impl NonlinearModel {
-    /// Full state from a reduced state vector, with the pitch found from `guess`, and its
-    /// pose.
-    fn full_state(&self, y: &[f64; 10], guess: f64) -> Option<(State, Pose<f64>)> {
-        let (q, x) = configuration(self.geometry(), y, guess)?;
-        let u = crate::dynamics::kane::speeds(&x, [y[7], y[8], y[9]])?;
-        Some((State { q, u }, x))
-    }
-
     /// Simulate from `initial` with the given input torques.
     ///
     /// ```
@@ -315,52 +308,58 @@ impl NonlinearModel {
         };
         let mut sample_pitch = start.q[PITCH];
         let mut record = |out: &mut Trajectory, time: f64, y: &[f64; 10]| -> Sample {
-            match self.full_state(y, sample_pitch) {
-                Some((s, x)) => {
-                    sample_pitch = s.q[PITCH];
-                    let m = motion(&x, &s.u);
-                    let rolling = contact_velocities(&x, &m)
-                        .iter()
-                        .map(|v| v.abs())
-                        .fold(0.0, f64::max);
-                    out.max_constraint_residual = out
-                        .max_constraint_residual
-                        .max(x.front_contact.z.abs())
-                        .max(rolling);
-                    let e = kinetic_energy(self.geometry(), &x, &m)
-                        + potential_energy(self.geometry(), &x);
-                    out.energy_drift = out.energy_drift.max((e - e0).abs() / e0.abs().max(1e-300));
-                    out.time.push(time);
-                    out.q.push(s.q);
-                    out.u.push(s.u);
-                    out.energy.push(e);
-                    out.speed.push(-self.geometry().rR * s.u[REAR_WHEEL]);
-                    let tau = inputs.torques(time, &s.q, &s.u);
-                    out.inputs.push(tau);
-                    if opts.contact_forces {
-                        match crate::dynamics::newton_euler::accelerations(
-                            self.geometry(),
-                            &x,
-                            &s.u,
-                            tau,
-                        ) {
-                            Some((_, f)) => {
-                                out.contact_forces.push(ContactForces {
-                                    rear: [f[0].x, f[0].y, f[0].z],
-                                    front: [f[1].x, f[1].y, f[1].z],
-                                });
-                                // z is down: the ground pushes with a negative z component.
-                                if f[0].z > 0.0 || f[1].z > 0.0 {
-                                    return Sample::WheelLift;
-                                }
-                            }
-                            None => return Sample::Invalid,
-                        }
-                    }
-                    Sample::Ok
+            let geo = self.geometry();
+            let Some((q, x)) = configuration(geo, y, sample_pitch) else {
+                return Sample::Invalid;
+            };
+            sample_pitch = q[PITCH];
+            let w = [y[7], y[8], y[9]];
+            // The torques need the lean and steer rates only, which are states.
+            let mut known = [0.0; 8];
+            known[LEAN] = y[7];
+            known[STEER] = y[8];
+            let tau = inputs.torques(time, &q, &known);
+            // With contact forces, the speeds come with the accelerations the forces are
+            // computed from (Kane's, the forces in closed form).
+            let (u, forces) = if opts.contact_forces {
+                match crate::dynamics::kane::accelerations_and_contact_forces(geo, &x, w, tau) {
+                    Some((u, _, f)) => (u, Some(f)),
+                    None => return Sample::Invalid,
                 }
-                None => Sample::Invalid,
+            } else {
+                match crate::dynamics::kane::speeds(&x, w) {
+                    Some(u) => (u, None),
+                    None => return Sample::Invalid,
+                }
+            };
+            let m = motion(&x, &u);
+            let rolling = contact_velocities(&x, &m)
+                .iter()
+                .map(|v| v.abs())
+                .fold(0.0, f64::max);
+            out.max_constraint_residual = out
+                .max_constraint_residual
+                .max(x.front_contact.z.abs())
+                .max(rolling);
+            let e = kinetic_energy(geo, &x, &m) + potential_energy(geo, &x);
+            out.energy_drift = out.energy_drift.max((e - e0).abs() / e0.abs().max(1e-300));
+            out.time.push(time);
+            out.q.push(q);
+            out.u.push(u);
+            out.energy.push(e);
+            out.speed.push(-geo.rR * u[REAR_WHEEL]);
+            out.inputs.push(tau);
+            if let Some(f) = forces {
+                out.contact_forces.push(ContactForces {
+                    rear: [f[0].x, f[0].y, f[0].z],
+                    front: [f[1].x, f[1].y, f[1].z],
+                });
+                // z is down: the ground pushes with a negative z component.
+                if f[0].z > 0.0 || f[1].z > 0.0 {
+                    return Sample::WheelLift;
+                }
             }
+            Sample::Ok
         };
         record(&mut out, 0.0, &y0);
         let dt = 1.0 / opts.rate;

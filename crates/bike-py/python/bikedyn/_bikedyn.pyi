@@ -437,7 +437,7 @@ class Bicycle:
         ``state`` is a dict of independent quantities (see :meth:`state`) or a ``(q, u)`` pair
         that satisfies the constraints; ``torques`` is ``(T_phi, T_delta)`` in N m. Returns
         ``q, u, udot`` arrays, the named accelerations and rates, ``energy`` and, with
-        Newton-Euler, ``contact_forces``.
+        Newton-Euler or Kane, ``contact_forces``.
 
         Raises
         ------

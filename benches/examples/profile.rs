@@ -1,0 +1,73 @@
+//! One workload of the criterion benches, run once, for instruction counts under callgrind
+//! (timings drift on a shared machine; counts do not):
+//!
+//! ```sh
+//! cargo build --release -p bike-benches --example profile
+//! valgrind --tool=callgrind target/release/examples/profile m2
+//! ```
+//!
+//! Workloads: `m2` (IFToMM M2, 20 s at rtol = atol = 1e-10, 100 Hz), `m2-forces` (the same
+//! with contact forces at the samples), `eigen` (10,001 speeds with critical speeds),
+//! `sweep` (200 × 200 bicycles, critical speeds on the coarse grid).
+
+use bike_core::simulate::dop853::Tolerances;
+use bike_core::simulate::{Inputs, SimOptions};
+use bike_core::{LinearModel, NonlinearModel, Parameters, ReducedState, SpeedGrid};
+
+fn m2(contact_forces: bool) {
+    let p = Parameters::benchmark();
+    let bike = NonlinearModel::new(&p).expect("the benchmark");
+    let start = ReducedState {
+        lean_rate: 0.5,
+        rear_wheel_rate: -4.6 / p.rR,
+        ..Default::default()
+    };
+    let opts = SimOptions {
+        duration: 20.0,
+        rate: 100.0,
+        tolerances: Tolerances {
+            rtol: 1e-10,
+            atol: 1e-10,
+            ..Default::default()
+        },
+        contact_forces,
+        ..Default::default()
+    };
+    let run = bike
+        .simulate(&start, &Inputs::default(), &opts)
+        .expect("M2 runs");
+    eprintln!(
+        "{} steps, {} rejected, {} evaluations, energy drift {:.1e}",
+        run.steps, run.rejected_steps, run.evaluations, run.energy_drift
+    );
+}
+
+fn main() {
+    let p = Parameters::benchmark();
+    match std::env::args().nth(1).as_deref() {
+        Some("m2") => m2(false),
+        Some("m2-forces") => m2(true),
+        Some("eigen") => {
+            let speeds = "0:10:0.001".parse::<SpeedGrid>().unwrap().speeds().unwrap();
+            let model = LinearModel::new(&p).unwrap();
+            let c = model
+                .eigen_sweep(&speeds)
+                .unwrap()
+                .critical_speeds()
+                .unwrap();
+            eprintln!("weave speed {:?}", c.weave_speed);
+        }
+        Some("sweep") => {
+            use bike_core::sweep::{Axis, sweep};
+            let coarse = "0:10:0.1".parse::<SpeedGrid>().unwrap().speeds().unwrap();
+            let trail: Axis = "c=0:0.199:0.001".parse().unwrap();
+            let tilt: Axis = "lam=0.1:0.498:0.002".parse().unwrap();
+            let s = sweep(&p, &[trail, tilt], &coarse, None, None).unwrap();
+            eprintln!("{} points", s.points.len());
+        }
+        other => {
+            eprintln!("unknown workload {other:?}: m2, m2-forces, eigen or sweep");
+            std::process::exit(2);
+        }
+    }
+}
