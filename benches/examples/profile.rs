@@ -8,7 +8,8 @@
 //!
 //! Workloads: `m2` (IFToMM M2, 20 s at rtol = atol = 1e-10, 100 Hz), `m2-forces` (the same
 //! with contact forces at the samples), `eigen` (10,001 speeds with critical speeds),
-//! `sweep` (200 × 200 bicycles, critical speeds on the coarse grid).
+//! `sweep` (200 × 200 bicycles, critical speeds on the coarse grid). `RATE=1` samples the
+//! M2 runs at 1 Hz instead of 100 Hz: the difference is what the samples cost.
 
 use bike_core::simulate::dop853::Tolerances;
 use bike_core::simulate::{Inputs, SimOptions};
@@ -24,7 +25,10 @@ fn m2(contact_forces: bool) {
     };
     let opts = SimOptions {
         duration: 20.0,
-        rate: 100.0,
+        rate: std::env::var("RATE")
+            .ok()
+            .and_then(|r| r.parse().ok())
+            .unwrap_or(100.0),
         tolerances: Tolerances {
             rtol: 1e-10,
             atol: 1e-10,

@@ -204,8 +204,14 @@ fn solve<T: Real>(
         udot0[d] = b0[i];
     }
     // Partial velocities of each body per independent speed: the motion with speeds N[:, r].
-    let parts: [Motion<T>; 3] =
-        std::array::from_fn(|r| motion(x, &std::array::from_fn(|k| n[k][r])));
+    // (Written out rather than by `array::from_fn`, which moves each motion through
+    // temporaries: a tenth of a simulation's instructions were those copies.)
+    let column = |r: usize| -> [T; 8] { std::array::from_fn(|k| n[k][r]) };
+    let parts: [Motion<T>; 3] = [
+        motion(x, &column(0)),
+        motion(x, &column(1)),
+        motion(x, &column(2)),
+    ];
     // Accelerations at wdot = 0, the dependent part udot0 included: the accelerations are
     // affine in udot with the partial velocities as coefficients, so the udot0 part is the
     // motion with speeds udot0.
@@ -219,27 +225,23 @@ fn solve<T: Real>(
         a
     };
     let inertia = WorldInertia::new(geo, x);
-    let apply = |b: usize, v: &Vector3<T>| inertia.apply(b, v);
     let gravity = Vector3::new(T::zero(), T::zero(), geo.g);
     let applied = super::applied_torques(x, torques);
     let mut mr = [T::zero(); 9];
     let mut fr = [T::zero(); 3];
-    for b in 0..4 {
-        let mass = geo.masses[b];
-        let (a0, al0) = (acc0.centres[b], acc0.alpha[b]);
-        let om = m.omega[b];
-        let force = (gravity - a0) * mass;
-        let moment = applied[b] - apply(b, &al0) - om.cross(&apply(b, &om));
-        let iw: [Vector3<T>; 3] = std::array::from_fn(|s| apply(b, &parts[s].omega[b]));
-        for r in 0..3 {
-            let (v, o) = (parts[r].centres[b], parts[r].omega[b]);
-            fr[r] += v.dot(&force) + o.dot(&moment);
-            // The generalized mass matrix is symmetric: the upper triangle, mirrored below.
-            for s in r..3 {
-                mr[r * 3 + s] += v.dot(&parts[s].centres[b]) * mass + o.dot(&iw[s]);
-            }
-        }
-    }
+    let terms = BodyTerms {
+        geo,
+        acc0: &acc0,
+        omega: &m.omega,
+        parts: &parts,
+        inertia: &inertia,
+        applied: &applied,
+        gravity,
+    };
+    terms.add::<0>(&mut mr, &mut fr);
+    terms.add::<1>(&mut mr, &mut fr);
+    terms.add::<2>(&mut mr, &mut fr);
+    terms.add::<3>(&mut mr, &mut fr);
     for r in 1..3 {
         for s in 0..r {
             mr[r * 3 + s] = mr[s * 3 + r];
@@ -258,6 +260,47 @@ fn solve<T: Real>(
         acc0,
         inertia,
     })
+}
+
+/// What each body adds to Kane's equations at `wdot = 0`: the generalized mass matrix
+/// `M_rs += m v_r·v_s + ω_r·(I ω_s)` (upper triangle) and the generalized active and
+/// inertia forces `f_r += v_r·(m (g - a₀)) + ω_r·(τ - I α₀ - ω × I ω)`, with `v_r`, `ω_r` the
+/// partial velocities. The body index is a constant parameter, so that the per-body choices
+/// (its inertia operator, its array entries) are made when compiling.
+struct BodyTerms<'a, T: Real> {
+    geo: &'a Geometry<T>,
+    acc0: &'a crate::kinematics::Acceleration<T>,
+    omega: &'a [Vector3<T>; 4],
+    parts: &'a [Motion<T>; 3],
+    inertia: &'a WorldInertia<T>,
+    applied: &'a [Vector3<T>; 4],
+    gravity: Vector3<T>,
+}
+
+impl<T: Real> BodyTerms<'_, T> {
+    #[inline(always)]
+    fn add<const B: usize>(&self, mr: &mut [T; 9], fr: &mut [T; 3]) {
+        let apply = |v: &Vector3<T>| self.inertia.apply(B, v);
+        let mass = self.geo.masses[B];
+        let (a0, al0) = (self.acc0.centres[B], self.acc0.alpha[B]);
+        let om = self.omega[B];
+        let force = (self.gravity - a0) * mass;
+        let moment = self.applied[B] - apply(&al0) - om.cross(&apply(&om));
+        let parts = self.parts;
+        let iw = [
+            apply(&parts[0].omega[B]),
+            apply(&parts[1].omega[B]),
+            apply(&parts[2].omega[B]),
+        ];
+        for r in 0..3 {
+            let (v, o) = (parts[r].centres[B], parts[r].omega[B]);
+            fr[r] += v.dot(&force) + o.dot(&moment);
+            // The generalized mass matrix is symmetric: the upper triangle, mirrored below.
+            for s in r..3 {
+                mr[r * 3 + s] += v.dot(&parts[s].centres[B]) * mass + o.dot(&iw[s]);
+            }
+        }
+    }
 }
 
 /// The map `N` (8×3) from independent to all speeds, `u = N w`, and the factored dependent

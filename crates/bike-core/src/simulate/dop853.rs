@@ -122,6 +122,31 @@ fn rms<const N: usize>(x: &[f64; N], scale: &[f64; N]) -> f64 {
         .sqrt()
 }
 
+/// `Σ_j w[j] k[j]` over the first `w.len()` stages, summed in stage order for each entry (as
+/// an iterator sum would), with loops the compiler unrolls: the stage sums are the
+/// integrator's own arithmetic, called some fifteen times per step.
+#[inline(always)]
+fn combine<const N: usize>(w: &[f64], k: &[[f64; N]; 16]) -> [f64; N] {
+    let mut sum = [0.0; N];
+    for (wj, kj) in w.iter().zip(k) {
+        for i in 0..N {
+            sum[i] += wj * kj[i];
+        }
+    }
+    sum
+}
+
+/// `y + h Σ_j w[j] k[j]`.
+#[inline(always)]
+fn advance<const N: usize>(y: &[f64; N], h: f64, w: &[f64], k: &[[f64; N]; 16]) -> [f64; N] {
+    let sum = combine(w, k);
+    let mut out = *y;
+    for i in 0..N {
+        out[i] += h * sum[i];
+    }
+    out
+}
+
 /// Integrate `y' = f(t, y)` from `t0` to `t_end`. `f` returns `None` where it cannot be
 /// evaluated. After every accepted step `observe` receives the step; returning `false`
 /// stops the integration.
@@ -159,8 +184,7 @@ pub fn integrate<const N: usize>(
         k[0] = fy;
         let mut failed = false;
         for s in 1..12 {
-            let ys: [f64; N] =
-                std::array::from_fn(|i| y[i] + h * (0..s).map(|j| A[s][j] * k[j][i]).sum::<f64>());
+            let ys = advance(&y, h, &A[s][..s], &k);
             match f(t + C[s] * h, &ys) {
                 Some(v) => k[s] = v,
                 None => {
@@ -173,7 +197,7 @@ pub fn integrate<const N: usize>(
         let y_new: [f64; N] = if failed {
             y
         } else {
-            std::array::from_fn(|i| y[i] + h * (0..12).map(|j| B[j] * k[j][i]).sum::<f64>())
+            advance(&y, h, &B[..12], &k)
         };
         let f_new = if failed { None } else { f(t + h, &y_new) };
         let Some(f_new) = f_new else {
@@ -188,8 +212,8 @@ pub fn integrate<const N: usize>(
         stats.evaluations += 1;
         k[12] = f_new;
         let scale = error_scale(&y, &y_new, tol);
-        let err5: [f64; N] = std::array::from_fn(|i| (0..13).map(|j| E5[j] * k[j][i]).sum());
-        let err3: [f64; N] = std::array::from_fn(|i| (0..13).map(|j| E3[j] * k[j][i]).sum());
+        let err5 = combine(&E5[..13], &k);
+        let err3 = combine(&E3[..13], &k);
         let e5 = rms(&err5, &scale).powi(2);
         let e3 = rms(&err3, &scale).powi(2);
         let denominator = e5 + 0.01 * e3;
@@ -201,9 +225,7 @@ pub fn integrate<const N: usize>(
         if error <= 1.0 {
             // Dense output: three extra stages.
             for s in 13..16 {
-                let ys: [f64; N] = std::array::from_fn(|i| {
-                    y[i] + h * (0..s).map(|j| A[s][j] * k[j][i]).sum::<f64>()
-                });
+                let ys = advance(&y, h, &A[s][..s], &k);
                 match f(t + C[s] * h, &ys) {
                     Some(v) => k[s] = v,
                     None => return (Outcome::RhsFailed { time: t }, stats),
@@ -216,8 +238,11 @@ pub fn integrate<const N: usize>(
                 fd[0][i] = dy;
                 fd[1][i] = h * k[0][i] - dy;
                 fd[2][i] = 2.0 * dy - h * (k[12][i] + k[0][i]);
-                for (r, row) in D.iter().enumerate() {
-                    fd[3 + r][i] = h * (0..16).map(|j| row[j] * k[j][i]).sum::<f64>();
+            }
+            for (r, row) in D.iter().enumerate() {
+                let sum = combine(row, &k);
+                for i in 0..N {
+                    fd[3 + r][i] = h * sum[i];
                 }
             }
             // Error of the interpolant, estimated by its last (7th-order) term where that is

@@ -218,7 +218,9 @@ fn reduced(s: &ReducedState) -> [f64; 10] {
     ]
 }
 
-/// Coordinates and pose of a reduced state vector, the pitch solved from `guess`.
+/// Coordinates and pose of a reduced state vector, the pitch solved from `guess`. (Inlined:
+/// returned through a call, the pose is a copy of 600 bytes per evaluation.)
+#[inline(always)]
 fn configuration(geo: &Geometry<f64>, y: &[f64; 10], guess: f64) -> Option<([f64; 8], Pose<f64>)> {
     let p = pitch_solution(geo, y[3], y[4], guess).ok()?;
     let q = [y[0], y[1], y[2], y[3], p.pitch, y[4], y[5], y[6]];
