@@ -18,15 +18,53 @@ import numpy as np
 import bikedyn
 
 
+class Seconds(float):
+    """A best time (s) that remembers the median and the number of its repetitions."""
+
+
 def best_time(f, repeat):
-    """Smallest wall time of ``repeat`` calls of ``f`` (s), and the last result."""
-    best = float("inf")
+    """Smallest wall time of ``repeat`` calls of ``f`` (s, with its median and count), and
+    the last result."""
+    times = []
     out = None
     for _ in range(repeat):
         t = time.perf_counter()
         out = f()
-        best = min(best, time.perf_counter() - t)
+        times.append(time.perf_counter() - t)
+    best = Seconds(min(times))
+    best.median = float(np.median(times))
+    best.runs = repeat
     return best, out
+
+
+def shown(t):
+    """A time in ms with the median of its runs."""
+    digits = 2 if t < 0.1 else 1
+    return f"{t * 1e3:.{digits}f} ms (median {t.median * 1e3:.{digits}f}, {t.runs} runs)"
+
+
+def criterion_median(root, bench):
+    """Median (s) and 95 % interval of a criterion bench of ``benches/`` from its last run
+    (``target/criterion``), or None when it has not run."""
+    import json
+
+    path = os.path.join(root, "target", "criterion", bench, "new", "estimates.json")
+    try:
+        with open(path) as f:
+            m = json.load(f)["median"]
+    except (OSError, KeyError, ValueError):
+        return None
+    ci = m["confidence_interval"]
+    return m["point_estimate"] * 1e-9, ci["lower_bound"] * 1e-9, ci["upper_bound"] * 1e-9
+
+
+def criterion_shown(root, bench, label):
+    c = criterion_median(root, bench)
+    if c is None:
+        return f"{label}: not run"
+    med, lo, hi = c
+    unit, scale = ("µs", 1e6) if med < 1e-3 else ("ms", 1e3)
+    return f"{label}: {med * scale:.3g} {unit} ({lo * scale:.3g}–{hi * scale:.3g})"
 
 
 def sorted_eigenvalues(ev):
@@ -47,8 +85,23 @@ def eigen_sweep():
     par["v"] = 0.0
     model = Meijaard2007Model(Meijaard2007ParameterSet(par, True))
     speeds = np.linspace(0.0, 10.0, 10_001)
-    t_peer, (ev_peer, _) = best_time(lambda: model.calc_eigen(v=speeds), 3)
-    t_ours, ev_ours = best_time(lambda: bike.eigenvalues(speeds), 10)
+
+    def batched():
+        # What a numpy user writes: the canonical matrices once, the state matrices A(v) of
+        # every speed stacked by broadcasting, one batched eigvals call.
+        m, c1, k0, k2 = model.form_reduced_canonical_matrices()
+        minv = np.linalg.inv(m)
+        v = speeds[:, None, None]
+        a = np.zeros((len(speeds), 4, 4))
+        a[:, 0, 2] = a[:, 1, 3] = 1.0
+        a[:, 2:, :2] = -minv @ (par["g"] * k0 + v**2 * k2)
+        a[:, 2:, 2:] = -v * (minv @ c1)
+        return np.linalg.eigvals(a)
+
+    t_slow, (ev_slow, _) = best_time(lambda: model.calc_eigen(v=speeds), 3)
+    t_peer, ev_peer = best_time(batched, 10)
+    t_ours, ev_ours = best_time(lambda: bike.eigenvalues(speeds), 20)
+    diff_slow = np.abs(sorted_eigenvalues(ev_slow) - sorted_eigenvalues(ev_peer)).max()
     diff = np.abs(sorted_eigenvalues(ev_ours) - sorted_eigenvalues(ev_peer))
     # Near the double real roots (0.684 m/s for the benchmark) the eigenvalues are sensitive as the square root
     # of any perturbation, so the comparison is relative to that sensitivity there: LAPACK's
@@ -60,17 +113,21 @@ def eigen_sweep():
     for v in double_roots:
         near_double |= np.abs(speeds - v) < 0.01
     err_regular = (diff / scale)[~near_double].max()
-    ok = err_regular <= 1e-10 and err <= 1e-7
+    ok = err_regular <= 1e-10 and err <= 1e-7 and diff_slow <= 1e-7
+    bp = f"BicycleParameters {metadata.version('bicycleparameters')}"
     return {
         "work": "eigenvalues of the benchmark at 10,001 speeds (0 to 10 m/s)",
-        "peer": f"BicycleParameters {metadata.version('bicycleparameters')} "
-        "`Meijaard2007Model.calc_eigen` (numpy.linalg.eig per speed)",
+        "peer": f"numpy {np.__version__} `linalg.eigvals` batched over the 10,001 stacked "
+        f"state matrices, built from {bp}'s canonical matrices",
         "ours": "`Bicycle.eigenvalues` (eigenvalues followed continuously, mode order)",
         "t_peer": t_peer,
         "t_ours": t_ours,
-        "goal": 100.0,
+        "goal": 10.0,
         "agreement": f"largest eigenvalue difference over max(1, modulus) = {err_regular:.1e} "
         f"(within 0.01 m/s of a double root: {err:.1e})",
+        "criterion": ("eigen/sweep_10001_speeds_with_critical_speeds", "sweep with critical speeds"),
+        "context": f"{bp} `Meijaard2007Model.calc_eigen` (numpy.linalg.eig per speed): "
+        f"{t_slow * 1e3:.0f} ms, {t_slow / t_ours:.0f}× bikedyn",
         "ok": ok,
     }
 
@@ -82,7 +139,7 @@ class PeerModel:
 
     def __init__(self, bike):
         import sympy as sm
-        from pydy.codegen.ode_function_generators import generate_ode_function
+        from pydy.codegen.ode_function_generators import CythonODEFunctionGenerator
 
         import whipple_sympy
 
@@ -100,15 +157,18 @@ class PeerModel:
         self._vectorized = sm.lambdify(args, exprs, cse=True, modules="numpy")
         self.t_lambdify = time.perf_counter() - t
         t = time.perf_counter()
-        self.rhs = generate_ode_function(
+        generator = CythonODEFunctionGenerator(
             ff,
             s["q"],
             s["u"],
             s["constants"] + s["torques"],
             mass_matrix=mm,
-            generator="cython",
             constants_arg_type="array",
         )
+        self.rhs = generator.generate()
+        # The compiled evaluation of M and F at one state, without PyDy's wrapper and solve
+        # (it writes into the same two arrays at every call).
+        self._eval = generator.eval_arrays
         self.t_cython = time.perf_counter() - t
         self._energy = sm.lambdify([s["q"], s["u"], s["constants"]], s["energy"], cse=True)
         self._holonomic = sm.lambdify([s["q"], s["constants"]], s["holonomic"], cse=True)
@@ -122,6 +182,19 @@ class PeerModel:
             full[:, i, j] = v
         forcing = np.stack([np.broadcast_to(v, (n,)) for v in vals[len(self.entries) :]], axis=1)
         return np.linalg.solve(full, forcing[..., None])[:, 8:, 0]
+
+    def udot_cython_batched(self, qm, um, torques):
+        """All accelerations: the compiled M and F evaluated state by state into stacked
+        arrays, then one batched ``numpy.linalg.solve``."""
+        n = len(qm)
+        mm = np.empty((n, 16, 16))
+        ff = np.empty((n, 16))
+        p = np.concatenate([self.constants, [0.0, 0.0]])
+        ev = self._eval
+        for k in range(n):
+            p[-2:] = torques[k]
+            mm[k], ff[k] = ev(qm[k], um[k], p)
+        return np.linalg.solve(mm, ff[..., None])[:, 8:, 0]
 
     def udot_cython(self, qm, um, torques):
         """All accelerations, one PyDy right-hand side call per state."""
@@ -177,7 +250,9 @@ def accelerations(bike, peer):
     n = 10_000
     q, u, torques = random_states(bike, n, seed=7)
     qm, um, _ = moore(bike, q, u)
+    qm, um = np.ascontiguousarray(qm), np.ascontiguousarray(um)
     t_vec, peer_vec = best_time(lambda: peer.udot_vectorized(qm, um, torques), 3)
+    t_cyb, peer_cyb = best_time(lambda: peer.udot_cython_batched(qm, um, torques), 3)
     t_cy, peer_cy = best_time(lambda: peer.udot_cython(qm, um, torques), 3)
     t_batch, ours = best_time(lambda: bike.accelerations_batch(q, u, torques), 10)
 
@@ -190,33 +265,38 @@ def accelerations(bike, peer):
     t_one, _ = best_time(one_at_a_time, 3)
     _, _, ours_m = moore(bike, q, u, ours)
     scale = np.maximum(1.0, np.abs(ours_m).max(axis=1))
-    err_vec = (np.abs(peer_vec - ours_m).max(axis=1) / scale).max()
-    err_cy = (np.abs(peer_cy - ours_m).max(axis=1) / scale).max()
+
+    def err(theirs):
+        return (np.abs(theirs - ours_m).max(axis=1) / scale).max()
+
+    pydy, sympy_ = metadata.version("pydy"), metadata.version("sympy")
+    variants = [
+        (t_cyb, err(peer_cyb), f"PyDy {pydy} generated Cython evaluating M and F state by state "
+         "(its `eval_arrays`, no Python wrapper), one batched `numpy.linalg.solve` of the 16×16 systems"),
+        (t_vec, err(peer_vec), f"SymPy {sympy_} `KanesMethod`, `lambdify(cse=True)` over numpy "
+         "arrays, batched `numpy.linalg.solve`"),
+        (t_cy, err(peer_cy), f"PyDy {pydy} `generate_ode_function` (Cython) called per state, "
+         "its own solve each call"),
+    ]
+    best = min(variants)
+    others = "; ".join(
+        f"{name}: {t * 1e3:.0f} ms, {t / t_batch:.0f}× bikedyn" for t, _, name in variants if t != best[0]
+    )
     agree = "largest difference of the 8 accelerations over max(1, largest of them)"
     return [
         {
-            "work": "nonlinear accelerations at 10,000 random valid states (one state at a time)",
-            "peer": f"PyDy {metadata.version('pydy')} generated Cython (`generate_ode_function`,"
-            " full 16-state mass matrix solved per call)",
-            "ours": "`Bicycle.accelerations_batch` (Kane's equations, GIL released)",
-            "t_peer": t_cy,
+            "work": "nonlinear accelerations at 10,000 random valid states",
+            "peer": best[2],
+            "ours": "`Bicycle.accelerations_batch` (Kane's equations, GIL released, one thread)",
+            "t_peer": best[0],
             "t_ours": t_batch,
-            "goal": 9.0,
-            "agreement": f"{agree} = {err_cy:.1e}; bikedyn one state per Python call "
-            f"(`accelerations`, a dict of results each): {t_one * 1e3:.1f} ms, "
-            f"{t_cy / t_one:.1f}× the peer",
-            "ok": err_cy <= 1e-10,
-        },
-        {
-            "work": "nonlinear accelerations at 10,000 random valid states (vectorized)",
-            "peer": f"SymPy {metadata.version('sympy')} `KanesMethod`, `lambdify(cse=True)` over"
-            " numpy arrays, batched `numpy.linalg.solve`",
-            "ours": "`Bicycle.accelerations_batch`",
-            "t_peer": t_vec,
-            "t_ours": t_batch,
-            "goal": 3.0,
-            "agreement": f"{agree} = {err_vec:.1e}",
-            "ok": err_vec <= 1e-10,
+            "goal": 5.0,
+            "agreement": f"{agree}: best peer {best[1]:.1e}, every peer form ≤ "
+            f"{max(e for _, e, _ in variants):.1e}",
+            "criterion": ("dynamics_fast_path_kane", "one state, pitch given"),
+            "context": f"{others}; bikedyn one state per Python call (`accelerations`, a dict "
+            f"of results and the contact forces each): {t_one * 1e3:.0f} ms",
+            "ok": max(e for _, e, _ in variants) <= 1e-10,
         },
     ]
 
@@ -253,8 +333,8 @@ def simulations(bike, peer):
         qm, um, _ = moore(bike, run.q[:1], run.u[:1])
         x0 = np.concatenate([qm[0], um[0]])
 
-        def peer_run(x0=x0):
-            return solve_ivp(
+        def peer_t_eval(x0=x0):
+            sol = solve_ivp(
                 lambda t, x: peer.rhs(x, t, p),
                 (0.0, 20.0),
                 x0,
@@ -263,30 +343,64 @@ def simulations(bike, peer):
                 atol=tol,
                 t_eval=samples,
             )
+            return sol, sol.y
 
-        t_peer, sol = best_time(peer_run, 3)
-        e = peer.energy(sol.y)
-        drift_peer = np.abs(e - e[0]).max() / abs(e[0])
-        holonomic_peer = np.abs(peer.holonomic(sol.y)).max()
+        def peer_dense(x0=x0):
+            # No t_eval: the steps' interpolants kept, sampled at 100 Hz in one call.
+            sol = solve_ivp(
+                lambda t, x: peer.rhs(x, t, p),
+                (0.0, 20.0),
+                x0,
+                method="DOP853",
+                rtol=tol,
+                atol=tol,
+                dense_output=True,
+            )
+            return sol, sol.sol(samples)
+
+        variants = []
+        for label, run_peer in (
+            ("`dense_output=True`, sampled at 100 Hz in one call", peer_dense),
+            ("`t_eval` at 100 Hz", peer_t_eval),
+        ):
+            t_peer, (sol, y) = best_time(run_peer, 3)
+            e = peer.energy(y)
+            variants.append(
+                {
+                    "label": label,
+                    "t": t_peer,
+                    "sol": sol,
+                    "y": y,
+                    "drift": np.abs(e - e[0]).max() / abs(e[0]),
+                    "holonomic": np.abs(peer.holonomic(y)).max(),
+                }
+            )
+        best = min(variants, key=lambda r: r["t"])
+        other = [r for r in variants if r is not best][0]
+        sol, y = best["sol"], best["y"]
         qm_end, _, _ = moore(bike, run.q[-1:], run.u[-1:])
-        d_lean = abs(sol.y[3, -1] - qm_end[0, 3])
-        d_steer = abs(sol.y[6, -1] - qm_end[0, 6])
+        d_lean = abs(y[3, -1] - qm_end[0, 3])
+        d_steer = abs(y[6, -1] - qm_end[0, 6])
         rows.append(
             {
                 "work": f"20 s hands-free simulation, IFToMM {name} ({v} m/s, lean rate "
                 f"{lean_rate} rad/s), rtol = atol = 1e-10, 100 Hz output",
                 "peer": f"SciPy {metadata.version('scipy')} `solve_ivp` DOP853 on the PyDy "
-                "Cython model (16 states, no projection)",
+                f"Cython model (16 states, no projection), {best['label']}",
                 "ours": "`Bicycle.simulate(contact_forces=False)` (DOP853 on the reduced state, "
                 "pitch and dependent speeds solved at every evaluation)",
-                "t_peer": t_peer,
+                "t_peer": best["t"],
                 "t_ours": t_ours,
-                "goal": 9.0,
+                "goal": 20.0,
                 "agreement": f"final lean differs by {d_lean:.1e} rad, steer by {d_steer:.1e} "
-                f"rad; energy drift bikedyn {run.energy_drift:.1e} ({run.steps} steps), peer "
-                f"{drift_peer:.1e} ({sol.nfev} evaluations); peer's front contact height "
-                f"drifts to {holonomic_peer:.1e} m, ours {run.max_constraint_residual:.1e}; "
-                f"bikedyn with contact forces at the samples {t_forces * 1e3:.1f} ms",
+                f"rad; energy drift at the samples: bikedyn {run.energy_drift:.1e} "
+                f"({run.steps} steps, {run.evaluations} evaluations), peer {best['drift']:.1e} "
+                f"({sol.nfev} evaluations); front contact height: peer's drifts to "
+                f"{best['holonomic']:.1e} m, ours {run.max_constraint_residual:.1e}",
+                "criterion": ("simulate/iftomm_4p6_20s_100hz", "M2") if name == "M2" else None,
+                "context": f"peer with {other['label']}: {other['t'] * 1e3:.0f} ms, energy "
+                f"drift {other['drift']:.1e}; bikedyn with contact forces at the samples "
+                f"{t_forces * 1e3:.1f} ms",
                 "ok": bool(sol.success) and d_lean <= 1e-7 and d_steer <= 1e-7,
             }
         )
@@ -308,7 +422,7 @@ def main():
         "# Performance against peer tools",
         "",
         "Generated by `benches/peers/run` (do not edit by hand): both tools run in one",
-        "process on this machine in the same run; times are the best of several repetitions.",
+        "process on this machine in the same run.",
         "",
         f"- date: {datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M} UTC",
         f"- machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
@@ -316,17 +430,24 @@ def main():
         f"- Python {platform.python_version()}, numpy {np.__version__}, "
         f"bikedyn {bikedyn.__version__}",
         "",
-        "| work | peer | peer time | bikedyn time | ratio | goal | agreement |",
-        "|---|---|---|---|---|---|---|",
+        "The peer column is the fastest form of the peer that we know how to write (what a",
+        "skilled user of it would do); slower forms are listed as context, and the ratio is",
+        "against the fastest. Times are the best of the repetitions, with their median; the",
+        "criterion column is the same work in Rust without Python (`cargo bench -p",
+        "bike-benches`, median and 95 % interval, from the run made by `benches/peers/run`).",
+        "",
+        "| work | peer (fastest form) | peer time | bikedyn time | ratio | goal | criterion (Rust) | agreement | slower forms and other figures |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     failed = []
     for r in rows:
         ratio = r["t_peer"] / r["t_ours"]
         verdict = "" if ratio >= r["goal"] else " (short of the goal)"
+        crit = criterion_shown(args.root, *r["criterion"]) if r.get("criterion") else ""
         lines.append(
-            f"| {r['work']} | {r['peer']} | {r['t_peer'] * 1e3:.1f} ms | "
-            f"{r['t_ours'] * 1e3:.2f} ms | {ratio:.0f}×{verdict} | ≥ {r['goal']:.0f}× | "
-            f"{r['agreement']} |"
+            f"| {r['work']} | {r['peer']} | {shown(r['t_peer'])} | "
+            f"{shown(r['t_ours'])} | {ratio:.0f}×{verdict} | ≥ {r['goal']:.0f}× | {crit} | "
+            f"{r['agreement']} | {r.get('context', '')} |"
         )
         if not r["ok"]:
             failed.append(r["work"])
@@ -344,7 +465,13 @@ def main():
         f"PyDy Cython {peer.t_cython:.1f} s; bikedyn needs none.",
         "- bikedyn's times are calls from Python, so they include converting the arrays.",
         "- Simulation times: the best of several runs of the whole call, each including",
-        "  sampling at 100 Hz (`t_eval` for SciPy, dense output for bikedyn).",
+        "  sampling at 100 Hz (SciPy: `t_eval`, or `dense_output=True` and one call of the",
+        "  interpolant at the samples; bikedyn: its dense output, with the interpolant's",
+        "  error held within the tolerances). Both use the same nominal tolerances; the",
+        "  agreement column gives each one's energy drift at the samples, the accuracy",
+        "  actually reached.",
+        "- The peer simulates the full 16-state system (coordinates and all eight speeds",
+        "  with the constraints differentiated); no reduced form of it is generated here.",
         "",
     ]
     text = "\n".join(lines)

@@ -207,6 +207,24 @@ proptest! {
         }
     }
 
+    /// The accelerations alone (`udot`, the batch path, Kane's equations without the force
+    /// balance) are those of the full call, bit for bit: the same solve.
+    #[test]
+    fn udot_alone_is_the_accelerations_udot(
+        p in strategies::parameters(), x in state_strategy(),
+        tl in -20.0f64..20.0, ts in -10.0f64..10.0) {
+        let bike = NonlinearModel::new(&p).unwrap();
+        let Some(s) = random_state(&bike, x) else { return Ok(()); };
+        let tau = Torques { lean: tl, steer: ts };
+        for method in [Method::Kane, Method::NewtonEuler] {
+            match (bike.accelerations(&s, tau, method), bike.udot(&s, tau, method)) {
+                (Ok(all), Ok(udot)) => prop_assert_eq!(all.udot, udot),
+                (Err(a), Err(b)) => prop_assert_eq!(a.to_string(), b.to_string()),
+                (a, b) => prop_assert!(false, "{method:?}: {a:?} against {b:?}"),
+            }
+        }
+    }
+
     /// dE/dt along the accelerations equals the power of the input torques.
     #[test]
     fn energy_rate_is_input_power(p in strategies::parameters(), x in state_strategy(),

@@ -240,12 +240,7 @@ impl Bicycle {
                 .iter()
                 .zip(&tau)
                 .enumerate()
-                .map(|(i, (s, t))| {
-                    model
-                        .accelerations(s, *t, method)
-                        .map(|a| a.udot)
-                        .map_err(|e| (i, e))
-                })
+                .map(|(i, (s, t))| model.udot(s, *t, method).map_err(|e| (i, e)))
                 .collect::<Result<Vec<_>, _>>()
         });
         let udot = udot.map_err(|(i, e)| {

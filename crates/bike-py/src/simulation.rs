@@ -170,6 +170,16 @@ impl Simulation {
     fn steps(&self) -> usize {
         self.run.steps
     }
+    /// Rejected integrator steps.
+    #[getter]
+    fn rejected_steps(&self) -> usize {
+        self.run.rejected_steps
+    }
+    /// Right-hand side evaluations of the integrator.
+    #[getter]
+    fn evaluations(&self) -> usize {
+        self.run.evaluations
+    }
     /// Largest relative change of ``T + V`` over the samples.
     #[getter]
     fn energy_drift(&self) -> f64 {

@@ -122,6 +122,8 @@ def test_simulate_matches_the_cli(bike_bin):
     assert run["end_reason"] == cli["end_reason"] == "end_time"
     assert run["q"][-1, 3] == cli["final"]["lean"]
     assert run["steps"] == cli["steps"]
+    assert run.rejected_steps == cli["rejected_steps"]
+    assert run.evaluations == cli["evaluations"] > 12 * run.steps
     assert run["inputs"][60, 1] == 1.0 and run["inputs"][100, 1] == 0.0
 
 

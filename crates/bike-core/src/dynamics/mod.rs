@@ -358,6 +358,11 @@ impl NonlinearModel {
     /// Check that a full state is finite and satisfies the constraints (pitch to 1e-9 m of
     /// front contact height, rolling to 1e-9 m/s relative to the speed scale).
     pub fn check_state(&self, s: &State) -> Result<(), StateError> {
+        self.checked_pose(s).map(|_| ())
+    }
+
+    /// [`check_state`](Self::check_state), returning the pose it computed.
+    fn checked_pose(&self, s: &State) -> Result<crate::kinematics::Pose<f64>, StateError> {
         for k in 0..8 {
             finite(coordinate::NAMES[k], s.q[k])?;
             finite(coordinate::NAMES[k], s.u[k])?;
@@ -378,7 +383,7 @@ impl NonlinearModel {
         if residual > 1e-9 * speed {
             return Err(StateError::Inconsistent { residual });
         }
-        Ok(())
+        Ok(x)
     }
 
     /// Accelerations at a consistent state; with Newton–Euler and Kane also the contact
@@ -405,13 +410,49 @@ impl NonlinearModel {
         }
     }
 
+    /// The accelerations `udot` alone (1/s² and m/s², in the order of [`coordinate`]) at a
+    /// consistent state: [`accelerations`](Self::accelerations) without the contact forces,
+    /// which Kane's equations then skip (the path of batches of states). The same checks and
+    /// errors.
+    ///
+    /// ```
+    /// use bike_core::{Method, NonlinearModel, Parameters, ReducedState, Torques};
+    /// let bike = NonlinearModel::new(&Parameters::benchmark()).unwrap();
+    /// let s = bike.state(&ReducedState { lean: 0.1, rear_wheel_rate: -15.0, ..Default::default() }).unwrap();
+    /// let all = bike.accelerations(&s, Torques::default(), Method::Kane).unwrap();
+    /// assert_eq!(bike.udot(&s, Torques::default(), Method::Kane).unwrap(), all.udot);
+    /// ```
+    pub fn udot(&self, s: &State, torques: Torques, method: Method) -> Result<[f64; 8], BikeError> {
+        if method != Method::Kane {
+            return self.accelerations(s, torques, method).map(|a| a.udot);
+        }
+        let x = self.checked_pose(s)?;
+        finite("lean_torque", torques.lean)?;
+        finite("steer_torque", torques.steer)?;
+        let w = INDEPENDENT_SPEEDS.map(|k| s.u[k]);
+        let (_, udot) = kane::accelerations(&self.geometry, &x, w, [torques.lean, torques.steer])
+            .ok_or(StateError::SingularPartition {
+            lean: s.q[coordinate::LEAN],
+            steer: s.q[coordinate::STEER],
+            pitch: s.q[coordinate::PITCH],
+        })?;
+        if udot.iter().all(|v| v.is_finite()) {
+            Ok(udot)
+        } else {
+            Err(NumericalError::Overflow {
+                quantity: "accelerations",
+            }
+            .into())
+        }
+    }
+
     fn accelerations_unchecked(
         &self,
         s: &State,
         torques: Torques,
         method: Method,
     ) -> Result<Accelerations, BikeError> {
-        self.check_state(s)?;
+        let x = self.checked_pose(s)?;
         finite("lean_torque", torques.lean)?;
         finite("steer_torque", torques.steer)?;
         let tau = [torques.lean, torques.steer];
@@ -420,7 +461,6 @@ impl NonlinearModel {
         };
         match method {
             Method::NewtonEuler => {
-                let x = pose(&self.geometry, &s.q);
                 let (udot, f) =
                     newton_euler::accelerations(&self.geometry, &x, &s.u, tau).ok_or(singular)?;
                 Ok(Accelerations {
@@ -441,7 +481,6 @@ impl NonlinearModel {
             }
             Method::Kane => {
                 let w = INDEPENDENT_SPEEDS.map(|k| s.u[k]);
-                let x = pose(&self.geometry, &s.q);
                 let (_, udot, f) =
                     kane::accelerations_and_contact_forces(&self.geometry, &x, w, tau).ok_or(
                         StateError::SingularPartition {

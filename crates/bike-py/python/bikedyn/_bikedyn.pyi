@@ -132,6 +132,12 @@ class Simulation:
     def steps(self) -> int:
         """Accepted integrator steps."""
     @property
+    def rejected_steps(self) -> int:
+        """Rejected integrator steps."""
+    @property
+    def evaluations(self) -> int:
+        """Right-hand side evaluations of the integrator."""
+    @property
     def energy_drift(self) -> float:
         """Largest relative change of ``T + V`` over the samples."""
     @property
