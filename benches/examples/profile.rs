@@ -7,7 +7,7 @@
 //! ```
 //!
 //! Workloads: `m2` (IFToMM M2, 20 s at rtol = atol = 1e-10, 100 Hz), `m2-forces` (the same
-//! with contact forces at the samples), `eigen` (10,001 speeds with critical speeds),
+//! with contact forces at the samples), `kane` (Kane's equations at one state, 100,000 times), `eigen` (10,001 speeds with critical speeds),
 //! `sweep` (200 × 200 bicycles, critical speeds on the coarse grid). `RATE=1` samples the
 //! M2 runs at 1 Hz instead of 100 Hz: the difference is what the samples cost.
 
@@ -51,6 +51,31 @@ fn main() {
     match std::env::args().nth(1).as_deref() {
         Some("m2") => m2(false),
         Some("m2-forces") => m2(true),
+        Some("kane") => {
+            // Kane's equations at one generic state, 100,000 times (pose included, pitch given).
+            use bike_core::Torques;
+            let bike = NonlinearModel::new(&p).unwrap();
+            let reduced = ReducedState {
+                lean: 0.2,
+                steer: -0.3,
+                lean_rate: 0.4,
+                steer_rate: -0.8,
+                rear_wheel_rate: -13.0,
+                ..Default::default()
+            };
+            let s = bike.state(&reduced).unwrap();
+            let w = [s.u[3], s.u[5], s.u[6]];
+            let tau = Torques {
+                lean: 0.5,
+                steer: 1.0,
+            };
+            let mut sum = 0.0;
+            for _ in 0..100_000 {
+                let q = std::hint::black_box(s.q);
+                sum += bike.fast_accelerations(&q, w, tau).unwrap().1[3];
+            }
+            eprintln!("{sum}");
+        }
         Some("eigen") => {
             let speeds = "0:10:0.001".parse::<SpeedGrid>().unwrap().speeds().unwrap();
             let model = LinearModel::new(&p).unwrap();
@@ -70,7 +95,7 @@ fn main() {
             eprintln!("{} points", s.points.len());
         }
         other => {
-            eprintln!("unknown workload {other:?}: m2, m2-forces, eigen or sweep");
+            eprintln!("unknown workload {other:?}: m2, m2-forces, kane, eigen or sweep");
             std::process::exit(2);
         }
     }

@@ -71,6 +71,7 @@ impl Partition {
 }
 
 /// [`accelerations`] with the independent speeds `w` of `partition`.
+#[inline(always)]
 pub fn accelerations_in<T: Real>(
     partition: Partition,
     geo: &Geometry<T>,
@@ -375,23 +376,44 @@ fn constraint_columns<T: Real>(x: &Pose<T>) -> [[T; 5]; 8] {
     cols
 }
 
-/// World inertia tensors of the four bodies at a pose. The frames' are `R I Rᵀ`; the wheels
-/// are axisymmetric, so theirs is `Ixx 1 + (Iyy - Ixx) a aᵀ` with `a` the axle, applied
-/// without forming the matrix.
+/// World inertia tensors of the four bodies at a pose. The frames' are `R I Rᵀ`, formed as
+/// the six entries of a symmetric matrix from the body-axis tensor's four (the frames are
+/// symmetric about their `xz` planes: `I = Ixx x xᵀ + Iyy y yᵀ + Izz z zᵀ + Ixz (x zᵀ + z xᵀ)`
+/// with `x, y, z` the columns of `R`); the wheels are axisymmetric, so theirs is
+/// `Ixx 1 + (Iyy - Ixx) a aᵀ` with `a` the axle, applied without forming the matrix.
 struct WorldInertia<T: Real> {
-    rear_frame: Matrix3<T>,
-    front_frame: Matrix3<T>,
+    /// `[xx, yy, zz, xy, xz, yz]` of the rear and front frames.
+    frames: [[T; 6]; 2],
     axles: [Vector3<T>; 2],
     wheels: [(T, T); 2],
 }
 
 impl<T: Real> WorldInertia<T> {
     fn new(geo: &Geometry<T>, x: &Pose<T>) -> Self {
-        let world = |r: &Matrix3<T>, i: &Matrix3<T>| r * i * r.transpose();
+        let world = |r: &Matrix3<T>, i: &Matrix3<T>| -> [T; 6] {
+            let (ixx, iyy, izz, ixz) = (i[(0, 0)], i[(1, 1)], i[(2, 2)], i[(0, 2)]);
+            let entry = |a: usize, b: usize| {
+                let (x, y, z) = (r.column(0), r.column(1), r.column(2));
+                ixx * x[a] * x[b]
+                    + iyy * y[a] * y[b]
+                    + izz * z[a] * z[b]
+                    + ixz * (x[a] * z[b] + z[a] * x[b])
+            };
+            [
+                entry(0, 0),
+                entry(1, 1),
+                entry(2, 2),
+                entry(0, 1),
+                entry(0, 2),
+                entry(1, 2),
+            ]
+        };
         let wheel = |i: &Matrix3<T>| (i[(0, 0)], i[(1, 1)] - i[(0, 0)]);
         WorldInertia {
-            rear_frame: world(&x.rear_frame, &geo.inertias[1]),
-            front_frame: world(&x.front_frame, &geo.inertias[2]),
+            frames: [
+                world(&x.rear_frame, &geo.inertias[1]),
+                world(&x.front_frame, &geo.inertias[2]),
+            ],
             axles: [x.rear_axle, x.front_axle],
             wheels: [wheel(&geo.inertias[0]), wheel(&geo.inertias[3])],
         }
@@ -401,8 +423,14 @@ impl<T: Real> WorldInertia<T> {
     #[inline(always)]
     fn apply(&self, b: usize, v: &Vector3<T>) -> Vector3<T> {
         match b {
-            1 => self.rear_frame * v,
-            2 => self.front_frame * v,
+            1 | 2 => {
+                let [xx, yy, zz, xy, xz, yz] = self.frames[b - 1];
+                Vector3::new(
+                    xx * v.x + xy * v.y + xz * v.z,
+                    xy * v.x + yy * v.y + yz * v.z,
+                    xz * v.x + yz * v.y + zz * v.z,
+                )
+            }
             _ => {
                 let k = if b == 0 { 0 } else { 1 };
                 let (ixx, d) = self.wheels[k];

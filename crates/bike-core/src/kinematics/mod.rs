@@ -419,6 +419,7 @@ pub struct Acceleration<T: Real> {
 
 /// Accelerations by the rigid-body relations `a = a_ref + α × r + ω × (ω × r)` along the
 /// kinematic chain, given speeds `u` and their rates `udot` (affine in `udot`).
+#[inline(always)]
 pub fn acceleration<T: Real>(
     geo: &Geometry<T>,
     x: &Pose<T>,

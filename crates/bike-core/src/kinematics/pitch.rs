@@ -97,7 +97,7 @@ pub fn front_contact_height<T: Real>(geo: &Geometry<T>, lean: T, pitch: T, steer
 pub fn pitch<T: Real>(geo: &Geometry<T>, lean: T, steer: T, guess: f64) -> Result<T, StateError> {
     check_angles(re(lean), re(steer))?;
     let constraint = Constraint::new(geo, lean, steer);
-    let root = solve(&constraint.re(), re(lean), re(steer), guess)?;
+    let root = solve(&constraint.re(), re(lean), re(steer), guess, None)?;
     // Two Newton steps in T from the converged root carry exact derivatives (nothing to carry
     // in f64).
     let mut th: T = konst(root.pitch);
@@ -125,16 +125,41 @@ pub(crate) struct PitchSolution {
     pub steer_rotation: nalgebra::Matrix3<f64>,
 }
 
-/// [`pitch`] in `f64`, with its [`PitchSolution`].
+/// A starting pitch (rad) with its sine and cosine.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct PitchGuess {
+    pub pitch: f64,
+    pub sin_cos: (f64, f64),
+}
+
+impl PitchGuess {
+    pub fn new(pitch: f64) -> Self {
+        PitchGuess {
+            pitch,
+            sin_cos: pitch.sin_cos(),
+        }
+    }
+
+    /// The pitch of a solution as the next guess.
+    pub fn from_solution(p: &PitchSolution) -> Self {
+        PitchGuess {
+            pitch: p.pitch,
+            sin_cos: p.pitch_sin_cos,
+        }
+    }
+}
+
+/// [`pitch`] in `f64`, with its [`PitchSolution`]; Newton's method starts from `guess`, the
+/// last solution in a simulation, whose sine and cosine it reuses (one `sin_cos` fewer).
 pub(crate) fn pitch_solution(
     geo: &Geometry<f64>,
     lean: f64,
     steer: f64,
-    guess: f64,
+    guess: &PitchGuess,
 ) -> Result<PitchSolution, StateError> {
     check_angles(lean, steer)?;
     let (constraint, steer_rotation) = Constraint::with_rotation(geo, lean, steer);
-    let root = solve(&constraint, lean, steer, guess)?;
+    let root = solve(&constraint, lean, steer, guess.pitch, Some(guess.sin_cos))?;
     Ok(PitchSolution {
         pitch: root.pitch,
         pitch_sin_cos: (root.sin, root.cos),
@@ -183,14 +208,20 @@ fn small_sin_cos(x: f64) -> (f64, f64) {
 }
 
 /// Newton's method from `guess`, on the branch nearest it; else a scan of `(-pi, pi)`.
-fn solve(c64: &Constraint<f64>, lean: f64, steer: f64, guess: f64) -> Result<Root, StateError> {
+fn solve(
+    c64: &Constraint<f64>,
+    lean: f64,
+    steer: f64,
+    guess: f64,
+    guess_sin_cos: Option<(f64, f64)>,
+) -> Result<Root, StateError> {
     let f = |th: f64| c64.eval(th);
     let scale = c64.r_r + c64.r_f;
     // Newton's method; returns the root and whether the height there is at round-off. The
     // sine and cosine follow the iterate by rotations through the (small) steps.
-    let newton = |mut th: f64| -> Option<(Root, bool)> {
+    let newton = |mut th: f64, sin_cos: Option<(f64, f64)>| -> Option<(Root, bool)> {
         let mut last_step = f64::INFINITY;
-        let (mut sin, mut cos) = th.sin_cos();
+        let (mut sin, mut cos) = sin_cos.unwrap_or_else(|| th.sin_cos());
         for _ in 0..50 {
             let (v, d) = c64.eval_sin_cos(sin, cos);
             if !v.is_finite() || !d.is_finite() || d == 0.0 {
@@ -234,7 +265,7 @@ fn solve(c64: &Constraint<f64>, lean: f64, steer: f64, guess: f64) -> Result<Roo
         let (v, d) = f(th);
         th.abs() < std::f64::consts::PI && v.abs() <= 1e-12 * scale && d.is_finite()
     };
-    if let Some((root, true)) = newton(guess) {
+    if let Some((root, true)) = newton(guess, guess_sin_cos) {
         if (root.pitch - guess).abs() < 1.0 {
             return Ok(root);
         }
@@ -248,7 +279,8 @@ fn solve(c64: &Constraint<f64>, lean: f64, steer: f64, guess: f64) -> Result<Roo
     for w in grid.windows(2) {
         let (a, b) = (f(w[0]).0, f(w[1]).0);
         if a.is_finite() && b.is_finite() && (a > 0.0) != (b > 0.0) {
-            if let Some((r, _)) = brent(|t| f(t).0, w[0], w[1], 1e-15).and_then(newton) {
+            if let Some((r, _)) = brent(|t| f(t).0, w[0], w[1], 1e-15).and_then(|t| newton(t, None))
+            {
                 let nearer = best
                     .as_ref()
                     .is_none_or(|b| (r.pitch - guess).abs() < (b.pitch - guess).abs());

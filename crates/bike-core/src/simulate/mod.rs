@@ -21,7 +21,8 @@ use crate::dynamics::energy::{kinetic_energy, potential_energy};
 use crate::dynamics::{ContactForces, NonlinearModel, ReducedState};
 use crate::error::{BikeError, InputError};
 use crate::kinematics::{
-    Geometry, Pose, contact_velocities, coordinate::*, motion, pitch_solution, pose_from,
+    Geometry, PitchGuess, PitchSolution, Pose, contact_velocities, coordinate::*, motion,
+    pitch_solution, pose_from,
 };
 use dop853::{Outcome, Statistics, Tolerances, integrate_pieces};
 use serde::Serialize;
@@ -221,11 +222,15 @@ fn reduced(s: &ReducedState) -> [f64; 10] {
 /// Coordinates and pose of a reduced state vector, the pitch solved from `guess`. (Inlined:
 /// returned through a call, the pose is a copy of 600 bytes per evaluation.)
 #[inline(always)]
-fn configuration(geo: &Geometry<f64>, y: &[f64; 10], guess: f64) -> Option<([f64; 8], Pose<f64>)> {
+fn configuration(
+    geo: &Geometry<f64>,
+    y: &[f64; 10],
+    guess: &PitchGuess,
+) -> Option<([f64; 8], Pose<f64>, PitchSolution)> {
     let p = pitch_solution(geo, y[3], y[4], guess).ok()?;
     let q = [y[0], y[1], y[2], y[3], p.pitch, y[4], y[5], y[6]];
     let x = pose_from(geo, &q, p.lean_sin_cos, p.pitch_sin_cos, &p.steer_rotation);
-    Some((q, x))
+    Some((q, x, p))
 }
 
 impl NonlinearModel {
@@ -263,11 +268,13 @@ impl NonlinearModel {
         inputs.validate()?;
         let start = self.state(initial)?;
         let y0 = reduced(initial);
-        let last_pitch = Cell::new(start.q[PITCH]);
+        // The pitch of the last evaluation (with its sine and cosine), where the next one's
+        // Newton iteration starts.
+        let last_pitch = Cell::new(PitchGuess::new(start.q[PITCH]));
         let geo = *self.geometry();
         let rhs = |segment: (f64, f64), t: f64, y: &[f64; 10]| -> Option<[f64; 10]> {
-            let (q, x) = configuration(&geo, y, last_pitch.get())?;
-            last_pitch.set(q[PITCH]);
+            let (q, x, solution) = configuration(&geo, y, &last_pitch.get())?;
+            last_pitch.set(PitchGuess::from_solution(&solution));
             // Feedback needs the lean and steer rates only, which are states.
             let mut u_known = [0.0; 8];
             u_known[LEAN] = y[7];
@@ -308,13 +315,13 @@ impl NonlinearModel {
             inputs: Vec::with_capacity(expected),
             contact_forces: Vec::with_capacity(if opts.contact_forces { expected } else { 0 }),
         };
-        let mut sample_pitch = start.q[PITCH];
+        // As for the evaluations, from sample to sample.
+        let mut sample_pitch = PitchGuess::new(start.q[PITCH]);
         let mut record = |out: &mut Trajectory, time: f64, y: &[f64; 10]| -> Sample {
             let geo = self.geometry();
-            let Some((q, x)) = configuration(geo, y, sample_pitch) else {
+            let Some((q, x, solution)) = configuration(geo, y, &sample_pitch) else {
                 return Sample::Invalid;
             };
-            sample_pitch = q[PITCH];
             let w = [y[7], y[8], y[9]];
             // The torques need the lean and steer rates only, which are states.
             let mut known = [0.0; 8];
@@ -334,6 +341,7 @@ impl NonlinearModel {
                     None => return Sample::Invalid,
                 }
             };
+            sample_pitch = PitchGuess::from_solution(&solution);
             let m = motion(&x, &u);
             let rolling = contact_velocities(&x, &m)
                 .iter()
