@@ -8,7 +8,7 @@ use crate::scalar::{Real, konst};
 
 /// Kinetic energy, J.
 pub fn kinetic_energy<T: Real>(geo: &Geometry<T>, x: &Pose<T>, m: &Motion<T>) -> T {
-    let orient = [x.rear_frame, x.rear_frame, x.front_frame, x.front_frame];
+    let orient = [&x.rear_frame, &x.rear_frame, &x.front_frame, &x.front_frame];
     let mut t = T::zero();
     for i in 0..4 {
         let v = &m.centres[i];

@@ -62,9 +62,10 @@ impl<const N: usize> DenseStep<N> {
         let x = (t - self.t0) / self.h;
         let mut y = [0.0; N];
         for (i, f) in self.f.iter().rev().enumerate() {
+            let factor = if i % 2 == 0 { x } else { 1.0 - x };
             for k in 0..N {
                 y[k] += f[k];
-                y[k] *= if i % 2 == 0 { x } else { 1.0 - x };
+                y[k] *= factor;
             }
         }
         for k in 0..N {

@@ -541,8 +541,8 @@ class Bicycle:
         Torques are floats or signal strings (``"step:START:VALUE"``, ``"ramp:START:END:VALUE"``,
         ``"pulse:START:DURATION:VALUE"``, ``"sine:AMPLITUDE:FREQUENCY[:PHASE]"``); ``controller``
         is ``"none"``, ``"lqr"`` or ``"gains:K11,...,K24"``. ``contact_forces=False`` skips the
-        Newton-Euler contact forces at the samples (most of the cost of a short run; the
-        ``contact_forces`` array is then empty). Returns a :class:`Simulation`.
+        contact forces at the samples (from Kane's accelerations in closed form, about a
+        third of a run's cost; the ``contact_forces`` array is then empty). Returns a :class:`Simulation`.
 
         Examples
         --------
