@@ -128,11 +128,14 @@ pub(crate) struct PitchSolution {
 /// A starting pitch (rad) with its sine and cosine.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct PitchGuess {
+    /// Pitch, rad.
     pub pitch: f64,
+    /// `(sin, cos)` of the pitch.
     pub sin_cos: (f64, f64),
 }
 
 impl PitchGuess {
+    /// A guess from the pitch alone (its sine and cosine computed).
     pub fn new(pitch: f64) -> Self {
         PitchGuess {
             pitch,
