@@ -327,30 +327,16 @@ fn speed_map<T: Real>(
 /// All speeds `u` from the independent ones `w` at configuration `x` (the rolling
 /// constraints solved through the default partition); `None` where it is singular.
 pub fn speeds<T: Real>(x: &Pose<T>, w: [T; 3]) -> Option<[T; 8]> {
-    // One solve for the dependent speeds, `A_d u_d = -A_i w`, rather than the whole map N.
-    let partition = Partition::REAR_WHEEL;
-    let a = constraint_columns(x);
-    let block = DependentBlock::new(&a, &partition.dependent)?;
-    let mut rhs = [T::zero(); 5];
-    let mut u = [T::zero(); 8];
-    for (j, &c) in partition.independent.iter().enumerate() {
-        u[c] = w[j];
-        for (r, v) in rhs.iter_mut().enumerate() {
-            *v -= a[c][r] * w[j];
-        }
-    }
-    let dependent = block.solve(rhs);
-    for (i, &d) in partition.dependent.iter().enumerate() {
-        u[d] = dependent[i];
-    }
-    Some(u)
+    let (n, _) = speed_map(Partition::REAR_WHEEL, x)?;
+    Some(std::array::from_fn(|k| {
+        n[k][0] * w[0] + n[k][1] * w[1] + n[k][2] * w[2]
+    }))
 }
 
 /// Columns of the constraint matrix `A(q)` (one per speed), from the rigid-body motion that
 /// each speed alone produces: every point turns about the axis of that speed through a point
 /// of the chain (P for yaw and lean, the rear wheel centre for pitch, the steer point for
 /// steer), or the wheel spins alone.
-#[inline(always)]
 fn constraint_columns<T: Real>(x: &Pose<T>) -> [[T; 5]; 8] {
     use crate::kinematics::coordinate::*;
     let o = Vector3::<T>::zeros();
@@ -472,7 +458,6 @@ struct DependentBlock<T: Real> {
 }
 
 impl<T: Real> DependentBlock<T> {
-    #[inline(always)]
     fn new(a: &[[T; 5]; 8], dependent: &[usize; 5]) -> Option<Self> {
         use crate::kinematics::coordinate::{X, Y};
         use crate::scalar::re;
