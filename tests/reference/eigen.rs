@@ -170,7 +170,11 @@ fn check_sweep_properties(model: &LinearModel, speeds: &[f64]) -> Result<(), Tes
     // the pairing is genuinely ambiguous (coalescences, real roots passing each other) and
     // the step is not judged; likewise where a column turns from real to complex or back
     // inside the step (a pair can split and another form within one step, as when a weave
-    // root merges with the capsize root, and the step then holds several events).
+    // root merges with the capsize root, and the step then holds several events). A real
+    // column is only compared with real ones and a complex with complex ones: with the same
+    // columns complex at both ends, a real root cannot have taken a complex one's place (a
+    // weave pair passing close by the capsize root, as the real part of one overtakes the
+    // other, moves both by more than their distance).
     let gap = |row: &[C64; 4]| {
         let mut g = f64::INFINITY;
         for i in 0..4 {
@@ -186,9 +190,10 @@ fn check_sweep_properties(model: &LinearModel, speeds: &[f64]) -> Result<(), Tes
         if g < 0.5 || complex(&w[0]) != complex(&w[1]) {
             continue;
         }
+        let pattern = complex(&w[0]);
         for k in 0..4 {
             let own = (w[1][k] - w[0][k]).norm();
-            for j in (0..4).filter(|&j| j != k) {
+            for j in (0..4).filter(|&j| j != k && pattern[j] == pattern[k]) {
                 let other = (w[1][k] - w[0][j]).norm();
                 prop_assert!(
                     other >= 0.5 * own,
