@@ -43,22 +43,11 @@ fn eigen(c: &mut Criterion) {
 }
 
 fn dynamics(c: &mut Criterion) {
-    use bike_core::{Handlebar, Method, NonlinearModel, ReducedState, Torques};
+    use bike_core::{Handlebar, Method, NonlinearModel};
     let bike = NonlinearModel::new(&Parameters::benchmark()).unwrap();
-    // A generic state: leaned, steered, rolling at about 4 m/s with lean and steer rates.
-    let reduced = ReducedState {
-        lean: 0.2,
-        steer: -0.3,
-        lean_rate: 0.4,
-        steer_rate: -0.8,
-        rear_wheel_rate: -13.0,
-        ..Default::default()
-    };
+    let reduced = bike_benches::generic_state();
     let state = bike.state(&reduced).unwrap();
-    let tau = Torques {
-        lean: 0.5,
-        steer: 1.0,
-    };
+    let tau = bike_benches::GENERIC_TORQUES;
     c.bench_function("dynamics/newton_euler_with_contact_forces", |b| {
         b.iter(|| {
             bike.accelerations(black_box(&state), tau, Method::NewtonEuler)
@@ -110,30 +99,14 @@ fn dynamics(c: &mut Criterion) {
 }
 
 fn simulate(c: &mut Criterion) {
+    use bike_core::NonlinearModel;
     use bike_core::simulate::dop853::Tolerances;
     use bike_core::simulate::{Inputs, SimOptions};
-    use bike_core::{NonlinearModel, ReducedState};
     let p = Parameters::benchmark();
     let bike = NonlinearModel::new(&p).unwrap();
-    // IFToMM manoeuvre M2: 4.6 m/s, lean rate 0.5 rad/s, 20 s, 100 Hz output, at the peer's
-    // tolerances rtol = atol = 1e-10 (the speed goal of docs/performance.md), and at the
-    // default atol = 1e-12.
-    let start = ReducedState {
-        lean_rate: 0.5,
-        rear_wheel_rate: -4.6 / p.rR,
-        ..Default::default()
-    };
-    let opts = SimOptions {
-        duration: 20.0,
-        rate: 100.0,
-        tolerances: Tolerances {
-            rtol: 1e-10,
-            atol: 1e-10,
-            ..Default::default()
-        },
-        contact_forces: false,
-        ..Default::default()
-    };
+    // IFToMM manoeuvre M2 at the peer's tolerances rtol = atol = 1e-10 (the speed goal of
+    // docs/performance.md), and at the default atol = 1e-12.
+    let (start, opts) = bike_benches::iftomm_m2(&p);
     let with_forces = SimOptions {
         contact_forces: true,
         ..opts

@@ -11,31 +11,18 @@
 //! `sweep` (200 × 200 bicycles, critical speeds on the coarse grid). `RATE=1` samples the
 //! M2 runs at 1 Hz instead of 100 Hz: the difference is what the samples cost.
 
-use bike_core::simulate::dop853::Tolerances;
 use bike_core::simulate::{Inputs, SimOptions};
-use bike_core::{LinearModel, NonlinearModel, Parameters, ReducedState, SpeedGrid};
+use bike_core::{LinearModel, NonlinearModel, Parameters, SpeedGrid};
 
 fn m2(contact_forces: bool) {
     let p = Parameters::benchmark();
     let bike = NonlinearModel::new(&p).expect("the benchmark");
-    let start = ReducedState {
-        lean_rate: 0.5,
-        rear_wheel_rate: -4.6 / p.rR,
-        ..Default::default()
-    };
+    let (start, opts) = bike_benches::iftomm_m2(&p);
+    let rate = std::env::var("RATE").ok().and_then(|r| r.parse().ok());
     let opts = SimOptions {
-        duration: 20.0,
-        rate: std::env::var("RATE")
-            .ok()
-            .and_then(|r| r.parse().ok())
-            .unwrap_or(100.0),
-        tolerances: Tolerances {
-            rtol: 1e-10,
-            atol: 1e-10,
-            ..Default::default()
-        },
+        rate: rate.unwrap_or(opts.rate),
         contact_forces,
-        ..Default::default()
+        ..opts
     };
     let run = bike
         .simulate(&start, &Inputs::default(), &opts)
@@ -53,22 +40,10 @@ fn main() {
         Some("m2-forces") => m2(true),
         Some("kane") => {
             // Kane's equations at one generic state, 100,000 times (pose included, pitch given).
-            use bike_core::Torques;
             let bike = NonlinearModel::new(&p).unwrap();
-            let reduced = ReducedState {
-                lean: 0.2,
-                steer: -0.3,
-                lean_rate: 0.4,
-                steer_rate: -0.8,
-                rear_wheel_rate: -13.0,
-                ..Default::default()
-            };
-            let s = bike.state(&reduced).unwrap();
+            let s = bike.state(&bike_benches::generic_state()).unwrap();
             let w = [s.u[3], s.u[5], s.u[6]];
-            let tau = Torques {
-                lean: 0.5,
-                steer: 1.0,
-            };
+            let tau = bike_benches::GENERIC_TORQUES;
             let mut sum = 0.0;
             for _ in 0..100_000 {
                 let q = std::hint::black_box(s.q);

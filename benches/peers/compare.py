@@ -333,29 +333,24 @@ def simulations(bike, peer):
         qm, um, _ = moore(bike, run.q[:1], run.u[:1])
         x0 = np.concatenate([qm[0], um[0]])
 
-        def peer_t_eval(x0=x0):
-            sol = solve_ivp(
+        def peer_run(x0=x0, **sampling):
+            return solve_ivp(
                 lambda t, x: peer.rhs(x, t, p),
                 (0.0, 20.0),
                 x0,
                 method="DOP853",
                 rtol=tol,
                 atol=tol,
-                t_eval=samples,
+                **sampling,
             )
+
+        def peer_t_eval():
+            sol = peer_run(t_eval=samples)
             return sol, sol.y
 
-        def peer_dense(x0=x0):
+        def peer_dense():
             # No t_eval: the steps' interpolants kept, sampled at 100 Hz in one call.
-            sol = solve_ivp(
-                lambda t, x: peer.rhs(x, t, p),
-                (0.0, 20.0),
-                x0,
-                method="DOP853",
-                rtol=tol,
-                atol=tol,
-                dense_output=True,
-            )
+            sol = peer_run(dense_output=True)
             return sol, sol.sol(samples)
 
         variants = []

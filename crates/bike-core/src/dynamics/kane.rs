@@ -85,7 +85,7 @@ pub fn accelerations_in<T: Real>(
 
 /// The forces of the ground on the wheels, `[rear at P, front at Q]` (N, inertial axes, z
 /// down).
-pub type ContactForces<T> = [Vector3<T>; 2];
+pub type WheelForces<T> = [Vector3<T>; 2];
 
 /// Speeds, accelerations and the forces of the ground on the wheels `[rear at P, front at
 /// Q]` (N, inertial axes, z down), the forces from the accelerations in closed form
@@ -96,7 +96,7 @@ pub fn accelerations_and_contact_forces<T: Real>(
     x: &Pose<T>,
     w: [T; 3],
     torques: [T; 2],
-) -> Option<([T; 8], [T; 8], ContactForces<T>)> {
+) -> Option<([T; 8], [T; 8], WheelForces<T>)> {
     let s = solve(Partition::REAR_WHEEL, geo, x, w, torques)?;
     let mut acc = s.acc0;
     for b in 0..4 {
@@ -127,7 +127,7 @@ pub fn contact_forces<T: Real>(
     u: &[T; 8],
     udot: &[T; 8],
     torques: [T; 2],
-) -> [Vector3<T>; 2] {
+) -> WheelForces<T> {
     let m = motion(x, u);
     let acc = acceleration(geo, x, &m, u, udot);
     balance(geo, x, &m, &acc, &WorldInertia::new(geo, x), torques)
@@ -141,7 +141,7 @@ fn balance<T: Real>(
     acc: &crate::kinematics::Acceleration<T>,
     inertia: &WorldInertia<T>,
     torques: [T; 2],
-) -> [Vector3<T>; 2] {
+) -> WheelForces<T> {
     let gravity = Vector3::new(T::zero(), T::zero(), geo.g);
     let centres = [
         x.rear_centre,

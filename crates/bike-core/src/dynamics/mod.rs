@@ -113,6 +113,26 @@ pub struct ContactForces {
     pub front: [f64; 3],
 }
 
+impl From<kane::WheelForces<f64>> for ContactForces {
+    /// From the two force vectors `[rear, front]`.
+    fn from(f: kane::WheelForces<f64>) -> Self {
+        ContactForces {
+            rear: [f[0].x, f[0].y, f[0].z],
+            front: [f[1].x, f[1].y, f[1].z],
+        }
+    }
+}
+
+/// The error of a state whose speed partition is singular (the constraints cannot be solved
+/// for the dependent speeds there).
+fn singular_partition(q: &[f64; 8]) -> StateError {
+    StateError::SingularPartition {
+        lean: q[coordinate::LEAN],
+        steer: q[coordinate::STEER],
+        pitch: q[coordinate::PITCH],
+    }
+}
+
 /// The input torques as torque vectors on the bodies `[R, B, H, F]` (inertial axes): the lean
 /// torque `torques[0]` on the rear frame about the lean axis `Rz(yaw) e_x` (reaction on the
 /// ground), the steer torque `torques[1]` on the front frame about the steer axis with its
@@ -431,11 +451,7 @@ impl NonlinearModel {
         finite("steer_torque", torques.steer)?;
         let w = INDEPENDENT_SPEEDS.map(|k| s.u[k]);
         let (_, udot) = kane::accelerations(&self.geometry, &x, w, [torques.lean, torques.steer])
-            .ok_or(StateError::SingularPartition {
-            lean: s.q[coordinate::LEAN],
-            steer: s.q[coordinate::STEER],
-            pitch: s.q[coordinate::PITCH],
-        })?;
+            .ok_or(singular_partition(&s.q))?;
         if udot.iter().all(|v| v.is_finite()) {
             Ok(udot)
         } else {
@@ -465,10 +481,7 @@ impl NonlinearModel {
                     newton_euler::accelerations(&self.geometry, &x, &s.u, tau).ok_or(singular)?;
                 Ok(Accelerations {
                     udot,
-                    contact_forces: Some(ContactForces {
-                        rear: [f[0].x, f[0].y, f[0].z],
-                        front: [f[1].x, f[1].y, f[1].z],
-                    }),
+                    contact_forces: Some(f.into()),
                 })
             }
             Method::Lagrange => {
@@ -482,19 +495,11 @@ impl NonlinearModel {
             Method::Kane => {
                 let w = INDEPENDENT_SPEEDS.map(|k| s.u[k]);
                 let (_, udot, f) =
-                    kane::accelerations_and_contact_forces(&self.geometry, &x, w, tau).ok_or(
-                        StateError::SingularPartition {
-                            lean: s.q[coordinate::LEAN],
-                            steer: s.q[coordinate::STEER],
-                            pitch: s.q[coordinate::PITCH],
-                        },
-                    )?;
+                    kane::accelerations_and_contact_forces(&self.geometry, &x, w, tau)
+                        .ok_or(singular_partition(&s.q))?;
                 Ok(Accelerations {
                     udot,
-                    contact_forces: Some(ContactForces {
-                        rear: [f[0].x, f[0].y, f[0].z],
-                        front: [f[1].x, f[1].y, f[1].z],
-                    }),
+                    contact_forces: Some(f.into()),
                 })
             }
         }

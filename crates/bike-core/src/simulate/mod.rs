@@ -219,6 +219,15 @@ fn reduced(s: &ReducedState) -> [f64; 10] {
     ]
 }
 
+/// The speeds the input torques may use, from a reduced state vector: feedback needs the
+/// lean and steer rates only, which are states (the others are left zero).
+fn known_rates(y: &[f64; 10]) -> [f64; 8] {
+    let mut u = [0.0; 8];
+    u[LEAN] = y[7];
+    u[STEER] = y[8];
+    u
+}
+
 /// Coordinates and pose of a reduced state vector, the pitch solved from `guess`. (Inlined:
 /// returned through a call, the pose is a copy of 600 bytes per evaluation.)
 #[inline(always)]
@@ -275,11 +284,7 @@ impl NonlinearModel {
         let rhs = |segment: (f64, f64), t: f64, y: &[f64; 10]| -> Option<[f64; 10]> {
             let (q, x, solution) = configuration(&geo, y, &last_pitch.get())?;
             last_pitch.set(PitchGuess::from_solution(&solution));
-            // Feedback needs the lean and steer rates only, which are states.
-            let mut u_known = [0.0; 8];
-            u_known[LEAN] = y[7];
-            u_known[STEER] = y[8];
-            let tau = inputs.torques(segment_time(t, segment), &q, &u_known);
+            let tau = inputs.torques(segment_time(t, segment), &q, &known_rates(y));
             let (u, udot) =
                 crate::dynamics::kane::accelerations(&geo, &x, [y[7], y[8], y[9]], tau)?;
             Some([
@@ -323,11 +328,7 @@ impl NonlinearModel {
                 return Sample::Invalid;
             };
             let w = [y[7], y[8], y[9]];
-            // The torques need the lean and steer rates only, which are states.
-            let mut known = [0.0; 8];
-            known[LEAN] = y[7];
-            known[STEER] = y[8];
-            let tau = inputs.torques(time, &q, &known);
+            let tau = inputs.torques(time, &q, &known_rates(y));
             // With contact forces, the speeds come with the accelerations the forces are
             // computed from (Kane's, the forces in closed form).
             let (u, forces) = if opts.contact_forces {
@@ -360,10 +361,7 @@ impl NonlinearModel {
             out.speed.push(-geo.rR * u[REAR_WHEEL]);
             out.inputs.push(tau);
             if let Some(f) = forces {
-                out.contact_forces.push(ContactForces {
-                    rear: [f[0].x, f[0].y, f[0].z],
-                    front: [f[1].x, f[1].y, f[1].z],
-                });
+                out.contact_forces.push(ContactForces::from(f));
                 // z is down: the ground pushes with a negative z component.
                 if f[0].z > 0.0 || f[1].z > 0.0 {
                     return Sample::WheelLift;
