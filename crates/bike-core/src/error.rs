@@ -187,6 +187,14 @@ pub enum NumericalError {
         /// Which system.
         system: &'static str,
     },
+    /// An iteration (Newton's method on a steady turn) did not converge.
+    #[error("no {what} found: Newton's method did not converge{hint}")]
+    NoConvergence {
+        /// What was sought.
+        what: &'static str,
+        /// What the caller can try, starting with "; " (or empty).
+        hint: &'static str,
+    },
     /// A result overflowed double precision (for instance speeds near 1e150 squared).
     #[error("the {quantity} are not finite at this state (its speeds are too large)")]
     Overflow {
@@ -234,6 +242,22 @@ pub enum InputError {
     InvalidSpeedGrid {
         /// What is wrong with it.
         reason: String,
+    },
+    /// A feedback controller that cannot be parsed or designed.
+    #[error("invalid controller: {reason}")]
+    InvalidController {
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// A name that is not one of the names a function knows (a design dimension, a method).
+    #[error("unknown {what} `{name}` (known: {known})")]
+    UnknownName {
+        /// What kind of name, e.g. "geometric name".
+        what: &'static str,
+        /// The name as given.
+        name: String,
+        /// The known names, comma-separated.
+        known: String,
     },
 }
 
@@ -349,4 +373,8 @@ pub enum BikeError {
     /// An output file could not be written.
     #[error(transparent)]
     Output(#[from] OutputError),
+    /// Stopped from outside through a cancellation flag (e.g. Ctrl-C) before a result was
+    /// complete.
+    #[error("interrupted")]
+    Interrupted,
 }

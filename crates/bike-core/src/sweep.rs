@@ -171,6 +171,25 @@ pub fn sweep(
     })
 }
 
+/// Most bicycles × speeds a sweep may hold (about 70 bytes each: 20,000,000 is 1.4 GB).
+pub const MAX_EIGENVALUE_ROWS: usize = 20_000_000;
+
+/// The benchmark keys a geometric name fixes when a design is swept: varying both would let
+/// the benchmark key silently override the geometric one.
+pub fn fixed_by(design_key: &str) -> &'static [&'static str] {
+    match design_key {
+        // The head angle and the front wheel keep the trail by moving the fork offset.
+        "trail" => &["c", "fork_offset"],
+        "fork_offset" => &["c", "trail", "head_angle", "front_wheel_diameter"],
+        "head_angle" => &["lam", "fork_offset"],
+        "wheelbase" => &["w"],
+        "front_wheel_diameter" => &["rF", "fork_offset"],
+        "rider_mass" | "rider_height" => &["mB", "xB", "zB", "IBxx", "IByy", "IBzz", "IBxz"],
+        "chainstay" => &["mB", "xB", "zB", "IBxx", "IByy", "IBzz", "IBxz"],
+        _ => &[],
+    }
+}
+
 /// Sweep `axes` (geometric names of [`DESIGN_KEYS`] and benchmark keys, one or two) around
 /// the `base` design: each point is the design with the geometric values set
 /// ([`Design::set`]), reduced to its benchmark parameters, then the benchmark keys set.
@@ -181,6 +200,17 @@ pub fn sweep_design(
     cancel: Option<&AtomicBool>,
     progress: Option<&(dyn Fn(usize) + Sync)>,
 ) -> Result<Sweep, BikeError> {
+    if let [a, b] = axes {
+        if fixed_by(a.key).contains(&b.key) || fixed_by(b.key).contains(&a.key) {
+            return Err(InputError::InvalidGrid {
+                reason: format!(
+                    "`{}` and `{}` fix the same quantity of a designed bicycle: vary one of them",
+                    a.key, b.key
+                ),
+            }
+            .into());
+        }
+    }
     grid_sweep(axes, speeds, cancel, progress, |values| {
         let mut d = *base;
         for (axis, v) in axes.iter().zip(values) {
@@ -220,6 +250,16 @@ fn grid_sweep(
     if let Some(a) = axes.iter().find(|a| a.values.is_empty()) {
         return Err(InputError::InvalidGrid {
             reason: format!("`{}` has no values", a.key),
+        }
+        .into());
+    }
+    let points = axes.iter().map(|a| a.values.len()).product::<usize>();
+    if points.saturating_mul(speeds.len()) > MAX_EIGENVALUE_ROWS {
+        return Err(InputError::InvalidGrid {
+            reason: format!(
+                "{points} bicycles x {} speeds is more than the limit of {MAX_EIGENVALUE_ROWS} (each keeps its eigenvalues at every speed): use fewer values or a coarser speed grid (critical speeds are refined regardless)",
+                speeds.len()
+            ),
         }
         .into());
     }

@@ -4,14 +4,13 @@ use crate::errors::to_py;
 use bike_core::{CriticalSpeeds, EigenSweep, LinearModel, NonlinearModel, Parameters, SpeedGrid};
 use numpy::ndarray::{Array1, Array2};
 use numpy::{Complex64, IntoPyArray, PyArray1, PyArray2};
-use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 
 /// Two Python objects returned as a tuple.
 type Pair<'py, A, B> = (Bound<'py, A>, Bound<'py, B>);
 
-/// A validated benchmark parameter set and its linear model.
+#[doc = stub_doc!("Bicycle")]
 #[pyclass(frozen, module = "bikedyn._bikedyn")]
 pub struct Bicycle {
     parameters: Parameters,
@@ -88,17 +87,40 @@ fn matrix<'py, const R: usize, const C: usize>(
     Array2::from_shape_fn((R, C), |(i, j)| m[(i, j)]).into_pyarray(py)
 }
 
-/// Speeds from a float or any 1-D sequence of floats (list, tuple, numpy array).
+/// Speeds (m/s) from a float or any 1-D array-like of numbers.
 fn speeds_from(obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
-    if let Ok(v) = obj.extract::<f64>() {
-        return Ok(vec![v]);
+    crate::args::numbers(obj, "speeds")
+}
+
+/// Sweeps up to this many speeds run in place; longer ones where Ctrl-C can stop them.
+const INLINE_SPEEDS: usize = 100_000;
+
+/// The speed argument, m/s, given as ``speed`` or by its old name ``v`` (which warns).
+pub(crate) fn speed_arg(py: Python<'_>, speed: Option<f64>, v: Option<f64>) -> PyResult<f64> {
+    let speed = match (speed, v) {
+        (Some(_), Some(_)) => {
+            return Err(crate::args::bad(
+                "give the speed once: `speed` (`v` is its old name)",
+            ));
+        }
+        (Some(s), None) => s,
+        (None, Some(v)) => {
+            PyErr::warn(
+                py,
+                &py.get_type::<pyo3::exceptions::PyDeprecationWarning>()
+                    .into_any(),
+                c"the argument `v` is now called `speed`; `v` will be removed in a later release",
+                2,
+            )?;
+            v
+        }
+        (None, None) => return Err(crate::args::bad("missing the argument `speed` (m/s)")),
+    };
+    if speed.is_finite() {
+        Ok(speed)
+    } else {
+        Err(to_py(bike_core::InputError::InvalidSpeed { speed }))
     }
-    // A float64 array is read as it lies in memory; other sequences element by element.
-    if let Ok(array) = obj.extract::<numpy::PyReadonlyArray1<'_, f64>>() {
-        return Ok(array.as_array().to_vec());
-    }
-    obj.extract::<Vec<f64>>()
-        .map_err(|_| PyTypeError::new_err("speeds must be a float or a 1-D sequence of floats"))
 }
 
 fn default_speeds() -> Vec<f64> {
@@ -153,26 +175,32 @@ fn critical_dict<'py>(py: Python<'py>, c: &CriticalSpeeds) -> PyResult<Bound<'py
 
 #[pymethods]
 impl Bicycle {
-    /// The benchmark bicycle of Meijaard et al. (2007), Table 1 (``lam = pi/10``).
+    #[doc = stub_doc!("Bicycle.benchmark")]
     #[staticmethod]
     fn benchmark() -> PyResult<Self> {
         Self::new(Parameters::benchmark())
     }
 
-    /// A preset by name (see ``bikedyn.PRESETS``).
+    #[doc = stub_doc!("Bicycle.preset")]
     #[staticmethod]
     fn preset(name: &str) -> PyResult<Self> {
         let b = bike_core::bicycles::preset(name).ok_or_else(|| {
-            to_py(bike_core::ParameterError::UnknownPreset {
+            let unknown = bike_core::ParameterError::UnknownPreset {
                 name: name.into(),
                 presets: bike_core::PRESETS.join(", "),
-            })
+            };
+            if name.contains(['.', '/', '\\']) {
+                crate::errors::ParameterError::new_err(format!(
+                    "{unknown}; a parameter file is read with Bicycle.from_file"
+                ))
+            } else {
+                to_py(unknown)
+            }
         })?;
         Self::from_named(b)
     }
 
-    /// Read a parameter file: TOML, JSON, BicycleParameters text (``key = value+/-sigma``) or a
-    /// BicycleParameters YAML set (``parameterization: benchmark`` or ``principal``).
+    #[doc = stub_doc!("Bicycle.from_file")]
     #[staticmethod]
     fn from_file(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Self> {
         let shown = path.display().to_string();
@@ -185,15 +213,18 @@ impl Bicycle {
         Self::from_named(b)
     }
 
-    /// From the 26 benchmark keys (floats) and an optional ``name``.
+    #[doc = stub_doc!("Bicycle.from_dict")]
     #[staticmethod]
     fn from_dict(d: &Bound<'_, PyDict>) -> PyResult<Self> {
         let mut name = None;
         let mut entries: Vec<(String, f64)> = Vec::with_capacity(26);
         for (k, v) in d.iter() {
-            let key: String = k
-                .extract()
-                .map_err(|_| PyTypeError::new_err("parameter keys must be strings"))?;
+            let key: String = k.extract().map_err(|_| {
+                crate::args::bad(format!(
+                    "parameter keys must be strings, got {}",
+                    crate::args::describe(&k)
+                ))
+            })?;
             if key == "name" {
                 name = Some(v.str()?.to_string());
                 continue;
@@ -212,13 +243,13 @@ impl Bicycle {
         Self::new(p)
     }
 
-    /// Name of the bicycle, or None.
+    #[doc = stub_doc!("Bicycle.name")]
     #[getter]
     fn name(&self) -> Option<String> {
         self.parameters.name.clone()
     }
 
-    /// The 26 benchmark parameters (SI units, radians).
+    #[doc = stub_doc!("Bicycle.parameters")]
     #[getter]
     fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
@@ -228,17 +259,17 @@ impl Bicycle {
         Ok(d)
     }
 
-    /// TOML text of the parameters.
+    #[doc = stub_doc!("Bicycle.to_toml")]
     fn to_toml(&self) -> String {
         self.parameters.to_toml_string()
     }
 
-    /// JSON text of the parameters.
+    #[doc = stub_doc!("Bicycle.to_json")]
     fn to_json(&self) -> String {
         self.parameters.to_json_string()
     }
 
-    /// Canonical matrices ``M, C1, K0, K2`` (2x2) from the closed forms of the benchmark paper.
+    #[doc = stub_doc!("Bicycle.canonical")]
     fn canonical<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let c = &self.model.matrices;
         let d = PyDict::new(py);
@@ -249,33 +280,33 @@ impl Bicycle {
         Ok(d)
     }
 
-    /// ``(A, B)`` at speed ``v`` (m/s): state ``[phi, delta, phi_dot, delta_dot]``, inputs
-    /// ``[T_phi, T_delta]``.
+    #[doc = stub_doc!("Bicycle.state_space")]
+    #[pyo3(signature = (speed=None, *, v=None))]
     fn state_space<'py>(
         &self,
         py: Python<'py>,
-        v: f64,
+        speed: Option<f64>,
+        v: Option<f64>,
     ) -> PyResult<Pair<'py, PyArray2<f64>, PyArray2<f64>>> {
-        if !v.is_finite() {
-            return Err(to_py(bike_core::InputError::InvalidSpeed { speed: v }));
-        }
-        let (a, b) = self.model.state_space(v);
+        let (a, b) = self.model.state_space(speed_arg(py, speed, v)?);
         Ok((matrix(py, &a), matrix(py, &b)))
     }
 
-    /// Eigenvalues (4,) and unit eigenvectors (4, 4), ``vectors[:, i]`` for ``values[i]``.
+    #[doc = stub_doc!("Bicycle.eigen")]
+    #[pyo3(signature = (speed=None, *, v=None))]
     fn eigen<'py>(
         &self,
         py: Python<'py>,
-        v: f64,
+        speed: Option<f64>,
+        v: Option<f64>,
     ) -> PyResult<Pair<'py, PyArray1<Complex64>, PyArray2<Complex64>>> {
-        let e = self.model.eigen(v).map_err(to_py)?;
+        let e = self.model.eigen(speed_arg(py, speed, v)?).map_err(to_py)?;
         let values = Array1::from_iter(e.values.iter().copied()).into_pyarray(py);
         let vectors = Array2::from_shape_fn((4, 4), |(i, j)| e.vectors[j][i]).into_pyarray(py);
         Ok((values, vectors))
     }
 
-    /// Eigenvalues (1/s) at each speed, shape ``(n, 4)``, columns followed continuously.
+    #[doc = stub_doc!("Bicycle.eigenvalues")]
     fn eigenvalues<'py>(
         &self,
         py: Python<'py>,
@@ -289,9 +320,7 @@ impl Bicycle {
         )
     }
 
-    /// Mode label of each column at each speed: ``weave``, ``capsize``, ``caster``, or, where
-    /// eigenvalues of two modes have merged into one complex pair, the pair's label
-    /// (``capsize-caster``, ``weave-capsize``, ``weave-caster``) for both members.
+    #[doc = stub_doc!("Bicycle.modes")]
     fn modes(&self, py: Python<'_>, speeds: &Bound<'_, PyAny>) -> PyResult<Vec<Vec<&'static str>>> {
         let speeds = speeds_from(speeds)?;
         let sweep = self.eigen_sweep_of(py, &speeds)?;
@@ -302,7 +331,7 @@ impl Bicycle {
             .collect())
     }
 
-    /// Weave and capsize speeds (m/s), stable speed ranges, stability changes and double roots.
+    #[doc = stub_doc!("Bicycle.critical_speeds")]
     #[pyo3(signature = (speeds=None))]
     fn critical_speeds<'py>(
         &self,
@@ -313,18 +342,15 @@ impl Bicycle {
             Some(s) => speeds_from(s)?,
             None => default_speeds(),
         };
-        let model = self.model;
-        let critical = py
-            .detach(|| model.eigen_sweep(&speeds).and_then(|s| s.critical_speeds()))
-            .map_err(to_py)?;
-        critical_dict(py, &critical)
+        let critical = self.eigen_sweep_of(py, &speeds)?.critical_speeds();
+        critical_dict(py, &critical.map_err(to_py)?)
     }
 
     fn __repr__(&self) -> String {
-        format!(
-            "Bicycle(name={:?})",
-            self.parameters.name.as_deref().unwrap_or("")
-        )
+        match &self.parameters.name {
+            Some(name) => format!("Bicycle(name={name:?})"),
+            None => "Bicycle(name=None)".into(),
+        }
     }
 
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
@@ -361,8 +387,12 @@ impl Bicycle {
 }
 
 impl Bicycle {
+    /// The eigen sweep over `speeds`, stopped by Ctrl-C when it is long.
     fn eigen_sweep_of(&self, py: Python<'_>, speeds: &[f64]) -> PyResult<EigenSweep> {
         let model = self.model;
-        py.detach(|| model.eigen_sweep(speeds)).map_err(to_py)
+        if speeds.len() <= INLINE_SPEEDS {
+            return py.detach(|| model.eigen_sweep(speeds)).map_err(to_py);
+        }
+        crate::interrupt::raising(py, |c| model.eigen_sweep_with(speeds, Some(c)))?.map_err(to_py)
     }
 }

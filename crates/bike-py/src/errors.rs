@@ -9,38 +9,28 @@ create_exception!(
     bikedyn,
     ParameterError,
     PyValueError,
-    "Invalid bicycle parameters or parameter file."
+    stub_doc!("ParameterError")
 );
-create_exception!(
-    bikedyn,
-    InputError,
-    PyValueError,
-    "A request that cannot be carried out as given (e.g. a bad speed grid)."
-);
-create_exception!(
-    bikedyn,
-    StateError,
-    PyValueError,
-    "A state of the nonlinear model that cannot be used (no contact, non-finite, inconsistent)."
-);
+create_exception!(bikedyn, InputError, PyValueError, stub_doc!("InputError"));
+create_exception!(bikedyn, StateError, PyValueError, stub_doc!("StateError"));
 create_exception!(
     bikedyn,
     NumericalError,
     PyRuntimeError,
-    "A numerical method failed on valid input."
+    stub_doc!("NumericalError")
 );
 
 create_exception!(
     bikedyn,
     ParameterWarning,
     PyUserWarning,
-    "Parameters no rigid body can have but the models accept: a body whose principal moments of inertia break the triangle inequality (measured bicycles do, within their measurement error). Make it an error with ``warnings.simplefilter(\"error\", bikedyn.ParameterWarning)``."
+    stub_doc!("ParameterWarning")
 );
 create_exception!(
     bikedyn,
     FileWarning,
     PyUserWarning,
-    "Something a parameter file held that was set aside or converted while reading it (a speed ``v``, bodies the benchmark model does not have, a principal parameterization)."
+    stub_doc!("FileWarning")
 );
 
 /// Issue a Python warning of `category` with `message` (pointing at the caller's line).
@@ -58,6 +48,7 @@ pub fn to_py(e: impl Into<BikeError>) -> PyErr {
         BikeError::Numerical(_) => NumericalError::new_err(message),
         BikeError::State(_) => StateError::new_err(message),
         BikeError::Output(_) => pyo3::exceptions::PyOSError::new_err(message),
+        BikeError::Interrupted => pyo3::exceptions::PyKeyboardInterrupt::new_err(message),
         _ => InputError::new_err(message),
     }
 }

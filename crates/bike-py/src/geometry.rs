@@ -6,7 +6,7 @@ use bike_core::geometry::Design as CoreDesign;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-/// A bicycle and rider by the dimensions a frame builder uses (SI units, radians).
+#[doc = stub_doc!("Design")]
 #[pyclass(frozen, module = "bikedyn._bikedyn")]
 #[derive(Clone)]
 pub struct Design {
@@ -28,13 +28,13 @@ impl Design {
 
 #[pymethods]
 impl Design {
-    /// A road bicycle (56 cm frame, 700x25c wheels) with a 1.80 m, 75 kg rider.
+    #[doc = stub_doc!("Design.road_bike")]
     #[staticmethod]
     fn road_bike() -> Self {
         CoreDesign::road_bike().into()
     }
 
-    /// A design by preset name (``road-bike``).
+    #[doc = stub_doc!("Design.preset")]
     #[staticmethod]
     fn preset(name: &str) -> PyResult<Self> {
         CoreDesign::preset(name).map(Into::into).ok_or_else(|| {
@@ -44,21 +44,19 @@ impl Design {
         })
     }
 
-    /// From a dict of every field (see :meth:`to_dict`).
+    #[doc = stub_doc!("Design.from_dict")]
     #[staticmethod]
     fn from_dict(d: &Bound<'_, PyDict>) -> PyResult<Self> {
         Ok(crate::dicts::design_from_dict(d)?.into())
     }
 
-    /// Every field as a dict (SI units, radians).
+    #[doc = stub_doc!("Design.to_dict")]
     #[pyo3(name = "to_dict")]
     fn to_dict_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         self.to_dict(py)
     }
 
-    /// The design with one of ``DESIGN_KEYS`` set (``trail`` through the fork offset,
-    /// ``head_angle`` keeping the trail, ...); ``head_angle`` in radians, or degrees as a
-    /// string (``"73deg"``).
+    #[doc = stub_doc!("Design.set")]
     fn set(&self, key: &str, value: &Bound<'_, PyAny>) -> PyResult<Self> {
         let value = match value.extract::<f64>() {
             Ok(v) => v,
@@ -67,7 +65,7 @@ impl Design {
                     bike_core::units::parse_angle(&text).map_err(to_py)?
                 }
                 _ => {
-                    return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+                    return Err(crate::args::bad(format!(
                         "the value of `{key}` must be a float{}",
                         if key == "head_angle" {
                             " (radians) or a string such as \"73deg\""
@@ -81,19 +79,19 @@ impl Design {
         self.inner.set(key, value).map(Into::into).map_err(to_py)
     }
 
-    /// Trail (m).
+    #[doc = stub_doc!("Design.trail")]
     #[getter]
     fn trail(&self) -> f64 {
         self.inner.trail()
     }
 
-    /// Steer axis tilt from vertical (rad).
+    #[doc = stub_doc!("Design.steer_axis_tilt")]
     #[getter]
     fn steer_axis_tilt(&self) -> f64 {
         self.inner.steer_axis_tilt()
     }
 
-    /// The 26 benchmark parameters of the design (parallel-axis sums of its solids).
+    #[doc = stub_doc!("Design.parameters")]
     fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let p = self.inner.parameters(None).map_err(to_py)?;
         let d = PyDict::new(py);
@@ -103,7 +101,7 @@ impl Design {
         Ok(d)
     }
 
-    /// The bicycle of the design; it keeps the design, so its ``sweep`` takes geometric names.
+    #[doc = stub_doc!("Design.bicycle")]
     #[pyo3(signature = (name=None))]
     fn bicycle(&self, name: Option<String>) -> PyResult<Bicycle> {
         Bicycle::from_design(self.inner, name)

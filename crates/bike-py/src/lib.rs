@@ -2,13 +2,27 @@
 //!
 //! A thin shell: it converts Python values and numpy arrays to and from bike-core types and
 //! maps errors onto exceptions; all physics lives in bike-core. The public Python API, with
-//! its docstrings, is the `bikedyn` package in `python/bikedyn`.
+//! its docstrings, is the `bikedyn` package in `python/bikedyn`; the compiled objects carry
+//! the docstrings of its type stubs (`stub_doc!`).
 
+// The Python docstrings included from the stubs are numpy-style text, not Markdown.
+#![allow(clippy::doc_lazy_continuation, clippy::doc_overindented_list_items)]
+
+/// The docstring the type stubs give `name` (`"Bicycle.simulate"`), written by `build.rs`:
+/// `help()` shows the stubs' text, and a name they do not document fails the build.
+macro_rules! stub_doc {
+    ($name:literal) => {
+        include_str!(concat!(env!("OUT_DIR"), "/stub_docs/", $name, ".txt"))
+    };
+}
+
+mod args;
 mod bicycle;
 mod conversions;
 mod dicts;
 mod errors;
 mod geometry;
+mod interrupt;
 mod nonlinear;
 mod simulation;
 mod steady;
@@ -19,6 +33,9 @@ use pyo3::prelude::*;
 /// The compiled extension module.
 #[pymodule]
 fn _bikedyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    // numpy's C API is looked up on first use; doing it here keeps that lookup out of the
+    // first array-returning call, where a pending Ctrl-C would make it fail.
+    let _ = numpy::PyArray1::<f64>::zeros(m.py(), 0, false);
     m.add_class::<bicycle::Bicycle>()?;
     m.add_class::<simulation::Simulation>()?;
     m.add_class::<geometry::Design>()?;

@@ -1,51 +1,39 @@
 //! Nonlinear model methods of `Bicycle` and the coordinate conversions.
 
+use crate::args;
 use crate::bicycle::Bicycle;
 use crate::errors::to_py;
 use bike_core::coordinates::{from_basu_mandal, from_moore, map_motion, to_basu_mandal, to_moore};
 use bike_core::kinematics::coordinate::*;
 use bike_core::{Handlebar, Method, NonlinearModel, ReducedState, State, Torques};
 use numpy::ndarray::{Array1, Array2};
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray2};
-use pyo3::exceptions::{PyTypeError, PyValueError};
+use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyTuple};
+use pyo3::types::PyDict;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 fn method(name: &str) -> PyResult<Method> {
-    match name {
-        "newton-euler" | "newton_euler" => Ok(Method::NewtonEuler),
-        "lagrange" => Ok(Method::Lagrange),
-        "kane" => Ok(Method::Kane),
-        _ => Err(PyValueError::new_err(format!(
-            "method must be 'newton-euler', 'lagrange' or 'kane', got {name:?}"
-        ))),
-    }
+    args::choice(
+        "method",
+        name,
+        &[
+            ("newton-euler", Method::NewtonEuler),
+            ("newton_euler", Method::NewtonEuler),
+            ("lagrange", Method::Lagrange),
+            ("kane", Method::Kane),
+        ],
+    )
 }
 
 fn handlebar(name: &str) -> PyResult<Handlebar> {
-    match name {
-        "forward" => Ok(Handlebar::Forward),
-        "reversed" => Ok(Handlebar::Reversed),
-        _ => Err(PyValueError::new_err(format!(
-            "handlebar must be 'forward' or 'reversed', got {name:?}"
-        ))),
-    }
-}
-
-fn array8(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<[f64; 8]> {
-    let v: Vec<f64> = obj
-        .extract()
-        .map_err(|_| PyTypeError::new_err(format!("{what} must be a sequence of 8 floats")))?;
-    v.try_into()
-        .map_err(|_| PyValueError::new_err(format!("{what} must have 8 entries")))
-}
-
-fn array9(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<[f64; 9]> {
-    let v: Vec<f64> = obj
-        .extract()
-        .map_err(|_| PyTypeError::new_err(format!("{what} must be a sequence of 9 floats")))?;
-    v.try_into()
-        .map_err(|_| PyValueError::new_err(format!("{what} must have 9 entries")))
+    args::choice(
+        "handlebar",
+        name,
+        &[
+            ("forward", Handlebar::Forward),
+            ("reversed", Handlebar::Reversed),
+        ],
+    )
 }
 
 const REDUCED_KEYS: [&str; 10] = [
@@ -66,10 +54,18 @@ fn state_from(model: &NonlinearModel, obj: &Bound<'_, PyAny>) -> PyResult<State>
     if let Ok(d) = obj.cast::<PyDict>() {
         let mut r = ReducedState::default();
         for (k, v) in d.iter() {
-            let key: String = k.extract()?;
-            let value: f64 = v
-                .extract()
-                .map_err(|_| PyTypeError::new_err(format!("state[{key:?}] must be a float")))?;
+            let key: String = k.extract().map_err(|_| {
+                args::bad(format!(
+                    "state keys must be strings, got {}",
+                    args::describe(&k)
+                ))
+            })?;
+            let value: f64 = v.extract().map_err(|_| {
+                args::bad(format!(
+                    "`{key}` must be a number, got {}",
+                    args::describe(&v)
+                ))
+            })?;
             let slot = match key.as_str() {
                 "x" => &mut r.x,
                 "y" => &mut r.y,
@@ -82,8 +78,8 @@ fn state_from(model: &NonlinearModel, obj: &Bound<'_, PyAny>) -> PyResult<State>
                 "steer_rate" => &mut r.steer_rate,
                 "rear_wheel_rate" => &mut r.rear_wheel_rate,
                 _ => {
-                    return Err(PyValueError::new_err(format!(
-                        "unknown state key {key:?} (known: {})",
+                    return Err(args::bad(format!(
+                        "unknown state quantity `{key}` (known: {})",
                         REDUCED_KEYS.join(", ")
                     )));
                 }
@@ -92,28 +88,27 @@ fn state_from(model: &NonlinearModel, obj: &Bound<'_, PyAny>) -> PyResult<State>
         }
         return model.state(&r).map_err(to_py);
     }
-    if let Ok(t) = obj.cast::<PyTuple>() {
-        if t.len() == 2 {
-            let s = State {
-                q: array8(&t.get_item(0)?, "q")?,
-                u: array8(&t.get_item(1)?, "u")?,
-            };
-            model.check_state(&s).map_err(to_py)?;
-            return Ok(s);
-        }
+    if let Ok((q, u)) = obj.extract::<(Bound<'_, PyAny>, Bound<'_, PyAny>)>() {
+        let s = State {
+            q: args::vector(&q, "q")?,
+            u: args::vector(&u, "u")?,
+        };
+        model.check_state(&s).map_err(to_py)?;
+        return Ok(s);
     }
-    Err(PyTypeError::new_err(
-        "state must be a dict of independent quantities or a (q, u) tuple of 8-vectors",
-    ))
+    Err(args::bad(format!(
+        "`state` must be a dict of independent quantities or a (q, u) pair of 8-vectors, got {}",
+        args::describe(obj)
+    )))
 }
 
+/// Torques `(T_phi, T_delta)` (N m) from any pair of numbers; none are zero torques.
 fn torques_from(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Torques> {
     match obj {
         None => Ok(Torques::default()),
+        Some(o) if o.is_none() => Ok(Torques::default()),
         Some(o) => {
-            let (lean, steer): (f64, f64) = o.extract().map_err(|_| {
-                PyTypeError::new_err("torques must be a pair (T_phi, T_delta) in N m")
-            })?;
+            let [lean, steer] = args::vector::<2>(o, "torques")?;
             Ok(Torques { lean, steer })
         }
     }
@@ -132,13 +127,12 @@ fn matrix<'py, const R: usize, const C: usize>(
 
 #[pymethods]
 impl Bicycle {
-    /// Pitch (rad) that puts the front wheel on the ground at ``lean``, ``steer`` (rad).
+    #[doc = stub_doc!("Bicycle.pitch")]
     fn pitch(&self, lean: f64, steer: f64) -> PyResult<f64> {
         self.nonlinear()?.pitch(lean, steer).map_err(to_py)
     }
 
-    /// Complete a state from independent quantities (``lean, steer, lean_rate, steer_rate,
-    /// rear_wheel_rate, yaw, x, y, rear_wheel, front_wheel``): returns ``(q, u)``.
+    #[doc = stub_doc!("Bicycle.state")]
     #[pyo3(signature = (**quantities))]
     fn state<'py>(
         &self,
@@ -151,8 +145,7 @@ impl Bicycle {
         Ok((vec8(py, s.q), vec8(py, s.u)))
     }
 
-    /// Accelerations of the nonlinear model (``method`` ``"newton-euler"``, ``"lagrange"`` or
-    /// ``"kane"``).
+    #[doc = stub_doc!("Bicycle.accelerations")]
     #[pyo3(signature = (state, torques=None, method="newton-euler"))]
     fn accelerations<'py>(
         &self,
@@ -188,35 +181,34 @@ impl Bicycle {
         Ok(d)
     }
 
-    /// Accelerations ``udot`` (shape (n, 8)) at ``n`` consistent states at once.
+    #[doc = stub_doc!("Bicycle.accelerations_batch")]
     #[pyo3(signature = (q, u, torques=None, method="kane"))]
     fn accelerations_batch<'py>(
         &self,
         py: Python<'py>,
-        q: PyReadonlyArray2<'py, f64>,
-        u: PyReadonlyArray2<'py, f64>,
+        q: &Bound<'py, PyAny>,
+        u: &Bound<'py, PyAny>,
         torques: Option<&Bound<'py, PyAny>>,
         method: &str,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let model = self.nonlinear()?;
         let method = self::method(method)?;
-        let (q, u) = (q.as_array(), u.as_array());
-        if q.ncols() != 8 || u.ncols() != 8 || q.nrows() != u.nrows() {
-            return Err(PyValueError::new_err(format!(
-                "q and u must both have shape (n, 8), got {:?} and {:?}",
-                q.shape(),
-                u.shape()
+        let (q, u) = (args::rows(q, "q", 8)?, args::rows(u, "u", 8)?);
+        if q.nrows() != u.nrows() {
+            return Err(args::bad(format!(
+                "`q` and `u` must have the same number of rows, got shapes {} and {}",
+                args::shape(q.shape()),
+                args::shape(u.shape())
             )));
         }
         let n = q.nrows();
         let tau: Vec<Torques> = match torques {
-            Some(t) if t.hasattr("ndim")? && t.getattr("ndim")?.extract::<usize>()? == 2 => {
-                let t: PyReadonlyArray2<'py, f64> = t.extract()?;
-                let t = t.as_array();
-                if t.shape() != [n, 2] {
-                    return Err(PyValueError::new_err(format!(
-                        "torques must have shape ({n}, 2), got {:?}",
-                        t.shape()
+            Some(t) if !t.is_none() && args::rows(t, "torques", 2).is_ok() => {
+                let t = args::rows(t, "torques", 2)?;
+                if t.nrows() != n {
+                    return Err(args::bad(format!(
+                        "`torques` must be one pair or have shape ({n}, 2), got {}",
+                        args::shape(t.shape())
                     )));
                 }
                 t.rows()
@@ -235,14 +227,22 @@ impl Bicycle {
                 u: std::array::from_fn(|k| u[(i, k)]),
             })
             .collect();
-        let udot = py.detach(|| {
-            states
-                .iter()
-                .zip(&tau)
-                .enumerate()
-                .map(|(i, (s, t))| model.udot(s, *t, method).map_err(|e| (i, e)))
-                .collect::<Result<Vec<_>, _>>()
-        });
+        let evaluate = |cancel: Option<&AtomicBool>| {
+            let mut out = Vec::with_capacity(n);
+            for (i, (s, t)) in states.iter().zip(&tau).enumerate() {
+                if i % 1024 == 0 && cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+                    return Err((i, bike_core::BikeError::Interrupted));
+                }
+                out.push(model.udot(s, *t, method).map_err(|e| (i, e))?);
+            }
+            Ok(out)
+        };
+        // Short batches run in place; long ones where Ctrl-C can stop them.
+        let udot = if n <= 100_000 {
+            py.detach(|| evaluate(None))
+        } else {
+            crate::interrupt::raising(py, |c| evaluate(Some(c)))?
+        };
         let udot = udot.map_err(|(i, e)| {
             let err = to_py(e);
             let message = format!("state {i}: {}", err.value(py));
@@ -251,7 +251,7 @@ impl Bicycle {
         })?;
         Ok(Array2::from_shape_fn((n, 8), |(i, k)| udot[i][k]).into_pyarray(py))
     }
-    /// Forces of the ground on the wheels (N, x forward, y right, z down): ``rear``, ``front``.
+    #[doc = stub_doc!("Bicycle.contact_forces")]
     #[pyo3(signature = (state, torques=None))]
     fn contact_forces<'py>(
         &self,
@@ -270,22 +270,24 @@ impl Bicycle {
         Ok(c)
     }
 
-    /// Total energy ``T + V`` (J), potential energy zero with the mass centres on the ground.
+    #[doc = stub_doc!("Bicycle.energy")]
     fn energy(&self, state: &Bound<'_, PyAny>) -> PyResult<f64> {
         let model = self.nonlinear()?;
         let s = state_from(model, state)?;
         Ok(model.energy(&s))
     }
 
-    /// Exact linearization about upright straight running: ``M, C1, K0, K2, A, B, pitch``.
-    #[pyo3(signature = (v, handlebar="forward", method="newton-euler"))]
+    #[doc = stub_doc!("Bicycle.linearize")]
+    #[pyo3(signature = (speed=None, handlebar="forward", method="newton-euler", *, v=None))]
     fn linearize<'py>(
         &self,
         py: Python<'py>,
-        v: f64,
+        speed: Option<f64>,
         handlebar: &str,
         method: &str,
+        v: Option<f64>,
     ) -> PyResult<Bound<'py, PyDict>> {
+        let v = crate::bicycle::speed_arg(py, speed, v)?;
         let h = self::handlebar(handlebar)?;
         let m = self::method(method)?;
         let model = self.nonlinear()?.clone();
@@ -312,23 +314,42 @@ type Motion8<'py> = (
     Bound<'py, PyArray1<f64>>,
 );
 
-fn zeros_or<const N: usize>(
-    obj: Option<&Bound<'_, PyAny>>,
-    f: fn(&Bound<'_, PyAny>, &str) -> PyResult<[f64; N]>,
-    what: &str,
-) -> PyResult<[f64; N]> {
+/// An optional vector argument; zeros when not given.
+fn vector_or<const N: usize>(obj: Option<&Bound<'_, PyAny>>, arg: &str) -> PyResult<[f64; N]> {
     match obj {
-        Some(o) => f(o, what),
-        None => Ok([0.0; N]),
+        Some(o) if !o.is_none() => args::vector(o, arg),
+        _ => Ok([0.0; N]),
     }
 }
 
-fn array8_or(obj: Option<&Bound<'_, PyAny>>, what: &str) -> PyResult<[f64; 8]> {
-    zeros_or(obj, array8, what)
+/// The head angle `lam` and, for Basu-Mandal's coordinates, the rear wheel radius `rR`
+/// of a conversion, checked as a parameter set checks them.
+fn conversion_parameters(lam: f64, rr: Option<f64>) -> PyResult<()> {
+    args::finite_float("lam", lam)?;
+    if lam.abs() >= std::f64::consts::FRAC_PI_2 {
+        return Err(args::bad(format!(
+            "`lam` must be in (-pi/2, pi/2) rad, got {lam}"
+        )));
+    }
+    if let Some(r) = rr {
+        if args::finite_float("rR", r)? <= 0.0 {
+            return Err(args::bad(format!("`rR` must be positive, got {r}")));
+        }
+    }
+    Ok(())
 }
 
-fn array9_or(obj: Option<&Bound<'_, PyAny>>, what: &str) -> PyResult<[f64; 9]> {
-    zeros_or(obj, array9, what)
+/// `(q, u, udot)` of a conversion in our 8 coordinates (rates and accelerations optional).
+fn motion8(
+    q: &Bound<'_, PyAny>,
+    u: Option<&Bound<'_, PyAny>>,
+    udot: Option<&Bound<'_, PyAny>>,
+) -> PyResult<([f64; 8], [f64; 8], [f64; 8])> {
+    Ok((
+        args::vector(q, "q")?,
+        vector_or(u, "u")?,
+        vector_or(udot, "udot")?,
+    ))
 }
 
 fn out<'py, const M: usize>(py: Python<'py>, r: ([f64; M], [f64; M], [f64; M])) -> Motion8<'py> {
@@ -339,7 +360,7 @@ fn out<'py, const M: usize>(py: Python<'py>, r: ([f64; M], [f64; M], [f64; M])) 
     )
 }
 
-/// Our ``(q, u, udot)`` (8 each) from Basu-Mandal et al.'s 9 coordinates and their derivatives.
+#[doc = stub_doc!("from_basu_mandal")]
 #[pyfunction(name = "from_basu_mandal")]
 #[pyo3(signature = (q, qdot=None, qddot=None, *, lam, rR))]
 #[allow(non_snake_case)]
@@ -351,10 +372,11 @@ pub fn from_basu_mandal_motion<'py>(
     lam: f64,
     rR: f64,
 ) -> PyResult<Motion8<'py>> {
+    conversion_parameters(lam, Some(rR))?;
     let (q, qd, qdd) = (
-        array9(q, "q")?,
-        array9_or(qdot, "qdot")?,
-        array9_or(qddot, "qddot")?,
+        args::vector::<9>(q, "q")?,
+        vector_or::<9>(qdot, "qdot")?,
+        vector_or::<9>(qddot, "qddot")?,
     );
     Ok(out(
         py,
@@ -362,7 +384,7 @@ pub fn from_basu_mandal_motion<'py>(
     ))
 }
 
-/// Basu-Mandal et al.'s 9 coordinates, rates and accelerations from ours.
+#[doc = stub_doc!("to_basu_mandal")]
 #[pyfunction(name = "to_basu_mandal")]
 #[pyo3(signature = (q, u=None, udot=None, *, lam, rR))]
 #[allow(non_snake_case)]
@@ -374,18 +396,15 @@ pub fn to_basu_mandal_motion<'py>(
     lam: f64,
     rR: f64,
 ) -> PyResult<Motion8<'py>> {
-    let (q, u, a) = (
-        array8(q, "q")?,
-        array8_or(u, "u")?,
-        array8_or(udot, "udot")?,
-    );
+    conversion_parameters(lam, Some(rR))?;
+    let (q, u, a) = motion8(q, u, udot)?;
     Ok(out(
         py,
         map_motion(|x| to_basu_mandal(x, lam, rR), &q, &u, &a),
     ))
 }
 
-/// Ours from Moore's ``q1..q8`` (``q5 = pitch + lam``) and derivatives.
+#[doc = stub_doc!("from_moore")]
 #[pyfunction(name = "from_moore")]
 #[pyo3(signature = (q, u=None, udot=None, *, lam))]
 pub fn from_moore_motion<'py>(
@@ -395,15 +414,12 @@ pub fn from_moore_motion<'py>(
     udot: Option<&Bound<'py, PyAny>>,
     lam: f64,
 ) -> PyResult<Motion8<'py>> {
-    let (q, u, a) = (
-        array8(q, "q")?,
-        array8_or(u, "u")?,
-        array8_or(udot, "udot")?,
-    );
+    conversion_parameters(lam, None)?;
+    let (q, u, a) = motion8(q, u, udot)?;
     Ok(out(py, map_motion(|x| from_moore(x, lam), &q, &u, &a)))
 }
 
-/// Moore's ``q1..q8`` and derivatives from ours.
+#[doc = stub_doc!("to_moore")]
 #[pyfunction(name = "to_moore")]
 #[pyo3(signature = (q, u=None, udot=None, *, lam))]
 pub fn to_moore_motion<'py>(
@@ -413,10 +429,7 @@ pub fn to_moore_motion<'py>(
     udot: Option<&Bound<'py, PyAny>>,
     lam: f64,
 ) -> PyResult<Motion8<'py>> {
-    let (q, u, a) = (
-        array8(q, "q")?,
-        array8_or(u, "u")?,
-        array8_or(udot, "udot")?,
-    );
+    conversion_parameters(lam, None)?;
+    let (q, u, a) = motion8(q, u, udot)?;
     Ok(out(py, map_motion(|x| to_moore(x, lam), &q, &u, &a)))
 }

@@ -1,38 +1,54 @@
 //! `Bicycle.simulate` and the `Simulation` it returns: samples as numpy arrays, the end
 //! reason, MCAP export.
 
+use crate::args;
 use crate::bicycle::Bicycle;
 use crate::errors::to_py;
 use bike_core::{NonlinearModel, ReducedState};
 use numpy::ndarray::{Array1, Array2};
 use numpy::{IntoPyArray, PyArray1};
-use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
+use pyo3::types::{PyList, PyTuple};
 
+/// A torque argument: a number (N m), a signal string (``step:1:0.5``, …, ``csv:PATH``
+/// for a table of ``time,value`` rows) or an array of shape (n, 2) of such rows.
 fn parse_signal(
     obj: Option<&Bound<'_, PyAny>>,
-    what: &str,
+    arg: &str,
 ) -> PyResult<bike_core::simulate::Signal> {
     use bike_core::simulate::Signal;
-    match obj {
-        None => Ok(Signal::Constant(0.0)),
-        Some(o) => {
-            if let Ok(v) = o.extract::<f64>() {
-                return Ok(Signal::Constant(v));
+    let Some(o) = obj.filter(|o| !o.is_none()) else {
+        return Ok(Signal::Constant(0.0));
+    };
+    let named = |e: bike_core::InputError| args::bad(format!("`{arg}`: {e}"));
+    let signal = if let Ok(v) = o.extract::<f64>() {
+        Signal::Constant(v)
+    } else if let Ok(spec) = o.extract::<String>() {
+        match spec.strip_prefix("csv:") {
+            Some(path) => {
+                let text = std::fs::read_to_string(path).map_err(|e| {
+                    args::bad(format!("`{arg}`: cannot read torque table {path}: {e}"))
+                })?;
+                Signal::from_csv(&text).map_err(named)?
             }
-            let spec: String = o.extract().map_err(|_| {
-                PyTypeError::new_err(format!(
-                    "{what} must be a float or a signal string such as 'step:1:0.5'"
-                ))
-            })?;
-            spec.parse::<Signal>().map_err(to_py)
+            None => spec.parse::<Signal>().map_err(named)?,
         }
-    }
+    } else if let Ok(rows) = args::rows(o, arg, 2) {
+        Signal::Table(rows.rows().into_iter().map(|r| (r[0], r[1])).collect())
+    } else {
+        return Err(args::bad(format!(
+            "`{arg}` must be a number (N m), a signal string such as 'step:1:0.5' or \
+             'csv:PATH', or an array of (time, value) rows, got {}",
+            args::describe(o)
+        )));
+    };
+    signal.validate().map_err(named)?;
+    Ok(signal)
 }
 
 #[pymethods]
 impl Bicycle {
-    /// Simulate the nonlinear bicycle from upright-ish initial conditions.
+    #[doc = stub_doc!("Bicycle.simulate")]
     #[pyo3(signature = (speed, lean=0.0, steer=0.0, lean_rate=0.0, steer_rate=0.0, duration=10.0,
                         rate=100.0, steer_torque=None, lean_torque=None, controller="none",
                         rtol=1e-10, atol=1e-12, contact_forces=true))]
@@ -54,7 +70,7 @@ impl Bicycle {
         atol: f64,
         contact_forces: bool,
     ) -> PyResult<Simulation> {
-        use bike_core::simulate::{Controller, Inputs, SimOptions, dop853::Tolerances};
+        use bike_core::simulate::{Controller, Inputs, RunControl, SimOptions, dop853::Tolerances};
         // Named as the caller passed it (the state's rear wheel rate is derived from it).
         if !speed.is_finite() {
             return Err(to_py(bike_core::InputError::InvalidSpeed { speed }));
@@ -63,7 +79,7 @@ impl Bicycle {
         let linear = bike_core::LinearModel::new(model.parameters()).map_err(to_py)?;
         let feedback = controller
             .parse::<Controller>()
-            .map_err(to_py)?
+            .map_err(|e| args::bad(format!("`controller`: {e}")))?
             .feedback(&linear, speed)
             .map_err(to_py)?;
         let inputs = Inputs {
@@ -89,9 +105,16 @@ impl Bicycle {
             steer_rate,
             ..ReducedState::rolling(speed, model.parameters().rR)
         };
-        let run = py
-            .detach(|| model.simulate(&initial, &inputs, &opts))
-            .map_err(to_py)?;
+        // A Ctrl-C ends the run where it is: the partial run is returned, its end reason
+        // `interrupted`.
+        let (run, _interrupt) = crate::interrupt::run(py, |cancel| {
+            let control = RunControl {
+                cancel: Some(cancel),
+                progress: None,
+            };
+            model.simulate_with(&initial, &inputs, &opts, &control)
+        });
+        let run = run.map_err(to_py)?;
         Ok(Simulation {
             model,
             run,
@@ -102,7 +125,25 @@ impl Bicycle {
     }
 }
 
-/// A simulated run: samples as numpy arrays, the end reason, and MCAP export.
+/// The items of a run, in the order of the attributes.
+const KEYS: [&str; 14] = [
+    "time",
+    "q",
+    "u",
+    "energy",
+    "speed",
+    "inputs",
+    "contact_forces",
+    "end_reason",
+    "end_time",
+    "steps",
+    "rejected_steps",
+    "evaluations",
+    "energy_drift",
+    "max_constraint_residual",
+];
+
+#[doc = stub_doc!("Simulation")]
 #[pyclass(frozen, module = "bikedyn._bikedyn")]
 pub struct Simulation {
     model: NonlinearModel,
@@ -112,41 +153,40 @@ pub struct Simulation {
 
 #[pymethods]
 impl Simulation {
-    /// Sample times, s, shape (n,).
+    #[doc = stub_doc!("Simulation.time")]
     #[getter]
     fn time<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         Array1::from_vec(self.run.time.clone()).into_pyarray(py)
     }
-    /// Coordinates ``[x, y, yaw, lean, pitch, steer, rear_wheel, front_wheel]``, shape (n, 8).
+    #[doc = stub_doc!("Simulation.q")]
     #[getter]
     fn q<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray2<f64>> {
         let r = &self.run.q;
         Array2::from_shape_fn((r.len(), 8), |(i, j)| r[i][j]).into_pyarray(py)
     }
-    /// Rates of the coordinates, shape (n, 8).
+    #[doc = stub_doc!("Simulation.u")]
     #[getter]
     fn u<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray2<f64>> {
         let r = &self.run.u;
         Array2::from_shape_fn((r.len(), 8), |(i, j)| r[i][j]).into_pyarray(py)
     }
-    /// Total energy, J, shape (n,).
+    #[doc = stub_doc!("Simulation.energy")]
     #[getter]
     fn energy<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         Array1::from_vec(self.run.energy.clone()).into_pyarray(py)
     }
-    /// Forward speed of the rear contact, m/s, shape (n,).
+    #[doc = stub_doc!("Simulation.speed")]
     #[getter]
     fn speed<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         Array1::from_vec(self.run.speed.clone()).into_pyarray(py)
     }
-    /// Input torques ``[T_phi, T_delta]``, N m, shape (n, 2).
+    #[doc = stub_doc!("Simulation.inputs")]
     #[getter]
     fn inputs<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray2<f64>> {
         let r = &self.run.inputs;
         Array2::from_shape_fn((r.len(), 2), |(i, j)| r[i][j]).into_pyarray(py)
     }
-    /// Ground forces on the wheels, N, shape (n, 2, 3) (rear, front; x forward, y right, z
-    /// down); shape (0, 2, 3) when the run was made with ``contact_forces=False``.
+    #[doc = stub_doc!("Simulation.contact_forces")]
     #[getter]
     fn contact_forces<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray3<f64>> {
         let r = &self.run.contact_forces;
@@ -155,48 +195,127 @@ impl Simulation {
         })
         .into_pyarray(py)
     }
-    /// ``end_time``, ``fell``, ``wheel_lift``, ``invalid_state``, ``interrupted``, ...
+    #[doc = stub_doc!("Simulation.end_reason")]
     #[getter]
     fn end_reason(&self) -> &'static str {
         self.run.end_reason.as_str()
     }
-    /// When the run ended, s.
+    #[doc = stub_doc!("Simulation.end_time")]
     #[getter]
     fn end_time(&self) -> f64 {
         self.run.end_time
     }
-    /// Accepted integrator steps.
+    #[doc = stub_doc!("Simulation.steps")]
     #[getter]
     fn steps(&self) -> usize {
         self.run.steps
     }
-    /// Rejected integrator steps.
+    #[doc = stub_doc!("Simulation.rejected_steps")]
     #[getter]
     fn rejected_steps(&self) -> usize {
         self.run.rejected_steps
     }
-    /// Right-hand side evaluations of the integrator.
+    #[doc = stub_doc!("Simulation.evaluations")]
     #[getter]
     fn evaluations(&self) -> usize {
         self.run.evaluations
     }
-    /// Largest relative change of ``T + V`` over the samples.
+    #[doc = stub_doc!("Simulation.energy_drift")]
     #[getter]
     fn energy_drift(&self) -> f64 {
         self.run.energy_drift
     }
-    /// Largest constraint residual over the samples.
+    #[doc = stub_doc!("Simulation.max_constraint_residual")]
     #[getter]
     fn max_constraint_residual(&self) -> f64 {
         self.run.max_constraint_residual
     }
-    /// Item access by attribute name, e.g. ``run["q"]``.
-    fn __getitem__<'py>(slf: &Bound<'py, Self>, key: &str) -> PyResult<Bound<'py, PyAny>> {
-        slf.getattr(key)
-            .map_err(|_| pyo3::exceptions::PyKeyError::new_err(key.to_string()))
+    /// Item access by name, e.g. ``run["q"]``: the same values as the attributes.
+    fn __getitem__<'py>(
+        slf: &Bound<'py, Self>,
+        key: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        match key.extract::<String>() {
+            Ok(name) if KEYS.contains(&name.as_str()) => slf.getattr(name.as_str()),
+            _ => Err(pyo3::exceptions::PyKeyError::new_err(key.clone().unbind())),
+        }
     }
-    /// Write the run as an MCAP file that opens in Foxglove (written to a temporary name, then
-    /// renamed).
+    fn __contains__(&self, key: &Bound<'_, PyAny>) -> bool {
+        key.extract::<String>()
+            .is_ok_and(|k| KEYS.contains(&k.as_str()))
+    }
+    fn __len__(&self) -> usize {
+        KEYS.len()
+    }
+    fn __iter__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        PyList::new(py, KEYS)?
+            .into_any()
+            .try_iter()
+            .map(Bound::into_any)
+    }
+    #[doc = stub_doc!("Simulation.keys")]
+    fn keys(&self) -> Vec<&'static str> {
+        KEYS.to_vec()
+    }
+    #[doc = stub_doc!("Simulation.values")]
+    fn values<'py>(slf: &Bound<'py, Self>) -> PyResult<Vec<Bound<'py, PyAny>>> {
+        KEYS.iter().map(|k| slf.getattr(*k)).collect()
+    }
+    #[doc = stub_doc!("Simulation.items")]
+    fn items<'py>(slf: &Bound<'py, Self>) -> PyResult<Vec<(&'static str, Bound<'py, PyAny>)>> {
+        KEYS.iter().map(|k| Ok((*k, slf.getattr(*k)?))).collect()
+    }
+    #[doc = stub_doc!("Simulation.get")]
+    #[pyo3(signature = (key, default=None))]
+    fn get<'py>(
+        slf: &Bound<'py, Self>,
+        key: &Bound<'py, PyAny>,
+        default: Option<Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        if slf.get().__contains__(key) {
+            Self::__getitem__(slf, key)
+        } else {
+            Ok(default.unwrap_or_else(|| slf.py().None().into_bound(slf.py())))
+        }
+    }
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other.cast::<Simulation>().is_ok_and(|o| {
+            let o = o.get();
+            o.run == self.run
+                && o.options == self.options
+                && o.model.parameters() == self.model.parameters()
+        })
+    }
+    /// A run is immutable: its copies are itself.
+    fn __copy__(slf: Bound<'_, Self>) -> Bound<'_, Self> {
+        slf
+    }
+    fn __deepcopy__<'py>(slf: Bound<'py, Self>, _memo: &Bound<'py, PyAny>) -> Bound<'py, Self> {
+        slf
+    }
+    /// Pickle support: the bicycle, the run as JSON text (floats exactly) and its options.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
+        let py = slf.py();
+        let this = slf.get();
+        let bicycle = Bicycle::new(this.model.parameters().clone())?;
+        let run = serde_json::to_string(&this.run)
+            .map_err(|e| args::bad(format!("this run cannot be pickled: {e}")))?;
+        let ctor = py.get_type::<Simulation>().getattr("_restore")?;
+        let args = (bicycle, run, this.options.clone()).into_pyobject(py)?;
+        PyTuple::new(py, [ctor.into_any(), args.into_any()])
+    }
+    /// Unpickling (private).
+    #[staticmethod]
+    fn _restore(bicycle: &Bound<'_, Bicycle>, run: &str, options: String) -> PyResult<Self> {
+        let run =
+            serde_json::from_str(run).map_err(|e| args::bad(format!("not a pickled run: {e}")))?;
+        Ok(Simulation {
+            model: bicycle.get().nonlinear()?.clone(),
+            run,
+            options,
+        })
+    }
+    #[doc = stub_doc!("Simulation.to_mcap")]
     fn to_mcap(&self, py: Python<'_>, path: std::path::PathBuf) -> PyResult<()> {
         let mut meta = std::collections::BTreeMap::new();
         meta.insert("options".to_string(), self.options.clone());

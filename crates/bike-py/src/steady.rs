@@ -2,6 +2,7 @@
 //! hands-free steady circular motions of bike-core's `steady` module as dicts of numpy
 //! arrays.
 
+use crate::args;
 use crate::bicycle::Bicycle;
 use crate::errors::to_py;
 use bike_core::steady::{Family, FamilyOptions, HandlebarSide, SteadyTurn, SteadyTurns};
@@ -11,15 +12,23 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 fn side(handlebar: Option<&str>) -> PyResult<Option<HandlebarSide>> {
-    match handlebar {
-        None => Ok(None),
-        Some("forward") => Ok(Some(HandlebarSide::Forward)),
-        Some("reversed") => Ok(Some(HandlebarSide::Reversed)),
-        Some(other) => Err(crate::errors::InputError::new_err(format!(
-            "handlebar must be 'forward' or 'reversed', got {other:?}"
-        ))),
-    }
+    handlebar
+        .map(|h| {
+            args::choice(
+                "handlebar",
+                h,
+                &[
+                    ("forward", HandlebarSide::Forward),
+                    ("reversed", HandlebarSide::Reversed),
+                ],
+            )
+        })
+        .transpose()
 }
+
+/// Sweeps and maps up to this many turns run in place; larger ones where Ctrl-C can stop
+/// them.
+const INLINE_TURNS: usize = 1_000;
 
 /// One steady turn as a dict: the keys of `bike turns solve --format json`.
 fn turn_dict<'py>(py: Python<'py>, t: &SteadyTurn) -> PyResult<Bound<'py, PyDict>> {
@@ -122,10 +131,9 @@ fn family_dict<'py>(py: Python<'py>, f: &Family) -> PyResult<Bound<'py, PyDict>>
 
 #[pymethods]
 impl Bicycle {
-    /// The hands-free steady turn whose rear wheel centre runs on a circle of ``radius`` (m,
-    /// positive for a turn to the right).
+    #[doc = stub_doc!("Bicycle.steady_turn")]
     #[pyo3(signature = (radius=None, lean_guess=None, steer_guess=None, handlebar=None,
-                        zero_gravity=false, speed=1.0))]
+                        zero_gravity=false, speed=None))]
     #[allow(clippy::too_many_arguments)]
     fn steady_turn<'py>(
         &self,
@@ -135,9 +143,36 @@ impl Bicycle {
         steer_guess: Option<f64>,
         handlebar: Option<&str>,
         zero_gravity: bool,
-        speed: f64,
+        speed: Option<f64>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let side = side(handlebar)?;
+        for (name, x) in [
+            ("radius", radius),
+            ("lean_guess", lean_guess),
+            ("steer_guess", steer_guess),
+            ("speed", speed),
+        ] {
+            if let Some(x) = x {
+                args::finite_float(name, x)?;
+            }
+        }
+        if zero_gravity {
+            if let Some(r) = radius {
+                return Err(args::bad(format!(
+                    "`radius` = {r} is not used with zero_gravity=True: the infinite-speed turn has the radius the bicycle gives it"
+                )));
+            }
+            if handlebar.is_some() {
+                return Err(args::bad(
+                    "`handlebar` is not used with zero_gravity=True (there is one such turn)",
+                ));
+            }
+        } else if let Some(v) = speed {
+            return Err(args::bad(format!(
+                "`speed` = {v} is only used with zero_gravity=True: a hands-free turn of a given radius has its own speed"
+            )));
+        }
+        let speed = speed.unwrap_or(1.0);
         let turns = SteadyTurns::new(self.parameters_ref()).map_err(to_py)?;
         let t = if zero_gravity {
             let guess = match (lean_guess, steer_guess) {
@@ -157,23 +192,32 @@ impl Bicycle {
         turn_dict(py, &t)
     }
 
-    /// Every family of hands-free steady turns (Basu-Mandal et al. 2007), one of each mirror
-    /// pair, found by a scan of the lean-steer torus and continuation.
+    #[doc = stub_doc!("Bicycle.circular_families")]
     #[pyo3(signature = (max_step=0.01, min_points=500))]
     fn circular_families<'py>(
         &self,
         py: Python<'py>,
         max_step: f64,
-        min_points: usize,
+        min_points: i64,
     ) -> PyResult<Bound<'py, PyList>> {
         let turns = SteadyTurns::new(self.parameters_ref()).map_err(to_py)?;
+        let most = bike_core::steady::families::MAX_POINTS;
+        let min_points = usize::try_from(min_points)
+            .ok()
+            .filter(|&n| n <= most)
+            .ok_or_else(|| {
+                args::bad(format!(
+                    "`min_points` must be in [0, {most}], got {min_points}"
+                ))
+            })?;
         let options = FamilyOptions {
             max_step,
             min_points,
             max_points: FamilyOptions::default().max_points.max(min_points),
             ..FamilyOptions::default()
         };
-        let fams = py.detach(|| turns.families(&options)).map_err(to_py)?;
+        let fams = crate::interrupt::raising(py, |c| turns.families_with(&options, Some(c)))?
+            .map_err(to_py)?;
         let out = PyList::empty(py);
         for f in &fams {
             out.append(family_dict(py, f)?)?;
@@ -181,19 +225,24 @@ impl Bicycle {
         Ok(out)
     }
 
-    /// Rider-held steady turns: at each rear contact speed (m/s) and rear wheel centre radius
-    /// (m, positive right), the turn balanced in lean with the steer held, and the steer torque
-    /// (N m) that holds it.
+    #[doc = stub_doc!("Bicycle.steer_torque_map")]
     fn steer_torque_map<'py>(
         &self,
         py: Python<'py>,
-        speeds: Vec<f64>,
-        radii: Vec<f64>,
+        speeds: &Bound<'py, PyAny>,
+        radii: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyDict>> {
+        let (speeds, radii) = (
+            args::numbers(speeds, "speeds")?,
+            args::numbers(radii, "radii")?,
+        );
         let turns = SteadyTurns::new(self.parameters_ref()).map_err(to_py)?;
-        let map = py
-            .detach(|| turns.torque_map(&speeds, &radii))
-            .map_err(to_py)?;
+        let map = if speeds.len().saturating_mul(radii.len()) <= INLINE_TURNS {
+            py.detach(|| turns.torque_map(&speeds, &radii))
+        } else {
+            crate::interrupt::raising(py, |c| turns.torque_map_with(&speeds, &radii, Some(c)))?
+        }
+        .map_err(to_py)?;
         let (n, m) = (speeds.len(), radii.len());
         let grid = |g: fn(&SteadyTurn) -> f64| {
             Array2::from_shape_fn((n, m), |(i, j)| {

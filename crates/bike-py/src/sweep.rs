@@ -1,16 +1,16 @@
 //! `Bicycle.sweep`: critical speeds over a grid of one or two parameters.
 
+use crate::args;
 use crate::bicycle::Bicycle;
 use crate::errors::to_py;
 use numpy::IntoPyArray;
 use numpy::ndarray::{Array1, Array2};
-use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 #[pymethods]
 impl Bicycle {
-    /// Sweep one or two benchmark parameters (``{"c": [...], "lam": [...]}``).
+    #[doc = stub_doc!("Bicycle.sweep")]
     #[pyo3(signature = (vary, speeds=None))]
     fn sweep<'py>(
         &self,
@@ -21,26 +21,26 @@ impl Bicycle {
         use bike_core::sweep::{Axis, sweep};
         let mut axes = Vec::new();
         for (k, v) in vary.iter() {
-            let key: String = k.extract()?;
-            let values: Vec<f64> = v.extract().map_err(|_| {
-                PyTypeError::new_err(format!("vary[{key:?}] must be a sequence of floats"))
+            let key: String = k.extract().map_err(|_| {
+                args::bad(format!(
+                    "the keys of `vary` must be parameter names, got {}",
+                    args::describe(&k)
+                ))
             })?;
+            let values = args::numbers(&v, &format!("vary[{key:?}]"))?;
             axes.push(Axis::new(&key, values).map_err(to_py)?);
         }
         let speeds: Vec<f64> = match speeds {
-            Some(s) => s
-                .extract()
-                .map_err(|_| PyTypeError::new_err("speeds must be a sequence of floats"))?,
-            None => (0..=100).map(|i| i as f64 * 0.1).collect(),
+            Some(s) if !s.is_none() => args::numbers(s, "speeds")?,
+            _ => (0..=100).map(|i| i as f64 * 0.1).collect(),
         };
         let base = self.parameters_ref().clone();
         let design = self.design().copied();
-        let s = py
-            .detach(|| match design {
-                Some(d) => bike_core::sweep::sweep_design(&d, &axes, &speeds, None, None),
-                None => sweep(&base, &axes, &speeds, None, None),
-            })
-            .map_err(to_py)?;
+        let s = crate::interrupt::raising(py, |cancel| match design {
+            Some(d) => bike_core::sweep::sweep_design(&d, &axes, &speeds, Some(cancel), None),
+            None => sweep(&base, &axes, &speeds, Some(cancel), None),
+        })?
+        .map_err(to_py)?;
         let n = s.points.len();
         let m = speeds.len();
         let d = PyDict::new(py);

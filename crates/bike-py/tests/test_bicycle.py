@@ -200,7 +200,7 @@ def test_bad_speeds_raise_value_error():
         bike.eigenvalues([])
     with pytest.raises(ValueError, match="increasing"):
         bike.critical_speeds([2.0, 1.0])
-    with pytest.raises(TypeError):
+    with pytest.raises(bikedyn.InputError, match="`speeds`"):
         bike.eigenvalues("fast")
     with pytest.raises(ValueError):
         bike.state_space(float("inf"))

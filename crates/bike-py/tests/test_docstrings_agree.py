@@ -1,21 +1,20 @@
-"""The compiled module's own docstrings (what help() and IPython show) say what the type
-stubs say: for every class, function, method and property of ``bikedyn._bikedyn`` documented
-in the stubs, the first paragraph of the compiled docstring equals the stub's."""
+"""The compiled module's own docstrings (what help() and IPython show) are the type stubs':
+for every class, function, method and property of ``bikedyn._bikedyn`` documented in the
+stubs, the compiled docstring equals the stub's, whole (the build copies them over), and
+``help()`` shows it."""
 
 import ast
 import inspect
 import pathlib
+import pydoc
 
 import bikedyn
 from bikedyn import _bikedyn
 
 
-def summary(doc):
-    """The first paragraph of a docstring, whitespace normalized."""
-    if not doc:
-        return ""
-    first = inspect.cleandoc(doc).split("\n\n")[0]
-    return " ".join(first.split())
+def cleaned(doc):
+    """A docstring as ``inspect.cleandoc`` leaves it."""
+    return inspect.cleandoc(doc) if doc else ""
 
 
 def stub_docs():
@@ -48,7 +47,18 @@ def test_compiled_docstrings_say_what_the_stubs_say():
     for name, doc in sorted(docs.items()):
         if name.split(".")[-1].startswith("__"):
             continue
-        ours = summary(compiled(name).__doc__)
-        if ours != summary(doc):
-            mismatches.append(f"{name}:\n  compiled: {ours!r}\n  stub:     {summary(doc)!r}")
+        ours = cleaned(compiled(name).__doc__)
+        if ours != cleaned(doc):
+            mismatches.append(f"{name}:\n  compiled: {ours!r}\n  stub:     {cleaned(doc)!r}")
     assert not mismatches, "\n".join(mismatches)
+
+
+def test_help_shows_the_stub_text():
+    """What a user reads with help(): units, the bounds and an example, not a pointer."""
+    text = pydoc.render_doc(bikedyn.Bicycle.circular_families, renderer=pydoc.plaintext)
+    assert "max_step" in text and "[0.001, 0.2]" in text and ">>>" in text
+    text = pydoc.render_doc(bikedyn.Bicycle.eigenvalues, renderer=pydoc.plaintext)
+    assert "1/s" in text
+    for name in ("steady_turn", "circular_families", "steer_torque_map", "moore_parameters"):
+        doc = getattr(bikedyn.Bicycle, name).__doc__
+        assert "stub" not in doc and "Examples" in doc, name

@@ -95,7 +95,7 @@ def test_bad_states_raise_value_errors():
         bike.accelerations({"lean": 1.7})
     with pytest.raises(ValueError, match="lean_rate"):
         bike.accelerations({"lean_rate": math.nan})
-    with pytest.raises(ValueError, match="unknown state key"):
+    with pytest.raises(ValueError, match="unknown state quantity `speed`"):
         bike.accelerations({"speed": 3.0})
     q, u = bike.state(lean=0.2, rear_wheel_rate=-8.0)
     u = u.copy()
@@ -106,7 +106,7 @@ def test_bad_states_raise_value_errors():
         bike.accelerations({}, method="euler")
     with pytest.raises(ValueError, match="handlebar"):
         bike.linearize(1.0, handlebar="sideways")
-    with pytest.raises(TypeError):
+    with pytest.raises(bikedyn.InputError, match="`state`"):
         bike.accelerations([1, 2, 3])
 
 
@@ -161,7 +161,7 @@ def test_batch_errors_name_the_row():
         bike.accelerations_batch(qs, us)
     with pytest.raises(ValueError, match=r"shape \(n, 8\)"):
         bike.accelerations_batch(qs[:, :7], us)
-    with pytest.raises(ValueError, match=r"torques must have shape \(3, 2\)"):
+    with pytest.raises(ValueError, match=r"`torques` must be one pair or have shape \(3, 2\), got \(2, 2\)"):
         bike.accelerations_batch(np.array([q] * 3), np.array([u] * 3), np.zeros((2, 2)))
     with pytest.raises(ValueError, match="method"):
         bike.accelerations_batch(qs, us, method="euler")

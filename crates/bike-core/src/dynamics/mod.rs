@@ -19,7 +19,7 @@ use crate::kinematics::{
 use crate::linalg::solve_in_place;
 use crate::parameters::Parameters;
 use crate::scalar::{Real, re};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Which derivation computes the accelerations.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
@@ -105,7 +105,7 @@ pub struct Accelerations {
 
 /// Forces of the ground on the wheels at their contact points, inertial axes (x forward,
 /// y right, z down), N. A wheel pressed on the ground has a negative z component.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ContactForces {
     /// On the rear wheel at P.
     pub rear: [f64; 3],

@@ -162,7 +162,7 @@ fn locate_crossing(
     let speeds: Vec<f64> = (0..=PIECES)
         .map(|i| v0 + (v1 - v0) * i as f64 / PIECES as f64)
         .collect();
-    let (rows, _) = track_branches(model, &speeds, Some(row0))?;
+    let (rows, _) = track_branches(model, &speeds, Some(row0), None)?;
     let (l0, l1) = (rows[0][k], rows[PIECES][k]);
     let (c0, c1) = (is_complex(l0), is_complex(l1));
     let uniform = rows.iter().all(|r| is_complex(r[k]) == c0);

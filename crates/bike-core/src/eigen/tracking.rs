@@ -405,6 +405,16 @@ impl LinearModel {
     /// assert!((back.eigenvalues[0][2] + back.eigenvalues[1][2]).norm() < 1e-12);
     /// ```
     pub fn eigen_sweep(&self, speeds: &[f64]) -> Result<EigenSweep, BikeError> {
+        self.eigen_sweep_with(speeds, None)
+    }
+
+    /// [`LinearModel::eigen_sweep`], stopped with [`BikeError::Interrupted`] soon after
+    /// `cancel` is set (it is checked every 4096 speeds).
+    pub fn eigen_sweep_with(
+        &self,
+        speeds: &[f64],
+        cancel: Option<&std::sync::atomic::AtomicBool>,
+    ) -> Result<EigenSweep, BikeError> {
         if speeds.is_empty() {
             return Err(InputError::InvalidSpeedGrid {
                 reason: "no speeds".into(),
@@ -415,7 +425,7 @@ impl LinearModel {
             check_speed(v)?;
         }
         let forward: Vec<f64> = speeds.iter().map(|v| v.abs()).collect();
-        let (mut eigenvalues, fallbacks) = track_branches(self, &forward, None)?;
+        let (mut eigenvalues, fallbacks) = track_branches(self, &forward, None, cancel)?;
         let (modes, order) = label_modes(&eigenvalues);
         for (row, &v) in eigenvalues.iter_mut().zip(speeds) {
             *row = order.map(|k| row[k]);
@@ -464,11 +474,13 @@ fn merged_labels(row: &[C64; 4], modes: &[Mode; 4]) -> [Mode; 4] {
 }
 
 /// Follow the four branches over `speeds` (finite, non-empty). With `start`, the columns
-/// at the first speed are matched to it. Returns the rows and the number of Schur fallbacks.
+/// at the first speed are matched to it; `cancel` stops the tracking with
+/// [`BikeError::Interrupted`]. Returns the rows and the number of Schur fallbacks.
 pub(super) fn track_branches(
     model: &LinearModel,
     speeds: &[f64],
     start: Option<&[C64; 4]>,
+    cancel: Option<&std::sync::atomic::AtomicBool>,
 ) -> Result<(Vec<[C64; 4]>, usize), BikeError> {
     let this = model;
     {
@@ -494,6 +506,10 @@ pub(super) fn track_branches(
         let mut smooth = false;
         let mut fallbacks = 0;
         for i in 1..speeds.len() {
+            if i % 4096 == 0 && cancel.is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed))
+            {
+                return Err(BikeError::Interrupted);
+            }
             let v = speeds[i];
             let (predicted, predicted_factors) = if smooth && speeds[i - 1] != speeds[i - 2] {
                 let t = (v - speeds[i - 1]) / (speeds[i - 1] - speeds[i - 2]);

@@ -176,13 +176,23 @@ impl Design {
     /// offset), `head_angle` (rad from horizontal, the trail kept), `wheelbase` (m),
     /// `front_wheel_diameter` (m, see [`Design::with_front_wheel_diameter`]), `fork_offset`
     /// (m), `chainstay` (m), `rider_mass` (kg), `rider_height` (m).
-    pub fn set(self, key: &str, value: f64) -> Result<Self, crate::error::InputError> {
+    ///
+    /// An unknown key is an [`InputError::UnknownName`](crate::error::InputError); a value
+    /// that makes the design invalid (not finite, a negative rider mass, …) the
+    /// [`ParameterError`] of [`Design::bodies`].
+    pub fn set(self, key: &str, value: f64) -> Result<Self, crate::error::BikeError> {
+        let Some(&field) = DESIGN_KEYS.iter().find(|k| **k == key) else {
+            return Err(crate::error::InputError::UnknownName {
+                what: "geometric name",
+                name: key.to_string(),
+                known: DESIGN_KEYS.join(", "),
+            }
+            .into());
+        };
         if !value.is_finite() {
-            return Err(crate::error::InputError::InvalidGrid {
-                reason: format!("`{key}` must be finite, got {value}"),
-            });
+            return Err(ParameterError::NonFinite { field, value }.into());
         }
-        Ok(match key {
+        let design = match key {
             "trail" => self.with_trail(value),
             "head_angle" => {
                 let trail = self.trail();
@@ -213,15 +223,10 @@ impl Design {
                 rider_height: value,
                 ..self
             },
-            other => {
-                return Err(crate::error::InputError::InvalidGrid {
-                    reason: format!(
-                        "unknown geometric name `{other}` (known: {})",
-                        DESIGN_KEYS.join(", ")
-                    ),
-                });
-            }
-        })
+            _ => unreachable!("`{key}` is one of DESIGN_KEYS, each handled above"),
+        };
+        design.check()?;
+        Ok(design)
     }
 
     fn check(&self) -> Result<(), ParameterError> {
@@ -266,6 +271,31 @@ impl Design {
             if !value.is_finite() {
                 return Err(ParameterError::NonFinite { field, value });
             }
+        }
+        for (field, value) in [
+            ("handlebar_mass", self.handlebar_mass),
+            ("rider_height", self.rider_height),
+            ("rider_mass", self.rider_mass),
+        ]
+        .into_iter()
+        .chain(self.rim_mass.map(|m| ("rim_mass", m)))
+        .chain(self.hub_mass.map(|m| ("hub_mass", m)))
+        {
+            if value < 0.0 {
+                return Err(ParameterError::Negative { field, value });
+            }
+        }
+        if (self.rider_mass > 0.0) != (self.rider_height > 0.0) {
+            let (field, value) = if self.rider_mass > 0.0 {
+                ("rider_height", self.rider_height)
+            } else {
+                ("rider_mass", self.rider_mass)
+            };
+            return Err(ParameterError::OutOfRange {
+                field,
+                value,
+                requirement: "rider_mass and rider_height both positive (a rider) or both zero (no rider)",
+            });
         }
         if self.head_angle >= std::f64::consts::PI || self.seat_tube_angle >= std::f64::consts::PI {
             return Err(ParameterError::OutOfRange {

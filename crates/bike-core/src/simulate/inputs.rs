@@ -157,7 +157,7 @@ impl Signal {
             Signal::Table(rows) => rows.iter().flat_map(|r| [r.0, r.1]).collect(),
         };
         if let Some(x) = numbers.iter().find(|x| !x.is_finite()) {
-            return bad(format!("every number must be finite, got {x} in {self:?}"));
+            return bad(format!("every number must be finite, got {x}"));
         }
         match self {
             Signal::Ramp { start, end, .. } if end <= start => bad(format!(
@@ -447,7 +447,7 @@ impl std::str::FromStr for Controller {
 
     /// `none`, `lqr`, or `gains:K11,K12,K13,K14,K21,K22,K23,K24`.
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        let bad = || InputError::InvalidSignal {
+        let bad = || InputError::InvalidController {
             reason: format!(
                 "expected none, lqr or gains:K11,K12,K13,K14,K21,K22,K23,K24, got `{s}`"
             ),

@@ -25,7 +25,7 @@ use crate::kinematics::{
     pitch_solution, pose_from,
 };
 use dop853::{Outcome, Statistics, Tolerances, integrate_pieces};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::cell::Cell;
 
 /// Most output samples one run records (`duration × rate + 1`): ten million samples of
@@ -110,6 +110,17 @@ enum Sample {
     WheelLift,
 }
 
+impl Sample {
+    /// The end of the run this sample at `time` (s) calls for, if any.
+    fn end(self, time: f64) -> Option<(SimulationEnd, f64)> {
+        match self {
+            Sample::Ok => None,
+            Sample::Invalid => Some((SimulationEnd::InvalidState, time)),
+            Sample::WheelLift => Some((SimulationEnd::WheelLift, time)),
+        }
+    }
+}
+
 /// Outside control of a running simulation.
 #[derive(Default)]
 pub struct RunControl<'a> {
@@ -120,7 +131,7 @@ pub struct RunControl<'a> {
 }
 
 /// Why a simulation ended.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum SimulationEnd {
     /// The end time was reached.
@@ -171,7 +182,7 @@ impl std::fmt::Display for SimulationEnd {
 }
 
 /// A simulated motion sampled at a fixed rate (plus the end point).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Trajectory {
     /// Sample times, s.
     pub time: Vec<f64>,
@@ -399,18 +410,24 @@ impl NonlinearModel {
                 let horizon = fall_time.unwrap_or(t1);
                 while (next_sample as f64) * dt <= horizon + 1e-12 * horizon.max(1.0) {
                     let ts = (next_sample as f64 * dt).min(opts.duration);
-                    match record(&mut out, ts, &step.at(ts.min(t1))) {
-                        Sample::Ok => {}
-                        Sample::Invalid => {
-                            end = Some((SimulationEnd::InvalidState, ts));
-                            return false;
-                        }
-                        Sample::WheelLift => {
-                            end = Some((SimulationEnd::WheelLift, ts));
-                            return false;
-                        }
+                    end = record(&mut out, ts, &step.at(ts.min(t1))).end(ts);
+                    if end.is_some() {
+                        return false;
                     }
                     next_sample += 1;
+                }
+                // The end state, where the duration is not a whole number of sample periods.
+                if fall_time.is_none()
+                    && t1 >= opts.duration
+                    && out
+                        .time
+                        .last()
+                        .is_some_and(|&l| l < opts.duration * (1.0 - 1e-12))
+                {
+                    end = record(&mut out, opts.duration, &step.y1).end(opts.duration);
+                    if end.is_some() {
+                        return false;
+                    }
                 }
                 if control
                     .cancel

@@ -396,7 +396,10 @@ impl SteadyTurns {
                 let (k, dk, _) = self.curvature_with_gradient(p)?;
                 Some(([h, k * radius - 1.0], [dh, [dk[0] * radius, dk[1] * radius]]))
             })
-            .ok_or_else(|| not_converged("hands-free steady turn at this radius (Newton did not converge; try other guesses)"))?;
+            .ok_or(NumericalError::NoConvergence {
+                    what: "hands-free steady turn of this radius",
+                    hint: " from these guesses; try other guesses, or none to look the turn up on the families",
+                })?;
         self.hands_free_turn(p[0], p[1])
     }
 
@@ -408,7 +411,10 @@ impl SteadyTurns {
         }
         let p = self
             .zero_gravity_point(guess)
-            .ok_or_else(|| not_converged("zero-gravity steady turn (Newton did not converge)"))?;
+            .ok_or(NumericalError::NoConvergence {
+                what: "zero-gravity steady turn",
+                hint: "; try other guesses",
+            })?;
         let c = self.coefficients(p[0], p[1])?;
         let s = scale_for_speed(&c, speed, self.geometry.rR);
         let mut zero_g = self.clone();

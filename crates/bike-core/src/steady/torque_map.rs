@@ -6,10 +6,13 @@
 //! where the torque changes sign and slope (Basu-Mandal et al. 2007, discussion after
 //! Fig. 5): zero torque is a hands-free turn.
 
-use super::{D2, SteadyTurn, SteadyTurns, gradient, not_converged};
-use crate::error::{BikeError, InputError};
+use super::{D2, SteadyTurn, SteadyTurns, gradient};
+use crate::error::{BikeError, InputError, NumericalError};
 use crate::kinematics::coordinate::*;
 use serde::Serialize;
+
+/// Most turns a torque map may hold (speeds × radii).
+pub const MAX_TURNS: usize = 10_000_000;
 
 /// Steady turns held by the rider over a grid of speeds and radii.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -51,10 +54,9 @@ impl SteadyTurns {
                     [dt_phi, [dk[0] * radius, dk[1] * radius]],
                 ))
             })
-            .ok_or_else(|| {
-                not_converged(
-                    "rider-held steady turn at this speed and radius (Newton did not converge)",
-                )
+            .ok_or(NumericalError::NoConvergence {
+                what: "rider-held steady turn at this speed and radius",
+                hint: "",
             })?;
         let c = self.coefficients(p[0], p[1])?;
         let s = super::scale_for_speed(&c, speed, rr);
@@ -65,17 +67,38 @@ impl SteadyTurns {
     /// started from its neighbour (from the largest radius inwards) or from the small-angle
     /// estimates `lean = atan(v²/(g R))`, `steer = atan(w/R)/cos(lam)`.
     pub fn torque_map(&self, speeds: &[f64], radii: &[f64]) -> Result<TorqueMap, BikeError> {
+        self.torque_map_with(speeds, radii, None)
+    }
+
+    /// [`SteadyTurns::torque_map`], stopped with [`BikeError::Interrupted`] soon after
+    /// `cancel` is set (it is checked after every turn).
+    pub fn torque_map_with(
+        &self,
+        speeds: &[f64],
+        radii: &[f64],
+        cancel: Option<&std::sync::atomic::AtomicBool>,
+    ) -> Result<TorqueMap, BikeError> {
+        let cancelled = || cancel.is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed));
         let bad = |reason: String| -> BikeError { InputError::InvalidOption { reason }.into() };
         if speeds.is_empty() || radii.is_empty() {
             return Err(bad(
                 "the torque map needs at least one speed and one radius".into(),
             ));
         }
+        if speeds.len().saturating_mul(radii.len()) > MAX_TURNS {
+            return Err(bad(format!(
+                "{} speeds x {} radii is more than the limit of {MAX_TURNS} turns",
+                speeds.len(),
+                radii.len()
+            )));
+        }
         if let Some(v) = speeds.iter().find(|v| !(v.is_finite() && **v > 0.0)) {
-            return Err(InputError::InvalidSpeed { speed: *v }.into());
+            return Err(bad(format!(
+                "`speeds` must be finite and positive (the rear contact moving forward), got {v}"
+            )));
         }
         if let Some(r) = radii.iter().find(|r| !(r.is_finite() && **r != 0.0)) {
-            return Err(bad(format!("radii must be finite and nonzero, got {r}")));
+            return Err(bad(format!("`radii` must be finite and nonzero, got {r}")));
         }
         let p = self.parameters();
         let mut order: Vec<usize> = (0..radii.len()).collect();
@@ -86,6 +109,9 @@ impl SteadyTurns {
                 let mut row = vec![None; radii.len()];
                 let mut last: Option<(f64, [f64; 2])> = None;
                 for &j in &order {
+                    if cancelled() {
+                        return Err(BikeError::Interrupted);
+                    }
                     let r = radii[j];
                     let estimate = [
                         (v * v / (p.g.max(1e-9) * r)).atan(),
@@ -104,9 +130,9 @@ impl SteadyTurns {
                     }
                     row[j] = t;
                 }
-                row
+                Ok(row)
             })
-            .collect();
+            .collect::<Result<_, BikeError>>()?;
         Ok(TorqueMap {
             speeds: speeds.to_vec(),
             radii: radii.to_vec(),

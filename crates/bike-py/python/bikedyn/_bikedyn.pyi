@@ -1,7 +1,7 @@
 """Type stubs of the compiled module ``bikedyn._bikedyn``."""
 
 from os import PathLike
-from typing import Any, Mapping, Optional, Sequence, Union, final
+from typing import Any, Iterator, Mapping, Optional, Sequence, Union, final
 
 import numpy as np
 import numpy.typing as npt
@@ -50,8 +50,8 @@ class FileWarning(UserWarning):
     """Something a parameter file held that was set aside or converted while reading it (a
     speed ``v``, bodies the benchmark model does not have, a principal parameterization)."""
 
-_Speeds = Union[float, Sequence[float], npt.NDArray[np.float64]]
-_Vector = Union[Sequence[float], npt.NDArray[np.float64]]
+_Speeds = npt.ArrayLike
+_Vector = npt.ArrayLike
 _StateLike = Union[Mapping[str, float], tuple[_Vector, _Vector]]
 _Motion = tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]
 
@@ -97,7 +97,20 @@ def to_moore(
 class Simulation:
     """A simulated run: samples as numpy arrays, the end reason, and MCAP export.
 
-    Items are also available by name (``run["q"]``).
+    A run is an immutable value and a read-only mapping (registered as a
+    :class:`collections.abc.Mapping`): its items are its attributes by name (``run["q"]``,
+    ``"q" in run``, ``dict(run)``, ``run.keys()``). It pickles (the bicycle, the samples
+    exactly and the options travel along) and ``copy.copy`` returns the run itself.
+
+    Examples
+    --------
+    >>> import pickle
+    >>> from bikedyn import Bicycle
+    >>> run = Bicycle.benchmark().simulate(4.6, lean_rate=0.5, duration=0.5)
+    >>> "q" in run, len(run), run.keys()[:3]
+    (True, 14, ['time', 'q', 'u'])
+    >>> pickle.loads(pickle.dumps(run)) == run
+    True
     """
 
     @property
@@ -144,6 +157,21 @@ class Simulation:
     def max_constraint_residual(self) -> float:
         """Largest constraint residual over the samples."""
     def __getitem__(self, key: str, /) -> Any: ...
+    def __contains__(self, key: object, /) -> bool: ...
+    def __len__(self) -> int: ...
+    def __iter__(self) -> Iterator[str]: ...
+    def __eq__(self, other: object, /) -> bool: ...
+    def __copy__(self) -> Simulation: ...
+    def __deepcopy__(self, memo: Any, /) -> Simulation: ...
+    def __reduce__(self) -> tuple[Any, ...]: ...
+    def keys(self) -> list[str]:
+        """The names of the items, in the order of the attributes."""
+    def values(self) -> list[Any]:
+        """The values of the items, in the order of :meth:`keys`."""
+    def items(self) -> list[tuple[str, Any]]:
+        """``(name, value)`` pairs, in the order of :meth:`keys`."""
+    def get(self, key: str, default: Any = None) -> Any:
+        """The item ``key``, or ``default`` where there is none."""
     def to_mcap(self, path: Union[str, PathLike[str]]) -> None:
         """Write the run as an MCAP file that opens in Foxglove (written to a temporary name, then renamed).
 
@@ -335,9 +363,12 @@ class Bicycle:
         [80.81722, 2.31941332, 2.31941332, 0.29784188]
         """
     def state_space(
-        self, v: float
+        self, speed: Optional[float] = None, *, v: Optional[float] = None
     ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-        """``(A, B)`` at speed ``v`` (m/s): state ``[phi, delta, phi_dot, delta_dot]``, inputs ``[T_phi, T_delta]``.
+        """``(A, B)`` at forward ``speed`` (m/s): state ``[phi, delta, phi_dot, delta_dot]``, inputs ``[T_phi, T_delta]``.
+
+        ``speed`` is required; ``v`` is its old name, accepted with a
+        :class:`DeprecationWarning` for one release.
 
         Examples
         --------
@@ -347,9 +378,12 @@ class Bicycle:
         ((4, 4), (4, 2), 1.0)
         """
     def eigen(
-        self, v: float
+        self, speed: Optional[float] = None, *, v: Optional[float] = None
     ) -> tuple[npt.NDArray[np.complex128], npt.NDArray[np.complex128]]:
-        """Eigenvalues (4,) and unit eigenvectors (4, 4), ``vectors[:, i]`` for ``values[i]``.
+        """Eigenvalues (4,; 1/s) and unit eigenvectors (4, 4) at forward ``speed`` (m/s), ``vectors[:, i]`` for ``values[i]``.
+
+        ``speed`` is required; ``v`` is its old name, accepted with a
+        :class:`DeprecationWarning` for one release.
 
         Examples
         --------
@@ -362,7 +396,11 @@ class Bicycle:
         True
         """
     def eigenvalues(self, speeds: _Speeds) -> npt.NDArray[np.complex128]:
-        """Eigenvalues (1/s) at each speed, shape ``(n, 4)``, columns followed continuously.
+        """Eigenvalues (1/s) at each speed (m/s), shape ``(n, 4)``, columns followed continuously.
+
+        ``speeds`` is a number or any 1-D array-like of numbers. Column ``k`` follows one
+        branch over the speeds (see :meth:`modes` for its label); a Ctrl-C stops a long sweep
+        with ``KeyboardInterrupt``.
 
         Examples
         --------
@@ -434,14 +472,14 @@ class Bicycle:
     def accelerations(
         self,
         state: _StateLike,
-        torques: Optional[tuple[float, float]] = None,
+        torques: Optional[_Vector] = None,
         method: str = "newton-euler",
     ) -> dict[str, Any]:
         """Accelerations of the nonlinear model (``method`` ``"newton-euler"``, ``"lagrange"`` or
         ``"kane"``).
 
         ``state`` is a dict of independent quantities (see :meth:`state`) or a ``(q, u)`` pair
-        that satisfies the constraints; ``torques`` is ``(T_phi, T_delta)`` in N m. Returns
+        that satisfies the constraints; ``torques`` is any pair ``(T_phi, T_delta)`` in N m. Returns
         ``q, u, udot`` arrays, the named accelerations and rates, ``energy`` and, with
         Newton-Euler or Kane, ``contact_forces``.
 
@@ -449,17 +487,31 @@ class Bicycle:
         ------
         StateError
             No contact configuration, non-finite values, or speeds violating the constraints.
+        InputError
+            An unknown quantity or method, or torques that are not a pair of numbers.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from bikedyn import Bicycle
+        >>> bike = Bicycle.benchmark()
+        >>> state = {"lean": 0.1, "rear_wheel_rate": -15.0}
+        >>> pushed = bike.accelerations(state, torques=[0.0, 1.0])    # any pair: list, array
+        >>> same = bike.accelerations(state, torques=np.array([0, 1]), method="kane")
+        >>> bool(abs(pushed["steer_acceleration"] - same["steer_acceleration"]) < 1e-9)
+        True
         """
     def accelerations_batch(
         self,
-        q: npt.NDArray[np.float64],
-        u: npt.NDArray[np.float64],
-        torques: Optional[Union[tuple[float, float], npt.NDArray[np.float64]]] = None,
+        q: npt.ArrayLike,
+        u: npt.ArrayLike,
+        torques: Optional[npt.ArrayLike] = None,
         method: str = "kane",
     ) -> npt.NDArray[np.float64]:
         """Accelerations ``udot`` (shape (n, 8)) at ``n`` consistent states at once.
 
-        ``q`` and ``u`` have shape (n, 8) (each row as in :meth:`state`); ``torques`` is None,
+        ``q`` and ``u`` are array-likes of numbers of shape (n, 8) (each row as in
+        :meth:`state`; any numeric dtype, converted to float64); ``torques`` is None,
         one pair ``(T_phi, T_delta)`` for all states, or shape (n, 2), in N m. ``method`` is
         ``"kane"`` (the fast path, default), ``"newton-euler"`` or ``"lagrange"``. The GIL is
         released while the states are evaluated.
@@ -468,6 +520,8 @@ class Bicycle:
         ------
         StateError
             A state that is not consistent; the message names its row.
+        InputError
+            Shapes other than (n, 8) and (n, 2), or entries that are not finite numbers.
 
         Examples
         --------
@@ -481,7 +535,7 @@ class Bicycle:
         ((2, 8), True)
         """
     def contact_forces(
-        self, state: _StateLike, torques: Optional[tuple[float, float]] = None
+        self, state: _StateLike, torques: Optional[_Vector] = None
     ) -> dict[str, npt.NDArray[np.float64]]:
         """Forces of the ground on the wheels (N, x forward, y right, z down): ``rear``, ``front``.
 
@@ -507,9 +561,19 @@ class Bicycle:
         True
         """
     def linearize(
-        self, v: float, handlebar: str = "forward", method: str = "newton-euler"
+        self,
+        speed: Optional[float] = None,
+        handlebar: str = "forward",
+        method: str = "newton-euler",
+        *,
+        v: Optional[float] = None,
     ) -> dict[str, Any]:
-        """Exact linearization about upright straight running: ``M, C1, K0, K2, A, B, pitch``.
+        """Exact linearization about upright straight running at forward ``speed`` (m/s): ``M, C1, K0, K2, A, B, pitch``.
+
+        ``handlebar`` is ``"forward"`` or ``"reversed"`` (the handlebar turned through pi),
+        ``method`` ``"newton-euler"``, ``"lagrange"`` or ``"kane"`` (dual numbers through the
+        chosen equations). ``speed`` is required; ``v`` is its old name, accepted with a
+        :class:`DeprecationWarning` for one release.
 
         Examples
         --------
@@ -529,8 +593,8 @@ class Bicycle:
         steer_rate: float = 0.0,
         duration: float = 10.0,
         rate: float = 100.0,
-        steer_torque: Optional[Union[float, str]] = None,
-        lean_torque: Optional[Union[float, str]] = None,
+        steer_torque: Optional[Union[float, str, npt.ArrayLike]] = None,
+        lean_torque: Optional[Union[float, str, npt.ArrayLike]] = None,
         controller: str = "none",
         rtol: float = 1e-10,
         atol: float = 1e-12,
@@ -538,11 +602,19 @@ class Bicycle:
     ) -> Simulation:
         """Simulate the nonlinear bicycle from upright-ish initial conditions.
 
-        Torques are floats or signal strings (``"step:START:VALUE"``, ``"ramp:START:END:VALUE"``,
-        ``"pulse:START:DURATION:VALUE"``, ``"sine:AMPLITUDE:FREQUENCY[:PHASE]"``); ``controller``
-        is ``"none"``, ``"lqr"`` or ``"gains:K11,...,K24"``. ``contact_forces=False`` skips the
-        contact forces at the samples (from Kane's accelerations in closed form, about a
-        third of a run's cost; the ``contact_forces`` array is then empty). Returns a :class:`Simulation`.
+        ``speed`` (m/s) is the forward speed of the rear contact; angles in rad, rates in
+        rad/s, ``duration`` in s, ``rate`` (samples per second) in Hz. Torques (N m) are
+        numbers, signal strings (``"step:START:VALUE"``, ``"ramp:START:END:VALUE"``,
+        ``"pulse:START:DURATION:VALUE"``, ``"sine:AMPLITUDE:FREQUENCY[:PHASE]"``), a table
+        ``"csv:PATH"`` of ``time,value`` rows, or an array of such rows (shape (n, 2)),
+        linearly interpolated and held at the ends; ``controller`` is ``"none"``, ``"lqr"``
+        or ``"gains:K11,...,K24"``. ``contact_forces=False`` skips the contact forces at the
+        samples (from Kane's accelerations in closed form, about a third of a run's cost; the
+        ``contact_forces`` array is then empty). The samples are at multiples of ``1/rate``
+        and at the end time. Returns a :class:`Simulation`.
+
+        A Ctrl-C ends the run where it is and returns it, its ``end_reason``
+        ``"interrupted"``.
 
         Examples
         --------
@@ -556,9 +628,12 @@ class Bicycle:
     ) -> dict[str, Any]:
         """Sweep one or two benchmark parameters (``{"c": [...], "lam": [...]}``).
 
-        Returns ``keys``, ``values`` (n, n_keys), ``eigenvalues`` (n, n_speeds, 4),
-        ``weave_speed`` and ``capsize_speed`` (n,; NaN where none) and ``errors``. The default
-        speeds are 0 to 10 m/s in steps of 0.1; critical speeds are refined regardless.
+        Returns ``keys``, ``values`` (n, n_keys), ``eigenvalues`` (n, n_speeds, 4; 1/s),
+        ``weave_speed`` and ``capsize_speed`` (n,; m/s, NaN where none) and ``errors``. The
+        default speeds are 0 to 10 m/s in steps of 0.1; critical speeds are refined
+        regardless. At most 20,000,000 bicycles x speeds; on a designed bicycle, keys that fix
+        the same quantity (``trail`` and ``c``, ``head_angle`` and ``lam``, ...) are refused.
+        A Ctrl-C stops the sweep with ``KeyboardInterrupt``.
 
         Examples
         --------
@@ -583,7 +658,7 @@ class Bicycle:
         steer_guess: Optional[float] = None,
         handlebar: Optional[str] = None,
         zero_gravity: bool = False,
-        speed: float = 1.0,
+        speed: Optional[float] = None,
     ) -> dict[str, Any]:
         """The hands-free steady turn whose rear wheel centre runs on a circle of ``radius``
         (m, positive for a turn to the right).
@@ -591,7 +666,8 @@ class Bicycle:
         Newton's method from the guesses (rad) when any is given; otherwise the turn is looked
         up on the families (the one leaning least, on ``handlebar`` ``"forward"`` or
         ``"reversed"`` if given). With ``zero_gravity=True`` it is the infinite-speed limit K
-        at rear contact ``speed`` (m/s). Keys: ``lean, steer, pitch`` (rad), ``handlebar``,
+        at rear contact ``speed`` (m/s, default 1), and ``radius`` and ``handlebar`` are not
+        taken; ``speed`` is taken only then. Keys: ``lean, steer, pitch`` (rad), ``handlebar``,
         ``rear_wheel_rate, front_wheel_rate, yaw_rate`` (rad/s), ``speed,
         front_contact_speed`` (m/s), ``radius_rear_contact, radius_rear_wheel_centre,
         radius_front_contact`` (m), ``lean_torque, steer_torque`` (N m, zero to 1e-9),
@@ -618,6 +694,12 @@ class Bicycle:
         with ``kind`` and ``index``) and ``points``, a dict of numpy arrays over the points
         (the keys of :meth:`steady_turn`, ``stable`` as booleans, ``eigenvalues`` (n, 4)).
 
+        ``max_step`` (rad, in [0.001, 0.2]) is the largest continuation step in (lean, steer);
+        ``min_points`` (at most 1,000,000) the fewest points per family, reached by inserting
+        corrected points between the traced ones. For finer families raise ``min_points``:
+        the three families of the benchmark come out the same. A Ctrl-C stops the search
+        with ``KeyboardInterrupt``.
+
         Examples
         --------
         >>> from bikedyn import Bicycle
@@ -626,14 +708,15 @@ class Bicycle:
         (['B-A', 'C-E', 'F-K'], ['forward', 'reversed', 'mixed'])
         """
     def steer_torque_map(
-        self, speeds: Sequence[float], radii: Sequence[float]
+        self, speeds: _Vector, radii: _Vector
     ) -> dict[str, Any]:
         """Rider-held steady turns: at each rear contact speed (m/s) and rear wheel centre
         radius (m, positive right), the turn balanced in lean with the steer held, and the
         steer torque (N m) that holds it.
 
         Returns ``speeds``, ``radii``, and ``lean``, ``steer``, ``steer_torque``, ``found``,
-        ``stable`` shaped (n_speeds, n_radii); NaN where no turn was found.
+        ``stable`` shaped (n_speeds, n_radii); NaN where no turn was found. Speeds must be
+        positive, radii nonzero, at most 10,000,000 turns.
 
         Examples
         --------

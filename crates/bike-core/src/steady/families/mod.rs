@@ -44,7 +44,9 @@ use std::f64::consts::{FRAC_PI_2, PI};
 /// Options of [`SteadyTurns::families`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FamilyOptions {
-    /// Largest continuation step in `(lean, steer)`, rad.
+    /// Largest continuation step in `(lean, steer)`, rad, in
+    /// [[`FamilyOptions::MIN_STEP`], 0.2]. For families sampled more finely, raise
+    /// `min_points` instead: the traced curve is then resampled.
     pub max_step: f64,
     /// Fewest points per family: a family traced with fewer is traced again with a step that
     /// gives this many.
@@ -55,6 +57,13 @@ pub struct FamilyOptions {
     pub grid: [usize; 2],
     /// The flat limit is declared this close to `|lean| = pi/2`, rad.
     pub flat_margin: f64,
+}
+
+impl FamilyOptions {
+    /// The smallest `max_step` accepted, rad. Below it the longest families of the benchmark
+    /// bicycle need more than `max_points` steps to reach their ends; fine sampling comes
+    /// from `min_points`, which resamples the traced curve at no loss of accuracy.
+    pub const MIN_STEP: f64 = 1e-3;
 }
 
 impl Default for FamilyOptions {
@@ -253,6 +262,9 @@ pub(super) fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
 /// domain where the hands-free condition holds at no finite speed).
 pub(super) const MAX_S2: f64 = 1e8;
 
+/// Most points a family may hold ([`FamilyOptions::max_points`]).
+pub const MAX_POINTS: usize = 1_000_000;
+
 pub(super) const TRIVIAL: [[f64; 2]; 2] = [[0.0, 0.0], [0.0, PI]];
 
 impl SteadyTurns {
@@ -267,13 +279,25 @@ impl SteadyTurns {
     /// # Ok::<(), bike_core::BikeError>(())
     /// ```
     pub fn families(&self, o: &FamilyOptions) -> Result<Vec<Family>, BikeError> {
+        self.families_with(o, None)
+    }
+
+    /// [`SteadyTurns::families`], stopped with [`BikeError::Interrupted`] soon after
+    /// `cancel` is set (it is checked every 256 continuation steps).
+    pub fn families_with(
+        &self,
+        o: &FamilyOptions,
+        cancel: Option<&std::sync::atomic::AtomicBool>,
+    ) -> Result<Vec<Family>, BikeError> {
+        let cancelled = || cancel.is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed));
         let bad = |reason: String| -> BikeError { InputError::InvalidOption { reason }.into() };
         if self.gravity() == 0.0 {
             return Err(bad("with zero gravity hands-free turns are isolated points, not families: solve them with solve_zero_gravity".into()));
         }
-        if !(o.max_step > 0.0 && o.max_step <= 0.2) {
+        if !(o.max_step >= FamilyOptions::MIN_STEP && o.max_step <= 0.2) {
             return Err(bad(format!(
-                "max_step must be in (0, 0.2] rad, got {}",
+                "max_step must be in [{}, 0.2] rad, got {} (for finer sampling raise min_points)",
+                FamilyOptions::MIN_STEP,
                 o.max_step
             )));
         }
@@ -289,9 +313,9 @@ impl SteadyTurns {
                 o.flat_margin
             )));
         }
-        if o.max_points < 10 || o.min_points > o.max_points {
+        if o.max_points < 10 || o.min_points > o.max_points || o.max_points > MAX_POINTS {
             return Err(bad(format!(
-                "need 10 <= min_points <= max_points, got {} and {}",
+                "need 10 <= min_points <= max_points <= {MAX_POINTS}, got {} and {}",
                 o.min_points, o.max_points
             )));
         }
@@ -299,6 +323,9 @@ impl SteadyTurns {
         let cell = (PI / o.grid[0] as f64).hypot(2.0 * PI / o.grid[1] as f64);
         let mut traced: Vec<(Vec<Node>, [End; 2])> = Vec::new();
         for bracket in &brackets {
+            if cancelled() {
+                return Err(BikeError::Interrupted);
+            }
             let covered = traced.iter().any(|(nodes, _)| {
                 nodes.iter().any(|n| {
                     dist(n.p, bracket.a) < 1.5 * cell
@@ -311,12 +338,12 @@ impl SteadyTurns {
             let Some(seed) = self.refine(bracket) else {
                 continue;
             };
-            let Some(path) = self.trace_both(seed, o, o.max_step) else {
+            let Some(path) = self.trace_both(seed, o, o.max_step, cancel) else {
                 continue;
             };
             let length =
                 |nodes: &[Node]| -> f64 { nodes.windows(2).map(|w| dist(w[0].p, w[1].p)).sum() };
-            let path = (self.densify(path.0, o.min_points), path.1);
+            let path = (self.densify(path.0, o.min_points, cancel), path.1);
             // Isolated points where the inertial torques vanish identically (on the benchmark
             // they sit where the pitch puts the steering axis vertical, at the edge of the
             // contact domain) make sign changes of `h` with no curve of extent behind them:
@@ -328,7 +355,12 @@ impl SteadyTurns {
         }
         let mut families: Vec<Family> = traced
             .into_iter()
-            .map(|(nodes, ends)| self.family(nodes, ends))
+            .map(|(nodes, ends)| {
+                if cancelled() {
+                    return Err(BikeError::Interrupted);
+                }
+                self.family(nodes, ends, cancel)
+            })
             .collect::<Result<_, _>>()?;
         families.sort_by(|a, b| a.label.cmp(&b.label));
         Ok(families)
@@ -339,6 +371,7 @@ impl SteadyTurns {
         &self,
         mut nodes: Vec<Node>,
         mut ends: [End; 2],
+        cancel: Option<&std::sync::atomic::AtomicBool>,
     ) -> Result<Family, BikeError> {
         // Ends in the paper's order of letters.
         let rank = |l: &str| "BCFEAK".find(l).unwrap_or(9);
@@ -365,7 +398,15 @@ impl SteadyTurns {
         }
         let points: Vec<SteadyTurn> = nodes
             .iter()
-            .map(|n| self.turn_on_curve(n))
+            .enumerate()
+            .map(|(i, n)| {
+                if i % 1024 == 0
+                    && cancel.is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed))
+                {
+                    return Err(BikeError::Interrupted);
+                }
+                self.turn_on_curve(n)
+            })
             .collect::<Result<_, _>>()?;
         let handlebar = if points.iter().all(|p| p.handlebar == HandlebarSide::Forward) {
             FamilyHandlebar::Forward

@@ -3,6 +3,7 @@
 //! densification of a traced curve.
 
 use super::*;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 impl SteadyTurns {
     /// Compact speed measure `s² / (|s²| + g w)` in `(-1, 1)`.
@@ -59,7 +60,8 @@ impl SteadyTurns {
         grad: [f64; 2],
         dir: f64,
         o: &FamilyOptions,
-    ) -> (Vec<Node>, End) {
+        cancel: Option<&AtomicBool>,
+    ) -> Option<(Vec<Node>, End)> {
         let tangent = |g: [f64; 2]| {
             let n = g[0].hypot(g[1]);
             [-g[1] / n, g[0] / n]
@@ -70,8 +72,11 @@ impl SteadyTurns {
         let min_step = 1e-9;
         loop {
             let last = *nodes.last().expect("start node");
+            if nodes.len() % 256 == 0 && cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+                return None;
+            }
             if nodes.len() >= o.max_points {
-                return (nodes, self.plain_end(&last, FamilyEnd::MaxSteps));
+                return Some((nodes, self.plain_end(&last, FamilyEnd::MaxSteps)));
             }
             if h < min_step {
                 let reason = if self
@@ -82,7 +87,7 @@ impl SteadyTurns {
                 } else {
                     FamilyEnd::StepTooSmall
                 };
-                return (nodes, self.plain_end(&last, reason));
+                return Some((nodes, self.plain_end(&last, reason)));
             }
             let q = [last.p[0] + h * t[0], wrap(last.p[1] + h * t[1])];
             if q[0].abs() >= FRAC_PI_2 {
@@ -115,7 +120,7 @@ impl SteadyTurns {
             if !(0.0..=MAX_S2).contains(&node.s2) {
                 let (r0, r1) = (self.rho(last.s2), self.rho(node.s2));
                 let static_end = node.s2.is_finite() && node.s2 < 0.0 && r0.abs() + r1.abs() < 1.0;
-                return if static_end {
+                return Some(if static_end {
                     let f = last.s2 / (last.s2 - node.s2);
                     let guess = [
                         last.p[0] + f * (node.p[0] - last.p[0]),
@@ -169,7 +174,7 @@ impl SteadyTurns {
                             .map(|t| t.radius_rear_wheel_centre);
                     }
                     (nodes, end)
-                };
+                });
             }
             if (self.rho(node.s2) - self.rho(last.s2)).abs() > 0.02 && h > 1e-6 {
                 h *= 0.5;
@@ -189,7 +194,7 @@ impl SteadyTurns {
                 .map(|z| dist(node.p, *z))
                 .fold(f64::INFINITY, f64::min);
             if near < 1e-4 {
-                return (nodes, self.capsize_end(&node));
+                return Some((nodes, self.capsize_end(&node)));
             }
             if near < 4.0 * h {
                 h = near / 4.0;
@@ -197,11 +202,11 @@ impl SteadyTurns {
             }
             if node.p[0].abs() > FRAC_PI_2 - o.flat_margin {
                 let end = self.flat_end(&nodes);
-                return (nodes, end);
+                return Some((nodes, end));
             }
             if nodes.len() > 20 && dist(node.p, start.p) < 1.5 * h {
                 nodes.push(start);
-                return (nodes, self.plain_end(&start, FamilyEnd::ClosedLoop));
+                return Some((nodes, self.plain_end(&start, FamilyEnd::ClosedLoop)));
             }
             if iterations <= 3 {
                 h = (h * 1.5).min(o.max_step);
@@ -214,6 +219,7 @@ impl SteadyTurns {
         seed: [f64; 2],
         o: &FamilyOptions,
         step: f64,
+        cancel: Option<&AtomicBool>,
     ) -> Option<(Vec<Node>, [End; 2])> {
         let o = FamilyOptions {
             max_step: step,
@@ -223,8 +229,8 @@ impl SteadyTurns {
         // Put the seed on the curve (orthogonally to the gradient).
         let n = g[0].hypot(g[1]);
         let start = self.correct(seed, [-g[1] / n, g[0] / n], c.pitch)?;
-        let (back, end0) = self.trace(start.0, start.1, -1.0, &o);
-        let (fwd, end1) = self.trace(start.0, start.1, 1.0, &o);
+        let (back, end0) = self.trace(start.0, start.1, -1.0, &o, cancel)?;
+        let (fwd, end1) = self.trace(start.0, start.1, 1.0, &o, cancel)?;
         let mut nodes: Vec<Node> = back.into_iter().rev().collect();
         nodes.extend(fwd.into_iter().skip(1));
         Some((nodes, [end0, end1]))
@@ -232,7 +238,12 @@ impl SteadyTurns {
 
     /// Insert points of the curve at the midpoints of the longest intervals until there are
     /// `target` points (cheaper than tracing again with a smaller step).
-    pub(super) fn densify(&self, mut nodes: Vec<Node>, target: usize) -> Vec<Node> {
+    pub(super) fn densify(
+        &self,
+        mut nodes: Vec<Node>,
+        target: usize,
+        cancel: Option<&AtomicBool>,
+    ) -> Vec<Node> {
         for _ in 0..8 {
             if nodes.len() >= target || nodes.len() < 2 {
                 break;
@@ -252,6 +263,9 @@ impl SteadyTurns {
             let mut out = Vec::with_capacity(nodes.len() + split.len());
             let mut next = split.iter().peekable();
             for i in 0..nodes.len() {
+                if i % 1024 == 0 && cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+                    return nodes;
+                }
                 out.push(nodes[i]);
                 if next.peek() == Some(&&i) {
                     next.next();

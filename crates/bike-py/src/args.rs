@@ -1,0 +1,120 @@
+//! Arguments as numpy users pass them: any array-like of numbers (lists, tuples, arrays of
+//! any numeric dtype) converted to float64, with shapes checked. Every mistake is an
+//! `InputError` whose message names the argument and what was passed.
+
+use crate::errors::InputError;
+use numpy::ndarray::Array2;
+use numpy::{AllowTypeChange, PyArrayLike1, PyArrayLike2, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+
+/// An `InputError` with `message`.
+pub fn bad(message: impl Into<String>) -> PyErr {
+    InputError::new_err(message.into())
+}
+
+/// A shape as numpy prints it: `(2, 8)`, `(3,)`.
+pub fn shape(dims: &[usize]) -> String {
+    match dims {
+        [n] => format!("({n},)"),
+        _ => {
+            let parts: Vec<String> = dims.iter().map(usize::to_string).collect();
+            format!("({})", parts.join(", "))
+        }
+    }
+}
+
+/// What a caller passed, for a message: an array's shape, or the value's type.
+pub fn describe(obj: &Bound<'_, PyAny>) -> String {
+    if let Ok(a) = obj.cast::<numpy::PyUntypedArray>() {
+        return format!("an array of shape {}", shape(a.shape()));
+    }
+    match obj.get_type().name() {
+        Ok(name) => format!("a {name}"),
+        Err(_) => "an object".into(),
+    }
+}
+
+/// The first non-finite entry of `values`, named `arg[i]`.
+fn finite(arg: &str, values: impl IntoIterator<Item = f64>) -> PyResult<()> {
+    match values.into_iter().enumerate().find(|(_, x)| !x.is_finite()) {
+        Some((i, x)) => Err(bad(format!("`{arg}[{i}]` must be finite, got {x}"))),
+        None => Ok(()),
+    }
+}
+
+/// A finite float argument.
+pub fn finite_float(arg: &str, x: f64) -> PyResult<f64> {
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(bad(format!("`{arg}` must be a finite number, got {x}")))
+    }
+}
+
+/// `N` finite numbers from any 1-D array-like (list, tuple, numpy array of any dtype).
+pub fn vector<const N: usize>(obj: &Bound<'_, PyAny>, arg: &str) -> PyResult<[f64; N]> {
+    let a: PyArrayLike1<'_, f64, AllowTypeChange> = obj.extract().map_err(|_| {
+        bad(format!(
+            "`{arg}` must be a sequence of {N} numbers (shape ({N},)), got {}",
+            describe(obj)
+        ))
+    })?;
+    let v = a.as_array();
+    if v.len() != N {
+        return Err(bad(format!(
+            "`{arg}` must have shape ({N},), got ({},)",
+            v.len()
+        )));
+    }
+    finite(arg, v.iter().copied())?;
+    Ok(std::array::from_fn(|i| v[i]))
+}
+
+/// Numbers from a float or any 1-D array-like (a float64 array is read as it lies in
+/// memory); `finite` is not checked here.
+pub fn numbers(obj: &Bound<'_, PyAny>, arg: &str) -> PyResult<Vec<f64>> {
+    if let Ok(v) = obj.extract::<f64>() {
+        return Ok(vec![v]);
+    }
+    let a: PyArrayLike1<'_, f64, AllowTypeChange> = obj.extract().map_err(|_| {
+        bad(format!(
+            "`{arg}` must be a number or a 1-D sequence of numbers, got {}",
+            describe(obj)
+        ))
+    })?;
+    Ok(a.as_array().to_vec())
+}
+
+/// An `(n, cols)` array of finite numbers from any 2-D array-like.
+pub fn rows(obj: &Bound<'_, PyAny>, arg: &str, cols: usize) -> PyResult<Array2<f64>> {
+    let a: PyArrayLike2<'_, f64, AllowTypeChange> = obj.extract().map_err(|_| {
+        bad(format!(
+            "`{arg}` must be a 2-D array of numbers of shape (n, {cols}), got {}",
+            describe(obj)
+        ))
+    })?;
+    let m = a.as_array();
+    if m.ncols() != cols {
+        return Err(bad(format!(
+            "`{arg}` must have shape (n, {cols}), got {}",
+            shape(m.shape())
+        )));
+    }
+    finite(arg, m.iter().copied())?;
+    Ok(m.to_owned())
+}
+
+/// One of `choices`, or an error that names the argument and lists them.
+pub fn choice<T: Copy>(arg: &str, value: &str, choices: &[(&str, T)]) -> PyResult<T> {
+    choices
+        .iter()
+        .find(|(name, _)| *name == value)
+        .map(|(_, t)| *t)
+        .ok_or_else(|| {
+            let names: Vec<String> = choices.iter().map(|(n, _)| format!("'{n}'")).collect();
+            bad(format!(
+                "`{arg}` must be one of {}, got {value:?}",
+                names.join(", ")
+            ))
+        })
+}
