@@ -53,3 +53,12 @@ def test_designed_bicycle_and_failed_points_travel(client):
     assert_same(distributed, single)
     assert any(e is not None for e in single["errors"])
     assert sum(e is None for e in single["errors"]) == 6
+
+
+def test_simulations_come_back_from_the_workers(client):
+    # A run is a value that pickles: simulated in worker processes, it comes back equal to
+    # the same run made here.
+    bike = Bicycle.benchmark()
+    futures = client.map(lambda rate: bike.simulate(4.6, lean_rate=rate, duration=1.0), [0.2, 0.5])
+    runs = client.gather(futures)
+    assert runs == [bike.simulate(4.6, lean_rate=r, duration=1.0) for r in (0.2, 0.5)]

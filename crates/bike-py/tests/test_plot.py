@@ -31,6 +31,21 @@ def test_eigenvalue_plot_draws_the_eigenvalues():
         np.testing.assert_array_equal(real[k], ev[:, k].real)
     # The stable range 4.29 to 6.02 m/s is shaded.
     assert len(ax.patches) == 1
+    # A legend of the modes, the weave pair's two columns in one colour.
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert labels == [
+        "weave (real part)", "weave (imaginary part)", "capsize (real part)", "caster (real part)"
+    ]
+    lines = ax.get_lines()
+    assert lines[0].get_color() == lines[2].get_color() != lines[4].get_color()
+
+
+def test_eigenvalue_plot_takes_speeds_in_any_order():
+    bike = bikedyn.Bicycle.benchmark()
+    v = np.linspace(0, 10, 101)
+    ax = plot.eigenvalues(bike, v[::-1])
+    np.testing.assert_array_equal(ax.get_lines()[0].get_xdata(), v)
+    np.testing.assert_array_equal(ax.get_lines()[0].get_ydata(), bike.eigenvalues(v)[:, 0].real)
 
 
 def test_simulation_plot_draws_lean_steer_and_speed():

@@ -285,18 +285,6 @@ impl Design {
                 return Err(ParameterError::Negative { field, value });
             }
         }
-        if (self.rider_mass > 0.0) != (self.rider_height > 0.0) {
-            let (field, value) = if self.rider_mass > 0.0 {
-                ("rider_height", self.rider_height)
-            } else {
-                ("rider_mass", self.rider_mass)
-            };
-            return Err(ParameterError::OutOfRange {
-                field,
-                value,
-                requirement: "rider_mass and rider_height both positive (a rider) or both zero (no rider)",
-            });
-        }
         if self.head_angle >= std::f64::consts::PI || self.seat_tube_angle >= std::f64::consts::PI {
             return Err(ParameterError::OutOfRange {
                 field: "head_angle",

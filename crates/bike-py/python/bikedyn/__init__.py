@@ -23,6 +23,8 @@ Examples
 0.947397
 """
 
+import collections.abc as _abc
+
 from . import geometry, plot
 from ._bikedyn import (
     PRESETS,
@@ -59,3 +61,6 @@ __all__ = [
     "to_moore",
     "__version__",
 ]
+
+# A run is a read-only mapping of its items (``"q" in run``, ``dict(run)``).
+_abc.Mapping.register(Simulation)

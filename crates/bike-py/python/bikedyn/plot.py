@@ -27,28 +27,51 @@ def _pyplot() -> Any:
     return plt
 
 
-def eigenvalues(bicycle: Any, speeds: Optional[Sequence[float]] = None, ax: Any = None) -> Any:
-    """Eigenvalues (1/s) of ``bicycle`` against speed (m/s, default 0 to 10 in 0.01).
+def _column_modes(labels: Sequence[Sequence[str]]) -> list[str]:
+    """The mode of each eigenvalue column: its most frequent label that is not a merged
+    pair's (``weave``, ``capsize``, ``caster``), or its most frequent label."""
+    out = []
+    for k in range(len(labels[0])):
+        column = [row[k] for row in labels]
+        plain = [m for m in column if "-" not in m] or column
+        out.append(max(set(plain), key=plain.count))
+    return out
 
-    Real parts solid, imaginary parts (positive) dotted, one colour per mode column; the
-    stable speed ranges are shaded. Returns the axes.
+
+def eigenvalues(bicycle: Any, speeds: Optional[Sequence[float]] = None, ax: Any = None) -> Any:
+    """Eigenvalues (1/s) of ``bicycle`` against speed (m/s, default 0 to 10 in 0.01; any
+    order, sorted here).
+
+    Real parts solid, imaginary parts (positive) dotted, one colour per mode (the two
+    columns of the weave pair share one), with a legend of the modes; the stable speed ranges
+    are shaded. Returns the axes.
     """
     plt = _pyplot()
-    v = np.linspace(0.0, 10.0, 1001) if speeds is None else np.asarray(speeds, dtype=float)
+    v = np.linspace(0.0, 10.0, 1001) if speeds is None else np.sort(np.asarray(speeds, dtype=float))
     ev = bicycle.eigenvalues(v)
     if ax is None:
         _, ax = plt.subplots()
-    modes = bicycle.modes(v)
-    for k in range(ev.shape[1]):
-        line = ax.plot(v, ev[:, k].real, label=f"Re, {modes[-1][k]} column {k}")[0]
+    colours: dict[str, Any] = {}
+    for k, mode in enumerate(_column_modes(bicycle.modes(v))):
+        first = mode not in colours
+        line = ax.plot(
+            v,
+            ev[:, k].real,
+            color=colours.get(mode),
+            label=f"{mode} (real part)" if first else "_nolegend_",
+        )[0]
+        colours.setdefault(mode, line.get_color())
         imag = np.where(ev[:, k].imag > 0, ev[:, k].imag, np.nan)
-        ax.plot(v, imag, ":", color=line.get_color())
+        oscillates = first and bool(np.isfinite(imag).any())
+        ax.plot(v, imag, ":", color=line.get_color(),
+                label=f"{mode} (imaginary part)" if oscillates else "_nolegend_")
     for lo, hi in bicycle.critical_speeds(v)["stable_speed_ranges"]:
         # An end of None: still stable at the end of the grid.
         ax.axvspan(v[0] if lo is None else lo, v[-1] if hi is None else hi, color="0.9", zorder=0)
     ax.axhline(0.0, color="k", lw=0.5)
     ax.set_xlabel("speed v (m/s)")
     ax.set_ylabel("eigenvalue (1/s)")
+    ax.legend()
     return ax
 
 

@@ -1,0 +1,208 @@
+"""bikedyn as a numpy user meets it at the REPL: Ctrl-C, array-likes, runs as values,
+argument names, torque tables, fine families and the small things on screen."""
+
+import collections.abc
+import copy
+import pickle
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+import warnings
+
+import numpy as np
+import pytest
+
+import bikedyn
+from bikedyn import Bicycle
+
+BIKE = Bicycle.benchmark()
+
+
+# --- Ctrl-C --------------------------------------------------------------------------------
+
+def interrupt(body, delay=0.4):
+    """Run ``body`` in a child Python, send it SIGINT ``delay`` s after it starts the call,
+    and return (seconds from the signal to its exit, its stdout, its stderr)."""
+    code = "import bikedyn, numpy as np, sys\nb = bikedyn.Bicycle.benchmark()\n"
+    code += "print('ready', flush=True)\n" + textwrap.dedent(body)
+    child = subprocess.Popen(
+        [sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
+    assert child.stdout.readline().strip() == "ready"
+    time.sleep(delay)
+    assert child.poll() is None, "the call ended before the signal: make it longer"
+    sent = time.monotonic()
+    child.send_signal(signal.SIGINT)
+    out, err = child.communicate(timeout=60)
+    return time.monotonic() - sent, out, err
+
+
+RAISING = {
+    # The first array-returning call of the process, looped so the signal lands in one.
+    "eigenvalues": "s = np.linspace(0, 10, 3_000_000)\nwhile True:\n    b.eigenvalues(s)",
+    "sweep": "b.sweep({'c': np.linspace(0.01, 0.2, 400), 'w': np.linspace(0.9, 1.2, 400)})",
+    "circular_families": "b.circular_families(max_step=0.001, min_points=900_000)",
+    "steer_torque_map": "b.steer_torque_map(np.linspace(1, 10, 1000), np.linspace(2, 50, 1000))",
+    "accelerations_batch": "q, u = b.state(lean=0.1, rear_wheel_rate=-15.0)\n"
+    "Q, U = np.tile(q, (3_000_000, 1)), np.tile(u, (3_000_000, 1))\n"
+    "while True:\n    b.accelerations_batch(Q, U)",
+}
+
+
+@pytest.mark.parametrize("call", sorted(RAISING))
+def test_ctrl_c_raises_keyboard_interrupt_within_a_second(call):
+    body = "try:\n" + textwrap.indent(RAISING[call], "    ") + textwrap.dedent("""
+    except BaseException as e:
+        print(type(e).__module__, type(e).__name__, flush=True)
+        sys.exit(3)
+    """)
+    seconds, out, err = interrupt(body)
+    assert out.split() == ["builtins", "KeyboardInterrupt"], (out, err)
+    assert "PanicException" not in err
+    assert seconds < 1.0
+
+
+def test_ctrl_c_ends_a_simulation_and_returns_the_partial_run():
+    seconds, out, err = interrupt(
+        """
+        run = b.simulate(4.6, lean_rate=0.5, duration=30_000.0)
+        print(run.end_reason, run.end_time, len(run.time), run.time[-1], flush=True)
+        """
+    )
+    reason, end_time, samples, last = out.split()
+    assert reason == "interrupted", err
+    assert 0.0 < float(end_time) < 30_000.0 and int(samples) > 1
+    assert float(last) == float(end_time)
+    assert seconds < 1.0
+
+
+# --- array-likes ------------------------------------------------------------------------
+
+def test_accelerations_batch_takes_any_array_like():
+    q, u = BIKE.state(lean=0.1, steer=0.2, rear_wheel_rate=-15.0)
+    want = BIKE.accelerations_batch(np.array([q]), np.array([u]))
+    as_list = BIKE.accelerations_batch([list(q)], [list(u)])
+    np.testing.assert_array_equal(as_list, want)
+    # float32 rounds the state: it is converted (and then no longer quite consistent, so
+    # compare with the same rounded state in float64).
+    q32, u32 = np.array([q], np.float32), np.array([u], np.float32)
+    with pytest.raises(bikedyn.StateError, match="state 0"):
+        BIKE.accelerations_batch(q32, u32)
+    # Integer arrays: a state at rest, upright.
+    rest = BIKE.accelerations_batch(np.zeros((2, 8), np.int64), np.zeros((2, 8), np.int64))
+    np.testing.assert_array_equal(rest, np.zeros((2, 8)))
+
+
+def test_torques_are_any_pair_of_numbers():
+    state = {"lean": 0.1, "rear_wheel_rate": -15.0}
+    want = BIKE.accelerations(state, torques=(0.5, 1.0))["udot"]
+    for torques in ([0.5, 1.0], np.array([0.5, 1.0]), np.array([0.5, 1.0], np.float32)):
+        np.testing.assert_array_equal(BIKE.accelerations(state, torques=torques)["udot"], want)
+    np.testing.assert_array_equal(
+        BIKE.contact_forces(state, torques=[0.5, 1.0])["rear"],
+        BIKE.contact_forces(state, torques=(0.5, 1.0))["rear"],
+    )
+    q, u = BIKE.state(**state)
+    many = BIKE.accelerations_batch([q, q], [u, u], torques=[[0.5, 1.0], [0.5, 1.0]])
+    np.testing.assert_allclose(many[1], want, rtol=1e-9, atol=1e-9)
+
+
+def test_speeds_of_any_numeric_dtype():
+    want = BIKE.eigenvalues([0.0, 5.0])
+    np.testing.assert_array_equal(BIKE.eigenvalues(np.array([0, 5])), want)
+    np.testing.assert_array_equal(BIKE.eigenvalues(np.array([0, 5], np.float32)), want)
+    np.testing.assert_array_equal(BIKE.eigenvalues((0, 5.0)), want)
+
+
+# --- a run as a value -------------------------------------------------------------------
+
+def test_a_simulation_is_a_read_only_mapping():
+    run = BIKE.simulate(4.6, lean_rate=0.5, duration=0.5)
+    assert isinstance(run, collections.abc.Mapping)
+    assert "q" in run and "nope" not in run and 3 not in run
+    assert list(run) == run.keys() and len(run) == len(run.keys()) == 14
+    d = dict(run)
+    np.testing.assert_array_equal(d["q"], run.q)
+    assert d["end_reason"] == run.end_reason == "end_time"
+    assert [k for k, _ in run.items()] == run.keys()
+    assert run.get("nope", 7) == 7 and run.get("steps") == run.steps
+    with pytest.raises(KeyError):
+        run["nope"]
+    with pytest.raises(AttributeError):
+        run.q = None
+
+
+def test_a_simulation_pickles_and_copies_exactly(tmp_path):
+    run = BIKE.simulate(4.6, lean_rate=0.5, duration=2.0, steer_torque="pulse:0.1:0.1:1")
+    back = pickle.loads(pickle.dumps(run))
+    assert back == run and back is not run
+    for key in run.keys():
+        np.testing.assert_array_equal(back[key], run[key])
+    assert copy.copy(run) is run and copy.deepcopy(run) is run
+    # The pickled run still writes its MCAP file (it carries the bicycle).
+    back.to_mcap(tmp_path / "back.mcap")
+    run.to_mcap(tmp_path / "run.mcap")
+    assert (tmp_path / "back.mcap").stat().st_size == (tmp_path / "run.mcap").stat().st_size
+
+
+# --- argument names, torque tables ------------------------------------------------------
+
+def test_speed_is_the_argument_everywhere_and_v_an_old_alias():
+    a, b = BIKE.state_space(speed=5.0)
+    with pytest.warns(DeprecationWarning, match="`speed`"):
+        a_old, _ = BIKE.state_space(v=5.0)
+    np.testing.assert_array_equal(a, a_old)
+    np.testing.assert_array_equal(BIKE.eigen(speed=5.0)[0], BIKE.eigen(5.0)[0])
+    with pytest.warns(DeprecationWarning):
+        lin = BIKE.linearize(v=5.0)
+    np.testing.assert_array_equal(lin["A"], BIKE.linearize(speed=5.0)["A"])
+    assert BIKE.simulate(speed=4.0, duration=0.1).speed[0] == pytest.approx(4.0, rel=1e-12)
+
+
+def test_csv_torque_tables_as_the_simulation_guide_shows(tmp_path):
+    table = tmp_path / "push.csv"
+    table.write_text("time,value\n0.0,0.0\n0.5,1.0\n1.0,0.0\n")
+    run = BIKE.simulate(5.0, steer_torque=f"csv:{table}", duration=1.0, rate=10)
+    # Linear interpolation between the rows, at the samples.
+    np.testing.assert_allclose(run.inputs[:, 1], np.interp(run.time, [0, 0.5, 1], [0, 1, 0]), atol=1e-12)
+    same = BIKE.simulate(5.0, steer_torque=[[0.0, 0.0], [0.5, 1.0], [1.0, 0.0]], duration=1.0, rate=10)
+    np.testing.assert_array_equal(same.q, run.q)
+
+
+# --- families with a fine step ----------------------------------------------------------
+
+def test_a_finer_step_gives_the_same_three_families_more_finely():
+    coarse = BIKE.circular_families()
+    fine = BIKE.circular_families(max_step=0.001)
+    assert [f["label"] for f in fine] == [f["label"] for f in coarse] == ["B-A", "C-E", "F-K"]
+    for c, f in zip(coarse, fine):
+        assert len(f["points"]["lean"]) > len(c["points"]["lean"])
+        assert [e["reason"] for e in f["ends"]] == [e["reason"] for e in c["ends"]]
+    dense = BIKE.circular_families(min_points=5000)
+    assert [f["label"] for f in dense] == ["B-A", "C-E", "F-K"]
+    assert all(len(f["points"]["lean"]) >= 5000 for f in dense)
+    with pytest.raises(bikedyn.InputError, match="min_points"):
+        BIKE.circular_families(max_step=1e-4)
+
+
+# --- small things on screen -------------------------------------------------------------
+
+def test_the_repr_of_an_unnamed_bicycle_matches_its_name():
+    unnamed = Bicycle.from_dict(BIKE.parameters)
+    assert unnamed.name is None and repr(unnamed) == "Bicycle(name=None)"
+    assert repr(Bicycle.from_dict({**BIKE.parameters, "name": "mine"})) == 'Bicycle(name="mine")'
+
+
+def test_the_end_state_is_a_sample():
+    run = BIKE.simulate(4.6, lean_rate=0.5, duration=1.05, rate=10)
+    assert run.end_time == 1.05 and run.time[-1] == 1.05
+    np.testing.assert_allclose(run.time[:-1], np.arange(11) / 10, atol=1e-15)
+    # The end sample is the state the longer run passes through at 1.05 s.
+    longer = BIKE.simulate(4.6, lean_rate=0.5, duration=2.05, rate=20)
+    i = int(np.argmin(abs(longer.time - 1.05)))
+    np.testing.assert_allclose(run.q[-1], longer.q[i], atol=1e-8)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert BIKE.simulate(4.6, duration=1.0, rate=10).time[-1] == 1.0
