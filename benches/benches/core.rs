@@ -220,5 +220,43 @@ fn steady(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, linear, eigen, dynamics, simulate, sweeps, steady);
+/// Basins of straight running at 5 m/s with 20 s horizons: a 20 x 20 grid of lean and lean
+/// rate (the 100 x 100 basin of the goal, under 10 s on 2 cores, is 25 times as many runs;
+/// `bike basin` times it whole) and one recovering run.
+fn basins(c: &mut Criterion) {
+    use bike_core::NonlinearModel;
+    use bike_core::basin::{BasinOptions, Perturbation, basin};
+    let bike = NonlinearModel::new(&Parameters::benchmark()).unwrap();
+    let grid = |lo: f64, hi: f64| -> Vec<f64> {
+        (0..20).map(|i| lo + (hi - lo) * i as f64 / 19.0).collect()
+    };
+    let vary = [
+        (Perturbation::Lean, grid(-0.35, 0.35)),
+        (Perturbation::LeanRate, grid(-3.0, 3.0)),
+    ];
+    let opts = BasinOptions::default();
+    let mut group = c.benchmark_group("basin");
+    group.sample_size(10);
+    group.bench_function("benchmark_5ms_20x20_20s_32_rays", |b| {
+        b.iter(|| basin(&bike, 5.0, black_box(&vary), &opts, None, None).unwrap())
+    });
+    group.bench_function("one_recovering_run_lean_rate_0p5", |b| {
+        b.iter(|| {
+            let o = bike
+                .perturbed_run(
+                    5.0,
+                    &[(Perturbation::LeanRate, black_box(0.5))],
+                    &opts,
+                    None,
+                )
+                .unwrap();
+            assert!(o.recovered);
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(
+    benches, linear, eigen, dynamics, simulate, sweeps, steady, basins
+);
 criterion_main!(benches);

@@ -54,6 +54,7 @@ fn a_set_flag_ends_a_simulation_with_its_partial_run() {
     let control = RunControl {
         cancel: Some(&flag),
         progress: None,
+        ..Default::default()
     };
     let initial = ReducedState {
         lean_rate: 0.5,

@@ -1,6 +1,7 @@
 //! Integration tests against published reference data (`tests/data/`) and identities,
 //! mirroring bike-core's modules.
 
+mod basin;
 mod control;
 mod dynamics;
 mod eigen;

@@ -457,6 +457,7 @@ fn a_run_can_be_interrupted() {
     let control = RunControl {
         cancel: Some(&flag),
         progress: Some(&progress),
+        ..Default::default()
     };
     let opts = SimOptions {
         duration: 10.0,

@@ -35,6 +35,9 @@ enum Command {
     Sim(commands::sim::SimArgs),
     /// Critical speeds and stable speed ranges over a grid of one or two parameters.
     Sweep(commands::sweep::SweepArgs),
+    /// Basin of attraction of straight running over perturbations, or the disturbance
+    /// tolerance against speed.
+    Basin(commands::basin::BasinArgs),
     /// Hands-free steady circular motions: families, one turn by radius, steer-torque map.
     #[command(subcommand)]
     Turns(commands::turns::TurnsCommand),
@@ -127,6 +130,7 @@ fn main() -> ExitCode {
         Command::Linearize(a) => commands::linearize::run(a),
         Command::Sim(a) => commands::sim::run(a),
         Command::Sweep(a) => commands::sweep::run(a),
+        Command::Basin(a) => commands::basin::run(a),
         Command::Turns(c) => commands::turns::run(c),
         Command::Serve(a) => serve::run(a),
     };

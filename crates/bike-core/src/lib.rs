@@ -2,6 +2,7 @@
 #![cfg_attr(docsrs, feature(doc_cfg))]
 #![deny(missing_docs)]
 
+pub mod basin;
 pub mod bicycles;
 pub mod control;
 pub mod coordinates;

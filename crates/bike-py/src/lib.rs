@@ -17,6 +17,7 @@ macro_rules! stub_doc {
 }
 
 mod args;
+mod basin;
 mod bicycle;
 mod conversions;
 mod dicts;

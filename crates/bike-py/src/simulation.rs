@@ -111,6 +111,7 @@ impl Bicycle {
             let control = RunControl {
                 cancel: Some(cancel),
                 progress: None,
+                ..Default::default()
             };
             model.simulate_with(&initial, &inputs, &opts, &control)
         });

@@ -44,6 +44,7 @@ RAISING = {
     "eigenvalues": "s = np.linspace(0, 10, 3_000_000)\nwhile True:\n    b.eigenvalues(s)",
     "sweep": "b.sweep({'c': np.linspace(0.01, 0.2, 400), 'w': np.linspace(0.9, 1.2, 400)})",
     "circular_families": "b.circular_families(max_step=0.001, min_points=900_000)",
+    "basin": "b.basin(5.0, {'lean': np.linspace(-0.3, 0.3, 60), 'lean_rate': np.linspace(-3, 3, 60)})",
     "steer_torque_map": "b.steer_torque_map(np.linspace(1, 10, 1000), np.linspace(2, 50, 1000))",
     "accelerations_batch": "q, u = b.state(lean=0.1, rear_wheel_rate=-15.0)\n"
     "Q, U = np.tile(q, (3_000_000, 1)), np.tile(u, (3_000_000, 1))\n"

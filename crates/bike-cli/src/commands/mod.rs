@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod accel;
+pub mod basin;
 pub mod eig;
 pub mod linearize;
 pub mod params;

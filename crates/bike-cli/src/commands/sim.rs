@@ -199,6 +199,7 @@ pub fn run(a: SimArgs) -> Result<(), Failure> {
     let control = bike_core::simulate::RunControl {
         cancel: Some(&INTERRUPTED),
         progress: Some(&progress),
+        ..Default::default()
     };
     let SimRun {
         bike,

@@ -6,11 +6,13 @@
 //! with a unit on every axis, and a [`Legend`] panel on the right, so that no legend covers
 //! data. Files are written whole (`bike_core::io::output::write_with`).
 
+mod basin;
 mod eigen;
 mod simulation;
 mod sweep;
 mod turns;
 
+pub use basin::{basin, tolerance};
 pub use eigen::eigenvalues;
 pub use simulation::simulation;
 pub use sweep::sweep;

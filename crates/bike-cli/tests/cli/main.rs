@@ -1,5 +1,6 @@
 //! The `bike` binary: outputs, exit codes and one-line error messages.
 
+mod basin;
 mod eig;
 mod errors;
 mod nonlinear;

@@ -128,6 +128,9 @@ pub struct RunControl<'a> {
     pub cancel: Option<&'a std::sync::atomic::AtomicBool>,
     /// Called after every step with the fraction of the duration done.
     pub progress: Option<&'a dyn Fn(f64)>,
+    /// A condition on the samples so far, checked after every step that recorded one: when
+    /// it holds, the run ends there with [`SimulationEnd::Stopped`] (a basin's "recovered").
+    pub stop: Option<&'a dyn Fn(&Trajectory) -> bool>,
 }
 
 /// Why a simulation ended.
@@ -143,6 +146,8 @@ pub enum SimulationEnd {
     WheelLift,
     /// Stopped from outside (a cancellation flag, e.g. Ctrl-C).
     Interrupted,
+    /// Ended by the caller's condition on the samples ([`RunControl::stop`]).
+    Stopped,
     /// The state left the configurations the model can represent (no contact, or a
     /// singular speed partition).
     InvalidState,
@@ -154,13 +159,14 @@ pub enum SimulationEnd {
 
 impl SimulationEnd {
     /// Its name in JSON and files: `end_time`, `fell`, `wheel_lift`, `interrupted`,
-    /// `invalid_state`, `step_too_small`, `too_many_steps`.
+    /// `stopped`, `invalid_state`, `step_too_small`, `too_many_steps`.
     pub fn as_str(self) -> &'static str {
         match self {
             SimulationEnd::EndTime => "end_time",
             SimulationEnd::Fell => "fell",
             SimulationEnd::WheelLift => "wheel_lift",
             SimulationEnd::Interrupted => "interrupted",
+            SimulationEnd::Stopped => "stopped",
             SimulationEnd::InvalidState => "invalid_state",
             SimulationEnd::StepTooSmall => "step_too_small",
             SimulationEnd::TooManySteps => "too_many_steps",
@@ -408,6 +414,7 @@ impl NonlinearModel {
                     None
                 };
                 let horizon = fall_time.unwrap_or(t1);
+                let sampled_before = next_sample;
                 while (next_sample as f64) * dt <= horizon + 1e-12 * horizon.max(1.0) {
                     let ts = (next_sample as f64 * dt).min(opts.duration);
                     end = record(&mut out, ts, &step.at(ts.min(t1))).end(ts);
@@ -428,6 +435,13 @@ impl NonlinearModel {
                     if end.is_some() {
                         return false;
                     }
+                }
+                if next_sample > sampled_before && control.stop.is_some_and(|stop| stop(&out)) {
+                    end = Some((
+                        SimulationEnd::Stopped,
+                        out.time.last().copied().unwrap_or(0.0),
+                    ));
+                    return false;
                 }
                 if control
                     .cancel

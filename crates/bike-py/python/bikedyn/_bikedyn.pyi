@@ -725,6 +725,66 @@ class Bicycle:
         >>> m["steer_torque"].shape, bool(m["found"].all())
         ((2, 2), True)
         """
+    def basin(
+        self,
+        speed: float,
+        vary: Mapping[str, _Vector],
+        duration: float = 20.0,
+        tolerance: float = 1e-3,
+        settle_time: float = 1.0,
+        rays: int = 32,
+        bisections: int = 12,
+    ) -> dict[str, Any]:
+        """The basin of attraction of upright straight running at forward ``speed`` (m/s):
+        which perturbations of it the hands-free nonlinear bicycle recovers from.
+
+        ``vary`` holds one or two perturbations, each a name (``lean``, ``steer`` in rad,
+        ``lean_rate``, ``steer_rate`` in rad/s) and its increasing values; every grid point is
+        simulated for up to ``duration`` s (in parallel) and ends ``recovered`` (lean, steer
+        and their rates below ``tolerance`` for ``settle_time`` s), ``fell``, ``wheel_lift``,
+        ``periodic`` (at the horizon, settled onto a periodic motion), ``time_limit`` or
+        ``failed``. The boundary is refined by ``bisections`` halvings along ``rays`` rays
+        from the origin (two in 1-D). Returns ``speed``, ``vary`` (the names), ``values``
+        (n, k), ``recovered`` (n,), ``end_reason`` (n strings), ``end_time`` (n,; s) and
+        ``boundary``, ``boundary_inside``, ``boundary_outside`` (m, k): the refined boundary
+        points and the two ends of their final brackets (the inside recovers, the outside
+        does not). A Ctrl-C stops it with ``KeyboardInterrupt``.
+
+        Examples
+        --------
+        >>> from bikedyn import Bicycle
+        >>> b = Bicycle.benchmark().basin(5.0, {"lean_rate": [-0.5, 0.0, 0.5, 2.0]}, bisections=4)
+        >>> b["end_reason"][:3], bool(b["recovered"][3])
+        (['recovered', 'recovered', 'recovered'], False)
+        >>> bool(0.5 < b["boundary"][0, 0] < 2.0)
+        True
+        """
+    def disturbance_tolerance(
+        self,
+        speeds: _Speeds,
+        perturbation: str = "lean_rate",
+        max_value: float = 3.0,
+        duration: float = 20.0,
+        tolerance: float = 1e-3,
+        settle_time: float = 1.0,
+        bisections: int = 12,
+    ) -> dict[str, Any]:
+        """The disturbance tolerance against speed: at each forward speed (m/s) the largest
+        value of ``perturbation`` (``lean``, ``steer``: rad; ``lean_rate``, ``steer_rate``:
+        rad/s) in ``(0, max_value]`` from which the hands-free bicycle recovers (as in
+        :meth:`basin`), by ``bisections`` halvings.
+
+        Returns ``perturbation``, ``speeds``, ``tolerance`` (the largest value found to
+        recover; 0 where none tried does) and ``fails_at`` (the smallest found not to; NaN
+        where even ``max_value`` recovers). A Ctrl-C stops it with ``KeyboardInterrupt``.
+
+        Examples
+        --------
+        >>> from bikedyn import Bicycle
+        >>> t = Bicycle.benchmark().disturbance_tolerance([3.0, 5.0], max_value=2.0, bisections=4)
+        >>> float(t["tolerance"][0]), bool(t["tolerance"][1] > 0.5)
+        (0.0, True)
+        """
     def moore_parameters(self) -> dict[str, float]:
         """Moore's (2012) parameter set of this bicycle, as used by SymPy and PyDy: ``rf, rr,
         d1, d2, d3, l1..l4, mc, md, me, mf, id11, id22, if11, if22, ic11, ic22, ic33, ic31,

@@ -1,0 +1,215 @@
+//! `bike basin`: the basin of attraction of upright straight running over one or two
+//! perturbations at a speed, or the disturbance tolerance against speed.
+
+use super::load_bicycle;
+use crate::Failure;
+use crate::output::emit;
+use bike_core::basin::{Basin, BasinOptions, Perturbation, basin, disturbance_tolerance};
+use bike_core::{NonlinearModel, SpeedGrid};
+use clap::{Args, ValueEnum};
+use serde_json::{Value, json};
+use std::fmt::Write;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+#[derive(Debug, Args)]
+pub struct BasinArgs {
+    /// Preset name (`benchmark`) or parameter file.
+    #[arg(long, default_value = "benchmark")]
+    bicycle: String,
+    /// Forward speed of the rear contact, m/s (a basin at one speed).
+    #[arg(long, required_unless_present = "speeds", conflicts_with = "speeds")]
+    speed: Option<f64>,
+    /// Speeds START:STOP:STEP, m/s: the disturbance tolerance in the one `--vary` direction
+    /// at each (the largest recoverable value up to the --vary grid's largest |value|).
+    #[arg(long, value_parser = parse_speeds)]
+    speeds: Option<SpeedGrid>,
+    /// A perturbation of upright straight running, NAME=START:STOP:STEP with NAME `lean`,
+    /// `steer` (rad, or degrees with deg), `lean_rate` or `steer_rate` (rad/s); once or twice.
+    #[arg(long, required = true, value_parser = parse_vary)]
+    vary: Vec<(Perturbation, Vec<f64>)>,
+    /// Horizon of each run, s.
+    #[arg(long, default_value_t = BasinOptions::default().duration)]
+    duration: f64,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Csv)]
+    format: Format,
+    /// Write to this file instead of stdout.
+    #[arg(long)]
+    output: Option<PathBuf>,
+    /// Plot: the basin map (or curve), or the tolerance against speed (.svg, .png).
+    #[arg(long)]
+    plot: Option<PathBuf>,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum Format {
+    Csv,
+    Json,
+}
+
+fn parse_speeds(s: &str) -> Result<SpeedGrid, String> {
+    s.parse::<SpeedGrid>().map_err(|e| e.to_string())
+}
+
+/// `NAME=START:STOP:STEP` (or comma-separated values), angles in rad or with `deg`.
+fn parse_vary(s: &str) -> Result<(Perturbation, Vec<f64>), String> {
+    let (name, values) = s
+        .split_once('=')
+        .ok_or_else(|| format!("expected NAME=START:STOP:STEP, got `{s}`"))?;
+    let p: Perturbation = name
+        .trim()
+        .parse()
+        .map_err(|e: bike_core::InputError| e.to_string())?;
+    let text = values.trim();
+    let degrees = text.split([':', ',']).any(bike_core::units::in_degrees);
+    if degrees && p.unit() != "rad" {
+        return Err(format!(
+            "`{}` is a rate: give it in rad/s, without deg ({s})",
+            p.as_str()
+        ));
+    }
+    let values = if text.contains(':') {
+        let [start, stop, step] =
+            bike_core::units::parse_angle_grid(text).map_err(|e| e.to_string())?;
+        SpeedGrid { start, stop, step }
+            .speeds()
+            .map_err(|e| format!("--vary {s}: {e}"))?
+    } else {
+        text.split(',')
+            .map(bike_core::units::parse_angle)
+            .collect::<Result<_, _>>()
+            .map_err(|e| e.to_string())?
+    };
+    Ok((p, values))
+}
+
+pub fn run(a: BasinArgs) -> Result<(), Failure> {
+    if let Some(path) = &a.plot {
+        crate::plot::check_plot_path(path)?;
+    }
+    let bicycle = load_bicycle(&a.bicycle)?;
+    let model = NonlinearModel::new(&bicycle.parameters)?;
+    let opts = BasinOptions {
+        duration: a.duration,
+        ..BasinOptions::default()
+    };
+    static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+    let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::Relaxed));
+    let interrupted = || Failure::input("interrupted: nothing written");
+    let text = match (a.speed, &a.speeds) {
+        (Some(speed), _) => {
+            let total: usize = a.vary.iter().map(|(_, v)| v.len()).product();
+            let bar = indicatif::ProgressBar::with_draw_target(
+                Some(total as u64),
+                indicatif::ProgressDrawTarget::stderr(),
+            );
+            let progress = |n: usize| bar.set_position(n as u64);
+            let b = basin(
+                &model,
+                speed,
+                &a.vary,
+                &opts,
+                Some(&INTERRUPTED),
+                Some(&progress),
+            );
+            bar.finish_and_clear();
+            let b = b?;
+            if b.cancelled {
+                return Err(interrupted());
+            }
+            if let Some(path) = &a.plot {
+                crate::plot::basin(path, &bicycle.label, &b)?;
+            }
+            match a.format {
+                Format::Json => serde_json::to_string(&basin_json(&b)).expect("finite JSON") + "\n",
+                Format::Csv => basin_csv(&b),
+            }
+        }
+        (None, Some(grid)) => {
+            let [(p, values)] = a.vary.as_slice() else {
+                return Err(Failure::input(
+                    "--speeds takes one --vary: the direction of the disturbance",
+                ));
+            };
+            let max = values
+                .iter()
+                .copied()
+                .max_by(|x, y| x.abs().total_cmp(&y.abs()))
+                .unwrap_or(0.0);
+            let speeds = grid.speeds()?;
+            let t = disturbance_tolerance(&model, &speeds, *p, max, &opts, Some(&INTERRUPTED));
+            if INTERRUPTED.load(Ordering::Relaxed) {
+                return Err(interrupted());
+            }
+            let t = t?;
+            if let Some(path) = &a.plot {
+                crate::plot::tolerance(path, &bicycle.label, *p, &speeds, &t)?;
+            }
+            match a.format {
+                Format::Json => {
+                    serde_json::to_string(&tolerance_json(*p, max, &speeds, &t))
+                        .expect("finite JSON")
+                        + "\n"
+                }
+                Format::Csv => {
+                    let mut out = format!("speed,{0},{0}_fails\n", p.as_str());
+                    for (v, (lo, hi)) in speeds.iter().zip(&t) {
+                        let hi = hi.map(|h| h.to_string()).unwrap_or_default();
+                        let _ = writeln!(out, "{v},{lo},{hi}");
+                    }
+                    out
+                }
+            }
+        }
+        (None, None) => unreachable!("clap requires --speed or --speeds"),
+    };
+    emit(&text, a.output.as_deref())
+}
+
+/// The `--format json` object of a basin; its keys are an interface (README, "bike basin").
+pub fn basin_json(b: &Basin) -> Value {
+    let points: Vec<Value> = b
+        .points
+        .iter()
+        .map(|p| {
+            json!({
+                "values": p.values,
+                "recovered": p.outcome.recovered,
+                "end_reason": p.outcome.end_reason.as_str(),
+                "end_time": p.outcome.end_time,
+            })
+        })
+        .collect();
+    let vary: Vec<&str> = b.vary.iter().map(|p| p.as_str()).collect();
+    json!({"speed": b.speed, "vary": vary, "points": points, "boundary": b.boundary})
+}
+
+fn basin_csv(b: &Basin) -> String {
+    let mut out: String = b.vary.iter().map(|p| format!("{},", p.as_str())).collect();
+    out.push_str("recovered,end_reason,end_time\n");
+    for p in &b.points {
+        for v in &p.values {
+            let _ = write!(out, "{v},");
+        }
+        let _ = writeln!(
+            out,
+            "{},{},{}",
+            p.outcome.recovered,
+            p.outcome.end_reason.as_str(),
+            p.outcome.end_time
+        );
+    }
+    out
+}
+
+/// The `--speeds` JSON: per speed the largest recovering value and the smallest failing one
+/// (null where even the largest tried recovers).
+fn tolerance_json(p: Perturbation, max: f64, speeds: &[f64], t: &[(f64, Option<f64>)]) -> Value {
+    let rows: Vec<Value> = speeds
+        .iter()
+        .zip(t)
+        .map(|(v, (lo, hi))| json!({"speed": v, "value": lo, "fails_at": hi}))
+        .collect();
+    json!({"vary": p.as_str(), "max": max, "tolerance": rows})
+}

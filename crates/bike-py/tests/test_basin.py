@@ -1,0 +1,76 @@
+"""Bicycle.basin and Bicycle.disturbance_tolerance: the arrays, the CLI's JSON, the mirror
+symmetry, and a basin split over a Dask LocalCluster equal to one process's."""
+
+import json
+import subprocess
+
+import numpy as np
+import pytest
+from dask.distributed import Client, LocalCluster
+
+import bikedyn
+from bikedyn import Bicycle
+
+BIKE = Bicycle.benchmark()
+
+
+def test_basin_arrays_match_the_cli(bike_bin):
+    lean = np.radians([-4.0, 0.0, 4.0])
+    rate = np.array([-2.0, -1.0, 0.0, 1.0, 2.0])
+    b = BIKE.basin(5.0, {"lean": lean, "lean_rate": rate}, rays=8, bisections=6)
+    assert b["vary"] == ["lean", "lean_rate"] and b["values"].shape == (15, 2)
+    assert b["recovered"].dtype == bool and len(b["end_reason"]) == 15
+    assert b["boundary"].shape == b["boundary_inside"].shape == b["boundary_outside"].shape
+    out = subprocess.run(
+        [str(bike_bin), "basin", "--speed", "5", "--vary", "lean=-4deg:4deg:4deg",
+         "--vary", "lean_rate=-2:2:1", "--format", "json"],
+        capture_output=True, text=True, check=True,
+    )
+    cli = json.loads(out.stdout)
+    np.testing.assert_allclose(b["values"], [p["values"] for p in cli["points"]], rtol=0, atol=1e-15)
+    assert list(b["recovered"]) == [p["recovered"] for p in cli["points"]]
+    assert b["end_reason"] == [p["end_reason"] for p in cli["points"]]
+    np.testing.assert_array_equal(b["end_time"], [p["end_time"] for p in cli["points"]])
+
+
+def test_mirror_symmetry_of_the_basin():
+    b = BIKE.basin(5.5, {"steer": [-0.05, 0.0, 0.05], "steer_rate": [-3.0, 0.0, 3.0]}, rays=0)
+    assert b["end_reason"] == b["end_reason"][::-1]
+    np.testing.assert_allclose(b["end_time"], b["end_time"][::-1], atol=0.06)
+
+
+def test_disturbance_tolerance_agrees_with_the_basin_boundary():
+    t = BIKE.disturbance_tolerance([5.0], max_value=3.0, bisections=10)
+    b = BIKE.basin(5.0, {"lean_rate": np.linspace(-3, 3, 13)}, bisections=10)
+    positive = b["boundary"][b["boundary"][:, 0] > 0, 0]
+    assert t["tolerance"][0] <= positive[0] + 3 / 1024 and positive[0] <= t["fails_at"][0] + 3 / 1024
+    run = BIKE.simulate(5.0, lean_rate=float(t["tolerance"][0]), duration=20.0, rate=20.0)
+    assert abs(run.q[-1, 3]) < 1e-3
+
+
+def test_bad_basin_arguments():
+    with pytest.raises(bikedyn.InputError, match="`vary`"):
+        BIKE.basin(5.0, {"lean_angle": [0.0]})
+    with pytest.raises(bikedyn.InputError, match="increase"):
+        BIKE.basin(5.0, {"lean": [0.1, 0.0]})
+    with pytest.raises(bikedyn.InputError, match="`rays`"):
+        BIKE.basin(5.0, {"lean": [0.0]}, rays=-1)
+    with pytest.raises(bikedyn.InputError, match="`perturbation`"):
+        BIKE.disturbance_tolerance([5.0], perturbation="yaw")
+    with pytest.raises(bikedyn.ParameterError):
+        Bicycle.preset("two-mass-skate").basin(5.0, {"lean": [0.0]})
+
+
+def test_a_basin_split_over_dask_workers_equals_one_process():
+    lean = np.radians(np.linspace(-6, 6, 5))
+    rate = np.linspace(-1.5, 1.5, 4)
+    whole = BIKE.basin(5.0, {"lean": lean, "lean_rate": rate}, rays=0)
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cluster, Client(cluster) as client:
+        parts = client.gather(client.map(
+            lambda chunk: BIKE.basin(5.0, {"lean": chunk, "lean_rate": rate}, rays=0),
+            np.array_split(lean, 2),
+        ))
+    np.testing.assert_array_equal(np.concatenate([p["values"] for p in parts]), whole["values"])
+    np.testing.assert_array_equal(np.concatenate([p["end_time"] for p in parts]), whole["end_time"])
+    assert sum((p["end_reason"] for p in parts), []) == whole["end_reason"]

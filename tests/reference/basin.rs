@@ -1,0 +1,208 @@
+//! Basins of attraction of straight running, checked against direct simulations (without
+//! the early ends), the mirror symmetry of the bicycle, refinement of the grid, and the
+//! linear verdict at speeds where straight running is unstable.
+
+use bike_core::basin::{BasinEnd, BasinOptions, Perturbation, basin, disturbance_tolerance};
+use bike_core::kinematics::coordinate::{LEAN, STEER};
+use bike_core::simulate::{Inputs, SimOptions};
+use bike_core::{NonlinearModel, Parameters, ReducedState};
+
+fn benchmark() -> NonlinearModel {
+    NonlinearModel::new(&Parameters::benchmark()).unwrap()
+}
+
+/// The largest |lean|, |steer|, |lean rate|, |steer rate| over the last second of a plain
+/// 20 s run from the perturbation (no early end), or infinity where it fell or failed.
+fn left_at_the_end(bike: &NonlinearModel, speed: f64, p: &[(Perturbation, f64)]) -> f64 {
+    let mut s = ReducedState::rolling(speed, Parameters::benchmark().rR);
+    for &(k, x) in p {
+        match k {
+            Perturbation::Lean => s.lean = x,
+            Perturbation::Steer => s.steer = x,
+            Perturbation::LeanRate => s.lean_rate = x,
+            Perturbation::SteerRate => s.steer_rate = x,
+        }
+    }
+    let opts = SimOptions {
+        duration: 20.0,
+        rate: 20.0,
+        ..SimOptions::default()
+    };
+    let Ok(run) = bike.simulate(&s, &Inputs::default(), &opts) else {
+        return f64::INFINITY;
+    };
+    if run.end_time < 20.0 {
+        return f64::INFINITY;
+    }
+    let n = run.time.len();
+    (n - 21..n)
+        .map(|i| {
+            let (q, u) = (run.q[i], run.u[i]);
+            q[LEAN]
+                .abs()
+                .max(q[STEER].abs())
+                .max(u[LEAN].abs())
+                .max(u[STEER].abs())
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn the_refined_boundary_straddles_recovery_under_direct_simulation() {
+    let bike = benchmark();
+    let opts = BasinOptions {
+        rays: 8,
+        bisections: 8,
+        ..BasinOptions::default()
+    };
+    let lean: Vec<f64> = (-5..=5).map(|i| i as f64 * 0.04).collect();
+    let rate: Vec<f64> = (-5..=5).map(|i| i as f64 * 0.4).collect();
+    let vary = [(Perturbation::Lean, lean), (Perturbation::LeanRate, rate)];
+    let b = basin(&bike, 5.0, &vary, &opts, None, None).unwrap();
+    assert_eq!(b.points.len(), 121);
+    assert!(
+        b.boundary.len() >= 6,
+        "{} boundary points",
+        b.boundary.len()
+    );
+    for e in &b.boundary {
+        let at = |v: &[f64]| [(Perturbation::Lean, v[0]), (Perturbation::LeanRate, v[1])];
+        // Recovered: 20 s later the motion is far inside the tolerance (it keeps decaying
+        // at the weave's rate); not recovered: it is far outside it, or fell.
+        let inside = left_at_the_end(&bike, 5.0, &at(&e.inside));
+        let outside = left_at_the_end(&bike, 5.0, &at(&e.outside));
+        assert!(inside < 1e-3, "inside {:?}: {inside}", e.inside);
+        assert!(outside > 1e-3, "outside {:?}: {outside}", e.outside);
+    }
+    // Grid points agree with direct simulation too.
+    for p in b.points.iter().step_by(7) {
+        let left = left_at_the_end(
+            &bike,
+            5.0,
+            &[
+                (Perturbation::Lean, p.values[0]),
+                (Perturbation::LeanRate, p.values[1]),
+            ],
+        );
+        assert_eq!(p.outcome.recovered, left < 1e-3, "{:?}: {left}", p.values);
+    }
+}
+
+#[test]
+fn the_basin_has_the_mirror_symmetry_of_the_bicycle() {
+    // Lean and steer and their rates change sign together under the mirror image: the
+    // outcome at (phi, phi_dot) is that at (-phi, -phi_dot), and the end times are equal.
+    let bike = benchmark();
+    let opts = BasinOptions {
+        rays: 0,
+        ..BasinOptions::default()
+    };
+    let lean: Vec<f64> = (-3..=3).map(|i| i as f64 * 0.07).collect();
+    let rate: Vec<f64> = (-3..=3).map(|i| i as f64 * 0.7).collect();
+    let vary = [(Perturbation::Lean, lean), (Perturbation::LeanRate, rate)];
+    let b = basin(&bike, 5.5, &vary, &opts, None, None).unwrap();
+    let n = b.points.len();
+    for i in 0..n {
+        let (a, m) = (&b.points[i], &b.points[n - 1 - i]);
+        assert_eq!(a.values[0], -m.values[0]);
+        assert_eq!(a.outcome.end_reason, m.outcome.end_reason, "{:?}", a.values);
+        let (ta, tm) = (a.outcome.end_time, m.outcome.end_time);
+        assert!((ta - tm).abs() <= 0.06, "{:?}: {ta} vs {tm}", a.values);
+    }
+    assert!(b.points.iter().any(|p| p.outcome.recovered));
+    assert!(b.points.iter().any(|p| !p.outcome.recovered));
+}
+
+#[test]
+fn the_boundary_converges_as_the_grid_is_refined() {
+    // In 1-D the crossing along each ray is bisected to 2^-12 of the ray: a grid twice as
+    // fine brackets the same crossing.
+    let bike = benchmark();
+    let opts = BasinOptions::default();
+    let grid = |step: f64| {
+        let n = (3.0 / step).round() as i64;
+        let values: Vec<f64> = (-n..=n).map(|i| i as f64 * step).collect();
+        let b = basin(
+            &bike,
+            5.0,
+            &[(Perturbation::LeanRate, values)],
+            &opts,
+            None,
+            None,
+        )
+        .unwrap();
+        let mut ends: Vec<f64> = b.boundary.iter().map(|e| e.values[0]).collect();
+        ends.sort_by(f64::total_cmp);
+        ends
+    };
+    let (coarse, fine) = (grid(0.5), grid(0.25));
+    assert_eq!(coarse.len(), 2);
+    assert_eq!(fine.len(), 2);
+    for (c, f) in coarse.iter().zip(&fine) {
+        assert!((c - f).abs() < 2e-3, "{c} vs {f}");
+    }
+    // Mirror symmetry again: the two ends are opposite.
+    assert!((coarse[0] + coarse[1]).abs() < 1e-9);
+}
+
+#[test]
+fn the_linear_verdict_holds_for_small_perturbations() {
+    // Inside the stable speed range (4.29 to 6.02 m/s) a small push dies out; below the
+    // weave speed the weave grows and nothing recovers; above the capsize speed the slow
+    // capsize divergence keeps it from recovering within the horizon.
+    let bike = benchmark();
+    let opts = BasinOptions::default();
+    let push = [(Perturbation::LeanRate, 0.05)];
+    for (speed, recovers) in [(3.5, false), (4.6, true), (5.5, true), (8.0, false)] {
+        let o = bike.perturbed_run(speed, &push, &opts, None).unwrap();
+        assert_eq!(o.recovered, recovers, "{speed} m/s: {o:?}");
+    }
+    let t = disturbance_tolerance(
+        &bike,
+        &[3.5, 5.0],
+        Perturbation::LeanRate,
+        2.0,
+        &BasinOptions {
+            bisections: 8,
+            ..opts
+        },
+        None,
+    )
+    .unwrap();
+    assert_eq!(t[0].0, 0.0);
+    // The 1-D basin's boundary at 5 m/s is the tolerance in that direction.
+    let (lo, hi) = (t[1].0, t[1].1.unwrap());
+    assert!(lo > 1.0 && hi - lo <= 2.0 / 256.0 + 1e-12, "{lo} {hi}");
+    let o = bike
+        .perturbed_run(5.0, &[(Perturbation::LeanRate, lo)], &opts, None)
+        .unwrap();
+    assert_eq!(o.end_reason, BasinEnd::Recovered);
+}
+
+#[test]
+fn bad_requests_are_refused() {
+    let bike = benchmark();
+    let opts = BasinOptions::default();
+    let lean = || (Perturbation::Lean, vec![0.0, 0.1]);
+    let err = |r: Result<bike_core::basin::Basin, bike_core::BikeError>| r.unwrap_err().to_string();
+    assert!(err(basin(&bike, f64::NAN, &[lean()], &opts, None, None)).contains("speed"));
+    assert!(err(basin(&bike, 5.0, &[lean(), lean()], &opts, None, None)).contains("twice"));
+    assert!(err(basin(&bike, 5.0, &[], &opts, None, None)).contains("one or two"));
+    let down = (Perturbation::Steer, vec![0.1, 0.0]);
+    assert!(err(basin(&bike, 5.0, &[down], &opts, None, None)).contains("increase"));
+    let big = (
+        Perturbation::Lean,
+        (0..1001).map(|i| i as f64 * 1e-4).collect(),
+    );
+    let big2 = (
+        Perturbation::Steer,
+        (0..1001).map(|i| i as f64 * 1e-4).collect(),
+    );
+    assert!(err(basin(&bike, 5.0, &[big, big2], &opts, None, None)).contains("limit"));
+    let short = BasinOptions {
+        duration: 0.5,
+        ..opts
+    };
+    assert!(err(basin(&bike, 5.0, &[lean()], &short, None, None)).contains("settling time"));
+    assert!("lean_angle".parse::<Perturbation>().is_err());
+}
