@@ -6,6 +6,7 @@ mod control;
 mod dynamics;
 mod eigen;
 mod geometry;
+mod hopf;
 mod linear;
 mod linearize;
 mod measured;

@@ -10,6 +10,7 @@ pub mod dynamics;
 pub mod eigen;
 pub mod error;
 pub mod geometry;
+pub mod hopf;
 pub mod io;
 pub mod kinematics;
 pub mod linalg;

@@ -1,0 +1,170 @@
+//! The Hopf point of straight running at the weave speed and its first Lyapunov
+//! coefficient, checked against the linear model and against long simulations: the periodic
+//! weave motion the normal form predicts next to the weave speed is the one the nonlinear
+//! bicycle settles onto.
+
+use bike_core::hopf::Criticality;
+use bike_core::kinematics::coordinate::LEAN;
+use bike_core::linear::Handlebar;
+use bike_core::simulate::{Inputs, SimOptions};
+use bike_core::{LinearModel, Method, NonlinearModel, Parameters, ReducedState};
+
+fn benchmark() -> NonlinearModel {
+    NonlinearModel::new(&Parameters::benchmark()).unwrap()
+}
+
+#[test]
+fn the_hopf_point_is_the_linear_models_weave_speed_and_frequency() {
+    let bike = benchmark();
+    let h = bike.weave_hopf(Handlebar::Forward).unwrap();
+    // Meijaard et al. (2007): weave speed 4.292382536 m/s; the frequency there from the
+    // closed-form linear model.
+    let linear = LinearModel::new(&Parameters::benchmark()).unwrap();
+    let speeds: Vec<f64> = (0..=1000).map(|i| i as f64 * 0.01).collect();
+    let c = linear
+        .eigen_sweep(&speeds)
+        .unwrap()
+        .critical_speeds()
+        .unwrap();
+    assert!((h.speed - c.weave_speed.unwrap()).abs() < 1e-10);
+    assert!(
+        (h.frequency - 3.43503384866144).abs() < 1e-9,
+        "{}",
+        h.frequency
+    );
+    assert!((h.period - 2.0 * std::f64::consts::PI / 3.43503384866144).abs() < 1e-9);
+    // The eigenvector is the linear model's: A q = i omega q with A from the closed forms.
+    let (a, _) = linear.state_space(h.speed);
+    let q: Vec<bike_core::C64> = h
+        .eigenvector
+        .iter()
+        .map(|z| bike_core::C64::new(z[0], z[1]))
+        .collect();
+    for i in 0..4 {
+        let aq: bike_core::C64 = (0..4).map(|j| q[j] * a[(i, j)]).sum();
+        let iwq = q[i] * bike_core::C64::new(0.0, h.frequency);
+        assert!((aq - iwq).norm() < 1e-9, "row {i}: {aq} vs {iwq}");
+    }
+    assert!(h.first_lyapunov_coefficient.is_finite());
+}
+
+/// Lean amplitude (rad) over the last `window` s of a hands-free run of `duration` s from
+/// straight running at `speed` with lean rate `push`, and the speed of straight running on
+/// the energy level of that start (m/s).
+fn settled_amplitude(bike: &NonlinearModel, speed: f64, push: f64, duration: f64) -> (f64, f64) {
+    let rr = Parameters::benchmark().rR;
+    let start = ReducedState {
+        lean_rate: push,
+        ..ReducedState::rolling(speed, rr)
+    };
+    let opts = SimOptions {
+        duration,
+        rate: 50.0,
+        contact_forces: false,
+        ..SimOptions::default()
+    };
+    let run = bike.simulate(&start, &Inputs::default(), &opts).unwrap();
+    assert_eq!(run.end_reason.as_str(), "end_time");
+    let n = run.time.len();
+    let window = 20.0 * opts.rate;
+    let amplitude = (n - window as usize..n)
+        .map(|i| run.q[i][LEAN].abs())
+        .fold(0.0, f64::max);
+    // Straight running with the same energy: bisection on its speed.
+    let e = run.energy[0];
+    let straight = |v: f64| bike.energy(&bike.state(&ReducedState::rolling(v, rr)).unwrap());
+    let (mut lo, mut hi) = (0.5 * speed, 2.0 * speed);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if straight(mid) < e {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    (amplitude, 0.5 * (lo + hi))
+}
+
+/// The real part of the weave pair of the linear model at `speed`, 1/s.
+fn weave_real_part(speed: f64) -> f64 {
+    let linear = LinearModel::new(&Parameters::benchmark()).unwrap();
+    let e = linear.eigen(speed).unwrap();
+    e.values
+        .iter()
+        .filter(|l| l.im.abs() > 1.0)
+        .map(|l| l.re)
+        .next()
+        .unwrap()
+}
+
+#[test]
+fn the_weave_motions_are_born_supercritical_as_long_simulations_show() {
+    // l1 < 0: just below the weave speed, where straight running is unstable, the nonlinear
+    // bicycle settles onto a periodic weave of the predicted amplitude, from a push smaller
+    // than it (the weave grows) and from one larger (it decays); just above, a push of that
+    // size dies out.
+    let bike = benchmark();
+    let h = bike.weave_hopf(Handlebar::Forward).unwrap();
+    assert_eq!(h.criticality, Criticality::Supercritical);
+    assert!(h.first_lyapunov_coefficient < 0.0);
+    let below = h.speed - 0.04;
+    // Each push sets its own energy level, whose straight running has its own speed and
+    // weave growth rate alpha: the orbit there has lean amplitude sqrt(alpha) times the
+    // normal form's constant. The normal form is exact to leading order, with a relative
+    // correction of order alpha (here about 0.05).
+    let mut amplitudes = Vec::new();
+    for push in [0.01, 0.3] {
+        let (settled, level_speed) = settled_amplitude(&bike, below, push, 400.0);
+        let alpha = weave_real_part(level_speed);
+        assert!(alpha > 0.0);
+        let predicted = h.lean_amplitude_per_sqrt_alpha * alpha.sqrt();
+        assert!(
+            (settled / predicted - 1.0).abs() < 0.05,
+            "push {push}: {settled} vs {predicted}"
+        );
+        amplitudes.push(settled);
+    }
+    // The small push grew to the orbit and the large one shrank to it.
+    assert!(amplitudes[0] > 0.05 && amplitudes[1] > 0.03);
+    let predicted = amplitudes[0];
+    // Above the weave speed the same push dies out (no orbit on the stable side).
+    let (above, _) = settled_amplitude(&bike, h.speed + 0.04, 0.5, 400.0);
+    assert!(above < 0.05 * predicted, "{above}");
+}
+
+#[test]
+fn the_amplitude_grows_like_the_square_root_of_the_distance() {
+    // Two distances below the weave speed: amplitudes in the ratio of sqrt(alpha).
+    let bike = benchmark();
+    let h = bike.weave_hopf(Handlebar::Forward).unwrap();
+    let (a1, v1) = settled_amplitude(&bike, h.speed - 0.02, 0.05, 600.0);
+    let (a2, v2) = settled_amplitude(&bike, h.speed - 0.08, 0.05, 300.0);
+    let ratio = a2 / a1;
+    let predicted = (weave_real_part(v2) / weave_real_part(v1)).sqrt();
+    assert!(
+        (ratio / predicted - 1.0).abs() < 0.05,
+        "{ratio} vs {predicted}"
+    );
+}
+
+#[test]
+fn other_bicycles_and_the_reversed_handlebar_answer_or_say_why() {
+    let bike = benchmark();
+    match bike.weave_hopf(Handlebar::Reversed) {
+        Ok(h) => assert!(h.first_lyapunov_coefficient.is_finite() && h.speed > 0.0),
+        Err(e) => assert!(e.to_string().contains("weave speed"), "{e}"),
+    }
+    let mut p = Parameters::benchmark();
+    p.c = 0.1;
+    let other = NonlinearModel::new(&p).unwrap();
+    let h = other.weave_hopf(Handlebar::Forward).unwrap();
+    let linear = LinearModel::new(&p).unwrap();
+    let speeds: Vec<f64> = (0..=1000).map(|i| i as f64 * 0.01).collect();
+    let c = linear
+        .eigen_sweep(&speeds)
+        .unwrap()
+        .critical_speeds()
+        .unwrap();
+    assert!((h.speed - c.weave_speed.unwrap()).abs() < 1e-9);
+    let _ = Method::NewtonEuler;
+}
