@@ -11,6 +11,7 @@ mod linear;
 mod linearize;
 mod measured;
 mod parameters;
+mod periodic;
 mod robustness;
 mod simulate;
 mod special;

@@ -16,6 +16,7 @@ pub mod kinematics;
 pub mod linalg;
 pub mod linear;
 pub mod parameters;
+pub mod periodic;
 pub mod roots;
 pub mod scalar;
 pub mod simulate;

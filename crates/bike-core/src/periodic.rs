@@ -1,0 +1,606 @@
+//! Periodic motions of the hands-free bicycle: the weave oscillations born at the weave
+//! speed, by orthogonal collocation, followed in energy from the Hopf point.
+//!
+//! **The equations.** The reduced hands-free state is `x = [phi, delta, phi_dot, delta_dot,
+//! w]` (lean, steer, their rates, the rear wheel rate; pitch and the dependent speeds from
+//! the constraints, yaw, position and wheel angles ignorable), `x' = f(x)` the equations the
+//! simulator integrates (Newton–Euler here, generic in the scalar so that the Jacobian is
+//! exact by dual numbers). The energy `E(x)` is conserved, so periodic orbits come in a
+//! family, one per energy level, and the Newton system is unfolded as in Muñoz-Almaraz,
+//! Freire, Galán, Doedel & Vanderbauwhede (2003): `x' = T (f(x) + λ ∇E(x))` on `τ ∈ [0, 1]`
+//! with the period `T` and `λ` unknown; on a solution `λ = 0` (reported as a check).
+//!
+//! **Collocation.** `N` equal mesh intervals, on each a polynomial of degree `m` (default 4)
+//! through `m + 1` equally spaced nodes, collocated at the `m` Gauss–Legendre points; nodes
+//! are shared between intervals (continuity) and the last is the first (periodicity). Two
+//! more equations fix the orbit: the phase, `phi(0) = 0` (the state reported is where lean
+//! crosses zero), and the level, `E(x(0)) = E`. Newton's method solves the system with its
+//! exact Jacobian (dual numbers for `∂f/∂x`, second-order dual numbers for `∇E` and its
+//! Hessian).
+//!
+//! **From the Hopf point.** The first orbit of a branch starts from the normal form of
+//! [`crate::hopf`]: `x(τ) = x0 + 2ρ Re(q e^{i(2πτ − π/2)})` with `ρ² = −α/(ω l1)` and
+//! `T = 2π/ω`; later ones from the secant through the last two.
+
+use crate::dynamics::energy::{kinetic_energy, potential_energy};
+use crate::dynamics::{
+    Method, NonlinearModel, ReducedState, dependent_speeds, reduced_accelerations,
+};
+use crate::error::{BikeError, InputError, NumericalError};
+use crate::hopf::HopfPoint;
+use crate::kinematics::{Geometry, motion, pitch, pose};
+use crate::linear::Handlebar;
+use crate::scalar::Real;
+use nalgebra::{Const, DMatrix, DVector, U1};
+use num_dual::{Derivative, Dual2Vec, DualVec};
+use serde::Serialize;
+
+type D5 = DualVec<f64, Const<5>>;
+type H5 = Dual2Vec<f64, Const<5>>;
+
+/// `E`, `∇E` and the Hessian of `E` at a state.
+type EnergyDerivatives = (f64, [f64; 5], [[f64; 5]; 5]);
+
+/// Options of the collocation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CollocationOptions {
+    /// Mesh intervals.
+    pub intervals: usize,
+    /// Degree of the polynomial on each interval (collocation at as many Gauss points).
+    pub degree: usize,
+    /// Newton stops when the largest correction is below this (scaled by the unknowns).
+    pub tolerance: f64,
+    /// Most Newton iterations.
+    pub max_iterations: usize,
+}
+
+impl Default for CollocationOptions {
+    fn default() -> Self {
+        CollocationOptions {
+            intervals: 40,
+            degree: 4,
+            tolerance: 1e-12,
+            max_iterations: 25,
+        }
+    }
+}
+
+/// A periodic orbit of the hands-free bicycle.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PeriodicOrbit {
+    /// Period, s.
+    pub period: f64,
+    /// Energy `T + V`, J.
+    pub energy: f64,
+    /// The unfolding parameter `λ` of the solution (zero for a true orbit).
+    pub unfolding: f64,
+    /// Mean forward speed of the rear contact over a period, m/s.
+    pub mean_speed: f64,
+    /// Largest |lean| over the nodes, rad.
+    pub lean_amplitude: f64,
+    /// Largest |steer − steer of straight running| over the nodes, rad.
+    pub steer_amplitude: f64,
+    /// The state where lean crosses zero with positive lean rate: `[lean, steer, lean_rate,
+    /// steer_rate, rear_wheel_rate]` (rad, rad/s).
+    pub state: [f64; 5],
+    /// Times of the nodes over one period, s (from 0, the last node before `period`).
+    pub times: Vec<f64>,
+    /// The states at the nodes.
+    pub states: Vec<[f64; 5]>,
+    /// Newton iterations taken.
+    pub iterations: usize,
+    /// The Floquet multipliers `[re, im]`: the two trivial ones (1: along the orbit and
+    /// across the energy levels) first, then the others by decreasing modulus.
+    pub floquet_multipliers: Vec<[f64; 2]>,
+    /// Whether every non-trivial multiplier lies inside the unit circle (orbital stability
+    /// within the energy level).
+    pub stable: bool,
+}
+
+impl PeriodicOrbit {
+    /// The state as the simulator takes it: [`ReducedState`] with forward speed
+    /// `-rR * rear_wheel_rate`.
+    pub fn reduced_state(&self) -> ReducedState {
+        let [lean, steer, lean_rate, steer_rate, rear_wheel_rate] = self.state;
+        ReducedState {
+            lean,
+            steer,
+            lean_rate,
+            steer_rate,
+            rear_wheel_rate,
+            ..ReducedState::default()
+        }
+    }
+}
+
+/// The right-hand side `f(x)` of the reduced hands-free equations.
+fn rhs<T: Real>(
+    model: &NonlinearModel,
+    geo: &Geometry<T>,
+    x: &[T; 5],
+    guess: f64,
+) -> Result<[T; 5], BikeError> {
+    let z = T::from(0.0);
+    let (_, _, udot) = reduced_accelerations(
+        model.parameters(),
+        geo,
+        Method::NewtonEuler,
+        [z, z, z, x[0], x[1], z, z],
+        [x[2], x[3], x[4]],
+        [z, z],
+        guess,
+    )?;
+    use crate::kinematics::coordinate::{LEAN, REAR_WHEEL, STEER};
+    Ok([x[2], x[3], udot[LEAN], udot[STEER], udot[REAR_WHEEL]])
+}
+
+/// The energy `E(x)`, J.
+fn energy<T: Real>(geo: &Geometry<T>, x: &[T; 5], guess: f64) -> Result<T, BikeError> {
+    let z = T::from(0.0);
+    let theta = pitch(geo, x[0], x[1], guess)?;
+    let q = [z, z, z, x[0], theta, x[1], z, z];
+    let u = dependent_speeds(geo, &q, [x[2], x[3], x[4]])?;
+    let p = pose(geo, &q);
+    Ok(kinetic_energy(geo, &p, &motion(&p, &u)) + potential_energy(geo, &p))
+}
+
+/// Gauss–Legendre points of degree `m` on `[0, 1]`, by Newton's method on `P_m`.
+fn gauss_points(m: usize) -> Vec<f64> {
+    (0..m)
+        .map(|k| {
+            let mut x = -(std::f64::consts::PI * (k as f64 + 0.75) / (m as f64 + 0.5)).cos();
+            for _ in 0..100 {
+                // P_m and its derivative by the recurrence.
+                let (mut p0, mut p1) = (1.0, x);
+                for n in 2..=m {
+                    let p2 = ((2 * n - 1) as f64 * x * p1 - (n - 1) as f64 * p0) / n as f64;
+                    p0 = p1;
+                    p1 = p2;
+                }
+                let (p, dp) = if m == 1 {
+                    (x, 1.0)
+                } else {
+                    (p1, m as f64 * (x * p1 - p0) / (x * x - 1.0))
+                };
+                let step = p / dp;
+                x -= step;
+                if step.abs() < 1e-16 {
+                    break;
+                }
+            }
+            0.5 * (x + 1.0)
+        })
+        .collect()
+}
+
+/// The Gauss weights on `[0, 1]` of the points `c`: the solution of `Σ_k w_k c_k^p =
+/// 1/(p+1)` for `p < len(c)`.
+fn gauss_weights(c: &[f64]) -> Vec<f64> {
+    let m = c.len();
+    let a = DMatrix::from_fn(m, m, |p, k| c[k].powi(p as i32));
+    let b = DVector::from_fn(m, |p, _| 1.0 / (p + 1) as f64);
+    a.lu()
+        .solve(&b)
+        .map(|w| w.iter().copied().collect())
+        .unwrap_or_else(|| vec![1.0 / m as f64; m])
+}
+
+/// The collocation matrices: `L[k][i] = ℓ_i(c_k)` and `D[k][i] = ℓ_i'(c_k)` for the Lagrange
+/// basis on the nodes `i/m` and the Gauss points `c_k`.
+fn collocation_matrices(m: usize) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+    let nodes: Vec<f64> = (0..=m).map(|i| i as f64 / m as f64).collect();
+    let c = gauss_points(m);
+    let ell = |i: usize, s: f64| -> f64 {
+        (0..=m)
+            .filter(|&j| j != i)
+            .map(|j| (s - nodes[j]) / (nodes[i] - nodes[j]))
+            .product()
+    };
+    let l: Vec<Vec<f64>> = c
+        .iter()
+        .map(|&s| (0..=m).map(|i| ell(i, s)).collect())
+        .collect();
+    let d: Vec<Vec<f64>> = c
+        .iter()
+        .map(|&s| {
+            (0..=m)
+                .map(|i| {
+                    ell(i, s)
+                        * (0..=m)
+                            .filter(|&j| j != i)
+                            .map(|j| 1.0 / (s - nodes[j]))
+                            .sum::<f64>()
+                })
+                .collect()
+        })
+        .collect();
+    (l, d)
+}
+
+/// The collocation problem of one energy level.
+struct Problem<'a> {
+    model: &'a NonlinearModel,
+    geo_d: Geometry<D5>,
+    geo_h: Geometry<H5>,
+    opts: CollocationOptions,
+    l: Vec<Vec<f64>>,
+    d: Vec<Vec<f64>>,
+    energy: f64,
+    pitch_guess: f64,
+}
+
+impl<'a> Problem<'a> {
+    fn new(
+        model: &'a NonlinearModel,
+        opts: CollocationOptions,
+        energy: f64,
+        pitch_guess: f64,
+    ) -> Self {
+        let p = model.parameters();
+        let (l, d) = collocation_matrices(opts.degree);
+        Problem {
+            model,
+            geo_d: Geometry::new(p),
+            geo_h: Geometry::new(p),
+            opts,
+            l,
+            d,
+            energy,
+            pitch_guess,
+        }
+    }
+
+    fn nodes(&self) -> usize {
+        self.opts.intervals * self.opts.degree
+    }
+
+    /// `f` and its Jacobian at `x`.
+    fn f_and_jacobian(&self, x: &[f64; 5]) -> Result<([f64; 5], [[f64; 5]; 5]), BikeError> {
+        let seeded: [D5; 5] = std::array::from_fn(|i| {
+            D5::new(x[i], Derivative::derivative_generic(Const::<5>, U1, i))
+        });
+        let g = rhs(self.model, &self.geo_d, &seeded, self.pitch_guess)?;
+        let mut j = [[0.0; 5]; 5];
+        for (r, gr) in g.iter().enumerate() {
+            let d = gr.eps.unwrap_generic(Const::<5>, U1);
+            for c in 0..5 {
+                j[r][c] = d[c];
+            }
+        }
+        Ok((g.map(|v| v.re), j))
+    }
+
+    /// `E`, `∇E` and the Hessian at `x`.
+    fn energy_derivatives(&self, x: &[f64; 5]) -> Result<EnergyDerivatives, BikeError> {
+        let seeded: [H5; 5] = std::array::from_fn(|i| {
+            H5::new(
+                x[i],
+                Derivative::derivative_generic(U1, Const::<5>, i),
+                Derivative::none(),
+            )
+        });
+        let e = energy(&self.geo_h, &seeded, self.pitch_guess)?;
+        let g = e.v1.unwrap_generic(U1, Const::<5>);
+        let h = e.v2.unwrap_generic(Const::<5>, Const::<5>);
+        Ok((
+            e.re,
+            std::array::from_fn(|i| g[i]),
+            std::array::from_fn(|r| std::array::from_fn(|c| h[(r, c)])),
+        ))
+    }
+
+    /// The mean over `τ` of the rear wheel rate of the solution `z`, by Gauss quadrature on
+    /// each interval (weights from the Lagrange basis at the Gauss points).
+    fn mean_rear_wheel_rate(&self, z: &DVector<f64>) -> f64 {
+        let (n, m) = (self.opts.intervals, self.opts.degree);
+        let nodes = self.nodes();
+        let c = gauss_points(m);
+        // Gauss weights on [0, 1]: w_k = ∫ ℓ_k over the Gauss-point basis, computed as the
+        // exact integrals of the interpolant through the Gauss points of 1, σ, σ², …
+        let weights = gauss_weights(&c);
+        let mut sum = 0.0;
+        for j in 0..n {
+            for (k, w) in weights.iter().enumerate() {
+                let x: f64 = (0..=m)
+                    .map(|i| self.l[k][i] * z[5 * ((j * m + i) % nodes) + 4])
+                    .sum();
+                sum += w * x;
+            }
+        }
+        sum / n as f64
+    }
+
+    /// The Floquet multipliers of the orbit through `x0` of period `period`: the eigenvalues
+    /// of the monodromy matrix, integrated with the orbit by DOP853 (rtol = atol = 1e-12)
+    /// from the variational equations `Φ' = ∂f/∂x Φ` with the exact Jacobian.
+    fn floquet(&self, x0: &[f64; 5], period: f64) -> Result<(Vec<[f64; 2]>, bool), BikeError> {
+        use crate::simulate::dop853::{Outcome, Tolerances, integrate};
+        let mut y0 = [0.0; 30];
+        y0[..5].copy_from_slice(x0);
+        for i in 0..5 {
+            y0[5 + 6 * i] = 1.0;
+        }
+        let f = |_t: f64, y: &[f64; 30]| -> Option<[f64; 30]> {
+            let x: [f64; 5] = std::array::from_fn(|k| y[k]);
+            let (fx, j) = self.f_and_jacobian(&x).ok()?;
+            let mut out = [0.0; 30];
+            out[..5].copy_from_slice(&fx);
+            for r in 0..5 {
+                for c in 0..5 {
+                    out[5 + 5 * r + c] = (0..5).map(|k| j[r][k] * y[5 + 5 * k + c]).sum();
+                }
+            }
+            Some(out)
+        };
+        let tol = Tolerances {
+            rtol: 1e-12,
+            atol: 1e-12,
+            ..Tolerances::default()
+        };
+        let mut last = y0;
+        let (outcome, _) = integrate(f, 0.0, y0, period, &tol, |step| {
+            last = step.y1;
+            true
+        });
+        if outcome != Outcome::Finished {
+            return Err(NumericalError::NoConvergence {
+                what: "monodromy matrix of the orbit",
+                hint: " (the variational equations could not be integrated over a period)",
+            }
+            .into());
+        }
+        let phi = nalgebra::SMatrix::<f64, 5, 5>::from_fn(|r, c| last[5 + 5 * r + c]);
+        let schur =
+            nalgebra::Schur::try_new(phi, 1e-15, 10_000).ok_or(NumericalError::NoConvergence {
+                what: "Floquet multipliers",
+                hint: " (the Schur decomposition of the monodromy matrix did not converge)",
+            })?;
+        let mut mu: Vec<nalgebra::Complex<f64>> =
+            schur.complex_eigenvalues().iter().copied().collect();
+        // The two nearest 1 are the trivial ones.
+        mu.sort_by(|a, b| (a - 1.0).norm().total_cmp(&(b - 1.0).norm()));
+        let (trivial, rest) = mu.split_at_mut(2);
+        rest.sort_by(|a, b| b.norm().total_cmp(&a.norm()));
+        let stable = rest.iter().all(|m| m.norm() < 1.0);
+        let out = trivial
+            .iter()
+            .chain(rest.iter())
+            .map(|m| [m.re, m.im])
+            .collect();
+        Ok((out, stable))
+    }
+
+    /// Residual and Jacobian at the unknowns `z = [X_0, …, X_{Nm−1}, T, λ]`.
+    fn system(&self, z: &DVector<f64>) -> Result<(DVector<f64>, DMatrix<f64>), BikeError> {
+        let (n, m) = (self.opts.intervals, self.opts.degree);
+        let nodes = self.nodes();
+        let size = 5 * nodes + 2;
+        let (t, lambda) = (z[5 * nodes], z[5 * nodes + 1]);
+        let h = 1.0 / n as f64;
+        let node = |g: usize| -> [f64; 5] { std::array::from_fn(|k| z[5 * (g % nodes) + k]) };
+        let mut r = DVector::zeros(size);
+        let mut jac = DMatrix::zeros(size, size);
+        for j in 0..n {
+            for k in 0..m {
+                let row = 5 * (j * m + k);
+                let mut x = [0.0; 5];
+                let mut dx = [0.0; 5];
+                for i in 0..=m {
+                    let xi = node(j * m + i);
+                    for c in 0..5 {
+                        x[c] += self.l[k][i] * xi[c];
+                        dx[c] += self.d[k][i] * xi[c] / h;
+                    }
+                }
+                let (f, jf) = self.f_and_jacobian(&x)?;
+                let (_, grad, hess) = self.energy_derivatives(&x)?;
+                for c in 0..5 {
+                    r[row + c] = dx[c] - t * (f[c] + lambda * grad[c]);
+                    jac[(row + c, 5 * nodes)] = -(f[c] + lambda * grad[c]);
+                    jac[(row + c, 5 * nodes + 1)] = -t * grad[c];
+                }
+                for i in 0..=m {
+                    let col = 5 * ((j * m + i) % nodes);
+                    for a in 0..5 {
+                        jac[(row + a, col + a)] += self.d[k][i] / h;
+                        for b in 0..5 {
+                            jac[(row + a, col + b)] -=
+                                t * self.l[k][i] * (jf[a][b] + lambda * hess[a][b]);
+                        }
+                    }
+                }
+            }
+        }
+        // Phase: lean zero at τ = 0. Level: the energy of the first node.
+        r[5 * nodes] = z[0];
+        jac[(5 * nodes, 0)] = 1.0;
+        let (e0, g0, _) = self.energy_derivatives(&node(0))?;
+        r[5 * nodes + 1] = e0 - self.energy;
+        for c in 0..5 {
+            jac[(5 * nodes + 1, c)] = g0[c];
+        }
+        Ok((r, jac))
+    }
+
+    /// Newton's method from `z`.
+    fn solve(&self, mut z: DVector<f64>) -> Result<(DVector<f64>, usize), BikeError> {
+        for iteration in 1..=self.opts.max_iterations {
+            let (r, jac) = self.system(&z)?;
+            let step = jac.lu().solve(&(-r)).ok_or(NumericalError::Singular {
+                system: "collocation system of the periodic orbit",
+            })?;
+            z += &step;
+            let scale = z.amax().max(1.0);
+            if !z.iter().all(|v| v.is_finite()) {
+                break;
+            }
+            if step.amax() <= self.opts.tolerance * scale {
+                return Ok((z, iteration));
+            }
+        }
+        Err(NumericalError::NoConvergence {
+            what: "periodic orbit",
+            hint: "; start closer to it or on a finer mesh",
+        }
+        .into())
+    }
+
+    fn orbit(
+        &self,
+        z: &DVector<f64>,
+        iterations: usize,
+        steer0: f64,
+    ) -> Result<PeriodicOrbit, BikeError> {
+        let nodes = self.nodes();
+        let period = z[5 * nodes];
+        let all: Vec<[f64; 5]> = (0..nodes)
+            .map(|g| std::array::from_fn(|k| z[5 * g + k]))
+            .collect();
+        // The mesh points, where collocation at Gauss points is superconvergent (order 2m);
+        // the nodes inside the intervals (order m + 1) only refine the amplitudes.
+        let m = self.opts.degree;
+        let states: Vec<[f64; 5]> = all.iter().step_by(m).copied().collect();
+        let n = self.opts.intervals;
+        let times = (0..n).map(|j| period * j as f64 / n as f64).collect();
+        let rr = self.model.parameters().rR;
+        // The mean of w over the period: Gauss quadrature of the collocation polynomials.
+        let mean_speed = -rr * self.mean_rear_wheel_rate(z);
+        let (floquet_multipliers, stable) = self.floquet(&states[0], period)?;
+        Ok(PeriodicOrbit {
+            floquet_multipliers,
+            stable,
+            period,
+            energy: self.energy,
+            unfolding: z[5 * nodes + 1],
+            mean_speed,
+            lean_amplitude: all.iter().map(|s| s[0].abs()).fold(0.0, f64::max),
+            steer_amplitude: all
+                .iter()
+                .map(|s| (s[1] - steer0).abs())
+                .fold(0.0, f64::max),
+            state: states[0],
+            times,
+            states,
+            iterations,
+        })
+    }
+}
+
+impl NonlinearModel {
+    /// Energy of straight running at forward speed `speed` (m/s) with handlebar `handlebar`.
+    pub fn straight_running_energy(
+        &self,
+        speed: f64,
+        handlebar: Handlebar,
+    ) -> Result<f64, BikeError> {
+        let s = self.state(&ReducedState {
+            steer: handlebar.steer(),
+            ..ReducedState::rolling(speed, self.parameters().rR)
+        })?;
+        Ok(self.energy(&s))
+    }
+
+    /// The first `count` periodic weave motions of the branch born at the Hopf point `hopf`
+    /// (from [`NonlinearModel::weave_hopf`]), on the energy levels of straight running at
+    /// speeds `step`, `2 step`, … m/s away from the weave speed on the side where the
+    /// orbits exist (below it when supercritical). The branch ends early where Newton's
+    /// method fails; the orbits found are returned.
+    pub fn weave_orbits(
+        &self,
+        hopf: &HopfPoint,
+        count: usize,
+        step: f64,
+        opts: &CollocationOptions,
+    ) -> Result<Vec<PeriodicOrbit>, BikeError> {
+        if !(step.is_finite() && step > 0.0) || count == 0 || count > 10_000 {
+            return Err(InputError::InvalidOption {
+                reason: format!(
+                    "need 1 to 10000 orbits and a positive speed step, got {count} and {step}"
+                ),
+            }
+            .into());
+        }
+        if opts.intervals < 4
+            || opts.degree < 1
+            || opts.degree > 8
+            || opts.intervals * opts.degree > 2000
+        {
+            return Err(InputError::InvalidOption {
+                reason: format!(
+                    "need at least 4 mesh intervals, degree 1 to 8 and at most 2000 nodes, got {} and {}",
+                    opts.intervals, opts.degree
+                ),
+            }
+            .into());
+        }
+        let l1 = hopf.first_lyapunov_coefficient;
+        if !l1.is_finite() || l1 == 0.0 {
+            return Err(NumericalError::NoConvergence {
+                what: "branch of periodic orbits (the Hopf point is degenerate)",
+                hint: "",
+            }
+            .into());
+        }
+        // Supercritical: orbits on the unstable side, which is below the weave speed.
+        let side = if l1 < 0.0 { -1.0 } else { 1.0 };
+        let steer0 = hopf.handlebar.steer();
+        let pitch0 = crate::kinematics::pitch(self.geometry(), 0.0, steer0, 0.0)?;
+        let linear = self
+            .linearize(1.0, hopf.handlebar, Method::NewtonEuler)?
+            .model(self.parameters().g);
+        let rr = self.parameters().rR;
+        let q: Vec<nalgebra::Complex<f64>> = hopf
+            .eigenvector
+            .iter()
+            .map(|z| nalgebra::Complex::new(z[0], z[1]))
+            .collect();
+        let mut orbits: Vec<PeriodicOrbit> = Vec::new();
+        let mut solutions: Vec<DVector<f64>> = Vec::new();
+        for k in 1..=count {
+            let speed = hopf.speed + side * step * k as f64;
+            if speed <= 0.0 {
+                break;
+            }
+            let level = self.straight_running_energy(speed, hopf.handlebar)?;
+            let problem = Problem::new(self, *opts, level, pitch0);
+            let nodes = problem.nodes();
+            let guess = match solutions.as_slice() {
+                [.., a, b] => b * 2.0 - a,
+                [b] => b.clone(),
+                [] => {
+                    let alpha = linear
+                        .eigen(speed)?
+                        .values
+                        .iter()
+                        .filter(|l| l.im.abs() > 0.5 * hopf.frequency)
+                        .map(|l| l.re)
+                        .next()
+                        .unwrap_or(0.0);
+                    let rho = (-alpha / (hopf.frequency * l1)).max(0.0).sqrt();
+                    let mut z = DVector::zeros(5 * nodes + 2);
+                    for g in 0..nodes {
+                        let angle = 2.0 * std::f64::consts::PI * g as f64 / nodes as f64
+                            - std::f64::consts::FRAC_PI_2;
+                        let e = nalgebra::Complex::new(angle.cos(), angle.sin());
+                        for c in 0..4 {
+                            z[5 * g + c] = 2.0 * rho * (q[c] * e).re;
+                        }
+                        z[5 * g + 1] += steer0;
+                        z[5 * g + 4] = -speed / rr;
+                    }
+                    z[5 * nodes] = hopf.period;
+                    z
+                }
+            };
+            match problem.solve(guess) {
+                Ok((z, iterations)) => {
+                    orbits.push(problem.orbit(&z, iterations, steer0)?);
+                    solutions.push(z);
+                }
+                Err(_) if !orbits.is_empty() => break,
+                Err(e) => return Err(e),
+            }
+        }
+        Ok(orbits)
+    }
+}

@@ -1,0 +1,187 @@
+//! Periodic weave motions by collocation, checked against the simulator (one period returns
+//! to the start), the energy integral, the unfolding parameter, the normal form at the Hopf
+//! point, the linear model's eigenvalues (Floquet multipliers of the smallest orbits) and
+//! the mirror symmetry.
+
+use bike_core::linear::Handlebar;
+use bike_core::periodic::{CollocationOptions, PeriodicOrbit};
+use bike_core::simulate::dop853::Tolerances;
+use bike_core::simulate::{Inputs, SimOptions};
+use bike_core::{LinearModel, NonlinearModel, Parameters, ReducedState};
+
+fn branch(
+    p: &Parameters,
+    count: usize,
+    step: f64,
+) -> (
+    NonlinearModel,
+    bike_core::hopf::HopfPoint,
+    Vec<PeriodicOrbit>,
+) {
+    let bike = NonlinearModel::new(p).unwrap();
+    let hopf = bike.weave_hopf(Handlebar::Forward).unwrap();
+    let orbits = bike
+        .weave_orbits(&hopf, count, step, &CollocationOptions::default())
+        .unwrap();
+    assert_eq!(orbits.len(), count);
+    (bike, hopf, orbits)
+}
+
+/// One period of the simulator from the orbit's state: the largest difference of lean,
+/// steer, their rates and the rear wheel rate from the start, scaled by the state's size.
+fn return_error(bike: &NonlinearModel, orbit: &PeriodicOrbit) -> f64 {
+    let opts = SimOptions {
+        duration: orbit.period,
+        rate: 1.0,
+        contact_forces: false,
+        tolerances: Tolerances {
+            rtol: 1e-12,
+            atol: 1e-12,
+            ..Tolerances::default()
+        },
+        ..SimOptions::default()
+    };
+    let run = bike
+        .simulate(&orbit.reduced_state(), &Inputs::default(), &opts)
+        .unwrap();
+    assert_eq!(*run.time.last().unwrap(), orbit.period);
+    use bike_core::kinematics::coordinate::{LEAN, REAR_WHEEL, STEER};
+    let (q, u) = (run.q.last().unwrap(), run.u.last().unwrap());
+    let end = [q[LEAN], q[STEER], u[LEAN], u[STEER], u[REAR_WHEEL]];
+    let scale = orbit.state.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+    end.iter()
+        .zip(&orbit.state)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max)
+        / scale
+}
+
+#[test]
+fn every_orbit_is_periodic_under_the_simulator_with_constant_energy() {
+    let (bike, _, orbits) = branch(&Parameters::benchmark(), 6, 0.05);
+    for o in &orbits {
+        let e = return_error(&bike, o);
+        assert!(e < 1e-8, "period {}: returns within {e}", o.period);
+        assert!(o.unfolding.abs() < 1e-10, "unfolding {}", o.unfolding);
+        // The energy at the mesh points (where collocation at Gauss points is
+        // superconvergent, order 2m).
+        for (i, s) in o.states.iter().enumerate() {
+            let [lean, steer, lean_rate, steer_rate, rear_wheel_rate] = *s;
+            let r = ReducedState {
+                lean,
+                steer,
+                lean_rate,
+                steer_rate,
+                rear_wheel_rate,
+                ..Default::default()
+            };
+            let energy = bike.energy(&bike.state(&r).unwrap());
+            assert!(
+                (energy - o.energy).abs() < 1e-10 * o.energy,
+                "point {i}: {energy} vs {}",
+                o.energy
+            );
+        }
+    }
+    // A changed bicycle (more trail) too.
+    let mut p = Parameters::benchmark();
+    p.c = 0.1;
+    let (bike, _, orbits) = branch(&p, 3, 0.05);
+    for o in &orbits {
+        assert!(return_error(&bike, o) < 1e-8);
+    }
+}
+
+#[test]
+fn near_the_hopf_point_the_orbits_are_the_normal_forms() {
+    let (_, hopf, orbits) = branch(&Parameters::benchmark(), 3, 0.005);
+    let linear = LinearModel::new(&Parameters::benchmark()).unwrap();
+    let smallest = &orbits[0];
+    // The period tends to 2 pi / omega of the weave pair at the weave speed.
+    let t0 = 2.0 * std::f64::consts::PI / 3.43503384866144;
+    assert!(
+        (smallest.period / t0 - 1.0).abs() < 2e-3,
+        "{} vs {t0}",
+        smallest.period
+    );
+    for (k, o) in orbits.iter().enumerate() {
+        // Amplitude like the square root of the distance: sqrt(alpha) times the normal
+        // form's constant, alpha the weave's real part on the orbit's level.
+        let v = hopf.speed - 0.005 * (k + 1) as f64;
+        let alpha = linear
+            .eigen(v)
+            .unwrap()
+            .values
+            .iter()
+            .find(|l| l.im > 1.0)
+            .unwrap()
+            .re;
+        let predicted = hopf.lean_amplitude_per_sqrt_alpha * alpha.sqrt();
+        assert!(
+            (o.lean_amplitude / predicted - 1.0).abs() < 0.01,
+            "{} vs {predicted}",
+            o.lean_amplitude
+        );
+    }
+    // Floquet: two trivial multipliers 1; the weave's transverse one exp(-2 alpha T) (the
+    // normal form's); capsize and caster exp(lambda T) of the linear model there.
+    let v = hopf.speed - 0.005;
+    let values = linear.eigen(v).unwrap().values;
+    let alpha = values.iter().find(|l| l.im > 1.0).unwrap().re;
+    let mut real: Vec<f64> = values
+        .iter()
+        .filter(|l| l.im == 0.0)
+        .map(|l| l.re)
+        .collect();
+    real.sort_by(|a, b| b.total_cmp(a));
+    let mu = &smallest.floquet_multipliers;
+    for m in &mu[..2] {
+        assert!((m[0] - 1.0).abs() < 1e-5 && m[1].abs() < 1e-5, "{m:?}");
+    }
+    let t = smallest.period;
+    let expected = [
+        (-2.0 * alpha * t).exp(),
+        (real[0] * t).exp(),
+        (real[1] * t).exp(),
+    ];
+    for (m, e) in mu[2..].iter().zip(expected) {
+        // Compared as exponents (the caster's multiplier is about 1e-10).
+        assert!((m[0].ln() / e.ln() - 1.0).abs() < 0.02, "{m:?} vs {e}");
+    }
+    assert!(
+        orbits.iter().all(|o| o.stable),
+        "supercritical: the orbits are stable"
+    );
+}
+
+#[test]
+fn each_orbit_is_its_own_mirror_image_half_a_period_later() {
+    let (_, _, orbits) = branch(&Parameters::benchmark(), 4, 0.05);
+    for o in &orbits {
+        let n = o.states.len();
+        assert_eq!(n % 2, 0);
+        for i in 0..n {
+            let (a, b) = (o.states[i], o.states[(i + n / 2) % n]);
+            for k in 0..4 {
+                assert!((a[k] + b[k]).abs() < 1e-9, "{a:?} vs {b:?}");
+            }
+            assert!((a[4] - b[4]).abs() < 1e-9 * a[4].abs());
+        }
+    }
+}
+
+#[test]
+fn bad_branch_requests_are_refused() {
+    let bike = NonlinearModel::new(&Parameters::benchmark()).unwrap();
+    let hopf = bike.weave_hopf(Handlebar::Forward).unwrap();
+    let o = CollocationOptions::default();
+    assert!(bike.weave_orbits(&hopf, 0, 0.1, &o).is_err());
+    assert!(bike.weave_orbits(&hopf, 3, f64::NAN, &o).is_err());
+    let coarse = CollocationOptions { intervals: 2, ..o };
+    assert!(
+        bike.weave_orbits(&hopf, 3, 0.1, &coarse)
+            .unwrap_err()
+            .to_string()
+            .contains("intervals")
+    );
+}
