@@ -38,6 +38,8 @@ enum Command {
     /// Basin of attraction of straight running over perturbations, or the disturbance
     /// tolerance against speed.
     Basin(commands::basin::BasinArgs),
+    /// The Hopf point at the weave speed and the periodic weave motions born there.
+    Orbits(commands::orbits::OrbitsArgs),
     /// Hands-free steady circular motions: families, one turn by radius, steer-torque map.
     #[command(subcommand)]
     Turns(commands::turns::TurnsCommand),
@@ -131,6 +133,7 @@ fn main() -> ExitCode {
         Command::Sim(a) => commands::sim::run(a),
         Command::Sweep(a) => commands::sweep::run(a),
         Command::Basin(a) => commands::basin::run(a),
+        Command::Orbits(a) => commands::orbits::run(a),
         Command::Turns(c) => commands::turns::run(c),
         Command::Serve(a) => serve::run(a),
     };

@@ -16,7 +16,13 @@
 //! more equations fix the orbit: the phase, `phi(0) = 0` (the state reported is where lean
 //! crosses zero), and the level, `E(x(0)) = E`. Newton's method solves the system with its
 //! exact Jacobian (dual numbers for `∂f/∂x`, second-order dual numbers for `∇E` and its
-//! Hessian).
+//! Hessian), factored by faer's sparse LU with the symbolic factorization made once per
+//! branch (one mesh, one sparsity pattern).
+//!
+//! **Stability.** The Floquet multipliers are the eigenvalues of the monodromy matrix,
+//! integrated with the orbit from the variational equations (DOP853, the exact Jacobian);
+//! two are 1 (along the orbit, and across the energy levels) and are reported first, not as
+//! stability.
 //!
 //! **From the Hopf point.** The first orbit of a branch starts from the normal form of
 //! [`crate::hopf`]: `x(τ) = x0 + 2ρ Re(q e^{i(2πτ − π/2)})` with `ρ² = −α/(ω l1)` and
@@ -31,12 +37,19 @@ use crate::hopf::HopfPoint;
 use crate::kinematics::{Geometry, motion, pitch, pose};
 use crate::linear::Handlebar;
 use crate::scalar::Real;
+use faer::Mat;
+use faer::prelude::Solve;
+use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
+use faer::sparse::{SparseColMat, Triplet};
 use nalgebra::{Const, DMatrix, DVector, U1};
 use num_dual::{Derivative, Dual2Vec, DualVec};
 use serde::Serialize;
 
 type D5 = DualVec<f64, Const<5>>;
 type H5 = Dual2Vec<f64, Const<5>>;
+
+/// One entry of the sparse Jacobian: row, column, value.
+type Entry = Triplet<usize, usize, f64>;
 
 /// `E`, `∇E` and the Hessian of `E` at a state.
 type EnergyDerivatives = (f64, [f64; 5], [[f64; 5]; 5]);
@@ -370,8 +383,10 @@ impl<'a> Problem<'a> {
         Ok((out, stable))
     }
 
-    /// Residual and Jacobian at the unknowns `z = [X_0, …, X_{Nm−1}, T, λ]`.
-    fn system(&self, z: &DVector<f64>) -> Result<(DVector<f64>, DMatrix<f64>), BikeError> {
+    /// Residual and Jacobian (as triplets, in the same order at every call, so that the
+    /// sparsity pattern and its symbolic factorization stay the same) at the unknowns
+    /// `z = [X_0, …, X_{Nm−1}, T, λ]`.
+    fn system(&self, z: &DVector<f64>) -> Result<(DVector<f64>, Vec<Entry>), BikeError> {
         let (n, m) = (self.opts.intervals, self.opts.degree);
         let nodes = self.nodes();
         let size = 5 * nodes + 2;
@@ -379,7 +394,7 @@ impl<'a> Problem<'a> {
         let h = 1.0 / n as f64;
         let node = |g: usize| -> [f64; 5] { std::array::from_fn(|k| z[5 * (g % nodes) + k]) };
         let mut r = DVector::zeros(size);
-        let mut jac = DMatrix::zeros(size, size);
+        let mut jac = Vec::with_capacity(n * m * (25 * (m + 1) + 10) + 6);
         for j in 0..n {
             for k in 0..m {
                 let row = 5 * (j * m + k);
@@ -396,39 +411,58 @@ impl<'a> Problem<'a> {
                 let (_, grad, hess) = self.energy_derivatives(&x)?;
                 for c in 0..5 {
                     r[row + c] = dx[c] - t * (f[c] + lambda * grad[c]);
-                    jac[(row + c, 5 * nodes)] = -(f[c] + lambda * grad[c]);
-                    jac[(row + c, 5 * nodes + 1)] = -t * grad[c];
                 }
                 for i in 0..=m {
                     let col = 5 * ((j * m + i) % nodes);
                     for a in 0..5 {
-                        jac[(row + a, col + a)] += self.d[k][i] / h;
                         for b in 0..5 {
-                            jac[(row + a, col + b)] -=
-                                t * self.l[k][i] * (jf[a][b] + lambda * hess[a][b]);
+                            let diagonal = if a == b { self.d[k][i] / h } else { 0.0 };
+                            let v = diagonal - t * self.l[k][i] * (jf[a][b] + lambda * hess[a][b]);
+                            jac.push(Triplet::new(row + a, col + b, v));
                         }
                     }
+                }
+                for c in 0..5 {
+                    jac.push(Triplet::new(row + c, 5 * nodes, -(f[c] + lambda * grad[c])));
+                    jac.push(Triplet::new(row + c, 5 * nodes + 1, -t * grad[c]));
                 }
             }
         }
         // Phase: lean zero at τ = 0. Level: the energy of the first node.
         r[5 * nodes] = z[0];
-        jac[(5 * nodes, 0)] = 1.0;
+        jac.push(Triplet::new(5 * nodes, 0, 1.0));
         let (e0, g0, _) = self.energy_derivatives(&node(0))?;
         r[5 * nodes + 1] = e0 - self.energy;
         for c in 0..5 {
-            jac[(5 * nodes + 1, c)] = g0[c];
+            jac.push(Triplet::new(5 * nodes + 1, c, g0[c]));
         }
         Ok((r, jac))
     }
 
-    /// Newton's method from `z`.
-    fn solve(&self, mut z: DVector<f64>) -> Result<(DVector<f64>, usize), BikeError> {
+    /// Newton's method from `z`, the Jacobian factored by faer's sparse LU; the symbolic
+    /// factorization is made once and reused (`symbolic` keeps it for the next problem of
+    /// the same mesh).
+    fn solve(
+        &self,
+        mut z: DVector<f64>,
+        symbolic: &mut Option<SymbolicLu<usize>>,
+    ) -> Result<(DVector<f64>, usize), BikeError> {
+        let size = z.len();
+        let singular = || NumericalError::Singular {
+            system: "collocation system of the periodic orbit",
+        };
         for iteration in 1..=self.opts.max_iterations {
-            let (r, jac) = self.system(&z)?;
-            let step = jac.lu().solve(&(-r)).ok_or(NumericalError::Singular {
-                system: "collocation system of the periodic orbit",
-            })?;
+            let (r, triplets) = self.system(&z)?;
+            let jac = SparseColMat::<usize, f64>::try_new_from_triplets(size, size, &triplets)
+                .map_err(|_| singular())?;
+            if symbolic.is_none() {
+                *symbolic = Some(SymbolicLu::try_new(jac.symbolic()).map_err(|_| singular())?);
+            }
+            let lu = Lu::try_new_with_symbolic(symbolic.clone().expect("made above"), jac.as_ref())
+                .map_err(|_| singular())?;
+            let mut step = Mat::<f64>::from_fn(size, 1, |i, _| -r[i]);
+            lu.solve_in_place(step.as_mut());
+            let step = DVector::from_fn(size, |i, _| step[(i, 0)]);
             z += &step;
             let scale = z.amax().max(1.0);
             if !z.iter().all(|v| v.is_finite()) {
@@ -556,6 +590,8 @@ impl NonlinearModel {
             .collect();
         let mut orbits: Vec<PeriodicOrbit> = Vec::new();
         let mut solutions: Vec<DVector<f64>> = Vec::new();
+        // One mesh along the branch: one sparsity pattern, one symbolic factorization.
+        let mut symbolic = None;
         for k in 1..=count {
             let speed = hopf.speed + side * step * k as f64;
             if speed <= 0.0 {
@@ -592,7 +628,7 @@ impl NonlinearModel {
                     z
                 }
             };
-            match problem.solve(guess) {
+            match problem.solve(guess, &mut symbolic) {
                 Ok((z, iterations)) => {
                     orbits.push(problem.orbit(&z, iterations, steer0)?);
                     solutions.push(z);

@@ -8,12 +8,14 @@
 
 mod basin;
 mod eigen;
+mod orbits;
 mod simulation;
 mod sweep;
 mod turns;
 
 pub use basin::{basin, tolerance};
 pub use eigen::eigenvalues;
+pub use orbits::orbits;
 pub use simulation::simulation;
 pub use sweep::sweep;
 pub use turns::turns;

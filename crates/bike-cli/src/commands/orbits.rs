@@ -1,0 +1,167 @@
+//! `bike orbits`: the Hopf point at the weave speed and the branch of periodic weave motions
+//! born there.
+
+use super::load_bicycle;
+use crate::Failure;
+use crate::output::emit;
+use bike_core::NonlinearModel;
+use bike_core::hopf::HopfPoint;
+use bike_core::linear::Handlebar;
+use bike_core::periodic::{CollocationOptions, PeriodicOrbit};
+use clap::{Args, ValueEnum};
+use serde_json::{Value, json};
+use std::fmt::Write;
+use std::path::PathBuf;
+
+#[derive(Debug, Args)]
+pub struct OrbitsArgs {
+    /// Preset name (`benchmark`) or parameter file.
+    #[arg(long, default_value = "benchmark")]
+    bicycle: String,
+    /// Straight running with the handlebar forward or turned through pi.
+    #[arg(long, value_enum, default_value_t = HandlebarArg::Forward)]
+    handlebar: HandlebarArg,
+    /// Orbits of the branch to compute.
+    #[arg(long, default_value_t = 20)]
+    max_orbits: usize,
+    /// Spacing of the orbits' energy levels, as the speed of straight running on them, m/s.
+    #[arg(long, default_value_t = 0.02)]
+    step: f64,
+    /// Mesh intervals of the collocation.
+    #[arg(long, default_value_t = CollocationOptions::default().intervals)]
+    intervals: usize,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    format: Format,
+    /// Write to this file instead of stdout.
+    #[arg(long)]
+    output: Option<PathBuf>,
+    /// Plot the bifurcation diagram: lean amplitude against mean speed (.svg, .png).
+    #[arg(long)]
+    plot: Option<PathBuf>,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum HandlebarArg {
+    Forward,
+    Reversed,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum Format {
+    Table,
+    Json,
+}
+
+pub fn run(a: OrbitsArgs) -> Result<(), Failure> {
+    if let Some(path) = &a.plot {
+        crate::plot::check_plot_path(path)?;
+    }
+    if a.output
+        .as_ref()
+        .is_some_and(|p| p.extension().is_some_and(|e| e == "mcap"))
+    {
+        return Err(Failure::input(
+            "--output: orbits are written as table or JSON text (MCAP scenes of orbits are not written yet)",
+        ));
+    }
+    let bicycle = load_bicycle(&a.bicycle)?;
+    let model = NonlinearModel::new(&bicycle.parameters)?;
+    let handlebar = match a.handlebar {
+        HandlebarArg::Forward => Handlebar::Forward,
+        HandlebarArg::Reversed => Handlebar::Reversed,
+    };
+    let hopf = model.weave_hopf(handlebar)?;
+    let opts = CollocationOptions {
+        intervals: a.intervals,
+        ..CollocationOptions::default()
+    };
+    let orbits = model.weave_orbits(&hopf, a.max_orbits, a.step, &opts)?;
+    if let Some(path) = &a.plot {
+        crate::plot::orbits(path, &bicycle.label, &hopf, &orbits)?;
+    }
+    let rr = bicycle.parameters.rR;
+    let text = match a.format {
+        Format::Json => {
+            serde_json::to_string(&json(&hopf, &orbits, rr)).expect("finite JSON") + "\n"
+        }
+        Format::Table => table(&hopf, &orbits),
+    };
+    emit(&text, a.output.as_deref())
+}
+
+/// The `--format json` object; its keys are an interface (README, "bike orbits").
+pub fn json(hopf: &HopfPoint, orbits: &[PeriodicOrbit], rr: f64) -> Value {
+    let orbits: Vec<Value> = orbits
+        .iter()
+        .map(|o| {
+            let [lean, steer, lean_rate, steer_rate, rear_wheel_rate] = o.state;
+            json!({
+                "period": o.period,
+                "energy": o.energy,
+                "mean_speed": o.mean_speed,
+                "lean_amplitude": o.lean_amplitude,
+                "steer_amplitude": o.steer_amplitude,
+                "unfolding": o.unfolding,
+                "floquet_multipliers": o.floquet_multipliers,
+                "stable": o.stable,
+                "state": {
+                    "lean": lean,
+                    "steer": steer,
+                    "lean_rate": lean_rate,
+                    "steer_rate": steer_rate,
+                    "rear_wheel_rate": rear_wheel_rate,
+                    "speed": -rr * rear_wheel_rate,
+                },
+            })
+        })
+        .collect();
+    json!({
+        "hopf": {
+            "handlebar": hopf.handlebar.as_str(),
+            "speed": hopf.speed,
+            "frequency": hopf.frequency,
+            "period": hopf.period,
+            "energy": hopf.energy,
+            "first_lyapunov_coefficient": hopf.first_lyapunov_coefficient,
+            "criticality": hopf.criticality.as_str(),
+        },
+        "orbits": orbits,
+    })
+}
+
+fn table(hopf: &HopfPoint, orbits: &[PeriodicOrbit]) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "Hopf point at the weave speed {:.9} m/s: frequency {:.9} rad/s (period {:.6} s), first Lyapunov coefficient {:.6e}: {}",
+        hopf.speed,
+        hopf.frequency,
+        hopf.period,
+        hopf.first_lyapunov_coefficient,
+        hopf.criticality.as_str()
+    );
+    let _ = writeln!(
+        out,
+        "{:>10} {:>12} {:>12} {:>12} {:>11} {:>10} {:>9}",
+        "period_s", "mean_speed", "lean_amp", "steer_amp", "unfolding", "|mu|_max", "stable"
+    );
+    for o in orbits {
+        let largest = o.floquet_multipliers[2..]
+            .iter()
+            .map(|m| m[0].hypot(m[1]))
+            .fold(0.0, f64::max);
+        let _ = writeln!(
+            out,
+            "{:>10.6} {:>12.6} {:>12.6} {:>12.6} {:>11.1e} {:>10.6} {:>9}",
+            o.period,
+            o.mean_speed,
+            o.lean_amplitude,
+            o.steer_amplitude,
+            o.unfolding,
+            largest,
+            o.stable
+        );
+    }
+    out
+}
