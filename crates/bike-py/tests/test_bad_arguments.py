@@ -83,6 +83,7 @@ CASES = {
     "basin duration": (lambda: BIKE.basin(5.0, {"lean": [0.0]}, duration=NAN), bikedyn.InputError, "`duration`"),
     "disturbance_tolerance speeds": (lambda: BIKE.disturbance_tolerance([0.0]), bikedyn.InputError, "speed"),
     "disturbance_tolerance max": (lambda: BIKE.disturbance_tolerance([5.0], max_value=0.0), bikedyn.InputError, "largest perturbation"),
+    "periodic_orbits step": (lambda: BIKE.periodic_orbits(step=-0.1), bikedyn.InputError, "step"),
     "from_moore_parameters": (lambda: Bicycle.from_moore_parameters({**BIKE.moore_parameters(), "rf": NAN}), bikedyn.InputError, "`rf`"),
     "from_whole_bicycle": (lambda: Bicycle.from_whole_bicycle({"w": 1.0}), bikedyn.InputError, "missing"),
     "to_moore nan": (lambda: bikedyn.to_moore(Q * NAN, lam=0.3), bikedyn.InputError, "`q[0]`"),

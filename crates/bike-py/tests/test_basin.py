@@ -74,3 +74,31 @@ def test_a_basin_split_over_dask_workers_equals_one_process():
     np.testing.assert_array_equal(np.concatenate([p["values"] for p in parts]), whole["values"])
     np.testing.assert_array_equal(np.concatenate([p["end_time"] for p in parts]), whole["end_time"])
     assert sum((p["end_reason"] for p in parts), []) == whole["end_reason"]
+
+
+def test_periodic_orbits_match_the_cli_and_the_simulator(bike_bin):
+    o = BIKE.periodic_orbits(max_orbits=3, step=0.05)
+    out = subprocess.run(
+        [str(bike_bin), "orbits", "--max-orbits", "3", "--step", "0.05", "--format", "json"],
+        capture_output=True, text=True, check=True,
+    )
+    cli = json.loads(out.stdout)
+    assert cli["hopf"]["criticality"] == o["hopf"]["criticality"] == "supercritical"
+    assert cli["hopf"]["first_lyapunov_coefficient"] == o["hopf"]["first_lyapunov_coefficient"]
+    assert len(cli["orbits"]) == len(o["orbits"]) == 3
+    for a, b in zip(o["orbits"], cli["orbits"]):
+        assert a["period"] == b["period"] and a["state"] == b["state"]
+        np.testing.assert_array_equal(a["floquet_multipliers"], [complex(*m) for m in b["floquet_multipliers"]])
+    # One period of the simulator from an orbit's state returns to it.
+    first = o["orbits"][1]
+    s = first["state"]
+    run = BIKE.simulate(s["speed"], lean=s["lean"], steer=s["steer"], lean_rate=s["lean_rate"],
+                        steer_rate=s["steer_rate"], duration=first["period"], rate=1.0,
+                        rtol=1e-12, atol=1e-12, contact_forces=False)
+    np.testing.assert_allclose(run.q[-1, [3, 5]], [s["lean"], s["steer"]], atol=1e-8)
+    np.testing.assert_allclose(run.u[-1, [3, 5]], [s["lean_rate"], s["steer_rate"]], atol=1e-8)
+    assert first["states"].shape == (40, 5) and first["times"][0] == 0.0
+    with pytest.raises(bikedyn.InputError, match="`handlebar`"):
+        BIKE.periodic_orbits(handlebar="up")
+    with pytest.raises(bikedyn.InputError, match="`max_orbits`"):
+        BIKE.periodic_orbits(max_orbits=-1)

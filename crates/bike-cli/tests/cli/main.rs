@@ -4,6 +4,7 @@ mod basin;
 mod eig;
 mod errors;
 mod nonlinear;
+mod orbits;
 mod outputs;
 mod params;
 mod serve;

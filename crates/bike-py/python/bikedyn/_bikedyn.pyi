@@ -785,6 +785,39 @@ class Bicycle:
         >>> float(t["tolerance"][0]), bool(t["tolerance"][1] > 0.5)
         (0.0, True)
         """
+    def periodic_orbits(
+        self,
+        handlebar: str = "forward",
+        max_orbits: int = 20,
+        step: float = 0.02,
+        intervals: int = 40,
+    ) -> dict[str, Any]:
+        """The Hopf point of straight running at the weave speed and the periodic weave
+        motions born there (the keys of ``bike orbits --format json``).
+
+        ``hopf`` holds ``speed`` (m/s), ``frequency`` (rad/s), ``period`` (s), ``energy`` (J),
+        ``first_lyapunov_coefficient`` (on the energy level, from exact third derivatives)
+        and ``criticality`` (``"subcritical"``, ``"supercritical"`` or ``"degenerate"``).
+        ``orbits`` lists up to ``max_orbits`` orbits on the energy levels of straight running
+        ``step``, ``2 step``, ... m/s from the weave speed (on the side where they exist), by
+        collocation at Gauss points (degree 4, ``intervals`` mesh intervals) with the energy
+        unfolding of Munoz-Almaraz et al. (2003); each has ``period`` (s), ``energy`` (J),
+        ``mean_speed`` (m/s), ``lean_amplitude`` and ``steer_amplitude`` (rad),
+        ``unfolding`` (zero for a true orbit), ``floquet_multipliers`` (5 complex: the two
+        trivial ones, 1, first), ``stable``, ``state`` (where lean crosses zero upwards:
+        ``lean, steer, lean_rate, steer_rate, rear_wheel_rate`` and ``speed``), ``times``
+        and ``states`` (the mesh points over a period, (n, 5)).
+
+        Examples
+        --------
+        >>> from bikedyn import Bicycle
+        >>> o = Bicycle.benchmark().periodic_orbits(max_orbits=2)
+        >>> o["hopf"]["criticality"], round(o["hopf"]["frequency"], 9)
+        ('supercritical', 3.435033849)
+        >>> first = o["orbits"][0]
+        >>> bool(abs(first["unfolding"]) < 1e-10 and first["stable"])
+        True
+        """
     def moore_parameters(self) -> dict[str, float]:
         """Moore's (2012) parameter set of this bicycle, as used by SymPy and PyDy: ``rf, rr,
         d1, d2, d3, l1..l4, mc, md, me, mf, id11, id22, if11, if22, ic11, ic22, ic33, ic31,

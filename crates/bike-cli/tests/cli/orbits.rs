@@ -1,0 +1,83 @@
+//! `bike orbits`: the Hopf point and the branch of periodic weave motions as JSON, the
+//! table, the plot, and bad requests.
+
+use super::{assert_input_error, bike, scratch, stdout};
+use serde_json::Value;
+
+#[test]
+fn orbits_json_has_the_documented_keys() {
+    let dir = scratch("orbits");
+    let plot = dir.join("orbits.svg");
+    let o = bike(&[
+        "orbits",
+        "--max-orbits",
+        "3",
+        "--step",
+        "0.05",
+        "--format",
+        "json",
+        "--plot",
+        plot.to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    let j: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let h = &j["hopf"];
+    for key in [
+        "speed",
+        "frequency",
+        "period",
+        "first_lyapunov_coefficient",
+        "criticality",
+    ] {
+        assert!(h.get(key).is_some(), "{key}");
+    }
+    assert!((h["speed"].as_f64().unwrap() - 4.29238253634111).abs() < 1e-9);
+    assert_eq!(h["criticality"], "supercritical");
+    let orbits = j["orbits"].as_array().unwrap();
+    assert_eq!(orbits.len(), 3);
+    for o in orbits {
+        for key in [
+            "period",
+            "energy",
+            "mean_speed",
+            "lean_amplitude",
+            "steer_amplitude",
+            "unfolding",
+            "floquet_multipliers",
+            "stable",
+            "state",
+        ] {
+            assert!(o.get(key).is_some(), "{key}");
+        }
+        for key in [
+            "lean",
+            "steer",
+            "lean_rate",
+            "steer_rate",
+            "rear_wheel_rate",
+            "speed",
+        ] {
+            assert!(o["state"].get(key).is_some(), "state.{key}");
+        }
+        assert_eq!(o["floquet_multipliers"].as_array().unwrap().len(), 5);
+        assert!(o["unfolding"].as_f64().unwrap().abs() < 1e-10);
+    }
+    // The amplitude grows along the branch, the mean speed falls (supercritical: below v_w).
+    assert!(orbits[2]["lean_amplitude"].as_f64() > orbits[0]["lean_amplitude"].as_f64());
+    assert!(orbits[2]["mean_speed"].as_f64() < orbits[0]["mean_speed"].as_f64());
+    assert!(std::fs::read_to_string(&plot).unwrap().contains("<svg"));
+    let table = stdout(&bike(&["orbits", "--max-orbits", "2"]));
+    assert!(
+        table.contains("supercritical") && table.lines().count() == 4,
+        "{table}"
+    );
+}
+
+#[test]
+fn bad_orbit_requests_are_one_line_errors() {
+    assert_input_error(&bike(&["orbits", "--max-orbits", "0"]), "orbits");
+    assert_input_error(&bike(&["orbits", "--step=-1"]), "step");
+    assert_input_error(&bike(&["orbits", "--intervals", "2"]), "intervals");
+    assert_input_error(&bike(&["orbits", "--output", "o.mcap"]), "MCAP");
+    assert_input_error(&bike(&["orbits", "--bicycle", "two-mass-skate"]), "");
+}

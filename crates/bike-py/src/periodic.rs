@@ -1,0 +1,108 @@
+//! `Bicycle.periodic_orbits`: bike-core's `hopf` and `periodic` modules as dicts of numpy
+//! arrays, with the names of `bike orbits --format json`.
+
+use crate::args;
+use crate::bicycle::Bicycle;
+use crate::errors::to_py;
+use bike_core::linear::Handlebar;
+use bike_core::periodic::CollocationOptions;
+use numpy::ndarray::{Array1, Array2};
+use numpy::{Complex64, IntoPyArray};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+#[pymethods]
+impl Bicycle {
+    #[doc = stub_doc!("Bicycle.periodic_orbits")]
+    #[pyo3(signature = (handlebar="forward", max_orbits=20, step=0.02, intervals=40))]
+    fn periodic_orbits<'py>(
+        &self,
+        py: Python<'py>,
+        handlebar: &str,
+        max_orbits: i64,
+        step: f64,
+        intervals: i64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let h = args::choice(
+            "handlebar",
+            handlebar,
+            &[
+                ("forward", Handlebar::Forward),
+                ("reversed", Handlebar::Reversed),
+            ],
+        )?;
+        let count = |name: &str, n: i64| {
+            usize::try_from(n)
+                .map_err(|_| args::bad(format!("`{name}` must not be negative, got {n}")))
+        };
+        let opts = CollocationOptions {
+            intervals: count("intervals", intervals)?,
+            ..CollocationOptions::default()
+        };
+        let max_orbits = count("max_orbits", max_orbits)?;
+        let step = args::finite_float("step", step)?;
+        let model = self.nonlinear()?;
+        let (hopf, orbits) = py
+            .detach(|| {
+                let hopf = model.weave_hopf(h)?;
+                let orbits = model.weave_orbits(&hopf, max_orbits, step, &opts)?;
+                Ok::<_, bike_core::BikeError>((hopf, orbits))
+            })
+            .map_err(to_py)?;
+        let d = PyDict::new(py);
+        let hd = PyDict::new(py);
+        hd.set_item("handlebar", hopf.handlebar.as_str())?;
+        hd.set_item("speed", hopf.speed)?;
+        hd.set_item("frequency", hopf.frequency)?;
+        hd.set_item("period", hopf.period)?;
+        hd.set_item("energy", hopf.energy)?;
+        hd.set_item(
+            "first_lyapunov_coefficient",
+            hopf.first_lyapunov_coefficient,
+        )?;
+        hd.set_item("criticality", hopf.criticality.as_str())?;
+        d.set_item("hopf", hd)?;
+        let list = PyList::empty(py);
+        let rr = self.parameters_ref().rR;
+        for o in &orbits {
+            let od = PyDict::new(py);
+            od.set_item("period", o.period)?;
+            od.set_item("energy", o.energy)?;
+            od.set_item("mean_speed", o.mean_speed)?;
+            od.set_item("lean_amplitude", o.lean_amplitude)?;
+            od.set_item("steer_amplitude", o.steer_amplitude)?;
+            od.set_item("unfolding", o.unfolding)?;
+            od.set_item("stable", o.stable)?;
+            let mu: Vec<Complex64> = o
+                .floquet_multipliers
+                .iter()
+                .map(|m| Complex64::new(m[0], m[1]))
+                .collect();
+            od.set_item("floquet_multipliers", Array1::from_vec(mu).into_pyarray(py))?;
+            let s = PyDict::new(py);
+            for (k, v) in [
+                "lean",
+                "steer",
+                "lean_rate",
+                "steer_rate",
+                "rear_wheel_rate",
+            ]
+            .iter()
+            .zip(o.state)
+            {
+                s.set_item(k, v)?;
+            }
+            s.set_item("speed", -rr * o.state[4])?;
+            od.set_item("state", s)?;
+            od.set_item("times", Array1::from_vec(o.times.clone()).into_pyarray(py))?;
+            let n = o.states.len();
+            od.set_item(
+                "states",
+                Array2::from_shape_fn((n, 5), |(i, k)| o.states[i][k]).into_pyarray(py),
+            )?;
+            list.append(od)?;
+        }
+        d.set_item("orbits", list)?;
+        Ok(d)
+    }
+}
