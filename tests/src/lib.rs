@@ -90,4 +90,6 @@ mod guides {
     struct SteadyTurns;
     #[doc = include_str!("../../docs/design-studies.md")]
     struct DesignStudies;
+    #[doc = include_str!("../../docs/nonlinear-stability.md")]
+    struct NonlinearStability;
 }

@@ -12,7 +12,8 @@ import subprocess
 import pytest
 
 DOCS = pathlib.Path(__file__).parents[3] / "docs"
-GUIDES = ["getting-started", "linear-analysis", "simulation", "steady-turns", "design-studies"]
+GUIDES = ["getting-started", "linear-analysis", "simulation", "steady-turns", "design-studies",
+          "nonlinear-stability"]
 BLOCK = re.compile(r"^```(\w+)\n(.*?)^```", re.S | re.M)
 
 
