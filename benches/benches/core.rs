@@ -256,7 +256,34 @@ fn basins(c: &mut Criterion) {
     group.finish();
 }
 
+/// The Hopf point at the weave speed with its first Lyapunov coefficient, and a branch of
+/// periodic weave motions from it with Floquet multipliers (goal: 100 orbits under 1 s on
+/// one core; this is 10).
+fn orbits(c: &mut Criterion) {
+    use bike_core::NonlinearModel;
+    use bike_core::linear::Handlebar;
+    use bike_core::periodic::CollocationOptions;
+    let bike = NonlinearModel::new(&Parameters::benchmark()).unwrap();
+    let mut group = c.benchmark_group("orbits");
+    group.sample_size(10);
+    group.bench_function("weave_hopf_first_lyapunov_coefficient", |b| {
+        b.iter(|| bike.weave_hopf(black_box(Handlebar::Forward)).unwrap())
+    });
+    let hopf = bike.weave_hopf(Handlebar::Forward).unwrap();
+    let opts = CollocationOptions::default();
+    group.bench_function("branch_10_orbits_step_0p02_floquet", |b| {
+        b.iter(|| {
+            let o = bike
+                .weave_orbits(&hopf, black_box(10), 0.02, &opts)
+                .unwrap();
+            assert_eq!(o.len(), 10);
+            o
+        })
+    });
+    group.finish();
+}
+
 criterion_group!(
-    benches, linear, eigen, dynamics, simulate, sweeps, steady, basins
+    benches, linear, eigen, dynamics, simulate, sweeps, steady, basins, orbits
 );
 criterion_main!(benches);
