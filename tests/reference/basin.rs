@@ -16,12 +16,7 @@ fn benchmark() -> NonlinearModel {
 fn left_at_the_end(bike: &NonlinearModel, speed: f64, p: &[(Perturbation, f64)]) -> f64 {
     let mut s = ReducedState::rolling(speed, Parameters::benchmark().rR);
     for &(k, x) in p {
-        match k {
-            Perturbation::Lean => s.lean = x,
-            Perturbation::Steer => s.steer = x,
-            Perturbation::LeanRate => s.lean_rate = x,
-            Perturbation::SteerRate => s.steer_rate = x,
-        }
+        k.apply(&mut s, x);
     }
     let opts = SimOptions {
         duration: 20.0,

@@ -7,10 +7,23 @@ use bike_core::hopf::Criticality;
 use bike_core::kinematics::coordinate::LEAN;
 use bike_core::linear::Handlebar;
 use bike_core::simulate::{Inputs, SimOptions};
-use bike_core::{LinearModel, Method, NonlinearModel, Parameters, ReducedState};
+use bike_core::{LinearModel, NonlinearModel, Parameters, ReducedState};
 
 fn benchmark() -> NonlinearModel {
     NonlinearModel::new(&Parameters::benchmark()).unwrap()
+}
+
+/// The weave speed of the closed-form linear model of `p` (m/s), on a 0.01 m/s grid to
+/// 10 m/s, refined.
+fn linear_weave_speed(p: &Parameters) -> f64 {
+    let linear = LinearModel::new(p).unwrap();
+    let speeds: Vec<f64> = (0..=1000).map(|i| i as f64 * 0.01).collect();
+    let c = linear
+        .eigen_sweep(&speeds)
+        .unwrap()
+        .critical_speeds()
+        .unwrap();
+    c.weave_speed.unwrap()
 }
 
 #[test]
@@ -20,13 +33,7 @@ fn the_hopf_point_is_the_linear_models_weave_speed_and_frequency() {
     // Meijaard et al. (2007): weave speed 4.292382536 m/s; the frequency there from the
     // closed-form linear model.
     let linear = LinearModel::new(&Parameters::benchmark()).unwrap();
-    let speeds: Vec<f64> = (0..=1000).map(|i| i as f64 * 0.01).collect();
-    let c = linear
-        .eigen_sweep(&speeds)
-        .unwrap()
-        .critical_speeds()
-        .unwrap();
-    assert!((h.speed - c.weave_speed.unwrap()).abs() < 1e-10);
+    assert!((h.speed - linear_weave_speed(&Parameters::benchmark())).abs() < 1e-10);
     assert!(
         (h.frequency - 3.43503384866144).abs() < 1e-9,
         "{}",
@@ -72,7 +79,7 @@ fn settled_amplitude(bike: &NonlinearModel, speed: f64, push: f64, duration: f64
         .fold(0.0, f64::max);
     // Straight running with the same energy: bisection on its speed.
     let e = run.energy[0];
-    let straight = |v: f64| bike.energy(&bike.state(&ReducedState::rolling(v, rr)).unwrap());
+    let straight = |v: f64| bike.straight_running_energy(v, Handlebar::Forward).unwrap();
     let (mut lo, mut hi) = (0.5 * speed, 2.0 * speed);
     for _ in 0..60 {
         let mid = 0.5 * (lo + hi);
@@ -158,13 +165,5 @@ fn other_bicycles_and_the_reversed_handlebar_answer_or_say_why() {
     p.c = 0.1;
     let other = NonlinearModel::new(&p).unwrap();
     let h = other.weave_hopf(Handlebar::Forward).unwrap();
-    let linear = LinearModel::new(&p).unwrap();
-    let speeds: Vec<f64> = (0..=1000).map(|i| i as f64 * 0.01).collect();
-    let c = linear
-        .eigen_sweep(&speeds)
-        .unwrap()
-        .critical_speeds()
-        .unwrap();
-    assert!((h.speed - c.weave_speed.unwrap()).abs() < 1e-9);
-    let _ = Method::NewtonEuler;
+    assert!((h.speed - linear_weave_speed(&p)).abs() < 1e-9);
 }

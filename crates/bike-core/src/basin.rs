@@ -75,7 +75,8 @@ impl Perturbation {
         }
     }
 
-    fn apply(self, state: &mut ReducedState, value: f64) {
+    /// Set this perturbation of `state` to `value` (rad or rad/s).
+    pub fn apply(self, state: &mut ReducedState, value: f64) {
         match self {
             Perturbation::Lean => state.lean = value,
             Perturbation::Steer => state.steer = value,

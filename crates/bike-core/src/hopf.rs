@@ -28,12 +28,10 @@
 //! the real part of the weave pair on the level) has periodic orbits of radius
 //! `|z| = sqrt(-α / (ω l1))`, i.e. of lean amplitude `2 |z| |q_phi|` for `q` so normalized.
 
-use crate::dynamics::energy::{kinetic_energy, potential_energy};
-use crate::dynamics::{Method, NonlinearModel, dependent_speeds, reduced_accelerations};
+use crate::dynamics::{Method, NonlinearModel, hands_free_energy, hands_free_rates};
 use crate::error::{BikeError, NumericalError};
-use crate::kinematics::{Geometry, motion, pitch, pose};
+use crate::kinematics::Geometry;
 use crate::linear::Handlebar;
-use crate::scalar::Real;
 use nalgebra::{Complex, Matrix4, Vector4};
 use num_dual::{DualNum, HyperHyperDual64};
 use serde::Serialize;
@@ -233,7 +231,8 @@ impl<'a> Level<'a> {
 
     /// `E(x, w)` at `x0 + x`.
     fn energy(&self, x: &[H; 4], w: H) -> Result<H, BikeError> {
-        energy_at(&self.geo, x, self.steer0, w, self.pitch0)
+        let state = [x[0], x[1] + self.steer0, x[2], x[3], w];
+        hands_free_energy(&self.geo, &state, self.pitch0)
     }
 
     /// `g(x0 + x)`: the rates and accelerations on the level.
@@ -254,27 +253,9 @@ impl<'a> Level<'a> {
         } else {
             (-b + disc) / (a * 2.0)
         };
-        let c0 = |v: f64| H::from(v);
-        let coords = [
-            c0(0.0),
-            c0(0.0),
-            c0(0.0),
-            x[0],
-            x[1] + self.steer0,
-            c0(0.0),
-            c0(0.0),
-        ];
-        let (_, _, udot) = reduced_accelerations(
-            self.model.parameters(),
-            &self.geo,
-            Method::NewtonEuler,
-            coords,
-            [x[2], x[3], w],
-            [c0(0.0), c0(0.0)],
-            self.pitch0,
-        )?;
-        use crate::kinematics::coordinate::{LEAN, STEER};
-        Ok([x[2], x[3], udot[LEAN], udot[STEER]])
+        let state = [x[0], x[1] + self.steer0, x[2], x[3], w];
+        let g = hands_free_rates(self.model.parameters(), &self.geo, &state, self.pitch0)?;
+        Ok([g[0], g[1], g[2], g[3]])
     }
 
     /// `g` at `x0 + ε1 u + ε2 v + ε3 w` for real directions.
@@ -342,24 +323,6 @@ impl<'a> Level<'a> {
         }
         Ok(out)
     }
-}
-
-/// Energy `T + V` (J) of the state with lean `x[0]`, steer `steer0 + x[1]`, lean and steer
-/// rates `x[2]`, `x[3]` and rear wheel rate `w`, upright position and heading.
-fn energy_at<T: Real>(
-    geo: &Geometry<T>,
-    x: &[T; 4],
-    steer0: f64,
-    w: T,
-    pitch_guess: f64,
-) -> Result<T, BikeError> {
-    let zero = T::from(0.0);
-    let steer = x[1] + T::from(steer0);
-    let theta = pitch(geo, x[0], steer, pitch_guess)?;
-    let q = [zero, zero, zero, x[0], theta, steer, zero, zero];
-    let u = dependent_speeds(geo, &q, [x[2], x[3], w])?;
-    let pose = pose(geo, &q);
-    Ok(kinetic_energy(geo, &pose, &motion(&pose, &u)) + potential_energy(geo, &pose))
 }
 
 #[cfg(test)]

@@ -28,15 +28,11 @@
 //! [`crate::hopf`]: `x(τ) = x0 + 2ρ Re(q e^{i(2πτ − π/2)})` with `ρ² = −α/(ω l1)` and
 //! `T = 2π/ω`; later ones from the secant through the last two.
 
-use crate::dynamics::energy::{kinetic_energy, potential_energy};
-use crate::dynamics::{
-    Method, NonlinearModel, ReducedState, dependent_speeds, reduced_accelerations,
-};
+use crate::dynamics::{Method, NonlinearModel, ReducedState, hands_free_energy, hands_free_rates};
 use crate::error::{BikeError, InputError, NumericalError};
 use crate::hopf::HopfPoint;
-use crate::kinematics::{Geometry, motion, pitch, pose};
+use crate::kinematics::Geometry;
 use crate::linear::Handlebar;
-use crate::scalar::Real;
 use faer::Mat;
 use faer::prelude::Solve;
 use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
@@ -96,6 +92,9 @@ pub struct PeriodicOrbit {
     /// The state where lean crosses zero with positive lean rate: `[lean, steer, lean_rate,
     /// steer_rate, rear_wheel_rate]` (rad, rad/s).
     pub state: [f64; 5],
+    /// Forward speed of the rear contact at `state` (`-rR * rear_wheel_rate`), m/s: the
+    /// speed to start `simulate` with.
+    pub speed: f64,
     /// Times of the nodes over one period, s (from 0, the last node before `period`).
     pub times: Vec<f64>,
     /// The states at the nodes.
@@ -124,37 +123,6 @@ impl PeriodicOrbit {
             ..ReducedState::default()
         }
     }
-}
-
-/// The right-hand side `f(x)` of the reduced hands-free equations.
-fn rhs<T: Real>(
-    model: &NonlinearModel,
-    geo: &Geometry<T>,
-    x: &[T; 5],
-    guess: f64,
-) -> Result<[T; 5], BikeError> {
-    let z = T::from(0.0);
-    let (_, _, udot) = reduced_accelerations(
-        model.parameters(),
-        geo,
-        Method::NewtonEuler,
-        [z, z, z, x[0], x[1], z, z],
-        [x[2], x[3], x[4]],
-        [z, z],
-        guess,
-    )?;
-    use crate::kinematics::coordinate::{LEAN, REAR_WHEEL, STEER};
-    Ok([x[2], x[3], udot[LEAN], udot[STEER], udot[REAR_WHEEL]])
-}
-
-/// The energy `E(x)`, J.
-fn energy<T: Real>(geo: &Geometry<T>, x: &[T; 5], guess: f64) -> Result<T, BikeError> {
-    let z = T::from(0.0);
-    let theta = pitch(geo, x[0], x[1], guess)?;
-    let q = [z, z, z, x[0], theta, x[1], z, z];
-    let u = dependent_speeds(geo, &q, [x[2], x[3], x[4]])?;
-    let p = pose(geo, &q);
-    Ok(kinetic_energy(geo, &p, &motion(&p, &u)) + potential_energy(geo, &p))
 }
 
 /// Gauss–Legendre points of degree `m` on `[0, 1]`, by Newton's method on `P_m`.
@@ -272,7 +240,12 @@ impl<'a> Problem<'a> {
         let seeded: [D5; 5] = std::array::from_fn(|i| {
             D5::new(x[i], Derivative::derivative_generic(Const::<5>, U1, i))
         });
-        let g = rhs(self.model, &self.geo_d, &seeded, self.pitch_guess)?;
+        let g = hands_free_rates(
+            self.model.parameters(),
+            &self.geo_d,
+            &seeded,
+            self.pitch_guess,
+        )?;
         let mut j = [[0.0; 5]; 5];
         for (r, gr) in g.iter().enumerate() {
             let d = gr.eps.unwrap_generic(Const::<5>, U1);
@@ -292,7 +265,7 @@ impl<'a> Problem<'a> {
                 Derivative::none(),
             )
         });
-        let e = energy(&self.geo_h, &seeded, self.pitch_guess)?;
+        let e = hands_free_energy(&self.geo_h, &seeded, self.pitch_guess)?;
         let g = e.v1.unwrap_generic(U1, Const::<5>);
         let h = e.v2.unwrap_generic(Const::<5>, Const::<5>);
         Ok((
@@ -513,6 +486,7 @@ impl<'a> Problem<'a> {
                 .map(|s| (s[1] - steer0).abs())
                 .fold(0.0, f64::max),
             state: states[0],
+            speed: -rr * states[0][4],
             times,
             states,
             iterations,

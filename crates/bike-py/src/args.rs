@@ -51,6 +51,11 @@ pub fn finite_float(arg: &str, x: f64) -> PyResult<f64> {
     }
 }
 
+/// A count (an integer argument that must not be negative).
+pub fn count(arg: &str, n: i64) -> PyResult<usize> {
+    usize::try_from(n).map_err(|_| bad(format!("`{arg}` must not be negative, got {n}")))
+}
+
 /// `N` finite numbers from any 1-D array-like (list, tuple, numpy array of any dtype).
 pub fn vector<const N: usize>(obj: &Bound<'_, PyAny>, arg: &str) -> PyResult<[f64; N]> {
     let a: PyArrayLike1<'_, f64, AllowTypeChange> = obj.extract().map_err(|_| {

@@ -22,17 +22,14 @@ fn options(
     rays: i64,
     bisections: i64,
 ) -> PyResult<BasinOptions> {
-    let count = |name: &str, n: i64| {
-        usize::try_from(n).map_err(|_| args::bad(format!("`{name}` must not be negative, got {n}")))
-    };
     Ok(BasinOptions {
         duration: args::finite_float("duration", duration)?,
         recovery: Recovery {
             tolerance: args::finite_float("tolerance", tolerance)?,
             settle_time: args::finite_float("settle_time", settle_time)?,
         },
-        rays: count("rays", rays)?,
-        bisections: count("bisections", bisections)?,
+        rays: args::count("rays", rays)?,
+        bisections: args::count("bisections", bisections)?,
         ..BasinOptions::default()
     })
 }

@@ -25,7 +25,8 @@ fn method(name: &str) -> PyResult<Method> {
     )
 }
 
-fn handlebar(name: &str) -> PyResult<Handlebar> {
+/// A handlebar argument: `forward` or `reversed`.
+pub(crate) fn handlebar(name: &str) -> PyResult<Handlebar> {
     args::choice(
         "handlebar",
         name,

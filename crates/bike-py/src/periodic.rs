@@ -4,7 +4,6 @@
 use crate::args;
 use crate::bicycle::Bicycle;
 use crate::errors::to_py;
-use bike_core::linear::Handlebar;
 use bike_core::periodic::CollocationOptions;
 use numpy::ndarray::{Array1, Array2};
 use numpy::{Complex64, IntoPyArray};
@@ -23,23 +22,12 @@ impl Bicycle {
         step: f64,
         intervals: i64,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let h = args::choice(
-            "handlebar",
-            handlebar,
-            &[
-                ("forward", Handlebar::Forward),
-                ("reversed", Handlebar::Reversed),
-            ],
-        )?;
-        let count = |name: &str, n: i64| {
-            usize::try_from(n)
-                .map_err(|_| args::bad(format!("`{name}` must not be negative, got {n}")))
-        };
+        let h = crate::nonlinear::handlebar(handlebar)?;
         let opts = CollocationOptions {
-            intervals: count("intervals", intervals)?,
+            intervals: args::count("intervals", intervals)?,
             ..CollocationOptions::default()
         };
-        let max_orbits = count("max_orbits", max_orbits)?;
+        let max_orbits = args::count("max_orbits", max_orbits)?;
         let step = args::finite_float("step", step)?;
         let model = self.nonlinear()?;
         let (hopf, orbits) = py
@@ -63,7 +51,6 @@ impl Bicycle {
         hd.set_item("criticality", hopf.criticality.as_str())?;
         d.set_item("hopf", hd)?;
         let list = PyList::empty(py);
-        let rr = self.parameters_ref().rR;
         for o in &orbits {
             let od = PyDict::new(py);
             od.set_item("period", o.period)?;
@@ -92,7 +79,7 @@ impl Bicycle {
             {
                 s.set_item(k, v)?;
             }
-            s.set_item("speed", -rr * o.state[4])?;
+            s.set_item("speed", o.speed)?;
             od.set_item("state", s)?;
             od.set_item("times", Array1::from_vec(o.times.clone()).into_pyarray(py))?;
             let n = o.states.len();

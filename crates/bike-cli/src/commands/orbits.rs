@@ -80,18 +80,15 @@ pub fn run(a: OrbitsArgs) -> Result<(), Failure> {
     if let Some(path) = &a.plot {
         crate::plot::orbits(path, &bicycle.label, &hopf, &orbits)?;
     }
-    let rr = bicycle.parameters.rR;
     let text = match a.format {
-        Format::Json => {
-            serde_json::to_string(&json(&hopf, &orbits, rr)).expect("finite JSON") + "\n"
-        }
+        Format::Json => serde_json::to_string(&json(&hopf, &orbits)).expect("finite JSON") + "\n",
         Format::Table => table(&hopf, &orbits),
     };
     emit(&text, a.output.as_deref())
 }
 
 /// The `--format json` object; its keys are an interface (README, "bike orbits").
-pub fn json(hopf: &HopfPoint, orbits: &[PeriodicOrbit], rr: f64) -> Value {
+pub fn json(hopf: &HopfPoint, orbits: &[PeriodicOrbit]) -> Value {
     let orbits: Vec<Value> = orbits
         .iter()
         .map(|o| {
@@ -111,7 +108,7 @@ pub fn json(hopf: &HopfPoint, orbits: &[PeriodicOrbit], rr: f64) -> Value {
                     "lean_rate": lean_rate,
                     "steer_rate": steer_rate,
                     "rear_wheel_rate": rear_wheel_rate,
-                    "speed": -rr * rear_wheel_rate,
+                    "speed": o.speed,
                 },
             })
         })

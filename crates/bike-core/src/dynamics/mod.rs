@@ -265,6 +265,45 @@ pub fn reduced_accelerations<T: Real>(
     Ok((q, u, udot))
 }
 
+/// The reduced hands-free equations `x' = f(x)` for `x = [lean, steer, lean_rate, steer_rate,
+/// rear_wheel_rate]` (rad, rad/s), upright position and heading (ignorable), no torques:
+/// `[lean_rate, steer_rate, lean_acc, steer_acc, rear_wheel_acc]` by Newton–Euler, in any
+/// scalar type (the periodic orbits and the Hopf point differentiate it).
+pub fn hands_free_rates<T: Real>(
+    p: &Parameters,
+    geo: &Geometry<T>,
+    x: &[T; 5],
+    pitch_guess: f64,
+) -> Result<[T; 5], BikeError> {
+    use crate::kinematics::coordinate::{LEAN, REAR_WHEEL, STEER};
+    let z = T::from(0.0);
+    let (_, _, udot) = reduced_accelerations(
+        p,
+        geo,
+        Method::NewtonEuler,
+        [z, z, z, x[0], x[1], z, z],
+        [x[2], x[3], x[4]],
+        [z, z],
+        pitch_guess,
+    )?;
+    Ok([x[2], x[3], udot[LEAN], udot[STEER], udot[REAR_WHEEL]])
+}
+
+/// The energy `T + V` (J) of the reduced state `x = [lean, steer, lean_rate, steer_rate,
+/// rear_wheel_rate]`, pitch and dependent speeds from the constraints, in any scalar type.
+pub fn hands_free_energy<T: Real>(
+    geo: &Geometry<T>,
+    x: &[T; 5],
+    pitch_guess: f64,
+) -> Result<T, BikeError> {
+    let z = T::from(0.0);
+    let theta = pitch(geo, x[0], x[1], pitch_guess)?;
+    let q = [z, z, z, x[0], theta, x[1], z, z];
+    let u = dependent_speeds(geo, &q, [x[2], x[3], x[4]])?;
+    let x = pose(geo, &q);
+    Ok(energy::kinetic_energy(geo, &x, &motion(&x, &u)) + energy::potential_energy(geo, &x))
+}
+
 /// The nonlinear Whipple–Carvallo bicycle for one validated parameter set (`f64`).
 ///
 /// ```
