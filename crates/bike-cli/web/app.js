@@ -2,7 +2,7 @@
 // number from the server's JSON API (the `bike` command's analyses). This file holds the
 // page's state and wiring; plots.js draws.
 
-import { chart, el, extent, legend } from "./plots.js";
+import { chart, el, extent, legend, size } from "./plots.js";
 
 const COLORS = {
   weave: "#1f77b4", capsize: "#d62728", caster: "#2ca02c",
@@ -18,6 +18,8 @@ const state = {
   sim: null, turns: null, sweep: null, pinned: null, units: {}, designUnits: {}, limits: {},
 };
 window.bikeTimings = [];
+// The same, in parts: [waiting for the load before, request and JSON, redraw] in ms.
+window.bikeTimingParts = [];
 window.bikeState = state;
 
 // ---------------------------------------------------------------- requests
@@ -69,7 +71,8 @@ function withSet(key, value) {
 async function load(spec, { from = null, timing = null } = {}) {
   let info;
   try {
-    [info] = await Promise.all([api("/api/design", { bicycle: spec }), refreshEig(spec, timing)]);
+    await refreshEig(spec, timing);
+    info = await api("/api/design", { bicycle: spec });
   } catch (e) {
     if (e.name === "AbortError") return;
     say(from ? `${from}-error` : "message", e.message);
@@ -106,10 +109,16 @@ async function load(spec, { from = null, timing = null } = {}) {
 }
 
 async function refreshEig(spec, timing) {
+  const sent = performance.now();
   const eig = await api("/api/eig", { bicycle: spec, speeds: $("speeds").value });
+  const got = performance.now();
   state.eig = eig;
   drawEig();
-  if (timing !== null) window.bikeTimings.push(performance.now() - timing);
+  const drawn = performance.now();
+  if (timing !== null) {
+    window.bikeTimings.push(drawn - timing);
+    window.bikeTimingParts.push([sent - timing, got - sent, drawn - got]);
+  }
   return eig;
 }
 
@@ -226,17 +235,25 @@ function buildControls(presets) {
   }
 }
 
-// Slider updates: one request per animation frame, the latest value wins.
+// Slider updates: at most one load in flight; a move during it is sent when it ends, and
+// only the latest value is (no request is aborted or queued behind stale ones).
 let pending = null;
+let loading = false;
 function scheduleLoad(spec, from) {
-  const first = pending === null;
   pending = { spec, from, start: performance.now() };
-  if (first) {
-    requestAnimationFrame(() => {
+  if (!loading) drain();
+}
+
+async function drain() {
+  loading = true;
+  try {
+    while (pending) {
       const p = pending;
       pending = null;
-      load(p.spec, { from: p.from, timing: p.start });
-    });
+      await load(p.spec, { from: p.from, timing: p.start });
+    }
+  } finally {
+    loading = false;
   }
 }
 
@@ -304,8 +321,7 @@ function drawSideView() {
   const zs = [0, ...v.segments.flatMap((s) => [s.ends[0][1], s.ends[1][1]]), v.steer_axis[1][1]];
   if (v.head) zs.push(v.head.centre[1] - v.head.radius);
   const svg = $("side-view");
-  const width = svg.clientWidth || 480;
-  const height = svg.clientHeight || 300;
+  const [width, height] = size(svg);
   // Equal scales: fit the drawing into the box.
   const [x0, x1] = [Math.min(...xs) - 0.1, Math.max(...xs) + 0.1];
   const up = -Math.min(...zs) + 0.1;

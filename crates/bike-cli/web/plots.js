@@ -29,14 +29,30 @@ function fmt(x) {
   return String(Number(x.toPrecision(6)));
 }
 
+// Each plot's size in CSS pixels, measured once it is laid out and then kept: reading
+// clientWidth on every redraw would force a layout of the whole page per slider move. The
+// viewBox scales the drawing if the page is resized later.
+const sizes = new WeakMap();
+
+/** The `[width, height]` a chart in `svg` is drawn for. */
+export function size(svg) {
+  const known = sizes.get(svg);
+  if (known) return known;
+  const measured = [svg.clientWidth, svg.clientHeight];
+  if (measured[0] > 0 && measured[1] > 0) {
+    sizes.set(svg, measured);
+    return measured;
+  }
+  return [Number(svg.getAttribute("width")) || 480, Number(svg.getAttribute("height")) || 300];
+}
+
 /**
  * A chart in `svg` (emptied): `x`, `y` ranges, axis labels with units, optional log x.
  * Returns drawing functions in data coordinates.
  */
 export function chart(svg, { x, y, xLabel, yLabel, logX = false, title = null }) {
   while (svg.firstChild) svg.removeChild(svg.firstChild);
-  const width = svg.clientWidth || Number(svg.getAttribute("width")) || 480;
-  const height = svg.clientHeight || Number(svg.getAttribute("height")) || 300;
+  const [width, height] = size(svg);
   svg.setAttribute("viewBox", `0 0 ${width} ${height}`);
   const m = { left: 62, right: 12, top: title ? 26 : 12, bottom: 44 };
   const w = width - m.left - m.right;
@@ -75,9 +91,17 @@ export function chart(svg, { x, y, xLabel, yLabel, logX = false, title = null })
   if (title) {
     el("text", { x: m.left, y: 16, class: "title" }, plot).textContent = title;
   }
-  const path = (points) => points
-    .filter(([a, b]) => Number.isFinite(a) && Number.isFinite(b) && (!logX || a > 0))
-    .map(([a, b]) => `${sx(a).toFixed(1)},${sy(b).toFixed(1)}`).join(" ");
+  // Points to an SVG points list, at 0.1 px (a plain loop: this runs for every point of every
+  // line on each slider move).
+  const path = (points) => {
+    let out = "";
+    for (const [a, b] of points) {
+      if (!Number.isFinite(a) || !Number.isFinite(b) || (logX && a <= 0)) continue;
+      if (out) out += " ";
+      out += `${Math.round(sx(a) * 10) / 10},${Math.round(sy(b) * 10) / 10}`;
+    }
+    return out;
+  };
   return {
     sx, sy, svg, data,
     /** A polyline through [x, y] points; NaN breaks it. */

@@ -122,7 +122,7 @@ def test_the_trail_slider_gives_the_sweeps_weave_speed(driver, server):
     WebDriverWait(driver, 20).until(lambda d: d.find_element(By.ID, "geometry").is_displayed())
     idle(driver)
     before = text(driver, "weave-speed")
-    driver.execute_script("window.bikeTimings.length = 0")
+    driver.execute_script("window.bikeTimings.length = 0; window.bikeTimingParts.length = 0")
     # A drag: many small moves, then the value checked.
     for trail in [0.060, 0.062, 0.064, 0.066, 0.068, 0.070]:
         move(driver, "trail", trail)
@@ -143,6 +143,10 @@ def test_the_trail_slider_gives_the_sweeps_weave_speed(driver, server):
     p95 = timings[int(0.95 * (len(timings) - 1))]
     print(f"slider to redrawn eigenvalue plot: median {timings[len(timings) // 2]:.1f} ms, "
           f"p95 {p95:.1f} ms over {len(timings)} moves")
+    parts = driver.execute_script("return window.bikeTimingParts")
+    wait, request, redraw = (sorted(column)[len(column) // 2] for column in zip(*parts))
+    print(f"  in parts (medians): waiting for the load before {wait:.1f} ms, "
+          f"request and JSON {request:.1f} ms, redraw {redraw:.1f} ms")
     assert p95 < 50, timings
     driver.save_screenshot(str(SHOTS / "road-bike-trail.png"))
     assert console_errors(driver) == []
