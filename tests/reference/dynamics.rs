@@ -3,7 +3,8 @@
 
 use bike_core::coordinates::{from_basu_mandal, map_motion, to_basu_mandal};
 use bike_core::kinematics::coordinate::*;
-use bike_core::{Method, NonlinearModel, Parameters, ReducedState, State, Torques, strategies};
+use bike_core::{Method, NonlinearModel, Parameters, ReducedState, State, Torques};
+use bike_tests::strategies;
 use bike_tests::{basu_mandal2007, meijaard2007};
 use proptest::prelude::*;
 

@@ -2,7 +2,8 @@
 //! random bicycles.
 
 use bike_core::eigen::schur_eigenvalues;
-use bike_core::{C64, Crossing, LinearModel, Mode, Parameters, SpeedGrid, StableRange, strategies};
+use bike_core::{C64, Crossing, LinearModel, Mode, Parameters, SpeedGrid, StableRange};
+use bike_tests::strategies;
 use bike_tests::{complex_list, meijaard2007, multiset_distance};
 use proptest::prelude::*;
 

@@ -1,6 +1,7 @@
 //! Canonical matrices against the benchmark paper, and properties on random bicycles.
 
-use bike_core::{LinearModel, Parameters, canonical_matrices, strategies};
+use bike_core::{LinearModel, Parameters, canonical_matrices};
+use bike_tests::strategies;
 use bike_tests::{matrix2, meijaard2007};
 use proptest::prelude::*;
 

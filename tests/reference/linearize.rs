@@ -4,9 +4,10 @@
 
 use bike_core::{
     CanonicalMatrices, Crossing, Handlebar, LinearModel, Method, NonlinearModel, Parameters,
-    SpeedGrid, canonical_matrices, strategies,
+    SpeedGrid, canonical_matrices,
 };
 use bike_tests::basu_mandal2007;
+use bike_tests::strategies;
 use proptest::prelude::*;
 
 /// Largest entry-wise difference relative to the largest entry of each closed-form matrix.

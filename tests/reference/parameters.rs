@@ -249,7 +249,8 @@ mod conversions {
     use bike_core::parameters::{
         MooreParameters, WholeBicycle, mechanical_trail, offset_from_trail, trail_from_offset,
     };
-    use bike_core::{PARAMETER_KEYS, Parameters, strategies};
+    use bike_core::{PARAMETER_KEYS, Parameters};
+    use bike_tests::strategies;
     use proptest::prelude::*;
 
     fn max_difference(a: &Parameters, b: &Parameters) -> f64 {

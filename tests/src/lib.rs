@@ -1,6 +1,8 @@
 //! Shared helpers of the integration tests: reference data loading and tolerances.
 
 use bike_core::{C64, Parameters};
+
+pub mod strategies;
 use serde_json::Value;
 
 /// The Meijaard et al. (2007) reference file, parsed.

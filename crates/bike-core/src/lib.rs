@@ -21,9 +21,6 @@ pub mod roots;
 pub mod scalar;
 pub mod simulate;
 pub mod steady;
-#[cfg(feature = "proptest-support")]
-#[cfg_attr(docsrs, doc(cfg(feature = "proptest-support")))]
-pub mod strategies;
 pub mod sweep;
 pub mod units;
 

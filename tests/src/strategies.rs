@@ -1,10 +1,10 @@
-//! Proptest strategies for physically valid bicycles (feature `proptest-support`).
+//! Proptest strategies for physically valid bicycles, for the property tests.
 //!
 //! [`parameters`] perturbs every benchmark parameter within wide but physical bounds and
 //! builds the inertia tensors from principal moments and a rotation, so that every generated
-//! set passes [`Parameters::validate`](crate::Parameters::validate).
+//! set passes [`Parameters::validate`].
 
-use crate::parameters::Parameters;
+use bike_core::Parameters;
 use proptest::prelude::*;
 
 /// A frame inertia tensor `(Ixx, Iyy, Izz, Ixz)` from two principal moments in the xz-plane
