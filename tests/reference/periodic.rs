@@ -184,4 +184,94 @@ fn bad_branch_requests_are_refused() {
             .to_string()
             .contains("intervals")
     );
+    use bike_core::periodic::BranchOptions;
+    for bad in [
+        BranchOptions {
+            max_orbits: 1,
+            ..BranchOptions::default()
+        },
+        BranchOptions {
+            min_step: 0.5,
+            ..BranchOptions::default()
+        },
+        BranchOptions {
+            step: f64::NAN,
+            ..BranchOptions::default()
+        },
+        BranchOptions {
+            max_period_ratio: 1.0,
+            ..BranchOptions::default()
+        },
+    ] {
+        let e = bike.orbit_branch(&hopf, &bad).unwrap_err().to_string();
+        assert!(e.contains("min_step <= step <= max_step"), "{e}");
+    }
+}
+
+/// Pseudo-arclength continuation follows the branch around the fold in energy near 3.5 m/s,
+/// where continuation in energy stops: the energy turns back there, a Floquet multiplier
+/// passes through 1 at the same orbit (at a fold of a family of orbits of a conservative
+/// system the monodromy matrix has 1 as a further multiplier), and the orbits beyond it are
+/// still true orbits (periodic under the simulator, unfolding zero). The loss of stability
+/// near 4.0 m/s that the fixed-level branch shows is found and classified too.
+#[test]
+fn arclength_continuation_goes_round_the_energy_fold() {
+    use bike_core::periodic::{BranchEnd, BranchOptions, BranchPointKind};
+    let bike = NonlinearModel::new(&Parameters::benchmark()).unwrap();
+    let hopf = bike.weave_hopf(Handlebar::Forward).unwrap();
+    let opts = BranchOptions {
+        max_orbits: 34,
+        ..BranchOptions::default()
+    };
+    let branch = bike.orbit_branch(&hopf, &opts).unwrap();
+    assert_eq!(branch.end, BranchEnd::MaxOrbits);
+    assert_eq!(branch.orbits.len(), 34);
+    let orbits = &branch.orbits;
+    // Natural continuation in energy from the same start does not reach the fold.
+    let natural = bike
+        .weave_orbits(&hopf, 30, 0.04, &CollocationOptions::default())
+        .unwrap();
+    let lowest = natural
+        .iter()
+        .map(|o| o.energy)
+        .fold(f64::INFINITY, f64::min);
+    let fold = branch
+        .points
+        .iter()
+        .find(|p| p.kind == BranchPointKind::EnergyFold)
+        .expect("an energy fold");
+    let k = fold.index;
+    assert!(orbits[k - 1].energy < orbits[k - 2].energy && orbits[k].energy > orbits[k - 1].energy);
+    assert!(
+        orbits[k - 1].energy < lowest,
+        "{} vs {lowest}",
+        orbits[k - 1].energy
+    );
+    assert!((3.4..3.6).contains(&fold.mean_speed), "{}", fold.mean_speed);
+    // A multiplier through +1 within one orbit of the fold.
+    assert!(
+        branch
+            .points
+            .iter()
+            .any(|p| p.kind == BranchPointKind::CyclicFold && p.index.abs_diff(k) <= 1),
+        "{:?}",
+        branch.points
+    );
+    // The loss of stability near 4 m/s: a real multiplier leaving through +1.
+    let first = &branch.points[0];
+    assert_eq!(first.kind, BranchPointKind::CyclicFold);
+    assert!(!first.stable_after && orbits[first.index - 1].stable);
+    assert!(
+        (3.9..4.05).contains(&first.mean_speed),
+        "{}",
+        first.mean_speed
+    );
+    // Orbits on both sides of the fold are true orbits.
+    for o in [&orbits[k - 2], &orbits[k + 1]] {
+        let e = return_error(&bike, o);
+        assert!(e < 1e-8, "period {}: returns within {e}", o.period);
+    }
+    for o in orbits {
+        assert!(o.unfolding.abs() < 1e-10, "unfolding {}", o.unfolding);
+    }
 }

@@ -29,7 +29,7 @@
 //! `T = 2π/ω`; later ones from the secant through the last two.
 
 use crate::dynamics::{Method, NonlinearModel, ReducedState, hands_free_energy, hands_free_rates};
-use crate::error::{BikeError, InputError, NumericalError};
+use crate::error::{BikeError, InputError, NumericalError, StateError};
 use crate::hopf::HopfPoint;
 use crate::kinematics::Geometry;
 use crate::linear::Handlebar;
@@ -360,6 +360,15 @@ impl<'a> Problem<'a> {
     /// sparsity pattern and its symbolic factorization stay the same) at the unknowns
     /// `z = [X_0, …, X_{Nm−1}, T, λ]`.
     fn system(&self, z: &DVector<f64>) -> Result<(DVector<f64>, Vec<Entry>), BikeError> {
+        self.system_at(z, self.energy)
+    }
+
+    /// [`Problem::system`] on the level `energy` instead of the problem's own.
+    fn system_at(
+        &self,
+        z: &DVector<f64>,
+        energy: f64,
+    ) -> Result<(DVector<f64>, Vec<Entry>), BikeError> {
         let (n, m) = (self.opts.intervals, self.opts.degree);
         let nodes = self.nodes();
         let size = 5 * nodes + 2;
@@ -405,7 +414,7 @@ impl<'a> Problem<'a> {
         r[5 * nodes] = z[0];
         jac.push(Triplet::new(5 * nodes, 0, 1.0));
         let (e0, g0, _) = self.energy_derivatives(&node(0))?;
-        r[5 * nodes + 1] = e0 - self.energy;
+        r[5 * nodes + 1] = e0 - energy;
         for c in 0..5 {
             jac.push(Triplet::new(5 * nodes + 1, c, g0[c]));
         }
@@ -417,15 +426,25 @@ impl<'a> Problem<'a> {
     /// the same mesh).
     fn solve(
         &self,
+        z: DVector<f64>,
+        symbolic: &mut Option<SymbolicLu<usize>>,
+    ) -> Result<(DVector<f64>, usize), BikeError> {
+        self.newton(z, symbolic, |z| self.system(z))
+    }
+
+    /// Newton's method on `system` (residual and Jacobian triplets in a fixed pattern).
+    fn newton(
+        &self,
         mut z: DVector<f64>,
         symbolic: &mut Option<SymbolicLu<usize>>,
+        system: impl Fn(&DVector<f64>) -> Result<(DVector<f64>, Vec<Entry>), BikeError>,
     ) -> Result<(DVector<f64>, usize), BikeError> {
         let size = z.len();
         let singular = || NumericalError::Singular {
             system: "collocation system of the periodic orbit",
         };
         for iteration in 1..=self.opts.max_iterations {
-            let (r, triplets) = self.system(&z)?;
+            let (r, triplets) = system(&z)?;
             let jac = SparseColMat::<usize, f64>::try_new_from_triplets(size, size, &triplets)
                 .map_err(|_| singular())?;
             if symbolic.is_none() {
@@ -458,6 +477,17 @@ impl<'a> Problem<'a> {
         iterations: usize,
         steer0: f64,
     ) -> Result<PeriodicOrbit, BikeError> {
+        self.orbit_at(z, self.energy, iterations, steer0)
+    }
+
+    /// [`Problem::orbit`] of a solution on the level `energy`.
+    fn orbit_at(
+        &self,
+        z: &DVector<f64>,
+        energy: f64,
+        iterations: usize,
+        steer0: f64,
+    ) -> Result<PeriodicOrbit, BikeError> {
         let nodes = self.nodes();
         let period = z[5 * nodes];
         let all: Vec<[f64; 5]> = (0..nodes)
@@ -477,7 +507,7 @@ impl<'a> Problem<'a> {
             floquet_multipliers,
             stable,
             period,
-            energy: self.energy,
+            energy,
             unfolding: z[5 * nodes + 1],
             mean_speed,
             lean_amplitude: all.iter().map(|s| s[0].abs()).fold(0.0, f64::max),
@@ -492,6 +522,162 @@ impl<'a> Problem<'a> {
             iterations,
         })
     }
+}
+
+/// Options of the pseudo-arclength continuation of a branch of orbits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BranchOptions {
+    /// Most orbits on the branch.
+    pub max_orbits: usize,
+    /// First arclength step, and the speed step of the two orbits that start the branch from
+    /// the Hopf point, m/s (the arclength is measured in m/s, see [`NonlinearModel::orbit_branch`]).
+    pub step: f64,
+    /// Smallest arclength step: the branch ends with [`BranchEnd::StepTooSmall`] below it.
+    pub min_step: f64,
+    /// Largest arclength step.
+    pub max_step: f64,
+    /// The branch ends with [`BranchEnd::PeriodDiverges`] where the period exceeds this many
+    /// times the period at the Hopf point.
+    pub max_period_ratio: f64,
+    /// The mesh and Newton's method.
+    pub collocation: CollocationOptions,
+}
+
+impl Default for BranchOptions {
+    fn default() -> Self {
+        BranchOptions {
+            max_orbits: 60,
+            step: 0.02,
+            min_step: 1e-4,
+            max_step: 0.1,
+            max_period_ratio: 10.0,
+            collocation: CollocationOptions::default(),
+        }
+    }
+}
+
+/// Why a branch of orbits ends.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BranchEnd {
+    /// The most orbits were reached.
+    MaxOrbits,
+    /// The continuation step fell below its minimum (Newton's method failed at every
+    /// smaller step).
+    StepTooSmall,
+    /// The period grew beyond [`BranchOptions::max_period_ratio`] times the Hopf period.
+    PeriodDiverges,
+    /// The motion left the configurations where both wheels touch the ground.
+    NoContact,
+    /// The lean amplitude reached a right angle: the bicycle lies on the ground.
+    FlatLimit,
+    /// The mean forward speed reached zero.
+    Standstill,
+}
+
+impl BranchEnd {
+    /// The kebab-case name, as serialized (`max-orbits`, …).
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            BranchEnd::MaxOrbits => "max-orbits",
+            BranchEnd::StepTooSmall => "step-too-small",
+            BranchEnd::PeriodDiverges => "period-diverges",
+            BranchEnd::NoContact => "no-contact",
+            BranchEnd::FlatLimit => "flat-limit",
+            BranchEnd::Standstill => "standstill",
+        }
+    }
+}
+
+/// In words, for people (the serialized name without its hyphens).
+impl std::fmt::Display for BranchEnd {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.as_str().replace('-', " "))
+    }
+}
+
+/// The kinds of notable points between two orbits of a branch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BranchPointKind {
+    /// The energy has an extremum along the branch: it turns back (a fold in energy).
+    EnergyFold,
+    /// A real multiplier crosses the unit circle at +1: a fold of cycles or a branch point.
+    CyclicFold,
+    /// A real multiplier crosses the unit circle at −1: a period doubling.
+    PeriodDoubling,
+    /// A complex pair crosses the unit circle: a torus (Neimark–Sacker) bifurcation.
+    Torus,
+}
+
+impl BranchPointKind {
+    /// The kebab-case name, as serialized (`energy-fold`, …).
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            BranchPointKind::EnergyFold => "energy-fold",
+            BranchPointKind::CyclicFold => "cyclic-fold",
+            BranchPointKind::PeriodDoubling => "period-doubling",
+            BranchPointKind::Torus => "torus",
+        }
+    }
+}
+
+/// A notable point of a branch, between orbits `index − 1` and `index`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BranchPoint {
+    /// What happens there.
+    pub kind: BranchPointKind,
+    /// The orbit just past the point (the point lies between this orbit and the one before).
+    pub index: usize,
+    /// Mean forward speed, m/s, and energy, J, midway between the two orbits.
+    pub mean_speed: f64,
+    /// See `mean_speed`.
+    pub energy: f64,
+    /// For a change of stability, the crossing multiplier `[re, im]` on the orbit past the
+    /// point (the non-trivial one nearest the unit circle); `None` for an energy fold.
+    pub multiplier: Option<[f64; 2]>,
+    /// Whether the orbits are stable past the point.
+    pub stable_after: bool,
+}
+
+/// A branch of periodic orbits by pseudo-arclength continuation.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OrbitBranch {
+    /// The orbits in order along the branch.
+    pub orbits: Vec<PeriodicOrbit>,
+    /// Energy folds and changes of stability, in order along the branch.
+    pub points: Vec<BranchPoint>,
+    /// Why the branch ends.
+    pub end: BranchEnd,
+}
+
+/// The non-trivial multipliers of `orbit` outside the unit circle.
+fn unstable_multipliers(orbit: &PeriodicOrbit) -> usize {
+    orbit.floquet_multipliers[2..]
+        .iter()
+        .filter(|m| m[0].hypot(m[1]) > 1.0)
+        .count()
+}
+
+/// The kind of a change of stability, from the non-trivial multiplier of `orbit` nearest the
+/// unit circle (which has just crossed it).
+fn stability_change(orbit: &PeriodicOrbit) -> (BranchPointKind, [f64; 2]) {
+    let m = *orbit.floquet_multipliers[2..]
+        .iter()
+        .min_by(|a, b| {
+            (a[0].hypot(a[1]) - 1.0)
+                .abs()
+                .total_cmp(&(b[0].hypot(b[1]) - 1.0).abs())
+        })
+        .expect("five multipliers");
+    let kind = if m[1].abs() > 1e-6 * m[0].hypot(m[1]) {
+        BranchPointKind::Torus
+    } else if m[0] > 0.0 {
+        BranchPointKind::CyclicFold
+    } else {
+        BranchPointKind::PeriodDoubling
+    };
+    (kind, m)
 }
 
 impl NonlinearModel {
@@ -520,6 +706,17 @@ impl NonlinearModel {
         step: f64,
         opts: &CollocationOptions,
     ) -> Result<Vec<PeriodicOrbit>, BikeError> {
+        Ok(self.natural_branch(hopf, count, step, opts)?.0)
+    }
+
+    /// [`NonlinearModel::weave_orbits`] with the collocation solutions of the orbits.
+    fn natural_branch(
+        &self,
+        hopf: &HopfPoint,
+        count: usize,
+        step: f64,
+        opts: &CollocationOptions,
+    ) -> Result<(Vec<PeriodicOrbit>, Vec<DVector<f64>>), BikeError> {
         if !(step.is_finite() && step > 0.0) || count == 0 || count > 10_000 {
             return Err(InputError::InvalidOption {
                 reason: format!(
@@ -611,6 +808,197 @@ impl NonlinearModel {
                 Err(e) => return Err(e),
             }
         }
-        Ok(orbits)
+        Ok((orbits, solutions))
+    }
+
+    /// The branch of periodic weave motions born at the Hopf point `hopf`, followed by
+    /// pseudo-arclength continuation (Keller's method) through folds in energy, with its
+    /// notable points and the reason it ends.
+    ///
+    /// Two orbits on the levels of straight running at `step` and `2 step` m/s from the
+    /// weave speed start it ([`NonlinearModel::weave_orbits`]); then the energy joins the
+    /// unknowns and each orbit solves the collocation system plus `⟨z − z_k, t_k⟩_W = Δs`,
+    /// with `t_k` the unit secant through the last two solutions. The norm `W` measures the
+    /// branch in m/s: the energy by `dE/dv` of straight running at the weave speed, the rear
+    /// wheel rate by `rR`, lean, steer and their rates in rad and rad/s as a mean square over
+    /// the nodes, the period in s. The step grows by 1.5 after an easy corrector (at most 4
+    /// iterations), shrinks by 0.7 after a slow one (more than 6) and halves after a failed
+    /// one.
+    ///
+    /// Notable points: an energy fold where the energy component of the secant changes
+    /// sign; a change of stability where the number of non-trivial Floquet multipliers
+    /// outside the unit circle changes, classified by the crossing multiplier (+1 cyclic
+    /// fold, −1 period doubling, complex pair torus).
+    pub fn orbit_branch(
+        &self,
+        hopf: &HopfPoint,
+        opts: &BranchOptions,
+    ) -> Result<OrbitBranch, BikeError> {
+        let valid = (2..=10_000).contains(&opts.max_orbits)
+            && opts.min_step.is_finite()
+            && opts.min_step > 0.0
+            && opts.min_step <= opts.step
+            && opts.step <= opts.max_step
+            && opts.max_step.is_finite()
+            && opts.max_period_ratio > 1.0;
+        if !valid {
+            return Err(InputError::InvalidOption {
+                reason: format!(
+                    "need 2 to 10000 orbits, 0 < min_step <= step <= max_step and a period ratio \
+                     above 1, got {} orbits, steps {} <= {} <= {}, ratio {}",
+                    opts.max_orbits, opts.min_step, opts.step, opts.max_step, opts.max_period_ratio
+                ),
+            }
+            .into());
+        }
+        let (mut orbits, solutions) = self.natural_branch(hopf, 2, opts.step, &opts.collocation)?;
+        let mut branch = OrbitBranch {
+            orbits: Vec::new(),
+            points: Vec::new(),
+            end: BranchEnd::StepTooSmall,
+        };
+        if orbits.len() < 2 {
+            branch.orbits = orbits;
+            return Ok(branch);
+        }
+        let steer0 = hopf.handlebar.steer();
+        let pitch0 = crate::kinematics::pitch(self.geometry(), 0.0, steer0, 0.0)?;
+        let problem = Problem::new(self, opts.collocation, 0.0, pitch0);
+        let nodes = problem.nodes();
+        let size = 5 * nodes + 3;
+        // The energy unknown in m/s of straight running near the weave speed: `E = E_w +
+        // dE/dv e` (a scale only, so a central difference serves).
+        let dv = 1e-3;
+        let reference = self.straight_running_energy(hopf.speed, hopf.handlebar)?;
+        let de_dv = (self.straight_running_energy(hopf.speed + dv, hopf.handlebar)?
+            - self.straight_running_energy(hopf.speed - dv, hopf.handlebar)?)
+            / (2.0 * dv);
+        if !(de_dv.is_finite() && de_dv != 0.0) {
+            return Err(NumericalError::NoConvergence {
+                what: "branch of periodic orbits (the energy does not change with speed)",
+                hint: "",
+            }
+            .into());
+        }
+        let energy_of = |e: f64| reference + de_dv * e;
+        let rr = self.parameters().rR;
+        let node_weight = 1.0 / (nodes as f64).sqrt();
+        let weights = DVector::from_fn(size, |i, _| {
+            if i < 5 * nodes {
+                node_weight * if i % 5 == 4 { rr } else { 1.0 }
+            } else if i == 5 * nodes {
+                1.0
+            } else if i == 5 * nodes + 1 {
+                0.0
+            } else {
+                1.0
+            }
+        });
+        let norm = |d: &DVector<f64>| d.component_mul(&weights).norm();
+        let extend = |z: &DVector<f64>, energy: f64| {
+            let mut e = DVector::zeros(size);
+            e.rows_mut(0, size - 1).copy_from(z);
+            e[size - 1] = (energy - reference) / de_dv;
+            e
+        };
+        let mut last = extend(&solutions[1], orbits[1].energy);
+        let secant = &last - extend(&solutions[0], orbits[0].energy);
+        let mut tangent = &secant / norm(&secant);
+        let mut ds = opts.step;
+        let mut symbolic = None;
+        let mut end = BranchEnd::MaxOrbits;
+        let mut last_error: Option<BikeError> = None;
+        while orbits.len() < opts.max_orbits {
+            if ds < opts.min_step {
+                end = match last_error {
+                    Some(BikeError::State(StateError::NoContact { .. })) => BranchEnd::NoContact,
+                    _ => BranchEnd::StepTooSmall,
+                };
+                break;
+            }
+            // The arclength row weighs the tangent by W².
+            let row = tangent.component_mul(&weights).component_mul(&weights);
+            let system = |z: &DVector<f64>| -> Result<(DVector<f64>, Vec<Entry>), BikeError> {
+                let base = z.rows(0, size - 1).into_owned();
+                let (r, mut jac) = problem.system_at(&base, energy_of(z[size - 1]))?;
+                let mut out = DVector::zeros(size);
+                out.rows_mut(0, size - 1).copy_from(&r);
+                out[size - 1] = row.dot(&(z - &last)) - ds;
+                jac.push(Triplet::new(5 * nodes + 1, size - 1, -de_dv));
+                for (i, w) in row.iter().enumerate() {
+                    jac.push(Triplet::new(size - 1, i, *w));
+                }
+                Ok((out, jac))
+            };
+            let predicted = &last + &tangent * ds;
+            let (z, iterations) = match problem.newton(predicted, &mut symbolic, system) {
+                Ok(solution) => solution,
+                Err(e) => {
+                    last_error = Some(e);
+                    ds *= 0.5;
+                    continue;
+                }
+            };
+            let energy = energy_of(z[size - 1]);
+            let orbit = problem.orbit_at(
+                &z.rows(0, size - 1).into_owned(),
+                energy,
+                iterations,
+                steer0,
+            )?;
+            let secant = &z - &last;
+            let next = &secant / norm(&secant);
+            let before = orbits.last().expect("two orbits");
+            let (mean_speed, mid_energy) = (
+                0.5 * (before.mean_speed + orbit.mean_speed),
+                0.5 * (before.energy + energy),
+            );
+            if next[size - 1] * tangent[size - 1] < 0.0 {
+                branch.points.push(BranchPoint {
+                    kind: BranchPointKind::EnergyFold,
+                    index: orbits.len(),
+                    mean_speed,
+                    energy: mid_energy,
+                    multiplier: None,
+                    stable_after: orbit.stable,
+                });
+            }
+            if unstable_multipliers(before) != unstable_multipliers(&orbit) {
+                let (kind, multiplier) = stability_change(&orbit);
+                branch.points.push(BranchPoint {
+                    kind,
+                    index: orbits.len(),
+                    mean_speed,
+                    energy: mid_energy,
+                    multiplier: Some(multiplier),
+                    stable_after: orbit.stable,
+                });
+            }
+            let stop = if orbit.period > opts.max_period_ratio * hopf.period {
+                Some(BranchEnd::PeriodDiverges)
+            } else if orbit.lean_amplitude >= std::f64::consts::FRAC_PI_2 {
+                Some(BranchEnd::FlatLimit)
+            } else if orbit.mean_speed <= 0.0 {
+                Some(BranchEnd::Standstill)
+            } else {
+                None
+            };
+            orbits.push(orbit);
+            last = z;
+            tangent = next;
+            last_error = None;
+            if iterations <= 4 {
+                ds = (ds * 1.5).min(opts.max_step);
+            } else if iterations > 6 {
+                ds *= 0.7;
+            }
+            if let Some(reason) = stop {
+                end = reason;
+                break;
+            }
+        }
+        branch.orbits = orbits;
+        branch.end = end;
+        Ok(branch)
     }
 }

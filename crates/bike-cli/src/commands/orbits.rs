@@ -7,7 +7,9 @@ use crate::output::emit;
 use bike_core::NonlinearModel;
 use bike_core::hopf::HopfPoint;
 use bike_core::linear::Handlebar;
-use bike_core::periodic::{CollocationOptions, PeriodicOrbit};
+use bike_core::periodic::{
+    BranchOptions, BranchPoint, CollocationOptions, OrbitBranch, PeriodicOrbit,
+};
 use clap::{Args, ValueEnum};
 use serde_json::{Value, json};
 use std::fmt::Write;
@@ -24,9 +26,14 @@ pub struct OrbitsArgs {
     /// Orbits of the branch to compute.
     #[arg(long, default_value_t = 20)]
     max_orbits: usize,
-    /// Spacing of the orbits' energy levels, as the speed of straight running on them, m/s.
+    /// Spacing of the orbits' energy levels, as the speed of straight running on them, m/s
+    /// (with `--continuation arclength`, the first arclength step, in the same unit).
     #[arg(long, default_value_t = 0.02)]
     step: f64,
+    /// How the branch is followed: on energy levels `step` apart (stops at a fold in
+    /// energy), or by pseudo-arclength (round folds, with the notable points and the end).
+    #[arg(long, value_enum, default_value_t = Continuation::Energy)]
+    continuation: Continuation,
     /// Mesh intervals of the collocation.
     #[arg(long, default_value_t = CollocationOptions::default().intervals)]
     intervals: usize,
@@ -45,6 +52,12 @@ pub struct OrbitsArgs {
 pub enum HandlebarArg {
     Forward,
     Reversed,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum Continuation {
+    Energy,
+    Arclength,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -76,15 +89,87 @@ pub fn run(a: OrbitsArgs) -> Result<(), Failure> {
         intervals: a.intervals,
         ..CollocationOptions::default()
     };
-    let orbits = model.weave_orbits(&hopf, a.max_orbits, a.step, &opts)?;
+    let branch = match a.continuation {
+        Continuation::Energy => None,
+        Continuation::Arclength => {
+            let defaults = BranchOptions::default();
+            Some(model.orbit_branch(
+                &hopf,
+                &BranchOptions {
+                    max_orbits: a.max_orbits,
+                    step: a.step,
+                    min_step: defaults.min_step.min(a.step),
+                    max_step: defaults.max_step.max(a.step),
+                    collocation: opts,
+                    ..defaults
+                },
+            )?)
+        }
+    };
+    let orbits = match &branch {
+        Some(b) => b.orbits.clone(),
+        None => model.weave_orbits(&hopf, a.max_orbits, a.step, &opts)?,
+    };
     if let Some(path) = &a.plot {
         crate::plot::orbits(path, &bicycle.label, &hopf, &orbits)?;
     }
     let text = match a.format {
-        Format::Json => serde_json::to_string(&json(&hopf, &orbits)).expect("finite JSON") + "\n",
-        Format::Table => table(&hopf, &orbits),
+        Format::Json => {
+            let mut value = json(&hopf, &orbits);
+            if let Some(b) = &branch {
+                value["points"] = points_json(&b.points);
+                value["end"] = json!(b.end.as_str());
+            }
+            serde_json::to_string(&value).expect("finite JSON") + "\n"
+        }
+        Format::Table => {
+            let mut text = table(&hopf, &orbits);
+            if let Some(b) = &branch {
+                text += &branch_table(b);
+            }
+            text
+        }
     };
     emit(&text, a.output.as_deref())
+}
+
+/// The notable points of a pseudo-arclength branch (`points` of `--format json`).
+fn points_json(points: &[BranchPoint]) -> Value {
+    points
+        .iter()
+        .map(|p| {
+            json!({
+                "kind": p.kind.as_str(),
+                "index": p.index,
+                "mean_speed": p.mean_speed,
+                "energy": p.energy,
+                "multiplier": p.multiplier,
+                "stable_after": p.stable_after,
+            })
+        })
+        .collect()
+}
+
+fn branch_table(b: &OrbitBranch) -> String {
+    let mut out = String::new();
+    for p in &b.points {
+        let _ = writeln!(
+            out,
+            "{} between orbits {} and {}: mean speed {:.6} m/s, energy {:.6} J{}",
+            p.kind.as_str(),
+            p.index - 1,
+            p.index,
+            p.mean_speed,
+            p.energy,
+            if p.stable_after {
+                ", stable after"
+            } else {
+                ", unstable after"
+            }
+        );
+    }
+    let _ = writeln!(out, "the branch ends: {}", b.end);
+    out
 }
 
 /// The `--format json` object; its keys are an interface (README, "bike orbits").

@@ -73,6 +73,53 @@ fn orbits_json_has_the_documented_keys() {
     );
 }
 
+/// `--continuation arclength` adds the notable points and the end of the branch; its first
+/// orbits are those of continuation in energy (the same start), and the first point is the
+/// loss of stability near 4 m/s, where the largest multiplier leaves the unit circle.
+#[test]
+fn arclength_branches_list_their_points_and_end() {
+    let run = |continuation: &str| -> Value {
+        let o = bike(&[
+            "orbits",
+            "--continuation",
+            continuation,
+            "--max-orbits",
+            "14",
+            "--format",
+            "json",
+        ]);
+        assert!(o.status.success());
+        serde_json::from_str(&stdout(&o)).unwrap()
+    };
+    let (arc, energy) = (run("arclength"), run("energy"));
+    assert!(energy.get("points").is_none() && energy.get("end").is_none());
+    assert_eq!(arc["end"], "max-orbits");
+    let orbits = arc["orbits"].as_array().unwrap();
+    assert_eq!(orbits.len(), 14);
+    for k in 0..2 {
+        assert_eq!(orbits[k]["period"], energy["orbits"][k]["period"]);
+    }
+    let points = arc["points"].as_array().unwrap();
+    let first = &points[0];
+    assert_eq!(first["kind"], "cyclic-fold");
+    assert_eq!(first["stable_after"], false);
+    let index = first["index"].as_u64().unwrap() as usize;
+    assert_eq!(orbits[index - 1]["stable"], true);
+    assert_eq!(orbits[index]["stable"], false);
+    let m = first["multiplier"].as_array().unwrap();
+    assert!(m[0].as_f64().unwrap() > 1.0 && m[1].as_f64().unwrap() == 0.0);
+    let speed = first["mean_speed"].as_f64().unwrap();
+    assert!((3.9..4.05).contains(&speed), "{speed}");
+    let table = stdout(&bike(&[
+        "orbits",
+        "--continuation",
+        "arclength",
+        "--max-orbits",
+        "3",
+    ]));
+    assert!(table.ends_with("the branch ends: max orbits\n"), "{table}");
+}
+
 #[test]
 fn bad_orbit_requests_are_one_line_errors() {
     assert_input_error(&bike(&["orbits", "--max-orbits", "0"]), "orbits");
