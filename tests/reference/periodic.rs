@@ -248,6 +248,14 @@ fn arclength_continuation_goes_round_the_energy_fold() {
         orbits[k - 1].energy
     );
     assert!((3.4..3.6).contains(&fold.mean_speed), "{}", fold.mean_speed);
+    // The figures docs/nonlinear-stability.md quotes: the lowest energy 1313.1 J near
+    // 3.49 m/s, a period of 3.8 s and a lean amplitude of 21 degrees there.
+    let low = &orbits[k - 1];
+    assert!((1313.0..1313.3).contains(&low.energy), "{}", low.energy);
+    assert!((3.47..3.51).contains(&low.mean_speed), "{}", low.mean_speed);
+    assert!((3.7..3.9).contains(&low.period), "{}", low.period);
+    let lean = low.lean_amplitude.to_degrees();
+    assert!((20.5..21.5).contains(&lean), "{lean}");
     // A multiplier through +1 within one orbit of the fold.
     assert!(
         branch
@@ -274,4 +282,90 @@ fn arclength_continuation_goes_round_the_energy_fold() {
     for o in orbits {
         assert!(o.unfolding.abs() < 1e-10, "unfolding {}", o.unfolding);
     }
+}
+
+/// From a simulation that has settled onto a weave oscillation (300 s below the weave speed,
+/// where the supercritical branch is stable) to the orbit itself: Newton's method from the
+/// last period of samples lands on a true orbit (periodic under the simulator, unfolding
+/// zero) on the run's energy level, with the run's period and lean amplitude.
+#[test]
+fn an_orbit_is_found_from_a_settled_simulation() {
+    use bike_core::kinematics::coordinate::{LEAN, REAR_WHEEL, STEER};
+    let bike = NonlinearModel::new(&Parameters::benchmark()).unwrap();
+    let opts = SimOptions {
+        duration: 300.0,
+        rate: 100.0,
+        contact_forces: false,
+        ..SimOptions::default()
+    };
+    let start = ReducedState {
+        lean_rate: 0.3,
+        ..ReducedState::rolling(4.25, Parameters::benchmark().rR)
+    };
+    let run = bike.simulate(&start, &Inputs::default(), &opts).unwrap();
+    let tail = run.time.len() - 2000;
+    let times = &run.time[tail..];
+    let states: Vec<[f64; 5]> = (tail..run.time.len())
+        .map(|i| {
+            let (q, u) = (&run.q[i], &run.u[i]);
+            [q[LEAN], q[STEER], u[LEAN], u[STEER], u[REAR_WHEEL]]
+        })
+        .collect();
+    let orbit = bike
+        .orbit_from_samples(
+            times,
+            &states,
+            Handlebar::Forward,
+            &CollocationOptions::default(),
+        )
+        .unwrap();
+    assert!(orbit.unfolding.abs() < 1e-10, "{}", orbit.unfolding);
+    let e = return_error(&bike, &orbit);
+    assert!(e < 1e-8, "returns within {e}");
+    let energy = run.energy[tail];
+    assert!(
+        (orbit.energy - energy).abs() < 1e-9 * energy,
+        "{} vs {energy}",
+        orbit.energy
+    );
+    // The run's own period (between its last upward lean crossings) and lean amplitude.
+    let crossings: Vec<f64> = (1..times.len())
+        .filter(|&i| states[i - 1][0] < 0.0 && states[i][0] >= 0.0)
+        .map(|i| {
+            let (a, b) = (states[i - 1][0], states[i][0]);
+            times[i - 1] + (times[i] - times[i - 1]) * (-a / (b - a))
+        })
+        .collect();
+    let period = crossings[crossings.len() - 1] - crossings[crossings.len() - 2];
+    assert!(
+        (orbit.period - period).abs() < 1e-4 * period,
+        "{} vs {period}",
+        orbit.period
+    );
+    let amplitude = states.iter().map(|s| s[0].abs()).fold(0.0, f64::max);
+    assert!(
+        (orbit.lean_amplitude - amplitude).abs() < 1e-3 * amplitude,
+        "{} vs {amplitude}",
+        orbit.lean_amplitude
+    );
+    assert!(orbit.stable);
+    // Too few samples, or none crossing, are refused.
+    let e = bike
+        .orbit_from_samples(
+            &times[..3],
+            &states[..3],
+            Handlebar::Forward,
+            &CollocationOptions::default(),
+        )
+        .unwrap_err();
+    assert!(e.to_string().contains("at least 4"), "{e}");
+    let e = bike
+        .orbit_from_samples(
+            &times[..20],
+            &states[..20],
+            Handlebar::Forward,
+            &CollocationOptions::default(),
+        )
+        .unwrap_err();
+    assert!(e.to_string().contains("full period"), "{e}");
 }

@@ -4,6 +4,10 @@
 //! Exit codes: 0 success, 2 bad input (arguments, parameter files, output paths), 1
 //! numerical failure; each failure prints one line on stderr.
 
+// The argument structs' doc comments are clap's help text, in the shell's notation
+// (`sine:AMPLITUDE:FREQUENCY[:PHASE]`), not rustdoc links.
+#![allow(rustdoc::broken_intra_doc_links)]
+
 mod commands;
 mod output;
 mod plot;

@@ -556,6 +556,22 @@ impl Default for BranchOptions {
     }
 }
 
+impl BranchOptions {
+    /// `max_orbits` orbits from a first step `step` (m/s) on the mesh `collocation`, the
+    /// other options their defaults, widened to admit `step`.
+    pub fn new(max_orbits: usize, step: f64, collocation: CollocationOptions) -> Self {
+        let defaults = BranchOptions::default();
+        BranchOptions {
+            max_orbits,
+            step,
+            min_step: defaults.min_step.min(step),
+            max_step: defaults.max_step.max(step),
+            collocation,
+            ..defaults
+        }
+    }
+}
+
 /// Why a branch of orbits ends.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -651,6 +667,24 @@ pub struct OrbitBranch {
     pub end: BranchEnd,
 }
 
+/// Refuse meshes the collocation cannot use.
+fn check_collocation(opts: &CollocationOptions) -> Result<(), BikeError> {
+    if opts.intervals < 4
+        || opts.degree < 1
+        || opts.degree > 8
+        || opts.intervals * opts.degree > 2000
+    {
+        return Err(InputError::InvalidOption {
+            reason: format!(
+                "need at least 4 mesh intervals, degree 1 to 8 and at most 2000 nodes, got {} and {}",
+                opts.intervals, opts.degree
+            ),
+        }
+        .into());
+    }
+    Ok(())
+}
+
 /// The non-trivial multipliers of `orbit` outside the unit circle.
 fn unstable_multipliers(orbit: &PeriodicOrbit) -> usize {
     orbit.floquet_multipliers[2..]
@@ -725,19 +759,7 @@ impl NonlinearModel {
             }
             .into());
         }
-        if opts.intervals < 4
-            || opts.degree < 1
-            || opts.degree > 8
-            || opts.intervals * opts.degree > 2000
-        {
-            return Err(InputError::InvalidOption {
-                reason: format!(
-                    "need at least 4 mesh intervals, degree 1 to 8 and at most 2000 nodes, got {} and {}",
-                    opts.intervals, opts.degree
-                ),
-            }
-            .into());
-        }
+        check_collocation(opts)?;
         let l1 = hopf.first_lyapunov_coefficient;
         if !l1.is_finite() || l1 == 0.0 {
             return Err(NumericalError::NoConvergence {
@@ -809,6 +831,96 @@ impl NonlinearModel {
             }
         }
         Ok((orbits, solutions))
+    }
+
+    /// The periodic orbit near an approximately periodic motion given by samples: `times`
+    /// (s, increasing) and `states` (`[lean, steer, lean_rate, steer_rate,
+    /// rear_wheel_rate]`, rad, rad/s), for example the tail of a simulation that has settled
+    /// onto a weave oscillation. `handlebar` says which straight running the steer amplitude
+    /// is measured from.
+    ///
+    /// The last full period between two upward zero crossings of lean (linear
+    /// interpolation) gives the first guess: the period, the states at the mesh nodes
+    /// (linear interpolation of the samples) and the energy level (the mean energy of the
+    /// samples of that period, which a simulation conserves to its tolerance). Newton's method then solves
+    /// the collocation system on that level, as for [`NonlinearModel::weave_orbits`].
+    pub fn orbit_from_samples(
+        &self,
+        times: &[f64],
+        states: &[[f64; 5]],
+        handlebar: Handlebar,
+        opts: &CollocationOptions,
+    ) -> Result<PeriodicOrbit, BikeError> {
+        check_collocation(opts)?;
+        if times.len() != states.len() || times.len() < 4 {
+            return Err(InputError::InvalidOption {
+                reason: format!(
+                    "need as many times as states, at least 4, got {} and {}",
+                    times.len(),
+                    states.len()
+                ),
+            }
+            .into());
+        }
+        if !times.windows(2).all(|w| w[1] > w[0])
+            || !times.iter().all(|t| t.is_finite())
+            || !states.iter().flatten().all(|x| x.is_finite())
+        {
+            return Err(InputError::InvalidOption {
+                reason: "the sample times must increase and every value be finite".into(),
+            }
+            .into());
+        }
+        // Upward zero crossings of lean.
+        let crossings: Vec<f64> = (1..times.len())
+            .filter(|&i| states[i - 1][0] < 0.0 && states[i][0] >= 0.0)
+            .map(|i| {
+                let (a, b) = (states[i - 1][0], states[i][0]);
+                times[i - 1] + (times[i] - times[i - 1]) * (-a / (b - a))
+            })
+            .collect();
+        let [.., start, end] = crossings[..] else {
+            return Err(InputError::InvalidOption {
+                reason: format!(
+                    "the samples must hold a full period, between two upward zero crossings of \
+                     lean; found {} crossing(s)",
+                    crossings.len()
+                ),
+            }
+            .into());
+        };
+        let period = end - start;
+        let at = |t: f64| -> [f64; 5] {
+            let i = times.partition_point(|&s| s <= t).clamp(1, times.len() - 1);
+            let w = (t - times[i - 1]) / (times[i] - times[i - 1]);
+            std::array::from_fn(|k| states[i - 1][k] + w * (states[i][k] - states[i - 1][k]))
+        };
+        let steer0 = handlebar.steer();
+        let pitch0 = crate::kinematics::pitch(self.geometry(), 0.0, steer0, 0.0)?;
+        let mut problem = Problem::new(self, *opts, 0.0, pitch0);
+        let nodes = problem.nodes();
+        let mut z = DVector::zeros(5 * nodes + 2);
+        for g in 0..nodes {
+            let x = at(start + period * g as f64 / nodes as f64);
+            z.rows_mut(5 * g, 5).copy_from_slice(&x);
+        }
+        // The level: the mean energy of the samples of that period (interpolated states
+        // would move it by the interpolation error).
+        let inside: Vec<&[f64; 5]> = times
+            .iter()
+            .zip(states)
+            .filter(|(t, _)| (start..=end).contains(*t))
+            .map(|(_, x)| x)
+            .collect();
+        let mut level = 0.0;
+        for x in &inside {
+            level += problem.energy_derivatives(x)?.0 / inside.len() as f64;
+        }
+        z[0] = 0.0;
+        z[5 * nodes] = period;
+        problem.energy = level;
+        let (z, iterations) = problem.solve(z, &mut None)?;
+        problem.orbit(&z, iterations, steer0)
     }
 
     /// The branch of periodic weave motions born at the Hopf point `hopf`, followed by

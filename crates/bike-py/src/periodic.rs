@@ -4,16 +4,17 @@
 use crate::args;
 use crate::bicycle::Bicycle;
 use crate::errors::to_py;
-use bike_core::periodic::CollocationOptions;
+use crate::simulation::Simulation;
+use bike_core::periodic::{BranchOptions, CollocationOptions, OrbitBranch, PeriodicOrbit};
 use numpy::ndarray::{Array1, Array2};
 use numpy::{Complex64, IntoPyArray};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::{PyComplex, PyDict, PyList};
 
 #[pymethods]
 impl Bicycle {
     #[doc = stub_doc!("Bicycle.periodic_orbits")]
-    #[pyo3(signature = (handlebar="forward", max_orbits=20, step=0.02, intervals=40))]
+    #[pyo3(signature = (handlebar="forward", max_orbits=20, step=0.02, intervals=40, continuation="energy"))]
     fn periodic_orbits<'py>(
         &self,
         py: Python<'py>,
@@ -21,7 +22,13 @@ impl Bicycle {
         max_orbits: i64,
         step: f64,
         intervals: i64,
+        continuation: &str,
     ) -> PyResult<Bound<'py, PyDict>> {
+        let arclength = args::choice(
+            "continuation",
+            continuation,
+            &[("energy", false), ("arclength", true)],
+        )?;
         let h = crate::nonlinear::handlebar(handlebar)?;
         let opts = CollocationOptions {
             intervals: args::count("intervals", intervals)?,
@@ -30,11 +37,17 @@ impl Bicycle {
         let max_orbits = args::count("max_orbits", max_orbits)?;
         let step = args::finite_float("step", step)?;
         let model = self.nonlinear()?;
-        let (hopf, orbits) = py
+        let (hopf, orbits, branch) = py
             .detach(|| {
                 let hopf = model.weave_hopf(h)?;
-                let orbits = model.weave_orbits(&hopf, max_orbits, step, &opts)?;
-                Ok::<_, bike_core::BikeError>((hopf, orbits))
+                if arclength {
+                    let b =
+                        model.orbit_branch(&hopf, &BranchOptions::new(max_orbits, step, opts))?;
+                    Ok::<_, bike_core::BikeError>((hopf, b.orbits.clone(), Some(b)))
+                } else {
+                    let orbits = model.weave_orbits(&hopf, max_orbits, step, &opts)?;
+                    Ok((hopf, orbits, None))
+                }
             })
             .map_err(to_py)?;
         let d = PyDict::new(py);
@@ -52,44 +65,101 @@ impl Bicycle {
         d.set_item("hopf", hd)?;
         let list = PyList::empty(py);
         for o in &orbits {
-            let od = PyDict::new(py);
-            od.set_item("period", o.period)?;
-            od.set_item("energy", o.energy)?;
-            od.set_item("mean_speed", o.mean_speed)?;
-            od.set_item("lean_amplitude", o.lean_amplitude)?;
-            od.set_item("steer_amplitude", o.steer_amplitude)?;
-            od.set_item("unfolding", o.unfolding)?;
-            od.set_item("stable", o.stable)?;
-            let mu: Vec<Complex64> = o
-                .floquet_multipliers
-                .iter()
-                .map(|m| Complex64::new(m[0], m[1]))
-                .collect();
-            od.set_item("floquet_multipliers", Array1::from_vec(mu).into_pyarray(py))?;
-            let s = PyDict::new(py);
-            for (k, v) in [
-                "lean",
-                "steer",
-                "lean_rate",
-                "steer_rate",
-                "rear_wheel_rate",
-            ]
-            .iter()
-            .zip(o.state)
-            {
-                s.set_item(k, v)?;
-            }
-            s.set_item("speed", o.speed)?;
-            od.set_item("state", s)?;
-            od.set_item("times", Array1::from_vec(o.times.clone()).into_pyarray(py))?;
-            let n = o.states.len();
-            od.set_item(
-                "states",
-                Array2::from_shape_fn((n, 5), |(i, k)| o.states[i][k]).into_pyarray(py),
-            )?;
-            list.append(od)?;
+            list.append(orbit_dict(py, o)?)?;
         }
         d.set_item("orbits", list)?;
+        if let Some(b) = &branch {
+            set_branch(py, &d, b)?;
+        }
         Ok(d)
     }
+
+    #[doc = stub_doc!("Bicycle.periodic_orbit_from")]
+    #[pyo3(signature = (run, handlebar="forward", intervals=40))]
+    fn periodic_orbit_from<'py>(
+        &self,
+        py: Python<'py>,
+        run: PyRef<'py, Simulation>,
+        handlebar: &str,
+        intervals: i64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        use bike_core::kinematics::coordinate::{LEAN, REAR_WHEEL, STEER};
+        let h = crate::nonlinear::handlebar(handlebar)?;
+        let opts = CollocationOptions {
+            intervals: args::count("intervals", intervals)?,
+            ..CollocationOptions::default()
+        };
+        let t = run.trajectory();
+        let states: Vec<[f64; 5]> =
+            t.q.iter()
+                .zip(&t.u)
+                .map(|(q, u)| [q[LEAN], q[STEER], u[LEAN], u[STEER], u[REAR_WHEEL]])
+                .collect();
+        let times = t.time.clone();
+        let model = self.nonlinear()?;
+        let orbit = py
+            .detach(|| model.orbit_from_samples(&times, &states, h, &opts))
+            .map_err(to_py)?;
+        orbit_dict(py, &orbit)
+    }
+}
+
+/// `points` and `end` of a pseudo-arclength branch, as `bike orbits --continuation arclength`.
+fn set_branch(py: Python<'_>, d: &Bound<'_, PyDict>, b: &OrbitBranch) -> PyResult<()> {
+    let points = PyList::empty(py);
+    for p in &b.points {
+        let pd = PyDict::new(py);
+        pd.set_item("kind", p.kind.as_str())?;
+        pd.set_item("index", p.index)?;
+        pd.set_item("mean_speed", p.mean_speed)?;
+        pd.set_item("energy", p.energy)?;
+        match p.multiplier {
+            Some([re, im]) => pd.set_item("multiplier", PyComplex::from_doubles(py, re, im))?,
+            None => pd.set_item("multiplier", py.None())?,
+        }
+        pd.set_item("stable_after", p.stable_after)?;
+        points.append(pd)?;
+    }
+    d.set_item("points", points)?;
+    d.set_item("end", b.end.as_str())
+}
+
+/// One orbit as a dict (the keys of an element of `orbits` in `bike orbits --format json`).
+fn orbit_dict<'py>(py: Python<'py>, o: &PeriodicOrbit) -> PyResult<Bound<'py, PyDict>> {
+    let od = PyDict::new(py);
+    od.set_item("period", o.period)?;
+    od.set_item("energy", o.energy)?;
+    od.set_item("mean_speed", o.mean_speed)?;
+    od.set_item("lean_amplitude", o.lean_amplitude)?;
+    od.set_item("steer_amplitude", o.steer_amplitude)?;
+    od.set_item("unfolding", o.unfolding)?;
+    od.set_item("stable", o.stable)?;
+    let mu: Vec<Complex64> = o
+        .floquet_multipliers
+        .iter()
+        .map(|m| Complex64::new(m[0], m[1]))
+        .collect();
+    od.set_item("floquet_multipliers", Array1::from_vec(mu).into_pyarray(py))?;
+    let s = PyDict::new(py);
+    for (k, v) in [
+        "lean",
+        "steer",
+        "lean_rate",
+        "steer_rate",
+        "rear_wheel_rate",
+    ]
+    .iter()
+    .zip(o.state)
+    {
+        s.set_item(k, v)?;
+    }
+    s.set_item("speed", o.speed)?;
+    od.set_item("state", s)?;
+    od.set_item("times", Array1::from_vec(o.times.clone()).into_pyarray(py))?;
+    let n = o.states.len();
+    od.set_item(
+        "states",
+        Array2::from_shape_fn((n, 5), |(i, k)| o.states[i][k]).into_pyarray(py),
+    )?;
+    Ok(od)
 }

@@ -152,6 +152,13 @@ pub struct Simulation {
     options: String,
 }
 
+impl Simulation {
+    /// The run as the core returned it.
+    pub(crate) fn trajectory(&self) -> &bike_core::simulate::Trajectory {
+        &self.run
+    }
+}
+
 #[pymethods]
 impl Simulation {
     #[doc = stub_doc!("Simulation.time")]

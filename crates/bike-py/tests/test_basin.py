@@ -102,3 +102,24 @@ def test_periodic_orbits_match_the_cli_and_the_simulator(bike_bin):
         BIKE.periodic_orbits(handlebar="up")
     with pytest.raises(bikedyn.InputError, match="`max_orbits`"):
         BIKE.periodic_orbits(max_orbits=-1)
+
+
+def test_arclength_branches_match_the_cli(bike_bin):
+    o = BIKE.periodic_orbits(max_orbits=14, continuation="arclength")
+    out = subprocess.run(
+        [str(bike_bin), "orbits", "--max-orbits", "14", "--continuation", "arclength", "--format", "json"],
+        capture_output=True, text=True, check=True,
+    )
+    cli = json.loads(out.stdout)
+    assert o["end"] == cli["end"] == "max-orbits"
+    assert [a["period"] for a in o["orbits"]] == [b["period"] for b in cli["orbits"]]
+    assert len(o["points"]) == len(cli["points"]) >= 1
+    for a, b in zip(o["points"], cli["points"]):
+        assert a["kind"] == b["kind"] and a["index"] == b["index"] and a["energy"] == b["energy"]
+        assert a["multiplier"] == complex(*b["multiplier"])
+    # The loss of stability: the orbit before is stable, the one after is not.
+    first = o["points"][0]
+    assert first["kind"] == "cyclic-fold"
+    assert o["orbits"][first["index"] - 1]["stable"] and not o["orbits"][first["index"]]["stable"]
+    # Continuation in energy gives no points.
+    assert "points" not in BIKE.periodic_orbits(max_orbits=2)

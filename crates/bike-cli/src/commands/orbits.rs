@@ -92,18 +92,7 @@ pub fn run(a: OrbitsArgs) -> Result<(), Failure> {
     let branch = match a.continuation {
         Continuation::Energy => None,
         Continuation::Arclength => {
-            let defaults = BranchOptions::default();
-            Some(model.orbit_branch(
-                &hopf,
-                &BranchOptions {
-                    max_orbits: a.max_orbits,
-                    step: a.step,
-                    min_step: defaults.min_step.min(a.step),
-                    max_step: defaults.max_step.max(a.step),
-                    collocation: opts,
-                    ..defaults
-                },
-            )?)
+            Some(model.orbit_branch(&hopf, &BranchOptions::new(a.max_orbits, a.step, opts))?)
         }
     };
     let orbits = match &branch {

@@ -791,6 +791,7 @@ class Bicycle:
         max_orbits: int = 20,
         step: float = 0.02,
         intervals: int = 40,
+        continuation: str = "energy",
     ) -> dict[str, Any]:
         """The Hopf point of straight running at the weave speed and the periodic weave
         motions born there (the keys of ``bike orbits --format json``).
@@ -808,6 +809,14 @@ class Bicycle:
         ``lean, steer, lean_rate, steer_rate, rear_wheel_rate`` and ``speed``), ``times``
         and ``states`` (the mesh points over a period, (n, 5)).
 
+        ``continuation="arclength"`` follows the branch by pseudo-arclength instead (``step``
+        the first arclength step, m/s), round folds in energy, and adds ``points`` (each
+        ``kind``: ``"energy-fold"``, ``"cyclic-fold"``, ``"period-doubling"`` or ``"torus"``;
+        ``index`` of the orbit just past it, ``mean_speed`` (m/s), ``energy`` (J), the
+        crossing ``multiplier`` (complex, or None for an energy fold), ``stable_after``) and
+        ``end`` (``"max-orbits"``, ``"step-too-small"``, ``"period-diverges"``,
+        ``"no-contact"``, ``"flat-limit"`` or ``"standstill"``).
+
         Examples
         --------
         >>> from bikedyn import Bicycle
@@ -817,6 +826,26 @@ class Bicycle:
         >>> first = o["orbits"][0]
         >>> bool(abs(first["unfolding"]) < 1e-10 and first["stable"])
         True
+        """
+    def periodic_orbit_from(
+        self, run: Simulation, handlebar: str = "forward", intervals: int = 40
+    ) -> dict[str, Any]:
+        """The periodic orbit near an approximately periodic run, for example one that has
+        settled onto a weave oscillation: the last full period of ``run`` between two upward
+        zero crossings of lean gives the first guess (period, states, and the energy level:
+        the mean energy of its samples), then Newton's method on the collocation system of
+        :meth:`periodic_orbits`. Returns one orbit with the keys of an element of
+        ``periodic_orbits()["orbits"]``. Refused (``InputError``) when the run holds no full
+        period; ``NumericalError`` when Newton's method does not converge.
+
+        Examples
+        --------
+        >>> from bikedyn import Bicycle
+        >>> bike = Bicycle.benchmark()
+        >>> run = bike.simulate(4.25, lean_rate=0.3, duration=300, contact_forces=False)
+        >>> o = bike.periodic_orbit_from(run)
+        >>> bool(abs(o["unfolding"]) < 1e-10 and o["stable"]), round(o["period"], 4)
+        (True, 1.848)
         """
     def moore_parameters(self) -> dict[str, float]:
         """Moore's (2012) parameter set of this bicycle, as used by SymPy and PyDy: ``rf, rr,
