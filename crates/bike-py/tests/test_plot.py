@@ -60,3 +60,20 @@ def test_families_plot_has_one_line_pair_per_family():
     ax = plot.families(fams)
     assert [t.get_text() for t in ax.get_legend().get_texts()] == [f["label"] for f in fams]
     assert len(ax.get_lines()) == 2 * len(fams)
+
+
+def test_orbits_plot_draws_the_branch_and_its_points(tmp_path):
+    branch = bikedyn.Bicycle.benchmark().periodic_orbits(max_orbits=14, continuation="arclength")
+    ax = plot.orbits(branch)
+    lines = ax.get_lines()
+    orbits = branch["orbits"]
+    np.testing.assert_array_equal(lines[0].get_xdata()[1:], [o["mean_speed"] for o in orbits])
+    np.testing.assert_array_equal(lines[0].get_ydata()[1:], [o["lean_amplitude"] for o in orbits])
+    assert lines[0].get_xdata()[0] == branch["hopf"]["speed"] and lines[0].get_ydata()[0] == 0.0
+    # Thick where stable, broken where not.
+    thick = lines[1].get_ydata()[1:]
+    assert [not np.isnan(y) for y in thick] == [o["stable"] for o in orbits]
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert "Hopf point (supercritical)" in labels
+    assert {p["kind"] for p in branch["points"]} <= set(labels)
+    ax.figure.savefig(tmp_path / "orbits.png")

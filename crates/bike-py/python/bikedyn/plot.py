@@ -10,6 +10,8 @@ axes it drew on.
   against time.
 - :func:`families`: steady hands-free turns, lean against speed, stable parts thick
   (Basu-Mandal et al. 2007, Figure 6).
+- :func:`orbits`: the branch of periodic weave motions, lean amplitude against mean speed,
+  stable parts thick, the Hopf point and the notable points of the branch marked.
 """
 
 from typing import Any, Optional, Sequence
@@ -109,5 +111,36 @@ def families(families: Sequence[Any], ax: Any = None) -> Any:
         ax.plot(p["speed"], stable, lw=3, color=line.get_color())
     ax.set_xlabel("rear contact speed (m/s)")
     ax.set_ylabel("lean (rad)")
+    ax.legend()
+    return ax
+
+
+def orbits(branch: Any, ax: Any = None) -> Any:
+    """The branch of periodic weave motions (from :meth:`bikedyn.Bicycle.periodic_orbits`):
+    lean amplitude (rad) against mean forward speed (m/s), the stable orbits thick, the Hopf
+    point at zero amplitude on the weave speed, and, for ``continuation="arclength"``, each
+    notable point (between two orbits) marked and named in the legend. Returns the axes."""
+    plt = _pyplot()
+    if ax is None:
+        _, ax = plt.subplots()
+    hopf = branch["hopf"]
+    speed = np.array([hopf["speed"]] + [o["mean_speed"] for o in branch["orbits"]])
+    amplitude = np.array([0.0] + [o["lean_amplitude"] for o in branch["orbits"]])
+    stable = np.array([True] + [o["stable"] for o in branch["orbits"]])
+    line = ax.plot(speed, amplitude, lw=1, label="periodic weave motions")[0]
+    ax.plot(speed, np.where(stable, amplitude, np.nan), lw=3, color=line.get_color(),
+            label="stable")
+    ax.plot([hopf["speed"]], [0.0], "o", color="k",
+            label=f"Hopf point ({hopf['criticality']})")
+    markers = {"energy-fold": "s", "cyclic-fold": "^", "period-doubling": "v", "torus": "D"}
+    for kind, marker in markers.items():
+        at = [p["index"] for p in branch.get("points", []) if p["kind"] == kind]
+        if at:
+            # Midway between the orbits on either side (index + 1 counts the Hopf point).
+            x = [0.5 * (speed[i] + speed[i + 1]) for i in at]
+            y = [0.5 * (amplitude[i] + amplitude[i + 1]) for i in at]
+            ax.plot(x, y, marker, ls="none", mfc="none", color="C3", label=kind)
+    ax.set_xlabel("mean forward speed (m/s)")
+    ax.set_ylabel("lean amplitude (rad)")
     ax.legend()
     return ax
