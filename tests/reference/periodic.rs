@@ -290,7 +290,6 @@ fn arclength_continuation_goes_round_the_energy_fold() {
 /// zero) on the run's energy level, with the run's period and lean amplitude.
 #[test]
 fn an_orbit_is_found_from_a_settled_simulation() {
-    use bike_core::kinematics::coordinate::{LEAN, REAR_WHEEL, STEER};
     let bike = NonlinearModel::new(&Parameters::benchmark()).unwrap();
     let opts = SimOptions {
         duration: 300.0,
@@ -305,16 +304,12 @@ fn an_orbit_is_found_from_a_settled_simulation() {
     let run = bike.simulate(&start, &Inputs::default(), &opts).unwrap();
     let tail = run.time.len() - 2000;
     let times = &run.time[tail..];
-    let states: Vec<[f64; 5]> = (tail..run.time.len())
-        .map(|i| {
-            let (q, u) = (&run.q[i], &run.u[i]);
-            [q[LEAN], q[STEER], u[LEAN], u[STEER], u[REAR_WHEEL]]
-        })
-        .collect();
+    let all = run.hands_free_states();
+    let states = &all[tail..];
     let orbit = bike
         .orbit_from_samples(
             times,
-            &states,
+            states,
             Handlebar::Forward,
             &CollocationOptions::default(),
         )
@@ -350,22 +345,15 @@ fn an_orbit_is_found_from_a_settled_simulation() {
     );
     assert!(orbit.stable);
     // Too few samples, or none crossing, are refused.
-    let e = bike
-        .orbit_from_samples(
-            &times[..3],
-            &states[..3],
-            Handlebar::Forward,
-            &CollocationOptions::default(),
-        )
-        .unwrap_err();
-    assert!(e.to_string().contains("at least 4"), "{e}");
-    let e = bike
-        .orbit_from_samples(
-            &times[..20],
-            &states[..20],
-            Handlebar::Forward,
-            &CollocationOptions::default(),
-        )
-        .unwrap_err();
-    assert!(e.to_string().contains("full period"), "{e}");
+    for (n, message) in [(3, "at least 4"), (20, "full period")] {
+        let e = bike
+            .orbit_from_samples(
+                &times[..n],
+                &states[..n],
+                Handlebar::Forward,
+                &CollocationOptions::default(),
+            )
+            .unwrap_err();
+        assert!(e.to_string().contains(message), "{e}");
+    }
 }

@@ -964,15 +964,14 @@ impl NonlinearModel {
             .into());
         }
         let (mut orbits, solutions) = self.natural_branch(hopf, 2, opts.step, &opts.collocation)?;
-        let mut branch = OrbitBranch {
-            orbits: Vec::new(),
-            points: Vec::new(),
-            end: BranchEnd::StepTooSmall,
-        };
         if orbits.len() < 2 {
-            branch.orbits = orbits;
-            return Ok(branch);
+            return Ok(OrbitBranch {
+                orbits,
+                points: Vec::new(),
+                end: BranchEnd::StepTooSmall,
+            });
         }
+        let mut points = Vec::new();
         let steer0 = hopf.handlebar.steer();
         let pitch0 = crate::kinematics::pitch(self.geometry(), 0.0, steer0, 0.0)?;
         let problem = Problem::new(self, opts.collocation, 0.0, pitch0);
@@ -1066,7 +1065,7 @@ impl NonlinearModel {
                 0.5 * (before.energy + energy),
             );
             if next[size - 1] * tangent[size - 1] < 0.0 {
-                branch.points.push(BranchPoint {
+                points.push(BranchPoint {
                     kind: BranchPointKind::EnergyFold,
                     index: orbits.len(),
                     mean_speed,
@@ -1077,7 +1076,7 @@ impl NonlinearModel {
             }
             if unstable_multipliers(before) != unstable_multipliers(&orbit) {
                 let (kind, multiplier) = stability_change(&orbit);
-                branch.points.push(BranchPoint {
+                points.push(BranchPoint {
                     kind,
                     index: orbits.len(),
                     mean_speed,
@@ -1109,8 +1108,10 @@ impl NonlinearModel {
                 break;
             }
         }
-        branch.orbits = orbits;
-        branch.end = end;
-        Ok(branch)
+        Ok(OrbitBranch {
+            orbits,
+            points,
+            end,
+        })
     }
 }

@@ -41,9 +41,9 @@ impl Bicycle {
             .detach(|| {
                 let hopf = model.weave_hopf(h)?;
                 if arclength {
-                    let b =
+                    let mut b =
                         model.orbit_branch(&hopf, &BranchOptions::new(max_orbits, step, opts))?;
-                    Ok::<_, bike_core::BikeError>((hopf, b.orbits.clone(), Some(b)))
+                    Ok::<_, bike_core::BikeError>((hopf, std::mem::take(&mut b.orbits), Some(b)))
                 } else {
                     let orbits = model.weave_orbits(&hopf, max_orbits, step, &opts)?;
                     Ok((hopf, orbits, None))
@@ -83,22 +83,16 @@ impl Bicycle {
         handlebar: &str,
         intervals: i64,
     ) -> PyResult<Bound<'py, PyDict>> {
-        use bike_core::kinematics::coordinate::{LEAN, REAR_WHEEL, STEER};
         let h = crate::nonlinear::handlebar(handlebar)?;
         let opts = CollocationOptions {
             intervals: args::count("intervals", intervals)?,
             ..CollocationOptions::default()
         };
         let t = run.trajectory();
-        let states: Vec<[f64; 5]> =
-            t.q.iter()
-                .zip(&t.u)
-                .map(|(q, u)| [q[LEAN], q[STEER], u[LEAN], u[STEER], u[REAR_WHEEL]])
-                .collect();
-        let times = t.time.clone();
+        let states = t.hands_free_states();
         let model = self.nonlinear()?;
         let orbit = py
-            .detach(|| model.orbit_from_samples(&times, &states, h, &opts))
+            .detach(|| model.orbit_from_samples(&t.time, &states, h, &opts))
             .map_err(to_py)?;
         orbit_dict(py, &orbit)
     }

@@ -95,8 +95,9 @@ pub fn run(a: OrbitsArgs) -> Result<(), Failure> {
             Some(model.orbit_branch(&hopf, &BranchOptions::new(a.max_orbits, a.step, opts))?)
         }
     };
-    let orbits = match &branch {
-        Some(b) => b.orbits.clone(),
+    let mut branch = branch;
+    let orbits = match &mut branch {
+        Some(b) => std::mem::take(&mut b.orbits),
         None => model.weave_orbits(&hopf, a.max_orbits, a.step, &opts)?,
     };
     if let Some(path) = &a.plot {

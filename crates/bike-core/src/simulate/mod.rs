@@ -221,6 +221,19 @@ pub struct Trajectory {
     pub contact_forces: Vec<ContactForces>,
 }
 
+impl Trajectory {
+    /// The hands-free state `[lean, steer, lean_rate, steer_rate, rear_wheel_rate]` (rad,
+    /// rad/s) at each sample: the state of [`crate::periodic`] and [`crate::hopf`].
+    pub fn hands_free_states(&self) -> Vec<[f64; 5]> {
+        use crate::kinematics::coordinate::{LEAN, REAR_WHEEL, STEER};
+        self.q
+            .iter()
+            .zip(&self.u)
+            .map(|(q, u)| [q[LEAN], q[STEER], u[LEAN], u[STEER], u[REAR_WHEEL]])
+            .collect()
+    }
+}
+
 fn reduced(s: &ReducedState) -> [f64; 10] {
     [
         s.x,
