@@ -357,3 +357,81 @@ fn an_orbit_is_found_from_a_settled_simulation() {
         assert!(e.to_string().contains(message), "{e}");
     }
 }
+
+/// A branch continued from one of its own orbits (its times, states and period, as a user
+/// would pass an orbit found elsewhere) is the same branch: the first orbit is the one
+/// given, and going down in energy the orbits lie on the branch from the Hopf point (the
+/// period at each energy agrees with the Hopf branch's, interpolated between its two
+/// orbits on either side) and are true orbits under the simulator.
+#[test]
+fn a_branch_continues_from_any_orbit_of_it() {
+    use bike_core::periodic::{BranchOptions, EnergyDirection};
+    let bike = NonlinearModel::new(&Parameters::benchmark()).unwrap();
+    let hopf = bike.weave_hopf(Handlebar::Forward).unwrap();
+    let opts = BranchOptions {
+        max_orbits: 14,
+        ..BranchOptions::default()
+    };
+    let hopf_branch = bike.orbit_branch(&hopf, &opts).unwrap().orbits;
+    let start = &hopf_branch[5];
+    let opts = BranchOptions {
+        max_orbits: 6,
+        ..BranchOptions::default()
+    };
+    let from = |direction| {
+        bike.orbit_branch_from(
+            &start.times,
+            &start.states,
+            start.period,
+            Handlebar::Forward,
+            direction,
+            &opts,
+        )
+        .unwrap()
+        .orbits
+    };
+    let down = from(EnergyDirection::Down);
+    assert_eq!(down.len(), 6);
+    assert!((down[0].period - start.period).abs() < 1e-9 * start.period);
+    assert!((down[0].energy - start.energy).abs() < 1e-9 * start.energy);
+    let mut compared = 0;
+    for o in &down[1..] {
+        assert!(o.energy < start.energy && o.unfolding.abs() < 1e-10);
+        // The Hopf branch's energy falls monotonically here (the fold is near 3.49 m/s).
+        let Some(j) = (1..hopf_branch.len())
+            .find(|&j| hopf_branch[j].energy <= o.energy && o.energy <= hopf_branch[j - 1].energy)
+        else {
+            continue;
+        };
+        let (a, b) = (&hopf_branch[j - 1], &hopf_branch[j]);
+        let w = (o.energy - a.energy) / (b.energy - a.energy);
+        let period = a.period + w * (b.period - a.period);
+        assert!(
+            (o.period - period).abs() < 1e-3 * period,
+            "{} vs {period}",
+            o.period
+        );
+        compared += 1;
+    }
+    assert!(compared >= 3, "{compared} orbits compared");
+    for o in [&down[2], &down[5]] {
+        let e = return_error(&bike, o);
+        assert!(e < 1e-8, "period {}: returns within {e}", o.period);
+    }
+    // Up in energy, towards the Hopf point: smaller, faster orbits.
+    let up = from(EnergyDirection::Up);
+    assert!(up[1].energy > start.energy);
+    assert!(up[3].lean_amplitude < start.lean_amplitude && up[3].mean_speed > start.mean_speed);
+    // A guess that is not an orbit's period of samples is refused.
+    let e = bike
+        .orbit_branch_from(
+            &start.times[1..],
+            &start.states[1..],
+            start.period,
+            Handlebar::Forward,
+            EnergyDirection::Down,
+            &opts,
+        )
+        .unwrap_err();
+    assert!(e.to_string().contains("increasing from 0"), "{e}");
+}

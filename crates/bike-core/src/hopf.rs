@@ -93,6 +93,20 @@ pub struct HopfPoint {
 }
 
 impl NonlinearModel {
+    /// The critical speeds of straight running with the handlebar `handlebar` from its
+    /// linear model (the Newton–Euler linearization) on speeds 0 to 100 m/s in steps of
+    /// 0.01 m/s: the weave speed, the capsize speed and the stable speed ranges.
+    pub fn straight_running_critical_speeds(
+        &self,
+        handlebar: Handlebar,
+    ) -> Result<crate::eigen::CriticalSpeeds, BikeError> {
+        let lin = self.linearize(1.0, handlebar, Method::NewtonEuler)?;
+        let speeds: Vec<f64> = (0..=10_000).map(|i| i as f64 * 0.01).collect();
+        lin.model(self.parameters().g)
+            .eigen_sweep(&speeds)?
+            .critical_speeds()
+    }
+
     /// The Hopf point of straight running with the handlebar `handlebar` at its weave speed
     /// (the first speed, from 0 to 100 m/s, where the weave pair becomes stable), with the
     /// first Lyapunov coefficient.
@@ -105,11 +119,7 @@ impl NonlinearModel {
     /// assert!((h.frequency - 3.43503384866144).abs() < 1e-8);
     /// ```
     pub fn weave_hopf(&self, handlebar: Handlebar) -> Result<HopfPoint, BikeError> {
-        let p = self.parameters();
-        let lin = self.linearize(1.0, handlebar, Method::NewtonEuler)?;
-        let model = lin.model(p.g);
-        let speeds: Vec<f64> = (0..=10_000).map(|i| i as f64 * 0.01).collect();
-        let critical = model.eigen_sweep(&speeds)?.critical_speeds()?;
+        let critical = self.straight_running_critical_speeds(handlebar)?;
         let speed = critical.weave_speed.ok_or(NumericalError::NoConvergence {
             what: "weave speed (the weave pair never becomes stable from 0 to 100 m/s)",
             hint: "",

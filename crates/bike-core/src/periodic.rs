@@ -123,6 +123,33 @@ impl PeriodicOrbit {
             ..ReducedState::default()
         }
     }
+
+    /// One period of the orbit by the simulator from [`state`](Self::state), sampled at
+    /// `rate` Hz with the last sample at [`period`](Self::period), contact forces recorded:
+    /// the motion to show or to write ([`crate::io::mcap::write_orbits`]). Tolerances 1e-12,
+    /// so that the run returns to its start to about 1e-9 (scaled).
+    pub fn one_period(
+        &self,
+        model: &NonlinearModel,
+        rate: f64,
+    ) -> Result<crate::simulate::Trajectory, BikeError> {
+        let opts = crate::simulate::SimOptions {
+            duration: self.period,
+            rate,
+            contact_forces: true,
+            tolerances: crate::simulate::dop853::Tolerances {
+                rtol: 1e-12,
+                atol: 1e-12,
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        model.simulate(
+            &self.reduced_state(),
+            &crate::simulate::Inputs::default(),
+            &opts,
+        )
+    }
 }
 
 /// Gauss–Legendre points of degree `m` on `[0, 1]`, by Newton's method on `P_m`.
@@ -667,6 +694,66 @@ pub struct OrbitBranch {
     pub end: BranchEnd,
 }
 
+/// Refuse branch options the continuation cannot use.
+fn check_branch_options(opts: &BranchOptions) -> Result<(), BikeError> {
+    let valid = (2..=10_000).contains(&opts.max_orbits)
+        && opts.min_step.is_finite()
+        && opts.min_step > 0.0
+        && opts.min_step <= opts.step
+        && opts.step <= opts.max_step
+        && opts.max_step.is_finite()
+        && opts.max_period_ratio > 1.0;
+    if !valid {
+        return Err(InputError::InvalidOption {
+            reason: format!(
+                "need 2 to 10000 orbits, 0 < min_step <= step <= max_step and a period ratio \
+                 above 1, got {} orbits, steps {} <= {} <= {}, ratio {}",
+                opts.max_orbits, opts.min_step, opts.step, opts.max_step, opts.max_period_ratio
+            ),
+        }
+        .into());
+    }
+    Ok(())
+}
+
+/// The energy as an arclength unknown, in m/s of straight running near `speed`: `E =
+/// reference + de_dv e` (a scale only, so a central difference serves for `de_dv`).
+#[derive(Debug, Clone, Copy)]
+struct EnergyScale {
+    /// Energy of straight running at the speed, J.
+    reference: f64,
+    /// Its derivative with respect to the speed, J s/m.
+    de_dv: f64,
+}
+
+impl EnergyScale {
+    fn new(model: &NonlinearModel, speed: f64, handlebar: Handlebar) -> Result<Self, BikeError> {
+        let dv = 1e-3;
+        let reference = model.straight_running_energy(speed, handlebar)?;
+        let de_dv = (model.straight_running_energy(speed + dv, handlebar)?
+            - model.straight_running_energy(speed - dv, handlebar)?)
+            / (2.0 * dv);
+        if !(de_dv.is_finite() && de_dv != 0.0) {
+            return Err(NumericalError::NoConvergence {
+                what: "branch of periodic orbits (the energy does not change with speed)",
+                hint: "",
+            }
+            .into());
+        }
+        Ok(EnergyScale { reference, de_dv })
+    }
+}
+
+/// Which way along the energy a branch through a given orbit goes first
+/// ([`NonlinearModel::orbit_branch_from`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EnergyDirection {
+    /// Towards higher energy.
+    Up,
+    /// Towards lower energy.
+    Down,
+}
+
 /// Refuse meshes the collocation cannot use.
 fn check_collocation(opts: &CollocationOptions) -> Result<(), BikeError> {
     if opts.intervals < 4
@@ -946,24 +1033,8 @@ impl NonlinearModel {
         hopf: &HopfPoint,
         opts: &BranchOptions,
     ) -> Result<OrbitBranch, BikeError> {
-        let valid = (2..=10_000).contains(&opts.max_orbits)
-            && opts.min_step.is_finite()
-            && opts.min_step > 0.0
-            && opts.min_step <= opts.step
-            && opts.step <= opts.max_step
-            && opts.max_step.is_finite()
-            && opts.max_period_ratio > 1.0;
-        if !valid {
-            return Err(InputError::InvalidOption {
-                reason: format!(
-                    "need 2 to 10000 orbits, 0 < min_step <= step <= max_step and a period ratio \
-                     above 1, got {} orbits, steps {} <= {} <= {}, ratio {}",
-                    opts.max_orbits, opts.min_step, opts.step, opts.max_step, opts.max_period_ratio
-                ),
-            }
-            .into());
-        }
-        let (mut orbits, solutions) = self.natural_branch(hopf, 2, opts.step, &opts.collocation)?;
+        check_branch_options(opts)?;
+        let (orbits, solutions) = self.natural_branch(hopf, 2, opts.step, &opts.collocation)?;
         if orbits.len() < 2 {
             return Ok(OrbitBranch {
                 orbits,
@@ -971,25 +1042,133 @@ impl NonlinearModel {
                 end: BranchEnd::StepTooSmall,
             });
         }
+        let scale = EnergyScale::new(self, hopf.speed, hopf.handlebar)?;
+        self.continue_branch(hopf.handlebar, hopf.period, &scale, orbits, solutions, opts)
+    }
+
+    /// The branch of periodic orbits through an approximate orbit given by one period of
+    /// samples: `states` (`[lean, steer, lean_rate, steer_rate, rear_wheel_rate]`, rad,
+    /// rad/s) at `times` (s, increasing from 0 and below `period`, s), for example the
+    /// `times`, `states` and `period` of a [`PeriodicOrbit`] from
+    /// [`NonlinearModel::orbit_from_samples`] or of another branch. The orbit is converged
+    /// on the mesh of `opts` at the mean energy of the samples, then followed by
+    /// pseudo-arclength continuation as in [`NonlinearModel::orbit_branch`], towards higher
+    /// or lower energy first as `direction` says. `handlebar` says which straight running
+    /// the steer amplitude is measured from. The second orbit lies `step` m/s of straight
+    /// running away in energy (`dE/dv` of straight running at the samples' mean speed
+    /// `-rR · rear_wheel_rate`); the branch ends with [`BranchEnd::PeriodDiverges`] where the
+    /// period exceeds [`BranchOptions::max_period_ratio`] times the first orbit's.
+    pub fn orbit_branch_from(
+        &self,
+        times: &[f64],
+        states: &[[f64; 5]],
+        period: f64,
+        handlebar: Handlebar,
+        direction: EnergyDirection,
+        opts: &BranchOptions,
+    ) -> Result<OrbitBranch, BikeError> {
+        check_branch_options(opts)?;
+        check_collocation(&opts.collocation)?;
+        let valid = period.is_finite()
+            && period > 0.0
+            && states.len() == times.len()
+            && states.len() >= 4
+            && states.iter().flatten().all(|x| x.is_finite())
+            && times.first() == Some(&0.0)
+            && times.windows(2).all(|w| w[1] > w[0])
+            && times.last().is_some_and(|t| *t < period);
+        if !valid {
+            return Err(InputError::InvalidOption {
+                reason: format!(
+                    "the orbit to continue needs a positive period and at least 4 finite \
+                     states at times increasing from 0 to below the period; got period \
+                     {period}, {} times and {} states",
+                    times.len(),
+                    states.len()
+                ),
+            }
+            .into());
+        }
+        let steer0 = handlebar.steer();
+        let pitch0 = crate::kinematics::pitch(self.geometry(), 0.0, steer0, 0.0)?;
+        let rr = self.parameters().rR;
+        let speed = -rr * states.iter().map(|x| x[4]).sum::<f64>() / states.len() as f64;
+        let scale = EnergyScale::new(self, speed, handlebar)?;
+        let mut problem = Problem::new(self, opts.collocation, 0.0, pitch0);
+        for x in states {
+            problem.energy += problem.energy_derivatives(x)?.0 / states.len() as f64;
+        }
+        let nodes = problem.nodes();
+        // The guess at the nodes: the samples, linearly interpolated round the period.
+        let mut z = DVector::zeros(5 * nodes + 2);
+        for g in 0..nodes {
+            let t = period * g as f64 / nodes as f64;
+            let i = times.partition_point(|&s| s <= t);
+            let (t0, x0) = (times[i - 1], states[i - 1]);
+            let (t1, x1) = match times.get(i) {
+                Some(t1) => (*t1, states[i]),
+                None => (period, states[0]),
+            };
+            let w = (t - t0) / (t1 - t0);
+            for k in 0..5 {
+                z[5 * g + k] = x0[k] + w * (x1[k] - x0[k]);
+            }
+        }
+        z[5 * nodes] = period;
+        let mut symbolic = None;
+        let (z0, iterations) = problem.solve(z, &mut symbolic)?;
+        let first = problem.orbit(&z0, iterations, steer0)?;
+        let sign = match direction {
+            EnergyDirection::Up => 1.0,
+            EnergyDirection::Down => -1.0,
+        };
+        problem.energy = first.energy + sign * scale.de_dv.abs() * opts.step;
+        let (z1, iterations) = problem.solve(z0.clone(), &mut symbolic)?;
+        let second = problem.orbit(&z1, iterations, steer0)?;
+        let period = first.period;
+        self.continue_branch(
+            handlebar,
+            period,
+            &scale,
+            vec![first, second],
+            vec![z0, z1],
+            opts,
+        )
+    }
+
+    /// Pseudo-arclength continuation from the last two of `orbits` (with their collocation
+    /// solutions `solutions`), as [`NonlinearModel::orbit_branch`] describes; `period` is
+    /// the reference of [`BranchOptions::max_period_ratio`].
+    fn continue_branch(
+        &self,
+        handlebar: Handlebar,
+        period: f64,
+        scale: &EnergyScale,
+        mut orbits: Vec<PeriodicOrbit>,
+        solutions: Vec<DVector<f64>>,
+        opts: &BranchOptions,
+    ) -> Result<OrbitBranch, BikeError> {
         let mut points = Vec::new();
-        let steer0 = hopf.handlebar.steer();
+        let steer0 = handlebar.steer();
         let pitch0 = crate::kinematics::pitch(self.geometry(), 0.0, steer0, 0.0)?;
         let problem = Problem::new(self, opts.collocation, 0.0, pitch0);
         let nodes = problem.nodes();
         let size = 5 * nodes + 3;
-        // The energy unknown in m/s of straight running near the weave speed: `E = E_w +
-        // dE/dv e` (a scale only, so a central difference serves).
-        let dv = 1e-3;
-        let reference = self.straight_running_energy(hopf.speed, hopf.handlebar)?;
-        let de_dv = (self.straight_running_energy(hopf.speed + dv, hopf.handlebar)?
-            - self.straight_running_energy(hopf.speed - dv, hopf.handlebar)?)
-            / (2.0 * dv);
-        if !(de_dv.is_finite() && de_dv != 0.0) {
-            return Err(NumericalError::NoConvergence {
-                what: "branch of periodic orbits (the energy does not change with speed)",
-                hint: "",
+        let EnergyScale { reference, de_dv } = *scale;
+        // Changes of stability among the orbits given (from the Hopf point there are none).
+        for k in 1..orbits.len() {
+            let (before, after) = (&orbits[k - 1], &orbits[k]);
+            if unstable_multipliers(before) != unstable_multipliers(after) {
+                let (kind, multiplier) = stability_change(after);
+                points.push(BranchPoint {
+                    kind,
+                    index: k,
+                    mean_speed: 0.5 * (before.mean_speed + after.mean_speed),
+                    energy: 0.5 * (before.energy + after.energy),
+                    multiplier: Some(multiplier),
+                    stable_after: after.stable,
+                });
             }
-            .into());
         }
         let energy_of = |e: f64| reference + de_dv * e;
         let rr = self.parameters().rR;
@@ -1012,8 +1191,9 @@ impl NonlinearModel {
             e[size - 1] = (energy - reference) / de_dv;
             e
         };
-        let mut last = extend(&solutions[1], orbits[1].energy);
-        let secant = &last - extend(&solutions[0], orbits[0].energy);
+        let n = orbits.len();
+        let mut last = extend(&solutions[n - 1], orbits[n - 1].energy);
+        let secant = &last - extend(&solutions[n - 2], orbits[n - 2].energy);
         let mut tangent = &secant / norm(&secant);
         let mut ds = opts.step;
         let mut symbolic = None;
@@ -1085,7 +1265,7 @@ impl NonlinearModel {
                     stable_after: orbit.stable,
                 });
             }
-            let stop = if orbit.period > opts.max_period_ratio * hopf.period {
+            let stop = if orbit.period > opts.max_period_ratio * period {
                 Some(BranchEnd::PeriodDiverges)
             } else if orbit.lean_amplitude >= std::f64::consts::FRAC_PI_2 {
                 Some(BranchEnd::FlatLimit)

@@ -5,7 +5,9 @@ use crate::args;
 use crate::bicycle::Bicycle;
 use crate::errors::to_py;
 use crate::simulation::Simulation;
-use bike_core::periodic::{BranchOptions, CollocationOptions, OrbitBranch, PeriodicOrbit};
+use bike_core::periodic::{
+    BranchOptions, CollocationOptions, EnergyDirection, OrbitBranch, PeriodicOrbit,
+};
 use numpy::ndarray::{Array1, Array2};
 use numpy::{Complex64, IntoPyArray};
 use pyo3::prelude::*;
@@ -14,7 +16,8 @@ use pyo3::types::{PyComplex, PyDict, PyList};
 #[pymethods]
 impl Bicycle {
     #[doc = stub_doc!("Bicycle.periodic_orbits")]
-    #[pyo3(signature = (handlebar="forward", max_orbits=20, step=0.02, intervals=40, continuation="energy"))]
+    #[pyo3(signature = (handlebar="forward", max_orbits=20, step=0.02, intervals=40, continuation="energy", start=None, direction="down"))]
+    #[allow(clippy::too_many_arguments)]
     fn periodic_orbits<'py>(
         &self,
         py: Python<'py>,
@@ -23,11 +26,18 @@ impl Bicycle {
         step: f64,
         intervals: i64,
         continuation: &str,
+        start: Option<&Bound<'py, PyAny>>,
+        direction: &str,
     ) -> PyResult<Bound<'py, PyDict>> {
         let arclength = args::choice(
             "continuation",
             continuation,
             &[("energy", false), ("arclength", true)],
+        )?;
+        let direction = args::choice(
+            "direction",
+            direction,
+            &[("up", EnergyDirection::Up), ("down", EnergyDirection::Down)],
         )?;
         let h = crate::nonlinear::handlebar(handlebar)?;
         let opts = CollocationOptions {
@@ -36,18 +46,29 @@ impl Bicycle {
         };
         let max_orbits = args::count("max_orbits", max_orbits)?;
         let step = args::finite_float("step", step)?;
+        let start = start.map(start_orbit).transpose()?;
         let model = self.nonlinear()?;
+        let branch_options = BranchOptions::new(max_orbits, step, opts);
         let (hopf, orbits, branch) = py
             .detach(|| {
                 let hopf = model.weave_hopf(h)?;
-                if arclength {
-                    let mut b =
-                        model.orbit_branch(&hopf, &BranchOptions::new(max_orbits, step, opts))?;
-                    Ok::<_, bike_core::BikeError>((hopf, std::mem::take(&mut b.orbits), Some(b)))
-                } else {
-                    let orbits = model.weave_orbits(&hopf, max_orbits, step, &opts)?;
-                    Ok((hopf, orbits, None))
-                }
+                let branch = match &start {
+                    Some((times, states, period)) => model.orbit_branch_from(
+                        times,
+                        states,
+                        *period,
+                        h,
+                        direction,
+                        &branch_options,
+                    )?,
+                    None if arclength => model.orbit_branch(&hopf, &branch_options)?,
+                    None => {
+                        let orbits = model.weave_orbits(&hopf, max_orbits, step, &opts)?;
+                        return Ok::<_, bike_core::BikeError>((hopf, orbits, None));
+                    }
+                };
+                let mut b = branch;
+                Ok((hopf, std::mem::take(&mut b.orbits), Some(b)))
             })
             .map_err(to_py)?;
         let d = PyDict::new(py);
@@ -96,6 +117,30 @@ impl Bicycle {
             .map_err(to_py)?;
         orbit_dict(py, &orbit)
     }
+}
+
+/// The `times`, `states` and `period` of an orbit dict (`start` of `periodic_orbits`).
+fn start_orbit(start: &Bound<'_, PyAny>) -> PyResult<(Vec<f64>, Vec<[f64; 5]>, f64)> {
+    let item = |key: &str| {
+        start.get_item(key).map_err(|_| {
+            args::bad(format!(
+                "`start` must be an orbit (a dict with `times`, `states` and `period`, as \
+                 `periodic_orbit_from` returns), got {} without `{key}`",
+                args::describe(start)
+            ))
+        })
+    };
+    let times = args::numbers(&item("times")?, "start['times']")?;
+    let states = args::rows(&item("states")?, "start['states']", 5)?;
+    let period: f64 = item("period")?
+        .extract()
+        .map_err(|_| args::bad("`start['period']` must be a number"))?;
+    let states = states
+        .rows()
+        .into_iter()
+        .map(|r| std::array::from_fn(|k| r[k]))
+        .collect();
+    Ok((times, states, period))
 }
 
 /// `points` and `end` of a pseudo-arclength branch, as `bike orbits --continuation arclength`.

@@ -123,3 +123,83 @@ def test_arclength_branches_match_the_cli(bike_bin):
     assert o["orbits"][first["index"] - 1]["stable"] and not o["orbits"][first["index"]]["stable"]
     # Continuation in energy gives no points.
     assert "points" not in BIKE.periodic_orbits(max_orbits=2)
+
+
+def test_orbits_mcap_reads_back(bike_bin, tmp_path):
+    """`bike orbits --output X.mcap`: the branch and the Hopf point as the JSON has them, and
+    one period of the chosen orbits played one after another, each returning to its start
+    with constant energy (the simulator's check of the collocation, as the file holds it)."""
+    from mcap.reader import make_reader
+
+    args = ["orbits", "--max-orbits", "6", "--step", "0.05"]
+    cli = json.loads(subprocess.run([str(bike_bin), *args, "--format", "json"],
+                                    capture_output=True, text=True, check=True).stdout)
+    path = tmp_path / "orbits.mcap"
+    subprocess.run([str(bike_bin), *args, "--mcap-orbits", "3", "--output", str(path)],
+                   check=True, capture_output=True)
+    assert [p.name for p in tmp_path.iterdir()] == ["orbits.mcap"]
+    topics = {}
+    with path.open("rb") as f:
+        reader = make_reader(f)
+        for schema, channel, message in reader.iter_messages():
+            body = json.loads(message.data) if channel.message_encoding == "json" else None
+            topics.setdefault(channel.topic, []).append((message.log_time, body))
+        meta = {m.name: m.metadata for m in reader.iter_metadata()}
+    assert "parameters" in meta["bike"] and meta["bike"]["orbits"] == "6"
+    [(_, hopf)] = topics["/orbits/hopf"]
+    assert hopf["speed"] == cli["hopf"]["speed"] and hopf["criticality"] == "supercritical"
+    branch = [b for _, b in topics["/orbits/branch"]]
+    assert [b["period"] for b in branch] == [o["period"] for o in cli["orbits"]]
+    assert [b["stable"] for b in branch] == [o["stable"] for o in cli["orbits"]]
+    played = [b for _, b in topics["/orbits/orbit"]]
+    assert [p["index"] for p in played] == [0, 3, 5]  # evenly spaced, first and last
+    states = [b for _, b in topics["/bicycle/state"]]
+    assert len(topics["/tf"]) == len(states) == len(topics["/bicycle/contact_forces"])
+    assert len(topics["/scene"]) == 1
+    times = [t for t, _ in topics["/bicycle/state"]]
+    assert times == sorted(times)
+    start = 0.0
+    for p in played:
+        assert p["start_time"] == pytest.approx(start, abs=1e-12)
+        o = cli["orbits"][p["index"]]
+        run = [s for s in states if s["orbit"] == p["index"]]
+        assert len(run) == int(o["period"] * 100) + 2  # 100 Hz and the end of the period
+        assert run[0]["time"] == pytest.approx(start, abs=1e-12) and run[0]["orbit_time"] == 0.0
+        assert run[-1]["orbit_time"] == o["period"]
+        for key in ["lean", "steer", "lean_rate", "steer_rate"]:
+            assert run[0][key] == o["state"][key]
+            assert abs(run[-1][key] - o["state"][key]) < 1e-8, key
+        energy = np.array([s["energy"] for s in run])
+        assert np.abs(energy - o["energy"]).max() < 1e-10 * o["energy"]
+        start += o["period"] + 0.5
+    # No file at all for a refused request.
+    bad = subprocess.run([str(bike_bin), *args, "--mcap-orbits", "0", "--output",
+                          str(tmp_path / "no.mcap")], capture_output=True, text=True)
+    assert bad.returncode == 2 and "--mcap-orbits" in bad.stderr
+    assert not (tmp_path / "no.mcap").exists()
+
+
+def test_a_branch_through_a_settled_run_matches_the_cli(bike_bin, tmp_path):
+    """From a run that settled onto a weave oscillation to the branch through its orbit:
+    Python's periodic_orbit_from + periodic_orbits(start=...) and `bike orbits --from run.csv`
+    give the same orbits, the first of them the run's own orbit."""
+    csv = tmp_path / "run.csv"
+    subprocess.run([str(bike_bin), "sim", "--speed", "4.25", "--lean-rate", "0.3", "--duration", "300",
+                    "--csv", str(csv)], check=True, capture_output=True)
+    run = BIKE.simulate(4.25, lean_rate=0.3, duration=300, contact_forces=False)
+    orbit = BIKE.periodic_orbit_from(run)
+    ours = BIKE.periodic_orbits(start=orbit, max_orbits=3)
+    cli = json.loads(subprocess.run([str(bike_bin), "orbits", "--from", str(csv), "--max-orbits", "3",
+                                     "--format", "json"], check=True, capture_output=True, text=True).stdout)
+    assert ours["end"] == cli["end"] == "max-orbits"
+    assert [o["period"] for o in ours["orbits"]] == [o["period"] for o in cli["orbits"]]
+    first = ours["orbits"][0]
+    assert abs(first["period"] - orbit["period"]) < 1e-9 * orbit["period"]
+    assert abs(first["energy"] - orbit["energy"]) < 1e-9 * orbit["energy"]
+    # Down in energy by default, up on request.
+    assert ours["orbits"][1]["energy"] < first["energy"]
+    up = BIKE.periodic_orbits(start=orbit, max_orbits=2, direction="up")
+    assert up["orbits"][1]["energy"] > first["energy"]
+    bad = subprocess.run([str(bike_bin), "orbits", "--from", str(tmp_path / "missing.csv")],
+                         capture_output=True, text=True)
+    assert bad.returncode == 2 and "--from" in bad.stderr and len(bad.stderr.strip().splitlines()) == 1

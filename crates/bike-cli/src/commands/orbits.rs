@@ -8,7 +8,7 @@ use bike_core::NonlinearModel;
 use bike_core::hopf::HopfPoint;
 use bike_core::linear::Handlebar;
 use bike_core::periodic::{
-    BranchOptions, BranchPoint, CollocationOptions, OrbitBranch, PeriodicOrbit,
+    BranchOptions, BranchPoint, CollocationOptions, EnergyDirection, OrbitBranch, PeriodicOrbit,
 };
 use clap::{Args, ValueEnum};
 use serde_json::{Value, json};
@@ -34,15 +34,30 @@ pub struct OrbitsArgs {
     /// energy), or by pseudo-arclength (round folds, with the notable points and the end).
     #[arg(long, value_enum, default_value_t = Continuation::Energy)]
     continuation: Continuation,
+    /// Start from an approximately periodic run instead of the Hopf point: a CSV file of
+    /// `bike sim --csv` (its columns `time`, `lean`, `steer`, `lean_rate`, `steer_rate`,
+    /// `rear_wheel_rate`). The orbit in its last full period (between upward zero crossings
+    /// of lean) is converged and the branch through it followed by pseudo-arclength.
+    #[arg(long, value_name = "CSV")]
+    from: Option<PathBuf>,
+    /// With `--from`: which way along the energy the branch goes first.
+    #[arg(long, value_enum, default_value_t = Direction::Down)]
+    direction: Direction,
     /// Mesh intervals of the collocation.
     #[arg(long, default_value_t = CollocationOptions::default().intervals)]
     intervals: usize,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     format: Format,
-    /// Write to this file instead of stdout.
+    /// Write to this file instead of stdout; a name ending in `.mcap` gets the branch as
+    /// MCAP channels (`/orbits/hopf`, `/orbits/branch`) and one period of `--mcap-orbits`
+    /// of its orbits, one after another, as a 3-D scene with state channels.
     #[arg(long)]
     output: Option<PathBuf>,
+    /// Orbits played in the MCAP file: this many, evenly spaced along the branch, the first
+    /// and the last included.
+    #[arg(long, default_value_t = 5)]
+    mcap_orbits: usize,
     /// Plot the bifurcation diagram: lean amplitude against mean speed (.svg, .png).
     #[arg(long)]
     plot: Option<PathBuf>,
@@ -61,6 +76,12 @@ pub enum Continuation {
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum Direction {
+    Up,
+    Down,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
 pub enum Format {
     Table,
     Json,
@@ -70,13 +91,12 @@ pub fn run(a: OrbitsArgs) -> Result<(), Failure> {
     if let Some(path) = &a.plot {
         crate::plot::check_plot_path(path)?;
     }
-    if a.output
-        .as_ref()
-        .is_some_and(|p| p.extension().is_some_and(|e| e == "mcap"))
-    {
-        return Err(Failure::input(
-            "--output: orbits are written as table or JSON text (MCAP scenes of orbits are not written yet)",
-        ));
+    let mcap = a.output.as_ref().filter(|p| {
+        p.extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("mcap"))
+    });
+    if mcap.is_some() && a.mcap_orbits == 0 {
+        return Err(Failure::input("--mcap-orbits must be at least 1, got 0"));
     }
     let bicycle = load_bicycle(&a.bicycle)?;
     let model = NonlinearModel::new(&bicycle.parameters)?;
@@ -89,11 +109,26 @@ pub fn run(a: OrbitsArgs) -> Result<(), Failure> {
         intervals: a.intervals,
         ..CollocationOptions::default()
     };
-    let branch = match a.continuation {
-        Continuation::Energy => None,
-        Continuation::Arclength => {
-            Some(model.orbit_branch(&hopf, &BranchOptions::new(a.max_orbits, a.step, opts))?)
+    let branch_options = BranchOptions::new(a.max_orbits, a.step, opts);
+    let branch = match (&a.from, a.continuation) {
+        (Some(path), _) => {
+            let (times, states) = read_run(path)?;
+            let start = model.orbit_from_samples(&times, &states, handlebar, &opts)?;
+            let direction = match a.direction {
+                Direction::Up => EnergyDirection::Up,
+                Direction::Down => EnergyDirection::Down,
+            };
+            Some(model.orbit_branch_from(
+                &start.times,
+                &start.states,
+                start.period,
+                handlebar,
+                direction,
+                &branch_options,
+            )?)
         }
+        (None, Continuation::Energy) => None,
+        (None, Continuation::Arclength) => Some(model.orbit_branch(&hopf, &branch_options)?),
     };
     let mut branch = branch;
     let orbits = match &mut branch {
@@ -101,7 +136,34 @@ pub fn run(a: OrbitsArgs) -> Result<(), Failure> {
         None => model.weave_orbits(&hopf, a.max_orbits, a.step, &opts)?,
     };
     if let Some(path) = &a.plot {
-        crate::plot::orbits(path, &bicycle.label, &hopf, &orbits)?;
+        // Straight running's stable speeds, from its linear model.
+        let stable: Vec<[f64; 2]> = model
+            .straight_running_critical_speeds(handlebar)?
+            .stable_speed_ranges
+            .iter()
+            .map(|r| r.within(0.0, 100.0))
+            .collect();
+        crate::plot::orbits(
+            path,
+            &bicycle.label,
+            &hopf,
+            &orbits,
+            a.from.is_none(),
+            &stable,
+        )?;
+    }
+    if let Some(path) = mcap {
+        let periods = crate::plot::evenly_spaced(orbits.len(), a.mcap_orbits)
+            .into_iter()
+            .map(|i| Ok((i, orbits[i].one_period(&model, 100.0)?)))
+            .collect::<Result<Vec<_>, bike_core::BikeError>>()?;
+        let mut meta = std::collections::BTreeMap::new();
+        meta.insert(
+            "command_line".to_string(),
+            std::env::args().collect::<Vec<_>>().join(" "),
+        );
+        bike_core::io::mcap::write_orbits(path, &model, &hopf, &orbits, &periods, meta)?;
+        return Ok(());
     }
     let text = match a.format {
         Format::Json => {
@@ -121,6 +183,56 @@ pub fn run(a: OrbitsArgs) -> Result<(), Failure> {
         }
     };
     emit(&text, a.output.as_deref())
+}
+
+/// The times and hands-free states (`[lean, steer, lean_rate, steer_rate,
+/// rear_wheel_rate]`) of a run written by `bike sim --csv`.
+fn read_run(path: &std::path::Path) -> Result<(Vec<f64>, Vec<[f64; 5]>), Failure> {
+    let name = path.display();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Failure::input(format!("--from {name}: cannot read it: {e}")))?;
+    let mut lines = text.lines().enumerate();
+    let header: Vec<&str> = lines
+        .next()
+        .map(|(_, h)| h.split(',').map(str::trim).collect())
+        .unwrap_or_default();
+    let columns = [
+        "time",
+        "lean",
+        "steer",
+        "lean_rate",
+        "steer_rate",
+        "rear_wheel_rate",
+    ];
+    let at: Vec<usize> = columns
+        .iter()
+        .map(|c| {
+            header.iter().position(|h| h == c).ok_or_else(|| {
+                Failure::input(format!(
+                    "--from {name}: no column `{c}` (a run of `bike sim --csv` has {})",
+                    columns.join(", ")
+                ))
+            })
+        })
+        .collect::<Result<_, _>>()?;
+    let (mut times, mut states) = (Vec::new(), Vec::new());
+    for (i, line) in lines.filter(|(_, l)| !l.trim().is_empty()) {
+        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        let mut row = [0.0; 6];
+        for (k, &c) in at.iter().enumerate() {
+            let cell = cells.get(c).copied().unwrap_or("");
+            row[k] = cell.parse().map_err(|_| {
+                Failure::input(format!(
+                    "--from {name}, line {}: `{}` is not a number: {cell:?}",
+                    i + 1,
+                    columns[k]
+                ))
+            })?;
+        }
+        times.push(row[0]);
+        states.push([row[1], row[2], row[3], row[4], row[5]]);
+    }
+    Ok((times, states))
 }
 
 /// The notable points of a pseudo-arclength branch (`points` of `--format json`).

@@ -15,7 +15,7 @@ mod turns;
 
 pub use basin::{basin, tolerance};
 pub use eigen::eigenvalues;
-pub use orbits::orbits;
+pub use orbits::{evenly_spaced, orbits};
 pub use simulation::simulation;
 pub use sweep::sweep;
 pub use turns::turns;
@@ -236,18 +236,16 @@ impl Legend {
                 }
                 Key::Note => {}
             }
-            for (i, line) in wrap(text, 28).iter().enumerate() {
+            let lines = wrap(text, 28);
+            for (i, line) in lines.iter().enumerate() {
                 area.draw(&Text::new(
                     line.clone(),
                     (text_x, y - 8 + 18 * i as i32),
                     font.clone(),
                 ))
                 .map_err(failed)?;
-                if i > 0 {
-                    y += 18;
-                }
             }
-            y += 26;
+            y += 18 * (lines.len() as i32 - 1) + 26;
         }
         Ok(y)
     }

@@ -65,7 +65,18 @@ fn orbits_json_has_the_documented_keys() {
     // The amplitude grows along the branch, the mean speed falls (supercritical: below v_w).
     assert!(orbits[2]["lean_amplitude"].as_f64() > orbits[0]["lean_amplitude"].as_f64());
     assert!(orbits[2]["mean_speed"].as_f64() < orbits[0]["mean_speed"].as_f64());
-    assert!(std::fs::read_to_string(&plot).unwrap().contains("<svg"));
+    // The plot: the diagram with straight running's stable range, and each orbit beside it
+    // under its mean speed and period.
+    let svg = std::fs::read_to_string(&plot).unwrap();
+    assert!(svg.contains("<svg") && svg.contains("stable straight running"));
+    for (i, o) in orbits.iter().enumerate() {
+        let key = format!(
+            "#{i}: {:.3} m/s, {:.3} s",
+            o["mean_speed"].as_f64().unwrap(),
+            o["period"].as_f64().unwrap()
+        );
+        assert!(svg.contains(&key), "{key}");
+    }
     let table = stdout(&bike(&["orbits", "--max-orbits", "2"]));
     assert!(
         table.contains("supercritical") && table.lines().count() == 4,
@@ -125,6 +136,15 @@ fn bad_orbit_requests_are_one_line_errors() {
     assert_input_error(&bike(&["orbits", "--max-orbits", "0"]), "orbits");
     assert_input_error(&bike(&["orbits", "--step=-1"]), "step");
     assert_input_error(&bike(&["orbits", "--intervals", "2"]), "intervals");
-    assert_input_error(&bike(&["orbits", "--output", "o.mcap"]), "MCAP");
+    let mcap = scratch("orbits-refused").join("o.mcap");
+    let o = bike(&[
+        "orbits",
+        "--mcap-orbits",
+        "0",
+        "--output",
+        mcap.to_str().unwrap(),
+    ]);
+    assert_input_error(&o, "--mcap-orbits");
+    assert!(!mcap.exists());
     assert_input_error(&bike(&["orbits", "--bicycle", "two-mass-skate"]), "");
 }

@@ -191,7 +191,30 @@ fn simulation_channels(
     run: &Trajectory,
     metadata: BTreeMap<String, String>,
 ) -> Result<BTreeMap<String, String>, OutputError> {
-    {
+    let channels = RunChannels::new(ctx, false).map_err(|e| fail(&e))?;
+    log_scene(ctx, model).map_err(|e| fail(&e))?;
+    channels.log(model, run, 0.0, None);
+    let mut meta = metadata;
+    meta.insert(
+        "parameters".into(),
+        model.parameters().to_json_value().to_string(),
+    );
+    meta.insert("end_reason".into(), format!("{:?}", run.end_reason));
+    Ok(meta)
+}
+
+/// The channels of a run's samples: state, contact forces, inputs and the frames' poses.
+struct RunChannels {
+    state: std::sync::Arc<foxglove::RawChannel>,
+    forces: std::sync::Arc<foxglove::RawChannel>,
+    inputs: std::sync::Arc<foxglove::RawChannel>,
+    tf: foxglove::Channel<FrameTransforms>,
+}
+
+impl RunChannels {
+    /// The channels; the state's schema has the fields `orbit` and `orbit_time` too when
+    /// `orbits` is set (see [`RunChannels::log`]).
+    fn new(ctx: &std::sync::Arc<Context>, orbits: bool) -> Result<Self, foxglove::FoxgloveError> {
         let raw = |topic: &str, name: &str, props: &[&str]| {
             json_channel(ctx, topic, name, object_schema(name, props))
         };
@@ -199,158 +222,41 @@ fn simulation_channels(
             .chain(NAMES.iter().map(|n| n.to_string()))
             .chain(NAMES.iter().map(|n| format!("{n}_rate")))
             .chain(["speed".to_string(), "energy".to_string()])
+            .chain(
+                ["orbit", "orbit_time"]
+                    .iter()
+                    .filter(|_| orbits)
+                    .map(|n| n.to_string()),
+            )
             .collect();
         let state_refs: Vec<&str> = state_fields.iter().map(String::as_str).collect();
-        let state = raw("/bicycle/state", "bike.State", &state_refs).map_err(|e| fail(&e))?;
-        let forces = raw(
-            "/bicycle/contact_forces",
-            "bike.ContactForces",
-            &["time", "rear_force", "front_force"],
-        )
-        .map_err(|e| fail(&e))?;
-        let inputs = raw(
-            "/bicycle/inputs",
-            "bike.Inputs",
-            &["time", "lean_torque", "steer_torque"],
-        )
-        .map_err(|e| fail(&e))?;
-        let tf = ChannelBuilder::new("/tf")
-            .context(ctx)
-            .build::<FrameTransforms>();
-        let scene = ChannelBuilder::new("/scene")
-            .context(ctx)
-            .build::<SceneUpdate>();
+        Ok(RunChannels {
+            state: raw("/bicycle/state", "bike.State", &state_refs)?,
+            forces: raw(
+                "/bicycle/contact_forces",
+                "bike.ContactForces",
+                &["time", "rear_force", "front_force"],
+            )?,
+            inputs: raw(
+                "/bicycle/inputs",
+                "bike.Inputs",
+                &["time", "lean_torque", "steer_torque"],
+            )?,
+            tf: ChannelBuilder::new("/tf")
+                .context(ctx)
+                .build::<FrameTransforms>(),
+        })
+    }
 
+    /// Log every sample of `run` at its time plus `offset`, s (the `time` fields too); with
+    /// `orbit`, each state message also holds that index as `orbit` and the run's own time as
+    /// `orbit_time`.
+    fn log(&self, model: &NonlinearModel, run: &Trajectory, offset: f64, orbit: Option<usize>) {
         let geo = model.geometry();
-        let p = model.parameters();
-        // The scene, locked to the body frames.
-        let grey = Color {
-            r: 0.2,
-            g: 0.2,
-            b: 0.2,
-            a: 1.0,
-        };
-        let blue = Color {
-            r: 0.12,
-            g: 0.47,
-            b: 0.71,
-            a: 1.0,
-        };
-        let red = Color {
-            r: 0.84,
-            g: 0.15,
-            b: 0.16,
-            a: 1.0,
-        };
-        let axle_to_y = quaternion(&crate::kinematics::rot_x(std::f64::consts::FRAC_PI_2));
-        let wheel = |frame: &str, radius: f64| SceneEntity {
-            timestamp: Some(stamp(0.0)),
-            frame_id: frame.into(),
-            id: frame.into(),
-            frame_locked: true,
-            cylinders: vec![CylinderPrimitive {
-                pose: Some(Pose {
-                    position: Some(Vector3 {
-                        x: 0.0,
-                        y: 0.0,
-                        z: 0.0,
-                    }),
-                    orientation: Some(axle_to_y),
-                }),
-                size: Some(Vector3 {
-                    x: 2.0 * radius,
-                    y: 2.0 * radius,
-                    z: 0.03,
-                }),
-                bottom_scale: 1.0,
-                top_scale: 1.0,
-                color: Some(grey),
-            }],
-            ..Default::default()
-        };
-        let point = |v: nalgebra::Vector3<f64>| Point3 {
-            x: v.x,
-            y: v.y,
-            z: v.z,
-        };
-        let line = |points: Vec<Point3>, color: &Color| LinePrimitive {
-            r#type: 0, // line strip
-            pose: Some(Pose {
-                position: Some(Vector3 {
-                    x: 0.0,
-                    y: 0.0,
-                    z: 0.0,
-                }),
-                orientation: Some(Quaternion {
-                    x: 0.0,
-                    y: 0.0,
-                    z: 0.0,
-                    w: 1.0,
-                }),
-            }),
-            thickness: 0.03,
-            scale_invariant: false,
-            points,
-            color: Some(*color),
-            ..Default::default()
-        };
-        let sphere = |at: nalgebra::Vector3<f64>, d: f64, color: &Color| SpherePrimitive {
-            pose: Some(Pose {
-                position: Some(vec3(&at)),
-                orientation: Some(Quaternion {
-                    x: 0.0,
-                    y: 0.0,
-                    z: 0.0,
-                    w: 1.0,
-                }),
-            }),
-            size: Some(Vector3 { x: d, y: d, z: d }),
-            color: Some(*color),
-        };
-        // Rear frame points relative to the rear hub; front frame points relative to the steer point.
-        let head = geo.steer_point - geo.steer_axis * (0.9 * (p.rF + p.rR));
-        let rear_b = geo.rear_frame_centre - geo.rear_centre;
-        let rear_head = head - geo.rear_centre;
-        let front_head = head - geo.steer_point;
-        let front_hub = geo.front_centre - geo.steer_point;
-        let front_h = geo.front_frame_centre - geo.steer_point;
         let zero = nalgebra::Vector3::zeros();
-        let rear_frame = SceneEntity {
-            timestamp: Some(stamp(0.0)),
-            frame_id: "rear_frame".into(),
-            id: "rear_frame".into(),
-            frame_locked: true,
-            lines: vec![line(
-                vec![point(zero), point(rear_b), point(rear_head), point(zero)],
-                &blue,
-            )],
-            spheres: vec![sphere(rear_b, 0.25, &blue)],
-            ..Default::default()
-        };
-        let front_frame = SceneEntity {
-            timestamp: Some(stamp(0.0)),
-            frame_id: "front_frame".into(),
-            id: "front_frame".into(),
-            frame_locked: true,
-            lines: vec![line(vec![point(front_head), point(front_hub)], &red)],
-            spheres: vec![sphere(front_h, 0.08, &red)],
-            ..Default::default()
-        };
-        scene.log_with_time(
-            &SceneUpdate {
-                deletions: vec![],
-                entities: vec![
-                    wheel("rear_wheel", p.rR),
-                    wheel("front_wheel", p.rF),
-                    rear_frame,
-                    front_frame,
-                ],
-            },
-            0u64,
-        );
-
         let flip = crate::kinematics::rot_x(std::f64::consts::PI);
-        for (i, &t) in run.time.iter().enumerate() {
+        for (i, &run_time) in run.time.iter().enumerate() {
+            let t = run_time + offset;
             let (q, u) = (&run.q[i], &run.u[i]);
             let meta = PartialMetadata {
                 log_time: Some(ns(t)),
@@ -363,18 +269,25 @@ fn simulation_channels(
             }
             s.insert("speed".into(), json!(run.speed[i]));
             s.insert("energy".into(), json!(run.energy[i]));
-            state.log_with_meta(&serde_json::to_vec(&s).expect("finite JSON"), meta);
+            if let Some(index) = orbit {
+                s.insert("orbit".into(), json!(index));
+                s.insert("orbit_time".into(), json!(run_time));
+            }
+            self.state
+                .log_with_meta(&serde_json::to_vec(&s).expect("finite JSON"), meta);
             if let Some(f) = run.contact_forces.get(i) {
                 let m = json!({"time": t, "rear_force": f.rear, "front_force": f.front});
-                forces.log_with_meta(&serde_json::to_vec(&m).expect("finite JSON"), meta);
+                self.forces
+                    .log_with_meta(&serde_json::to_vec(&m).expect("finite JSON"), meta);
             }
             if let Some(tau) = run.inputs.get(i) {
                 let m = json!({"time": t, "lean_torque": tau[0], "steer_torque": tau[1]});
-                inputs.log_with_meta(&serde_json::to_vec(&m).expect("finite JSON"), meta);
+                self.inputs
+                    .log_with_meta(&serde_json::to_vec(&m).expect("finite JSON"), meta);
             }
             let x = pose(geo, q);
             let wheel_offset = geo.front_centre - geo.steer_point;
-            tf.log_with_time(
+            self.tf.log_with_time(
                 &FrameTransforms {
                     transforms: vec![
                         transform(t, "world", "ground", &zero, &flip),
@@ -399,11 +312,284 @@ fn simulation_channels(
                 ns(t),
             );
         }
-        let mut meta = metadata;
-        meta.insert("parameters".into(), p.to_json_value().to_string());
-        meta.insert("end_reason".into(), format!("{:?}", run.end_reason));
-        Ok(meta)
     }
+}
+
+/// The `/scene` channel and its one message at time zero: wheels as cylinders, frames as
+/// lines, mass centres as spheres, each locked to its body's frame.
+fn log_scene(
+    ctx: &std::sync::Arc<Context>,
+    model: &NonlinearModel,
+) -> Result<(), foxglove::FoxgloveError> {
+    let scene = ChannelBuilder::new("/scene")
+        .context(ctx)
+        .build::<SceneUpdate>();
+    let geo = model.geometry();
+    let p = model.parameters();
+    // The scene, locked to the body frames.
+    let grey = Color {
+        r: 0.2,
+        g: 0.2,
+        b: 0.2,
+        a: 1.0,
+    };
+    let blue = Color {
+        r: 0.12,
+        g: 0.47,
+        b: 0.71,
+        a: 1.0,
+    };
+    let red = Color {
+        r: 0.84,
+        g: 0.15,
+        b: 0.16,
+        a: 1.0,
+    };
+    let axle_to_y = quaternion(&crate::kinematics::rot_x(std::f64::consts::FRAC_PI_2));
+    let wheel = |frame: &str, radius: f64| SceneEntity {
+        timestamp: Some(stamp(0.0)),
+        frame_id: frame.into(),
+        id: frame.into(),
+        frame_locked: true,
+        cylinders: vec![CylinderPrimitive {
+            pose: Some(Pose {
+                position: Some(Vector3 {
+                    x: 0.0,
+                    y: 0.0,
+                    z: 0.0,
+                }),
+                orientation: Some(axle_to_y),
+            }),
+            size: Some(Vector3 {
+                x: 2.0 * radius,
+                y: 2.0 * radius,
+                z: 0.03,
+            }),
+            bottom_scale: 1.0,
+            top_scale: 1.0,
+            color: Some(grey),
+        }],
+        ..Default::default()
+    };
+    let point = |v: nalgebra::Vector3<f64>| Point3 {
+        x: v.x,
+        y: v.y,
+        z: v.z,
+    };
+    let line = |points: Vec<Point3>, color: &Color| LinePrimitive {
+        r#type: 0, // line strip
+        pose: Some(Pose {
+            position: Some(Vector3 {
+                x: 0.0,
+                y: 0.0,
+                z: 0.0,
+            }),
+            orientation: Some(Quaternion {
+                x: 0.0,
+                y: 0.0,
+                z: 0.0,
+                w: 1.0,
+            }),
+        }),
+        thickness: 0.03,
+        scale_invariant: false,
+        points,
+        color: Some(*color),
+        ..Default::default()
+    };
+    let sphere = |at: nalgebra::Vector3<f64>, d: f64, color: &Color| SpherePrimitive {
+        pose: Some(Pose {
+            position: Some(vec3(&at)),
+            orientation: Some(Quaternion {
+                x: 0.0,
+                y: 0.0,
+                z: 0.0,
+                w: 1.0,
+            }),
+        }),
+        size: Some(Vector3 { x: d, y: d, z: d }),
+        color: Some(*color),
+    };
+    // Rear frame points relative to the rear hub; front frame points relative to the steer point.
+    let head = geo.steer_point - geo.steer_axis * (0.9 * (p.rF + p.rR));
+    let rear_b = geo.rear_frame_centre - geo.rear_centre;
+    let rear_head = head - geo.rear_centre;
+    let front_head = head - geo.steer_point;
+    let front_hub = geo.front_centre - geo.steer_point;
+    let front_h = geo.front_frame_centre - geo.steer_point;
+    let zero = nalgebra::Vector3::zeros();
+    let rear_frame = SceneEntity {
+        timestamp: Some(stamp(0.0)),
+        frame_id: "rear_frame".into(),
+        id: "rear_frame".into(),
+        frame_locked: true,
+        lines: vec![line(
+            vec![point(zero), point(rear_b), point(rear_head), point(zero)],
+            &blue,
+        )],
+        spheres: vec![sphere(rear_b, 0.25, &blue)],
+        ..Default::default()
+    };
+    let front_frame = SceneEntity {
+        timestamp: Some(stamp(0.0)),
+        frame_id: "front_frame".into(),
+        id: "front_frame".into(),
+        frame_locked: true,
+        lines: vec![line(vec![point(front_head), point(front_hub)], &red)],
+        spheres: vec![sphere(front_h, 0.08, &red)],
+        ..Default::default()
+    };
+    scene.log_with_time(
+        &SceneUpdate {
+            deletions: vec![],
+            entities: vec![
+                wheel("rear_wheel", p.rR),
+                wheel("front_wheel", p.rF),
+                rear_frame,
+                front_frame,
+            ],
+        },
+        0u64,
+    );
+    Ok(())
+}
+
+/// The pause between two orbits played in an MCAP file of [`write_orbits`], s.
+pub const ORBIT_PAUSE: f64 = 0.5;
+
+/// Write a branch of periodic orbits as an MCAP file at `path`:
+/// - `/orbits/hopf` (JSON, schema `bike.HopfPoint`), once at time zero: the Hopf point the
+///   branch is born at (every field of [`HopfPoint`](crate::hopf::HopfPoint));
+/// - `/orbits/branch` (JSON, `bike.PeriodicOrbit`), one message per orbit of `orbits`, logged
+///   at successive nanoseconds from zero so that Foxglove's plot panel can draw any field
+///   against any other: `index`, `period`, `energy`, `mean_speed`, `lean_amplitude`,
+///   `steer_amplitude`, `unfolding`, `stable`, `floquet_multipliers` (`[re, im]` pairs),
+///   `state` and `speed`;
+/// - one period of each orbit of `periods` (pairs of an index into `orbits` and the run, for
+///   instance [`PeriodicOrbit::one_period`](crate::periodic::PeriodicOrbit::one_period)),
+///   played one after another in the order given: the channels of [`write_simulation`]
+///   (`/bicycle/state`, `/bicycle/contact_forces`, `/tf`, `/scene`), the state with two more
+///   fields, `orbit` (the index) and `orbit_time` (s since the orbit's start; `time` runs on
+///   through the file), and `/orbits/orbit` (`bike.PeriodicOrbit`), the orbit's message of
+///   `/orbits/branch` logged at its start with `start_time`, s. Each period starts at the
+///   origin with zero yaw, [`ORBIT_PAUSE`] after the end of the one before.
+///
+/// A metadata record `bike` holds the parameters, `metadata` and the version.
+pub fn write_orbits(
+    path: &Path,
+    model: &NonlinearModel,
+    hopf: &crate::hopf::HopfPoint,
+    orbits: &[crate::periodic::PeriodicOrbit],
+    periods: &[(usize, Trajectory)],
+    metadata: BTreeMap<String, String>,
+) -> Result<(), OutputError> {
+    if let Some((index, _)) = periods.iter().find(|(i, _)| *i >= orbits.len()) {
+        return Err(OutputError::Write {
+            path: path.display().to_string(),
+            source: std::io::Error::other(format!(
+                "orbit {index} to play is not among the {} orbits of the branch",
+                orbits.len()
+            ))
+            .into(),
+        });
+    }
+    write_atomically(path, |ctx, fail| {
+        let to_vec = |v: &serde_json::Value| serde_json::to_vec(v).expect("finite JSON");
+        let number = json!({"type": "number"});
+        let pairs = json!({"type": "array", "items": {"type": "array", "items": number}});
+        let mut hopf_props = serde_json::Map::new();
+        for key in [
+            "speed",
+            "frequency",
+            "period",
+            "energy",
+            "first_lyapunov_coefficient",
+            "lean_amplitude_per_sqrt_alpha",
+        ] {
+            hopf_props.insert(key.into(), number.clone());
+        }
+        hopf_props.insert("handlebar".into(), json!({"type": "string"}));
+        hopf_props.insert("criticality".into(), json!({"type": "string"}));
+        hopf_props.insert("eigenvector".into(), pairs.clone());
+        let hopf_schema =
+            json!({"title": "bike.HopfPoint", "type": "object", "properties": hopf_props});
+        let mut orbit_props = serde_json::Map::new();
+        for key in [
+            "period",
+            "energy",
+            "mean_speed",
+            "lean_amplitude",
+            "steer_amplitude",
+            "unfolding",
+            "speed",
+            "start_time",
+        ] {
+            orbit_props.insert(key.into(), number.clone());
+        }
+        orbit_props.insert("index".into(), json!({"type": "integer"}));
+        orbit_props.insert("stable".into(), json!({"type": "boolean"}));
+        orbit_props.insert("floquet_multipliers".into(), pairs);
+        orbit_props.insert(
+            "state".into(),
+            json!({"type": "array", "items": number, "minItems": 5, "maxItems": 5}),
+        );
+        let orbit_schema = to_vec(
+            &json!({"title": "bike.PeriodicOrbit", "type": "object", "properties": orbit_props}),
+        );
+        let hopf_channel =
+            json_channel(ctx, "/orbits/hopf", "bike.HopfPoint", to_vec(&hopf_schema))
+                .map_err(|e| fail(&e))?;
+        let branch_channel = json_channel(
+            ctx,
+            "/orbits/branch",
+            "bike.PeriodicOrbit",
+            orbit_schema.clone(),
+        )
+        .map_err(|e| fail(&e))?;
+        let orbit_channel = json_channel(ctx, "/orbits/orbit", "bike.PeriodicOrbit", orbit_schema)
+            .map_err(|e| fail(&e))?;
+        let run_channels = RunChannels::new(ctx, true).map_err(|e| fail(&e))?;
+        log_scene(ctx, model).map_err(|e| fail(&e))?;
+        let at = |t: u64| PartialMetadata { log_time: Some(t) };
+        hopf_channel.log_with_meta(
+            &to_vec(&serde_json::to_value(hopf).expect("serializable")),
+            at(0),
+        );
+        let summary = |i: usize| {
+            let o = &orbits[i];
+            json!({
+                "index": i,
+                "period": o.period,
+                "energy": o.energy,
+                "mean_speed": o.mean_speed,
+                "lean_amplitude": o.lean_amplitude,
+                "steer_amplitude": o.steer_amplitude,
+                "unfolding": o.unfolding,
+                "stable": o.stable,
+                "floquet_multipliers": o.floquet_multipliers,
+                "state": o.state,
+                "speed": o.speed,
+            })
+        };
+        for i in 0..orbits.len() {
+            branch_channel.log_with_meta(&to_vec(&summary(i)), at(i as u64));
+        }
+        let mut offset = 0.0;
+        for (index, run) in periods {
+            let mut m = summary(*index);
+            m["start_time"] = json!(offset);
+            orbit_channel.log_with_meta(&to_vec(&m), at(ns(offset)));
+            run_channels.log(model, run, offset, Some(*index));
+            offset += run.time.last().copied().unwrap_or(0.0) + ORBIT_PAUSE;
+        }
+        let mut meta = metadata;
+        meta.insert(
+            "parameters".into(),
+            model.parameters().to_json_value().to_string(),
+        );
+        meta.insert("orbits".into(), orbits.len().to_string());
+        Ok(meta)
+    })
 }
 
 /// Write hands-free steady-turn families as an MCAP file at `path`:

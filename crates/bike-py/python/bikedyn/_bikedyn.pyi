@@ -792,6 +792,8 @@ class Bicycle:
         step: float = 0.02,
         intervals: int = 40,
         continuation: str = "energy",
+        start: Optional[Mapping[str, Any]] = None,
+        direction: str = "down",
     ) -> dict[str, Any]:
         """The Hopf point of straight running at the weave speed and the periodic weave
         motions born there (the keys of ``bike orbits --format json``).
@@ -816,6 +818,12 @@ class Bicycle:
         crossing ``multiplier`` (complex, or None for an energy fold), ``stable_after``) and
         ``end`` (``"max-orbits"``, ``"step-too-small"``, ``"period-diverges"``,
         ``"no-contact"``, ``"flat-limit"`` or ``"standstill"``).
+
+        ``start``, an orbit (a dict with ``times``, ``states`` and ``period``, as
+        :meth:`periodic_orbit_from` returns, or an element of ``orbits``), follows the branch
+        through that orbit instead, by pseudo-arclength (``points`` and ``end`` too), first
+        towards lower (``direction="down"``) or higher (``"up"``) energy; its first orbit is
+        ``start`` converged on this mesh, and ``hopf`` is still the bicycle's Hopf point.
 
         Examples
         --------
