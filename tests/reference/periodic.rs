@@ -435,3 +435,47 @@ fn a_branch_continues_from_any_orbit_of_it() {
         .unwrap_err();
     assert!(e.to_string().contains("increasing from 0"), "{e}");
 }
+
+/// The handlebar turned through π has its own weave speed and its own branch (supercritical
+/// for the benchmark, near 4.93 m/s): its orbits swing about steer π, are periodic under the
+/// simulator, and the smallest has the period of the weave pair at the Hopf point.
+#[test]
+fn the_reversed_handlebar_has_its_own_branch() {
+    use bike_core::periodic::{BranchEnd, BranchOptions};
+    let bike = NonlinearModel::new(&Parameters::benchmark()).unwrap();
+    let hopf = bike.weave_hopf(Handlebar::Reversed).unwrap();
+    let critical = bike
+        .straight_running_critical_speeds(Handlebar::Reversed)
+        .unwrap();
+    assert_eq!(Some(hopf.speed), critical.weave_speed);
+    let orbits = bike
+        .weave_orbits(&hopf, 3, 0.02, &CollocationOptions::default())
+        .unwrap();
+    assert_eq!(orbits.len(), 3);
+    for o in &orbits {
+        let e = return_error(&bike, o);
+        assert!(e < 1e-8, "period {}: returns within {e}", o.period);
+        assert!(o.unfolding.abs() < 1e-10);
+        assert!((o.state[1] - std::f64::consts::PI).abs() < 0.2, "{}", o.state[1]);
+        assert!(o.steer_amplitude < 0.2 && o.lean_amplitude > 0.0);
+    }
+    // Within 1 % of 2π/ω at 0.02 m/s from the Hopf point (the period moves linearly in the
+    // distance, as for the forward handlebar).
+    assert!(
+        (orbits[0].period / hopf.period - 1.0).abs() < 0.01,
+        "{} vs {}",
+        orbits[0].period,
+        hopf.period
+    );
+    let branch = bike
+        .orbit_branch(
+            &hopf,
+            &BranchOptions {
+                max_orbits: 6,
+                ..BranchOptions::default()
+            },
+        )
+        .unwrap();
+    assert_eq!(branch.end, BranchEnd::MaxOrbits);
+    assert!(return_error(&bike, &branch.orbits[5]) < 1e-8);
+}
