@@ -50,10 +50,11 @@ fn the_refined_boundary_straddles_recovery_under_direct_simulation() {
         bisections: 8,
         ..BasinOptions::default()
     };
-    let lean: Vec<f64> = (-5..=5).map(|i| i as f64 * 0.04).collect();
-    let rate: Vec<f64> = (-5..=5).map(|i| i as f64 * 0.4).collect();
+    let lean: Vec<f64> = (-5..=5).map(|i| i as f64 * 0.07).collect();
+    let rate: Vec<f64> = (-5..=5).map(|i| i as f64 * 0.6).collect();
     let vary = [(Perturbation::Lean, lean), (Perturbation::LeanRate, rate)];
     let b = basin(&bike, 5.0, &vary, &opts, None, None).unwrap();
+    let tolerance = opts.recovery.tolerance;
     assert_eq!(b.points.len(), 121);
     assert!(
         b.boundary.len() >= 6,
@@ -62,12 +63,13 @@ fn the_refined_boundary_straddles_recovery_under_direct_simulation() {
     );
     for e in &b.boundary {
         let at = |v: &[f64]| [(Perturbation::Lean, v[0]), (Perturbation::LeanRate, v[1])];
-        // Recovered: 20 s later the motion is far inside the tolerance (it keeps decaying
-        // at the weave's rate); not recovered: it is far outside it, or fell.
+        // Recovered: over the last second of the plain 20 s run the motion is inside the
+        // tolerance (it settled there and keeps decaying at the linear model's rates); not
+        // recovered: it is outside it, or fell.
         let inside = left_at_the_end(&bike, 5.0, &at(&e.inside));
         let outside = left_at_the_end(&bike, 5.0, &at(&e.outside));
-        assert!(inside < 1e-3, "inside {:?}: {inside}", e.inside);
-        assert!(outside > 1e-3, "outside {:?}: {outside}", e.outside);
+        assert!(inside < tolerance, "inside {:?}: {inside}", e.inside);
+        assert!(outside > tolerance, "outside {:?}: {outside}", e.outside);
     }
     // Grid points agree with direct simulation too.
     for p in b.points.iter().step_by(7) {
@@ -79,7 +81,12 @@ fn the_refined_boundary_straddles_recovery_under_direct_simulation() {
                 (Perturbation::LeanRate, p.values[1]),
             ],
         );
-        assert_eq!(p.outcome.recovered, left < 1e-3, "{:?}: {left}", p.values);
+        assert_eq!(
+            p.outcome.recovered,
+            left < tolerance,
+            "{:?}: {left}",
+            p.values
+        );
     }
 }
 
@@ -144,7 +151,9 @@ fn the_boundary_converges_as_the_grid_is_refined() {
 fn the_linear_verdict_holds_for_small_perturbations() {
     // Inside the stable speed range (4.29 to 6.02 m/s) a small push dies out; below the
     // weave speed the weave grows and nothing recovers; above the capsize speed the slow
-    // capsize divergence keeps it from recovering within the horizon.
+    // capsize divergence keeps it from recovering. At 8 m/s the motion stays within the
+    // tolerance from about 1 s to 9 s while the capsize mode grows: it is the linear verdict
+    // at the run's speed that keeps it from counting as recovered.
     let bike = benchmark();
     let opts = BasinOptions::default();
     let push = [(Perturbation::LeanRate, 0.05)];

@@ -456,7 +456,11 @@ fn the_reversed_handlebar_has_its_own_branch() {
         let e = return_error(&bike, o);
         assert!(e < 1e-8, "period {}: returns within {e}", o.period);
         assert!(o.unfolding.abs() < 1e-10);
-        assert!((o.state[1] - std::f64::consts::PI).abs() < 0.2, "{}", o.state[1]);
+        assert!(
+            (o.state[1] - std::f64::consts::PI).abs() < 0.2,
+            "{}",
+            o.state[1]
+        );
         assert!(o.steer_amplitude < 0.2 && o.lean_amplitude > 0.0);
     }
     // Within 1 % of 2π/ω at 0.02 m/s from the Hopf point (the period moves linearly in the

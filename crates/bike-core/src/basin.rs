@@ -7,7 +7,9 @@
 //! running at forward speed `v`) is run hands-free until one of:
 //!
 //! - **recovered**: lean, steer and their rates have all stayed below
-//!   [`Recovery::tolerance`] (rad, rad/s) for [`Recovery::settle_time`];
+//!   [`Recovery::tolerance`] (rad, rad/s) for [`Recovery::settle_time`], at a forward speed
+//!   where the linear model says straight running is asymptotically stable (so the motion,
+//!   that close to upright, decays as the linear model says, however slowly);
 //! - **fell**: |lean| reached the fall angle; **wheel lift**: a normal contact force would
 //!   have to pull (the contact forces are recorded at the samples for this);
 //! - **time limit**: the horizon passed without either, and the end says whether the
@@ -19,8 +21,9 @@
 //! bisection along rays from the origin (no perturbation) of the slice: along each ray the
 //! grid's own outcomes bracket the first crossing, and simulations halve the bracket.
 
-use crate::dynamics::{NonlinearModel, ReducedState};
+use crate::dynamics::{Method, NonlinearModel, ReducedState};
 use crate::error::{BikeError, InputError};
+use crate::linear::{Handlebar, LinearModel};
 use crate::simulate::dop853::Tolerances;
 use crate::simulate::{Inputs, RunControl, SimOptions, SimulationEnd, Trajectory};
 use rayon::prelude::*;
@@ -102,7 +105,15 @@ impl std::str::FromStr for Perturbation {
     }
 }
 
-/// When a perturbed motion counts as recovered.
+/// When a perturbed motion counts as recovered: back near upright straight running, at a
+/// speed where straight running is linearly stable.
+///
+/// The default tolerance, 0.01 rad and rad/s, is small enough that the nonlinear terms are
+/// about 1 % of the linear ones there, so a motion that stays within it for `settle_time`
+/// at a linearly stable speed decays as the linear model says; a much smaller one would call
+/// slowly decaying motions (the capsize mode near the capsize speed, the weave near the
+/// weave speed) a time limit. Within about 0.01 m/s of the ends of the stable range, where
+/// the linear decay vanishes, a smaller tolerance is the safer choice.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Recovery {
     /// Bound on |lean|, |steer| (rad) and |lean rate|, |steer rate| (rad/s).
@@ -114,7 +125,7 @@ pub struct Recovery {
 impl Default for Recovery {
     fn default() -> Self {
         Recovery {
-            tolerance: 1e-3,
+            tolerance: 1e-2,
             settle_time: 1.0,
         }
     }
@@ -144,9 +155,13 @@ impl Default for BasinOptions {
         BasinOptions {
             duration: 20.0,
             rate: 20.0,
+            // The steps are held to 1e-8; the samples only feed the checks of recovery (to
+            // 0.01), falling and wheel lift, so the interpolant between steps is not held
+            // to the tolerances as well (a third fewer steps).
             tolerances: Tolerances {
                 rtol: 1e-8,
                 atol: 1e-10,
+                dense_output_control: false,
                 ..Tolerances::default()
             },
             recovery: Recovery::default(),
@@ -194,7 +209,8 @@ impl BasinOptions {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum BasinEnd {
-    /// Back to upright straight running (within the recovery tolerance).
+    /// Back to upright straight running (within the recovery tolerance, at a linearly
+    /// stable speed).
     Recovered,
     /// |lean| reached the fall angle.
     Fell,
@@ -295,6 +311,19 @@ impl NonlinearModel {
         cancel: Option<&AtomicBool>,
     ) -> Result<Outcome, BikeError> {
         opts.validate()?;
+        self.perturbed_run_with(speed, perturbation, opts, cancel, &straight_running(self)?)
+    }
+
+    /// [`NonlinearModel::perturbed_run`] with straight running's linear model `linear`
+    /// given (made once for a whole grid).
+    fn perturbed_run_with(
+        &self,
+        speed: f64,
+        perturbation: &[(Perturbation, f64)],
+        opts: &BasinOptions,
+        cancel: Option<&AtomicBool>,
+        linear: &LinearModel,
+    ) -> Result<Outcome, BikeError> {
         if !(speed.is_finite() && speed > 0.0) {
             return Err(InputError::InvalidSpeed { speed }.into());
         }
@@ -319,7 +348,16 @@ impl NonlinearModel {
             contact_forces: true,
         };
         let recovery = opts.recovery;
-        let settled = |run: &Trajectory| settled_for(run, &recovery);
+        // A settled motion counts as recovered only at a speed where straight running is
+        // asymptotically stable.
+        let stable_at = |v: f64| {
+            linear
+                .eigen(v)
+                .is_ok_and(|e| e.values.iter().all(|l| l.re < 0.0))
+        };
+        let settled = |run: &Trajectory| {
+            settled_for(run, &recovery) && run.speed.last().is_some_and(|&v| stable_at(v))
+        };
         let control = RunControl {
             cancel,
             progress: None,
@@ -352,6 +390,13 @@ impl NonlinearModel {
             end_time: run.end_time,
         })
     }
+}
+
+/// Straight running's linear model, the speed its parameter.
+fn straight_running(model: &NonlinearModel) -> Result<LinearModel, BikeError> {
+    Ok(model
+        .linearize(1.0, Handlebar::Forward, Method::NewtonEuler)?
+        .model(model.parameters().g))
 }
 
 /// The largest of |lean|, |steer|, |lean rate|, |steer rate| at sample `i`.
@@ -452,10 +497,11 @@ pub fn basin(
     };
     let stopped = || cancel.is_some_and(|c| c.load(Ordering::Relaxed));
     let done = AtomicUsize::new(0);
+    let linear = straight_running(model)?;
     let run = |values: &[f64]| -> Result<Outcome, BikeError> {
         let perturbation: Vec<(Perturbation, f64)> =
             keys.iter().copied().zip(values.iter().copied()).collect();
-        model.perturbed_run(speed, &perturbation, opts, cancel)
+        model.perturbed_run_with(speed, &perturbation, opts, cancel, &linear)
     };
     let points: Vec<Option<Result<BasinPoint, BikeError>>> = grid
         .into_par_iter()
@@ -649,12 +695,13 @@ pub fn disturbance_tolerance(
         }
         .into());
     }
+    let linear = straight_running(model)?;
     speeds
         .par_iter()
         .map(|&v| {
             let recovers = |x: f64| {
                 model
-                    .perturbed_run(v, &[(perturbation, x)], opts, cancel)
+                    .perturbed_run_with(v, &[(perturbation, x)], opts, cancel, &linear)
                     .map(|o| o.recovered)
             };
             if recovers(max)? {

@@ -37,7 +37,7 @@ fn options(
 #[pymethods]
 impl Bicycle {
     #[doc = stub_doc!("Bicycle.basin")]
-    #[pyo3(signature = (speed, vary, duration=20.0, tolerance=1e-3, settle_time=1.0, rays=32,
+    #[pyo3(signature = (speed, vary, duration=20.0, tolerance=1e-2, settle_time=1.0, rays=32,
                         bisections=12))]
     #[allow(clippy::too_many_arguments)]
     fn basin<'py>(
@@ -109,7 +109,7 @@ impl Bicycle {
 
     #[doc = stub_doc!("Bicycle.disturbance_tolerance")]
     #[pyo3(signature = (speeds, perturbation="lean_rate", max_value=3.0, duration=20.0,
-                        tolerance=1e-3, settle_time=1.0, bisections=12))]
+                        tolerance=1e-2, settle_time=1.0, bisections=12))]
     #[allow(clippy::too_many_arguments)]
     fn disturbance_tolerance<'py>(
         &self,

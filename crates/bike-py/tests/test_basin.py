@@ -44,8 +44,10 @@ def test_disturbance_tolerance_agrees_with_the_basin_boundary():
     b = BIKE.basin(5.0, {"lean_rate": np.linspace(-3, 3, 13)}, bisections=10)
     positive = b["boundary"][b["boundary"][:, 0] > 0, 0]
     assert t["tolerance"][0] <= positive[0] + 3 / 1024 and positive[0] <= t["fails_at"][0] + 3 / 1024
+    # The largest recovering push is back within the recovery tolerance (0.01) at the end of
+    # a plain 20 s run.
     run = BIKE.simulate(5.0, lean_rate=float(t["tolerance"][0]), duration=20.0, rate=20.0)
-    assert abs(run.q[-1, 3]) < 1e-3
+    assert np.abs(run.q[-20:, [3, 5]]).max() < 1e-2 and np.abs(run.u[-20:, [3, 5]]).max() < 1e-2
 
 
 def test_bad_basin_arguments():

@@ -730,7 +730,7 @@ class Bicycle:
         speed: float,
         vary: Mapping[str, _Vector],
         duration: float = 20.0,
-        tolerance: float = 1e-3,
+        tolerance: float = 1e-2,
         settle_time: float = 1.0,
         rays: int = 32,
         bisections: int = 12,
@@ -741,7 +741,8 @@ class Bicycle:
         ``vary`` holds one or two perturbations, each a name (``lean``, ``steer`` in rad,
         ``lean_rate``, ``steer_rate`` in rad/s) and its increasing values; every grid point is
         simulated for up to ``duration`` s (in parallel) and ends ``recovered`` (lean, steer
-        and their rates below ``tolerance`` for ``settle_time`` s), ``fell``, ``wheel_lift``,
+        and their rates below ``tolerance`` for ``settle_time`` s at a speed where straight
+        running is linearly stable), ``fell``, ``wheel_lift``,
         ``periodic`` (at the horizon, settled onto a periodic motion), ``time_limit`` or
         ``failed``. The boundary is refined by ``bisections`` halvings along ``rays`` rays
         from the origin (two in 1-D). Returns ``speed``, ``vary`` (the names), ``values``
@@ -765,7 +766,7 @@ class Bicycle:
         perturbation: str = "lean_rate",
         max_value: float = 3.0,
         duration: float = 20.0,
-        tolerance: float = 1e-3,
+        tolerance: float = 1e-2,
         settle_time: float = 1.0,
         bisections: int = 12,
     ) -> dict[str, Any]:
