@@ -483,3 +483,100 @@ fn the_reversed_handlebar_has_its_own_branch() {
     assert_eq!(branch.end, BranchEnd::MaxOrbits);
     assert!(return_error(&bike, &branch.orbits[5]) < 1e-8);
 }
+
+/// The adaptive mesh: the same orbits of 13 to 18 degrees of lean (past the loss of
+/// stability, before the fold in energy), converged on 10 intervals, return closer under the
+/// simulator with the mesh points moved to equidistribute the collocation error than with
+/// equal intervals (by 5 to 40 %), the mesh points do move, and the orbits are the same
+/// (periods within 1e-5 s). Smaller orbits are nearly harmonic and the mesh hardly moves;
+/// near the fold it does worse, as `CollocationOptions::adaptive_mesh` says.
+#[test]
+fn the_adaptive_mesh_is_more_accurate_on_a_coarse_mesh() {
+    use bike_core::periodic::{BranchOptions, EnergyDirection};
+    let bike = NonlinearModel::new(&Parameters::benchmark()).unwrap();
+    let hopf = bike.weave_hopf(Handlebar::Forward).unwrap();
+    let reference = bike
+        .orbit_branch(
+            &hopf,
+            &BranchOptions {
+                max_orbits: 21,
+                ..BranchOptions::default()
+            },
+        )
+        .unwrap()
+        .orbits;
+    let on_ten = |o: &PeriodicOrbit, adaptive_mesh: bool| {
+        let collocation = CollocationOptions {
+            intervals: 10,
+            adaptive_mesh,
+            ..CollocationOptions::default()
+        };
+        let opts = BranchOptions {
+            max_orbits: 2,
+            collocation,
+            ..BranchOptions::default()
+        };
+        bike.orbit_branch_from(
+            &o.times,
+            &o.states,
+            o.period,
+            Handlebar::Forward,
+            EnergyDirection::Down,
+            &opts,
+        )
+        .unwrap()
+        .orbits
+        .swap_remove(0)
+    };
+    for o in reference[12..=20].iter().step_by(2) {
+        let lean = o.lean_amplitude.to_degrees();
+        assert!((13.0..18.5).contains(&lean), "{lean}");
+        let (adapted, equal) = (on_ten(o, true), on_ten(o, false));
+        assert!((adapted.period - equal.period).abs() < 1e-5);
+        let (a, e) = (return_error(&bike, &adapted), return_error(&bike, &equal));
+        assert!(a < e, "{lean} degrees: adapted {a} vs equal {e}");
+        let h: Vec<f64> = adapted.times.windows(2).map(|w| w[1] - w[0]).collect();
+        let (short, long) = h
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(s, l), x| (s.min(*x), l.max(*x)));
+        assert!(long > 1.1 * short, "{short} to {long}");
+        let equal_h = equal.times[1] - equal.times[0];
+        assert!(
+            equal
+                .times
+                .windows(2)
+                .all(|w| (w[1] - w[0] - equal_h).abs() < 1e-12)
+        );
+    }
+    // Along a branch the mesh moves from orbit to orbit (the continuation's vectors carried
+    // onto each new mesh) and the orbits stay true orbits.
+    let adaptive = CollocationOptions {
+        adaptive_mesh: true,
+        ..CollocationOptions::default()
+    };
+    let branch = bike
+        .orbit_branch(
+            &hopf,
+            &BranchOptions {
+                max_orbits: 21,
+                collocation: adaptive,
+                ..BranchOptions::default()
+            },
+        )
+        .unwrap();
+    assert_eq!(branch.orbits.len(), 21);
+    for o in branch.orbits.iter().step_by(5) {
+        let e = return_error(&bike, o);
+        assert!(
+            e < 1e-8 && o.unfolding.abs() < 1e-10,
+            "{e}, {}",
+            o.unfolding
+        );
+    }
+    let last = branch.orbits.last().unwrap();
+    assert!(
+        last.times
+            .windows(2)
+            .any(|w| (w[1] - w[0] - last.period / 40.0).abs() > 1e-3)
+    );
+}

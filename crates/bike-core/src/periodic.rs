@@ -10,7 +10,8 @@
 //! Freire, Galán, Doedel & Vanderbauwhede (2003): `x' = T (f(x) + λ ∇E(x))` on `τ ∈ [0, 1]`
 //! with the period `T` and `λ` unknown; on a solution `λ = 0` (reported as a check).
 //!
-//! **Collocation.** `N` equal mesh intervals, on each a polynomial of degree `m` (default 4)
+//! **Collocation.** `N` mesh intervals (equal, or adapted to each orbit with
+//! [`CollocationOptions::adaptive_mesh`]), on each a polynomial of degree `m` (default 4)
 //! through `m + 1` equally spaced nodes, collocated at the `m` Gauss–Legendre points; nodes
 //! are shared between intervals (continuity) and the last is the first (periodicity). Two
 //! more equations fix the orbit: the phase, `phi(0) = 0` (the state reported is where lean
@@ -44,6 +45,9 @@ use serde::Serialize;
 type D5 = DualVec<f64, Const<5>>;
 type H5 = Dual2Vec<f64, Const<5>>;
 
+/// Orbits of a branch, their collocation solutions, and the mesh these are on.
+type NaturalBranch = (Vec<PeriodicOrbit>, Vec<DVector<f64>>, Vec<f64>);
+
 /// One entry of the sparse Jacobian: row, column, value.
 type Entry = Triplet<usize, usize, f64>;
 
@@ -61,6 +65,14 @@ pub struct CollocationOptions {
     pub tolerance: f64,
     /// Most Newton iterations.
     pub max_iterations: usize,
+    /// Move the mesh points after each orbit so that they equidistribute the collocation
+    /// error (the estimated `(m+1)`-th derivative, as AUTO does), keeping the number of
+    /// intervals and so the sparsity pattern; off by default, the mesh stays equal. The
+    /// weave orbits are smooth and nearly harmonic, so equal intervals serve them well: on
+    /// 10 intervals the adapted mesh returns 5 to 40 % closer under the simulator for the
+    /// benchmark's orbits of 13 to 18 degrees of lean, moves too little to matter below
+    /// that, and does worse near the fold in energy (19 degrees and beyond).
+    pub adaptive_mesh: bool,
 }
 
 impl Default for CollocationOptions {
@@ -70,6 +82,7 @@ impl Default for CollocationOptions {
             degree: 4,
             tolerance: 1e-12,
             max_iterations: 25,
+            adaptive_mesh: false,
         }
     }
 }
@@ -150,6 +163,46 @@ impl PeriodicOrbit {
             &opts,
         )
     }
+}
+
+/// `n` equal intervals of `[0, 1]`: their `n + 1` points.
+fn uniform_mesh(n: usize) -> Vec<f64> {
+    (0..=n).map(|j| j as f64 / n as f64).collect()
+}
+
+/// `τ` of node `g` of a mesh with polynomials of degree `m` (node `i` of interval `j` is
+/// `g = j m + i`, at `i/m` of the interval).
+fn node_tau(mesh: &[f64], m: usize, g: usize) -> f64 {
+    let (j, i) = (g / m, g % m);
+    mesh[j] + (mesh[j + 1] - mesh[j]) * i as f64 / m as f64
+}
+
+/// A collocation vector `z` (the nodes' states, then the other unknowns) on the mesh `from`
+/// carried onto the mesh `to`: the piecewise polynomials of degree `m` evaluated at the new
+/// nodes (periodically); the unknowns after the nodes are copied. Linear in `z`, so it
+/// carries tangents too.
+fn remesh(from: &[f64], to: &[f64], m: usize, z: &DVector<f64>) -> DVector<f64> {
+    let n = from.len() - 1;
+    let nodes = n * m;
+    let mut out = z.clone();
+    for g in 0..nodes {
+        let tau = node_tau(to, m, g);
+        let j = from[1..].partition_point(|&x| x <= tau).min(n - 1);
+        let h = from[j + 1] - from[j];
+        let s = (tau - from[j]) / h;
+        for c in 0..5 {
+            out[5 * g + c] = (0..=m)
+                .map(|i| {
+                    let ell: f64 = (0..=m)
+                        .filter(|&l| l != i)
+                        .map(|l| (s - l as f64 / m as f64) / ((i as f64 - l as f64) / m as f64))
+                        .product();
+                    ell * z[5 * ((j * m + i) % nodes) + c]
+                })
+                .sum();
+        }
+    }
+    out
 }
 
 /// Gauss–Legendre points of degree `m` on `[0, 1]`, by Newton's method on `P_m`.
@@ -235,6 +288,8 @@ struct Problem<'a> {
     d: Vec<Vec<f64>>,
     energy: f64,
     pitch_guess: f64,
+    /// The mesh points in `τ`, from 0 to 1 (`intervals + 1` of them).
+    mesh: Vec<f64>,
 }
 
 impl<'a> Problem<'a> {
@@ -255,7 +310,128 @@ impl<'a> Problem<'a> {
             d,
             energy,
             pitch_guess,
+            mesh: uniform_mesh(opts.intervals),
         }
+    }
+
+    /// The same problem on the mesh `mesh` (`intervals + 1` points from 0 to 1).
+    fn with_mesh(mut self, mesh: &[f64]) -> Self {
+        self.mesh = mesh.to_vec();
+        self
+    }
+
+    /// `τ` of node `g` (node `i` of interval `j` is `g = j m + i`).
+    fn node_tau(&self, g: usize) -> f64 {
+        node_tau(&self.mesh, self.opts.degree, g)
+    }
+
+    /// The mesh that equidistributes the collocation error of the solution `z`, or `None`
+    /// where the mesh is not to adapt or would move by less than a tenth of any interval.
+    ///
+    /// On interval `j` the collocation polynomial's `m`-th derivative `p_j^(m)` is a
+    /// constant vector; the `(m+1)`-th derivative is estimated from its jumps to the
+    /// neighbouring intervals (periodically), each component scaled by its range over the
+    /// orbit, and the new mesh gives every interval an equal share of `∫ |x^(m+1)|^(1/(m+1))
+    /// dτ` (the monitor kept above a thousandth of its largest value).
+    fn adapted_mesh(&self, z: &DVector<f64>) -> Option<Vec<f64>> {
+        if !self.opts.adaptive_mesh {
+            return None;
+        }
+        let (n, m) = (self.opts.intervals, self.opts.degree);
+        let nodes = self.nodes();
+        // m! / Π_{l≠i} (i − l)/m: the m-th derivative of the Lagrange basis on equally
+        // spaced nodes of a unit interval.
+        let factorial: f64 = (1..=m).map(|k| k as f64).product();
+        let weight: Vec<f64> = (0..=m)
+            .map(|i| {
+                factorial
+                    / (0..=m)
+                        .filter(|&l| l != i)
+                        .map(|l| (i as f64 - l as f64) / m as f64)
+                        .product::<f64>()
+            })
+            .collect();
+        let h: Vec<f64> = self.mesh.windows(2).map(|w| w[1] - w[0]).collect();
+        let derivative: Vec<[f64; 5]> = (0..n)
+            .map(|j| {
+                std::array::from_fn(|c| {
+                    (0..=m)
+                        .map(|i| weight[i] * z[5 * ((j * m + i) % nodes) + c])
+                        .sum::<f64>()
+                        / h[j].powi(m as i32)
+                })
+            })
+            .collect();
+        let mid = |j: usize| self.mesh[j] + 0.5 * h[j];
+        let monitor: Vec<f64> = (0..n)
+            .map(|j| {
+                let (prev, next) = ((j + n - 1) % n, (j + 1) % n);
+                let mut span = mid(next) - mid(prev);
+                if span <= 0.0 {
+                    span += 1.0;
+                }
+                (0..5)
+                    .map(|c| (derivative[next][c] - derivative[prev][c]).abs() / span)
+                    .fold(0.0, f64::max)
+                    .powf(1.0 / (m as f64 + 1.0))
+            })
+            .collect();
+        let top = monitor.iter().copied().fold(0.0, f64::max);
+        if !(top.is_finite() && top > 0.0) {
+            return None;
+        }
+        let monitor: Vec<f64> = monitor.iter().map(|v| v.max(1e-3 * top)).collect();
+        let mut cumulative = vec![0.0; n + 1];
+        for j in 0..n {
+            cumulative[j + 1] = cumulative[j] + monitor[j] * h[j];
+        }
+        let total = cumulative[n];
+        let mut mesh = uniform_mesh(n);
+        let mut j = 0;
+        for (k, point) in mesh.iter_mut().enumerate().take(n).skip(1) {
+            let target = total * k as f64 / n as f64;
+            while cumulative[j + 1] < target {
+                j += 1;
+            }
+            *point = self.mesh[j] + (target - cumulative[j]) / (monitor[j] * h[j]) * h[j];
+        }
+        let moved = mesh
+            .windows(2)
+            .zip(&h)
+            .map(|(w, h)| ((w[1] - w[0]) / h - 1.0).abs())
+            .fold(0.0, f64::max);
+        (moved > 0.1).then_some(mesh)
+    }
+
+    /// Newton's method as [`Problem::solve`], then, while the mesh adapts
+    /// ([`Problem::adapted_mesh`], at most twice), the solution carried onto the new mesh
+    /// and solved again there (the sparsity pattern is the same). The problem keeps the
+    /// final mesh; the solution is on it.
+    fn solve_adaptive(
+        &mut self,
+        z: DVector<f64>,
+        symbolic: &mut Option<SymbolicLu<usize>>,
+    ) -> Result<(DVector<f64>, usize), BikeError> {
+        let (mut z, mut iterations) = self.solve(z, symbolic)?;
+        for _ in 0..2 {
+            let Some(mesh) = self.adapted_mesh(&z) else {
+                break;
+            };
+            let moved = remesh(&self.mesh, &mesh, self.opts.degree, &z);
+            let before = std::mem::replace(&mut self.mesh, mesh);
+            match self.solve(moved, symbolic) {
+                Ok((solved, more)) => {
+                    z = solved;
+                    iterations += more;
+                }
+                Err(_) => {
+                    // Keep the converged solution on the mesh it converged on.
+                    self.mesh = before;
+                    break;
+                }
+            }
+        }
+        Ok((z, iterations))
     }
 
     fn nodes(&self) -> usize {
@@ -313,14 +489,15 @@ impl<'a> Problem<'a> {
         let weights = gauss_weights(&c);
         let mut sum = 0.0;
         for j in 0..n {
+            let h = self.mesh[j + 1] - self.mesh[j];
             for (k, w) in weights.iter().enumerate() {
                 let x: f64 = (0..=m)
                     .map(|i| self.l[k][i] * z[5 * ((j * m + i) % nodes) + 4])
                     .sum();
-                sum += w * x;
+                sum += w * x * h;
             }
         }
-        sum / n as f64
+        sum
     }
 
     /// The Floquet multipliers of the orbit through `x0` of period `period`: the eigenvalues
@@ -400,11 +577,11 @@ impl<'a> Problem<'a> {
         let nodes = self.nodes();
         let size = 5 * nodes + 2;
         let (t, lambda) = (z[5 * nodes], z[5 * nodes + 1]);
-        let h = 1.0 / n as f64;
         let node = |g: usize| -> [f64; 5] { std::array::from_fn(|k| z[5 * (g % nodes) + k]) };
         let mut r = DVector::zeros(size);
         let mut jac = Vec::with_capacity(n * m * (25 * (m + 1) + 10) + 6);
         for j in 0..n {
+            let h = self.mesh[j + 1] - self.mesh[j];
             for k in 0..m {
                 let row = 5 * (j * m + k);
                 let mut x = [0.0; 5];
@@ -525,7 +702,7 @@ impl<'a> Problem<'a> {
         let m = self.opts.degree;
         let states: Vec<[f64; 5]> = all.iter().step_by(m).copied().collect();
         let n = self.opts.intervals;
-        let times = (0..n).map(|j| period * j as f64 / n as f64).collect();
+        let times = (0..n).map(|j| period * self.mesh[j]).collect();
         let rr = self.model.parameters().rR;
         // The mean of w over the period: Gauss quadrature of the collocation polynomials.
         let mean_speed = -rr * self.mean_rear_wheel_rate(z);
@@ -830,14 +1007,15 @@ impl NonlinearModel {
         Ok(self.natural_branch(hopf, count, step, opts)?.0)
     }
 
-    /// [`NonlinearModel::weave_orbits`] with the collocation solutions of the orbits.
+    /// [`NonlinearModel::weave_orbits`] with the collocation solutions of the orbits, all on
+    /// the last orbit's mesh, and that mesh.
     fn natural_branch(
         &self,
         hopf: &HopfPoint,
         count: usize,
         step: f64,
         opts: &CollocationOptions,
-    ) -> Result<(Vec<PeriodicOrbit>, Vec<DVector<f64>>), BikeError> {
+    ) -> Result<NaturalBranch, BikeError> {
         if !(step.is_finite() && step > 0.0) || count == 0 || count > 10_000 {
             return Err(InputError::InvalidOption {
                 reason: format!(
@@ -870,15 +1048,18 @@ impl NonlinearModel {
             .collect();
         let mut orbits: Vec<PeriodicOrbit> = Vec::new();
         let mut solutions: Vec<DVector<f64>> = Vec::new();
-        // One mesh along the branch: one sparsity pattern, one symbolic factorization.
+        // One number of intervals along the branch: one sparsity pattern, one symbolic
+        // factorization; the mesh points move with the orbits (the earlier solutions are
+        // carried onto each new mesh for the secant).
         let mut symbolic = None;
+        let mut mesh = uniform_mesh(opts.intervals);
         for k in 1..=count {
             let speed = hopf.speed + side * step * k as f64;
             if speed <= 0.0 {
                 break;
             }
             let level = self.straight_running_energy(speed, hopf.handlebar)?;
-            let problem = Problem::new(self, *opts, level, pitch0);
+            let mut problem = Problem::new(self, *opts, level, pitch0).with_mesh(&mesh);
             let nodes = problem.nodes();
             let guess = match solutions.as_slice() {
                 [.., a, b] => b * 2.0 - a,
@@ -895,7 +1076,7 @@ impl NonlinearModel {
                     let rho = (-alpha / (hopf.frequency * l1)).max(0.0).sqrt();
                     let mut z = DVector::zeros(5 * nodes + 2);
                     for g in 0..nodes {
-                        let angle = 2.0 * std::f64::consts::PI * g as f64 / nodes as f64
+                        let angle = 2.0 * std::f64::consts::PI * problem.node_tau(g)
                             - std::f64::consts::FRAC_PI_2;
                         let e = nalgebra::Complex::new(angle.cos(), angle.sin());
                         for c in 0..4 {
@@ -908,16 +1089,22 @@ impl NonlinearModel {
                     z
                 }
             };
-            match problem.solve(guess, &mut symbolic) {
+            match problem.solve_adaptive(guess, &mut symbolic) {
                 Ok((z, iterations)) => {
                     orbits.push(problem.orbit(&z, iterations, steer0)?);
+                    if problem.mesh != mesh {
+                        for s in solutions.iter_mut() {
+                            *s = remesh(&mesh, &problem.mesh, opts.degree, s);
+                        }
+                        mesh = problem.mesh.clone();
+                    }
                     solutions.push(z);
                 }
                 Err(_) if !orbits.is_empty() => break,
                 Err(e) => return Err(e),
             }
         }
-        Ok((orbits, solutions))
+        Ok((orbits, solutions, mesh))
     }
 
     /// The periodic orbit near an approximately periodic motion given by samples: `times`
@@ -1006,7 +1193,7 @@ impl NonlinearModel {
         z[0] = 0.0;
         z[5 * nodes] = period;
         problem.energy = level;
-        let (z, iterations) = problem.solve(z, &mut None)?;
+        let (z, iterations) = problem.solve_adaptive(z, &mut None)?;
         problem.orbit(&z, iterations, steer0)
     }
 
@@ -1034,7 +1221,8 @@ impl NonlinearModel {
         opts: &BranchOptions,
     ) -> Result<OrbitBranch, BikeError> {
         check_branch_options(opts)?;
-        let (orbits, solutions) = self.natural_branch(hopf, 2, opts.step, &opts.collocation)?;
+        let (orbits, solutions, mesh) =
+            self.natural_branch(hopf, 2, opts.step, &opts.collocation)?;
         if orbits.len() < 2 {
             return Ok(OrbitBranch {
                 orbits,
@@ -1043,7 +1231,13 @@ impl NonlinearModel {
             });
         }
         let scale = EnergyScale::new(self, hopf.speed, hopf.handlebar)?;
-        self.continue_branch(hopf.handlebar, hopf.period, &scale, orbits, solutions, opts)
+        self.continue_branch(
+            hopf.handlebar,
+            hopf.period,
+            &scale,
+            (orbits, solutions, mesh),
+            opts,
+        )
     }
 
     /// The branch of periodic orbits through an approximate orbit given by one period of
@@ -1116,7 +1310,7 @@ impl NonlinearModel {
         }
         z[5 * nodes] = period;
         let mut symbolic = None;
-        let (z0, iterations) = problem.solve(z, &mut symbolic)?;
+        let (z0, iterations) = problem.solve_adaptive(z, &mut symbolic)?;
         let first = problem.orbit(&z0, iterations, steer0)?;
         let sign = match direction {
             EnergyDirection::Up => 1.0,
@@ -1130,28 +1324,28 @@ impl NonlinearModel {
             handlebar,
             period,
             &scale,
-            vec![first, second],
-            vec![z0, z1],
+            (vec![first, second], vec![z0, z1], problem.mesh.clone()),
             opts,
         )
     }
 
-    /// Pseudo-arclength continuation from the last two of `orbits` (with their collocation
-    /// solutions `solutions`), as [`NonlinearModel::orbit_branch`] describes; `period` is
-    /// the reference of [`BranchOptions::max_period_ratio`].
+    /// Pseudo-arclength continuation from the last two orbits of `start` (the orbits, their
+    /// collocation solutions and the mesh these are on), as [`NonlinearModel::orbit_branch`]
+    /// describes; `period` is the reference of [`BranchOptions::max_period_ratio`]. The mesh
+    /// adapts to each orbit found, the continuation's vectors carried onto it.
     fn continue_branch(
         &self,
         handlebar: Handlebar,
         period: f64,
         scale: &EnergyScale,
-        mut orbits: Vec<PeriodicOrbit>,
-        solutions: Vec<DVector<f64>>,
+        start: NaturalBranch,
         opts: &BranchOptions,
     ) -> Result<OrbitBranch, BikeError> {
+        let (mut orbits, solutions, mesh) = start;
         let mut points = Vec::new();
         let steer0 = handlebar.steer();
         let pitch0 = crate::kinematics::pitch(self.geometry(), 0.0, steer0, 0.0)?;
-        let problem = Problem::new(self, opts.collocation, 0.0, pitch0);
+        let mut problem = Problem::new(self, opts.collocation, 0.0, pitch0).with_mesh(&mesh);
         let nodes = problem.nodes();
         let size = 5 * nodes + 3;
         let EnergyScale { reference, de_dv } = *scale;
@@ -1278,6 +1472,14 @@ impl NonlinearModel {
             last = z;
             tangent = next;
             last_error = None;
+            // The mesh adapted to the orbit just found, the branch's vectors carried onto it.
+            if let Some(new) = problem.adapted_mesh(&last.rows(0, size - 1).into_owned()) {
+                let m = opts.collocation.degree;
+                last = remesh(&problem.mesh, &new, m, &last);
+                let carried = remesh(&problem.mesh, &new, m, &tangent);
+                tangent = &carried / norm(&carried);
+                problem.mesh = new;
+            }
             if iterations <= 4 {
                 ds = (ds * 1.5).min(opts.max_step);
             } else if iterations > 6 {

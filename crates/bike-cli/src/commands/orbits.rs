@@ -46,6 +46,10 @@ pub struct OrbitsArgs {
     /// Mesh intervals of the collocation.
     #[arg(long, default_value_t = CollocationOptions::default().intervals)]
     intervals: usize,
+    /// Move the mesh points to equidistribute the collocation error, orbit by orbit (the
+    /// default mesh is equal).
+    #[arg(long)]
+    adaptive_mesh: bool,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     format: Format,
@@ -107,6 +111,7 @@ pub fn run(a: OrbitsArgs) -> Result<(), Failure> {
     let hopf = model.weave_hopf(handlebar)?;
     let opts = CollocationOptions {
         intervals: a.intervals,
+        adaptive_mesh: a.adaptive_mesh,
         ..CollocationOptions::default()
     };
     let branch_options = BranchOptions::new(a.max_orbits, a.step, opts);
