@@ -19,17 +19,22 @@ pub fn run<T: Send>(
     work: impl FnOnce(&AtomicBool) -> T + Send,
 ) -> (T, Option<PyErr>) {
     let cancel = AtomicBool::new(false);
+    // Set by the worker before it wakes the caller: the thread itself finishes a moment
+    // later, and waiting for `is_finished` would let the caller park again for a whole
+    // poll interval (20 ms added to most calls).
+    let done = AtomicBool::new(false);
     let caller = std::thread::current();
     let mut signal = None;
     let result = std::thread::scope(|s| {
         let worker = s.spawn(|| {
             let out = work(&cancel);
+            done.store(true, Ordering::Release);
             caller.unpark();
             out
         });
-        while !worker.is_finished() {
+        while !done.load(Ordering::Acquire) {
             py.detach(|| std::thread::park_timeout(POLL));
-            if signal.is_none() && !worker.is_finished() {
+            if signal.is_none() && !done.load(Ordering::Acquire) {
                 if let Err(e) = py.check_signals() {
                     cancel.store(true, Ordering::Relaxed);
                     signal = Some(e);

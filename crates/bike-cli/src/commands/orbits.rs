@@ -41,7 +41,7 @@ pub struct OrbitsArgs {
     #[arg(long, value_name = "CSV")]
     from: Option<PathBuf>,
     /// With `--from`: which way along the energy the branch goes first.
-    #[arg(long, value_enum, default_value_t = Direction::Down)]
+    #[arg(long, value_enum, default_value_t = Direction::Down, requires = "from")]
     direction: Direction,
     /// Mesh intervals of the collocation.
     #[arg(long, default_value_t = CollocationOptions::default().intervals)]
@@ -115,7 +115,7 @@ pub fn run(a: OrbitsArgs) -> Result<(), Failure> {
         ..CollocationOptions::default()
     };
     let branch_options = BranchOptions::new(a.max_orbits, a.step, opts);
-    let branch = match (&a.from, a.continuation) {
+    let mut branch = match (&a.from, a.continuation) {
         (Some(path), _) => {
             let (times, states) = read_run(path)?;
             let start = model.orbit_from_samples(&times, &states, handlebar, &opts)?;
@@ -135,7 +135,6 @@ pub fn run(a: OrbitsArgs) -> Result<(), Failure> {
         (None, Continuation::Energy) => None,
         (None, Continuation::Arclength) => Some(model.orbit_branch(&hopf, &branch_options)?),
     };
-    let mut branch = branch;
     let orbits = match &mut branch {
         Some(b) => std::mem::take(&mut b.orbits),
         None => model.weave_orbits(&hopf, a.max_orbits, a.step, &opts)?,

@@ -136,6 +136,11 @@ fn bad_orbit_requests_are_one_line_errors() {
     assert_input_error(&bike(&["orbits", "--max-orbits", "0"]), "orbits");
     assert_input_error(&bike(&["orbits", "--step=-1"]), "step");
     assert_input_error(&bike(&["orbits", "--intervals", "2"]), "intervals");
+    assert_input_error(&bike(&["orbits", "--direction", "up"]), "--from");
+    assert_input_error(
+        &bike(&["orbits", "--from", "/nonexistent/run.csv"]),
+        "--from",
+    );
     let mcap = scratch("orbits-refused").join("o.mcap");
     let o = bike(&[
         "orbits",
