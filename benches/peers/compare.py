@@ -38,9 +38,13 @@ def best_time(f, repeat):
 
 
 def shown(t):
-    """A time in ms with the median of its runs."""
+    """A time in ms (in s from 10 s) with the median of its runs (or of what else its
+    ``what`` names)."""
+    what = getattr(t, "what", "runs")
+    if t >= 10.0:
+        return f"{t:.1f} s (median {t.median:.1f}, {t.runs} {what})"
     digits = 2 if t < 0.1 else 1
-    return f"{t * 1e3:.{digits}f} ms (median {t.median * 1e3:.{digits}f}, {t.runs} runs)"
+    return f"{t * 1e3:.{digits}f} ms (median {t.median * 1e3:.{digits}f}, {t.runs} {what})"
 
 
 def criterion_median(root, bench):
@@ -251,8 +255,8 @@ def accelerations(bike, peer):
     q, u, torques = random_states(bike, n, seed=7)
     qm, um, _ = moore(bike, q, u)
     qm, um = np.ascontiguousarray(qm), np.ascontiguousarray(um)
-    t_vec, peer_vec = best_time(lambda: peer.udot_vectorized(qm, um, torques), 3)
-    t_cyb, peer_cyb = best_time(lambda: peer.udot_cython_batched(qm, um, torques), 3)
+    t_vec, peer_vec = best_time(lambda: peer.udot_vectorized(qm, um, torques), 5)
+    t_cyb, peer_cyb = best_time(lambda: peer.udot_cython_batched(qm, um, torques), 5)
     t_cy, peer_cy = best_time(lambda: peer.udot_cython(qm, um, torques), 3)
     t_batch, ours = best_time(lambda: bike.accelerations_batch(q, u, torques), 10)
 
@@ -328,7 +332,7 @@ def simulations(bike, peer):
 
         # The peer computes no contact forces, so neither does the timed run; the time with
         # them (Newton-Euler at every sample) is reported beside it.
-        t_ours, run = best_time(ours_run, 5)
+        t_ours, run = best_time(ours_run, 15)
         t_forces, _ = best_time(lambda: ours_run(contact_forces=True), 3)
         qm, um, _ = moore(bike, run.q[:1], run.u[:1])
         x0 = np.concatenate([qm[0], um[0]])
@@ -358,7 +362,7 @@ def simulations(bike, peer):
             ("`dense_output=True`, sampled at 100 Hz in one call", peer_dense),
             ("`t_eval` at 100 Hz", peer_t_eval),
         ):
-            t_peer, (sol, y) = best_time(run_peer, 3)
+            t_peer, (sol, y) = best_time(run_peer, 7)
             e = peer.energy(y)
             variants.append(
                 {
@@ -402,6 +406,98 @@ def simulations(bike, peer):
     return rows
 
 
+def basins(bike, peer):
+    """The basin of straight running at 5 m/s over a 100 x 100 grid of lean (-0.35 to 0.35
+    rad) and lean rate (-3 to 3 rad/s), 20 s horizons: bikedyn's whole grid, against SciPy's
+    DOP853 on the PyDy model at an evenly spread sample of the grid's points, extrapolated."""
+    from scipy.integrate import solve_ivp
+
+    lean = np.linspace(-0.35, 0.35, 100)
+    lean_rate = np.linspace(-3.0, 3.0, 100)
+    # bikedyn's recovery: within 0.01 rad and rad/s for a second (at 5 m/s straight running
+    # is linearly stable at every speed the runs reach).
+    speed, horizon, tolerance, settle = 5.0, 20.0, 1e-2, 1.0
+    # The grid alone (no boundary refinement), as the peer computes it.
+    t_ours, b = best_time(
+        lambda: bike.basin(speed, {"lean": lean, "lean_rate": lean_rate}, duration=horizon, rays=0),
+        2,
+    )
+    p = np.concatenate([peer.constants, [0.0, 0.0]])
+    rr = bike.parameters["rR"]
+    samples = np.linspace(0.0, horizon, int(horizon * 20) + 1)
+    fall_angle = np.radians(60.0)
+
+    def fell(t, x):
+        return abs(x[3]) - fall_angle
+
+    fell.terminal = True
+
+    def peer_point(phi, phi_dot):
+        """One grid point as a skilled SciPy user would: the whole horizon with a terminal
+        fall event, sampled at 20 Hz like bikedyn's runs, judged recovered when lean, steer
+        and their rates stay below the tolerance over the last second."""
+        q, u = bike.state(lean=phi, lean_rate=phi_dot, rear_wheel_rate=-speed / rr)
+        qm, um, _ = moore(bike, q[None], u[None])
+        sol = solve_ivp(
+            lambda t, x: peer.rhs(x, t, p),
+            (0.0, horizon),
+            np.concatenate([qm[0], um[0]]),
+            method="DOP853",
+            rtol=1e-8,
+            atol=1e-10,
+            t_eval=samples,
+            events=fell,
+        )
+        if sol.status == 1 or not sol.success:
+            return False
+        last = sol.t >= horizon - settle - 1e-12
+        deviation = np.abs(sol.y[[3, 6, 11, 14]][:, last]).max()
+        return bool(deviation < tolerance)
+
+    picked = np.linspace(0, len(b["values"]) - 1, 60).round().astype(int)
+    per_point = []
+    agree = compared = 0
+    for k in picked:
+        phi, phi_dot = b["values"][k]
+        t = time.perf_counter()
+        recovered = peer_point(phi, phi_dot)
+        per_point.append(time.perf_counter() - t)
+        # The peer's model has no contact forces: where bikedyn stops at wheel lift (or finds
+        # no contact configuration) the peer runs on through, so those are not compared.
+        if b["end_reason"][k] not in ("wheel_lift", "failed"):
+            compared += 1
+            agree += recovered == bool(b["recovered"][k])
+    n = len(b["values"])
+    # One process on one core; a pool of two processes on this 2-core machine halves it at best.
+    t_peer = Seconds(np.mean(per_point) * n / 2)
+    t_peer.median = float(np.median(per_point)) * n / 2
+    t_peer.runs = len(picked)
+    t_peer.what = "points timed, the median per point extrapolated alike"
+    outcomes = {r: b["end_reason"].count(r) for r in sorted(set(b["end_reason"]))}
+    return [
+        {
+            "work": "basin of straight running at 5 m/s, 100 x 100 grid of lean (±0.35 rad) and "
+            "lean rate (±3 rad/s), 20 s horizons, rtol 1e-8, atol 1e-10",
+            "peer": f"SciPy {metadata.version('scipy')} `solve_ivp` DOP853 on the PyDy Cython model, "
+            "a terminal fall event, `t_eval` at 20 Hz, recovery judged over the last second; "
+            f"{len(picked)} evenly spread grid points timed and extrapolated to the {n}, halved "
+            "for a pool of 2 processes",
+            "ours": "`Bicycle.basin(5.0, {...}, rays=0)` (2 threads, early ends)",
+            "t_peer": t_peer,
+            "t_ours": t_ours,
+            "goal": None,
+            "agreement": f"recovered or not: the same at {agree} of the {compared} sampled points "
+            f"that neither lift a wheel nor lose contact in bikedyn (the peer's model has no "
+            f"contact forces and runs on through the other {len(picked) - compared})",
+            "context": f"peer per point: mean {np.mean(per_point) * 1e3:.0f} ms, median "
+            f"{np.median(per_point) * 1e3:.0f} ms (one process: {np.mean(per_point) * n:.0f} s "
+            f"for the grid); bikedyn's outcomes: "
+            + ", ".join(f"{k} {v}" for k, v in outcomes.items()),
+            "ok": compared > 0 and agree >= compared - 1,
+        }
+    ]
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--root", required=True)
@@ -413,6 +509,7 @@ def main():
     peer = PeerModel(bike)
     rows += accelerations(bike, peer)
     rows += simulations(bike, peer)
+    rows += basins(bike, peer)
     lines = [
         "# Performance against peer tools",
         "",
@@ -437,11 +534,13 @@ def main():
     failed = []
     for r in rows:
         ratio = r["t_peer"] / r["t_ours"]
-        verdict = "" if ratio >= r["goal"] else " (short of the goal)"
+        goal = r["goal"] or 0.0
+        verdict = "" if ratio >= goal else " (short of the goal)"
         crit = criterion_shown(args.root, *r["criterion"]) if r.get("criterion") else ""
         lines.append(
             f"| {r['work']} | {r['peer']} | {shown(r['t_peer'])} | "
-            f"{shown(r['t_ours'])} | {ratio:.0f}×{verdict} | ≥ {r['goal']:.0f}× | {crit} | "
+            f"{shown(r['t_ours'])} | {ratio:.0f}×{verdict} | "
+            f"{f'≥ {goal:.0f}×' if r['goal'] else '—'} | {crit} | "
             f"{r['agreement']} | {r.get('context', '')} |"
         )
         if not r["ok"]:
