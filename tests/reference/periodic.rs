@@ -444,10 +444,18 @@ fn the_reversed_handlebar_has_its_own_branch() {
     use bike_core::periodic::{BranchEnd, BranchOptions};
     let bike = NonlinearModel::new(&Parameters::benchmark()).unwrap();
     let hopf = bike.weave_hopf(Handlebar::Reversed).unwrap();
-    let critical = bike
-        .straight_running_critical_speeds(Handlebar::Reversed)
-        .unwrap();
-    assert_eq!(Some(hopf.speed), critical.weave_speed);
+    // At the Hopf speed the reversed bicycle's linear model has the weave pair on the
+    // imaginary axis at the Hopf frequency.
+    let lin = bike.straight_running_linear(Handlebar::Reversed).unwrap();
+    let eig = lin.eigen(hopf.speed).unwrap();
+    assert!(
+        eig.values
+            .iter()
+            .any(|l| l.re.abs() < 1e-8 && (l.im - hopf.frequency).abs() < 1e-6),
+        "{:?} at {} m/s",
+        eig.values,
+        hopf.speed
+    );
     let orbits = bike
         .weave_orbits(&hopf, 3, 0.02, &CollocationOptions::default())
         .unwrap();

@@ -21,7 +21,7 @@
 //! bisection along rays from the origin (no perturbation) of the slice: along each ray the
 //! grid's own outcomes bracket the first crossing, and simulations halve the bracket.
 
-use crate::dynamics::{Method, NonlinearModel, ReducedState};
+use crate::dynamics::{NonlinearModel, ReducedState};
 use crate::error::{BikeError, InputError};
 use crate::linear::{Handlebar, LinearModel};
 use crate::simulate::dop853::Tolerances;
@@ -311,7 +311,13 @@ impl NonlinearModel {
         cancel: Option<&AtomicBool>,
     ) -> Result<Outcome, BikeError> {
         opts.validate()?;
-        self.perturbed_run_with(speed, perturbation, opts, cancel, &straight_running(self)?)
+        self.perturbed_run_with(
+            speed,
+            perturbation,
+            opts,
+            cancel,
+            &self.straight_running_linear(Handlebar::Forward)?,
+        )
     }
 
     /// [`NonlinearModel::perturbed_run`] with straight running's linear model `linear`
@@ -390,13 +396,6 @@ impl NonlinearModel {
             end_time: run.end_time,
         })
     }
-}
-
-/// Straight running's linear model, the speed its parameter.
-fn straight_running(model: &NonlinearModel) -> Result<LinearModel, BikeError> {
-    Ok(model
-        .linearize(1.0, Handlebar::Forward, Method::NewtonEuler)?
-        .model(model.parameters().g))
 }
 
 /// The largest of |lean|, |steer|, |lean rate|, |steer rate| at sample `i`.
@@ -497,7 +496,7 @@ pub fn basin(
     };
     let stopped = || cancel.is_some_and(|c| c.load(Ordering::Relaxed));
     let done = AtomicUsize::new(0);
-    let linear = straight_running(model)?;
+    let linear = model.straight_running_linear(Handlebar::Forward)?;
     let run = |values: &[f64]| -> Result<Outcome, BikeError> {
         let perturbation: Vec<(Perturbation, f64)> =
             keys.iter().copied().zip(values.iter().copied()).collect();
@@ -695,7 +694,7 @@ pub fn disturbance_tolerance(
         }
         .into());
     }
-    let linear = straight_running(model)?;
+    let linear = model.straight_running_linear(Handlebar::Forward)?;
     speeds
         .par_iter()
         .map(|&v| {

@@ -100,11 +100,22 @@ impl NonlinearModel {
         &self,
         handlebar: Handlebar,
     ) -> Result<crate::eigen::CriticalSpeeds, BikeError> {
-        let lin = self.linearize(1.0, handlebar, Method::NewtonEuler)?;
         let speeds: Vec<f64> = (0..=10_000).map(|i| i as f64 * 0.01).collect();
-        lin.model(self.parameters().g)
+        self.straight_running_linear(handlebar)?
             .eigen_sweep(&speeds)?
             .critical_speeds()
+    }
+
+    /// The linear model of straight running with the handlebar `handlebar` (the exact
+    /// Newton–Euler linearization, the forward speed its parameter), at this bicycle's
+    /// gravity.
+    pub fn straight_running_linear(
+        &self,
+        handlebar: Handlebar,
+    ) -> Result<crate::linear::LinearModel, BikeError> {
+        Ok(self
+            .linearize(1.0, handlebar, Method::NewtonEuler)?
+            .model(self.parameters().g))
     }
 
     /// The Hopf point of straight running with the handlebar `handlebar` at its weave speed

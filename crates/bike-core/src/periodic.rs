@@ -29,7 +29,7 @@
 //! [`crate::hopf`]: `x(τ) = x0 + 2ρ Re(q e^{i(2πτ − π/2)})` with `ρ² = −α/(ω l1)` and
 //! `T = 2π/ω`; later ones from the secant through the last two.
 
-use crate::dynamics::{Method, NonlinearModel, ReducedState, hands_free_energy, hands_free_rates};
+use crate::dynamics::{NonlinearModel, ReducedState, hands_free_energy, hands_free_rates};
 use crate::error::{BikeError, InputError, NumericalError, StateError};
 use crate::hopf::HopfPoint;
 use crate::kinematics::Geometry;
@@ -163,6 +163,22 @@ impl PeriodicOrbit {
             &opts,
         )
     }
+}
+
+/// The samples `states` at `times` (increasing, at least two), linearly interpolated at `t`
+/// (extrapolated beyond the ends); with `period`, the samples are one period of a periodic
+/// motion, and past the last one the interpolation runs to the first at time `period`.
+fn interpolate(times: &[f64], states: &[[f64; 5]], t: f64, period: Option<f64>) -> [f64; 5] {
+    let i = times.partition_point(|&s| s <= t);
+    let (t0, x0, t1, x1) = match period {
+        Some(p) if i == times.len() => (times[i - 1], states[i - 1], p, states[0]),
+        _ => {
+            let i = i.clamp(1, times.len() - 1);
+            (times[i - 1], states[i - 1], times[i], states[i])
+        }
+    };
+    let w = (t - t0) / (t1 - t0);
+    std::array::from_fn(|k| x0[k] + w * (x1[k] - x0[k]))
 }
 
 /// `n` equal intervals of `[0, 1]`: their `n + 1` points.
@@ -330,8 +346,8 @@ impl<'a> Problem<'a> {
     ///
     /// On interval `j` the collocation polynomial's `m`-th derivative `p_j^(m)` is a
     /// constant vector; the `(m+1)`-th derivative is estimated from its jumps to the
-    /// neighbouring intervals (periodically), each component scaled by its range over the
-    /// orbit, and the new mesh gives every interval an equal share of `∫ |x^(m+1)|^(1/(m+1))
+    /// neighbouring intervals (periodically; the largest over the components, in rad and
+    /// rad/s), and the new mesh gives every interval an equal share of `∫ |x^(m+1)|^(1/(m+1))
     /// dτ` (the monitor kept above a thousandth of its largest value).
     fn adapted_mesh(&self, z: &DVector<f64>) -> Option<Vec<f64>> {
         if !self.opts.adaptive_mesh {
@@ -741,7 +757,8 @@ pub struct BranchOptions {
     /// Largest arclength step.
     pub max_step: f64,
     /// The branch ends with [`BranchEnd::PeriodDiverges`] where the period exceeds this many
-    /// times the period at the Hopf point.
+    /// times the reference period: the Hopf point's, or the given orbit's for
+    /// [`NonlinearModel::orbit_branch_from`].
     pub max_period_ratio: f64,
     /// The mesh and Newton's method.
     pub collocation: CollocationOptions,
@@ -785,7 +802,7 @@ pub enum BranchEnd {
     /// The continuation step fell below its minimum (Newton's method failed at every
     /// smaller step).
     StepTooSmall,
-    /// The period grew beyond [`BranchOptions::max_period_ratio`] times the Hopf period.
+    /// The period grew beyond [`BranchOptions::max_period_ratio`] times the reference period.
     PeriodDiverges,
     /// The motion left the configurations where both wheels touch the ground.
     NoContact,
@@ -957,6 +974,27 @@ fn unstable_multipliers(orbit: &PeriodicOrbit) -> usize {
         .count()
 }
 
+/// The change of stability between `before` and `after` (orbit `index` of the branch), if
+/// the number of non-trivial multipliers outside the unit circle changes between them.
+fn stability_point(
+    before: &PeriodicOrbit,
+    after: &PeriodicOrbit,
+    index: usize,
+) -> Option<BranchPoint> {
+    if unstable_multipliers(before) == unstable_multipliers(after) {
+        return None;
+    }
+    let (kind, multiplier) = stability_change(after);
+    Some(BranchPoint {
+        kind,
+        index,
+        mean_speed: 0.5 * (before.mean_speed + after.mean_speed),
+        energy: 0.5 * (before.energy + after.energy),
+        multiplier: Some(multiplier),
+        stable_after: after.stable,
+    })
+}
+
 /// The kind of a change of stability, from the non-trivial multiplier of `orbit` nearest the
 /// unit circle (which has just crossed it).
 fn stability_change(orbit: &PeriodicOrbit) -> (BranchPointKind, [f64; 2]) {
@@ -1037,9 +1075,7 @@ impl NonlinearModel {
         let side = if l1 < 0.0 { -1.0 } else { 1.0 };
         let steer0 = hopf.handlebar.steer();
         let pitch0 = crate::kinematics::pitch(self.geometry(), 0.0, steer0, 0.0)?;
-        let linear = self
-            .linearize(1.0, hopf.handlebar, Method::NewtonEuler)?
-            .model(self.parameters().g);
+        let linear = self.straight_running_linear(hopf.handlebar)?;
         let rr = self.parameters().rR;
         let q: Vec<nalgebra::Complex<f64>> = hopf
             .eigenvector
@@ -1164,18 +1200,18 @@ impl NonlinearModel {
             .into());
         };
         let period = end - start;
-        let at = |t: f64| -> [f64; 5] {
-            let i = times.partition_point(|&s| s <= t).clamp(1, times.len() - 1);
-            let w = (t - times[i - 1]) / (times[i] - times[i - 1]);
-            std::array::from_fn(|k| states[i - 1][k] + w * (states[i][k] - states[i - 1][k]))
-        };
         let steer0 = handlebar.steer();
         let pitch0 = crate::kinematics::pitch(self.geometry(), 0.0, steer0, 0.0)?;
         let mut problem = Problem::new(self, *opts, 0.0, pitch0);
         let nodes = problem.nodes();
         let mut z = DVector::zeros(5 * nodes + 2);
         for g in 0..nodes {
-            let x = at(start + period * g as f64 / nodes as f64);
+            let x = interpolate(
+                times,
+                states,
+                start + period * g as f64 / nodes as f64,
+                None,
+            );
             z.rows_mut(5 * g, 5).copy_from_slice(&x);
         }
         // The level: the mean energy of the samples of that period (interpolated states
@@ -1296,17 +1332,13 @@ impl NonlinearModel {
         // The guess at the nodes: the samples, linearly interpolated round the period.
         let mut z = DVector::zeros(5 * nodes + 2);
         for g in 0..nodes {
-            let t = period * g as f64 / nodes as f64;
-            let i = times.partition_point(|&s| s <= t);
-            let (t0, x0) = (times[i - 1], states[i - 1]);
-            let (t1, x1) = match times.get(i) {
-                Some(t1) => (*t1, states[i]),
-                None => (period, states[0]),
-            };
-            let w = (t - t0) / (t1 - t0);
-            for k in 0..5 {
-                z[5 * g + k] = x0[k] + w * (x1[k] - x0[k]);
-            }
+            let x = interpolate(
+                times,
+                states,
+                period * g as f64 / nodes as f64,
+                Some(period),
+            );
+            z.rows_mut(5 * g, 5).copy_from_slice(&x);
         }
         z[5 * nodes] = period;
         let mut symbolic = None;
@@ -1351,18 +1383,7 @@ impl NonlinearModel {
         let EnergyScale { reference, de_dv } = *scale;
         // Changes of stability among the orbits given (from the Hopf point there are none).
         for k in 1..orbits.len() {
-            let (before, after) = (&orbits[k - 1], &orbits[k]);
-            if unstable_multipliers(before) != unstable_multipliers(after) {
-                let (kind, multiplier) = stability_change(after);
-                points.push(BranchPoint {
-                    kind,
-                    index: k,
-                    mean_speed: 0.5 * (before.mean_speed + after.mean_speed),
-                    energy: 0.5 * (before.energy + after.energy),
-                    multiplier: Some(multiplier),
-                    stable_after: after.stable,
-                });
-            }
+            points.extend(stability_point(&orbits[k - 1], &orbits[k], k));
         }
         let energy_of = |e: f64| reference + de_dv * e;
         let rr = self.parameters().rR;
@@ -1448,17 +1469,7 @@ impl NonlinearModel {
                     stable_after: orbit.stable,
                 });
             }
-            if unstable_multipliers(before) != unstable_multipliers(&orbit) {
-                let (kind, multiplier) = stability_change(&orbit);
-                points.push(BranchPoint {
-                    kind,
-                    index: orbits.len(),
-                    mean_speed,
-                    energy: mid_energy,
-                    multiplier: Some(multiplier),
-                    stable_after: orbit.stable,
-                });
-            }
+            points.extend(stability_point(before, &orbit, orbits.len()));
             let stop = if orbit.period > opts.max_period_ratio * period {
                 Some(BranchEnd::PeriodDiverges)
             } else if orbit.lean_amplitude >= std::f64::consts::FRAC_PI_2 {

@@ -52,7 +52,7 @@ impl Bicycle {
         let (hopf, orbits, branch) = py
             .detach(|| {
                 let hopf = model.weave_hopf(h)?;
-                let branch = match &start {
+                let mut branch = match &start {
                     Some((times, states, period)) => model.orbit_branch_from(
                         times,
                         states,
@@ -67,8 +67,7 @@ impl Bicycle {
                         return Ok::<_, bike_core::BikeError>((hopf, orbits, None));
                     }
                 };
-                let mut b = branch;
-                Ok((hopf, std::mem::take(&mut b.orbits), Some(b)))
+                Ok((hopf, std::mem::take(&mut branch.orbits), Some(branch)))
             })
             .map_err(to_py)?;
         let d = PyDict::new(py);

@@ -140,12 +140,13 @@ pub fn run(a: OrbitsArgs) -> Result<(), Failure> {
         None => model.weave_orbits(&hopf, a.max_orbits, a.step, &opts)?,
     };
     if let Some(path) = &a.plot {
-        // Straight running's stable speeds, from its linear model.
+        // Straight running's stable speeds, from its linear model (a range open at the end
+        // of the speed grid runs on past the plot).
         let stable: Vec<[f64; 2]> = model
             .straight_running_critical_speeds(handlebar)?
             .stable_speed_ranges
             .iter()
-            .map(|r| r.within(0.0, 100.0))
+            .map(|r| r.within(0.0, f64::INFINITY))
             .collect();
         crate::plot::orbits(
             path,
