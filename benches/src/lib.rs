@@ -22,6 +22,7 @@ pub fn generic_state() -> ReducedState {
 pub const GENERIC_TORQUES: Torques = Torques {
     lean: 0.5,
     steer: 1.0,
+    drive: 0.0,
 };
 
 /// IFToMM manoeuvre M2 on bicycle `p`: the start (4.6 m/s, lean rate 0.5 rad/s) and the

@@ -149,10 +149,10 @@ proptest! {
     /// bicycles, states and torques.
     #[test]
     fn newton_euler_and_lagrange_agree(p in strategies::parameters(), x in state_strategy(),
-                                       tl in -20.0f64..20.0, ts in -10.0f64..10.0) {
+                                       tl in -20.0f64..20.0, ts in -10.0f64..10.0, td in -20.0f64..20.0) {
         let bike = NonlinearModel::new(&p).unwrap();
         let Some(s) = random_state(&bike, x) else { return Ok(()); };
-        let tau = Torques { lean: tl, steer: ts };
+        let tau = Torques { lean: tl, steer: ts, drive: td };
         let ne = bike.accelerations(&s, tau, Method::NewtonEuler).unwrap();
         let la = bike.accelerations(&s, tau, Method::Lagrange).unwrap();
         let rel = max_rel(&ne.udot, &la.udot);
@@ -183,10 +183,10 @@ proptest! {
     #[test]
     fn contact_forces_from_the_accelerations_equal_newton_euler(
         p in strategies::parameters(), x in state_strategy(),
-        tl in -20.0f64..20.0, ts in -10.0f64..10.0) {
+        tl in -20.0f64..20.0, ts in -10.0f64..10.0, td in -20.0f64..20.0) {
         let bike = NonlinearModel::new(&p).unwrap();
         let Some(s) = random_state(&bike, x) else { return Ok(()); };
-        let tau = Torques { lean: tl, steer: ts };
+        let tau = Torques { lean: tl, steer: ts, drive: td };
         let ne = bike.accelerations(&s, tau, Method::NewtonEuler).unwrap();
         let f = ne.contact_forces.unwrap();
         let theirs = [f.rear, f.front].concat();
@@ -196,7 +196,7 @@ proptest! {
         };
         let geo = bike.geometry();
         let x = bike_core::kinematics::pose(geo, &s.q);
-        let closed = bike_core::dynamics::kane::contact_forces(geo, &x, &s.u, &ne.udot, [tl, ts]);
+        let closed = bike_core::dynamics::kane::contact_forces(geo, &x, &s.u, &ne.udot, [tl, ts, td]);
         let closed: Vec<f64> = closed.iter().flat_map(|v| [v.x, v.y, v.z]).collect();
         prop_assert!(worst(&closed) <= 1e-11, "{:e}: {closed:?} vs {theirs:?}", worst(&closed));
         let det = |q: &[f64; 8]| bike_core::dynamics::partition_determinant(geo, q).abs();
@@ -213,10 +213,10 @@ proptest! {
     #[test]
     fn udot_alone_is_the_accelerations_udot(
         p in strategies::parameters(), x in state_strategy(),
-        tl in -20.0f64..20.0, ts in -10.0f64..10.0) {
+        tl in -20.0f64..20.0, ts in -10.0f64..10.0, td in -20.0f64..20.0) {
         let bike = NonlinearModel::new(&p).unwrap();
         let Some(s) = random_state(&bike, x) else { return Ok(()); };
-        let tau = Torques { lean: tl, steer: ts };
+        let tau = Torques { lean: tl, steer: ts, drive: td };
         for method in [Method::Kane, Method::NewtonEuler] {
             match (bike.accelerations(&s, tau, method), bike.udot(&s, tau, method)) {
                 (Ok(all), Ok(udot)) => prop_assert_eq!(all.udot, udot),
@@ -226,17 +226,19 @@ proptest! {
         }
     }
 
-    /// dE/dt along the accelerations equals the power of the input torques.
+    /// dE/dt along the accelerations equals the power of the input torques, the drive's
+    /// `-T_d rear_wheel_rate` included: an identity that fixes the drive torque's sign and
+    /// placement in each formulation independently.
     #[test]
     fn energy_rate_is_input_power(p in strategies::parameters(), x in state_strategy(),
-                                  tl in -20.0f64..20.0, ts in -10.0f64..10.0) {
+                                  tl in -20.0f64..20.0, ts in -10.0f64..10.0, td in -20.0f64..20.0) {
         let bike = NonlinearModel::new(&p).unwrap();
         let Some(s) = random_state(&bike, x) else { return Ok(()); };
-        let tau = Torques { lean: tl, steer: ts };
+        let tau = Torques { lean: tl, steer: ts, drive: td };
         for method in [Method::NewtonEuler, Method::Lagrange] {
             let a = bike.accelerations(&s, tau, method).unwrap();
             let rate = bike.energy_rate(&s, &a.udot);
-            let power = tl * s.u[LEAN] + ts * s.u[STEER];
+            let power = tl * s.u[LEAN] + ts * s.u[STEER] - td * s.u[REAR_WHEEL];
             // Scale: the size of the individual power terms of the energy balance.
             let scale = 1.0 + power.abs() + bike.energy(&s).abs() * a.udot.iter().map(|v| v.abs()).fold(0.0, f64::max) / (1.0 + s.u.iter().map(|v| v.abs()).fold(0.0, f64::max));
             prop_assert!((rate - power).abs() < 1e-10 * scale, "{method:?}: {rate} vs {power}");
@@ -254,13 +256,14 @@ fn mirror(x: [f64; 10]) -> [f64; 10] {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(200))]
 
-    /// Negating lean, steer, yaw, y and their rates (and the torques) mirrors the motion.
+    /// Negating lean, steer, yaw, y and their rates (and the lean and steer torques; the drive
+    /// torque is symmetric) mirrors the motion.
     #[test]
-    fn mirror_symmetry(x in state_strategy(), tl in -20.0f64..20.0, ts in -10.0f64..10.0) {
+    fn mirror_symmetry(x in state_strategy(), tl in -20.0f64..20.0, ts in -10.0f64..10.0, td in -20.0f64..20.0) {
         let bike = benchmark();
         let (Some(s), Some(m)) = (random_state(&bike, x), random_state(&bike, mirror(x))) else { return Ok(()); };
-        let a = bike.accelerations(&s, Torques { lean: tl, steer: ts }, Method::NewtonEuler).unwrap();
-        let b = bike.accelerations(&m, Torques { lean: -tl, steer: -ts }, Method::NewtonEuler).unwrap();
+        let a = bike.accelerations(&s, Torques { lean: tl, steer: ts, drive: td }, Method::NewtonEuler).unwrap();
+        let b = bike.accelerations(&m, Torques { lean: -tl, steer: -ts, drive: td }, Method::NewtonEuler).unwrap();
         let sign = [1.0, -1.0, -1.0, -1.0, 1.0, -1.0, 1.0, 1.0];
         let scale = a.udot.iter().map(|v| v.abs()).fold(1.0, f64::max);
         for k in 0..8 {
@@ -350,7 +353,7 @@ fn bad_states_are_errors() {
         &good,
         Torques {
             lean: f64::INFINITY,
-            steer: 0.0,
+            ..Default::default()
         },
         Method::NewtonEuler,
     );

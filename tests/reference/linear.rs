@@ -180,7 +180,7 @@ fn steer_torque_responses_from_rest() {
         let inputs = Inputs {
             lean: Signal::Constant(0.0),
             steer,
-            feedback: None,
+            ..Default::default()
         };
         let opts = SimOptions {
             // The slowest mode decays at 0.32/s at 5 m/s: after 80 s it is below 1e-11.

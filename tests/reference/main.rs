@@ -12,6 +12,7 @@ mod linearize;
 mod measured;
 mod parameters;
 mod periodic;
+mod propulsion;
 mod robustness;
 mod simulate;
 mod special;

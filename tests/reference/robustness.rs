@@ -84,7 +84,7 @@ proptest! {
             let _ = model.pitch(r.lean, r.steer);
             if let Ok(s) = model.state(&r) {
                 for m in [Method::NewtonEuler, Method::Lagrange, Method::Kane] {
-                    let _ = model.accelerations(&s, Torques { lean: v, steer: -v }, m);
+                    let _ = model.accelerations(&s, Torques { lean: v, steer: -v, drive: v }, m);
                 }
                 let _ = model.energy(&s);
             }
@@ -100,7 +100,7 @@ proptest! {
         if let Ok(s) = model.state(&r) {
             prop_assert!(s.q.iter().chain(&s.u).all(|x| x.is_finite()), "{s:?}");
             for m in [Method::NewtonEuler, Method::Lagrange, Method::Kane] {
-                if let Ok(a) = model.accelerations(&s, Torques { lean: t, steer: t }, m) {
+                if let Ok(a) = model.accelerations(&s, Torques { lean: t, steer: t, drive: t }, m) {
                     prop_assert!(a.udot.iter().all(|x| x.is_finite()), "{m:?} {s:?} {a:?}");
                 }
             }

@@ -3,7 +3,7 @@
 
 use bike_core::kinematics::coordinate::*;
 use bike_core::simulate::dop853::Tolerances;
-use bike_core::simulate::{Inputs, Signal, SimOptions, SimulationEnd};
+use bike_core::simulate::{Feedback, Inputs, Signal, SimOptions, SimulationEnd};
 use bike_core::{LinearModel, NonlinearModel, Parameters, ReducedState};
 
 fn benchmark() -> (Parameters, NonlinearModel) {
@@ -213,7 +213,10 @@ fn lqr_balances_the_benchmark_at_2_m_per_s() {
     let ev = bike_core::eigen::schur_eigenvalues(&acl, 2.0).unwrap();
     assert!(ev.iter().all(|l| l.re < 0.0), "{ev:?}");
     let inputs = Inputs {
-        feedback: Some((k, 0.0)),
+        feedback: Some(Feedback::Fixed {
+            gain: k,
+            steer0: 0.0,
+        }),
         ..Default::default()
     };
     let initial = ReducedState {
@@ -414,9 +417,9 @@ fn recorded_contact_forces_are_newton_euler_s() {
                 q: run.q[i],
                 u: run.u[i],
             };
-            let [lean, steer] = run.inputs[i];
+            let [lean, steer, drive] = run.inputs[i];
             let ne = bike
-                .accelerations(&s, Torques { lean, steer }, Method::NewtonEuler)
+                .accelerations(&s, Torques { lean, steer, drive }, Method::NewtonEuler)
                 .unwrap()
                 .contact_forces
                 .unwrap();

@@ -502,8 +502,8 @@ fn held_turns_through_a_hands_free_motion_need_no_steer_torque() {
         assert!((t.speed - v).abs() < 1e-12 && (t.radius_rear_wheel_centre - r).abs() < 1e-9);
         assert!(t.lean_torque.abs() < 1e-9 && t.steer_torque.abs() > 1e-3);
         let torques = Torques {
-            lean: 0.0,
             steer: t.steer_torque,
+            ..Default::default()
         };
         let a = bike
             .accelerations(&t.state, torques, Method::Lagrange)

@@ -103,14 +103,23 @@ fn state_from(model: &NonlinearModel, obj: &Bound<'_, PyAny>) -> PyResult<State>
     )))
 }
 
-/// Torques `(T_phi, T_delta)` (N m) from any pair of numbers; none are zero torques.
+/// Torques `(T_phi, T_delta)` or `(T_phi, T_delta, T_d)` (N m: lean, steer, drive) from two
+/// or three numbers; none are zero torques.
 fn torques_from(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Torques> {
     match obj {
         None => Ok(Torques::default()),
         Some(o) if o.is_none() => Ok(Torques::default()),
         Some(o) => {
+            if args::numbers(o, "torques").is_ok_and(|v| v.len() == 3) {
+                let [lean, steer, drive] = args::vector::<3>(o, "torques")?;
+                return Ok(Torques { lean, steer, drive });
+            }
             let [lean, steer] = args::vector::<2>(o, "torques")?;
-            Ok(Torques { lean, steer })
+            Ok(Torques {
+                lean,
+                steer,
+                drive: 0.0,
+            })
         }
     }
 }
@@ -203,12 +212,17 @@ impl Bicycle {
             )));
         }
         let n = q.nrows();
-        let tau: Vec<Torques> = match torques {
-            Some(t) if !t.is_none() && args::rows(t, "torques", 2).is_ok() => {
-                let t = args::rows(t, "torques", 2)?;
+        let table = torques.filter(|t| !t.is_none()).and_then(|t| {
+            args::rows(t, "torques", 3)
+                .or_else(|_| args::rows(t, "torques", 2))
+                .ok()
+        });
+        let tau: Vec<Torques> = match table {
+            Some(t) => {
                 if t.nrows() != n {
                     return Err(args::bad(format!(
-                        "`torques` must be one pair or have shape ({n}, 2), got {}",
+                        "`torques` must be one pair (or triple) or have shape ({n}, 2) or \
+                         ({n}, 3), got {}",
                         args::shape(t.shape())
                     )));
                 }
@@ -217,10 +231,11 @@ impl Bicycle {
                     .map(|r| Torques {
                         lean: r[0],
                         steer: r[1],
+                        drive: r.get(2).copied().unwrap_or(0.0),
                     })
                     .collect()
             }
-            other => vec![torques_from(other)?; n],
+            None => vec![torques_from(torques)?; n],
         };
         let states: Vec<State> = (0..n)
             .map(|i| State {

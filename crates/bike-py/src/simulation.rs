@@ -50,7 +50,8 @@ fn parse_signal(
 impl Bicycle {
     #[doc = stub_doc!("Bicycle.simulate")]
     #[pyo3(signature = (speed, lean=0.0, steer=0.0, lean_rate=0.0, steer_rate=0.0, duration=10.0,
-                        rate=100.0, steer_torque=None, lean_torque=None, controller="none",
+                        rate=100.0, steer_torque=None, lean_torque=None, drive_torque=None,
+                        controller="none",
                         rtol=1e-10, atol=1e-12, contact_forces=true))]
     #[allow(clippy::too_many_arguments)]
     fn simulate<'py>(
@@ -65,6 +66,7 @@ impl Bicycle {
         rate: f64,
         steer_torque: Option<&Bound<'py, PyAny>>,
         lean_torque: Option<&Bound<'py, PyAny>>,
+        drive_torque: Option<&Bound<'py, PyAny>>,
         controller: &str,
         rtol: f64,
         atol: f64,
@@ -85,6 +87,7 @@ impl Bicycle {
         let inputs = Inputs {
             lean: parse_signal(lean_torque, "lean_torque")?,
             steer: parse_signal(steer_torque, "steer_torque")?,
+            drive: parse_signal(drive_torque, "drive_torque")?,
             feedback,
         };
         let opts = SimOptions {
@@ -127,13 +130,14 @@ impl Bicycle {
 }
 
 /// The items of a run, in the order of the attributes.
-const KEYS: [&str; 14] = [
+const KEYS: [&str; 15] = [
     "time",
     "q",
     "u",
     "energy",
     "speed",
     "inputs",
+    "work",
     "contact_forces",
     "end_reason",
     "end_time",
@@ -192,7 +196,12 @@ impl Simulation {
     #[getter]
     fn inputs<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray2<f64>> {
         let r = &self.run.inputs;
-        Array2::from_shape_fn((r.len(), 2), |(i, j)| r[i][j]).into_pyarray(py)
+        Array2::from_shape_fn((r.len(), 3), |(i, j)| r[i][j]).into_pyarray(py)
+    }
+    #[doc = stub_doc!("Simulation.work")]
+    #[getter]
+    fn work<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        Array1::from_vec(self.run.work.clone()).into_pyarray(py)
     }
     #[doc = stub_doc!("Simulation.contact_forces")]
     #[getter]

@@ -127,6 +127,31 @@ def test_simulate_matches_the_cli(bike_bin):
     assert run["inputs"][60, 1] == 1.0 and run["inputs"][100, 1] == 0.0
 
 
+def test_a_drive_torque_run_matches_the_cli_and_keeps_the_energy_balance(bike_bin):
+    # From walking pace under a drive torque with the scheduled steer controller: the same run
+    # as the CLI's, upright at the end, faster, and its energy gain is the inputs' work.
+    bike = Bicycle.benchmark()
+    run = bike.simulate(1.0, lean=0.05, duration=12.0, drive_torque="pulse:0:10:12",
+                        controller="scheduled")
+    out = subprocess.run(
+        [str(bike_bin), "sim", "--speed", "1", "--lean", "0.05", "--lean-rate", "0",
+         "--duration", "12", "--drive-torque", "pulse:0:10:12", "--controller", "scheduled",
+         "--format", "json"],
+        check=True, capture_output=True, text=True,
+    ).stdout
+    cli = json.loads(out)
+    assert run.end_reason == cli["end_reason"] == "end_time"
+    assert run.speed[-1] == cli["final"]["speed"] > 5.0
+    assert run.work[-1] == cli["input_work"]
+    assert run.inputs.shape == (1201, 3) and run.inputs[500, 2] == 12.0 and run.inputs[-1, 2] == 0.0
+    gain = run.energy - run.energy[0]
+    np.testing.assert_allclose(gain, run.work, rtol=0, atol=1e-10 * abs(run.energy[0]))
+    assert run.energy_drift < 1e-10
+    # The torques as a triple: the drive torque alone accelerates the upright bicycle forward.
+    a = bike.accelerations({"rear_wheel_rate": -10.0}, torques=[0.0, 0.0, 5.0])
+    assert a["udot"][6] < 0 and abs(a["udot"][3]) < 1e-12
+
+
 def test_three_methods_and_the_batch_agree():
     # Newton-Euler, Lagrange and Kane are independent derivations; the batch call must give
     # each state's accelerations exactly as one call does (same code path, same numbers).
@@ -161,7 +186,7 @@ def test_batch_errors_name_the_row():
         bike.accelerations_batch(qs, us)
     with pytest.raises(ValueError, match=r"shape \(n, 8\)"):
         bike.accelerations_batch(qs[:, :7], us)
-    with pytest.raises(ValueError, match=r"`torques` must be one pair or have shape \(3, 2\), got \(2, 2\)"):
+    with pytest.raises(ValueError, match=r"`torques` must be one pair \(or triple\) or have shape \(3, 2\) or \(3, 3\), got \(2, 2\)"):
         bike.accelerations_batch(np.array([q] * 3), np.array([u] * 3), np.zeros((2, 2)))
     with pytest.raises(ValueError, match="method"):
         bike.accelerations_batch(qs, us, method="euler")

@@ -123,7 +123,7 @@ def test_a_simulation_is_a_read_only_mapping():
     run = BIKE.simulate(4.6, lean_rate=0.5, duration=0.5)
     assert isinstance(run, collections.abc.Mapping)
     assert "q" in run and "nope" not in run and 3 not in run
-    assert list(run) == run.keys() and len(run) == len(run.keys()) == 14
+    assert list(run) == run.keys() and len(run) == len(run.keys()) == 15
     d = dict(run)
     np.testing.assert_array_equal(d["q"], run.q)
     assert d["end_reason"] == run.end_reason == "end_time"

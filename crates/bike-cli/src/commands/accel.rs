@@ -38,6 +38,10 @@ pub struct AccelArgs {
     /// Lean torque T_phi, N m (on the rear frame about the lean axis).
     #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
     lean_torque: f64,
+    /// Drive torque T_d, N m (on the rear wheel about its axle, reaction on the rear frame;
+    /// positive drives forward).
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
+    drive_torque: f64,
     /// Formulation that computes the accelerations.
     #[arg(long, value_enum, default_value_t = MethodArg::NewtonEuler)]
     method: MethodArg,
@@ -86,6 +90,7 @@ pub fn run(a: AccelArgs) -> Result<(), Failure> {
     let torques = Torques {
         lean: a.lean_torque,
         steer: a.steer_torque,
+        drive: a.drive_torque,
     };
     let acc = bike.accelerations(&state, torques, a.method.into())?;
     // Contact forces come from Newton-Euler whichever method gave the accelerations.

@@ -46,7 +46,13 @@ pub struct SimArgs {
     /// Lean torque, same forms as --steer-torque, N m.
     #[arg(long, default_value = "0", allow_hyphen_values = true)]
     lean_torque: String,
-    /// Balance controller: none, lqr (designed at --speed) or gains:K11,...,K24.
+    /// Drive torque on the rear wheel (reaction on the rear frame), same forms as
+    /// --steer-torque, N m: positive drives forward, negative brakes.
+    #[arg(long, default_value = "0", allow_hyphen_values = true)]
+    drive_torque: String,
+    /// Balance controller: none, lqr (designed at --speed), scheduled (steer-torque LQR
+    /// scheduled in the current forward speed, for runs whose speed changes) or
+    /// gains:K11,...,K24.
     #[arg(long, default_value = "none")]
     controller: String,
     /// Relative tolerance of the integrator.
@@ -79,14 +85,18 @@ pub enum Format {
     Json,
 }
 
-fn signal(spec: &str) -> Result<Signal, Failure> {
+/// The torque signal of the flag `flag` (named in the error).
+fn signal(flag: &str, spec: &str) -> Result<Signal, Failure> {
     match spec.strip_prefix("csv:") {
         Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| Failure::input(format!("cannot read torque table {path}: {e}")))?;
-            Ok(Signal::from_csv(&text)?)
+            let text = std::fs::read_to_string(path).map_err(|e| {
+                Failure::input(format!("--{flag}: cannot read torque table {path}: {e}"))
+            })?;
+            Signal::from_csv(&text).map_err(|e| Failure::input(format!("--{flag}: {e}")))
         }
-        None => Ok(spec.parse::<Signal>()?),
+        None => spec
+            .parse::<Signal>()
+            .map_err(|e| Failure::input(format!("--{flag}: {e}"))),
     }
 }
 
@@ -119,8 +129,9 @@ pub fn simulate(
         .parse::<Controller>()?
         .feedback(&linear, a.speed)?;
     let inputs = Inputs {
-        lean: signal(&a.lean_torque)?,
-        steer: signal(&a.steer_torque)?,
+        lean: signal("lean-torque", &a.lean_torque)?,
+        steer: signal("steer-torque", &a.steer_torque)?,
+        drive: signal("drive-torque", &a.drive_torque)?,
         feedback,
     };
     let opts = SimOptions {
@@ -164,7 +175,9 @@ pub fn samples(a: &SimArgs) -> f64 {
 
 /// The torque signals name a file (`csv:PATH`), which a server must not read.
 pub fn reads_files(a: &SimArgs) -> bool {
-    a.steer_torque.starts_with("csv:") || a.lean_torque.starts_with("csv:")
+    [&a.steer_torque, &a.lean_torque, &a.drive_torque]
+        .iter()
+        .any(|s| s.starts_with("csv:"))
 }
 
 /// The options as the MCAP file's metadata records them.
@@ -172,7 +185,8 @@ pub fn options_json(a: &SimArgs) -> serde_json::Value {
     json!({"duration": a.duration, "rate": a.rate, "rtol": a.rtol, "atol": a.atol,
            "speed": a.speed, "lean": a.lean, "steer": a.steer, "lean_rate": a.lean_rate,
            "steer_rate": a.steer_rate, "steer_torque": a.steer_torque,
-           "lean_torque": a.lean_torque, "controller": a.controller})
+           "lean_torque": a.lean_torque, "drive_torque": a.drive_torque,
+           "controller": a.controller})
 }
 
 pub fn run(a: SimArgs) -> Result<(), Failure> {
@@ -238,6 +252,7 @@ fn final_state(run: &Trajectory) -> serde_json::Value {
     json!({
         "lean": q[LEAN], "steer": q[STEER], "pitch": q[PITCH], "yaw": q[YAW], "x": q[X], "y": q[Y],
         "lean_rate": u[LEAN], "steer_rate": u[STEER], "rear_wheel_rate": u[REAR_WHEEL],
+        "speed": run.speed.last().copied().unwrap_or(0.0),
     })
 }
 
@@ -250,6 +265,7 @@ pub fn summary_json(run: &Trajectory, lin: Option<&LinearTrajectory>) -> serde_j
         "rejected_steps": run.rejected_steps,
         "evaluations": run.evaluations,
         "energy_drift": run.energy_drift,
+        "input_work": run.work.last().copied().unwrap_or(0.0),
         "max_constraint_residual": run.max_constraint_residual,
         "samples": run.time.len(),
         "final": final_state(run),
@@ -295,6 +311,10 @@ fn summary_table(run: &Trajectory) -> String {
         run.steps, run.rejected_steps, run.evaluations
     );
     let _ = writeln!(out, "energy drift (relative):  {:.3e}", run.energy_drift);
+    let work = run.work.last().copied().unwrap_or(0.0);
+    if work != 0.0 {
+        let _ = writeln!(out, "work of the inputs:       {work:.6} J");
+    }
     let _ = writeln!(
         out,
         "max constraint residual:  {:.3e}",
@@ -315,6 +335,11 @@ fn summary_table(run: &Trajectory) -> String {
         "final rates:              lean {:.9}, steer {:.9}, rear wheel {:.9} rad/s",
         u[LEAN], u[STEER], u[REAR_WHEEL]
     );
+    let _ = writeln!(
+        out,
+        "final speed:              {:.6} m/s",
+        run.speed.last().copied().unwrap_or(0.0)
+    );
     out
 }
 
@@ -326,7 +351,7 @@ fn csv(run: &Trajectory, lin: Option<&LinearTrajectory>) -> String {
     for n in NAMES {
         let _ = write!(out, ",{n}_rate");
     }
-    out.push_str(",speed,energy,lean_torque,steer_torque");
+    out.push_str(",speed,energy,lean_torque,steer_torque,drive_torque,work");
     if lin.is_some() {
         out.push_str(",linear_lean,linear_steer");
     }
@@ -338,8 +363,13 @@ fn csv(run: &Trajectory, lin: Option<&LinearTrajectory>) -> String {
         }
         let _ = write!(
             out,
-            ",{},{},{},{}",
-            run.speed[i], run.energy[i], run.inputs[i][0], run.inputs[i][1]
+            ",{},{},{},{},{},{}",
+            run.speed[i],
+            run.energy[i],
+            run.inputs[i][0],
+            run.inputs[i][1],
+            run.inputs[i][2],
+            run.work[i]
         );
         if let Some(l) = lin {
             match l.time.iter().position(|t| (t - run.time[i]).abs() < 1e-9) {

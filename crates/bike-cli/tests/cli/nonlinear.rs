@@ -141,8 +141,63 @@ fn sim_json_summary_has_the_documented_keys() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// A ride from walking pace under a drive torque with the scheduled steer controller: the
+/// summary's final speed and input work, and the CSV's torque and work columns, whose energy
+/// gain is the work to 1e-10 of the energy.
+#[test]
+fn sim_with_a_drive_torque_and_the_scheduled_controller() {
+    let dir = scratch("sim-drive");
+    let csv = dir.join("run.csv");
+    let o = bike(&[
+        "sim",
+        "--speed",
+        "1",
+        "--lean",
+        "0.05",
+        "--lean-rate",
+        "0",
+        "--drive-torque",
+        "pulse:0:10:12",
+        "--controller",
+        "scheduled",
+        "--duration",
+        "12",
+        "--format",
+        "json",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["end_reason"], "end_time");
+    assert!(v["final"]["speed"].as_f64().unwrap() > 5.0, "{v}");
+    let work = v["input_work"].as_f64().unwrap();
+    assert!(work > 1000.0, "{v}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let column = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    let (energy, drive, work_col) = (column("energy"), column("drive_torque"), column("work"));
+    assert_eq!(rows[500][drive], 12.0);
+    assert_eq!(rows.last().unwrap()[drive], 0.0);
+    let e0 = rows[0][energy];
+    for r in &rows {
+        assert!((r[energy] - e0 - r[work_col]).abs() < 1e-10 * e0.abs());
+    }
+    assert_eq!(rows.last().unwrap()[work_col], work);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 #[test]
 fn sim_rejects_bad_options() {
+    assert_input_error(
+        &bike(&["sim", "--drive-torque", "ramp:2:1:5"]),
+        "--drive-torque: invalid torque signal",
+    );
     assert_input_error(
         &bike(&["sim", "--steer-torque", "wobble:1"]),
         "invalid torque signal",

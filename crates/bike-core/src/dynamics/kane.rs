@@ -28,7 +28,7 @@ pub fn accelerations<T: Real>(
     geo: &Geometry<T>,
     x: &Pose<T>,
     w: [T; 3],
-    torques: [T; 2],
+    torques: [T; 3],
 ) -> Option<([T; 8], [T; 8])> {
     accelerations_in(Partition::REAR_WHEEL, geo, x, w, torques)
 }
@@ -77,7 +77,7 @@ pub fn accelerations_in<T: Real>(
     geo: &Geometry<T>,
     x: &Pose<T>,
     w: [T; 3],
-    torques: [T; 2],
+    torques: [T; 3],
 ) -> Option<([T; 8], [T; 8])> {
     let s = solve(partition, geo, x, w, torques)?;
     Some((s.u, s.udot))
@@ -95,7 +95,7 @@ pub fn accelerations_and_contact_forces<T: Real>(
     geo: &Geometry<T>,
     x: &Pose<T>,
     w: [T; 3],
-    torques: [T; 2],
+    torques: [T; 3],
 ) -> Option<([T; 8], [T; 8], WheelForces<T>)> {
     let s = solve(Partition::REAR_WHEEL, geo, x, w, torques)?;
     let mut acc = s.acc0;
@@ -126,7 +126,7 @@ pub fn contact_forces<T: Real>(
     x: &Pose<T>,
     u: &[T; 8],
     udot: &[T; 8],
-    torques: [T; 2],
+    torques: [T; 3],
 ) -> WheelForces<T> {
     let m = motion(x, u);
     let acc = acceleration(geo, x, &m, u, udot);
@@ -140,7 +140,7 @@ fn balance<T: Real>(
     m: &Motion<T>,
     acc: &crate::kinematics::Acceleration<T>,
     inertia: &WorldInertia<T>,
-    torques: [T; 2],
+    torques: [T; 3],
 ) -> WheelForces<T> {
     let gravity = Vector3::new(T::zero(), T::zero(), geo.g);
     let centres = [
@@ -191,7 +191,7 @@ fn solve<T: Real>(
     geo: &Geometry<T>,
     x: &Pose<T>,
     w: [T; 3],
-    torques: [T; 2],
+    torques: [T; 3],
 ) -> Option<Solution<T>> {
     let zero = [T::zero(); 8];
     let (n, lu) = speed_map(partition, x)?;

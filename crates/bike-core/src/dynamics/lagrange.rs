@@ -37,13 +37,15 @@ const ACTIVE: [usize; 4] = [
 /// Number of active coordinates.
 const NA: usize = ACTIVE.len();
 
-/// Accelerations `udot` at state `(q, u)` with torques `[T_phi, T_delta]`; `None` when the
-/// constrained system is singular.
+/// Accelerations `udot` at state `(q, u)` with torques `[T_phi, T_delta, T_d]` (lean, steer,
+/// drive; see [`Torques`](super::Torques)); `None` when the constrained system is singular.
+/// The drive torque acts between the rear frame and the rear wheel, whose angle is relative
+/// to the frame, so its generalized force is `-T_d` on the rear wheel angle alone.
 pub fn accelerations<S: Real>(
     p: &Parameters,
     q: &[S; 8],
     u: &[S; 8],
-    torques: [S; 2],
+    torques: [S; 3],
 ) -> Option<[S; 8]> {
     let geo = Geometry::<S>::new(p);
     let x = pose(&geo, q);
@@ -122,6 +124,7 @@ pub fn accelerations<S: Real>(
     }
     rhs[coordinate::LEAN] += torques[0];
     rhs[coordinate::STEER] += torques[1];
+    rhs[coordinate::REAR_WHEEL] -= torques[2];
     for r in 0..5 {
         rhs[8 + r] = -adot_u[r];
     }

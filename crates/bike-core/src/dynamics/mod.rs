@@ -44,6 +44,17 @@ pub struct Torques {
     /// Steer torque `T_delta` on the front frame about the steer axis (reaction on the rear
     /// frame).
     pub steer: f64,
+    /// Drive torque `T_d` on the rear wheel about its axle, reaction on the rear frame:
+    /// positive drives the bicycle forward (its power is `-T_d * rear_wheel_rate`, positive
+    /// when rolling forward), negative brakes.
+    pub drive: f64,
+}
+
+impl Torques {
+    /// `[T_phi, T_delta, T_d]`, the order of the formulations' torque arrays.
+    pub fn to_array(self) -> [f64; 3] {
+        [self.lean, self.steer, self.drive]
+    }
 }
 
 /// A full state: coordinates `q` and speeds `u = q'` (see
@@ -136,16 +147,19 @@ fn singular_partition(q: &[f64; 8]) -> StateError {
 /// The input torques as torque vectors on the bodies `[R, B, H, F]` (inertial axes): the lean
 /// torque `torques[0]` on the rear frame about the lean axis `Rz(yaw) e_x` (reaction on the
 /// ground), the steer torque `torques[1]` on the front frame about the steer axis with its
-/// reaction on the rear frame. Shared by the momentum-balance formulations (Newton–Euler,
+/// reaction on the rear frame, the drive torque `torques[2]` on the rear wheel about
+/// `-R_B e_y` (forward rolling turns the wheel about `-e_y`) with its reaction on the rear
+/// frame. Shared by the momentum-balance formulations (Newton–Euler,
 /// Kane); the Lagrange formulation uses the generalized forces instead.
 pub fn applied_torques<T: Real>(
     x: &crate::kinematics::Pose<T>,
-    torques: [T; 2],
+    torques: [T; 3],
 ) -> [nalgebra::Vector3<T>; 4] {
     let lean = x.lean_axis * torques[0];
     let steer = x.steer_axis * torques[1];
+    let drive = x.rear_axle * torques[2];
     let zero = nalgebra::Vector3::zeros();
-    [zero, lean - steer, steer, zero]
+    [-drive, lean - steer + drive, steer, zero]
 }
 
 /// Dependent coordinates in the default partition.
@@ -245,7 +259,7 @@ pub fn reduced_accelerations<T: Real>(
     method: Method,
     coordinates: [T; 7],
     rates: [T; 3],
-    torques: [T; 2],
+    torques: [T; 3],
     pitch_guess: f64,
 ) -> Result<CompletedState<T>, BikeError> {
     let [x, y, yaw, lean, steer, rear_wheel, front_wheel] = coordinates;
@@ -283,7 +297,7 @@ pub fn hands_free_rates<T: Real>(
         Method::NewtonEuler,
         [z, z, z, x[0], x[1], z, z],
         [x[2], x[3], x[4]],
-        [z, z],
+        [z, z, z],
         pitch_guess,
     )?;
     Ok([x[2], x[3], udot[LEAN], udot[STEER], udot[REAR_WHEEL]])
@@ -488,8 +502,9 @@ impl NonlinearModel {
         let x = self.checked_pose(s)?;
         finite("lean_torque", torques.lean)?;
         finite("steer_torque", torques.steer)?;
+        finite("drive_torque", torques.drive)?;
         let w = INDEPENDENT_SPEEDS.map(|k| s.u[k]);
-        let (_, udot) = kane::accelerations(&self.geometry, &x, w, [torques.lean, torques.steer])
+        let (_, udot) = kane::accelerations(&self.geometry, &x, w, torques.to_array())
             .ok_or(singular_partition(&s.q))?;
         if udot.iter().all(|v| v.is_finite()) {
             Ok(udot)
@@ -510,7 +525,8 @@ impl NonlinearModel {
         let x = self.checked_pose(s)?;
         finite("lean_torque", torques.lean)?;
         finite("steer_torque", torques.steer)?;
-        let tau = [torques.lean, torques.steer];
+        finite("drive_torque", torques.drive)?;
+        let tau = torques.to_array();
         let singular = NumericalError::Singular {
             system: "constrained system of the equations of motion",
         };
@@ -558,7 +574,7 @@ impl NonlinearModel {
             &self.geometry,
             &pose(&self.geometry, q),
             independent,
-            [torques.lean, torques.steer],
+            torques.to_array(),
         )
     }
 

@@ -65,14 +65,15 @@ impl<T: Real> Affine<T> {
 
 /// Accelerations `udot` and the contact forces on the rear and front wheels (from the
 /// ground, inertial axes, N) at state `(q, u)` with lean torque `torques[0]` (on the rear
-/// frame about the lean axis, reaction on the ground) and steer torque `torques[1]` (on the
-/// front frame about the steer axis, reaction on the rear frame). `None` when the system is
-/// singular.
+/// frame about the lean axis, reaction on the ground), steer torque `torques[1]` (on the
+/// front frame about the steer axis, reaction on the rear frame) and drive torque
+/// `torques[2]` (on the rear wheel about its axle, reaction on the rear frame; see
+/// [`applied_torques`](super::applied_torques)). `None` when the system is singular.
 pub fn accelerations<T: Real>(
     geo: &Geometry<T>,
     x: &Pose<T>,
     u: &[T; 8],
-    torques: [T; 2],
+    torques: [T; 3],
 ) -> Option<([T; 8], [Vector3<T>; 2])> {
     let zero = [T::zero(); 8];
     let m = motion(x, u);

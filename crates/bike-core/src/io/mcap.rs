@@ -5,7 +5,8 @@
 //!   speed, energy;
 //! - `/bicycle/contact_forces` (JSON, `bike.ContactForces`): forces of the ground on the
 //!   wheels, N, inertial axes (x forward, y right, z down);
-//! - `/bicycle/inputs` (JSON, `bike.Inputs`): lean and steer torques, N m;
+//! - `/bicycle/inputs` (JSON, `bike.Inputs`): lean, steer and drive torques, N m, and the
+//!   work they have done since the start, J;
 //! - `/tf` (`foxglove.FrameTransforms`): `world` (z up) → `ground` (our inertial axes, z down)
 //!   → `rear_frame`, `front_frame` → `rear_wheel`, `front_wheel`;
 //! - `/scene` (`foxglove.SceneUpdate`, once): wheels as cylinders, frames as lines, mass
@@ -240,7 +241,13 @@ impl RunChannels {
             inputs: raw(
                 "/bicycle/inputs",
                 "bike.Inputs",
-                &["time", "lean_torque", "steer_torque"],
+                &[
+                    "time",
+                    "lean_torque",
+                    "steer_torque",
+                    "drive_torque",
+                    "work",
+                ],
             )?,
             tf: ChannelBuilder::new("/tf")
                 .context(ctx)
@@ -281,7 +288,8 @@ impl RunChannels {
                     .log_with_meta(&serde_json::to_vec(&m).expect("finite JSON"), meta);
             }
             if let Some(tau) = run.inputs.get(i) {
-                let m = json!({"time": t, "lean_torque": tau[0], "steer_torque": tau[1]});
+                let m = json!({"time": t, "lean_torque": tau[0], "steer_torque": tau[1],
+                               "drive_torque": tau[2], "work": run.work.get(i)});
                 self.inputs
                     .log_with_meta(&serde_json::to_vec(&m).expect("finite JSON"), meta);
             }

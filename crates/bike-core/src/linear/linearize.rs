@@ -158,7 +158,7 @@ impl NonlinearModel {
             c(0.0),
         ];
         let rates = [seed(0.0, 2), seed(0.0, 3), c(-v / p.rR)];
-        let torques = [seed(0.0, 4), seed(0.0, 5)];
+        let torques = [seed(0.0, 4), seed(0.0, 5), c(0.0)];
         let (_, _, udot) =
             reduced_accelerations(p, &geo, method, coords, rates, torques, pitch_guess)?;
         Ok(udot)

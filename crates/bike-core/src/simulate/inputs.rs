@@ -286,31 +286,79 @@ impl std::str::FromStr for Signal {
     }
 }
 
+/// Linear state feedback `[T_phi, T_delta] = -K [lean, steer - steer0, lean_rate, steer_rate]`.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Feedback {
+    /// One gain `K` (2×4) about the steer reference `steer0` (0, or pi for a reversed
+    /// handlebar), rad.
+    Fixed {
+        /// The gain, N m per rad and N m s per rad.
+        gain: Matrix2x4<f64>,
+        /// Steer reference, rad.
+        steer0: f64,
+    },
+    /// Gains scheduled in forward speed, about steer 0.
+    Scheduled(crate::control::GainSchedule),
+}
+
+impl Feedback {
+    /// The steer reference, rad.
+    pub fn steer0(&self) -> f64 {
+        match self {
+            Feedback::Fixed { steer0, .. } => *steer0,
+            Feedback::Scheduled(_) => 0.0,
+        }
+    }
+
+    /// The gain at forward speed `speed` (m/s).
+    pub fn gain(&self, speed: f64) -> Matrix2x4<f64> {
+        match self {
+            Feedback::Fixed { gain, .. } => *gain,
+            Feedback::Scheduled(s) => s.gain(speed),
+        }
+    }
+}
+
 /// The inputs of a simulation: torque signals plus optional linear state feedback
-/// `[T_phi, T_delta] = -K [lean, steer - steer0, lean_rate, steer_rate]`.
+/// ([`Feedback`]), which adds to the lean and steer torque signals.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Inputs {
     /// Lean torque signal `T_phi(t)`, N m.
     pub lean: Signal,
     /// Steer torque signal `T_delta(t)`, N m.
     pub steer: Signal,
-    /// Feedback gains `K` (2×4), with the steer reference `steer0` (0 or pi).
-    pub feedback: Option<(Matrix2x4<f64>, f64)>,
+    /// Drive torque signal `T_d(t)` on the rear wheel, N m (positive drives forward, negative
+    /// brakes; see [`Torques::drive`](crate::Torques::drive)).
+    pub drive: Signal,
+    /// Balance feedback, if any.
+    pub feedback: Option<Feedback>,
 }
 
 impl Inputs {
-    /// Check both signals ([`Signal::validate`]) and that the feedback gains are finite.
+    /// Check the signals ([`Signal::validate`]) and that the feedback gains are finite.
     pub fn validate(&self) -> Result<(), InputError> {
         self.lean.validate()?;
         self.steer.validate()?;
-        if let Some((k, steer0)) = &self.feedback {
-            if !(k.iter().all(|x| x.is_finite()) && steer0.is_finite()) {
+        self.drive.validate()?;
+        match &self.feedback {
+            Some(Feedback::Fixed { gain, steer0 })
+                if !(gain.iter().all(|x| x.is_finite()) && steer0.is_finite()) =>
+            {
                 return Err(InputError::InvalidOption {
-                    reason: format!("feedback gains must be finite, got {k}"),
+                    reason: format!("feedback gains must be finite, got {gain}"),
                 });
             }
+            Some(Feedback::Scheduled(s)) => s.validate()?,
+            _ => {}
         }
         Ok(())
+    }
+
+    /// No torque at all: every signal the constant zero and no feedback (a hands-free run,
+    /// whose energy is conserved).
+    pub fn is_hands_free(&self) -> bool {
+        let zero = Signal::Constant(0.0);
+        self.lean == zero && self.steer == zero && self.drive == zero && self.feedback.is_none()
     }
 
     /// The integration segments of `[0, duration]` (s) between the signals' breakpoints,
@@ -322,6 +370,7 @@ impl Inputs {
             .breakpoints()
             .into_iter()
             .chain(self.steer.breakpoints())
+            .chain(self.drive.breakpoints())
             .filter(|t| *t > 0.0 && *t < duration)
             .collect();
         cuts.sort_by(f64::total_cmp);
@@ -337,18 +386,28 @@ impl Inputs {
         out
     }
 
-    /// Torques `[T_phi, T_delta]` at time `t` for coordinates `q` and speeds `u`, from the
-    /// signals and the feedback (N m).
-    pub fn torques(&self, t: f64, q: &[f64; 8], u: &[f64; 8]) -> [f64; 2] {
+    /// Torques `[T_phi, T_delta, T_d]` at time `t` (s) for coordinates `q` and speeds `u`
+    /// (the feedback reads lean, steer, their rates and, when scheduled, the forward speed
+    /// `speed`, m/s), from the signals and the feedback (N m).
+    pub fn torques(&self, t: f64, q: &[f64; 8], u: &[f64; 8], speed: f64) -> [f64; 3] {
         use crate::kinematics::coordinate::*;
-        let mut tau = [self.lean.at(t), self.steer.at(t)];
-        if let Some((k, steer0)) = &self.feedback {
-            let x = Vector4::new(q[LEAN], q[STEER] - steer0, u[LEAN], u[STEER]);
-            let f = k * x;
+        let mut tau = [self.lean.at(t), self.steer.at(t), self.drive.at(t)];
+        if let Some(feedback) = &self.feedback {
+            let x = Vector4::new(q[LEAN], q[STEER] - feedback.steer0(), u[LEAN], u[STEER]);
+            let f = feedback.gain(speed) * x;
             tau[0] -= f[0];
             tau[1] -= f[1];
         }
         tau
+    }
+
+    /// The power of the input torques (W) at speeds `u` (rad/s): `T_phi lean_rate +
+    /// T_delta steer_rate - T_d rear_wheel_rate`, the rate of the work they do (the lean
+    /// torque's reaction is on the ground, the steer and drive torques' reactions on the
+    /// rear frame).
+    pub fn power(tau: &[f64; 3], u: &[f64; 8]) -> f64 {
+        use crate::kinematics::coordinate::*;
+        tau[0] * u[LEAN] + tau[1] * u[STEER] - tau[2] * u[REAR_WHEEL]
     }
 }
 
@@ -373,11 +432,19 @@ mod tests {
         let inputs = Inputs {
             steer: "pulse:1:0.1:2".parse().unwrap(),
             lean: "step:3:1".parse().unwrap(),
+            drive: "ramp:2:4:1".parse().unwrap(),
             feedback: None,
         };
         assert_eq!(
             inputs.segments(5.0),
-            vec![(0.0, 1.0), (1.0, 1.1), (1.1, 3.0), (3.0, 5.0)]
+            vec![
+                (0.0, 1.0),
+                (1.0, 1.1),
+                (1.1, 2.0),
+                (2.0, 3.0),
+                (3.0, 4.0),
+                (4.0, 5.0)
+            ]
         );
         assert_eq!(inputs.segments(0.5), vec![(0.0, 0.5)]);
         // The end of a segment sees the signal from the left, its start from the right.
@@ -438,6 +505,9 @@ pub enum Controller {
     None,
     /// LQR designed on the linear model at the initial forward speed (`Q = I`, `R = I`).
     Lqr,
+    /// LQR steer control scheduled in forward speed
+    /// ([`GainSchedule::riding_support`](crate::control::GainSchedule::riding_support)).
+    Scheduled,
     /// User gains `K` (2×4, row-major `k11..k14, k21..k24`).
     Gains(Matrix2x4<f64>),
 }
@@ -445,16 +515,17 @@ pub enum Controller {
 impl std::str::FromStr for Controller {
     type Err = InputError;
 
-    /// `none`, `lqr`, or `gains:K11,K12,K13,K14,K21,K22,K23,K24`.
+    /// `none`, `lqr`, `scheduled`, or `gains:K11,K12,K13,K14,K21,K22,K23,K24`.
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let bad = || InputError::InvalidController {
             reason: format!(
-                "expected none, lqr or gains:K11,K12,K13,K14,K21,K22,K23,K24, got `{s}`"
+                "expected none, lqr, scheduled or gains:K11,K12,K13,K14,K21,K22,K23,K24, got `{s}`"
             ),
         };
         match s {
             "none" => Ok(Controller::None),
             "lqr" => Ok(Controller::Lqr),
+            "scheduled" => Ok(Controller::Scheduled),
             _ => {
                 let rest = s.strip_prefix("gains:").ok_or_else(bad)?;
                 let k: Vec<f64> = rest
@@ -472,23 +543,30 @@ impl std::str::FromStr for Controller {
 }
 
 impl Controller {
-    /// The feedback `(K, steer0)` for [`Inputs::feedback`]: none, the user gains, or the LQR
-    /// gain designed on `model` at `speed` (m/s) with `Q = I`, `R = I`, about steer 0.
+    /// The feedback for [`Inputs::feedback`]: none, the user gains, the LQR gain designed on
+    /// `model` at `speed` (m/s) with `Q = I`, `R = I` about steer 0, or the riding-support
+    /// schedule of steer gains over speed.
     pub fn feedback(
         &self,
         model: &crate::linear::LinearModel,
         speed: f64,
-    ) -> Result<Option<(Matrix2x4<f64>, f64)>, crate::error::BikeError> {
+    ) -> Result<Option<Feedback>, crate::error::BikeError> {
         Ok(match self {
             Controller::None => None,
-            Controller::Gains(k) => Some((*k, 0.0)),
-            Controller::Lqr => Some((
-                model.lqr(
+            Controller::Gains(k) => Some(Feedback::Fixed {
+                gain: *k,
+                steer0: 0.0,
+            }),
+            Controller::Lqr => Some(Feedback::Fixed {
+                gain: model.lqr(
                     speed,
                     &nalgebra::Matrix4::identity(),
                     &nalgebra::Matrix2::identity(),
                 )?,
-                0.0,
+                steer0: 0.0,
+            }),
+            Controller::Scheduled => Some(Feedback::Scheduled(
+                crate::control::GainSchedule::riding_support(model)?,
             )),
         })
     }

@@ -20,7 +20,8 @@ pub struct LinearTrajectory {
 impl LinearModel {
     /// Simulate the linear model at speed `v` (m/s) from `x0 = [lean, steer, lean_rate,
     /// steer_rate]` with the same inputs (signals and feedback) as a nonlinear run, sampled
-    /// at `opts.rate` for `opts.duration`.
+    /// at `opts.rate` for `opts.duration`. The speed is fixed: the drive torque has no effect
+    /// here, and a scheduled gain is the one at `v`.
     pub fn simulate(
         &self,
         v: f64,
@@ -47,10 +48,10 @@ impl LinearModel {
             let mut u = [0.0; 8];
             use crate::kinematics::coordinate::*;
             q[LEAN] = x[0];
-            q[STEER] = x[1] + inputs.feedback.map(|(_, s0)| s0).unwrap_or(0.0);
+            q[STEER] = x[1] + inputs.feedback.as_ref().map_or(0.0, |f| f.steer0());
             u[LEAN] = x[2];
             u[STEER] = x[3];
-            inputs.torques(t, &q, &u)
+            inputs.torques(t, &q, &u, v)
         };
         let dt = 1.0 / opts.rate;
         let mut out = LinearTrajectory {

@@ -210,12 +210,16 @@ pub struct Trajectory {
     pub rejected_steps: usize,
     /// Right-hand side evaluations.
     pub evaluations: usize,
-    /// Largest `|E(t) - E(0)| / |E(0)|` over the samples.
+    /// Work done by the input torques from the start to each sample, J (integrated with the
+    /// motion from their power, [`Inputs::power`]; zero in a hands-free run).
+    pub work: Vec<f64>,
+    /// Largest `|E(t) - E(0) - W(t)| / |E(0)|` over the samples, `W` the [`work`](Self::work)
+    /// of the inputs: the energy balance, which the exact motion keeps.
     pub energy_drift: f64,
     /// Largest front contact height (m) or contact-point velocity (m/s) over the samples.
     pub max_constraint_residual: f64,
-    /// Input torques `[T_phi, T_delta]` at each sample, N m.
-    pub inputs: Vec<[f64; 2]>,
+    /// Input torques `[T_phi, T_delta, T_d]` (lean, steer, drive) at each sample, N m.
+    pub inputs: Vec<[f64; 3]>,
     /// Forces of the ground on the wheels at each sample (empty unless
     /// [`SimOptions::contact_forces`]).
     pub contact_forces: Vec<ContactForces>,
@@ -234,8 +238,10 @@ impl Trajectory {
     }
 }
 
-fn reduced(s: &ReducedState) -> [f64; 10] {
-    [
+/// The integrated state of a reduced state, with the inputs' work (zero) as an 11th entry
+/// when `N` is 11.
+fn reduced<const N: usize>(s: &ReducedState) -> [f64; N] {
+    let y = [
         s.x,
         s.y,
         s.yaw,
@@ -246,24 +252,27 @@ fn reduced(s: &ReducedState) -> [f64; 10] {
         s.lean_rate,
         s.steer_rate,
         s.rear_wheel_rate,
-    ]
+    ];
+    std::array::from_fn(|k| y.get(k).copied().unwrap_or(0.0))
 }
 
-/// The speeds the input torques may use, from a reduced state vector: feedback needs the
-/// lean and steer rates only, which are states (the others are left zero).
-fn known_rates(y: &[f64; 10]) -> [f64; 8] {
+/// The speeds the input torques may use, from an integrated state vector: feedback needs the
+/// lean and steer rates and the rear wheel rate, which are states (the others are left
+/// zero).
+fn known_rates<const N: usize>(y: &[f64; N]) -> [f64; 8] {
     let mut u = [0.0; 8];
     u[LEAN] = y[7];
     u[STEER] = y[8];
+    u[REAR_WHEEL] = y[9];
     u
 }
 
 /// Coordinates and pose of a reduced state vector, the pitch solved from `guess`. (Inlined:
 /// returned through a call, the pose is a copy of 600 bytes per evaluation.)
 #[inline(always)]
-fn configuration(
+fn configuration<const N: usize>(
     geo: &Geometry<f64>,
-    y: &[f64; 10],
+    y: &[f64; N],
     guess: &PitchGuess,
 ) -> Option<([f64; 8], Pose<f64>, PitchSolution)> {
     let p = pitch_solution(geo, y[3], y[4], guess).ok()?;
@@ -296,6 +305,10 @@ impl NonlinearModel {
     /// [`simulate`](Self::simulate) with a cancellation flag (checked after every step; the
     /// run then ends with [`SimulationEnd::Interrupted`] and keeps what was computed) and a
     /// progress callback (fraction of the duration done).
+    ///
+    /// With input torques the integrated state carries their work as an eleventh entry, so
+    /// that the energy balance `E(t) = E(0) + W(t)` can be checked at the samples
+    /// ([`Trajectory::energy_drift`]); a hands-free run integrates the ten states alone.
     pub fn simulate_with(
         &self,
         initial: &ReducedState,
@@ -305,19 +318,40 @@ impl NonlinearModel {
     ) -> Result<Trajectory, BikeError> {
         opts.validate()?;
         inputs.validate()?;
+        if inputs.is_hands_free() {
+            self.simulate_states::<10>(initial, inputs, opts, control)
+        } else {
+            self.simulate_states::<11>(initial, inputs, opts, control)
+        }
+    }
+
+    /// The simulation with `N` integrated states: the ten of the reduced state, and the
+    /// inputs' work when `N` is 11.
+    fn simulate_states<const N: usize>(
+        &self,
+        initial: &ReducedState,
+        inputs: &Inputs,
+        opts: &SimOptions,
+        control: &RunControl<'_>,
+    ) -> Result<Trajectory, BikeError> {
         let start = self.state(initial)?;
-        let y0 = reduced(initial);
+        let y0: [f64; N] = reduced(initial);
         // The pitch of the last evaluation (with its sine and cosine), where the next one's
         // Newton iteration starts.
         let last_pitch = Cell::new(PitchGuess::new(start.q[PITCH]));
         let geo = *self.geometry();
-        let rhs = |segment: (f64, f64), t: f64, y: &[f64; 10]| -> Option<[f64; 10]> {
+        let rhs = |segment: (f64, f64), t: f64, y: &[f64; N]| -> Option<[f64; N]> {
             let (q, x, solution) = configuration(&geo, y, &last_pitch.get())?;
             last_pitch.set(PitchGuess::from_solution(&solution));
-            let tau = inputs.torques(segment_time(t, segment), &q, &known_rates(y));
+            let tau = inputs.torques(
+                segment_time(t, segment),
+                &q,
+                &known_rates(y),
+                -geo.rR * y[9],
+            );
             let (u, udot) =
                 crate::dynamics::kane::accelerations(&geo, &x, [y[7], y[8], y[9]], tau)?;
-            Some([
+            let rates = [
                 u[X],
                 u[Y],
                 u[YAW],
@@ -328,7 +362,13 @@ impl NonlinearModel {
                 udot[LEAN],
                 udot[STEER],
                 udot[REAR_WHEEL],
-            ])
+            ];
+            Some(std::array::from_fn(|k| {
+                rates
+                    .get(k)
+                    .copied()
+                    .unwrap_or_else(|| Inputs::power(&tau, &u))
+            }))
         };
         let e0 = self.energy(&start);
         // Samples at the rate, the start and a possible event time; capped so that a huge
@@ -339,6 +379,7 @@ impl NonlinearModel {
             q: Vec::with_capacity(expected),
             u: Vec::with_capacity(expected),
             energy: Vec::with_capacity(expected),
+            work: Vec::with_capacity(expected),
             speed: Vec::with_capacity(expected),
             end_reason: SimulationEnd::EndTime,
             end_time: opts.duration,
@@ -352,13 +393,13 @@ impl NonlinearModel {
         };
         // As for the evaluations, from sample to sample.
         let mut sample_pitch = PitchGuess::new(start.q[PITCH]);
-        let mut record = |out: &mut Trajectory, time: f64, y: &[f64; 10]| -> Sample {
+        let mut record = |out: &mut Trajectory, time: f64, y: &[f64; N]| -> Sample {
             let geo = self.geometry();
             let Some((q, x, solution)) = configuration(geo, y, &sample_pitch) else {
                 return Sample::Invalid;
             };
             let w = [y[7], y[8], y[9]];
-            let tau = inputs.torques(time, &q, &known_rates(y));
+            let tau = inputs.torques(time, &q, &known_rates(y), -geo.rR * y[9]);
             // With contact forces, the speeds come with the accelerations the forces are
             // computed from (Kane's, the forces in closed form).
             let (u, forces) = if opts.contact_forces {
@@ -383,11 +424,15 @@ impl NonlinearModel {
                 .max(x.front_contact.z.abs())
                 .max(rolling);
             let e = kinetic_energy(geo, &x, &m) + potential_energy(geo, &x);
-            out.energy_drift = out.energy_drift.max((e - e0).abs() / e0.abs().max(1e-300));
+            let work = y.get(10).copied().unwrap_or(0.0);
+            out.energy_drift = out
+                .energy_drift
+                .max((e - e0 - work).abs() / e0.abs().max(1e-300));
             out.time.push(time);
             out.q.push(q);
             out.u.push(u);
             out.energy.push(e);
+            out.work.push(work);
             out.speed.push(-geo.rR * u[REAR_WHEEL]);
             out.inputs.push(tau);
             if let Some(f) = forces {
@@ -411,7 +456,7 @@ impl NonlinearModel {
                 let t1 = step.t0 + step.h;
                 // Fall: |lean| reaching the fall angle inside the step, located by bisection
                 // on the interpolant.
-                let fallen = |y: &[f64; 10]| y[3].abs() >= opts.fall_angle;
+                let fallen = |y: &[f64; N]| y[3].abs() >= opts.fall_angle;
                 let fall_time = if fallen(&step.y1) {
                     let (mut a, mut b) = (step.t0, t1);
                     for _ in 0..60 {

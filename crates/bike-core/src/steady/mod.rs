@@ -253,8 +253,9 @@ impl SteadyTurns {
         let x = steady_pose(geo, lean, c.pitch, steer);
         let mut g_geo = *geo;
         g_geo.g = self.g;
-        let (_, forces) = newton_euler::accelerations(&g_geo, &x, &u, [lean_torque, steer_torque])
-            .ok_or_else(|| not_converged("Newton-Euler system of the steady turn"))?;
+        let (_, forces) =
+            newton_euler::accelerations(&g_geo, &x, &u, [lean_torque, steer_torque, 0.0])
+                .ok_or_else(|| not_converged("Newton-Euler system of the steady turn"))?;
         let friction = forces.map(|f| {
             let horizontal = f.x.hypot(f.y);
             if f.z < 0.0 {

@@ -53,7 +53,7 @@ pub(crate) fn jacobian(
     q[STEER] = s;
     let x = pose(&gd, &q);
     let w = [seed(0.0, 2), seed(0.0, 3), seed(u[wheel], 4)];
-    let tau = [D5::from(torques[0]), D5::from(torques[1])];
+    let tau = [D5::from(torques[0]), D5::from(torques[1]), D5::from(0.0)];
     let (_, udot) = accelerations_in(partition, &gd, &x, w, tau)?;
     let f = [w[0], w[1], udot[LEAN], udot[STEER], udot[wheel]];
     let mut j = SMatrix::<f64, 5, 5>::zeros();

@@ -108,7 +108,7 @@ class Simulation:
     >>> from bikedyn import Bicycle
     >>> run = Bicycle.benchmark().simulate(4.6, lean_rate=0.5, duration=0.5)
     >>> "q" in run, len(run), run.keys()[:3]
-    (True, 14, ['time', 'q', 'u'])
+    (True, 15, ['time', 'q', 'u'])
     >>> pickle.loads(pickle.dumps(run)) == run
     True
     """
@@ -130,7 +130,10 @@ class Simulation:
         """Forward speed of the rear contact, m/s, shape (n,)."""
     @property
     def inputs(self) -> npt.NDArray[np.float64]:
-        """Input torques ``[T_phi, T_delta]``, N m, shape (n, 2)."""
+        """Input torques ``[T_phi, T_delta, T_d]`` (lean, steer, drive), N m, shape (n, 3)."""
+    @property
+    def work(self) -> npt.NDArray[np.float64]:
+        """Work done by the input torques since the start, J, shape (n,) (zero hands free)."""
     @property
     def contact_forces(self) -> npt.NDArray[np.float64]:
         """Ground forces on the wheels, N, shape (n, 2, 3) (rear, front; x forward, y right, z down);
@@ -152,7 +155,7 @@ class Simulation:
         """Right-hand side evaluations of the integrator."""
     @property
     def energy_drift(self) -> float:
-        """Largest relative change of ``T + V`` over the samples."""
+        """Largest ``|E(t) - E(0) - W(t)| / |E(0)|`` over the samples (``W`` the inputs' work)."""
     @property
     def max_constraint_residual(self) -> float:
         """Largest constraint residual over the samples."""
@@ -479,7 +482,8 @@ class Bicycle:
         ``"kane"``).
 
         ``state`` is a dict of independent quantities (see :meth:`state`) or a ``(q, u)`` pair
-        that satisfies the constraints; ``torques`` is any pair ``(T_phi, T_delta)`` in N m. Returns
+        that satisfies the constraints; ``torques`` is ``(T_phi, T_delta)`` or ``(T_phi, T_delta,
+        T_d)`` (lean, steer, drive) in N m. Returns
         ``q, u, udot`` arrays, the named accelerations and rates, ``energy`` and, with
         Newton-Euler or Kane, ``contact_forces``.
 
@@ -488,7 +492,7 @@ class Bicycle:
         StateError
             No contact configuration, non-finite values, or speeds violating the constraints.
         InputError
-            An unknown quantity or method, or torques that are not a pair of numbers.
+            An unknown quantity or method, or torques that are not 2 or 3 numbers.
 
         Examples
         --------
@@ -512,7 +516,8 @@ class Bicycle:
 
         ``q`` and ``u`` are array-likes of numbers of shape (n, 8) (each row as in
         :meth:`state`; any numeric dtype, converted to float64); ``torques`` is None,
-        one pair ``(T_phi, T_delta)`` for all states, or shape (n, 2), in N m. ``method`` is
+        one pair ``(T_phi, T_delta)`` or triple ``(T_phi, T_delta, T_d)`` for all states, or
+        shape (n, 2) or (n, 3), in N m. ``method`` is
         ``"kane"`` (the fast path, default), ``"newton-euler"`` or ``"lagrange"``. The GIL is
         released while the states are evaluated.
 
@@ -521,7 +526,7 @@ class Bicycle:
         StateError
             A state that is not consistent; the message names its row.
         InputError
-            Shapes other than (n, 8) and (n, 2), or entries that are not finite numbers.
+            Shapes other than (n, 8) and (n, 2) or (n, 3), or entries that are not finite numbers.
 
         Examples
         --------
@@ -595,6 +600,7 @@ class Bicycle:
         rate: float = 100.0,
         steer_torque: Optional[Union[float, str, npt.ArrayLike]] = None,
         lean_torque: Optional[Union[float, str, npt.ArrayLike]] = None,
+        drive_torque: Optional[Union[float, str, npt.ArrayLike]] = None,
         controller: str = "none",
         rtol: float = 1e-10,
         atol: float = 1e-12,
@@ -607,8 +613,11 @@ class Bicycle:
         numbers, signal strings (``"step:START:VALUE"``, ``"ramp:START:END:VALUE"``,
         ``"pulse:START:DURATION:VALUE"``, ``"sine:AMPLITUDE:FREQUENCY[:PHASE]"``), a table
         ``"csv:PATH"`` of ``time,value`` rows, or an array of such rows (shape (n, 2)),
-        linearly interpolated and held at the ends; ``controller`` is ``"none"``, ``"lqr"``
-        or ``"gains:K11,...,K24"``. ``contact_forces=False`` skips the contact forces at the
+        linearly interpolated and held at the ends. ``drive_torque`` acts on the rear wheel
+        (reaction on the rear frame): positive drives forward, negative brakes.
+        ``controller`` is ``"none"``, ``"lqr"`` (designed at ``speed``), ``"scheduled"``
+        (steer-torque LQR gains scheduled in the current forward speed, for runs whose speed
+        changes) or ``"gains:K11,...,K24"``. ``contact_forces=False`` skips the contact forces at the
         samples (from Kane's accelerations in closed form, about a third of a run's cost; the
         ``contact_forces`` array is then empty). The samples are at multiples of ``1/rate``
         and at the end time. Returns a :class:`Simulation`.
