@@ -99,7 +99,8 @@ fn a_constant_drive_torque_does_the_work_its_wheel_angle_says() {
                 run.time[i],
                 run.energy[i] - e0
             );
-            assert!((run.work[i] - work).abs() < 1e-10 * e0);
+            let [lean, steer, drive_work] = run.work[i];
+            assert!(lean == 0.0 && steer == 0.0 && (drive_work - work).abs() < 1e-10 * e0);
         }
         // The speed changed by what the work says (a real effect, not round-off).
         let gain = run.energy.last().unwrap() - e0;
@@ -126,6 +127,7 @@ fn the_energy_gain_is_the_work_of_every_input() {
             steer: "sine:0.8:1.2".parse().unwrap(),
             drive: "ramp:1:3:6".parse().unwrap(),
             feedback: controller.feedback(&linear, 4.0).unwrap(),
+            ..Default::default()
         };
         let start = ReducedState {
             lean_rate: 0.2,
@@ -133,8 +135,12 @@ fn the_energy_gain_is_the_work_of_every_input() {
         };
         let run = bike.simulate(&start, &inputs, &opts(4.0)).unwrap();
         assert_eq!(run.end_reason, SimulationEnd::EndTime, "{controller:?}");
+        // Each input does work of its own (the drive's ramp the most).
         let work = *run.work.last().unwrap();
-        assert!(work.abs() > 1.0, "{controller:?}: work {work}");
+        assert!(
+            work.iter().all(|w| w.abs() > 1e-3),
+            "{controller:?}: work {work:?}"
+        );
         assert!(
             run.energy_drift < 1e-10,
             "{controller:?}: balance off by {:e}",
@@ -192,4 +198,61 @@ fn the_scheduled_controller_carries_the_bicycle_from_walking_pace() {
     );
     let end = fell.q.last().unwrap();
     assert!(end[LEAN].abs() > 0.25 && end[STEER].abs() > 1.0, "{end:?}");
+}
+
+/// The riding-support study on the benchmark: the ride from 1 m/s reaches the cruising
+/// speed upright, the same start without the controller falls, and the push tolerance says
+/// what the controller adds. Its hands-free half is checked against the linear model: the
+/// lowest speed from which the hands-free bicycle recovers is the first grid speed above
+/// the weave speed.
+#[test]
+fn the_riding_support_study_of_the_benchmark() {
+    use bike_core::control::GainSchedule;
+    use bike_core::control::riding::{RidingSupportOptions, riding_support};
+    let p = Parameters::benchmark();
+    let bike = NonlinearModel::new(&p).unwrap();
+    let linear = LinearModel::new(&p).unwrap();
+    let schedule = GainSchedule::riding_support(&linear).unwrap();
+    let opts = RidingSupportOptions::default();
+    let study = riding_support(&bike, &schedule, &opts, None).unwrap();
+    let ride = &study.ride;
+    assert_eq!(ride.end_reason, SimulationEnd::EndTime);
+    let cruise = opts.cruise.speed;
+    assert!((ride.speed.last().unwrap() - cruise).abs() < 0.01 * cruise);
+    assert!(study.time_to_cruise.is_some_and(|t| t < opts.duration));
+    assert!(ride.energy_drift < 1e-10, "{:e}", ride.energy_drift);
+    // The drive did the work of the speed-up; the steer controller little.
+    let [lean, steer, drive] = study.work;
+    let gain = ride.energy.last().unwrap() - ride.energy[0];
+    assert!(lean == 0.0 && steer.abs() < 1e-3 * drive);
+    assert!((gain - lean - steer - drive).abs() < 1e-10 * ride.energy[0].abs());
+    assert!(study.peak_steer_torque > 0.0 && study.rms_steer_torque < study.peak_steer_torque);
+    let (end, time) = study.uncontrolled_end;
+    assert!(
+        matches!(end, SimulationEnd::Fell | SimulationEnd::InvalidState) && time < 2.0,
+        "{end:?} at {time}"
+    );
+    // The controller holds the ride's start speed against the hold push, and never makes a
+    // push harder to survive than hands free.
+    assert!(
+        study
+            .lowest_held_speed
+            .is_some_and(|v| v <= opts.start_speed),
+        "{:?}",
+        study.lowest_held_speed
+    );
+    for t in &study.tolerance {
+        assert!(t.controlled >= t.hands_free, "{t:?}");
+    }
+    // Hands free, the pushes are survived in the self-stable range only, whose lower end
+    // is the weave speed of the linear model.
+    let weave = linear
+        .eigen_sweep(&(0..=1000).map(|i| 0.01 * i as f64).collect::<Vec<_>>())
+        .unwrap()
+        .critical_speeds()
+        .unwrap()
+        .weave_speed
+        .unwrap();
+    let first_above = opts.speeds.iter().copied().find(|&v| v > weave);
+    assert_eq!(study.lowest_hands_free_speed, first_above, "weave {weave}");
 }

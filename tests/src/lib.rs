@@ -94,4 +94,6 @@ mod guides {
     struct DesignStudies;
     #[doc = include_str!("../../docs/nonlinear-stability.md")]
     struct NonlinearStability;
+    #[doc = include_str!("../../docs/manoeuvres.md")]
+    struct Manoeuvres;
 }

@@ -42,6 +42,9 @@ enum Command {
     /// Basin of attraction of straight running over perturbations, or the disturbance
     /// tolerance against speed.
     Basin(commands::basin::BasinArgs),
+    /// Riding support: a ride from walking pace to cruising speed under the scheduled steer
+    /// controller, its steer effort, and the pushes it survives at each speed.
+    Support(commands::support::SupportArgs),
     /// The Hopf point at the weave speed and the periodic weave motions born there.
     Orbits(commands::orbits::OrbitsArgs),
     /// Hands-free steady circular motions: families, one turn by radius, steer-torque map.
@@ -137,6 +140,7 @@ fn main() -> ExitCode {
         Command::Sim(a) => commands::sim::run(a),
         Command::Sweep(a) => commands::sweep::run(a),
         Command::Basin(a) => commands::basin::run(a),
+        Command::Support(a) => commands::support::run(a),
         Command::Orbits(a) => commands::orbits::run(a),
         Command::Turns(c) => commands::turns::run(c),
         Command::Serve(a) => serve::run(a),

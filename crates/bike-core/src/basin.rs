@@ -25,7 +25,7 @@ use crate::dynamics::{NonlinearModel, ReducedState};
 use crate::error::{BikeError, InputError};
 use crate::linear::{Handlebar, LinearModel};
 use crate::simulate::dop853::Tolerances;
-use crate::simulate::{Inputs, RunControl, SimOptions, SimulationEnd, Trajectory};
+use crate::simulate::{Feedback, Inputs, RunControl, SimOptions, SimulationEnd, Trajectory};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -317,11 +317,13 @@ impl NonlinearModel {
             opts,
             cancel,
             &self.straight_running_linear(Handlebar::Forward)?,
+            None,
         )
     }
 
     /// [`NonlinearModel::perturbed_run`] with straight running's linear model `linear`
-    /// given (made once for a whole grid).
+    /// given (made once for a whole grid), hands free or under balance `feedback` (then
+    /// "linearly stable" is said of the closed loop `A - B K`).
     fn perturbed_run_with(
         &self,
         speed: f64,
@@ -329,6 +331,7 @@ impl NonlinearModel {
         opts: &BasinOptions,
         cancel: Option<&AtomicBool>,
         linear: &LinearModel,
+        feedback: Option<&Feedback>,
     ) -> Result<Outcome, BikeError> {
         if !(speed.is_finite() && speed > 0.0) {
             return Err(InputError::InvalidSpeed { speed }.into());
@@ -356,10 +359,15 @@ impl NonlinearModel {
         let recovery = opts.recovery;
         // A settled motion counts as recovered only at a speed where straight running is
         // asymptotically stable.
-        let stable_at = |v: f64| {
-            linear
+        let stable_at = |v: f64| match feedback {
+            None => linear
                 .eigen(v)
-                .is_ok_and(|e| e.values.iter().all(|l| l.re < 0.0))
+                .is_ok_and(|e| e.values.iter().all(|l| l.re < 0.0)),
+            Some(f) => {
+                let (a, b) = linear.state_space(v);
+                crate::eigen::schur_eigenvalues(&(a - b * f.gain(v)), v)
+                    .is_ok_and(|e| e.iter().all(|l| l.re < 0.0))
+            }
         };
         let settled = |run: &Trajectory| {
             settled_for(run, &recovery) && run.speed.last().is_some_and(|&v| stable_at(v))
@@ -369,7 +377,11 @@ impl NonlinearModel {
             progress: None,
             stop: Some(&settled),
         };
-        let run = match self.simulate_with(&initial, &Inputs::default(), &sim, &control) {
+        let inputs = Inputs {
+            feedback: feedback.cloned(),
+            ..Default::default()
+        };
+        let run = match self.simulate_with(&initial, &inputs, &sim, &control) {
             Ok(run) => run,
             // A perturbation the model cannot start from (no contact configuration).
             Err(BikeError::State(_)) => {
@@ -500,7 +512,7 @@ pub fn basin(
     let run = |values: &[f64]| -> Result<Outcome, BikeError> {
         let perturbation: Vec<(Perturbation, f64)> =
             keys.iter().copied().zip(values.iter().copied()).collect();
-        model.perturbed_run_with(speed, &perturbation, opts, cancel, &linear)
+        model.perturbed_run_with(speed, &perturbation, opts, cancel, &linear, None)
     };
     let points: Vec<Option<Result<BasinPoint, BikeError>>> = grid
         .into_par_iter()
@@ -678,7 +690,29 @@ pub fn disturbance_tolerance(
     opts: &BasinOptions,
     cancel: Option<&AtomicBool>,
 ) -> Result<Vec<(f64, Option<f64>)>, BikeError> {
+    controlled_disturbance_tolerance(model, speeds, perturbation, max, opts, None, cancel)
+}
+
+/// [`disturbance_tolerance`] of the bicycle under balance `feedback` (hands free with
+/// `None`): the speed is held only by the bicycle's inertia, and a settled motion counts as
+/// recovered where the closed loop `A - B K(v)` of the linear model is stable.
+pub fn controlled_disturbance_tolerance(
+    model: &NonlinearModel,
+    speeds: &[f64],
+    perturbation: Perturbation,
+    max: f64,
+    opts: &BasinOptions,
+    feedback: Option<&Feedback>,
+    cancel: Option<&AtomicBool>,
+) -> Result<Vec<(f64, Option<f64>)>, BikeError> {
     opts.validate()?;
+    if let Some(f) = feedback {
+        Inputs {
+            feedback: Some(f.clone()),
+            ..Default::default()
+        }
+        .validate()?;
+    }
     if speeds.is_empty() || speeds.len() > 100_000 {
         return Err(InputError::InvalidSpeedGrid {
             reason: format!("need 1 to 100000 speeds, got {}", speeds.len()),
@@ -700,7 +734,7 @@ pub fn disturbance_tolerance(
         .map(|&v| {
             let recovers = |x: f64| {
                 model
-                    .perturbed_run_with(v, &[(perturbation, x)], opts, cancel, &linear)
+                    .perturbed_run_with(v, &[(perturbation, x)], opts, cancel, &linear, feedback)
                     .map(|o| o.recovered)
             };
             if recovers(max)? {

@@ -28,6 +28,7 @@ mod nonlinear;
 mod periodic;
 mod simulation;
 mod steady;
+mod support;
 mod sweep;
 
 use pyo3::prelude::*;

@@ -51,6 +51,7 @@ impl Bicycle {
     #[doc = stub_doc!("Bicycle.simulate")]
     #[pyo3(signature = (speed, lean=0.0, steer=0.0, lean_rate=0.0, steer_rate=0.0, duration=10.0,
                         rate=100.0, steer_torque=None, lean_torque=None, drive_torque=None,
+                        cruise_speed=None, cruise_gain=20.0, cruise_max_torque=15.0,
                         controller="none",
                         rtol=1e-10, atol=1e-12, contact_forces=true))]
     #[allow(clippy::too_many_arguments)]
@@ -67,6 +68,9 @@ impl Bicycle {
         steer_torque: Option<&Bound<'py, PyAny>>,
         lean_torque: Option<&Bound<'py, PyAny>>,
         drive_torque: Option<&Bound<'py, PyAny>>,
+        cruise_speed: Option<f64>,
+        cruise_gain: f64,
+        cruise_max_torque: f64,
         controller: &str,
         rtol: f64,
         atol: f64,
@@ -89,6 +93,11 @@ impl Bicycle {
             steer: parse_signal(steer_torque, "steer_torque")?,
             drive: parse_signal(drive_torque, "drive_torque")?,
             feedback,
+            cruise: cruise_speed.map(|speed| bike_core::simulate::Cruise {
+                speed,
+                gain: cruise_gain,
+                max_torque: cruise_max_torque,
+            }),
         };
         let opts = SimOptions {
             duration,
@@ -157,6 +166,19 @@ pub struct Simulation {
 }
 
 impl Simulation {
+    /// A run of `model` made with `options` (as the repr and pickles record them).
+    pub(crate) fn new(
+        model: NonlinearModel,
+        run: bike_core::simulate::Trajectory,
+        options: String,
+    ) -> Self {
+        Simulation {
+            model,
+            run,
+            options,
+        }
+    }
+
     /// The run as the core returned it.
     pub(crate) fn trajectory(&self) -> &bike_core::simulate::Trajectory {
         &self.run
@@ -200,8 +222,9 @@ impl Simulation {
     }
     #[doc = stub_doc!("Simulation.work")]
     #[getter]
-    fn work<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        Array1::from_vec(self.run.work.clone()).into_pyarray(py)
+    fn work<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray2<f64>> {
+        let r = &self.run.work;
+        Array2::from_shape_fn((r.len(), 3), |(i, j)| r[i][j]).into_pyarray(py)
     }
     #[doc = stub_doc!("Simulation.contact_forces")]
     #[getter]

@@ -13,7 +13,7 @@ import pytest
 
 DOCS = pathlib.Path(__file__).parents[3] / "docs"
 GUIDES = ["getting-started", "linear-analysis", "simulation", "steady-turns", "design-studies",
-          "nonlinear-stability"]
+          "nonlinear-stability", "manoeuvres"]
 BLOCK = re.compile(r"^```(\w+)\n(.*?)^```", re.S | re.M)
 
 

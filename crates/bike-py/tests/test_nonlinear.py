@@ -142,10 +142,11 @@ def test_a_drive_torque_run_matches_the_cli_and_keeps_the_energy_balance(bike_bi
     cli = json.loads(out)
     assert run.end_reason == cli["end_reason"] == "end_time"
     assert run.speed[-1] == cli["final"]["speed"] > 5.0
-    assert run.work[-1] == cli["input_work"]
+    assert list(run.work[-1]) == [cli["work"]["lean"], cli["work"]["steer"], cli["work"]["drive"]]
+    assert run.work[-1, 0] == 0.0 and run.work[-1, 2] > 1000.0
     assert run.inputs.shape == (1201, 3) and run.inputs[500, 2] == 12.0 and run.inputs[-1, 2] == 0.0
     gain = run.energy - run.energy[0]
-    np.testing.assert_allclose(gain, run.work, rtol=0, atol=1e-10 * abs(run.energy[0]))
+    np.testing.assert_allclose(gain, run.work.sum(axis=1), rtol=0, atol=1e-10 * abs(run.energy[0]))
     assert run.energy_drift < 1e-10
     # The torques as a triple: the drive torque alone accelerates the upright bicycle forward.
     a = bike.accelerations({"rear_wheel_rate": -10.0}, torques=[0.0, 0.0, 5.0])

@@ -7,6 +7,7 @@ pub mod linearize;
 pub mod orbits;
 pub mod params;
 pub mod sim;
+pub mod support;
 pub mod sweep;
 pub mod turns;
 

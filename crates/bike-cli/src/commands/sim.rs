@@ -6,7 +6,9 @@ use crate::output::{emit, write_file};
 use crate::plot;
 use bike_core::kinematics::coordinate::*;
 use bike_core::simulate::dop853::Tolerances;
-use bike_core::simulate::{Controller, Inputs, LinearTrajectory, Signal, SimOptions, Trajectory};
+use bike_core::simulate::{
+    Controller, Cruise, Inputs, LinearTrajectory, Signal, SimOptions, Trajectory,
+};
 use bike_core::{LinearModel, NonlinearModel, ReducedState};
 use clap::{Args, ValueEnum};
 use serde_json::json;
@@ -50,6 +52,26 @@ pub struct SimArgs {
     /// --steer-torque, N m: positive drives forward, negative brakes.
     #[arg(long, default_value = "0", allow_hyphen_values = true)]
     drive_torque: String,
+    /// Hold this forward speed (m/s) with a drive torque added to --drive-torque:
+    /// gain × (speed error), limited to ±--cruise-max-torque.
+    #[arg(long, allow_negative_numbers = true)]
+    cruise_speed: Option<f64>,
+    /// Gain of the speed-holding drive, N m per m/s.
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        default_value_t = 20.0,
+        requires = "cruise_speed"
+    )]
+    cruise_gain: f64,
+    /// Largest drive (and braking) torque of the speed-holding drive, N m.
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        default_value_t = 15.0,
+        requires = "cruise_speed"
+    )]
+    cruise_max_torque: f64,
     /// Balance controller: none, lqr (designed at --speed), scheduled (steer-torque LQR
     /// scheduled in the current forward speed, for runs whose speed changes) or
     /// gains:K11,...,K24.
@@ -133,6 +155,11 @@ pub fn simulate(
         steer: signal("steer-torque", &a.steer_torque)?,
         drive: signal("drive-torque", &a.drive_torque)?,
         feedback,
+        cruise: a.cruise_speed.map(|speed| Cruise {
+            speed,
+            gain: a.cruise_gain,
+            max_torque: a.cruise_max_torque,
+        }),
     };
     let opts = SimOptions {
         duration: a.duration,
@@ -186,6 +213,8 @@ pub fn options_json(a: &SimArgs) -> serde_json::Value {
            "speed": a.speed, "lean": a.lean, "steer": a.steer, "lean_rate": a.lean_rate,
            "steer_rate": a.steer_rate, "steer_torque": a.steer_torque,
            "lean_torque": a.lean_torque, "drive_torque": a.drive_torque,
+           "cruise_speed": a.cruise_speed, "cruise_gain": a.cruise_gain,
+           "cruise_max_torque": a.cruise_max_torque,
            "controller": a.controller})
 }
 
@@ -246,6 +275,12 @@ pub fn run(a: SimArgs) -> Result<(), Failure> {
     emit(&text, None)
 }
 
+/// The work of each input from the start to the end, J.
+fn work_json(run: &Trajectory) -> serde_json::Value {
+    let w = run.work.last().copied().unwrap_or([0.0; 3]);
+    json!({"lean": w[0], "steer": w[1], "drive": w[2]})
+}
+
 fn final_state(run: &Trajectory) -> serde_json::Value {
     let q = run.q.last().copied().unwrap_or([0.0; 8]);
     let u = run.u.last().copied().unwrap_or([0.0; 8]);
@@ -265,7 +300,7 @@ pub fn summary_json(run: &Trajectory, lin: Option<&LinearTrajectory>) -> serde_j
         "rejected_steps": run.rejected_steps,
         "evaluations": run.evaluations,
         "energy_drift": run.energy_drift,
-        "input_work": run.work.last().copied().unwrap_or(0.0),
+        "work": work_json(run),
         "max_constraint_residual": run.max_constraint_residual,
         "samples": run.time.len(),
         "final": final_state(run),
@@ -311,9 +346,13 @@ fn summary_table(run: &Trajectory) -> String {
         run.steps, run.rejected_steps, run.evaluations
     );
     let _ = writeln!(out, "energy drift (relative):  {:.3e}", run.energy_drift);
-    let work = run.work.last().copied().unwrap_or(0.0);
-    if work != 0.0 {
-        let _ = writeln!(out, "work of the inputs:       {work:.6} J");
+    let w = run.work.last().copied().unwrap_or([0.0; 3]);
+    if w.iter().any(|x| *x != 0.0) {
+        let _ = writeln!(
+            out,
+            "work of the inputs:       lean {:.6}, steer {:.6}, drive {:.6} J",
+            w[0], w[1], w[2]
+        );
     }
     let _ = writeln!(
         out,
@@ -351,7 +390,9 @@ fn csv(run: &Trajectory, lin: Option<&LinearTrajectory>) -> String {
     for n in NAMES {
         let _ = write!(out, ",{n}_rate");
     }
-    out.push_str(",speed,energy,lean_torque,steer_torque,drive_torque,work");
+    out.push_str(
+        ",speed,energy,lean_torque,steer_torque,drive_torque,lean_work,steer_work,drive_work",
+    );
     if lin.is_some() {
         out.push_str(",linear_lean,linear_steer");
     }
@@ -363,13 +404,15 @@ fn csv(run: &Trajectory, lin: Option<&LinearTrajectory>) -> String {
         }
         let _ = write!(
             out,
-            ",{},{},{},{},{},{}",
+            ",{},{},{},{},{},{},{},{}",
             run.speed[i],
             run.energy[i],
             run.inputs[i][0],
             run.inputs[i][1],
             run.inputs[i][2],
-            run.work[i]
+            run.work[i][0],
+            run.work[i][1],
+            run.work[i][2]
         );
         if let Some(l) = lin {
             match l.time.iter().position(|t| (t - run.time[i]).abs() < 1e-9) {

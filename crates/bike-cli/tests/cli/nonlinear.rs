@@ -171,7 +171,7 @@ fn sim_with_a_drive_torque_and_the_scheduled_controller() {
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["end_reason"], "end_time");
     assert!(v["final"]["speed"].as_f64().unwrap() > 5.0, "{v}");
-    let work = v["input_work"].as_f64().unwrap();
+    let work = v["work"]["drive"].as_f64().unwrap();
     assert!(work > 1000.0, "{v}");
     let text = std::fs::read_to_string(&csv).unwrap();
     let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
@@ -181,14 +181,21 @@ fn sim_with_a_drive_torque_and_the_scheduled_controller() {
         .skip(1)
         .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
         .collect();
-    let (energy, drive, work_col) = (column("energy"), column("drive_torque"), column("work"));
+    let (energy, drive) = (column("energy"), column("drive_torque"));
+    let works = [
+        column("lean_work"),
+        column("steer_work"),
+        column("drive_work"),
+    ];
     assert_eq!(rows[500][drive], 12.0);
     assert_eq!(rows.last().unwrap()[drive], 0.0);
     let e0 = rows[0][energy];
     for r in &rows {
-        assert!((r[energy] - e0 - r[work_col]).abs() < 1e-10 * e0.abs());
+        let total: f64 = works.iter().map(|&k| r[k]).sum();
+        assert!((r[energy] - e0 - total).abs() < 1e-10 * e0.abs());
     }
-    assert_eq!(rows.last().unwrap()[work_col], work);
+    assert_eq!(rows.last().unwrap()[works[2]], work);
+    assert_eq!(rows.last().unwrap()[works[0]], 0.0);
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -314,4 +321,40 @@ fn sim_bad_input_writes_no_file() {
     assert_input_error(&o, "--speed must be finite");
     assert!(!out.exists());
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `bike support --format json`: the documented keys, a ride that reaches the cruising
+/// speed, a collapse without the controller, a push tolerance per speed; bad options are one
+/// line and exit code 2.
+#[test]
+fn support_json_has_the_documented_keys() {
+    let o = bike(&["support", "--speeds", "1:5:4", "--format", "json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let ride = &v["ride"];
+    for key in [
+        "end_reason",
+        "end_time",
+        "final_speed",
+        "time_to_cruise",
+        "peak_steer_torque",
+        "rms_steer_torque",
+        "peak_steer_power",
+        "energy_drift",
+    ] {
+        assert!(!ride[key].is_null(), "ride.{key}: {v}");
+    }
+    assert_eq!(ride["end_reason"], "end_time");
+    assert!((ride["final_speed"].as_f64().unwrap() - 5.0).abs() < 0.05);
+    assert!(ride["work"]["drive"].as_f64().unwrap() > 1000.0);
+    assert_ne!(v["uncontrolled"]["end_reason"], "end_time");
+    let t = v["tolerance"].as_array().unwrap();
+    assert_eq!(t.len(), 2);
+    assert_eq!(t[0]["speed"], 1.0);
+    assert_eq!(t[0]["hands_free"], 0.0);
+    assert!(t[0]["controlled"].as_f64().unwrap() > 0.5);
+    assert_eq!(v["lowest_held_speed"], 1.0);
+    assert_input_error(&bike(&["support", "--hold-push", "0"]), "hold push");
+    assert_input_error(&bike(&["support", "--start-speed", "-1"]), "speed");
+    assert_input_error(&bike(&["support", "--speeds", "5:1:1"]), "speed");
 }

@@ -246,7 +246,9 @@ impl RunChannels {
                     "lean_torque",
                     "steer_torque",
                     "drive_torque",
-                    "work",
+                    "lean_work",
+                    "steer_work",
+                    "drive_work",
                 ],
             )?,
             tf: ChannelBuilder::new("/tf")
@@ -289,7 +291,13 @@ impl RunChannels {
             }
             if let Some(tau) = run.inputs.get(i) {
                 let m = json!({"time": t, "lean_torque": tau[0], "steer_torque": tau[1],
-                               "drive_torque": tau[2], "work": run.work.get(i)});
+                               "drive_torque": tau[2]});
+                let mut m = m;
+                if let Some(w) = run.work.get(i) {
+                    m["lean_work"] = json!(w[0]);
+                    m["steer_work"] = json!(w[1]);
+                    m["drive_work"] = json!(w[2]);
+                }
                 self.inputs
                     .log_with_meta(&serde_json::to_vec(&m).expect("finite JSON"), meta);
             }

@@ -319,8 +319,58 @@ impl Feedback {
     }
 }
 
+/// A speed-holding drive: the drive torque `clamp(gain (speed - v), -max_torque, max_torque)`
+/// added to the drive signal, `v` the forward speed of the rear contact (a motor that brings
+/// a slow rider up to speed and holds it there).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cruise {
+    /// The speed to hold, m/s.
+    pub speed: f64,
+    /// Drive torque per unit speed error, N m s/m.
+    pub gain: f64,
+    /// Largest drive or braking torque, N m.
+    pub max_torque: f64,
+}
+
+impl Cruise {
+    /// Gain 20 N m s/m and at most 15 N m at the wheel: about 0.5 m/s² on the benchmark
+    /// bicycle at full torque, settling with a time constant of 1.5 s.
+    pub fn new(speed: f64) -> Self {
+        Cruise {
+            speed,
+            gain: 20.0,
+            max_torque: 15.0,
+        }
+    }
+
+    /// The drive torque at forward speed `v` (m/s), N m.
+    pub fn torque(&self, v: f64) -> f64 {
+        (self.gain * (self.speed - v)).clamp(-self.max_torque, self.max_torque)
+    }
+
+    fn validate(&self) -> Result<(), InputError> {
+        if self.speed.is_finite()
+            && self.gain.is_finite()
+            && self.gain >= 0.0
+            && self.max_torque.is_finite()
+            && self.max_torque >= 0.0
+        {
+            Ok(())
+        } else {
+            Err(InputError::InvalidOption {
+                reason: format!(
+                    "the cruise speed must be finite and its gain and largest torque finite \
+                     and non-negative, got speed {} m/s, gain {} N m s/m, largest torque {} N m",
+                    self.speed, self.gain, self.max_torque
+                ),
+            })
+        }
+    }
+}
+
 /// The inputs of a simulation: torque signals plus optional linear state feedback
-/// ([`Feedback`]), which adds to the lean and steer torque signals.
+/// ([`Feedback`]), which adds to the lean and steer torque signals, and an optional
+/// speed-holding drive ([`Cruise`]), which adds to the drive torque signal.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Inputs {
     /// Lean torque signal `T_phi(t)`, N m.
@@ -332,6 +382,8 @@ pub struct Inputs {
     pub drive: Signal,
     /// Balance feedback, if any.
     pub feedback: Option<Feedback>,
+    /// Speed-holding drive, if any.
+    pub cruise: Option<Cruise>,
 }
 
 impl Inputs {
@@ -351,6 +403,9 @@ impl Inputs {
             Some(Feedback::Scheduled(s)) => s.validate()?,
             _ => {}
         }
+        if let Some(c) = &self.cruise {
+            c.validate()?;
+        }
         Ok(())
     }
 
@@ -358,7 +413,11 @@ impl Inputs {
     /// whose energy is conserved).
     pub fn is_hands_free(&self) -> bool {
         let zero = Signal::Constant(0.0);
-        self.lean == zero && self.steer == zero && self.drive == zero && self.feedback.is_none()
+        self.lean == zero
+            && self.steer == zero
+            && self.drive == zero
+            && self.feedback.is_none()
+            && self.cruise.is_none()
     }
 
     /// The integration segments of `[0, duration]` (s) between the signals' breakpoints,
@@ -388,7 +447,8 @@ impl Inputs {
 
     /// Torques `[T_phi, T_delta, T_d]` at time `t` (s) for coordinates `q` and speeds `u`
     /// (the feedback reads lean, steer, their rates and, when scheduled, the forward speed
-    /// `speed`, m/s), from the signals and the feedback (N m).
+    /// `speed`, m/s, which the cruise drive reads too), from the signals, the feedback and
+    /// the cruise drive (N m).
     pub fn torques(&self, t: f64, q: &[f64; 8], u: &[f64; 8], speed: f64) -> [f64; 3] {
         use crate::kinematics::coordinate::*;
         let mut tau = [self.lean.at(t), self.steer.at(t), self.drive.at(t)];
@@ -398,16 +458,19 @@ impl Inputs {
             tau[0] -= f[0];
             tau[1] -= f[1];
         }
+        if let Some(c) = &self.cruise {
+            tau[2] += c.torque(speed);
+        }
         tau
     }
 
-    /// The power of the input torques (W) at speeds `u` (rad/s): `T_phi lean_rate +
-    /// T_delta steer_rate - T_d rear_wheel_rate`, the rate of the work they do (the lean
-    /// torque's reaction is on the ground, the steer and drive torques' reactions on the
-    /// rear frame).
-    pub fn power(tau: &[f64; 3], u: &[f64; 8]) -> f64 {
+    /// The powers `[T_phi lean_rate, T_delta steer_rate, -T_d rear_wheel_rate]` (W) of the
+    /// input torques at speeds `u` (rad/s), the rates of the work each does (the lean
+    /// torque's reaction is on the ground, the steer and drive torques' reactions on the rear
+    /// frame, so each pair's power is its torque times the relative rate).
+    pub fn powers(tau: &[f64; 3], u: &[f64; 8]) -> [f64; 3] {
         use crate::kinematics::coordinate::*;
-        tau[0] * u[LEAN] + tau[1] * u[STEER] - tau[2] * u[REAR_WHEEL]
+        [tau[0] * u[LEAN], tau[1] * u[STEER], -tau[2] * u[REAR_WHEEL]]
     }
 }
 
@@ -433,7 +496,7 @@ mod tests {
             steer: "pulse:1:0.1:2".parse().unwrap(),
             lean: "step:3:1".parse().unwrap(),
             drive: "ramp:2:4:1".parse().unwrap(),
-            feedback: None,
+            ..Default::default()
         };
         assert_eq!(
             inputs.segments(5.0),

@@ -210,11 +210,12 @@ pub struct Trajectory {
     pub rejected_steps: usize,
     /// Right-hand side evaluations.
     pub evaluations: usize,
-    /// Work done by the input torques from the start to each sample, J (integrated with the
-    /// motion from their power, [`Inputs::power`]; zero in a hands-free run).
-    pub work: Vec<f64>,
-    /// Largest `|E(t) - E(0) - W(t)| / |E(0)|` over the samples, `W` the [`work`](Self::work)
-    /// of the inputs: the energy balance, which the exact motion keeps.
+    /// Work `[lean, steer, drive]` done by each input torque from the start to each sample,
+    /// J (integrated with the motion from their powers, [`Inputs::powers`]; zero in a
+    /// hands-free run).
+    pub work: Vec<[f64; 3]>,
+    /// Largest `|E(t) - E(0) - W(t)| / |E(0)|` over the samples, `W` the total
+    /// [`work`](Self::work) of the inputs: the energy balance, which the exact motion keeps.
     pub energy_drift: f64,
     /// Largest front contact height (m) or contact-point velocity (m/s) over the samples.
     pub max_constraint_residual: f64,
@@ -238,8 +239,8 @@ impl Trajectory {
     }
 }
 
-/// The integrated state of a reduced state, with the inputs' work (zero) as an 11th entry
-/// when `N` is 11.
+/// The integrated state of a reduced state, with the inputs' work (zero) as entries 10 to 12
+/// when `N` is 13.
 fn reduced<const N: usize>(s: &ReducedState) -> [f64; N] {
     let y = [
         s.x,
@@ -306,8 +307,8 @@ impl NonlinearModel {
     /// run then ends with [`SimulationEnd::Interrupted`] and keeps what was computed) and a
     /// progress callback (fraction of the duration done).
     ///
-    /// With input torques the integrated state carries their work as an eleventh entry, so
-    /// that the energy balance `E(t) = E(0) + W(t)` can be checked at the samples
+    /// With input torques the integrated state carries the work of each as three more
+    /// entries, so that the energy balance `E(t) = E(0) + W(t)` can be checked at the samples
     /// ([`Trajectory::energy_drift`]); a hands-free run integrates the ten states alone.
     pub fn simulate_with(
         &self,
@@ -321,12 +322,12 @@ impl NonlinearModel {
         if inputs.is_hands_free() {
             self.simulate_states::<10>(initial, inputs, opts, control)
         } else {
-            self.simulate_states::<11>(initial, inputs, opts, control)
+            self.simulate_states::<13>(initial, inputs, opts, control)
         }
     }
 
     /// The simulation with `N` integrated states: the ten of the reduced state, and the
-    /// inputs' work when `N` is 11.
+    /// inputs' work when `N` is 13.
     fn simulate_states<const N: usize>(
         &self,
         initial: &ReducedState,
@@ -363,11 +364,9 @@ impl NonlinearModel {
                 udot[STEER],
                 udot[REAR_WHEEL],
             ];
+            let powers = Inputs::powers(&tau, &u);
             Some(std::array::from_fn(|k| {
-                rates
-                    .get(k)
-                    .copied()
-                    .unwrap_or_else(|| Inputs::power(&tau, &u))
+                if k < 10 { rates[k] } else { powers[k - 10] }
             }))
         };
         let e0 = self.energy(&start);
@@ -424,10 +423,10 @@ impl NonlinearModel {
                 .max(x.front_contact.z.abs())
                 .max(rolling);
             let e = kinetic_energy(geo, &x, &m) + potential_energy(geo, &x);
-            let work = y.get(10).copied().unwrap_or(0.0);
+            let work: [f64; 3] = std::array::from_fn(|k| y.get(10 + k).copied().unwrap_or(0.0));
             out.energy_drift = out
                 .energy_drift
-                .max((e - e0 - work).abs() / e0.abs().max(1e-300));
+                .max((e - e0 - work.iter().sum::<f64>()).abs() / e0.abs().max(1e-300));
             out.time.push(time);
             out.q.push(q);
             out.u.push(u);

@@ -133,7 +133,8 @@ class Simulation:
         """Input torques ``[T_phi, T_delta, T_d]`` (lean, steer, drive), N m, shape (n, 3)."""
     @property
     def work(self) -> npt.NDArray[np.float64]:
-        """Work done by the input torques since the start, J, shape (n,) (zero hands free)."""
+        """Work ``[lean, steer, drive]`` done by each input torque since the start, J, shape (n, 3)
+        (zero hands free)."""
     @property
     def contact_forces(self) -> npt.NDArray[np.float64]:
         """Ground forces on the wheels, N, shape (n, 2, 3) (rear, front; x forward, y right, z down);
@@ -601,6 +602,9 @@ class Bicycle:
         steer_torque: Optional[Union[float, str, npt.ArrayLike]] = None,
         lean_torque: Optional[Union[float, str, npt.ArrayLike]] = None,
         drive_torque: Optional[Union[float, str, npt.ArrayLike]] = None,
+        cruise_speed: Optional[float] = None,
+        cruise_gain: float = 20.0,
+        cruise_max_torque: float = 15.0,
         controller: str = "none",
         rtol: float = 1e-10,
         atol: float = 1e-12,
@@ -615,6 +619,8 @@ class Bicycle:
         ``"csv:PATH"`` of ``time,value`` rows, or an array of such rows (shape (n, 2)),
         linearly interpolated and held at the ends. ``drive_torque`` acts on the rear wheel
         (reaction on the rear frame): positive drives forward, negative brakes.
+        ``cruise_speed`` (m/s) adds a speed-holding drive torque ``cruise_gain`` (N m per
+        m/s) times the speed error, limited to ``±cruise_max_torque`` (N m).
         ``controller`` is ``"none"``, ``"lqr"`` (designed at ``speed``), ``"scheduled"``
         (steer-torque LQR gains scheduled in the current forward speed, for runs whose speed
         changes) or ``"gains:K11,...,K24"``. ``contact_forces=False`` skips the contact forces at the
@@ -794,6 +800,39 @@ class Bicycle:
         >>> t = Bicycle.benchmark().disturbance_tolerance([3.0, 5.0], max_value=2.0, bisections=4)
         >>> float(t["tolerance"][0]), bool(t["tolerance"][1] > 0.5)
         (0.0, True)
+        """
+    def riding_support(
+        self,
+        start_speed: float = 1.0,
+        start_lean: float = 0.05,
+        cruise_speed: float = 5.0,
+        max_drive_torque: float = 15.0,
+        duration: float = 20.0,
+        speeds: Optional[_Speeds] = None,
+        hold_push: float = 0.2,
+    ) -> dict[str, Any]:
+        """Riding support (the keys of ``bike support --format json``): a ``duration`` s ride
+        from ``start_speed`` (m/s) leaning ``start_lean`` (rad) under a drive that brings the
+        bicycle to ``cruise_speed`` (m/s, at most ``max_drive_torque`` N m) and the
+        gain-scheduled steer LQR (``simulate(controller="scheduled")``), the same start
+        without the controller, and at each of ``speeds`` (m/s; default 0.25 to 8 in steps of
+        0.25) the largest lean-rate push (rad/s, up to 5) recovered from with the controller
+        and hands free.
+
+        Returns ``end_reason``, ``final_speed``, ``time_to_cruise`` (s, within 1 %; None if
+        never), ``peak_steer_torque``, ``rms_steer_torque`` (N m), ``peak_steer_power`` (W),
+        ``work`` (``lean``, ``steer``, ``drive``; J), ``uncontrolled_end_reason`` and
+        ``uncontrolled_end_time``, ``lowest_held_speed`` (the lowest of the fastest run of
+        speeds that survive a ``hold_push`` rad/s push; m/s), ``lowest_hands_free_speed``,
+        the arrays ``speeds``, ``controlled`` and ``hands_free``, and the ride as a
+        :class:`Simulation` under ``ride``. A Ctrl-C stops it with ``KeyboardInterrupt``.
+
+        Examples
+        --------
+        >>> from bikedyn import Bicycle
+        >>> s = Bicycle.benchmark().riding_support(speeds=[1.0, 5.0])
+        >>> s["end_reason"], s["uncontrolled_end_reason"] != "end_time", s["ride"].speed.shape
+        ('end_time', True, (2001,))
         """
     def periodic_orbits(
         self,
