@@ -10,6 +10,7 @@ mod hopf;
 mod linear;
 mod linearize;
 mod measured;
+mod optimal;
 mod parameters;
 mod periodic;
 mod propulsion;

@@ -15,6 +15,7 @@ pub mod io;
 pub mod kinematics;
 pub mod linalg;
 pub mod linear;
+pub mod optimal;
 pub mod parameters;
 pub mod periodic;
 pub mod roots;
