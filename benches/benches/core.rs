@@ -283,7 +283,52 @@ fn orbits(c: &mut Criterion) {
     group.finish();
 }
 
+fn manoeuvres(c: &mut Criterion) {
+    use bike_core::NonlinearModel;
+    use bike_core::control::GainSchedule;
+    use bike_core::optimal::{SolverOptions, lane_change};
+    use bike_core::simulate::{Cruise, Feedback, Inputs, SimOptions};
+    let p = Parameters::benchmark();
+    let bike = NonlinearModel::new(&p).unwrap();
+    let mut group = c.benchmark_group("manoeuvres");
+    group.sample_size(10);
+    // The lane change of the peers' published example: 5 m/s, 1 m over 18 m, 180 nodes.
+    group.bench_function("lane_change_180_nodes", |b| {
+        b.iter(|| {
+            let s = lane_change(
+                &bike,
+                5.0,
+                1.0,
+                black_box(18.0),
+                180,
+                &SolverOptions::default(),
+            )
+            .unwrap();
+            assert!(s.converged);
+            s
+        })
+    });
+    let schedule = GainSchedule::riding_support(&bike_core::LinearModel::new(&p).unwrap()).unwrap();
+    let inputs = Inputs {
+        feedback: Some(Feedback::Scheduled(schedule)),
+        cruise: Some(Cruise::new(5.0)),
+        ..Default::default()
+    };
+    let start = bike_core::ReducedState {
+        lean: 0.05,
+        ..bike_core::ReducedState::rolling(1.0, p.rR)
+    };
+    let opts = SimOptions {
+        duration: 20.0,
+        ..Default::default()
+    };
+    group.bench_function("riding_support_ride_1_to_5_ms_20s", |b| {
+        b.iter(|| bike.simulate(black_box(&start), &inputs, &opts).unwrap())
+    });
+    group.finish();
+}
+
 criterion_group!(
-    benches, linear, eigen, dynamics, simulate, sweeps, steady, basins, orbits
+    benches, linear, eigen, dynamics, simulate, sweeps, steady, basins, orbits, manoeuvres
 );
 criterion_main!(benches);

@@ -178,3 +178,48 @@ fn the_lane_change_plays_back_through_the_simulator() {
     }
     assert!(errors[2] < 1e-3, "{errors:?}");
 }
+
+/// The exact derivatives of the steer-controlled bicycle's rates (dual numbers for the
+/// Jacobian, hyper-dual numbers for the multiplier-weighted Hessian) against central
+/// differences: of the rates for the Jacobian, of the exact Jacobian for the Hessian
+/// (step 1e-6: truncation about 1e-12 relative, round-off about 1e-10). The differences also
+/// confirm the pairs the Hessian skips (those with x or y, on which nothing depends) are zero.
+#[test]
+fn the_exact_derivatives_match_central_differences() {
+    use bike_core::optimal::{SteerControlled, node_hessian, node_jacobian};
+    let p = Parameters::benchmark();
+    let bike = NonlinearModel::new(&p).unwrap();
+    let system = SteerControlled::new(&bike);
+    let z = [1.0, -0.3, 0.2, 0.15, -0.1, 0.4, -0.7, -14.0, 0.8];
+    let mu = [0.3, -1.2, 0.5, 2.0, -0.4, 1.1, 0.9, -0.6];
+    let (_, jac) = node_jacobian(&system, &z).unwrap();
+    let h = node_hessian(&system, &z, &mu).unwrap();
+    let step = 1e-6;
+    for j in 0..9 {
+        let (mut up, mut down) = (z, z);
+        up[j] += step;
+        down[j] -= step;
+        let fu = system.rates(&up[..8], &up[8..]).unwrap();
+        let fd = system.rates(&down[..8], &down[8..]).unwrap();
+        for i in 0..8 {
+            let diff = (fu[i] - fd[i]) / (2.0 * step);
+            let exact = jac[i * 9 + j];
+            assert!(
+                (diff - exact).abs() < 1e-7 * (1.0 + exact.abs()),
+                "J ({i}, {j}): {diff} vs {exact}"
+            );
+        }
+        // Column j of the Hessian of μᵀf: the difference of μᵀ J along direction j.
+        let (_, ju) = node_jacobian(&system, &up).unwrap();
+        let (_, jd) = node_jacobian(&system, &down).unwrap();
+        for a in 0..9 {
+            let weighted = |jac: &[f64]| (0..8).map(|i| mu[i] * jac[i * 9 + a]).sum::<f64>();
+            let diff = (weighted(&ju) - weighted(&jd)) / (2.0 * step);
+            let exact = h[a * 9 + j];
+            assert!(
+                (diff - exact).abs() < 1e-6 * (1.0 + exact.abs()),
+                "H ({a}, {j}): {diff} vs {exact}"
+            );
+        }
+    }
+}

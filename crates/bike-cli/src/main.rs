@@ -42,6 +42,9 @@ enum Command {
     /// Basin of attraction of straight running over perturbations, or the disturbance
     /// tolerance against speed.
     Basin(commands::basin::BasinArgs),
+    /// Optimal manoeuvres of the nonlinear bicycle by direct collocation.
+    #[command(subcommand)]
+    Optimize(commands::optimize::OptimizeCommand),
     /// Riding support: a ride from walking pace to cruising speed under the scheduled steer
     /// controller, its steer effort, and the pushes it survives at each speed.
     Support(commands::support::SupportArgs),
@@ -141,6 +144,7 @@ fn main() -> ExitCode {
         Command::Sweep(a) => commands::sweep::run(a),
         Command::Basin(a) => commands::basin::run(a),
         Command::Support(a) => commands::support::run(a),
+        Command::Optimize(c) => commands::optimize::run(c),
         Command::Orbits(a) => commands::orbits::run(a),
         Command::Turns(c) => commands::turns::run(c),
         Command::Serve(a) => serve::run(a),

@@ -33,6 +33,13 @@ pub trait ControlSystem: Sync {
     fn input_size(&self) -> usize;
     /// The rates `f(x, u)` (one per state).
     fn rates<T: Real>(&self, x: &[T], u: &[T]) -> Result<Vec<T>, BikeError>;
+
+    /// For each variable of `[x, u]`, whether the rates may depend on it nonlinearly
+    /// together with any variable; second derivatives involving the others are zero and are
+    /// not evaluated. By default all.
+    fn curved(&self) -> Vec<bool> {
+        vec![true; self.state_size() + self.input_size()]
+    }
 }
 
 /// A minimum-effort transfer problem.
@@ -94,10 +101,14 @@ pub struct Solution {
 }
 
 /// Rates and Jacobian (row-major, `nx × (nx + nu)`) at one node.
-type NodeLinearization = (Vec<f64>, Vec<f64>);
+pub type NodeLinearization = (Vec<f64>, Vec<f64>);
 
-/// Jacobian (row-major, `nx × (nx + nu)`) and rates at one node, exact by dual numbers.
-fn node_jacobian<S: ControlSystem>(s: &S, z: &[f64]) -> Result<(Vec<f64>, Vec<f64>), BikeError> {
+/// Rates and Jacobian (row-major, `nx × (nx + nu)`) at `z = [x, u]`, exact by dual
+/// numbers, one direction at a time.
+pub fn node_jacobian<S: ControlSystem>(
+    s: &S,
+    z: &[f64],
+) -> Result<(Vec<f64>, Vec<f64>), BikeError> {
     let (nx, nv) = (s.state_size(), z.len());
     let mut jac = vec![0.0; nx * nv];
     let mut f = vec![0.0; nx];
@@ -117,12 +128,18 @@ fn node_jacobian<S: ControlSystem>(s: &S, z: &[f64]) -> Result<(Vec<f64>, Vec<f6
     Ok((f, jac))
 }
 
-/// Hessian (`nv × nv`, symmetric) of `μᵀ f` at one node, exact by hyper-dual numbers.
-fn node_hessian<S: ControlSystem>(s: &S, z: &[f64], mu: &[f64]) -> Result<Vec<f64>, BikeError> {
+/// Hessian (`nv × nv`, symmetric, row-major) of `μᵀ f` at `z = [x, u]`, exact by hyper-dual
+/// numbers, one pair of directions at a time (pairs with a variable that is not
+/// [`curved`](ControlSystem::curved) are zero).
+pub fn node_hessian<S: ControlSystem>(s: &S, z: &[f64], mu: &[f64]) -> Result<Vec<f64>, BikeError> {
     let (nx, nv) = (s.state_size(), z.len());
     let mut h = vec![0.0; nv * nv];
+    let curved = s.curved();
     for a in 0..nv {
         for b in a..nv {
+            if !(curved[a] && curved[b]) {
+                continue;
+            }
             let d: Vec<HyperDual64> = (0..nv)
                 .map(|i| {
                     HyperDual64::new(
@@ -164,7 +181,9 @@ impl Problem {
                 self.terminal.len()
             ));
         }
-        if self.input_weights.len() != nu || self.input_weights.iter().any(|r| r.is_nan() || *r <= 0.0) {
+        if self.input_weights.len() != nu
+            || self.input_weights.iter().any(|r| r.is_nan() || *r <= 0.0)
+        {
             return bad(format!(
                 "{nu} positive input weights, got {:?}",
                 self.input_weights
@@ -500,7 +519,7 @@ impl ControlSystem for SteerControlled<'_> {
     }
     fn rates<T: Real>(&self, x: &[T], u: &[T]) -> Result<Vec<T>, BikeError> {
         let p = self.model.parameters();
-        let geo = Geometry::<T>::new(p);
+        let geo: Geometry<T> = self.model.geometry().lift(T::from);
         let z = T::from(0.0);
         let (_, speeds, udot) = reduced_accelerations(
             p,
@@ -522,12 +541,26 @@ impl ControlSystem for SteerControlled<'_> {
             udot[REAR_WHEEL],
         ])
     }
+
+    fn curved(&self) -> Vec<bool> {
+        // The rates do not depend on the position x, y at all.
+        vec![false, false, true, true, true, true, true, true, true]
+    }
 }
 
 /// The lane change: from upright straight running at `speed` (m/s) along x to upright
 /// straight running shifted `shift` (m, positive right) after `length` (m) of travel
 /// (duration `length / speed`), on `nodes` nodes, with the least steer effort `∫ T_delta²`.
 /// The final x and speed are free.
+///
+/// ```
+/// use bike_core::optimal::{SolverOptions, lane_change};
+/// use bike_core::{NonlinearModel, Parameters};
+/// let bike = NonlinearModel::new(&Parameters::benchmark()).unwrap();
+/// let s = lane_change(&bike, 5.0, 1.0, 18.0, 40, &SolverOptions::default()).unwrap();
+/// assert!(s.converged && s.stationarity < 1e-8);
+/// assert!((s.states[39][1] - 1.0).abs() < 1e-9);
+/// ```
 pub fn lane_change(
     model: &NonlinearModel,
     speed: f64,
@@ -573,4 +606,52 @@ pub fn lane_change(
         ),
     };
     solve(&SteerControlled::new(model), &problem, opts)
+}
+
+/// The nodes of a [`SteerControlled`] solution as a [`Trajectory`](crate::simulate::Trajectory)
+/// (pitch and dependent speeds completed, energy and speed at each node, the steer torque as
+/// the input, no contact forces), for files and plots.
+pub fn nodes_trajectory(
+    model: &NonlinearModel,
+    solution: &Solution,
+) -> Result<crate::simulate::Trajectory, BikeError> {
+    use crate::dynamics::ReducedState;
+    use crate::simulate::{SimulationEnd, Trajectory};
+    let mut out = Trajectory {
+        time: solution.times.clone(),
+        q: Vec::new(),
+        u: Vec::new(),
+        energy: Vec::new(),
+        speed: Vec::new(),
+        end_reason: SimulationEnd::EndTime,
+        end_time: solution.times.last().copied().unwrap_or(0.0),
+        steps: 0,
+        rejected_steps: 0,
+        evaluations: 0,
+        work: Vec::new(),
+        energy_drift: 0.0,
+        max_constraint_residual: 0.0,
+        inputs: Vec::new(),
+        contact_forces: Vec::new(),
+    };
+    for (x, u) in solution.states.iter().zip(&solution.inputs) {
+        let s = model.state(&ReducedState {
+            x: x[0],
+            y: x[1],
+            yaw: x[2],
+            lean: x[3],
+            steer: x[4],
+            lean_rate: x[5],
+            steer_rate: x[6],
+            rear_wheel_rate: x[7],
+            ..Default::default()
+        })?;
+        out.energy.push(model.energy(&s));
+        out.speed.push(-model.parameters().rR * x[7]);
+        out.q.push(s.q);
+        out.u.push(s.u);
+        out.inputs.push([0.0, u[0], 0.0]);
+        out.work.push([0.0; 3]);
+    }
+    Ok(out)
 }

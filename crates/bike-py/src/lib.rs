@@ -25,6 +25,7 @@ mod errors;
 mod geometry;
 mod interrupt;
 mod nonlinear;
+mod optimal;
 mod periodic;
 mod simulation;
 mod steady;

@@ -58,6 +58,7 @@ CASES = {
     "simulate csv missing": (lambda: BIKE.simulate(5, steer_torque="csv:/nonexistent.csv"), bikedyn.InputError, "/nonexistent.csv"),
     "simulate table order": (lambda: BIKE.simulate(5, steer_torque=[[1.0, 0.0], [0.5, 1.0]]), bikedyn.InputError, "`steer_torque`"),
     "simulate controller": (lambda: BIKE.simulate(5, controller="pid"), bikedyn.InputError, "`controller`"),
+    "optimize_lane_change nodes": (lambda: BIKE.optimize_lane_change(nodes=5), bikedyn.InputError, "at least 10 nodes"),
     "simulate cruise": (lambda: BIKE.simulate(5, cruise_speed=NAN), bikedyn.InputError, "cruise speed"),
     "riding_support hold push": (lambda: BIKE.riding_support(hold_push=-1.0, speeds=[1.0]), bikedyn.InputError, "hold push"),
     "riding_support start speed": (lambda: BIKE.riding_support(start_speed=NAN), bikedyn.InputError, "start_speed"),

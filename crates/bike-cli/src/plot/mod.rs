@@ -8,6 +8,7 @@
 
 mod basin;
 mod eigen;
+mod manoeuvre;
 mod orbits;
 mod simulation;
 mod sweep;
@@ -15,6 +16,7 @@ mod turns;
 
 pub use basin::{basin, tolerance};
 pub use eigen::eigenvalues;
+pub use manoeuvre::manoeuvre;
 pub use orbits::{evenly_spaced, orbits};
 pub use simulation::simulation;
 pub use sweep::sweep;

@@ -4,6 +4,7 @@ mod basin;
 mod eig;
 mod errors;
 mod nonlinear;
+mod optimize;
 mod orbits;
 mod outputs;
 mod params;

@@ -801,6 +801,37 @@ class Bicycle:
         >>> float(t["tolerance"][0]), bool(t["tolerance"][1] > 0.5)
         (0.0, True)
         """
+    def optimize_lane_change(
+        self,
+        speed: float = 5.0,
+        shift: float = 1.0,
+        length: float = 18.0,
+        nodes: int = 180,
+    ) -> dict[str, Any]:
+        """The least-effort lane change (the keys of ``bike optimize lane-change --format json``):
+        from upright straight running at ``speed`` (m/s) to upright straight running shifted
+        ``shift`` m to the right after ``length`` m (duration ``length / speed``), minimizing
+        ``∫ T_delta² dt`` by trapezoidal direct collocation on ``nodes`` nodes (Newton on the
+        KKT conditions with exact derivatives).
+
+        Returns ``converged``, ``iterations``, ``objective`` (N² m² s),
+        ``max_constraint_violation``, ``stationarity``, ``time`` (s) and, at the nodes, the
+        arrays ``t``, ``x``, ``y``, ``yaw``, ``lean``, ``steer``, ``lean_rate``, ``steer_rate``,
+        ``rear_wheel_rate`` and ``steer_torque`` (N m); when it did not converge, the solver's
+        last iterate with ``converged`` False.
+
+        Raises
+        ------
+        InputError
+            Fewer than 10 nodes, a speed that is not positive, a length that is not positive.
+
+        Examples
+        --------
+        >>> from bikedyn import Bicycle
+        >>> lc = Bicycle.benchmark().optimize_lane_change(nodes=60)
+        >>> lc["converged"], bool(abs(lc["y"][-1] - 1.0) < 1e-9), lc["steer_torque"].shape
+        (True, True, (60,))
+        """
     def riding_support(
         self,
         start_speed: float = 1.0,

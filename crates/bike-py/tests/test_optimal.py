@@ -1,0 +1,41 @@
+"""The optimal lane change from Python: the CLI's numbers, a feasible optimum (the simulator
+plays its torque back to the nodes), and its MCAP file read back with the mcap package."""
+
+import json
+import subprocess
+
+import numpy as np
+from mcap.reader import make_reader
+
+from bikedyn import Bicycle
+
+
+def test_the_lane_change_matches_the_cli_and_its_playback(bike_bin, tmp_path):
+    bike = Bicycle.benchmark()
+    lc = bike.optimize_lane_change(nodes=90)
+    path = tmp_path / "lane-change.mcap"
+    out = subprocess.run(
+        [str(bike_bin), "optimize", "lane-change", "--nodes", "90", "--format", "json",
+         "--output", str(path)],
+        check=True, capture_output=True, text=True,
+    ).stdout
+    cli = json.loads(out)
+    assert lc["converged"] and cli["converged"]
+    assert lc["objective"] == cli["objective"] and lc["iterations"] == cli["iterations"]
+    assert lc["stationarity"] < 1e-8 and lc["max_constraint_violation"] < 1e-8
+    assert np.array_equal(lc["steer_torque"], [n["steer_torque"] for n in cli["nodes"]])
+    assert abs(lc["y"][-1] - 1.0) < 1e-9 and abs(lc["yaw"][-1]) < 1e-9
+    # Played back open loop (torque linear between nodes), the motion passes the nodes to the
+    # trapezoidal rule's discretization error (about 2e-3 m in x on 90 nodes).
+    table = np.column_stack([lc["t"], lc["steer_torque"]])
+    run = bike.simulate(5.0, duration=lc["time"], rate=89 / lc["time"], steer_torque=table,
+                        rtol=1e-12, atol=1e-12, contact_forces=False)
+    assert run.q.shape[0] == 90
+    assert np.abs(run.q[:, 1] - lc["y"]).max() < 5e-3
+    assert np.abs(run.q[:, 3] - lc["lean"]).max() < 5e-3
+    # The MCAP holds one state message per node, at the nodes' times.
+    with open(path, "rb") as f:
+        reader = make_reader(f)
+        states = [json.loads(m.data) for _, c, m in reader.iter_messages(topics=["/bicycle/state"])]
+    assert len(states) == 90
+    assert abs(states[-1]["time"] - 3.6) < 1e-12
