@@ -190,3 +190,30 @@ fn family_steps_below_the_bound_are_refused_and_min_points_samples_finely() {
     assert_eq!(labels(&finest), ["B-A", "C-E", "F-K"]);
     assert_eq!(labels(&FamilyOptions::default()), ["B-A", "C-E", "F-K"]);
 }
+
+/// The gain schedule: with both actuators its gains at the grid speeds are the LQR gains of
+/// the linear model designed there (the same Riccati solution, bit for bit); steer-only, the
+/// lean row is zero and the closed loop `A - B K` is stable at every grid speed of the
+/// riding-support schedule, walking pace included.
+#[test]
+fn the_gain_schedule_is_lqr_at_its_speeds() {
+    use bike_core::control::{Actuators, GainSchedule};
+    use bike_core::nalgebra::{Matrix2, Matrix4};
+    let model = bike_core::LinearModel::new(&bike_core::Parameters::benchmark()).unwrap();
+    let (q, r) = (Matrix4::identity(), Matrix2::identity());
+    let speeds = [0.5, 2.0, 4.0, 7.0];
+    let both = GainSchedule::lqr(&model, &speeds, &q, &r, Actuators::LeanAndSteer).unwrap();
+    for (v, k) in speeds.iter().zip(both.gains()) {
+        assert_eq!(*k, model.lqr(*v, &q, &r).unwrap());
+        assert_eq!(both.gain(*v), *k);
+    }
+    let steer = GainSchedule::riding_support(&model).unwrap();
+    for (&v, k) in steer.speeds().iter().zip(steer.gains()) {
+        assert_eq!(k.row(0).norm(), 0.0);
+        let (a, b) = model.state_space(v);
+        let ev = bike_core::eigen::schur_eigenvalues(&(a - b * k), v).unwrap();
+        assert!(ev.iter().all(|l| l.re < 0.0), "{v} m/s: {ev:?}");
+    }
+    assert!(GainSchedule::lqr(&model, &[2.0, 1.0], &q, &r, Actuators::Steer).is_err());
+    assert!(GainSchedule::lqr(&model, &[], &q, &r, Actuators::Steer).is_err());
+}
