@@ -340,15 +340,19 @@ pub fn solve<S: ControlSystem>(
     let mut iterations = 0;
     let mut converged = false;
     let mut regularization = 0.0;
-    loop {
-        let c = constraints(&z, &nodes);
-        let grad = gradient(&z);
-        let at_l = transpose_times(&nodes, &lambda);
-        let stationarity = inf(&grad
+    // The constraints, the objective's gradient and the stationarity residual |∇J + Aᵀλ|∞.
+    let residuals = |z: &[f64], nodes: &[NodeLinearization], lambda: &[f64]| {
+        let c = constraints(z, nodes);
+        let grad = gradient(z);
+        let at_l = transpose_times(nodes, lambda);
+        let stationarity = grad
             .iter()
             .zip(&at_l)
-            .map(|(g, a)| g + a)
-            .collect::<Vec<_>>());
+            .fold(0.0f64, |m, (g, a)| m.max((g + a).abs()));
+        (c, grad, stationarity)
+    };
+    loop {
+        let (c, grad, stationarity) = residuals(&z, &nodes, &lambda);
         if stationarity <= opts.tolerance && inf(&c) <= opts.tolerance {
             converged = true;
             break;
@@ -474,14 +478,7 @@ pub fn solve<S: ControlSystem>(
         }
         nodes = linearize(&z)?;
     }
-    let c = constraints(&z, &nodes);
-    let grad = gradient(&z);
-    let at_l = transpose_times(&nodes, &lambda);
-    let stationarity = inf(&grad
-        .iter()
-        .zip(&at_l)
-        .map(|(g, a)| g + a)
-        .collect::<Vec<_>>());
+    let (c, _, stationarity) = residuals(&z, &nodes, &lambda);
     Ok(Solution {
         converged,
         iterations,
