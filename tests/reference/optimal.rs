@@ -83,14 +83,13 @@ fn the_linear_minimum_effort_transfer_matches_the_gramian() {
         let exact = minimum_effort(&a, &b, x0, xf, t);
         let mut errors = Vec::new();
         for nodes in [81, 161, 321, 641, 1281] {
-            let problem = Problem {
-                duration: t,
+            let problem = Problem::new(
+                t,
                 nodes,
-                initial: x0.iter().map(|&x| Some(x)).collect(),
-                terminal: xf.iter().map(|&x| Some(x)).collect(),
-                input_weights: vec![1.0],
-                guess: None,
-            };
+                x0.iter().map(|&x| Some(x)).collect(),
+                xf.iter().map(|&x| Some(x)).collect(),
+                vec![1.0],
+            );
             let s = solve(&system, &problem, &SolverOptions::default()).unwrap();
             assert!(s.converged && s.iterations == 1, "{v} m/s, {nodes}: {s:?}");
             assert!(s.stationarity < 1e-8 && s.max_constraint_violation < 1e-10);

@@ -1,5 +1,5 @@
-//! An optimized manoeuvre: the path of the rear contact, lean and steer, and the steer
-//! torque.
+//! An optimized manoeuvre: the path of the rear contact (and the path it tracks), lean and
+//! steer, and the steer (and drive) torque.
 
 use super::{Frame, Key, Legend, PALETTE, chart, failed, render};
 use crate::Failure;
@@ -8,13 +8,21 @@ use bike_core::simulate::Trajectory;
 use plotters::prelude::*;
 use std::path::Path;
 
-/// Draw the manoeuvre `run` (its samples are the collocation nodes) of `label`'s bicycle.
-pub fn manoeuvre(path: &Path, label: &str, run: &Trajectory) -> Result<(), Failure> {
+/// Draw the manoeuvre `run` (its samples are the collocation nodes) of `label`'s bicycle,
+/// with the path it tracks when given.
+pub fn manoeuvre(
+    path: &Path,
+    label: &str,
+    run: &Trajectory,
+    target: Option<&bike_core::optimal::Path>,
+) -> Result<(), Failure> {
+    let target: Vec<(f64, f64)> = target.map(|p| p.sample(400)).unwrap_or_default();
     render!(
         path,
         &format!("Optimal manoeuvre of {label}, {:.3} s", run.end_time),
         draw,
-        run
+        run,
+        &target
     )
 }
 
@@ -27,7 +35,11 @@ fn range(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
     (lo - pad)..(hi + pad)
 }
 
-fn draw<DB: DrawingBackend>(frame: &Frame<DB>, run: &Trajectory) -> Result<(), String>
+fn draw<DB: DrawingBackend>(
+    frame: &Frame<DB>,
+    run: &Trajectory,
+    target: &[(f64, f64)],
+) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
@@ -35,11 +47,18 @@ where
     let path: Vec<(f64, f64)> = run.q.iter().map(|q| (q[X], q[Y])).collect();
     let mut c = chart(
         &areas[0],
-        range(path.iter().map(|p| p.0)),
-        range(path.iter().map(|p| p.1)),
+        range(path.iter().chain(target).map(|p| p.0)),
+        range(path.iter().chain(target).map(|p| p.1)),
         "x [m]",
         "y [m] (right)",
     )?;
+    if !target.is_empty() {
+        c.draw_series(LineSeries::new(
+            target.iter().copied(),
+            PALETTE[3].stroke_width(1),
+        ))
+        .map_err(failed)?;
+    }
     c.draw_series(LineSeries::new(path, PALETTE[0].stroke_width(2)))
         .map_err(failed)?;
     let t1 = run.time.last().copied().unwrap_or(1.0).max(1e-9);
@@ -68,19 +87,41 @@ where
         .zip(&run.inputs)
         .map(|(t, u)| (*t, u[1]))
         .collect();
+    let drive: Vec<(f64, f64)> = run
+        .time
+        .iter()
+        .zip(&run.inputs)
+        .map(|(t, u)| (*t, u[2]))
+        .collect();
+    let driven = drive.iter().any(|p| p.1 != 0.0);
     let mut c = chart(
         &areas[2],
         0.0..t1,
-        range(torque.iter().map(|p| p.1)),
+        range(
+            torque
+                .iter()
+                .chain(if driven { &drive[..] } else { &[] })
+                .map(|p| p.1),
+        ),
         "time [s]",
-        "steer torque [N m]",
+        "torque [N m]",
     )?;
     c.draw_series(LineSeries::new(torque, PALETTE[2].stroke_width(2)))
         .map_err(failed)?;
+    if driven {
+        c.draw_series(LineSeries::new(drive, PALETTE[4].stroke_width(2)))
+            .map_err(failed)?;
+    }
     let mut legend = Legend::default();
     legend.add(Key::Line(PALETTE[0], 2, false), "path; lean");
+    if !target.is_empty() {
+        legend.add(Key::Line(PALETTE[3], 1, false), "tracked path");
+    }
     legend.add(Key::Line(PALETTE[1], 2, false), "steer");
     legend.add(Key::Line(PALETTE[2], 2, false), "steer torque");
+    if driven {
+        legend.add(Key::Line(PALETTE[4], 2, false), "drive torque");
+    }
     legend.draw(&frame.legend)?;
     Ok(())
 }

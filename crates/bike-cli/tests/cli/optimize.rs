@@ -54,7 +54,7 @@ fn lane_change_json_has_the_documented_keys() {
     assert!(last["lean"].as_f64().unwrap().abs() < 1e-9);
     let text = std::fs::read_to_string(&svg).unwrap();
     assert!(text.contains("Optimal manoeuvre of benchmark, 3.600 s"));
-    assert!(text.contains("steer torque [N m]") && text.contains("x [m]"));
+    assert!(text.contains("torque [N m]") && text.contains("x [m]"));
     let green = text
         .split("<polyline ")
         .skip(1)
