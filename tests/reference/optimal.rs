@@ -5,7 +5,10 @@
 use bike_core::error::BikeError;
 use bike_core::kinematics::coordinate::*;
 use bike_core::nalgebra::{Matrix4, Vector4};
-use bike_core::optimal::{ControlSystem, Problem, SolverOptions, lane_change, solve};
+use bike_core::optimal::{
+    ControlSystem, Manoeuvre, ManoeuvreObjective, Problem, SolverOptions, lane_change,
+    lane_change_with, solve,
+};
 use bike_core::scalar::Real;
 use bike_core::simulate::dop853::Tolerances;
 use bike_core::simulate::{Inputs, Signal, SimOptions, SimulationEnd};
@@ -218,6 +221,233 @@ fn the_exact_derivatives_match_central_differences() {
             assert!(
                 (diff - exact).abs() < 1e-6 * (1.0 + exact.abs()),
                 "H ({a}, {j}): {diff} vs {exact}"
+            );
+        }
+    }
+}
+
+/// A bound on the steer torque below the unbounded optimum's peak is kept, costs effort and
+/// is active over a stretch of nodes (complementarity below the tolerance); a bound above
+/// the peak changes the optimum only by the vanishing barrier (1e-8 relative).
+#[test]
+fn a_torque_bound_is_kept_and_a_slack_bound_changes_nothing() {
+    let p = Parameters::benchmark();
+    let bike = NonlinearModel::new(&p).unwrap();
+    let o = SolverOptions::default();
+    let free = lane_change(&bike, 5.0, 1.0, 18.0, 90, &o).unwrap();
+    let peak = free.inputs.iter().fold(0.0f64, |m, u| m.max(u[0].abs()));
+    let mut m = Manoeuvre::new(ManoeuvreObjective::Effort, 5.0, 90);
+    m.max_steer_torque = 1.5 * peak;
+    let slack = lane_change_with(&bike, 1.0, 18.0, &m, &o).unwrap();
+    assert!(slack.converged && slack.complementarity < 1e-8);
+    assert!(
+        (slack.objective - free.objective).abs() < 1e-8 * free.objective,
+        "{} vs {}",
+        slack.objective,
+        free.objective
+    );
+    m.max_steer_torque = 0.6 * peak;
+    let tight = lane_change_with(&bike, 1.0, 18.0, &m, &o).unwrap();
+    assert!(tight.converged, "{} iterations", tight.iterations);
+    assert!(tight.stationarity < 1e-8 && tight.max_constraint_violation < 1e-8);
+    let bound = m.max_steer_torque;
+    assert!(tight.inputs.iter().all(|u| u[0].abs() < bound));
+    let active = tight
+        .inputs
+        .iter()
+        .filter(|u| bound - u[0].abs() < 1e-6 * bound)
+        .count();
+    assert!(active >= 2, "{active} nodes at the bound");
+    assert!(tight.objective > free.objective * (1.0 + 1e-4));
+}
+
+/// Straight ahead (no shift), the least time to cover 18 m with the drive torque bounded by
+/// 10 N m and no effort on it is the rolling mass's at full torque,
+/// `L = v0 T + a T² / 2` with `a = (T_d / rR) / (m + IRyy/rR² + IFyy/rF²)`; trapezoidal
+/// collocation integrates the constant acceleration exactly, so the duration agrees to the
+/// interior point's barrier bias (1e-6 relative), and the drive torque sits at its bound.
+#[test]
+fn the_least_time_straight_run_is_the_rolling_mass_at_full_torque() {
+    let p = Parameters::benchmark();
+    let bike = NonlinearModel::new(&p).unwrap();
+    let mut m = Manoeuvre::new(ManoeuvreObjective::Time, 5.0, 60);
+    m.drive_effort_weight = 0.0;
+    let s = lane_change_with(&bike, 0.0, 18.0, &m, &SolverOptions::default()).unwrap();
+    assert!(s.converged && s.stationarity < 1e-8 && s.complementarity < 1e-8);
+    let mass = p.mR + p.mB + p.mH + p.mF;
+    let equivalent = mass + p.IRyy / (p.rR * p.rR) + p.IFyy / (p.rF * p.rF);
+    let a = (10.0 / p.rR) / equivalent;
+    let exact = (-5.0 + (25.0 + 2.0 * a * 18.0f64).sqrt()) / a;
+    let t = *s.times.last().unwrap();
+    assert!((t - exact).abs() < 1e-6 * exact, "{t} vs {exact}");
+    assert!((s.objective - t).abs() < 1e-12 * t);
+    let worst_steer = s.inputs.iter().fold(0.0f64, |m, u| m.max(u[0].abs()));
+    // The benefit of the drive torque at time t, and so its bound's multiplier, shrinks as
+    // t nears the end (the last node's acts only through the last interval's rear-wheel
+    // rate), so the barrier keeps the late torques further inside: 1e-6 of the bound over
+    // the first half, 1e-3 up to the last node.
+    let n = s.inputs.len();
+    let gap = |range: std::ops::Range<usize>| {
+        s.inputs[range]
+            .iter()
+            .fold(0.0f64, |m, u| m.max((u[1] - 10.0).abs()))
+    };
+    let (early, late) = (gap(0..n / 2), gap(0..n - 1));
+    assert!(
+        worst_steer < 1e-9 && early < 1e-5 && late < 1e-2,
+        "{worst_steer:e}, {early:e}, {late:e}"
+    );
+}
+
+/// The tracking objective is the squared distance to the path: at every node, the distance
+/// from the rear contact to the quintic lane-change curve `y = shift q(x / L)` itself (found
+/// by Newton's method on the curve, not through the solver's spline and path parameter)
+/// recomputes the objective `h Σ ω_k (d_k² + r T_k²)` to 1e-6 relative (the spline through
+/// 121 points of the curve differs from it by about 1e-7 m).
+#[test]
+fn the_tracking_objective_is_the_squared_distance_to_the_path() {
+    let p = Parameters::benchmark();
+    let bike = NonlinearModel::new(&p).unwrap();
+    let m = Manoeuvre::new(ManoeuvreObjective::Tracking, 5.0, 90);
+    let s = lane_change_with(&bike, 1.0, 18.0, &m, &SolverOptions::default()).unwrap();
+    assert!(s.converged && s.stationarity < 1e-8 && s.max_constraint_violation < 1e-8);
+    let (shift, length) = (1.0, 18.0);
+    // The curve (continued straight beyond x = L) and its first two derivatives.
+    let curve = |x: f64| -> (f64, f64, f64) {
+        if x >= length {
+            return (shift, 0.0, 0.0);
+        }
+        let q = x / length;
+        let y = shift * q.powi(3) * (10.0 - 15.0 * q + 6.0 * q * q);
+        let dy = shift * 30.0 * q * q * (1.0 - q).powi(2) / length;
+        let ddy = shift * 60.0 * q * (1.0 - q) * (1.0 - 2.0 * q) / (length * length);
+        (y, dy, ddy)
+    };
+    let h = s.times[1] - s.times[0];
+    let n = s.times.len();
+    let mut objective = 0.0;
+    for (k, (z, u)) in s.states.iter().zip(&s.inputs).enumerate() {
+        let (px, py) = (z[0], z[1]);
+        // Nearest point: the derivative of the squared distance in x vanishes.
+        let mut x = px;
+        for _ in 0..50 {
+            let (y, dy, ddy) = curve(x);
+            let g = (x - px) + (y - py) * dy;
+            let gg = 1.0 + dy * dy + (y - py) * ddy;
+            x -= g / gg;
+        }
+        let d2 = (x - px).powi(2) + (curve(x).0 - py).powi(2);
+        let w = if k == 0 || k == n - 1 { 0.5 } else { 1.0 };
+        objective += h * w * (m.tracking_weight * d2 + m.effort_weight * u[0] * u[0]);
+    }
+    assert!(
+        (objective - s.objective).abs() < 1e-6 * s.objective,
+        "{objective} vs {}",
+        s.objective
+    );
+}
+
+/// First-order optimality seen from outside the solver: perturbing the optimal lane change's
+/// torque by `ε b(t)` and restoring every constraint (the trapezoidal recurrence shot
+/// forward from the fixed start by Newton's method, the six fixed final values met by a
+/// combination of `sin(jπt/T)`, j = 1..6, found by Newton's method with a difference
+/// Jacobian) never lowers the objective: it rises by `O(ε²)` for three shapes `b` and
+/// `ε = ±1e-2, ±1e-3`.
+#[test]
+fn the_optimum_does_not_improve_under_small_feasible_perturbations() {
+    use bike_core::nalgebra::{DMatrix, DVector, SMatrix, SVector};
+    use bike_core::optimal::{SteerControlled, node_jacobian};
+    let p = Parameters::benchmark();
+    let bike = NonlinearModel::new(&p).unwrap();
+    let nodes = 46;
+    let s = lane_change(&bike, 5.0, 1.0, 18.0, nodes, &SolverOptions::default()).unwrap();
+    assert!(s.converged);
+    let system = SteerControlled::new(&bike);
+    let h = s.times[1] - s.times[0];
+    let t_end = *s.times.last().unwrap();
+    let rates = |x: &[f64], u: f64| system.rates(x, &[u]).unwrap();
+    // The states the trapezoidal recurrence gives for the torques `u`.
+    let shoot = |u: &[f64]| -> Vec<Vec<f64>> {
+        let mut xs = vec![s.states[0].clone()];
+        for k in 0..nodes - 1 {
+            let fk = rates(&xs[k], u[k]);
+            let mut next = s.states[k + 1].clone();
+            for _ in 0..20 {
+                let mut z = next.clone();
+                z.push(u[k + 1]);
+                let (f, jac) = node_jacobian(&system, &z).unwrap();
+                let g = SVector::<f64, 8>::from_fn(|i, _| {
+                    next[i] - xs[k][i] - 0.5 * h * (fk[i] + f[i])
+                });
+                let dg = SMatrix::<f64, 8, 8>::from_fn(|i, j| {
+                    f64::from(u8::from(i == j)) - 0.5 * h * jac[i * 9 + j]
+                });
+                let step = dg.lu().solve(&g).unwrap();
+                for i in 0..8 {
+                    next[i] -= step[i];
+                }
+                if step.amax() < 1e-15 {
+                    break;
+                }
+            }
+            xs.push(next);
+        }
+        xs
+    };
+    let target = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    let miss = |u: &[f64]| -> DVector<f64> {
+        let last = shoot(u).pop().unwrap();
+        DVector::from_fn(6, |i, _| last[i + 1] - target[i])
+    };
+    let objective = |u: &[f64]| -> f64 {
+        (0..nodes)
+            .map(|k| {
+                let w = if k == 0 || k == nodes - 1 { 0.5 } else { 1.0 };
+                h * w * u[k] * u[k]
+            })
+            .sum()
+    };
+    let best: Vec<f64> = s.inputs.iter().map(|u| u[0]).collect();
+    // The optimum itself is feasible for the recurrence.
+    assert!(miss(&best).amax() < 1e-8);
+    let basis = |j: usize, t: f64| (j as f64 * std::f64::consts::PI * t / t_end).sin();
+    let shapes: [&dyn Fn(f64) -> f64; 3] = [
+        &|t| (7.0 * std::f64::consts::PI * t / t_end).sin(),
+        &|t| (t / t_end) * (1.0 - t / t_end),
+        &|t| (-((t - 1.0) / 0.3f64).powi(2)).exp(),
+    ];
+    for shape in shapes {
+        for eps in [1e-2, -1e-2, 1e-3, -1e-3] {
+            let mut c = DVector::<f64>::zeros(6);
+            let torque = |c: &DVector<f64>| -> Vec<f64> {
+                (0..nodes)
+                    .map(|k| {
+                        let t = s.times[k];
+                        best[k]
+                            + eps * shape(t)
+                            + (0..6).map(|j| c[j] * basis(j + 1, t)).sum::<f64>()
+                    })
+                    .collect()
+            };
+            for _ in 0..10 {
+                let r = miss(&torque(&c));
+                if r.amax() < 1e-12 {
+                    break;
+                }
+                let mut jac = DMatrix::<f64>::zeros(6, 6);
+                for j in 0..6 {
+                    let mut cj = c.clone();
+                    cj[j] += 1e-7;
+                    jac.set_column(j, &((miss(&torque(&cj)) - &r) / 1e-7));
+                }
+                c -= jac.lu().solve(&r).unwrap();
+            }
+            let u = torque(&c);
+            assert!(miss(&u).amax() < 1e-10, "restoration failed");
+            let change = objective(&u) - s.objective;
+            assert!(
+                change > 0.0 && change < 1e3 * eps * eps,
+                "ε = {eps}: ΔJ = {change:e}"
             );
         }
     }

@@ -1,17 +1,91 @@
-//! `Bicycle.optimize_lane_change`: bike-core's optimal lane change as a dict of numpy arrays.
+//! `Bicycle.optimize_lane_change` and `Bicycle.optimize_path`: bike-core's optimal
+//! manoeuvres as dicts of numpy arrays.
 
+use crate::args::{bad, choice, rows};
 use crate::bicycle::Bicycle;
 use crate::errors::to_py;
-use bike_core::optimal::{SolverOptions, lane_change};
+use bike_core::optimal::{
+    Manoeuvre, ManoeuvreObjective, Path, Solution, SolverOptions, lane_change_with, path_following,
+};
 use numpy::IntoPyArray;
 use numpy::ndarray::Array1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+/// The objectives by name.
+const OBJECTIVES: [(&str, ManoeuvreObjective); 3] = [
+    ("effort", ManoeuvreObjective::Effort),
+    ("tracking", ManoeuvreObjective::Tracking),
+    ("time", ManoeuvreObjective::Time),
+];
+
+/// The weights and bounds a caller may override.
+struct Overrides {
+    effort_weight: Option<f64>,
+    tracking_weight: Option<f64>,
+    time_weight: Option<f64>,
+    drive: bool,
+    max_steer_torque: Option<f64>,
+    max_drive_torque: Option<f64>,
+    max_lean: Option<f64>,
+}
+
+impl Overrides {
+    fn manoeuvre(&self, objective: &str, speed: f64, nodes: usize) -> PyResult<Manoeuvre> {
+        let kind = choice("objective", objective, &OBJECTIVES)?;
+        let mut m = Manoeuvre::new(kind, speed, nodes);
+        m.effort_weight = self.effort_weight.unwrap_or(m.effort_weight);
+        m.tracking_weight = self.tracking_weight.unwrap_or(m.tracking_weight);
+        m.time_weight = self.time_weight.unwrap_or(m.time_weight);
+        m.drive |= self.drive;
+        m.max_steer_torque = self.max_steer_torque.unwrap_or(m.max_steer_torque);
+        m.max_drive_torque = self.max_drive_torque.unwrap_or(m.max_drive_torque);
+        m.max_lean = self.max_lean.unwrap_or(m.max_lean);
+        Ok(m)
+    }
+}
+
+/// The solution as the dict of `bike optimize --format json`, with arrays at the nodes.
+fn dict_of<'py>(py: Python<'py>, s: &Solution, drive: bool) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("converged", s.converged)?;
+    d.set_item("iterations", s.iterations)?;
+    d.set_item("objective", s.objective)?;
+    d.set_item("max_constraint_violation", s.max_constraint_violation)?;
+    d.set_item("stationarity", s.stationarity)?;
+    d.set_item("complementarity", s.complementarity)?;
+    d.set_item("time", s.times.last().copied())?;
+    d.set_item("t", Array1::from_vec(s.times.clone()).into_pyarray(py))?;
+    let names = [
+        "x",
+        "y",
+        "yaw",
+        "lean",
+        "steer",
+        "lean_rate",
+        "steer_rate",
+        "rear_wheel_rate",
+    ];
+    for (k, name) in names.into_iter().enumerate() {
+        let column = Array1::from_iter(s.states.iter().map(|x| x[k]));
+        d.set_item(name, column.into_pyarray(py))?;
+    }
+    let torque = Array1::from_iter(s.inputs.iter().map(|u| u[0]));
+    d.set_item("steer_torque", torque.into_pyarray(py))?;
+    if drive {
+        let torque = Array1::from_iter(s.inputs.iter().map(|u| u[1]));
+        d.set_item("drive_torque", torque.into_pyarray(py))?;
+    }
+    Ok(d)
+}
+
 #[pymethods]
 impl Bicycle {
     #[doc = stub_doc!("Bicycle.optimize_lane_change")]
-    #[pyo3(signature = (speed=5.0, shift=1.0, length=18.0, nodes=180))]
+    #[pyo3(signature = (speed=5.0, shift=1.0, length=18.0, nodes=180, objective="effort",
+        effort_weight=None, tracking_weight=None, time_weight=None, drive=false,
+        max_steer_torque=None, max_drive_torque=None, max_lean=None))]
+    #[allow(clippy::too_many_arguments)]
     fn optimize_lane_change<'py>(
         &self,
         py: Python<'py>,
@@ -19,43 +93,70 @@ impl Bicycle {
         shift: f64,
         length: f64,
         nodes: usize,
+        objective: &str,
+        effort_weight: Option<f64>,
+        tracking_weight: Option<f64>,
+        time_weight: Option<f64>,
+        drive: bool,
+        max_steer_torque: Option<f64>,
+        max_drive_torque: Option<f64>,
+        max_lean: Option<f64>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let model = self.nonlinear()?;
+        let m = Overrides {
+            effort_weight,
+            tracking_weight,
+            time_weight,
+            drive,
+            max_steer_torque,
+            max_drive_torque,
+            max_lean,
+        }
+        .manoeuvre(objective, speed, nodes)?;
         let s = crate::interrupt::raising(py, |_| {
-            lane_change(
-                model,
-                speed,
-                shift,
-                length,
-                nodes,
-                &SolverOptions::default(),
-            )
+            lane_change_with(model, shift, length, &m, &SolverOptions::default())
         })?
         .map_err(to_py)?;
-        let d = PyDict::new(py);
-        d.set_item("converged", s.converged)?;
-        d.set_item("iterations", s.iterations)?;
-        d.set_item("objective", s.objective)?;
-        d.set_item("max_constraint_violation", s.max_constraint_violation)?;
-        d.set_item("stationarity", s.stationarity)?;
-        d.set_item("time", s.times.last().copied())?;
-        d.set_item("t", Array1::from_vec(s.times.clone()).into_pyarray(py))?;
-        let names = [
-            "x",
-            "y",
-            "yaw",
-            "lean",
-            "steer",
-            "lean_rate",
-            "steer_rate",
-            "rear_wheel_rate",
-        ];
-        for (k, name) in names.into_iter().enumerate() {
-            let column = Array1::from_iter(s.states.iter().map(|x| x[k]));
-            d.set_item(name, column.into_pyarray(py))?;
+        dict_of(py, &s, m.drive)
+    }
+
+    #[doc = stub_doc!("Bicycle.optimize_path")]
+    #[pyo3(signature = (path, speed=5.0, nodes=180, objective="tracking",
+        effort_weight=None, tracking_weight=None, drive=false,
+        max_steer_torque=None, max_drive_torque=None, max_lean=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn optimize_path<'py>(
+        &self,
+        py: Python<'py>,
+        path: &Bound<'py, PyAny>,
+        speed: f64,
+        nodes: usize,
+        objective: &str,
+        effort_weight: Option<f64>,
+        tracking_weight: Option<f64>,
+        drive: bool,
+        max_steer_torque: Option<f64>,
+        max_drive_torque: Option<f64>,
+        max_lean: Option<f64>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let model = self.nonlinear()?;
+        let points = rows(path, "path", 2)?;
+        let points: Vec<(f64, f64)> = points.rows().into_iter().map(|r| (r[0], r[1])).collect();
+        let path = Path::new(&points).map_err(|e| bad(format!("`path`: {e}")))?;
+        let m = Overrides {
+            effort_weight,
+            tracking_weight,
+            time_weight: None,
+            drive,
+            max_steer_torque,
+            max_drive_torque,
+            max_lean,
         }
-        let torque = Array1::from_iter(s.inputs.iter().map(|u| u[0]));
-        d.set_item("steer_torque", torque.into_pyarray(py))?;
-        Ok(d)
+        .manoeuvre(objective, speed, nodes)?;
+        let s = crate::interrupt::raising(py, |_| {
+            path_following(model, &path, &m, &SolverOptions::default())
+        })?
+        .map_err(to_py)?;
+        dict_of(py, &s, m.drive)
     }
 }

@@ -39,3 +39,27 @@ def test_the_lane_change_matches_the_cli_and_its_playback(bike_bin, tmp_path):
         states = [json.loads(m.data) for _, c, m in reader.iter_messages(topics=["/bicycle/state"])]
     assert len(states) == 90
     assert abs(states[-1]["time"] - 3.6) < 1e-12
+
+
+def test_path_following_matches_the_cli_and_the_time_objective_frees_the_duration(bike_bin, tmp_path):
+    bike = Bicycle.benchmark()
+    a = np.linspace(0.0, 1.2, 40)
+    arc = np.column_stack([15 * np.sin(a), 15 * (1 - np.cos(a))])
+    run = bike.optimize_path(arc, nodes=60)
+    csv = tmp_path / "arc.csv"
+    np.savetxt(csv, arc, delimiter=",", header="x,y", comments="")
+    cli = json.loads(subprocess.run(
+        [str(bike_bin), "optimize", "path", "--path", str(csv), "--nodes", "60", "--format", "json"],
+        check=True, capture_output=True, text=True,
+    ).stdout)
+    assert run["converged"] and cli["converged"] and run["stationarity"] < 1e-8
+    # The CSV's decimal text rounds the points, so the two agree to that rounding.
+    assert abs(run["objective"] - cli["objective"]) < 1e-9 * abs(cli["objective"])
+    # It starts along the spline's heading: the arc's tangent (0) to the natural end
+    # condition's error (the first chord turns by 0.03 rad).
+    assert abs(run["yaw"][0]) < 0.015 and "drive_torque" not in run
+    # Starting upright it cannot turn in at once, but it ends close to the path's end.
+    assert np.hypot(run["x"][-1] - arc[-1, 0], run["y"][-1] - arc[-1, 1]) < 0.5
+    fast = bike.optimize_lane_change(nodes=40, objective="time")
+    assert fast["converged"] and fast["time"] < 3.6 and fast["drive_torque"].max() <= 10.0
+    assert abs(fast["x"][-1] - 18.0) < 1e-9

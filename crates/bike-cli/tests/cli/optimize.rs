@@ -97,3 +97,119 @@ fn lane_change_refuses_bad_input_and_reports_failure() {
     assert_eq!(v["converged"], false);
     assert_eq!(v["nodes"].as_array().unwrap().len(), 40);
 }
+
+/// `bike optimize path`: a path from a CSV file (a header line, a 12 m arc), followed with
+/// the tracking objective; the JSON keeps the lane change's keys, starts on the path along
+/// its heading, and ends near the path's end (within 0.5 m: the bicycle cannot turn in at
+/// once from upright); the figure draws the tracked path.
+#[test]
+fn path_following_reads_a_csv_path() {
+    let dir = scratch("optimize-path");
+    let csv = dir.join("arc.csv");
+    let mut text = String::from("x,y\n");
+    for k in 0..60 {
+        let a = k as f64 * 0.03;
+        text += &format!("{},{}\n", 12.0 * a.sin(), 12.0 * (1.0 - a.cos()));
+    }
+    std::fs::write(&csv, text).unwrap();
+    let svg = dir.join("path.svg");
+    let o = bike(&[
+        "optimize",
+        "path",
+        "--path",
+        csv.to_str().unwrap(),
+        "--nodes",
+        "80",
+        "--format",
+        "json",
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["converged"], true);
+    assert!(v["stationarity"].as_f64().unwrap() < 1e-8);
+    let nodes = v["nodes"].as_array().unwrap();
+    assert_eq!(nodes.len(), 80);
+    assert!(nodes[0]["drive_torque"].is_null());
+    let last = &nodes[79];
+    let end = (12.0 * 1.77f64.sin(), 12.0 * (1.0 - 1.77f64.cos()));
+    let miss = (last["x"].as_f64().unwrap() - end.0).hypot(last["y"].as_f64().unwrap() - end.1);
+    assert!(miss < 0.5, "{miss} m from the path's end");
+    let svg = std::fs::read_to_string(&svg).unwrap();
+    assert!(svg.contains("tracked path"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The time objective adds the drive torque to every node object and frees the duration;
+/// a path that doubles back, a missing path file, an empty bound and an infeasible
+/// combination of weights are bad input (exit 2, one line naming the cause).
+#[test]
+fn manoeuvre_options_and_bad_paths() {
+    let o = bike(&[
+        "optimize",
+        "lane-change",
+        "--objective",
+        "time",
+        "--nodes",
+        "40",
+        "--format",
+        "json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let nodes = v["nodes"].as_array().unwrap();
+    assert!(
+        nodes
+            .iter()
+            .all(|n| n["drive_torque"].as_f64().unwrap() <= 10.0)
+    );
+    assert!(v["time"].as_f64().unwrap() < 3.6);
+    assert!((nodes[39]["x"].as_f64().unwrap() - 18.0).abs() < 1e-9);
+    let dir = scratch("optimize-bad-path");
+    let back = dir.join("back.csv");
+    std::fs::write(&back, "0,0\n5,0\n2,0.5\n").unwrap();
+    assert_input_error(
+        &bike(&["optimize", "path", "--path", back.to_str().unwrap()]),
+        "not a function of arc length",
+    );
+    let same = dir.join("same.csv");
+    std::fs::write(&same, "0,0\n1,0\n1,0\n").unwrap();
+    assert_input_error(
+        &bike(&["optimize", "path", "--path", same.to_str().unwrap()]),
+        "coincide",
+    );
+    assert_input_error(
+        &bike(&["optimize", "path", "--path", "/nonexistent/path.csv"]),
+        "--path /nonexistent/path.csv",
+    );
+    assert_input_error(
+        &bike(&["optimize", "lane-change", "--max-steer-torque", "0"]),
+        "infeasible bound",
+    );
+    assert_input_error(
+        &bike(&[
+            "optimize",
+            "path",
+            "--path",
+            same.to_str().unwrap(),
+            "--objective",
+            "effort",
+        ]),
+        "coincide",
+    );
+    let line = dir.join("line.csv");
+    std::fs::write(&line, "0,0\n20,0\n").unwrap();
+    assert_input_error(
+        &bike(&[
+            "optimize",
+            "path",
+            "--path",
+            line.to_str().unwrap(),
+            "--objective",
+            "effort",
+        ]),
+        "positive tracking weight",
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -220,4 +220,25 @@ mod tests {
         }
         assert!((p.heading(0.0) - 0.0).abs() < 0.5);
     }
+
+    /// Paths that are not functions of arc length, too short or unreadable are refused with
+    /// the point or line named.
+    #[test]
+    fn bad_paths_are_refused() {
+        let message = |r: Result<Path, InputError>| r.unwrap_err().to_string();
+        assert!(message(Path::new(&[(0.0, 0.0)])).contains("at least 2 points"));
+        assert!(
+            message(Path::new(&[(0.0, 0.0), (1.0, 0.0), (1.0, 0.0), (2.0, 0.0)]))
+                .contains("points 2 and 3 coincide")
+        );
+        assert!(
+            message(Path::new(&[(0.0, 0.0), (2.0, 0.0), (1.0, 0.1)]))
+                .contains("turns back by 174° at point 2")
+        );
+        assert!(message(Path::new(&[(0.0, 0.0), (f64::NAN, 1.0)])).contains("point 2"));
+        assert!(message(Path::parse_csv("x,y\n0,0\n1,a\n")).contains("path line 3"));
+        let p = Path::parse_csv("# a comment\nx, y\n0, 0\n\n3, 4\n").unwrap();
+        assert!((p.length() - 5.0).abs() < 1e-15);
+        assert!((p.heading(1.0) - 4f64.atan2(3.0)).abs() < 1e-12);
+    }
 }

@@ -52,6 +52,7 @@ class FileWarning(UserWarning):
 
 _Speeds = npt.ArrayLike
 _Vector = npt.ArrayLike
+_Rows = npt.ArrayLike
 _StateLike = Union[Mapping[str, float], tuple[_Vector, _Vector]]
 _Motion = tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]
 
@@ -807,23 +808,40 @@ class Bicycle:
         shift: float = 1.0,
         length: float = 18.0,
         nodes: int = 180,
+        objective: str = "effort",
+        effort_weight: Optional[float] = None,
+        tracking_weight: Optional[float] = None,
+        time_weight: Optional[float] = None,
+        drive: bool = False,
+        max_steer_torque: Optional[float] = None,
+        max_drive_torque: Optional[float] = None,
+        max_lean: Optional[float] = None,
     ) -> dict[str, Any]:
-        """The least-effort lane change (the keys of ``bike optimize lane-change --format json``):
+        """The optimal lane change (the keys of ``bike optimize lane-change --format json``):
         from upright straight running at ``speed`` (m/s) to upright straight running shifted
-        ``shift`` m to the right after ``length`` m (duration ``length / speed``), minimizing
-        ``∫ T_delta² dt`` by trapezoidal direct collocation on ``nodes`` nodes (Newton on the
+        ``shift`` m to the right after ``length`` m (duration ``length / speed``), by
+        trapezoidal direct collocation on ``nodes`` nodes (a primal-dual interior point on the
         KKT conditions with exact derivatives).
 
-        Returns ``converged``, ``iterations``, ``objective`` (N² m² s),
-        ``max_constraint_violation``, ``stationarity``, ``time`` (s) and, at the nodes, the
-        arrays ``t``, ``x``, ``y``, ``yaw``, ``lean``, ``steer``, ``lean_rate``, ``steer_rate``,
-        ``rear_wheel_rate`` and ``steer_torque`` (N m); when it did not converge, the solver's
-        last iterate with ``converged`` False.
+        ``objective`` sets the weights' defaults: ``"effort"`` minimizes ``∫ T_delta² dt``;
+        ``"tracking"`` the squared distance to the quintic lane-change path plus ``0.01 ∫
+        T_delta² dt``; ``"time"`` the duration (free, ending at ``x = length``) with the drive
+        torque as a second input, both torques bounded by 10 N m. ``effort_weight`` (per N² m²
+        s), ``tracking_weight`` (per m² s) and ``time_weight`` (per s) override them;
+        ``drive`` adds the drive torque; ``max_steer_torque``, ``max_drive_torque`` (N m) and
+        ``max_lean`` (rad) bound the magnitudes.
+
+        Returns ``converged``, ``iterations``, ``objective``, ``max_constraint_violation``,
+        ``stationarity``, ``complementarity``, ``time`` (s) and, at the nodes, the arrays
+        ``t``, ``x``, ``y``, ``yaw``, ``lean``, ``steer``, ``lean_rate``, ``steer_rate``,
+        ``rear_wheel_rate``, ``steer_torque`` (N m) and, with the drive, ``drive_torque``
+        (N m); when it did not converge, the solver's last iterate with ``converged`` False.
 
         Raises
         ------
         InputError
-            Fewer than 10 nodes, a speed that is not positive, a length that is not positive.
+            Fewer than 10 nodes, a speed or length that is not positive, an unknown
+            objective, a negative weight, a bound that is not positive.
 
         Examples
         --------
@@ -831,6 +849,47 @@ class Bicycle:
         >>> lc = Bicycle.benchmark().optimize_lane_change(nodes=60)
         >>> lc["converged"], bool(abs(lc["y"][-1] - 1.0) < 1e-9), lc["steer_torque"].shape
         (True, True, (60,))
+        >>> fast = Bicycle.benchmark().optimize_lane_change(nodes=40, objective="time")
+        >>> bool(fast["time"] < 3.6), bool(fast["drive_torque"].max() <= 10.0)
+        (True, True)
+        """
+    def optimize_path(
+        self,
+        path: _Rows,
+        speed: float = 5.0,
+        nodes: int = 180,
+        objective: str = "tracking",
+        effort_weight: Optional[float] = None,
+        tracking_weight: Optional[float] = None,
+        drive: bool = False,
+        max_steer_torque: Optional[float] = None,
+        max_drive_torque: Optional[float] = None,
+        max_lean: Optional[float] = None,
+    ) -> dict[str, Any]:
+        """The optimal following of ``path`` (the keys of ``bike optimize path --format
+        json``): an (n, 2) array-like of ``x, y`` points (m), interpolated by a natural cubic
+        spline in arc length; from upright straight running at ``speed`` (m/s) at its first
+        point along its heading, for the time its length takes at that speed, minimizing the
+        squared distance of the rear contact to the path plus ``0.01 ∫ T_delta² dt`` (the
+        weights and bounds as in ``optimize_lane_change``; the tracking weight must be
+        positive).
+
+        Raises
+        ------
+        InputError
+            A path that is not a function of arc length (repeated points, a turn back of more
+            than 90°), fewer than 2 points, not of shape (n, 2); the bad inputs of
+            ``optimize_lane_change``.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from bikedyn import Bicycle
+        >>> a = np.linspace(0.0, 1.2, 40)
+        >>> arc = np.column_stack([15 * np.sin(a), 15 * (1 - np.cos(a))])
+        >>> run = Bicycle.benchmark().optimize_path(arc, nodes=60)
+        >>> run["converged"], run["t"].shape
+        (True, (60,))
         """
     def riding_support(
         self,
