@@ -498,18 +498,105 @@ def basins(bike, peer):
     ]
 
 
+def lane_change(bike):
+    """The least-effort lane change (5 m/s, 1 m to the right in 18 m, 180 nodes) by opty
+    with IPOPT on the harness's SymPy model, against ``optimize_lane_change`` with the
+    same (backward Euler) collocation and objective."""
+    import opty
+    import cyipopt
+
+    import opty_lane_change
+
+    nodes = 180
+    print("generating opty's lane change (about two minutes) ...", file=sys.stderr)
+    prob, guess, gen, (steer, n) = opty_lane_change.build(bike, nodes=nodes)
+    t_peer, (x, info) = best_time(lambda: prob.solve(guess.copy()), 3)
+    solve = lambda rule: bike.optimize_lane_change(nodes=nodes, collocation=rule)
+    t_ours, ours = best_time(lambda: solve("backward-euler"), 5)
+    t_trap, trap = best_time(lambda: solve("trapezoidal"), 5)
+    rel = abs(info["obj_val"] - ours["objective"]) / ours["objective"]
+    torque = x[steer:steer + n]
+    # Moore's steer torque acts on the front frame about the steer axis as ours does.
+    dt = min(np.abs(torque - ours["steer_torque"]).max(), np.abs(torque + ours["steer_torque"]).max())
+    ok = ours["converged"] and info["status"] in (0, 1) and rel < 1e-6
+    return [{
+        "work": f"least-effort lane change, 5 m/s, 1 m in 18 m, {nodes} nodes, backward Euler",
+        "peer": f"opty {opty.__version__} with IPOPT (cyipopt {cyipopt.__version__}, "
+                "Debian's IPOPT with MUMPS) on the SymPy model, constraints and dependent "
+                "accelerations as algebraic unknowns at the nodes, tol 1e-9",
+        "t_peer": t_peer,
+        "t_ours": t_ours,
+        "goal": None,
+        "criterion": ("manoeuvres/lane_change_180_nodes", "trapezoidal"),
+        "agreement": f"objective {ours['objective']:.10f} vs {info['obj_val']:.10f} "
+                     f"(relative {rel:.1e}); steer torque at the nodes within {dt:.1e} N m",
+        "context": f"IPOPT status {info['status']} ({info['status_msg'].decode()}); bikedyn "
+                   f"{ours['iterations']} iterations, trapezoidal {shown(t_trap)} "
+                   f"({trap['iterations']} iterations, objective {trap['objective']:.6f}); the "
+                   f"peer's one-off generation {gen['kane'] + gen['generate']:.0f} s "
+                   f"(KanesMethod {gen['kane']:.1f} s, opty's code {gen['generate']:.1f} s)",
+        "ok": ok,
+    }]
+
+
+def merge_rows(path, rows, table_line):
+    """Replace (or append) the rows of ``rows`` in the table of an existing
+    ``docs/performance.md``, matched by their work column."""
+    with open(path) as f:
+        lines = f.read().split("\n")
+    for r in rows:
+        line = table_line(r)
+        key = f"| {r['work']} |"
+        at = [i for i, l in enumerate(lines) if l.startswith(key)]
+        if at:
+            lines[at[0]] = line
+        else:
+            last = max(i for i, l in enumerate(lines) if l.startswith("| "))
+            lines.insert(last + 1, line)
+    return "\n".join(lines)
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--root", required=True)
     parser.add_argument("--no-write", action="store_true")
+    parser.add_argument("--only", choices=["lane-change"],
+                        help="run one comparison and merge its row into docs/performance.md")
     args = parser.parse_args()
     bike = bikedyn.Bicycle.benchmark()
+
+    def table_line(r):
+        ratio = r["t_peer"] / r["t_ours"]
+        goal = r["goal"] or 0.0
+        verdict = "" if ratio >= goal else " (short of the goal)"
+        crit = criterion_shown(args.root, *r["criterion"]) if r.get("criterion") else ""
+        return (
+            f"| {r['work']} | {r['peer']} | {shown(r['t_peer'])} | "
+            f"{shown(r['t_ours'])} | {ratio:.0f}×{verdict} | "
+            f"{f'≥ {goal:.0f}×' if r['goal'] else '—'} | {crit} | "
+            f"{r['agreement']} | {r.get('context', '')} |"
+        )
+
+    if args.only:
+        rows = lane_change(bike)
+        path = os.path.join(args.root, "docs", "performance.md")
+        text = merge_rows(path, rows, table_line)
+        print("\n".join(table_line(r) for r in rows))
+        if not args.no_write:
+            with open(path + ".tmp", "w") as f:
+                f.write(text)
+            os.replace(path + ".tmp", path)
+        if not all(r["ok"] for r in rows):
+            print("DISAGREEMENT: " + rows[0]["work"], file=sys.stderr)
+            sys.exit(1)
+        return
     rows = [eigen_sweep()]
     print("forming the peer's equations of motion and generating its code ...", file=sys.stderr)
     peer = PeerModel(bike)
     rows += accelerations(bike, peer)
     rows += simulations(bike, peer)
     rows += basins(bike, peer)
+    rows += lane_change(bike)
     lines = [
         "# Performance against peer tools",
         "",
@@ -533,16 +620,7 @@ def main():
     ]
     failed = []
     for r in rows:
-        ratio = r["t_peer"] / r["t_ours"]
-        goal = r["goal"] or 0.0
-        verdict = "" if ratio >= goal else " (short of the goal)"
-        crit = criterion_shown(args.root, *r["criterion"]) if r.get("criterion") else ""
-        lines.append(
-            f"| {r['work']} | {r['peer']} | {shown(r['t_peer'])} | "
-            f"{shown(r['t_ours'])} | {ratio:.0f}×{verdict} | "
-            f"{f'≥ {goal:.0f}×' if r['goal'] else '—'} | {crit} | "
-            f"{r['agreement']} | {r.get('context', '')} |"
-        )
+        lines.append(table_line(r))
         if not r["ok"]:
             failed.append(r["work"])
     lines += [

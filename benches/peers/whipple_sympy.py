@@ -135,4 +135,6 @@ def build():
         "forcing_full": ff,
         "energy": kinetic + potential,
         "holonomic": holonomic[0],
+        "nonholonomic": nonholonomic,
+        "dependent_speeds": [u1, u2, u3, u5, u8],
     }

@@ -5,7 +5,8 @@ use crate::args::{bad, choice, rows};
 use crate::bicycle::Bicycle;
 use crate::errors::to_py;
 use bike_core::optimal::{
-    Manoeuvre, ManoeuvreObjective, Path, Solution, SolverOptions, lane_change_with, path_following,
+    Collocation, Manoeuvre, ManoeuvreObjective, Path, Solution, SolverOptions, lane_change_with,
+    path_following,
 };
 use numpy::IntoPyArray;
 use numpy::ndarray::Array1;
@@ -17,6 +18,12 @@ const OBJECTIVES: [(&str, ManoeuvreObjective); 3] = [
     ("effort", ManoeuvreObjective::Effort),
     ("tracking", ManoeuvreObjective::Tracking),
     ("time", ManoeuvreObjective::Time),
+];
+
+/// The collocation rules by name.
+const COLLOCATIONS: [(&str, Collocation); 2] = [
+    ("trapezoidal", Collocation::Trapezoidal),
+    ("backward-euler", Collocation::BackwardEuler),
 ];
 
 /// The weights and bounds a caller may override.
@@ -31,7 +38,13 @@ struct Overrides {
 }
 
 impl Overrides {
-    fn manoeuvre(&self, objective: &str, speed: f64, nodes: usize) -> PyResult<Manoeuvre> {
+    fn manoeuvre(
+        &self,
+        objective: &str,
+        collocation: &str,
+        speed: f64,
+        nodes: usize,
+    ) -> PyResult<Manoeuvre> {
         let kind = choice("objective", objective, &OBJECTIVES)?;
         let mut m = Manoeuvre::new(kind, speed, nodes);
         m.effort_weight = self.effort_weight.unwrap_or(m.effort_weight);
@@ -41,6 +54,7 @@ impl Overrides {
         m.max_steer_torque = self.max_steer_torque.unwrap_or(m.max_steer_torque);
         m.max_drive_torque = self.max_drive_torque.unwrap_or(m.max_drive_torque);
         m.max_lean = self.max_lean.unwrap_or(m.max_lean);
+        m.collocation = choice("collocation", collocation, &COLLOCATIONS)?;
         Ok(m)
     }
 }
@@ -84,7 +98,8 @@ impl Bicycle {
     #[doc = stub_doc!("Bicycle.optimize_lane_change")]
     #[pyo3(signature = (speed=5.0, shift=1.0, length=18.0, nodes=180, objective="effort",
         effort_weight=None, tracking_weight=None, time_weight=None, drive=false,
-        max_steer_torque=None, max_drive_torque=None, max_lean=None))]
+        max_steer_torque=None, max_drive_torque=None, max_lean=None,
+        collocation="trapezoidal"))]
     #[allow(clippy::too_many_arguments)]
     fn optimize_lane_change<'py>(
         &self,
@@ -101,6 +116,7 @@ impl Bicycle {
         max_steer_torque: Option<f64>,
         max_drive_torque: Option<f64>,
         max_lean: Option<f64>,
+        collocation: &str,
     ) -> PyResult<Bound<'py, PyDict>> {
         let model = self.nonlinear()?;
         let m = Overrides {
@@ -112,7 +128,7 @@ impl Bicycle {
             max_drive_torque,
             max_lean,
         }
-        .manoeuvre(objective, speed, nodes)?;
+        .manoeuvre(objective, collocation, speed, nodes)?;
         let s = crate::interrupt::raising(py, |_| {
             lane_change_with(model, shift, length, &m, &SolverOptions::default())
         })?
@@ -152,7 +168,7 @@ impl Bicycle {
             max_drive_torque,
             max_lean,
         }
-        .manoeuvre(objective, speed, nodes)?;
+        .manoeuvre(objective, "trapezoidal", speed, nodes)?;
         let s = crate::interrupt::raising(py, |_| {
             path_following(model, &path, &m, &SolverOptions::default())
         })?

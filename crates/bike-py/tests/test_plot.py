@@ -77,3 +77,24 @@ def test_orbits_plot_draws_the_branch_and_its_points(tmp_path):
     assert "Hopf point (supercritical)" in labels
     assert {p["kind"] for p in branch["points"]} <= set(labels)
     ax.figure.savefig(tmp_path / "orbits.png")
+
+
+def test_manoeuvre_plot_draws_the_nodes(tmp_path):
+    bike = bikedyn.Bicycle.benchmark()
+    fast = bike.optimize_lane_change(nodes=40, objective="time")
+    axes = plot.manoeuvre(fast)
+    path_line = axes[0].get_lines()[0]
+    np.testing.assert_array_equal(path_line.get_xdata(), fast["x"])
+    np.testing.assert_array_equal(path_line.get_ydata(), fast["y"])
+    np.testing.assert_array_equal(axes[1].get_lines()[0].get_ydata(), np.degrees(fast["lean"]))
+    torques = axes[2].get_lines()
+    assert [line.get_label() for line in torques] == ["steer torque", "drive torque"]
+    np.testing.assert_array_equal(torques[1].get_ydata(), fast["drive_torque"])
+    a = np.linspace(0.0, 1.2, 40)
+    arc = np.column_stack([15 * np.sin(a), 15 * (1 - np.cos(a))])
+    turn = bike.optimize_path(arc, nodes=40)
+    axes = plot.manoeuvre(turn, path=arc)
+    assert axes[0].get_lines()[0].get_label() == "tracked path"
+    np.testing.assert_array_equal(axes[0].get_lines()[1].get_xdata(), turn["x"])
+    assert len(axes[2].get_lines()) == 1
+    axes[0].figure.savefig(tmp_path / "manoeuvre.png")

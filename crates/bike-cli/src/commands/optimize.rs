@@ -5,7 +5,7 @@ use crate::Failure;
 use crate::output::emit;
 use bike_core::NonlinearModel;
 use bike_core::optimal::{
-    Manoeuvre, ManoeuvreObjective, Path, Solution, SolverOptions, lane_change_with,
+    Collocation, Manoeuvre, ManoeuvreObjective, Path, Solution, SolverOptions, lane_change_with,
     nodes_trajectory, path_following,
 };
 use clap::{Args, Subcommand, ValueEnum};
@@ -85,6 +85,10 @@ pub struct ManoeuvreArgs {
     /// Bound on |lean|, rad, or degrees with deg (30deg).
     #[arg(long, value_parser = angle, allow_negative_numbers = true)]
     max_lean: Option<f64>,
+    /// The collocation rule: `trapezoidal` (second order) or `backward-euler` (first
+    /// order, opty's default).
+    #[arg(long, value_enum, default_value_t = Rule::Trapezoidal)]
+    collocation: Rule,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     format: Format,
@@ -101,6 +105,12 @@ pub enum Objective {
     Effort,
     Tracking,
     Time,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum Rule {
+    Trapezoidal,
+    BackwardEuler,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -164,9 +174,10 @@ fn solve_and_report(
     m.max_steer_torque = a.max_steer_torque.unwrap_or(m.max_steer_torque);
     m.max_drive_torque = a.max_drive_torque.unwrap_or(m.max_drive_torque);
     m.max_lean = a.max_lean.map(f64::abs).unwrap_or(m.max_lean);
-    if a.max_lean.is_some_and(|l| l == 0.0) {
-        m.max_lean = 0.0;
-    }
+    m.collocation = match a.collocation {
+        Rule::Trapezoidal => Collocation::Trapezoidal,
+        Rule::BackwardEuler => Collocation::BackwardEuler,
+    };
     let s = solve(&model, &m)?;
     let text = match a.format {
         Format::Json => {

@@ -816,6 +816,7 @@ class Bicycle:
         max_steer_torque: Optional[float] = None,
         max_drive_torque: Optional[float] = None,
         max_lean: Optional[float] = None,
+        collocation: str = "trapezoidal",
     ) -> dict[str, Any]:
         """The optimal lane change (the keys of ``bike optimize lane-change --format json``):
         from upright straight running at ``speed`` (m/s) to upright straight running shifted
@@ -829,7 +830,9 @@ class Bicycle:
         torque as a second input, both torques bounded by 10 N m. ``effort_weight`` (per N² m²
         s), ``tracking_weight`` (per m² s) and ``time_weight`` (per s) override them;
         ``drive`` adds the drive torque; ``max_steer_torque``, ``max_drive_torque`` (N m) and
-        ``max_lean`` (rad) bound the magnitudes.
+        ``max_lean`` (rad) bound the magnitudes. ``collocation="backward-euler"`` uses the
+        first-order rule ``x_{k+1} - x_k = h f_{k+1}`` (opty's default) instead of the
+        trapezoidal one.
 
         Returns ``converged``, ``iterations``, ``objective``, ``max_constraint_violation``,
         ``stationarity``, ``complementarity``, ``time`` (s) and, at the nodes, the arrays

@@ -12,6 +12,9 @@ axes it drew on.
   (Basu-Mandal et al. 2007, Figure 6).
 - :func:`orbits`: the branch of periodic weave motions, lean amplitude against mean speed,
   stable parts thick, the Hopf point and the notable points of the branch marked.
+- :func:`manoeuvre`: an optimal manoeuvre (``Bicycle.optimize_lane_change``,
+  ``Bicycle.optimize_path``): the rear contact's path (and the tracked path), lean and
+  steer, and the torques at the nodes.
 """
 
 from typing import Any, Optional, Sequence
@@ -144,3 +147,35 @@ def orbits(branch: Any, ax: Any = None) -> Any:
     ax.set_ylabel("lean amplitude (rad)")
     ax.legend()
     return ax
+
+
+def manoeuvre(result: Any, path: Any = None, axes: Any = None) -> Any:
+    """An optimal manoeuvre ``result`` (the dict of ``Bicycle.optimize_lane_change`` or
+    ``Bicycle.optimize_path``): the rear contact's path y against x (m, with the tracked
+    ``path``, an (n, 2) array of x, y points, when given), lean and steer (deg) against time,
+    and the steer torque (and the drive torque when there is one, N m) against time.
+
+    ``axes`` is a sequence of three axes or None for a new figure. Returns the three axes.
+    """
+    plt = _pyplot()
+    if axes is None:
+        _, axes = plt.subplots(3, 1, figsize=(7, 8))
+    if path is not None:
+        target = np.asarray(path, dtype=float)
+        axes[0].plot(target[:, 0], target[:, 1], "--", color="0.5", label="tracked path")
+    axes[0].plot(result["x"], result["y"], label="rear contact")
+    axes[0].set_xlabel("x (m)")
+    axes[0].set_ylabel("y (m, right)")
+    axes[0].legend()
+    t = result["t"]
+    axes[1].plot(t, np.degrees(result["lean"]), label="lean")
+    axes[1].plot(t, np.degrees(result["steer"]), label="steer")
+    axes[1].set_ylabel("angle (deg)")
+    axes[1].legend()
+    axes[2].plot(t, result["steer_torque"], label="steer torque")
+    if "drive_torque" in result:
+        axes[2].plot(t, result["drive_torque"], label="drive torque")
+    axes[2].set_ylabel("torque (N m)")
+    axes[2].set_xlabel("time (s)")
+    axes[2].legend()
+    return axes
