@@ -6,7 +6,7 @@ use bike_core::error::BikeError;
 use bike_core::kinematics::coordinate::*;
 use bike_core::nalgebra::{Matrix4, Vector4};
 use bike_core::optimal::{
-    ControlSystem, Manoeuvre, ManoeuvreObjective, Problem, SolverOptions, lane_change,
+    Collocation, ControlSystem, Manoeuvre, ManoeuvreObjective, Problem, SolverOptions, lane_change,
     lane_change_with, solve,
 };
 use bike_core::scalar::Real;
@@ -113,14 +113,44 @@ fn the_linear_minimum_effort_transfer_matches_the_gramian() {
 /// The lane change of the nonlinear bicycle (5 m/s, 1 m to the right over 18 m): it
 /// converges to the KKT tolerance, and its torque history, played back open loop through the
 /// simulator at a tight tolerance, reproduces the optimized states at the nodes to the
-/// collocation's discretization error, which falls at second order as the nodes double.
+/// collocation's discretization error, which falls at the rule's order as the nodes double:
+/// second for the trapezoidal rule, first for backward Euler.
 #[test]
 fn the_lane_change_plays_back_through_the_simulator() {
     let p = Parameters::benchmark();
     let bike = NonlinearModel::new(&p).unwrap();
+    for rule in [Collocation::Trapezoidal, Collocation::BackwardEuler] {
+        let errors = playback_errors(&bike, rule);
+        match rule {
+            // About 4 per doubling (3.4 to 4.1 measured).
+            Collocation::Trapezoidal => {
+                assert!(errors.windows(2).all(|w| w[0] / w[1] > 3.0), "{errors:?}");
+                assert!(errors[2] < 1e-3, "{errors:?}");
+            }
+            // First order: the ratio rises towards 2 per doubling (1.48, 1.58, 1.67
+            // measured; 1.77 at 721 nodes), a second-order term fading.
+            Collocation::BackwardEuler => {
+                let ratios: Vec<f64> = errors.windows(2).map(|w| w[0] / w[1]).collect();
+                let rising = ratios.windows(2).all(|r| r[1] > r[0] && r[1] < 2.1);
+                assert!(rising && ratios[2] > 1.6, "{ratios:?}");
+            }
+        }
+    }
+}
+
+/// The largest state error at the nodes of the lane change on 46, 91 and 181 nodes (and 361
+/// for backward Euler) under `rule`, its torque played back through the simulator.
+fn playback_errors(bike: &NonlinearModel, rule: Collocation) -> Vec<f64> {
+    let p = bike.parameters().clone();
     let mut errors = Vec::new();
-    for nodes in [46, 91, 181] {
-        let s = lane_change(&bike, 5.0, 1.0, 18.0, nodes, &SolverOptions::default()).unwrap();
+    let levels: &[usize] = match rule {
+        Collocation::Trapezoidal => &[46, 91, 181],
+        Collocation::BackwardEuler => &[46, 91, 181, 361],
+    };
+    for &nodes in levels {
+        let mut m = Manoeuvre::new(ManoeuvreObjective::Effort, 5.0, nodes);
+        m.collocation = rule;
+        let s = lane_change_with(bike, 1.0, 18.0, &m, &SolverOptions::default()).unwrap();
         assert!(
             s.converged && s.stationarity < 1e-8 && s.max_constraint_violation < 1e-8,
             "{nodes}: {} iterations, stationarity {:e}",
@@ -174,11 +204,7 @@ fn the_lane_change_plays_back_through_the_simulator() {
         }
         errors.push(worst);
     }
-    // Second order: the error falls by about 4 per doubling (3.4 to 4.1 measured).
-    for w in errors.windows(2) {
-        assert!(w[0] / w[1] > 3.0, "{errors:?}");
-    }
-    assert!(errors[2] < 1e-3, "{errors:?}");
+    errors
 }
 
 /// The exact derivatives of the steer-controlled bicycle's rates (dual numbers for the
