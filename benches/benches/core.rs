@@ -286,7 +286,10 @@ fn orbits(c: &mut Criterion) {
 fn manoeuvres(c: &mut Criterion) {
     use bike_core::NonlinearModel;
     use bike_core::control::GainSchedule;
-    use bike_core::optimal::{SolverOptions, lane_change};
+    use bike_core::optimal::{
+        Manoeuvre, ManoeuvreObjective, Path, SolverOptions, lane_change, lane_change_with,
+        path_following,
+    };
     use bike_core::simulate::{Cruise, Feedback, Inputs, SimOptions};
     let p = Parameters::benchmark();
     let bike = NonlinearModel::new(&p).unwrap();
@@ -304,6 +307,39 @@ fn manoeuvres(c: &mut Criterion) {
                 &SolverOptions::default(),
             )
             .unwrap();
+            assert!(s.converged);
+            s
+        })
+    });
+    // The least-time lane change (drive torque, both torques bounded: the interior point).
+    let fastest = Manoeuvre::new(ManoeuvreObjective::Time, 5.0, 180);
+    group.bench_function("lane_change_least_time_180_nodes", |b| {
+        b.iter(|| {
+            let s = lane_change_with(
+                &bike,
+                1.0,
+                black_box(18.0),
+                &fastest,
+                &SolverOptions::default(),
+            )
+            .unwrap();
+            assert!(s.converged);
+            s
+        })
+    });
+    // Following a 12 m arc from upright (the tracking objective, a path parameter per node).
+    let arc: Vec<(f64, f64)> = (0..60)
+        .map(|k| {
+            let a = k as f64 * 0.03;
+            (12.0 * a.sin(), 12.0 * (1.0 - a.cos()))
+        })
+        .collect();
+    let arc = Path::new(&arc).unwrap();
+    let tracking = Manoeuvre::new(ManoeuvreObjective::Tracking, 5.0, 180);
+    group.bench_function("path_following_arc_180_nodes", |b| {
+        b.iter(|| {
+            let s = path_following(&bike, black_box(&arc), &tracking, &SolverOptions::default())
+                .unwrap();
             assert!(s.converged);
             s
         })

@@ -896,8 +896,11 @@ impl<'a, S: ControlSystem, C: RunningCost> Transcription<'a, S, C> {
             for _attempt in 0..12 {
                 // The KKT matrix [H + Σ + δI, Aᵀ; A, 0] as triplets (a fixed pattern: every
                 // structural entry is written, zero or not, so the symbolic factorization is
-                // reused).
-                let size = nz + m;
+                // reused). A free duration's row and column are dense; they are kept out of
+                // the factorization and eliminated by the bordered solve below.
+                let free = self.free();
+                let nzf = nz - usize::from(free);
+                let size = nzf + m;
                 let mut trip: Vec<Triplet<usize, usize, f64>> = Vec::new();
                 for (k, hk) in hessians.iter().enumerate() {
                     for a in 0..nv {
@@ -910,18 +913,24 @@ impl<'a, S: ControlSystem, C: RunningCost> Transcription<'a, S, C> {
                         }
                     }
                 }
-                if self.free() {
-                    let tj = nz - 1;
-                    for (j, v) in t_row.iter().enumerate() {
-                        trip.push(Triplet::new(tj, j, *v));
-                        trip.push(Triplet::new(j, tj, *v));
-                    }
-                    trip.push(Triplet::new(tj, tj, regularization + sigma[tj]));
+                // The duration's column (in the reduced ordering) and diagonal.
+                let mut t_column = vec![0.0; if free { size } else { 0 }];
+                if free {
+                    t_column[..nzf].copy_from_slice(&t_row);
                 }
                 for &(r, col, v) in &jac {
-                    trip.push(Triplet::new(nz + r, col, v));
-                    trip.push(Triplet::new(col, nz + r, v));
+                    if free && col == nz - 1 {
+                        t_column[nzf + r] = v;
+                        continue;
+                    }
+                    trip.push(Triplet::new(nzf + r, col, v));
+                    trip.push(Triplet::new(col, nzf + r, v));
                 }
+                let t_diagonal = if free {
+                    regularization + sigma[nz - 1]
+                } else {
+                    0.0
+                };
                 let kkt = SparseColMat::<usize, f64>::try_new_from_triplets(size, size, &trip)
                     .map_err(|_| singular())?;
                 if symbolic.is_none() {
@@ -930,17 +939,36 @@ impl<'a, S: ControlSystem, C: RunningCost> Transcription<'a, S, C> {
                 let lu =
                     Lu::try_new_with_symbolic(symbolic.clone().expect("made above"), kkt.as_ref())
                         .map_err(|_| singular())?;
-                let mut rhs =
-                    Mat::<f64>::from_fn(
-                        size,
-                        1,
-                        |i, _| {
-                            if i < nz { -phi_grad[i] } else { -c[i - nz] }
-                        },
-                    );
-                lu.solve_in_place(rhs.as_mut());
-                let dz: Vec<f64> = (0..nz).map(|i| rhs[(i, 0)]).collect();
-                let lambda_new: Vec<f64> = (0..m).map(|i| rhs[(nz + i, 0)]).collect();
+                // Solve the whole system for the right-hand side `(r_z, r_c)` (z with the
+                // duration last, then the constraints): with a free duration `T`, by block
+                // elimination, `x = K⁻¹ (b - c dT)` and `dT = (b_T - cᵀ K⁻¹ b) / (d - cᵀ K⁻¹ c)`.
+                let kkt_solve = |rz: &[f64], rc: &[f64]| -> Vec<f64> {
+                    let columns = if free { 2 } else { 1 };
+                    let mut rhs = Mat::<f64>::from_fn(size, columns, |i, j| match j {
+                        0 if i < nzf => rz[i],
+                        0 => rc[i - nzf],
+                        _ => t_column[i],
+                    });
+                    lu.solve_in_place(rhs.as_mut());
+                    let mut out = vec![0.0; nz + m];
+                    let mut dt = 0.0;
+                    if free {
+                        let cb: f64 = (0..size).map(|i| t_column[i] * rhs[(i, 0)]).sum();
+                        let cc: f64 = (0..size).map(|i| t_column[i] * rhs[(i, 1)]).sum();
+                        dt = (rz[nz - 1] - cb) / (t_diagonal - cc);
+                        out[nz - 1] = dt;
+                    }
+                    for i in 0..size {
+                        let x = rhs[(i, 0)] - if free { rhs[(i, 1)] * dt } else { 0.0 };
+                        out[if i < nzf { i } else { i + usize::from(free) }] = x;
+                    }
+                    out
+                };
+                let rz: Vec<f64> = phi_grad.iter().map(|g| -g).collect();
+                let rc: Vec<f64> = c.iter().map(|v| -v).collect();
+                let rhs = kkt_solve(&rz, &rc);
+                let dz: Vec<f64> = rhs[..nz].to_vec();
+                let lambda_new: Vec<f64> = rhs[nz..].to_vec();
                 if !dz.iter().chain(&lambda_new).all(|v| v.is_finite()) {
                     regularization = (regularization * 10.0).max(1e-6);
                     continue;
@@ -1001,15 +1029,9 @@ impl<'a, S: ControlSystem, C: RunningCost> Transcription<'a, S, C> {
                             // curvature would otherwise cut it short): the same system with
                             // the constraint part `α c(z) + c(z + α dz)`.
                             corrected = true;
-                            let mut rhs = Mat::<f64>::from_fn(size, 1, |i, _| {
-                                if i < nz {
-                                    -phi_grad[i]
-                                } else {
-                                    -(alpha * c[i - nz] + ct[i - nz])
-                                }
-                            });
-                            lu.solve_in_place(rhs.as_mut());
-                            let ds: Vec<f64> = (0..nz).map(|i| rhs[(i, 0)]).collect();
+                            let rc: Vec<f64> = (0..m).map(|i| -(alpha * c[i] + ct[i])).collect();
+                            let rhs = kkt_solve(&rz, &rc);
+                            let ds: Vec<f64> = rhs[..nz].to_vec();
                             let (amax, adual, sl, su) = bound_steps(&z, &zl, &zu, &ds, mu);
                             let trial: Vec<f64> =
                                 z.iter().zip(&ds).map(|(a, d)| a + amax * d).collect();
@@ -1020,7 +1042,7 @@ impl<'a, S: ControlSystem, C: RunningCost> Transcription<'a, S, C> {
                                     + rho * l1(&ct);
                                 if merit <= merit0 + 1e-4 * alpha * slope.min(0.0) {
                                     z = trial;
-                                    lambda = (0..m).map(|i| rhs[(nz + i, 0)]).collect();
+                                    lambda = rhs[nz..].to_vec();
                                     (alpha_dual, dzl, dzu) = (adual, sl, su);
                                     accepted = true;
                                     break;
@@ -1036,12 +1058,12 @@ impl<'a, S: ControlSystem, C: RunningCost> Transcription<'a, S, C> {
                         if self.lo[j].is_finite() {
                             let g = gap_lo(&z, j);
                             let v = zl[j] + alpha_dual * dzl[j];
-                            zl[j] = v.clamp(mu / (1e10 * g), 1e10 * mu.max(1e-300) / g);
+                            zl[j] = v.clamp(mu / (1e10 * g), 1e10 * mu / g);
                         }
                         if self.hi[j].is_finite() {
                             let g = gap_hi(&z, j);
                             let v = zu[j] + alpha_dual * dzu[j];
-                            zu[j] = v.clamp(mu / (1e10 * g), 1e10 * mu.max(1e-300) / g);
+                            zu[j] = v.clamp(mu / (1e10 * g), 1e10 * mu / g);
                         }
                     }
                     regularization *= 0.1;
