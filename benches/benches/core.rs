@@ -344,6 +344,56 @@ fn manoeuvres(c: &mut Criterion) {
             s
         })
     });
+    // The same 180-node lane change NLP solved by ripopt (a pure-Rust IPOPT-style interior
+    // point, its own sparse LDLᵀ), for comparison; its objective must agree with ours.
+    {
+        use bike_core::optimal::{Nlp, NoRunningCost, Problem, SteerControlled};
+        let w = -5.0 / p.rR;
+        let mut problem = Problem::new(
+            3.6,
+            180,
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w].map(Some).to_vec(),
+            vec![
+                None,
+                Some(1.0),
+                Some(0.0),
+                Some(0.0),
+                Some(0.0),
+                Some(0.0),
+                Some(0.0),
+                None,
+            ],
+            vec![1.0],
+        );
+        problem.guess = Some(
+            (0..180)
+                .map(|k| {
+                    let s = k as f64 / 179.0;
+                    vec![18.0 * s, s, 0.0, 0.0, 0.0, 0.0, 0.0, w]
+                })
+                .collect(),
+        );
+        let system = SteerControlled::new(&bike);
+        let ours = lane_change(&bike, 5.0, 1.0, 18.0, 180, &SolverOptions::default()).unwrap();
+        let options = ripopt::SolverOptions {
+            tol: 1e-8,
+            print_level: 0,
+            ..Default::default()
+        };
+        let solve = || {
+            let nlp = RipoptLaneChange {
+                nlp: Nlp::new(&system, &NoRunningCost, &problem).unwrap(),
+            };
+            ripopt::solve(&nlp, &options)
+        };
+        let first = solve();
+        let agreement = (first.objective - ours.objective).abs() / ours.objective;
+        eprintln!(
+            "ripopt: {:?} after {} iterations, objective {:.10} (ours {:.10}, relative {agreement:.1e})",
+            first.status, first.iterations, first.objective, ours.objective
+        );
+        group.bench_function("lane_change_180_nodes_ripopt", |b| b.iter(solve));
+    }
     let schedule = GainSchedule::riding_support(&bike_core::LinearModel::new(&p).unwrap()).unwrap();
     let inputs = Inputs {
         feedback: Some(Feedback::Scheduled(schedule)),
@@ -368,3 +418,94 @@ criterion_group!(
     benches, linear, eigen, dynamics, simulate, sweeps, steady, basins, orbits, manoeuvres
 );
 criterion_main!(benches);
+
+/// The collocation NLP of bike-core handed to ripopt (`NlpProblem`, IPOPT's interface).
+struct RipoptLaneChange<'a> {
+    nlp: bike_core::optimal::Nlp<
+        'a,
+        bike_core::optimal::SteerControlled<'a>,
+        bike_core::optimal::NoRunningCost,
+    >,
+}
+
+impl ripopt::NlpProblem for RipoptLaneChange<'_> {
+    fn num_variables(&self) -> usize {
+        self.nlp.sizes().0
+    }
+    fn num_constraints(&self) -> usize {
+        self.nlp.sizes().1
+    }
+    fn bounds(&self, x_l: &mut [f64], x_u: &mut [f64]) {
+        let (lo, hi) = self.nlp.bounds();
+        x_l.copy_from_slice(&lo);
+        x_u.copy_from_slice(&hi);
+    }
+    fn constraint_bounds(&self, g_l: &mut [f64], g_u: &mut [f64]) {
+        g_l.fill(0.0);
+        g_u.fill(0.0);
+    }
+    fn initial_point(&self, x0: &mut [f64]) {
+        x0.copy_from_slice(&self.nlp.start());
+    }
+    fn objective(&self, x: &[f64], _new_x: bool, obj: &mut f64) -> bool {
+        self.nlp.objective(x).map(|v| *obj = v).is_ok()
+    }
+    fn gradient(&self, x: &[f64], _new_x: bool, grad: &mut [f64]) -> bool {
+        self.nlp
+            .gradient(x)
+            .map(|g| grad.copy_from_slice(&g))
+            .is_ok()
+    }
+    fn constraints(&self, x: &[f64], _new_x: bool, g: &mut [f64]) -> bool {
+        self.nlp
+            .constraints(x)
+            .map(|c| g.copy_from_slice(&c))
+            .is_ok()
+    }
+    fn jacobian_structure(&self) -> (Vec<usize>, Vec<usize>) {
+        let z = self.nlp.start();
+        let j = self.nlp.jacobian(&z).unwrap();
+        (
+            j.iter().map(|e| e.0).collect(),
+            j.iter().map(|e| e.1).collect(),
+        )
+    }
+    fn jacobian_values(&self, x: &[f64], _new_x: bool, vals: &mut [f64]) -> bool {
+        match self.nlp.jacobian(x) {
+            Ok(j) => {
+                for (v, e) in vals.iter_mut().zip(j) {
+                    *v = e.2;
+                }
+                true
+            }
+            Err(_) => false,
+        }
+    }
+    fn hessian_structure(&self) -> (Vec<usize>, Vec<usize>) {
+        let z = self.nlp.start();
+        let lambda = vec![0.0; self.nlp.sizes().1];
+        let h = self.nlp.hessian(&z, 1.0, &lambda).unwrap();
+        (
+            h.iter().map(|e| e.0).collect(),
+            h.iter().map(|e| e.1).collect(),
+        )
+    }
+    fn hessian_values(
+        &self,
+        x: &[f64],
+        _new_x: bool,
+        obj_factor: f64,
+        lambda: &[f64],
+        vals: &mut [f64],
+    ) -> bool {
+        match self.nlp.hessian(x, obj_factor, lambda) {
+            Ok(h) => {
+                for (v, e) in vals.iter_mut().zip(h) {
+                    *v = e.2;
+                }
+                true
+            }
+            Err(_) => false,
+        }
+    }
+}
