@@ -345,35 +345,11 @@ fn manoeuvres(c: &mut Criterion) {
         })
     });
     // The same 180-node lane change NLP solved by ripopt (a pure-Rust IPOPT-style interior
-    // point, its own sparse LDLᵀ), for comparison; its objective must agree with ours.
+    // point, faer's sparse solver), for comparison, with its agreement printed.
     {
-        use bike_core::optimal::{Nlp, NoRunningCost, Problem, SteerControlled};
-        let w = -5.0 / p.rR;
-        let mut problem = Problem::new(
-            3.6,
-            180,
-            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w].map(Some).to_vec(),
-            vec![
-                None,
-                Some(1.0),
-                Some(0.0),
-                Some(0.0),
-                Some(0.0),
-                Some(0.0),
-                Some(0.0),
-                None,
-            ],
-            vec![1.0],
-        );
-        problem.guess = Some(
-            (0..180)
-                .map(|k| {
-                    let s = k as f64 / 179.0;
-                    vec![18.0 * s, s, 0.0, 0.0, 0.0, 0.0, 0.0, w]
-                })
-                .collect(),
-        );
-        let system = SteerControlled::new(&bike);
+        use bike_core::optimal::{Nlp, NoRunningCost, lane_change_problem};
+        let effort = Manoeuvre::new(ManoeuvreObjective::Effort, 5.0, 180);
+        let (system, problem) = lane_change_problem(&bike, 1.0, 18.0, &effort).unwrap();
         let ours = lane_change(&bike, 5.0, 1.0, 18.0, 180, &SolverOptions::default()).unwrap();
         let options = ripopt::SolverOptions {
             tol: 1e-8,

@@ -5,8 +5,8 @@ use crate::args::{bad, choice, rows};
 use crate::bicycle::Bicycle;
 use crate::errors::to_py;
 use bike_core::optimal::{
-    Collocation, Manoeuvre, ManoeuvreObjective, Path, Solution, SolverOptions, lane_change_with,
-    path_following,
+    Collocation, Manoeuvre, ManoeuvreObjective, Path, STATE_NAMES, Solution, SolverOptions,
+    lane_change_with, path_following,
 };
 use numpy::IntoPyArray;
 use numpy::ndarray::Array1;
@@ -70,17 +70,7 @@ fn dict_of<'py>(py: Python<'py>, s: &Solution, drive: bool) -> PyResult<Bound<'p
     d.set_item("complementarity", s.complementarity)?;
     d.set_item("time", s.times.last().copied())?;
     d.set_item("t", Array1::from_vec(s.times.clone()).into_pyarray(py))?;
-    let names = [
-        "x",
-        "y",
-        "yaw",
-        "lean",
-        "steer",
-        "lean_rate",
-        "steer_rate",
-        "rear_wheel_rate",
-    ];
-    for (k, name) in names.into_iter().enumerate() {
+    for (k, name) in STATE_NAMES.into_iter().enumerate() {
         let column = Array1::from_iter(s.states.iter().map(|x| x[k]));
         d.set_item(name, column.into_pyarray(py))?;
     }

@@ -5,8 +5,8 @@ use crate::Failure;
 use crate::output::emit;
 use bike_core::NonlinearModel;
 use bike_core::optimal::{
-    Collocation, Manoeuvre, ManoeuvreObjective, Path, Solution, SolverOptions, lane_change_with,
-    nodes_trajectory, path_following,
+    Collocation, Manoeuvre, ManoeuvreObjective, Path, STATE_NAMES, Solution, SolverOptions,
+    lane_change_with, nodes_trajectory, path_following,
 };
 use clap::{Args, Subcommand, ValueEnum};
 use serde_json::{Value, json};
@@ -220,9 +220,10 @@ pub fn json_of(s: &Solution, drive: bool) -> Value {
         .iter()
         .zip(s.states.iter().zip(&s.inputs))
         .map(|(t, (x, u))| {
-            let mut node = json!({"t": t, "x": x[0], "y": x[1], "yaw": x[2], "lean": x[3],
-                   "steer": x[4], "lean_rate": x[5], "steer_rate": x[6],
-                   "rear_wheel_rate": x[7], "steer_torque": u[0]});
+            let mut node = json!({"t": t, "steer_torque": u[0]});
+            for (name, value) in STATE_NAMES.iter().zip(x) {
+                node[*name] = json!(value);
+            }
             if drive {
                 node["drive_torque"] = json!(u[1]);
             }

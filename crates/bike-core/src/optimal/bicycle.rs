@@ -10,8 +10,9 @@ use crate::error::{BikeError, InputError};
 use crate::kinematics::{Geometry, coordinate::*};
 use crate::scalar::Real;
 
-/// Names of the states of [`SteerControlled`].
-const STATE_NAMES: [&str; 8] = [
+/// Names of the states of [`SteerControlled`], in order (the keys of the manoeuvres' node
+/// records in the shells).
+pub const STATE_NAMES: [&str; 8] = [
     "x",
     "y",
     "yaw",
@@ -312,6 +313,23 @@ pub fn lane_change_with(
         Path::new(&points)
     });
     let reference = reference.transpose()?;
+    let terminal = lane_change_terminal(shift, length, m);
+    let guess = |k| lane_change_guess(shift, length, m.nodes, k);
+    solve_on(
+        model,
+        m,
+        length,
+        (0.0, 0.0, 0.0),
+        terminal,
+        reference.as_ref(),
+        guess,
+        opts,
+    )
+}
+
+/// The lane change's final conditions: upright and straight at `shift`, and at `x = length`
+/// when the duration is free.
+fn lane_change_terminal(shift: f64, length: f64, m: &Manoeuvre) -> Vec<Option<f64>> {
     let mut terminal = vec![
         None,
         Some(shift),
@@ -325,21 +343,47 @@ pub fn lane_change_with(
     if m.time_weight > 0.0 {
         terminal[0] = Some(length);
     }
-    let nodes = m.nodes;
-    let guess = |k: usize| {
-        let s = k as f64 / (nodes.max(2) - 1) as f64;
-        (length * s, shift * s, 0.0)
-    };
-    solve_on(
+    terminal
+}
+
+/// The lane change's starting guess at node `k` of `nodes`: `(x, y, yaw)` on the straight
+/// line to the end.
+fn lane_change_guess(shift: f64, length: f64, nodes: usize, k: usize) -> (f64, f64, f64) {
+    let s = k as f64 / (nodes.max(2) - 1) as f64;
+    (length * s, shift * s, 0.0)
+}
+
+/// The collocation program of [`lane_change_with`] without a tracked path (the tracking
+/// weight must be zero): the system and the problem [`solve`](super::solve) takes, for
+/// external solvers through [`Nlp`](super::Nlp).
+pub fn lane_change_problem<'a>(
+    model: &'a NonlinearModel,
+    shift: f64,
+    length: f64,
+    m: &Manoeuvre,
+) -> Result<(SteerControlled<'a>, Problem), BikeError> {
+    m.validate()?;
+    if m.tracking_weight > 0.0 {
+        return Err(InputError::InvalidOption {
+            reason: "the lane change's program without a path needs a zero tracking weight".into(),
+        }
+        .into());
+    }
+    let system = SteerControlled::new(model);
+    let system = if m.drive { system.with_drive() } else { system };
+    let terminal = lane_change_terminal(shift, length, m);
+    let guess = |k| lane_change_guess(shift, length, m.nodes, k);
+    let problem = problem_of(
         model,
         m,
+        &system,
         length,
         (0.0, 0.0, 0.0),
         terminal,
-        reference.as_ref(),
-        guess,
-        opts,
-    )
+        None,
+        &guess,
+    );
+    Ok((system, problem))
 }
 
 /// Following `path` with the least tracking (and effort) cost of `m`: from upright

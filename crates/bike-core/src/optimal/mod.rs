@@ -24,8 +24,8 @@ mod bicycle;
 mod path;
 
 pub use bicycle::{
-    Manoeuvre, ManoeuvreObjective, SteerControlled, lane_change, lane_change_with,
-    nodes_trajectory, path_following,
+    Manoeuvre, ManoeuvreObjective, STATE_NAMES, SteerControlled, lane_change, lane_change_problem,
+    lane_change_with, nodes_trajectory, path_following,
 };
 pub use path::{Path, PathTracking};
 
