@@ -6,13 +6,19 @@
 //! valgrind --tool=callgrind target/release/examples/profile m2
 //! ```
 //!
-//! Workloads: `m2` (IFToMM M2, 20 s at rtol = atol = 1e-10, 100 Hz), `m2-forces` (the same
-//! with contact forces at the samples), `kane` (Kane's equations at one state, 100,000 times), `eigen` (10,001 speeds with critical speeds),
-//! `sweep` (200 × 200 bicycles, critical speeds on the coarse grid). `RATE=1` samples the
-//! M2 runs at 1 Hz instead of 100 Hz: the difference is what the samples cost.
+//! Workloads:
+//! - `m2`: IFToMM M2, 20 s at rtol = atol = 1e-10, 100 Hz; `m2-forces`: the same with
+//!   contact forces at the samples (`RATE=1` samples the M2 runs at 1 Hz instead of 100 Hz:
+//!   the difference is what the samples cost);
+//! - `lane-change`: the 180-node least-effort lane change (`RAYON_NUM_THREADS=1` for one
+//!   core); `node`: one node's derivatives of its system, 1,000 times each, timed;
+//! - `kane`: Kane's equations at one state, 100,000 times;
+//! - `eigen`: 10,001 speeds with critical speeds;
+//! - `sweep`: 200 × 200 bicycles, critical speeds on the coarse grid.
 
 use bike_core::simulate::{Inputs, SimOptions};
 use bike_core::{LinearModel, NonlinearModel, Parameters, SpeedGrid};
+use std::hint::black_box;
 
 fn m2(contact_forces: bool) {
     let p = Parameters::benchmark();
@@ -38,6 +44,47 @@ fn main() {
     match std::env::args().nth(1).as_deref() {
         Some("m2") => m2(false),
         Some("m2-forces") => m2(true),
+        Some("lane-change") => {
+            // The 180-node least-effort lane change of the criterion bench, once.
+            use bike_core::optimal::{SolverOptions, lane_change};
+            let bike = NonlinearModel::new(&p).unwrap();
+            let s = lane_change(&bike, 5.0, 1.0, 18.0, 180, &SolverOptions::default()).unwrap();
+            eprintln!("{} iterations, objective {:.10}", s.iterations, s.objective);
+        }
+        Some("node") => {
+            // One node's derivatives, 1,000 times each: the structured ones the solver uses
+            // and the plain ones (dual numbers along every variable).
+            use bike_core::optimal::{ControlSystem, SteerControlled, node_hessian, node_jacobian};
+            let bike = NonlinearModel::new(&p).unwrap();
+            let sys = SteerControlled::new(&bike);
+            let z = [0.3, 0.1, 0.05, 0.02, -0.01, 0.1, 0.2, -16.0, 0.4];
+            let mu = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8];
+            let lin = sys.linearization(&z).unwrap();
+            let mut sum = 0.0;
+            let mut time = |name: &str, f: &mut dyn FnMut() -> f64| {
+                let t0 = std::time::Instant::now();
+                for _ in 0..1000 {
+                    sum += f();
+                }
+                eprintln!("{name}: {:.1} us", t0.elapsed().as_secs_f64() * 1e3);
+            };
+            time("rates", &mut || {
+                sys.rates(black_box(&z[..8]), &z[8..]).unwrap()[5]
+            });
+            time("linearization", &mut || {
+                sys.linearization(black_box(&z)).unwrap().1[3]
+            });
+            time("weighted_hessian", &mut || {
+                sys.weighted_hessian(black_box(&z), &mu, &lin).unwrap()[30]
+            });
+            time("node_jacobian (plain)", &mut || {
+                node_jacobian(&sys, black_box(&z)).unwrap().1[3]
+            });
+            time("node_hessian (plain)", &mut || {
+                node_hessian(&sys, black_box(&z), &mu).unwrap()[30]
+            });
+            eprintln!("{sum}");
+        }
         Some("kane") => {
             // Kane's equations at one generic state, 100,000 times (pose included, pitch given).
             let bike = NonlinearModel::new(&p).unwrap();
@@ -46,7 +93,7 @@ fn main() {
             let tau = bike_benches::GENERIC_TORQUES;
             let mut sum = 0.0;
             for _ in 0..100_000 {
-                let q = std::hint::black_box(s.q);
+                let q = black_box(s.q);
                 sum += bike.fast_accelerations(&q, w, tau).unwrap().1[3];
             }
             eprintln!("{sum}");

@@ -252,6 +252,68 @@ fn the_exact_derivatives_match_central_differences() {
     }
 }
 
+/// The steer-controlled bicycle's structured derivatives (dual numbers along lean, steer,
+/// the rates and the torques only; the yaw row and column in closed form from the heading
+/// symmetry; pairs of a torque with a torque or a rate taken as zero) equal the plain ones
+/// (dual and hyper-dual numbers along every variable) with and without the drive torque and
+/// the path parameter. Both are exact, so they differ by round-off only: 1e-12 relative to
+/// the largest entry.
+#[test]
+fn the_structured_derivatives_equal_the_plain_ones() {
+    use bike_core::optimal::{ControlSystem, SteerControlled, node_hessian, node_jacobian};
+    let p = Parameters::benchmark();
+    let bike = NonlinearModel::new(&p).unwrap();
+    let base = SteerControlled::new(&bike);
+    let systems = [
+        (base, vec![0.8]),
+        (base.with_drive(), vec![0.8, -2.5]),
+        (
+            base.with_drive().with_path_parameter(),
+            vec![0.8, -2.5, 3.0],
+        ),
+        (base.with_path_parameter(), vec![-0.4, 3.0]),
+    ];
+    for (system, inputs) in systems {
+        for (x, mu) in [
+            (
+                [1.0, -0.3, 0.2, 0.15, -0.1, 0.4, -0.7, -14.0],
+                [0.3, -1.2, 0.5, 2.0, -0.4, 1.1, 0.9, -0.6],
+            ),
+            (
+                [-4.0, 2.0, 2.7, -0.3, 0.25, -1.1, 0.3, -20.0],
+                [-0.7, 0.2, 1.5, -0.3, 0.8, -0.5, 0.1, 1.3],
+            ),
+        ] {
+            let z: Vec<f64> = x.iter().chain(&inputs).copied().collect();
+            let nv = z.len();
+            let plain = node_jacobian(&system, &z).unwrap();
+            let structured = system.linearization(&z).unwrap();
+            let scale = plain.1.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for i in 0..8 {
+                assert!((plain.0[i] - structured.0[i]).abs() <= 1e-12 * scale);
+                for j in 0..nv {
+                    let (a, b) = (plain.1[i * nv + j], structured.1[i * nv + j]);
+                    assert!(
+                        (a - b).abs() <= 1e-12 * scale,
+                        "J ({i}, {j}), nv {nv}: {a} vs {b}"
+                    );
+                }
+            }
+            let plain = node_hessian(&system, &z, &mu).unwrap();
+            let structured = system.weighted_hessian(&z, &mu, &structured).unwrap();
+            let scale = plain.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for (k, (a, b)) in plain.iter().zip(&structured).enumerate() {
+                assert!(
+                    (a - b).abs() <= 1e-12 * scale,
+                    "H ({}, {}), nv {nv}: {a} vs {b}",
+                    k / nv,
+                    k % nv
+                );
+            }
+        }
+    }
+}
+
 /// A bound on the steer torque below the unbounded optimum's peak is kept, costs effort and
 /// is active over a stretch of nodes (complementarity below the tolerance); a bound above
 /// the peak changes the optimum only by the vanishing barrier (1e-8 relative).

@@ -21,6 +21,28 @@ use crate::linalg::solve3;
 use crate::scalar::Real;
 use nalgebra::{Matrix3, Vector3};
 
+/// Binds `$c`, the configuration part of Kane's equations at pose `$x` as a
+/// [`ConfigurationRef`] to locals of the caller, so that the fast path keeps the parts where
+/// it computes them (moving them into a [`Configuration`] cost the simulation a copy of 2 kB
+/// per evaluation, and a closure over them a few per cent). Returns `None` from the caller
+/// where the partition is singular.
+macro_rules! configuration_ref {
+    ($c:ident, $partition:expr, $geo:expr, $x:expr) => {
+        let (n, lu) = speed_map($partition, $x)?;
+        let parts = partial_velocities($x, &n);
+        let inertia = WorldInertia::new($geo, $x);
+        let mass = mass_matrix($geo, &parts, &inertia);
+        let $c = ConfigurationRef {
+            partition: $partition,
+            n: &n,
+            lu: &lu,
+            parts: &parts,
+            inertia: &inertia,
+            mass: &mass,
+        };
+    };
+}
+
 /// Speeds `u` and accelerations `udot` at configuration `x` (consistent pitch) with
 /// independent speeds `w` and torques `[T_phi, T_delta]`. `None` where the default speed
 /// partition is singular (pivoting) or the reduced mass matrix is.
@@ -79,7 +101,8 @@ pub fn accelerations_in<T: Real>(
     w: [T; 3],
     torques: [T; 3],
 ) -> Option<([T; 8], [T; 8])> {
-    let s = solve(partition, geo, x, w, torques)?;
+    configuration_ref!(c, partition, geo, x);
+    let s = c.solve(geo, x, w, torques)?;
     Some((s.u, s.udot))
 }
 
@@ -97,15 +120,16 @@ pub fn accelerations_and_contact_forces<T: Real>(
     w: [T; 3],
     torques: [T; 3],
 ) -> Option<([T; 8], [T; 8], WheelForces<T>)> {
-    let s = solve(Partition::REAR_WHEEL, geo, x, w, torques)?;
+    configuration_ref!(c, Partition::REAR_WHEEL, geo, x);
+    let s = c.solve(geo, x, w, torques)?;
     let mut acc = s.acc0;
     for b in 0..4 {
         for r in 0..3 {
-            acc.centres[b] += s.parts[r].centres[b] * s.wdot[r];
-            acc.alpha[b] += s.parts[r].omega[b] * s.wdot[r];
+            acc.centres[b] += c.parts[r].centres[b] * s.wdot[r];
+            acc.alpha[b] += c.parts[r].omega[b] * s.wdot[r];
         }
     }
-    let forces = balance(geo, x, &s.m, &acc, &s.inertia, torques);
+    let forces = balance(geo, x, &s.m, &acc, c.inertia, torques);
     Some((s.u, s.udot, forces))
 }
 
@@ -174,100 +198,256 @@ fn balance<T: Real>(
     [total - front, front]
 }
 
-/// What the fast path computes at one state, kept for the contact forces.
+/// What the fast path computes at one state beyond the configuration, kept for the contact
+/// forces.
 struct Solution<T: Real> {
     u: [T; 8],
     udot: [T; 8],
     wdot: [T; 3],
     m: Motion<T>,
-    parts: [Motion<T>; 3],
     acc0: crate::kinematics::Acceleration<T>,
-    inertia: WorldInertia<T>,
 }
 
-#[inline(always)]
-fn solve<T: Real>(
+/// What Kane's equations need of a configuration alone, before any speed: the speed map
+/// `N` (`u = N w`) with the factored dependent block of the constraints, the partial
+/// velocities (the motion of each body per independent speed), the world inertias and the
+/// generalized mass matrix `M_rs = Σ_b m_b v_r·v_s + ω_r·(I_b ω_s)`.
+///
+/// The accelerations are computed from it and the speeds and torques
+/// ([`accelerations`](Self::accelerations)). Where only speeds and torques vary (the
+/// derivatives along them), it can be computed once in `f64` and [lifted](Self::lift) to
+/// the dual numbers: its own derivatives along those directions are zero.
+#[derive(Debug, Clone, Copy)]
+pub struct Configuration<T: Real> {
     partition: Partition,
-    geo: &Geometry<T>,
-    x: &Pose<T>,
-    w: [T; 3],
-    torques: [T; 3],
-) -> Option<Solution<T>> {
-    let zero = [T::zero(); 8];
-    let (n, lu) = speed_map(partition, x)?;
-    let u: [T; 8] = std::array::from_fn(|k| n[k][0] * w[0] + n[k][1] * w[1] + n[k][2] * w[2]);
-    let m = motion(x, &u);
-    // Accelerations at wdot = 0: the dependent accelerations cancel the constraint bias.
-    let bias = acceleration(geo, x, &m, &u, &zero);
-    let b0 = lu.solve(bias.constraints.map(|c| -c));
-    let mut udot0 = zero;
-    for (i, &d) in partition.dependent.iter().enumerate() {
-        udot0[d] = b0[i];
+    n: [[T; 3]; 8],
+    lu: DependentBlock<T>,
+    parts: [Motion<T>; 3],
+    inertia: WorldInertia<T>,
+    mass: [T; 9],
+}
+
+impl<T: Real> Configuration<T> {
+    /// The configuration part at pose `x` (consistent pitch) for the independent speeds of
+    /// `partition`; `None` where the partition is singular.
+    pub fn new(partition: Partition, geo: &Geometry<T>, x: &Pose<T>) -> Option<Self> {
+        let (n, lu) = speed_map(partition, x)?;
+        let parts = partial_velocities(x, &n);
+        let inertia = WorldInertia::new(geo, x);
+        let mass = mass_matrix(geo, &parts, &inertia);
+        Some(Configuration {
+            partition,
+            n,
+            lu,
+            parts,
+            inertia,
+            mass,
+        })
     }
-    // Partial velocities of each body per independent speed: the motion with speeds N[:, r].
-    // (Written out rather than by `array::from_fn`, which moves each motion through
-    // temporaries: a tenth of a simulation's instructions were those copies.)
+
+    /// The same in the scalar type `U` (each number mapped by `lift`).
+    pub fn lift<U: Real>(&self, lift: impl Fn(T) -> U + Copy) -> Configuration<U> {
+        let motion = |m: &Motion<T>| Motion {
+            lean_frame: m.lean_frame.map(lift),
+            omega: m.omega.map(|v| v.map(lift)),
+            rear_contact: m.rear_contact.map(lift),
+            rear_centre: m.rear_centre.map(lift),
+            steer_point: m.steer_point.map(lift),
+            centres: m.centres.map(|v| v.map(lift)),
+        };
+        Configuration {
+            partition: self.partition,
+            n: self.n.map(|row| row.map(lift)),
+            lu: DependentBlock {
+                lu: self.lu.lu.map(lift),
+                perm: self.lu.perm,
+                rear: self.lu.rear.map(|row| row.map(lift)),
+            },
+            parts: [
+                motion(&self.parts[0]),
+                motion(&self.parts[1]),
+                motion(&self.parts[2]),
+            ],
+            inertia: WorldInertia {
+                frames: self.inertia.frames.map(|f| f.map(lift)),
+                axles: self.inertia.axles.map(|a| a.map(lift)),
+                wheels: self.inertia.wheels.map(|(a, b)| (lift(a), lift(b))),
+            },
+            mass: self.mass.map(lift),
+        }
+    }
+
+    /// Speeds `u` and accelerations `udot` with independent speeds `w` and torques
+    /// `[T_phi, T_delta, T_d]` at this configuration of pose `x` (the one it was made at, in
+    /// the same scalar type); `None` where the generalized mass matrix is singular.
+    pub fn accelerations(
+        &self,
+        geo: &Geometry<T>,
+        x: &Pose<T>,
+        w: [T; 3],
+        torques: [T; 3],
+    ) -> Option<([T; 8], [T; 8])> {
+        let s = self.solve(geo, x, w, torques)?;
+        Some((s.u, s.udot))
+    }
+
+    #[inline(always)]
+    fn solve(
+        &self,
+        geo: &Geometry<T>,
+        x: &Pose<T>,
+        w: [T; 3],
+        torques: [T; 3],
+    ) -> Option<Solution<T>> {
+        let c = ConfigurationRef {
+            partition: self.partition,
+            n: &self.n,
+            lu: &self.lu,
+            parts: &self.parts,
+            inertia: &self.inertia,
+            mass: &self.mass,
+        };
+        c.solve(geo, x, w, torques)
+    }
+}
+
+/// A [`Configuration`] by reference (see `configuration_ref!`).
+#[derive(Clone, Copy)]
+struct ConfigurationRef<'a, T: Real> {
+    partition: Partition,
+    n: &'a [[T; 3]; 8],
+    lu: &'a DependentBlock<T>,
+    parts: &'a [Motion<T>; 3],
+    inertia: &'a WorldInertia<T>,
+    mass: &'a [T; 9],
+}
+
+impl<T: Real> ConfigurationRef<'_, T> {
+    /// The speed part of Kane's equations: speeds, accelerations at `wdot = 0`, the
+    /// generalized forces and the solve for `wdot`.
+    #[inline(always)]
+    fn solve(
+        &self,
+        geo: &Geometry<T>,
+        x: &Pose<T>,
+        w: [T; 3],
+        torques: [T; 3],
+    ) -> Option<Solution<T>> {
+        let (n, partition, parts) = (self.n, self.partition, self.parts);
+        let zero = [T::zero(); 8];
+        let u: [T; 8] = std::array::from_fn(|k| n[k][0] * w[0] + n[k][1] * w[1] + n[k][2] * w[2]);
+        let m = motion(x, &u);
+        // Accelerations at wdot = 0: the dependent accelerations cancel the constraint bias.
+        let bias = acceleration(geo, x, &m, &u, &zero);
+        let b0 = self.lu.solve(bias.constraints.map(|c| -c));
+        let mut udot0 = zero;
+        for (i, &d) in partition.dependent.iter().enumerate() {
+            udot0[d] = b0[i];
+        }
+        // Accelerations at wdot = 0, the dependent part udot0 included: the accelerations
+        // are affine in udot with the partial velocities as coefficients, so the udot0 part
+        // is the motion with speeds udot0.
+        let acc0 = {
+            let extra = motion(x, &udot0);
+            let mut a = bias;
+            for b in 0..4 {
+                a.centres[b] += extra.centres[b];
+                a.alpha[b] += extra.omega[b];
+            }
+            a
+        };
+        let gravity = Vector3::new(T::zero(), T::zero(), geo.g);
+        let applied = super::applied_torques(x, torques);
+        let mut fr = [T::zero(); 3];
+        let terms = BodyTerms {
+            geo,
+            acc0: &acc0,
+            omega: &m.omega,
+            parts,
+            inertia: self.inertia,
+            applied: &applied,
+            gravity,
+        };
+        terms.add::<0>(&mut fr);
+        terms.add::<1>(&mut fr);
+        terms.add::<2>(&mut fr);
+        terms.add::<3>(&mut fr);
+        let wdot = solve3(self.mass, &fr)?;
+        let udot: [T; 8] = std::array::from_fn(|k| {
+            udot0[k] + n[k][0] * wdot[0] + n[k][1] * wdot[1] + n[k][2] * wdot[2]
+        });
+        Some(Solution {
+            u,
+            udot,
+            wdot,
+            m,
+            acc0,
+        })
+    }
+}
+
+/// The partial velocities: the motion of every body with the speeds `N[:, r]`, for each
+/// independent speed `r`.
+#[inline(always)]
+fn partial_velocities<T: Real>(x: &Pose<T>, n: &[[T; 3]; 8]) -> [Motion<T>; 3] {
+    // Written out rather than by `array::from_fn`, which moves each motion through
+    // temporaries: a tenth of a simulation's instructions were those copies.
     let column = |r: usize| -> [T; 8] { std::array::from_fn(|k| n[k][r]) };
-    let parts: [Motion<T>; 3] = [
+    [
         motion(x, &column(0)),
         motion(x, &column(1)),
         motion(x, &column(2)),
-    ];
-    // Accelerations at wdot = 0, the dependent part udot0 included: the accelerations are
-    // affine in udot with the partial velocities as coefficients, so the udot0 part is the
-    // motion with speeds udot0.
-    let acc0 = {
-        let extra = motion(x, &udot0);
-        let mut a = bias;
-        for b in 0..4 {
-            a.centres[b] += extra.centres[b];
-            a.alpha[b] += extra.omega[b];
-        }
-        a
-    };
-    let inertia = WorldInertia::new(geo, x);
-    let gravity = Vector3::new(T::zero(), T::zero(), geo.g);
-    let applied = super::applied_torques(x, torques);
-    let mut mr = [T::zero(); 9];
-    let mut fr = [T::zero(); 3];
-    let terms = BodyTerms {
-        geo,
-        acc0: &acc0,
-        omega: &m.omega,
-        parts: &parts,
-        inertia: &inertia,
-        applied: &applied,
-        gravity,
-    };
-    terms.add::<0>(&mut mr, &mut fr);
-    terms.add::<1>(&mut mr, &mut fr);
-    terms.add::<2>(&mut mr, &mut fr);
-    terms.add::<3>(&mut mr, &mut fr);
-    for r in 1..3 {
-        for s in 0..r {
-            mr[r * 3 + s] = mr[s * 3 + r];
-        }
-    }
-    let wdot = solve3(&mr, &fr)?;
-    let udot: [T; 8] = std::array::from_fn(|k| {
-        udot0[k] + n[k][0] * wdot[0] + n[k][1] * wdot[1] + n[k][2] * wdot[2]
-    });
-    Some(Solution {
-        u,
-        udot,
-        wdot,
-        m,
-        parts,
-        acc0,
-        inertia,
-    })
+    ]
 }
 
-/// What each body adds to Kane's equations at `wdot = 0`: the generalized mass matrix
-/// `M_rs += m v_r·v_s + ω_r·(I ω_s)` (upper triangle) and the generalized active and
-/// inertia forces `f_r += v_r·(m (g - a₀)) + ω_r·(τ - I α₀ - ω × I ω)`, with `v_r`, `ω_r` the
-/// partial velocities. The body index is a constant parameter, so that the per-body choices
-/// (its inertia operator, its array entries) are made when compiling.
+/// The generalized mass matrix `M_rs = Σ_b m_b v_r·v_s + ω_r·(I_b ω_s)` (row-major).
+#[inline(always)]
+fn mass_matrix<T: Real>(
+    geo: &Geometry<T>,
+    parts: &[Motion<T>; 3],
+    inertia: &WorldInertia<T>,
+) -> [T; 9] {
+    let mut mass = [T::zero(); 9];
+    mass_terms::<T, 0>(geo, parts, inertia, &mut mass);
+    mass_terms::<T, 1>(geo, parts, inertia, &mut mass);
+    mass_terms::<T, 2>(geo, parts, inertia, &mut mass);
+    mass_terms::<T, 3>(geo, parts, inertia, &mut mass);
+    for r in 1..3 {
+        for s in 0..r {
+            mass[r * 3 + s] = mass[s * 3 + r];
+        }
+    }
+    mass
+}
+
+/// What body `B` adds to the generalized mass matrix, `M_rs += m v_r·v_s + ω_r·(I ω_s)`
+/// (upper triangle), with `v_r`, `ω_r` its partial velocities. The body index is a constant
+/// parameter, so that the per-body choices (its inertia operator, its array entries) are
+/// made when compiling.
+#[inline(always)]
+fn mass_terms<T: Real, const B: usize>(
+    geo: &Geometry<T>,
+    parts: &[Motion<T>; 3],
+    inertia: &WorldInertia<T>,
+    mr: &mut [T; 9],
+) {
+    let mass = geo.masses[B];
+    let iw = [
+        inertia.apply(B, &parts[0].omega[B]),
+        inertia.apply(B, &parts[1].omega[B]),
+        inertia.apply(B, &parts[2].omega[B]),
+    ];
+    for r in 0..3 {
+        let (v, o) = (parts[r].centres[B], parts[r].omega[B]);
+        for s in r..3 {
+            mr[r * 3 + s] += v.dot(&parts[s].centres[B]) * mass + o.dot(&iw[s]);
+        }
+    }
+}
+
+/// What each body adds to the generalized active and inertia forces at `wdot = 0`,
+/// `f_r += v_r·(m (g - a₀)) + ω_r·(τ - I α₀ - ω × I ω)`, with `v_r`, `ω_r` the partial
+/// velocities. The body index is a constant parameter (see [`mass_terms`]).
 struct BodyTerms<'a, T: Real> {
     geo: &'a Geometry<T>,
     acc0: &'a crate::kinematics::Acceleration<T>,
@@ -280,26 +460,16 @@ struct BodyTerms<'a, T: Real> {
 
 impl<T: Real> BodyTerms<'_, T> {
     #[inline(always)]
-    fn add<const B: usize>(&self, mr: &mut [T; 9], fr: &mut [T; 3]) {
+    fn add<const B: usize>(&self, fr: &mut [T; 3]) {
         let apply = |v: &Vector3<T>| self.inertia.apply(B, v);
         let mass = self.geo.masses[B];
         let (a0, al0) = (self.acc0.centres[B], self.acc0.alpha[B]);
         let om = self.omega[B];
         let force = (self.gravity - a0) * mass;
         let moment = self.applied[B] - apply(&al0) - om.cross(&apply(&om));
-        let parts = self.parts;
-        let iw = [
-            apply(&parts[0].omega[B]),
-            apply(&parts[1].omega[B]),
-            apply(&parts[2].omega[B]),
-        ];
-        for r in 0..3 {
-            let (v, o) = (parts[r].centres[B], parts[r].omega[B]);
-            fr[r] += v.dot(&force) + o.dot(&moment);
-            // The generalized mass matrix is symmetric: the upper triangle, mirrored below.
-            for s in r..3 {
-                mr[r * 3 + s] += v.dot(&parts[s].centres[B]) * mass + o.dot(&iw[s]);
-            }
+        for (r, f) in fr.iter_mut().enumerate() {
+            let (v, o) = (self.parts[r].centres[B], self.parts[r].omega[B]);
+            *f += v.dot(&force) + o.dot(&moment);
         }
     }
 }
@@ -381,6 +551,7 @@ fn constraint_columns<T: Real>(x: &Pose<T>) -> [[T; 5]; 8] {
 /// symmetric about their `xz` planes: `I = Ixx x xᵀ + Iyy y yᵀ + Izz z zᵀ + Ixz (x zᵀ + z xᵀ)`
 /// with `x, y, z` the columns of `R`); the wheels are axisymmetric, so theirs is
 /// `Ixx 1 + (Iyy - Ixx) a aᵀ` with `a` the axle, applied without forming the matrix.
+#[derive(Debug, Clone, Copy)]
 struct WorldInertia<T: Real> {
     /// `[xx, yy, zz, xy, xz, yz]` of the rear and front frames.
     frames: [[T; 6]; 2],
@@ -448,6 +619,7 @@ impl<T: Real> WorldInertia<T> {
 /// speeds (a 3×3 system, factored once by Gaussian elimination with partial pivoting), after
 /// which the rear rows give the x and y rates. `det A_d` equals the 3×3 determinant, so both
 /// are singular together.
+#[derive(Debug, Clone, Copy)]
 struct DependentBlock<T: Real> {
     /// LU factors of the row-permuted reduced 3×3 block, row-major (unit lower part below).
     lu: [T; 9],

@@ -265,17 +265,33 @@ pub fn reduced_accelerations<T: Real>(
     let [x, y, yaw, lean, steer, rear_wheel, front_wheel] = coordinates;
     let theta = pitch(geo, lean, steer, pitch_guess)?;
     let q = [x, y, yaw, lean, theta, steer, rear_wheel, front_wheel];
-    let u = dependent_speeds(geo, &q, rates)?;
-    let udot = match method {
-        Method::NewtonEuler => {
-            newton_euler::accelerations(geo, &pose(geo, &q), &u, torques).map(|(a, _)| a)
-        }
-        Method::Lagrange => lagrange::accelerations(p, &q, &u, torques),
-        Method::Kane => kane::accelerations(geo, &pose(geo, &q), rates, torques).map(|(_, a)| a),
-    }
-    .ok_or(NumericalError::Singular {
+    let singular = NumericalError::Singular {
         system: "constrained system of the equations of motion",
-    })?;
+    };
+    let (u, udot) = match method {
+        // Kane's method solves the rolling constraints itself (its speed map): one pose, and
+        // the dependent speeds from it. Only where it fails is the general solve run, for its
+        // error (a singular partition) before the generic one.
+        Method::Kane => match kane::accelerations(geo, &pose(geo, &q), rates, torques) {
+            Some(solution) => solution,
+            None => {
+                dependent_speeds(geo, &q, rates)?;
+                return Err(singular.into());
+            }
+        },
+        Method::NewtonEuler => {
+            let u = dependent_speeds(geo, &q, rates)?;
+            let udot = newton_euler::accelerations(geo, &pose(geo, &q), &u, torques);
+            (u, udot.ok_or(singular)?.0)
+        }
+        Method::Lagrange => {
+            let u = dependent_speeds(geo, &q, rates)?;
+            (
+                u,
+                lagrange::accelerations(p, &q, &u, torques).ok_or(singular)?,
+            )
+        }
+    };
     Ok((q, u, udot))
 }
 

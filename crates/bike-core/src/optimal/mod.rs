@@ -32,9 +32,11 @@ pub use path::{Path, PathTracking};
 use crate::error::{BikeError, InputError, NumericalError};
 use crate::scalar::Real;
 use faer::Mat;
-use faer::prelude::Solve;
-use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
-use faer::sparse::{SparseColMat, Triplet};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::sparse::linalg::SupernodalThreshold;
+use faer::sparse::linalg::lu::{LuSymbolicParams, NumericLu, SymbolicLu, factorize_symbolic_lu};
+use faer::sparse::{Argsort, Pair, SparseColMat, SymbolicSparseColMat, Triplet};
+use faer::{Conj, Par};
 use num_dual::{Dual64, HyperDual64};
 use rayon::prelude::*;
 
@@ -61,6 +63,33 @@ pub trait ControlSystem: Sync {
         (0..self.state_size() + self.input_size())
             .map(|i| format!("z{i}"))
             .collect()
+    }
+
+    /// The rates and their Jacobian at `z = [x, u]` (row-major, `nx × nv`), exact. By default
+    /// [`node_jacobian`] (dual numbers, one direction per variable); a system may use its
+    /// structure (variables the rates ignore, symmetries), as long as the result is the same.
+    fn linearization(&self, z: &[f64]) -> Result<NodeLinearization, BikeError>
+    where
+        Self: Sized,
+    {
+        node_jacobian(self, z)
+    }
+
+    /// The Hessian (`nv × nv`, row-major) of `μᵀ f` at `z`, exact, given the
+    /// [`linearization`](Self::linearization) there. By default [`node_hessian`] (hyper-dual
+    /// numbers, one pair of [`curved`](Self::curved) variables at a time); a system may use
+    /// its structure, as long as the result is the same.
+    fn weighted_hessian(
+        &self,
+        z: &[f64],
+        mu: &[f64],
+        linearization: &NodeLinearization,
+    ) -> Result<Vec<f64>, BikeError>
+    where
+        Self: Sized,
+    {
+        let _ = linearization;
+        node_hessian(self, z, mu)
     }
 }
 
@@ -235,6 +264,10 @@ pub fn node_jacobian<S: ControlSystem>(
 /// [`curved`](ControlSystem::curved) are zero).
 pub fn node_hessian<S: ControlSystem>(s: &S, z: &[f64], mu: &[f64]) -> Result<Vec<f64>, BikeError> {
     let (nx, nv) = (s.state_size(), z.len());
+    if mu.iter().all(|&m| m == 0.0) {
+        // Zero weights (the first iteration's multipliers): the Hessian is zero.
+        return Ok(vec![0.0; nv * nv]);
+    }
     let curved = s.curved();
     let mut failure = None;
     let h = pair_hessian(nv, &curved, |a, b| {
@@ -254,7 +287,7 @@ pub fn node_hessian<S: ControlSystem>(s: &S, z: &[f64], mu: &[f64]) -> Result<Ve
 }
 
 /// `z` as hyper-dual numbers seeded along variables `a` and `b`.
-fn hyper_dual(z: &[f64], a: usize, b: usize) -> Vec<HyperDual64> {
+pub(super) fn hyper_dual(z: &[f64], a: usize, b: usize) -> Vec<HyperDual64> {
     (0..z.len())
         .map(|i| {
             HyperDual64::new(
@@ -512,7 +545,9 @@ impl<'a, S: ControlSystem, C: RunningCost> Nlp<'a, S, C> {
         let mut out = Vec::new();
         for k in 0..n {
             let (mu_k, nu_k) = t.node_multipliers(z, lambda, k);
-            let hk = node_hessian(t.system, &z[k * nv..(k + 1) * nv], &mu_k)?;
+            let hk = t
+                .system
+                .weighted_hessian(&z[k * nv..(k + 1) * nv], &mu_k, &e.nodes[k])?;
             for a in 0..nv {
                 for b in 0..=a {
                     let v = hk[a * nv + b] + sigma * h * t.omega(k) * e.costs[k].2[a * nv + b];
@@ -686,7 +721,7 @@ impl<'a, S: ControlSystem, C: RunningCost> Transcription<'a, S, C> {
             .map(|k| {
                 let zk = &z[k * nv..(k + 1) * nv];
                 if derivatives {
-                    node_jacobian(self.system, zk)
+                    self.system.linearization(zk)
                 } else {
                     Ok((self.system.rates(&zk[..nx], &zk[nx..])?, Vec::new()))
                 }
@@ -915,6 +950,8 @@ impl<'a, S: ControlSystem, C: RunningCost> Transcription<'a, S, C> {
             (alpha_max, alpha_dual, dzl, dzu)
         };
         let mut symbolic: Option<SymbolicLu<usize>> = None;
+        let mut numeric = NumericLu::<usize, f64>::new();
+        let mut pattern: Option<(SymbolicSparseColMat<usize>, Argsort<usize>)> = None;
         let mut eval = self.evaluate(&z, true)?;
         let mut iterations = 0;
         let mut converged = false;
@@ -950,7 +987,8 @@ impl<'a, S: ControlSystem, C: RunningCost> Transcription<'a, S, C> {
                 .into_par_iter()
                 .map(|k| {
                     let (mu_k, _) = self.node_multipliers(&z, &lambda, k);
-                    let mut hk = node_hessian(self.system, &z[k * nv..(k + 1) * nv], &mu_k)?;
+                    let zk = &z[k * nv..(k + 1) * nv];
+                    let mut hk = self.system.weighted_hessian(zk, &mu_k, &eval.nodes[k])?;
                     for (x, c) in hk.iter_mut().zip(&eval.costs[k].2) {
                         *x += h * self.omega(k) * c;
                     }
@@ -1009,7 +1047,8 @@ impl<'a, S: ControlSystem, C: RunningCost> Transcription<'a, S, C> {
                 let free = self.free();
                 let nzf = nz - usize::from(free);
                 let size = nzf + m;
-                let mut trip: Vec<Triplet<usize, usize, f64>> = Vec::new();
+                let mut trip: Vec<Triplet<usize, usize, f64>> =
+                    Vec::with_capacity(n * nv * nv + 2 * jac.len());
                 for (k, hk) in hessians.iter().enumerate() {
                     for a in 0..nv {
                         for b in 0..nv {
@@ -1039,25 +1078,62 @@ impl<'a, S: ControlSystem, C: RunningCost> Transcription<'a, S, C> {
                 } else {
                     0.0
                 };
-                let kkt = SparseColMat::<usize, f64>::try_new_from_triplets(size, size, &trip)
+                // The pattern and the order of the values in it are the same at every
+                // iteration: sorted once.
+                if pattern.is_none() {
+                    let pairs: Vec<Pair<usize, usize>> =
+                        trip.iter().map(|t| Pair::new(t.row, t.col)).collect();
+                    pattern = Some(
+                        SymbolicSparseColMat::try_new_from_indices(size, size, &pairs)
+                            .map_err(|_| singular())?,
+                    );
+                }
+                let (structure, order) = pattern.as_ref().expect("made above");
+                let values: Vec<f64> = trip.iter().map(|t| t.val).collect();
+                let kkt = SparseColMat::new_from_argsort(structure.clone(), order, &values)
                     .map_err(|_| singular())?;
                 if symbolic.is_none() {
-                    symbolic = Some(SymbolicLu::try_new(kkt.symbolic()).map_err(|_| singular())?);
+                    // The supernodal factorization: the KKT systems of collocation are banded
+                    // with dense node blocks, where it takes half the simplicial one's work.
+                    let params = LuSymbolicParams {
+                        supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
+                        ..Default::default()
+                    };
+                    symbolic = Some(
+                        factorize_symbolic_lu(kkt.symbolic(), params).map_err(|_| singular())?,
+                    );
                 }
-                let lu =
-                    Lu::try_new_with_symbolic(symbolic.clone().expect("made above"), kkt.as_ref())
-                        .map_err(|_| singular())?;
+                let sym = symbolic.as_ref().expect("made above");
+                let mut scratch = MemBuffer::new(
+                    sym.factorize_numeric_lu_scratch::<f64>(Par::Seq, Default::default()),
+                );
+                let lu = sym
+                    .factorize_numeric_lu(
+                        &mut numeric,
+                        kkt.as_ref(),
+                        Par::Seq,
+                        MemStack::new(&mut scratch),
+                        Default::default(),
+                    )
+                    .map_err(|_| singular())?;
+                let mut solve_scratch =
+                    MemBuffer::new(sym.solve_in_place_scratch::<f64>(2, Par::Seq));
                 // Solve the whole system for the right-hand side `(r_z, r_c)` (z with the
                 // duration last, then the constraints): with a free duration `T`, by block
                 // elimination, `x = K⁻¹ (b - c dT)` and `dT = (b_T - cᵀ K⁻¹ b) / (d - cᵀ K⁻¹ c)`.
-                let kkt_solve = |rz: &[f64], rc: &[f64]| -> Vec<f64> {
+                let mut kkt_solve = |rz: &[f64], rc: &[f64]| -> Vec<f64> {
                     let columns = if free { 2 } else { 1 };
                     let mut rhs = Mat::<f64>::from_fn(size, columns, |i, j| match j {
                         0 if i < nzf => rz[i],
                         0 => rc[i - nzf],
                         _ => t_column[i],
                     });
-                    lu.solve_in_place(rhs.as_mut());
+                    lu.solve_in_place_with_conj(
+                        Conj::No,
+                        rhs.as_mut(),
+                        Par::Seq,
+                        MemStack::new(&mut solve_scratch),
+                    );
                     let mut out = vec![0.0; nz + m];
                     let mut dt = 0.0;
                     if free {
