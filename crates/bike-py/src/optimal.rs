@@ -44,9 +44,14 @@ impl Overrides {
         collocation: &str,
         speed: f64,
         nodes: usize,
+        following: bool,
     ) -> PyResult<Manoeuvre> {
         let kind = choice("objective", objective, &OBJECTIVES)?;
-        let mut m = Manoeuvre::new(kind, speed, nodes);
+        let mut m = if following {
+            Manoeuvre::following(kind, speed, nodes)
+        } else {
+            Manoeuvre::new(kind, speed, nodes)
+        };
         m.effort_weight = self.effort_weight.unwrap_or(m.effort_weight);
         m.tracking_weight = self.tracking_weight.unwrap_or(m.tracking_weight);
         m.time_weight = self.time_weight.unwrap_or(m.time_weight);
@@ -118,7 +123,7 @@ impl Bicycle {
             max_drive_torque,
             max_lean,
         }
-        .manoeuvre(objective, collocation, speed, nodes)?;
+        .manoeuvre(objective, collocation, speed, nodes, false)?;
         let s = crate::interrupt::raising(py, |_| {
             lane_change_with(model, shift, length, &m, &SolverOptions::default())
         })?
@@ -128,7 +133,7 @@ impl Bicycle {
 
     #[doc = stub_doc!("Bicycle.optimize_path")]
     #[pyo3(signature = (path, speed=5.0, nodes=180, objective="tracking",
-        effort_weight=None, tracking_weight=None, drive=false,
+        effort_weight=None, tracking_weight=None, time_weight=None, drive=false,
         max_steer_torque=None, max_drive_torque=None, max_lean=None))]
     #[allow(clippy::too_many_arguments)]
     fn optimize_path<'py>(
@@ -140,6 +145,7 @@ impl Bicycle {
         objective: &str,
         effort_weight: Option<f64>,
         tracking_weight: Option<f64>,
+        time_weight: Option<f64>,
         drive: bool,
         max_steer_torque: Option<f64>,
         max_drive_torque: Option<f64>,
@@ -152,13 +158,13 @@ impl Bicycle {
         let m = Overrides {
             effort_weight,
             tracking_weight,
-            time_weight: None,
+            time_weight,
             drive,
             max_steer_torque,
             max_drive_torque,
             max_lean,
         }
-        .manoeuvre(objective, "trapezoidal", speed, nodes)?;
+        .manoeuvre(objective, "trapezoidal", speed, nodes, true)?;
         let s = crate::interrupt::raising(py, |_| {
             path_following(model, &path, &m, &SolverOptions::default())
         })?

@@ -63,3 +63,25 @@ def test_path_following_matches_the_cli_and_the_time_objective_frees_the_duratio
     fast = bike.optimize_lane_change(nodes=40, objective="time")
     assert fast["converged"] and fast["time"] < 3.6 and fast["drive_torque"].max() <= 10.0
     assert abs(fast["x"][-1] - 18.0) < 1e-9
+
+
+def test_the_least_time_along_a_path_ends_at_its_end_sooner_and_matches_the_cli(bike_bin, tmp_path):
+    bike = Bicycle.benchmark()
+    a = np.linspace(0.0, 1.2, 40)
+    arc = np.column_stack([15 * np.sin(a), 15 * (1 - np.cos(a))])
+    fast = bike.optimize_path(arc, nodes=60, objective="time")
+    csv = tmp_path / "arc.csv"
+    np.savetxt(csv, arc, delimiter=",", header="x,y", comments="")
+    cli = json.loads(subprocess.run(
+        [str(bike_bin), "optimize", "path", "--path", str(csv), "--nodes", "60",
+         "--objective", "time", "--format", "json"],
+        check=True, capture_output=True, text=True,
+    ).stdout)
+    assert fast["converged"] and cli["converged"] and fast["stationarity"] < 1e-8
+    assert abs(fast["objective"] - cli["objective"]) < 1e-9 * abs(cli["objective"])
+    # The end point is a boundary condition (the spline's end is the last point).
+    assert np.hypot(fast["x"][-1] - arc[-1, 0], fast["y"][-1] - arc[-1, 1]) < 1e-9
+    # Under the drive it is sooner than cruising at 5 m/s takes (the arc is 18 m long),
+    # with both torques within their default bounds of 10 N m.
+    assert fast["time"] < 18.0 / 5.0
+    assert np.abs(fast["drive_torque"]).max() <= 10.0 and np.abs(fast["steer_torque"]).max() <= 10.0

@@ -166,7 +166,10 @@ fn solve_and_report(
         Objective::Tracking => ManoeuvreObjective::Tracking,
         Objective::Time => ManoeuvreObjective::Time,
     };
-    let mut m = Manoeuvre::new(kind, a.speed, a.nodes);
+    let mut m = match path {
+        Some(_) => Manoeuvre::following(kind, a.speed, a.nodes),
+        None => Manoeuvre::new(kind, a.speed, a.nodes),
+    };
     m.effort_weight = a.effort_weight.unwrap_or(m.effort_weight);
     m.tracking_weight = a.tracking_weight.unwrap_or(m.tracking_weight);
     m.time_weight = a.time_weight.unwrap_or(m.time_weight);

@@ -101,7 +101,8 @@ fn lane_change_refuses_bad_input_and_reports_failure() {
 /// `bike optimize path`: a path from a CSV file (a header line, a 12 m arc), followed with
 /// the tracking objective; the JSON keeps the lane change's keys, starts on the path along
 /// its heading, and ends near the path's end (within 0.5 m: the bicycle cannot turn in at
-/// once from upright); the figure draws the tracked path.
+/// once from upright); the figure draws the tracked path. With the time objective it ends
+/// there exactly, sooner than at the cruising speed.
 #[test]
 fn path_following_reads_a_csv_path() {
     let dir = scratch("optimize-path");
@@ -138,6 +139,28 @@ fn path_following_reads_a_csv_path() {
     assert!(miss < 0.5, "{miss} m from the path's end");
     let svg = std::fs::read_to_string(&svg).unwrap();
     assert!(svg.contains("tracked path"));
+    // The least time along it: the end point is reached exactly (a boundary condition),
+    // sooner than the 12 × 1.77 m take at 5 m/s, under the drive torque.
+    let o = bike(&[
+        "optimize",
+        "path",
+        "--path",
+        csv.to_str().unwrap(),
+        "--nodes",
+        "80",
+        "--objective",
+        "time",
+        "--format",
+        "json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["converged"], true);
+    assert!(v["time"].as_f64().unwrap() < 12.0 * 1.77 / 5.0);
+    let last = &v["nodes"].as_array().unwrap()[79];
+    let miss = (last["x"].as_f64().unwrap() - end.0).hypot(last["y"].as_f64().unwrap() - end.1);
+    assert!(miss < 1e-8, "{miss} m from the path's end");
+    assert!(last["drive_torque"].is_f64());
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -206,8 +229,8 @@ fn manoeuvre_options_and_bad_paths() {
             "path",
             "--path",
             line.to_str().unwrap(),
-            "--objective",
-            "effort",
+            "--tracking-weight",
+            "0",
         ]),
         "positive tracking weight",
     );

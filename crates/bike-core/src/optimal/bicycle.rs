@@ -409,6 +409,17 @@ impl Manoeuvre {
         }
     }
 
+    /// The defaults of [`new`](Self::new) for following a path
+    /// ([`path_following`]): the path enters through the tracking term, so its weight is 1
+    /// under every objective (the effort's and time's defaults have none).
+    pub fn following(objective: ManoeuvreObjective, speed: f64, nodes: usize) -> Manoeuvre {
+        let m = Manoeuvre::new(objective, speed, nodes);
+        Manoeuvre {
+            tracking_weight: m.tracking_weight.max(1.0),
+            ..m
+        }
+    }
+
     fn validate(&self) -> Result<(), InputError> {
         let bad = |reason: String| Err(InputError::InvalidOption { reason });
         if !(self.speed.is_finite() && self.speed > 0.0) {
@@ -596,8 +607,11 @@ pub fn lane_change_problem<'a>(
 
 /// Following `path` with the least tracking (and effort) cost of `m`: from upright
 /// straight running at `m.speed` (m/s) at the path's start along its heading, for the
-/// duration `path.length() / m.speed`; the final state is free. The tracking weight must be
-/// positive (the path enters through it alone) and the time weight zero.
+/// duration `path.length() / m.speed`; the final state is free. With a positive time weight
+/// the duration is free (within 0.2 to 5 times that) and the rear contact ends at the path's
+/// end point: the least time along the path (give the drive torque and bounds, as
+/// [`Manoeuvre::following`] with [`ManoeuvreObjective::Time`] does). The tracking weight
+/// must be positive (the path enters through it alone).
 pub fn path_following(
     model: &NonlinearModel,
     path: &Path,
@@ -611,18 +625,16 @@ pub fn path_following(
         }
         .into());
     }
-    if m.time_weight > 0.0 {
-        return Err(InputError::InvalidOption {
-            reason: "following a path takes the time the path's length needs at the speed; \
-                     the time weight must be zero"
-                .into(),
-        }
-        .into());
-    }
     let (x0, y0) = path.point(0.0);
     let yaw0 = path.heading(0.0);
-    let terminal = vec![None; 8];
     let length = path.length();
+    let mut terminal = vec![None; 8];
+    if m.time_weight > 0.0 {
+        // The least time to the path's end: the duration is free, the end point fixed.
+        let (x1, y1) = path.point(length);
+        terminal[0] = Some(x1);
+        terminal[1] = Some(y1);
+    }
     let nodes = m.nodes;
     let guess = |k: usize| {
         let s = length * k as f64 / (nodes.max(2) - 1) as f64;

@@ -864,6 +864,7 @@ class Bicycle:
         objective: str = "tracking",
         effort_weight: Optional[float] = None,
         tracking_weight: Optional[float] = None,
+        time_weight: Optional[float] = None,
         drive: bool = False,
         max_steer_torque: Optional[float] = None,
         max_drive_torque: Optional[float] = None,
@@ -874,8 +875,10 @@ class Bicycle:
         spline in arc length; from upright straight running at ``speed`` (m/s) at its first
         point along its heading, for the time its length takes at that speed, minimizing the
         squared distance of the rear contact to the path plus ``0.01 ∫ T_delta² dt`` (the
-        weights and bounds as in ``optimize_lane_change``; the tracking weight must be
-        positive).
+        weights and bounds as in ``optimize_lane_change``, with a tracking weight of 1 under
+        every objective; it must be positive). With ``objective="time"`` (or a positive
+        ``time_weight``) the duration is free and the rear contact ends at the path's last
+        point: the least time along the path under the drive torque.
 
         Raises
         ------
