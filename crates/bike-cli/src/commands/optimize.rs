@@ -176,7 +176,7 @@ fn solve_and_report(
     m.drive |= a.drive;
     m.max_steer_torque = a.max_steer_torque.unwrap_or(m.max_steer_torque);
     m.max_drive_torque = a.max_drive_torque.unwrap_or(m.max_drive_torque);
-    m.max_lean = a.max_lean.map(f64::abs).unwrap_or(m.max_lean);
+    m.max_lean = a.max_lean.unwrap_or(m.max_lean);
     m.collocation = match a.collocation {
         Rule::Trapezoidal => Collocation::Trapezoidal,
         Rule::BackwardEuler => Collocation::BackwardEuler,

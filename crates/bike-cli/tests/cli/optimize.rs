@@ -165,7 +165,7 @@ fn path_following_reads_a_csv_path() {
 }
 
 /// The time objective adds the drive torque to every node object and frees the duration;
-/// a path that doubles back, a missing path file, an empty bound and an infeasible
+/// a path that doubles back, a missing path file, an empty or negative bound and an infeasible
 /// combination of weights are bad input (exit 2, one line naming the cause).
 #[test]
 fn manoeuvre_options_and_bad_paths() {
@@ -209,6 +209,11 @@ fn manoeuvre_options_and_bad_paths() {
     assert_input_error(
         &bike(&["optimize", "lane-change", "--max-steer-torque", "0"]),
         "infeasible bound",
+    );
+    // A bound on |lean| is a magnitude: a negative one is refused, as in Python.
+    assert_input_error(
+        &bike(&["optimize", "lane-change", "--max-lean", "-5deg"]),
+        "largest |lean| must be positive",
     );
     assert_input_error(
         &bike(&[
