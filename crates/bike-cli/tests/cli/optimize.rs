@@ -212,7 +212,7 @@ fn manoeuvre_options_and_bad_paths() {
     );
     // A bound on |lean| is a magnitude: a negative one is refused, as in Python.
     assert_input_error(
-        &bike(&["optimize", "lane-change", "--max-lean", "-5deg"]),
+        &bike(&["optimize", "lane-change", "--max-lean=-5deg"]),
         "largest |lean| must be positive",
     );
     assert_input_error(
