@@ -65,7 +65,7 @@ CASES = {
     "optimize_path doubles back": (lambda: BIKE.optimize_path([[0, 0], [5, 0], [2, 0.5]]), bikedyn.InputError, "not a function of arc length"),
     "optimize_path repeated point": (lambda: BIKE.optimize_path([[0, 0], [1, 0], [1, 0]]), bikedyn.InputError, "coincide"),
     "optimize_path shape": (lambda: BIKE.optimize_path([0.0, 1.0, 2.0]), bikedyn.InputError, "`path`"),
-    "optimize_path no tracking": (lambda: BIKE.optimize_path([[0, 0], [20, 0]], objective="effort"), bikedyn.InputError, "tracking weight"),
+    "optimize_path no tracking": (lambda: BIKE.optimize_path([[0, 0], [20, 0]], tracking_weight=0.0), bikedyn.InputError, "tracking weight"),
     "simulate cruise": (lambda: BIKE.simulate(5, cruise_speed=NAN), bikedyn.InputError, "cruise speed"),
     "riding_support hold push": (lambda: BIKE.riding_support(hold_push=-1.0, speeds=[1.0]), bikedyn.InputError, "hold push"),
     "riding_support start speed": (lambda: BIKE.riding_support(start_speed=NAN), bikedyn.InputError, "start_speed"),
