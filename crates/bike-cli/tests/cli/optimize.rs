@@ -114,20 +114,24 @@ fn path_following_reads_a_csv_path() {
     }
     std::fs::write(&csv, text).unwrap();
     let svg = dir.join("path.svg");
-    let o = bike(&[
-        "optimize",
-        "path",
-        "--path",
-        csv.to_str().unwrap(),
-        "--nodes",
-        "80",
-        "--format",
-        "json",
-        "--plot",
-        svg.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    // The path's optimization on 80 nodes with `extra` flags, as JSON.
+    let optimize = |extra: &[&str]| -> serde_json::Value {
+        let mut args = vec![
+            "optimize",
+            "path",
+            "--path",
+            csv.to_str().unwrap(),
+            "--nodes",
+            "80",
+            "--format",
+            "json",
+        ];
+        args.extend_from_slice(extra);
+        let o = bike(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    let v = optimize(&["--plot", svg.to_str().unwrap()]);
     assert_eq!(v["converged"], true);
     assert!(v["stationarity"].as_f64().unwrap() < 1e-8);
     let nodes = v["nodes"].as_array().unwrap();
@@ -141,20 +145,7 @@ fn path_following_reads_a_csv_path() {
     assert!(svg.contains("tracked path"));
     // The least time along it: the end point is reached exactly (a boundary condition),
     // sooner than the 12 × 1.77 m take at 5 m/s, under the drive torque.
-    let o = bike(&[
-        "optimize",
-        "path",
-        "--path",
-        csv.to_str().unwrap(),
-        "--nodes",
-        "80",
-        "--objective",
-        "time",
-        "--format",
-        "json",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let v = optimize(&["--objective", "time"]);
     assert_eq!(v["converged"], true);
     assert!(v["time"].as_f64().unwrap() < 12.0 * 1.77 / 5.0);
     let last = &v["nodes"].as_array().unwrap()[79];

@@ -287,18 +287,6 @@ impl<T: Real> Configuration<T> {
         w: [T; 3],
         torques: [T; 3],
     ) -> Option<([T; 8], [T; 8])> {
-        let s = self.solve(geo, x, w, torques)?;
-        Some((s.u, s.udot))
-    }
-
-    #[inline(always)]
-    fn solve(
-        &self,
-        geo: &Geometry<T>,
-        x: &Pose<T>,
-        w: [T; 3],
-        torques: [T; 3],
-    ) -> Option<Solution<T>> {
         let c = ConfigurationRef {
             partition: self.partition,
             n: &self.n,
@@ -307,7 +295,8 @@ impl<T: Real> Configuration<T> {
             inertia: &self.inertia,
             mass: &self.mass,
         };
-        c.solve(geo, x, w, torques)
+        let s = c.solve(geo, x, w, torques)?;
+        Some((s.u, s.udot))
     }
 }
 

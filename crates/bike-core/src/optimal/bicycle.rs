@@ -4,26 +4,34 @@
 use super::path::{Path, PathTracking};
 use super::{
     Collocation, ControlSystem, NoRunningCost, NodeLinearization, Problem, Solution, SolverOptions,
-    hyper_dual, solve_with,
+    dual, hyper_dual, solve_with,
 };
+use crate::dynamics::NonlinearModel;
 use crate::dynamics::kane::{Configuration, Partition};
-use crate::dynamics::{Method, NonlinearModel, reduced_accelerations};
-use crate::error::NumericalError;
-use crate::error::{BikeError, InputError};
+use crate::error::{BikeError, InputError, NumericalError, StateError};
 use crate::kinematics::{Geometry, Pose, coordinate::*, pitch, pose};
-use crate::scalar::Real;
+use crate::scalar::{Real, re};
 use num_dual::{Dual64, HyperDual64};
 
 /// The pose and the configuration part of Kane's equations at the states `x` (x, y, yaw,
-/// lean and steer are used), pitch from the holonomic constraint; `None` where there is no
+/// lean and steer are used), pitch from the holonomic constraint. Errors where there is no
 /// contact or the speed partition is singular.
-fn configuration<T: Real>(geo: &Geometry<T>, x: &[T]) -> Option<(Pose<T>, Configuration<T>)> {
+fn configuration<T: Real>(
+    geo: &Geometry<T>,
+    x: &[T],
+) -> Result<(Pose<T>, Configuration<T>), BikeError> {
     let zero = T::from(0.0);
-    let theta = pitch(geo, x[LEAN_STATE], x[STEER_STATE], 0.0).ok()?;
+    let theta = pitch(geo, x[LEAN_STATE], x[STEER_STATE], 0.0)?;
     let q = [x[0], x[1], x[2], x[3], theta, x[4], zero, zero];
     let p = pose(geo, &q);
-    let c = Configuration::new(Partition::REAR_WHEEL, geo, &p)?;
-    Some((p, c))
+    let c = Configuration::new(Partition::REAR_WHEEL, geo, &p).ok_or(
+        StateError::SingularPartition {
+            lean: re(x[LEAN_STATE]),
+            steer: re(x[STEER_STATE]),
+            pitch: re(theta),
+        },
+    )?;
+    Ok((p, c))
 }
 
 /// Names of the states of [`SteerControlled`], in order (the keys of the manoeuvres' node
@@ -85,7 +93,7 @@ impl<'a> SteerControlled<'a> {
     }
 
     /// The rates from Kane's configuration part `c` at pose `pose` (of the node's
-    /// configuration) and the node's rates and inputs; `None` where the mass matrix is
+    /// configuration) and the node's rates and inputs. Errors where the mass matrix is
     /// singular.
     fn rates_from<T: Real>(
         &self,
@@ -94,11 +102,15 @@ impl<'a> SteerControlled<'a> {
         c: &Configuration<T>,
         x: &[T],
         u: &[T],
-    ) -> Option<Vec<T>> {
+    ) -> Result<Vec<T>, BikeError> {
         let zero = T::from(0.0);
         let drive = if self.drive { u[1] } else { zero };
-        let (speeds, udot) = c.accelerations(geo, pose, [x[5], x[6], x[7]], [zero, u[0], drive])?;
-        Some(vec![
+        let (speeds, udot) = c
+            .accelerations(geo, pose, [x[5], x[6], x[7]], [zero, u[0], drive])
+            .ok_or(NumericalError::Singular {
+                system: "constrained system of the equations of motion",
+            })?;
+        Ok(vec![
             speeds[X],
             speeds[Y],
             speeds[YAW],
@@ -108,18 +120,6 @@ impl<'a> SteerControlled<'a> {
             udot[STEER],
             udot[REAR_WHEEL],
         ])
-    }
-
-    /// The error of the rates at `z` where a derivative could not be formed (no contact, a
-    /// singular partition or mass matrix): the one [`rates`](ControlSystem::rates) gives.
-    fn failure(&self, z: &[f64]) -> BikeError {
-        match self.rates(&z[..8], &z[8..]) {
-            Err(e) => e,
-            Ok(_) => NumericalError::Singular {
-                system: "constrained system of the equations of motion",
-            }
-            .into(),
-        }
     }
 
     /// The same with a path parameter as the last node variable.
@@ -139,29 +139,9 @@ impl ControlSystem for SteerControlled<'_> {
         1 + usize::from(self.drive) + usize::from(self.path_parameter)
     }
     fn rates<T: Real>(&self, x: &[T], u: &[T]) -> Result<Vec<T>, BikeError> {
-        let p = self.model.parameters();
         let geo: Geometry<T> = self.model.geometry().lift(T::from);
-        let z = T::from(0.0);
-        let drive = if self.drive { u[1] } else { z };
-        let (_, speeds, udot) = reduced_accelerations(
-            p,
-            &geo,
-            Method::Kane,
-            [x[0], x[1], x[2], x[3], x[4], z, z],
-            [x[5], x[6], x[7]],
-            [z, u[0], drive],
-            0.0,
-        )?;
-        Ok(vec![
-            speeds[X],
-            speeds[Y],
-            speeds[YAW],
-            speeds[LEAN],
-            speeds[STEER],
-            udot[LEAN],
-            udot[STEER],
-            udot[REAR_WHEEL],
-        ])
+        let (pose, c) = configuration(&geo, x)?;
+        self.rates_from(&geo, &pose, &c, x, u)
     }
 
     fn curved(&self) -> Vec<bool> {
@@ -187,30 +167,17 @@ impl ControlSystem for SteerControlled<'_> {
         let (nx, nv) = (8, z.len());
         let mut jac = vec![0.0; nx * nv];
         let geo = self.model.geometry();
-        let Some((pose0, c0)) = configuration(geo, &z[..nx]) else {
-            return Err(self.failure(z));
-        };
+        let (pose0, c0) = configuration(geo, &z[..nx])?;
         let gd: Geometry<Dual64> = geo.lift(Dual64::from);
         let (pd, cd) = (pose0.lift(Dual64::from), c0.lift(Dual64::from));
-        let seeded = |j: usize| -> Vec<Dual64> {
-            (0..nv)
-                .map(|i| {
-                    let v = Dual64::from(z[i]);
-                    if i == j { v.derivative() } else { v }
-                })
-                .collect()
-        };
         let mut f = Vec::new();
         for j in self.direct_variables() {
-            let d = seeded(j);
+            let d = dual(z, j);
             let r = if j == LEAN_STATE || j == STEER_STATE {
-                configuration(&gd, &d[..nx])
-                    .and_then(|(p, c)| self.rates_from(&gd, &p, &c, &d[..nx], &d[nx..]))
+                let (p, c) = configuration(&gd, &d[..nx])?;
+                self.rates_from(&gd, &p, &c, &d[..nx], &d[nx..])?
             } else {
-                self.rates_from(&gd, &pd, &cd, &d[..nx], &d[nx..])
-            };
-            let Some(r) = r else {
-                return Err(self.failure(z));
+                self.rates_from(&gd, &pd, &cd, &d[..nx], &d[nx..])?
             };
             for i in 0..nx {
                 jac[i * nv + j] = r[i].eps;
@@ -250,20 +217,14 @@ impl ControlSystem for SteerControlled<'_> {
             h[a * nv + b] = v;
             h[b * nv + a] = v;
         };
-        let weighted = |r: Option<Vec<HyperDual64>>| -> Result<f64, BikeError> {
-            match r {
-                Some(r) => Ok(r.iter().zip(mu).map(|(ri, m)| ri.eps1eps2 * m).sum()),
-                None => Err(self.failure(z)),
-            }
-        };
+        let weighted =
+            |r: Vec<HyperDual64>| -> f64 { r.iter().zip(mu).map(|(ri, m)| ri.eps1eps2 * m).sum() };
         let geo = self.model.geometry();
         let gh: Geometry<HyperDual64> = geo.lift(HyperDual64::from);
         let rates = LEAN_RATE_STATE..=REAR_WHEEL_RATE_STATE;
         let torques = 8..8 + 1 + usize::from(self.drive);
         // Pairs of two rates: the configuration part in f64.
-        let Some((pose0, c0)) = configuration(geo, &z[..nx]) else {
-            return Err(self.failure(z));
-        };
+        let (pose0, c0) = configuration(geo, &z[..nx])?;
         let (p0, c0) = (pose0.lift(HyperDual64::from), c0.lift(HyperDual64::from));
         for a in rates.clone() {
             for b in a..=REAR_WHEEL_RATE_STATE {
@@ -271,22 +232,14 @@ impl ControlSystem for SteerControlled<'_> {
                 set(
                     a,
                     b,
-                    weighted(self.rates_from(&gh, &p0, &c0, &d[..nx], &d[nx..]))?,
+                    weighted(self.rates_from(&gh, &p0, &c0, &d[..nx], &d[nx..])?),
                 );
             }
         }
         // Lean or steer with a rate or a torque: the configuration part along lean (steer).
         let gd: Geometry<Dual64> = geo.lift(Dual64::from);
         for a in [LEAN_STATE, STEER_STATE] {
-            let dq: Vec<Dual64> = (0..nx)
-                .map(|i| {
-                    let v = Dual64::from(z[i]);
-                    if i == a { v.derivative() } else { v }
-                })
-                .collect();
-            let Some((pq, cq)) = configuration(&gd, &dq) else {
-                return Err(self.failure(z));
-            };
+            let (pq, cq) = configuration(&gd, &dual(&z[..nx], a))?;
             let first = |v: Dual64| HyperDual64::new(v.re, v.eps, 0.0, 0.0);
             let (pq, cq) = (pq.lift(first), cq.lift(first));
             for b in rates.clone().chain(torques.clone()) {
@@ -294,7 +247,7 @@ impl ControlSystem for SteerControlled<'_> {
                 set(
                     a,
                     b,
-                    weighted(self.rates_from(&gh, &pq, &cq, &d[..nx], &d[nx..]))?,
+                    weighted(self.rates_from(&gh, &pq, &cq, &d[..nx], &d[nx..])?),
                 );
             }
         }
@@ -305,9 +258,12 @@ impl ControlSystem for SteerControlled<'_> {
             (STEER_STATE, STEER_STATE),
         ] {
             let d = hyper_dual(z, a, b);
-            let r = configuration(&gh, &d[..nx])
-                .and_then(|(p, c)| self.rates_from(&gh, &p, &c, &d[..nx], &d[nx..]));
-            set(a, b, weighted(r)?);
+            let (p, c) = configuration(&gh, &d[..nx])?;
+            set(
+                a,
+                b,
+                weighted(self.rates_from(&gh, &p, &c, &d[..nx], &d[nx..])?),
+            );
         }
         let jac = &linearization.1;
         for b in 0..nv {

@@ -244,12 +244,7 @@ pub fn node_jacobian<S: ControlSystem>(
     let mut jac = vec![0.0; nx * nv];
     let mut f = vec![0.0; nx];
     for j in 0..nv {
-        let d: Vec<Dual64> = (0..nv)
-            .map(|i| {
-                let v = Dual64::from(z[i]);
-                if i == j { v.derivative() } else { v }
-            })
-            .collect();
+        let d = dual(z, j);
         let r = s.rates(&d[..nx], &d[nx..])?;
         for i in 0..nx {
             jac[i * nv + j] = r[i].eps;
@@ -284,6 +279,16 @@ pub fn node_hessian<S: ControlSystem>(s: &S, z: &[f64], mu: &[f64]) -> Result<Ve
         Some(e) => Err(e),
         None => Ok(h),
     }
+}
+
+/// `z` as dual numbers seeded along variable `j`.
+pub(super) fn dual(z: &[f64], j: usize) -> Vec<Dual64> {
+    (0..z.len())
+        .map(|i| {
+            let v = Dual64::from(z[i]);
+            if i == j { v.derivative() } else { v }
+        })
+        .collect()
 }
 
 /// `z` as hyper-dual numbers seeded along variables `a` and `b`.
