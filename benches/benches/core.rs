@@ -257,12 +257,12 @@ fn basins(c: &mut Criterion) {
 }
 
 /// The Hopf point at the weave speed with its first Lyapunov coefficient, and a branch of
-/// periodic weave motions from it with Floquet multipliers (goal: 100 orbits under 1 s on
-/// one core; this is 10).
+/// periodic weave motions from it with Floquet multipliers: 10 on energy levels, and the
+/// goal's 100 by pseudo-arclength (under 1 s on one core).
 fn orbits(c: &mut Criterion) {
     use bike_core::NonlinearModel;
     use bike_core::linear::Handlebar;
-    use bike_core::periodic::CollocationOptions;
+    use bike_core::periodic::{BranchOptions, CollocationOptions};
     let bike = NonlinearModel::new(&Parameters::benchmark()).unwrap();
     let mut group = c.benchmark_group("orbits");
     group.sample_size(10);
@@ -277,6 +277,18 @@ fn orbits(c: &mut Criterion) {
                 .weave_orbits(&hopf, black_box(10), 0.02, &opts)
                 .unwrap();
             assert_eq!(o.len(), 10);
+            o
+        })
+    });
+    // The goal's branch: 100 orbits by pseudo-arclength, round the energy folds.
+    let branch = BranchOptions {
+        max_orbits: 100,
+        ..BranchOptions::default()
+    };
+    group.bench_function("branch_100_orbits_arclength_floquet", |b| {
+        b.iter(|| {
+            let o = bike.orbit_branch(&hopf, black_box(&branch)).unwrap();
+            assert_eq!(o.orbits.len(), 100);
             o
         })
     });

@@ -14,7 +14,9 @@
 //!   core); `node`: one node's derivatives of its system, 1,000 times each, timed;
 //! - `kane`: Kane's equations at one state, 100,000 times;
 //! - `eigen`: 10,001 speeds with critical speeds;
-//! - `sweep`: 200 × 200 bicycles, critical speeds on the coarse grid.
+//! - `sweep`: 200 × 200 bicycles, critical speeds on the coarse grid;
+//! - `orbits`: 100 periodic weave orbits by pseudo-arclength from the Hopf point, with
+//!   Floquet multipliers (`COUNT=n` for n orbits).
 
 use bike_core::simulate::{Inputs, SimOptions};
 use bike_core::{LinearModel, NonlinearModel, Parameters, SpeedGrid};
@@ -116,8 +118,32 @@ fn main() {
             let s = sweep(&p, &[trail, tilt], &coarse, None, None).unwrap();
             eprintln!("{} points", s.points.len());
         }
+        Some("orbits") => {
+            // The branch of the criterion bench: 100 orbits by pseudo-arclength from the
+            // Hopf point, with Floquet multipliers (`COUNT` orbits instead).
+            use bike_core::linear::Handlebar;
+            use bike_core::periodic::BranchOptions;
+            let count = std::env::var("COUNT").ok().and_then(|c| c.parse().ok());
+            let bike = NonlinearModel::new(&p).unwrap();
+            let hopf = bike.weave_hopf(Handlebar::Forward).unwrap();
+            let opts = BranchOptions {
+                max_orbits: count.unwrap_or(100),
+                ..BranchOptions::default()
+            };
+            let start = std::time::Instant::now();
+            let branch = bike.orbit_branch(&hopf, &opts).unwrap();
+            let iterations: usize = branch.orbits.iter().map(|o| o.iterations).sum();
+            eprintln!(
+                "{} orbits, {iterations} Newton iterations, {:.3} s",
+                branch.orbits.len(),
+                start.elapsed().as_secs_f64()
+            );
+        }
         other => {
-            eprintln!("unknown workload {other:?}: m2, m2-forces, kane, eigen or sweep");
+            eprintln!(
+                "unknown workload {other:?}: m2, m2-forces, lane-change, node, kane, eigen, \
+                 sweep or orbits"
+            );
             std::process::exit(2);
         }
     }

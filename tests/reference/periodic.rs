@@ -206,6 +206,14 @@ fn bad_branch_requests_are_refused() {
         let e = bike.orbit_branch(&hopf, &bad).unwrap_err().to_string();
         assert!(e.contains("min_step <= step <= max_step"), "{e}");
     }
+    let state = [0.0, 0.0, 0.1, 0.0, -14.0];
+    for (state, period) in [(state, -1.0), (state, f64::INFINITY), ([f64::NAN; 5], 1.0)] {
+        let e = bike
+            .monodromy(state, period, Handlebar::Forward)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("positive period"), "{e}");
+    }
 }
 
 /// Pseudo-arclength continuation follows the branch around the fold in energy near 3.5 m/s,
@@ -587,4 +595,67 @@ fn the_adaptive_mesh_is_more_accurate_on_a_coarse_mesh() {
             .windows(2)
             .any(|w| (w[1] - w[0] - last.period / 40.0).abs() > 1e-3)
     );
+}
+
+/// The Floquet multipliers the orbits get from their collocation system (the collocated
+/// variational equations, interval by interval) are the eigenvalues of the monodromy matrix
+/// integrated from the variational equations by DOP853 at 1e-12, along the branch through
+/// the loss of stability and the energy fold. The collocation's own error on 40 intervals
+/// is about 1e-9 (it changes by that much on 80), so the non-trivial multipliers agree to
+/// 1e-7 of their size (1 at least); the two trivial ones form a Jordan block, which an
+/// error ε splits by about √ε, so they are held to 1e-3 of 1. The small ones (the caster
+/// mode's, down to 1e-14) are also compared as exponents, to 1e-3, where above 1e-12: the
+/// round-off of either monodromy matrix (ε |Φ|, about 1e-15) is then below a thousandth of
+/// them.
+#[test]
+fn the_collocation_floquet_multipliers_are_the_variational_equations() {
+    use bike_core::periodic::BranchOptions;
+    let bike = NonlinearModel::new(&Parameters::benchmark()).unwrap();
+    let hopf = bike.weave_hopf(Handlebar::Forward).unwrap();
+    let opts = BranchOptions {
+        max_orbits: 30,
+        ..BranchOptions::default()
+    };
+    let branch = bike.orbit_branch(&hopf, &opts).unwrap();
+    assert!(branch.orbits.iter().any(|o| o.stable) && branch.orbits.iter().any(|o| !o.stable));
+    for o in branch.orbits.iter().step_by(4) {
+        let phi = bike
+            .monodromy(o.state, o.period, Handlebar::Forward)
+            .unwrap();
+        let integrated: Vec<[f64; 2]> = phi
+            .complex_eigenvalues()
+            .iter()
+            .map(|z| [z.re, z.im])
+            .collect();
+        let distance = |a: &[f64; 2], b: &[f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]);
+        let modulus = |a: &[f64; 2]| a[0].hypot(a[1]);
+        for (k, m) in o.floquet_multipliers.iter().enumerate() {
+            let nearest = integrated
+                .iter()
+                .min_by(|a, b| distance(a, m).total_cmp(&distance(b, m)))
+                .unwrap();
+            let error = distance(nearest, m);
+            if k < 2 {
+                assert!(
+                    distance(m, &[1.0, 0.0]) < 1e-3,
+                    "trivial {m:?}, period {}",
+                    o.period
+                );
+            } else {
+                assert!(
+                    error < 1e-7 * modulus(m).max(1.0),
+                    "{m:?} vs {nearest:?}, period {}",
+                    o.period
+                );
+                if (1e-12..0.1).contains(&modulus(m)) {
+                    let exponents = modulus(m).ln() / modulus(nearest).ln() - 1.0;
+                    assert!(
+                        exponents.abs() < 1e-3,
+                        "{m:?} vs {nearest:?}, period {}",
+                        o.period
+                    );
+                }
+            }
+        }
+    }
 }

@@ -15,10 +15,11 @@
 //! and of the front wheel about its axle.
 
 use super::{DEPENDENT_SPEEDS, INDEPENDENT_SPEEDS};
+use crate::error::{BikeError, StateError};
 use crate::kinematics::coordinate;
 use crate::kinematics::{Geometry, Motion, Pose, acceleration, motion};
 use crate::linalg::solve3;
-use crate::scalar::Real;
+use crate::scalar::{Real, re};
 use nalgebra::{Matrix3, Vector3};
 
 /// Binds `$c`, the configuration part of Kane's equations at pose `$x` as a
@@ -243,6 +244,39 @@ impl<T: Real> Configuration<T> {
             inertia,
             mass,
         })
+    }
+
+    /// The pose and the configuration part at yaw and position `[x, y, yaw]` (m, rad), lean
+    /// `lean` and steer `steer` (rad), for [`Partition::REAR_WHEEL`]: the pitch from the
+    /// holonomic constraint ([`crate::kinematics::pitch`], Newton from `pitch_guess`, rad),
+    /// wheel angles zero (nothing depends on them). Errors where there is no contact or the
+    /// partition is singular.
+    pub fn rear_wheel(
+        geo: &Geometry<T>,
+        position: [T; 3],
+        lean: T,
+        steer: T,
+        pitch_guess: f64,
+    ) -> Result<(Pose<T>, Self), BikeError> {
+        let zero = T::zero();
+        let theta = crate::kinematics::pitch(geo, lean, steer, pitch_guess)?;
+        let [x, y, yaw] = position;
+        let q = [x, y, yaw, lean, theta, steer, zero, zero];
+        let p = crate::kinematics::pose(geo, &q);
+        let c = Configuration::new(Partition::REAR_WHEEL, geo, &p).ok_or(
+            StateError::SingularPartition {
+                lean: re(lean),
+                steer: re(steer),
+                pitch: re(theta),
+            },
+        )?;
+        Ok((p, c))
+    }
+
+    /// The generalized mass matrix `M_rs` of the independent speeds (row-major 3×3, kg m²
+    /// and kg m as the speeds' units give): the kinetic energy is `½ wᵀ M w`.
+    pub fn mass_matrix(&self) -> &[T; 9] {
+        &self.mass
     }
 
     /// The same in the scalar type `U` (each number mapped by `lift`).

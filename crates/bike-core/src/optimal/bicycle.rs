@@ -7,10 +7,10 @@ use super::{
     dual, hyper_dual, solve_with,
 };
 use crate::dynamics::NonlinearModel;
-use crate::dynamics::kane::{Configuration, Partition};
-use crate::error::{BikeError, InputError, NumericalError, StateError};
-use crate::kinematics::{Geometry, Pose, coordinate::*, pitch, pose};
-use crate::scalar::{Real, re};
+use crate::dynamics::kane::Configuration;
+use crate::error::{BikeError, InputError, NumericalError};
+use crate::kinematics::{Geometry, Pose, coordinate::*};
+use crate::scalar::Real;
 use num_dual::{Dual64, HyperDual64};
 
 /// The pose and the configuration part of Kane's equations at the states `x` (x, y, yaw,
@@ -20,18 +20,7 @@ fn configuration<T: Real>(
     geo: &Geometry<T>,
     x: &[T],
 ) -> Result<(Pose<T>, Configuration<T>), BikeError> {
-    let zero = T::from(0.0);
-    let theta = pitch(geo, x[LEAN_STATE], x[STEER_STATE], 0.0)?;
-    let q = [x[0], x[1], x[2], x[3], theta, x[4], zero, zero];
-    let p = pose(geo, &q);
-    let c = Configuration::new(Partition::REAR_WHEEL, geo, &p).ok_or(
-        StateError::SingularPartition {
-            lean: re(x[LEAN_STATE]),
-            steer: re(x[STEER_STATE]),
-            pitch: re(theta),
-        },
-    )?;
-    Ok((p, c))
+    Configuration::rear_wheel(geo, [x[0], x[1], x[2]], x[LEAN_STATE], x[STEER_STATE], 0.0)
 }
 
 /// Names of the states of [`SteerControlled`], in order (the keys of the manoeuvres' node

@@ -4,55 +4,53 @@
 //! **The equations.** The reduced hands-free state is `x = [phi, delta, phi_dot, delta_dot,
 //! w]` (lean, steer, their rates, the rear wheel rate; pitch and the dependent speeds from
 //! the constraints, yaw, position and wheel angles ignorable), `x' = f(x)` the equations the
-//! simulator integrates (Newton–Euler here, generic in the scalar so that the Jacobian is
-//! exact by dual numbers). The energy `E(x)` is conserved, so periodic orbits come in a
-//! family, one per energy level, and the Newton system is unfolded as in Muñoz-Almaraz,
-//! Freire, Galán, Doedel & Vanderbauwhede (2003): `x' = T (f(x) + λ ∇E(x))` on `τ ∈ [0, 1]`
-//! with the period `T` and `λ` unknown; on a solution `λ = 0` (reported as a check).
+//! simulator integrates (Kane's equations of [`crate::dynamics::kane`], in their two parts
+//! so that the Jacobian is exact by dual numbers at little cost; see `point.rs`). The energy
+//! `E(x)` is conserved, so periodic orbits come in a family, one per energy level, and the
+//! Newton system is unfolded as in Muñoz-Almaraz, Freire, Galán, Doedel & Vanderbauwhede
+//! (2003): `x' = T (f(x) + λ ∇E(x))` on `τ ∈ [0, 1]` with the period `T` and `λ` unknown; on
+//! a solution `λ = 0` (reported as a check).
 //!
 //! **Collocation.** `N` mesh intervals (equal, or adapted to each orbit with
 //! [`CollocationOptions::adaptive_mesh`]), on each a polynomial of degree `m` (default 4)
 //! through `m + 1` equally spaced nodes, collocated at the `m` Gauss–Legendre points; nodes
 //! are shared between intervals (continuity) and the last is the first (periodicity). Two
 //! more equations fix the orbit: the phase, `phi(0) = 0` (the state reported is where lean
-//! crosses zero), and the level, `E(x(0)) = E`. Newton's method solves the system with its
-//! exact Jacobian (dual numbers for `∂f/∂x`, second-order dual numbers for `∇E` and its
-//! Hessian), factored by faer's sparse LU with the symbolic factorization made once per
-//! branch (one mesh, one sparsity pattern).
+//! crosses zero), and the level, `E(x(0)) = E`.
 //!
-//! **Stability.** The Floquet multipliers are the eigenvalues of the monodromy matrix,
-//! integrated with the orbit from the variational equations (DOP853, the exact Jacobian);
-//! two are 1 (along the orbit, and across the energy levels) and are reported first, not as
-//! stability.
+//! **Newton's method.** The Jacobian is the exact derivative of the residual (dual numbers
+//! for `∂f/∂x` and `∇E`) on every solution: the one term it leaves out, `λ ∂²E/∂x²` in the
+//! unfolding's derivative, vanishes where `λ = 0`, which is every solution. Away from one it
+//! is of the size of the error itself (`λ` is), so the iteration keeps Newton's quadratic
+//! convergence (Dennis & Moré), and the solution is that of the residual, which is exact.
+//! Each system is solved by condensation, interval by interval (`condensed.rs`, as AUTO-07p
+//! does), in work proportional to `N`. Newton stops where the correction, or the error it
+//! leaves by the contraction of the last two (Hairer & Wanner), is below the tolerance.
+//!
+//! **Stability.** The Floquet multipliers are the eigenvalues of the monodromy matrix of the
+//! collocation system: the variational equations collocated as the orbit is, with the
+//! exact Jacobian, a product of one transfer matrix per mesh interval.
+//! [`NonlinearModel::monodromy`] integrates the variational equations instead (DOP853), the
+//! check in the tests. Two multipliers are 1 (along the orbit, and across the energy levels)
+//! and are reported first, not as stability.
 //!
 //! **From the Hopf point.** The first orbit of a branch starts from the normal form of
 //! [`crate::hopf`]: `x(τ) = x0 + 2ρ Re(q e^{i(2πτ − π/2)})` with `ρ² = −α/(ω l1)` and
 //! `T = 2π/ω`; later ones from the secant through the last two.
 
-use crate::dynamics::{NonlinearModel, ReducedState, hands_free_energy, hands_free_rates};
+mod condensed;
+mod point;
+
+use crate::dynamics::{NonlinearModel, ReducedState};
 use crate::error::{BikeError, InputError, NumericalError, StateError};
 use crate::hopf::HopfPoint;
-use crate::kinematics::Geometry;
 use crate::linear::Handlebar;
-use faer::Mat;
-use faer::prelude::Solve;
-use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
-use faer::sparse::{SparseColMat, Triplet};
-use nalgebra::{Const, DMatrix, DVector, U1};
-use num_dual::{Derivative, Dual2Vec, DualVec};
+use condensed::Blocks;
+use nalgebra::{DMatrix, DVector, SMatrix};
 use serde::Serialize;
-
-type D5 = DualVec<f64, Const<5>>;
-type H5 = Dual2Vec<f64, Const<5>>;
 
 /// Orbits of a branch, their collocation solutions, and the mesh these are on.
 type NaturalBranch = (Vec<PeriodicOrbit>, Vec<DVector<f64>>, Vec<f64>);
-
-/// One entry of the sparse Jacobian: row, column, value.
-type Entry = Triplet<usize, usize, f64>;
-
-/// `E`, `∇E` and the Hessian of `E` at a state.
-type EnergyDerivatives = (f64, [f64; 5], [[f64; 5]; 5]);
 
 /// Options of the collocation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -297,8 +295,7 @@ fn collocation_matrices(m: usize) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
 /// The collocation problem of one energy level.
 struct Problem<'a> {
     model: &'a NonlinearModel,
-    geo_d: Geometry<D5>,
-    geo_h: Geometry<H5>,
+    geo: point::Geometries,
     opts: CollocationOptions,
     l: Vec<Vec<f64>>,
     d: Vec<Vec<f64>>,
@@ -306,7 +303,14 @@ struct Problem<'a> {
     pitch_guess: f64,
     /// The mesh points in `τ`, from 0 to 1 (`intervals + 1` of them).
     mesh: Vec<f64>,
+    /// `∂f/∂x` at the Gauss points of the last Newton system, with the unknowns and mesh it
+    /// was made at (the Floquet multipliers reuse it at the solution).
+    jacobians: std::cell::RefCell<Option<GaussJacobians>>,
 }
+
+/// The unknowns and mesh of a collocation system, and `∂f/∂x` at its Gauss points (interval
+/// by interval).
+type GaussJacobians = (DVector<f64>, Vec<f64>, Vec<[[f64; 5]; 5]>);
 
 impl<'a> Problem<'a> {
     fn new(
@@ -319,14 +323,14 @@ impl<'a> Problem<'a> {
         let (l, d) = collocation_matrices(opts.degree);
         Problem {
             model,
-            geo_d: Geometry::new(p),
-            geo_h: Geometry::new(p),
+            geo: point::Geometries::new(p),
             opts,
             l,
             d,
             energy,
             pitch_guess,
             mesh: uniform_mesh(opts.intervals),
+            jacobians: std::cell::RefCell::new(None),
         }
     }
 
@@ -423,19 +427,15 @@ impl<'a> Problem<'a> {
     /// ([`Problem::adapted_mesh`], at most twice), the solution carried onto the new mesh
     /// and solved again there (the sparsity pattern is the same). The problem keeps the
     /// final mesh; the solution is on it.
-    fn solve_adaptive(
-        &mut self,
-        z: DVector<f64>,
-        symbolic: &mut Option<SymbolicLu<usize>>,
-    ) -> Result<(DVector<f64>, usize), BikeError> {
-        let (mut z, mut iterations) = self.solve(z, symbolic)?;
+    fn solve_adaptive(&mut self, z: DVector<f64>) -> Result<(DVector<f64>, usize), BikeError> {
+        let (mut z, mut iterations) = self.solve(z)?;
         for _ in 0..2 {
             let Some(mesh) = self.adapted_mesh(&z) else {
                 break;
             };
             let moved = remesh(&self.mesh, &mesh, self.opts.degree, &z);
             let before = std::mem::replace(&mut self.mesh, mesh);
-            match self.solve(moved, symbolic) {
+            match self.solve(moved) {
                 Ok((solved, more)) => {
                     z = solved;
                     iterations += more;
@@ -456,42 +456,13 @@ impl<'a> Problem<'a> {
 
     /// `f` and its Jacobian at `x`.
     fn f_and_jacobian(&self, x: &[f64; 5]) -> Result<([f64; 5], [[f64; 5]; 5]), BikeError> {
-        let seeded: [D5; 5] = std::array::from_fn(|i| {
-            D5::new(x[i], Derivative::derivative_generic(Const::<5>, U1, i))
-        });
-        let g = hands_free_rates(
-            self.model.parameters(),
-            &self.geo_d,
-            &seeded,
-            self.pitch_guess,
-        )?;
-        let mut j = [[0.0; 5]; 5];
-        for (r, gr) in g.iter().enumerate() {
-            let d = gr.eps.unwrap_generic(Const::<5>, U1);
-            for c in 0..5 {
-                j[r][c] = d[c];
-            }
-        }
-        Ok((g.map(|v| v.re), j))
+        let d = point::derivatives(&self.geo, x, self.pitch_guess)?;
+        Ok((d.rates, d.jacobian))
     }
 
-    /// `E`, `∇E` and the Hessian at `x`.
-    fn energy_derivatives(&self, x: &[f64; 5]) -> Result<EnergyDerivatives, BikeError> {
-        let seeded: [H5; 5] = std::array::from_fn(|i| {
-            H5::new(
-                x[i],
-                Derivative::derivative_generic(U1, Const::<5>, i),
-                Derivative::none(),
-            )
-        });
-        let e = hands_free_energy(&self.geo_h, &seeded, self.pitch_guess)?;
-        let g = e.v1.unwrap_generic(U1, Const::<5>);
-        let h = e.v2.unwrap_generic(Const::<5>, Const::<5>);
-        Ok((
-            e.re,
-            std::array::from_fn(|i| g[i]),
-            std::array::from_fn(|r| std::array::from_fn(|c| h[(r, c)])),
-        ))
+    /// `E` at `x`, J.
+    fn energy_at(&self, x: &[f64; 5]) -> Result<f64, BikeError> {
+        point::energy(&self.geo, x, self.pitch_guess)
     }
 
     /// The mean over `τ` of the rear wheel rate of the solution `z`, by Gauss quadrature on
@@ -516,173 +487,165 @@ impl<'a> Problem<'a> {
         sum
     }
 
-    /// The Floquet multipliers of the orbit through `x0` of period `period`: the eigenvalues
-    /// of the monodromy matrix, integrated with the orbit by DOP853 (rtol = atol = 1e-12)
-    /// from the variational equations `Φ' = ∂f/∂x Φ` with the exact Jacobian.
-    fn floquet(&self, x0: &[f64; 5], period: f64) -> Result<(Vec<[f64; 2]>, bool), BikeError> {
-        use crate::simulate::dop853::{Outcome, Tolerances, integrate};
-        let mut y0 = [0.0; 30];
-        y0[..5].copy_from_slice(x0);
-        for i in 0..5 {
-            y0[5 + 6 * i] = 1.0;
-        }
-        let f = |_t: f64, y: &[f64; 30]| -> Option<[f64; 30]> {
-            let x: [f64; 5] = std::array::from_fn(|k| y[k]);
-            let (fx, j) = self.f_and_jacobian(&x).ok()?;
-            let mut out = [0.0; 30];
-            out[..5].copy_from_slice(&fx);
-            for r in 0..5 {
-                for c in 0..5 {
-                    out[5 + 5 * r + c] = (0..5).map(|k| j[r][k] * y[5 + 5 * k + c]).sum();
-                }
+    /// The state and its `τ`-derivative at Gauss point `k` of mesh interval `j` of the
+    /// collocation solution `z`.
+    fn gauss_state(&self, z: &DVector<f64>, j: usize, k: usize) -> ([f64; 5], [f64; 5]) {
+        let (m, nodes) = (self.opts.degree, self.nodes());
+        let h = self.mesh[j + 1] - self.mesh[j];
+        let mut x = [0.0; 5];
+        let mut dx = [0.0; 5];
+        for i in 0..=m {
+            let g = 5 * ((j * m + i) % nodes);
+            for c in 0..5 {
+                x[c] += self.l[k][i] * z[g + c];
+                dx[c] += self.d[k][i] * z[g + c] / h;
             }
-            Some(out)
-        };
-        let tol = Tolerances {
-            rtol: 1e-12,
-            atol: 1e-12,
-            ..Tolerances::default()
-        };
-        let mut last = y0;
-        let (outcome, _) = integrate(f, 0.0, y0, period, &tol, |step| {
-            last = step.y1;
-            true
-        });
-        if outcome != Outcome::Finished {
-            return Err(NumericalError::NoConvergence {
-                what: "monodromy matrix of the orbit",
-                hint: " (the variational equations could not be integrated over a period)",
-            }
-            .into());
         }
-        let phi = nalgebra::SMatrix::<f64, 5, 5>::from_fn(|r, c| last[5 + 5 * r + c]);
-        let schur =
-            nalgebra::Schur::try_new(phi, 1e-15, 10_000).ok_or(NumericalError::NoConvergence {
-                what: "Floquet multipliers",
-                hint: " (the Schur decomposition of the monodromy matrix did not converge)",
-            })?;
-        let mut mu: Vec<nalgebra::Complex<f64>> =
-            schur.complex_eigenvalues().iter().copied().collect();
-        // The two nearest 1 are the trivial ones.
-        mu.sort_by(|a, b| (a - 1.0).norm().total_cmp(&(b - 1.0).norm()));
-        let (trivial, rest) = mu.split_at_mut(2);
-        rest.sort_by(|a, b| b.norm().total_cmp(&a.norm()));
-        let stable = rest.iter().all(|m| m.norm() < 1.0);
-        let out = trivial
-            .iter()
-            .chain(rest.iter())
-            .map(|m| [m.re, m.im])
-            .collect();
-        Ok((out, stable))
+        (x, dx)
     }
 
-    /// Residual and Jacobian (as triplets, in the same order at every call, so that the
-    /// sparsity pattern and its symbolic factorization stay the same) at the unknowns
-    /// `z = [X_0, …, X_{Nm−1}, T, λ]`.
-    fn system(&self, z: &DVector<f64>) -> Result<(DVector<f64>, Vec<Entry>), BikeError> {
-        self.system_at(z, self.energy)
-    }
-
-    /// [`Problem::system`] on the level `energy` instead of the problem's own.
-    fn system_at(
-        &self,
-        z: &DVector<f64>,
-        energy: f64,
-    ) -> Result<(DVector<f64>, Vec<Entry>), BikeError> {
+    /// The Floquet multipliers of the collocation solution `z`: the eigenvalues of its
+    /// monodromy matrix, the variational equations `Y' = T ∂f/∂x Y` collocated as the orbit
+    /// is (the same mesh and Gauss points, the exact Jacobian at the solution: that of the
+    /// last Newton system where it was made within `1e-9` of the solution, as it is after
+    /// Newton's method converges, at the solution itself otherwise). On each mesh
+    /// interval the collocation equations give the nodes inside and at the end from the
+    /// node at the start, `Y_end = Φ_j Y_start` (one solve of `5m` equations); the monodromy
+    /// matrix is `Φ_{N−1} ⋯ Φ_0`. Its error is the collocation's (the superconvergent order
+    /// `2m` at the mesh points); [`NonlinearModel::monodromy`] integrates the variational
+    /// equations instead, as a check.
+    fn floquet(&self, z: &DVector<f64>) -> Result<(Vec<[f64; 2]>, bool), BikeError> {
         let (n, m) = (self.opts.intervals, self.opts.degree);
         let nodes = self.nodes();
-        let size = 5 * nodes + 2;
-        let (t, lambda) = (z[5 * nodes], z[5 * nodes + 1]);
-        let node = |g: usize| -> [f64; 5] { std::array::from_fn(|k| z[5 * (g % nodes) + k]) };
-        let mut r = DVector::zeros(size);
-        let mut jac = Vec::with_capacity(n * m * (25 * (m + 1) + 10) + 6);
+        let t = z[5 * nodes];
+        let scale = z.rows(0, 5 * nodes + 1).amax().max(1.0);
+        let cached = self.jacobians.borrow();
+        let reuse = cached.as_ref().and_then(|(at, mesh, jacobians)| {
+            let near = at.len() > 5 * nodes
+                && *mesh == self.mesh
+                && (0..=5 * nodes).all(|i| (at[i] - z[i]).abs() <= 1e-9 * scale);
+            near.then_some(jacobians)
+        });
+        let mut monodromy = SMatrix::<f64, 5, 5>::identity();
         for j in 0..n {
             let h = self.mesh[j + 1] - self.mesh[j];
+            let mut a = DMatrix::<f64>::zeros(5 * m, 5 * m);
+            let mut b = DMatrix::<f64>::zeros(5 * m, 5);
             for k in 0..m {
-                let row = 5 * (j * m + k);
-                let mut x = [0.0; 5];
-                let mut dx = [0.0; 5];
+                let jf = match reuse {
+                    Some(jacobians) => jacobians[j * m + k],
+                    None => self.f_and_jacobian(&self.gauss_state(z, j, k).0)?.1,
+                };
                 for i in 0..=m {
-                    let xi = node(j * m + i);
-                    for c in 0..5 {
-                        x[c] += self.l[k][i] * xi[c];
-                        dx[c] += self.d[k][i] * xi[c] / h;
-                    }
-                }
-                let (f, jf) = self.f_and_jacobian(&x)?;
-                let (_, grad, hess) = self.energy_derivatives(&x)?;
-                for c in 0..5 {
-                    r[row + c] = dx[c] - t * (f[c] + lambda * grad[c]);
-                }
-                for i in 0..=m {
-                    let col = 5 * ((j * m + i) % nodes);
-                    for a in 0..5 {
-                        for b in 0..5 {
-                            let diagonal = if a == b { self.d[k][i] / h } else { 0.0 };
-                            let v = diagonal - t * self.l[k][i] * (jf[a][b] + lambda * hess[a][b]);
-                            jac.push(Triplet::new(row + a, col + b, v));
+                    for r in 0..5 {
+                        for c in 0..5 {
+                            let diagonal = if r == c { self.d[k][i] / h } else { 0.0 };
+                            let v = diagonal - t * self.l[k][i] * jf[r][c];
+                            if i == 0 {
+                                b[(5 * k + r, c)] = -v;
+                            } else {
+                                a[(5 * k + r, 5 * (i - 1) + c)] = v;
+                            }
                         }
                     }
                 }
-                for c in 0..5 {
-                    jac.push(Triplet::new(row + c, 5 * nodes, -(f[c] + lambda * grad[c])));
-                    jac.push(Triplet::new(row + c, 5 * nodes + 1, -t * grad[c]));
+            }
+            let y = a.lu().solve(&b).ok_or(NumericalError::Singular {
+                system: "collocated variational equations of the orbit",
+            })?;
+            let phi = SMatrix::<f64, 5, 5>::from_fn(|r, c| y[(5 * (m - 1) + r, c)]);
+            monodromy = phi * monodromy;
+        }
+        floquet_multipliers(monodromy)
+    }
+
+    /// Residual and Jacobian at the unknowns `z = [X_0, …, X_{Nm−1}, T, λ]`, by mesh
+    /// interval, with the phase and level rows.
+    fn system(&self, z: &DVector<f64>) -> Result<Blocks, BikeError> {
+        self.system_at(z, self.energy, 2)
+    }
+
+    /// [`Problem::system`] on the level `energy` instead of the problem's own, with `border`
+    /// unknowns after the nodes (`T`, `λ`, then any the caller adds; their columns zero
+    /// here).
+    fn system_at(&self, z: &DVector<f64>, energy: f64, border: usize) -> Result<Blocks, BikeError> {
+        let (n, m) = (self.opts.intervals, self.opts.degree);
+        let nodes = self.nodes();
+        let (t, lambda) = (z[5 * nodes], z[5 * nodes + 1]);
+        let node = |g: usize| -> [f64; 5] { std::array::from_fn(|k| z[5 * (g % nodes) + k]) };
+        let mut b = Blocks::new(n, m, border);
+        let mut jacobians = Vec::with_capacity(n * m);
+        for j in 0..n {
+            let h = self.mesh[j + 1] - self.mesh[j];
+            for k in 0..m {
+                let (x, dx) = self.gauss_state(z, j, k);
+                let point = point::derivatives(&self.geo, &x, self.pitch_guess)?;
+                let (f, jf, grad) = (point.rates, point.jacobian, point.gradient);
+                jacobians.push(jf);
+                for a in 0..5 {
+                    b.residuals[5 * (j * m + k) + a] = dx[a] - t * (f[a] + lambda * grad[a]);
+                    let row = b.row_mut(j, 5 * k + a);
+                    for i in 0..=m {
+                        for c in 0..5 {
+                            let diagonal = if a == c { self.d[k][i] / h } else { 0.0 };
+                            row[5 * i + c] = diagonal - t * self.l[k][i] * jf[a][c];
+                        }
+                    }
+                    row[5 * (m + 1)] = -(f[a] + lambda * grad[a]);
+                    row[5 * (m + 1) + 1] = -t * grad[a];
                 }
             }
         }
+        self.jacobians
+            .replace(Some((z.clone(), self.mesh.clone(), jacobians)));
         // Phase: lean zero at τ = 0. Level: the energy of the first node.
-        r[5 * nodes] = z[0];
-        jac.push(Triplet::new(5 * nodes, 0, 1.0));
-        let (e0, g0, _) = self.energy_derivatives(&node(0))?;
-        r[5 * nodes + 1] = e0 - energy;
-        for c in 0..5 {
-            jac.push(Triplet::new(5 * nodes + 1, c, g0[c]));
-        }
-        Ok((r, jac))
+        let mut phase = b.zero_row();
+        phase[0] = 1.0;
+        let first = point::derivatives(&self.geo, &node(0), self.pitch_guess)?;
+        let mut level = b.zero_row();
+        level[..5].copy_from_slice(&first.gradient);
+        b.extra = vec![(phase, z[0]), (level, self.energy_at(&node(0))? - energy)];
+        Ok(b)
     }
 
-    /// Newton's method from `z`, the Jacobian factored by faer's sparse LU; the symbolic
-    /// factorization is made once and reused (`symbolic` keeps it for the next problem of
-    /// the same mesh).
-    fn solve(
-        &self,
-        z: DVector<f64>,
-        symbolic: &mut Option<SymbolicLu<usize>>,
-    ) -> Result<(DVector<f64>, usize), BikeError> {
-        self.newton(z, symbolic, |z| self.system(z))
+    /// Newton's method from `z` on the collocation system, condensed interval by interval.
+    fn solve(&self, z: DVector<f64>) -> Result<(DVector<f64>, usize), BikeError> {
+        self.newton(z, |z| self.system(z))
     }
 
-    /// Newton's method on `system` (residual and Jacobian triplets in a fixed pattern).
+    /// Newton's method on `system`.
     fn newton(
         &self,
         mut z: DVector<f64>,
-        symbolic: &mut Option<SymbolicLu<usize>>,
-        system: impl Fn(&DVector<f64>) -> Result<(DVector<f64>, Vec<Entry>), BikeError>,
+        system: impl Fn(&DVector<f64>) -> Result<Blocks, BikeError>,
     ) -> Result<(DVector<f64>, usize), BikeError> {
-        let size = z.len();
         let singular = || NumericalError::Singular {
             system: "collocation system of the periodic orbit",
         };
+        let mut previous = f64::INFINITY;
         for iteration in 1..=self.opts.max_iterations {
-            let (r, triplets) = system(&z)?;
-            let jac = SparseColMat::<usize, f64>::try_new_from_triplets(size, size, &triplets)
-                .map_err(|_| singular())?;
-            if symbolic.is_none() {
-                *symbolic = Some(SymbolicLu::try_new(jac.symbolic()).map_err(|_| singular())?);
-            }
-            let lu = Lu::try_new_with_symbolic(symbolic.clone().expect("made above"), jac.as_ref())
-                .map_err(|_| singular())?;
-            let mut step = Mat::<f64>::from_fn(size, 1, |i, _| -r[i]);
-            lu.solve_in_place(step.as_mut());
-            let step = DVector::from_fn(size, |i, _| step[(i, 0)]);
-            z += &step;
+            let blocks = system(&z)?;
+            let step = DVector::from_vec(condensed::solve(&blocks).ok_or_else(singular)?);
+            z -= &step;
             let scale = z.amax().max(1.0);
             if !z.iter().all(|v| v.is_finite()) {
                 break;
             }
-            if step.amax() <= self.opts.tolerance * scale {
+            // Converged where the correction, or the error it leaves, is below the
+            // tolerance: with the contraction θ = |Δ_k| / |Δ_{k−1}| < 1 the error left is at
+            // most θ / (1 − θ) |Δ_k| (Hairer & Wanner's estimate; at the quadratic
+            // convergence of Newton's method it is smaller still).
+            let size = step.amax();
+            let theta = size / previous;
+            let left = if iteration > 1 && theta < 1.0 {
+                theta / (1.0 - theta) * size
+            } else {
+                f64::INFINITY
+            };
+            if size.min(left) <= self.opts.tolerance * scale {
                 return Ok((z, iteration));
             }
+            previous = size;
         }
         Err(NumericalError::NoConvergence {
             what: "periodic orbit",
@@ -722,7 +685,7 @@ impl<'a> Problem<'a> {
         let rr = self.model.parameters().rR;
         // The mean of w over the period: Gauss quadrature of the collocation polynomials.
         let mean_speed = -rr * self.mean_rear_wheel_rate(z);
-        let (floquet_multipliers, stable) = self.floquet(&states[0], period)?;
+        let (floquet_multipliers, stable) = self.floquet(z)?;
         Ok(PeriodicOrbit {
             floquet_multipliers,
             stable,
@@ -967,6 +930,29 @@ fn check_collocation(opts: &CollocationOptions) -> Result<(), BikeError> {
 }
 
 /// The non-trivial multipliers of `orbit` outside the unit circle.
+/// The eigenvalues of a monodromy matrix as Floquet multipliers `[re, im]`: the two nearest
+/// 1 (the trivial ones) first, then the others by decreasing modulus; and whether every
+/// non-trivial one lies inside the unit circle.
+fn floquet_multipliers(monodromy: SMatrix<f64, 5, 5>) -> Result<(Vec<[f64; 2]>, bool), BikeError> {
+    let schur = nalgebra::Schur::try_new(monodromy, 1e-15, 10_000).ok_or(
+        NumericalError::NoConvergence {
+            what: "Floquet multipliers",
+            hint: " (the Schur decomposition of the monodromy matrix did not converge)",
+        },
+    )?;
+    let mut mu: Vec<nalgebra::Complex<f64>> = schur.complex_eigenvalues().iter().copied().collect();
+    mu.sort_by(|a, b| (a - 1.0).norm().total_cmp(&(b - 1.0).norm()));
+    let (trivial, rest) = mu.split_at_mut(2);
+    rest.sort_by(|a, b| b.norm().total_cmp(&a.norm()));
+    let stable = rest.iter().all(|m| m.norm() < 1.0);
+    let out = trivial
+        .iter()
+        .chain(rest.iter())
+        .map(|m| [m.re, m.im])
+        .collect();
+    Ok((out, stable))
+}
+
 fn unstable_multipliers(orbit: &PeriodicOrbit) -> usize {
     orbit.floquet_multipliers[2..]
         .iter()
@@ -1030,6 +1016,68 @@ impl NonlinearModel {
         Ok(self.energy(&s))
     }
 
+    /// The monodromy matrix of the hands-free equations over `period` (s) from `state`
+    /// (`[lean, steer, lean_rate, steer_rate, rear_wheel_rate]`, rad, rad/s): the variational
+    /// equations `Φ' = ∂f/∂x Φ`, `Φ(0) = I`, integrated with the motion by DOP853 at rtol =
+    /// atol = 1e-12, the Jacobian exact (dual numbers). `handlebar` says about which
+    /// straight running the pitch is sought. At the `state` and `period` of a
+    /// [`PeriodicOrbit`] its eigenvalues are the orbit's Floquet multipliers, which the
+    /// orbits themselves get from their collocation system; this is the independent check.
+    pub fn monodromy(
+        &self,
+        state: [f64; 5],
+        period: f64,
+        handlebar: Handlebar,
+    ) -> Result<SMatrix<f64, 5, 5>, BikeError> {
+        use crate::simulate::dop853::{Outcome, Tolerances, integrate};
+        if !(period.is_finite() && period > 0.0 && state.iter().all(|v| v.is_finite())) {
+            return Err(InputError::InvalidOption {
+                reason: format!(
+                    "the monodromy matrix needs a finite state and a positive period, got \
+                     {state:?} and {period}"
+                ),
+            }
+            .into());
+        }
+        let geo = point::Geometries::new(self.parameters());
+        let pitch0 = crate::kinematics::pitch(self.geometry(), 0.0, handlebar.steer(), 0.0)?;
+        let mut y0 = [0.0; 30];
+        y0[..5].copy_from_slice(&state);
+        for i in 0..5 {
+            y0[5 + 6 * i] = 1.0;
+        }
+        let f = |_t: f64, y: &[f64; 30]| -> Option<[f64; 30]> {
+            let x: [f64; 5] = std::array::from_fn(|k| y[k]);
+            let d = point::derivatives(&geo, &x, pitch0).ok()?;
+            let mut out = [0.0; 30];
+            out[..5].copy_from_slice(&d.rates);
+            for r in 0..5 {
+                for c in 0..5 {
+                    out[5 + 5 * r + c] = (0..5).map(|k| d.jacobian[r][k] * y[5 + 5 * k + c]).sum();
+                }
+            }
+            Some(out)
+        };
+        let tol = Tolerances {
+            rtol: 1e-12,
+            atol: 1e-12,
+            ..Tolerances::default()
+        };
+        let mut last = y0;
+        let (outcome, _) = integrate(f, 0.0, y0, period, &tol, |step| {
+            last = step.y1;
+            true
+        });
+        if outcome != Outcome::Finished {
+            return Err(NumericalError::NoConvergence {
+                what: "monodromy matrix",
+                hint: " (the variational equations could not be integrated over the period)",
+            }
+            .into());
+        }
+        Ok(SMatrix::from_fn(|r, c| last[5 + 5 * r + c]))
+    }
+
     /// The first `count` periodic weave motions of the branch born at the Hopf point `hopf`
     /// (from [`NonlinearModel::weave_hopf`]), on the energy levels of straight running at
     /// speeds `step`, `2 step`, … m/s away from the weave speed on the side where the
@@ -1084,10 +1132,8 @@ impl NonlinearModel {
             .collect();
         let mut orbits: Vec<PeriodicOrbit> = Vec::new();
         let mut solutions: Vec<DVector<f64>> = Vec::new();
-        // One number of intervals along the branch: one sparsity pattern, one symbolic
-        // factorization; the mesh points move with the orbits (the earlier solutions are
-        // carried onto each new mesh for the secant).
-        let mut symbolic = None;
+        // One number of intervals along the branch; the mesh points move with the orbits
+        // (the earlier solutions are carried onto each new mesh for the secant).
         let mut mesh = uniform_mesh(opts.intervals);
         for k in 1..=count {
             let speed = hopf.speed + side * step * k as f64;
@@ -1125,7 +1171,7 @@ impl NonlinearModel {
                     z
                 }
             };
-            match problem.solve_adaptive(guess, &mut symbolic) {
+            match problem.solve_adaptive(guess) {
                 Ok((z, iterations)) => {
                     orbits.push(problem.orbit(&z, iterations, steer0)?);
                     if problem.mesh != mesh {
@@ -1224,12 +1270,12 @@ impl NonlinearModel {
             .collect();
         let mut level = 0.0;
         for x in &inside {
-            level += problem.energy_derivatives(x)?.0 / inside.len() as f64;
+            level += problem.energy_at(x)? / inside.len() as f64;
         }
         z[0] = 0.0;
         z[5 * nodes] = period;
         problem.energy = level;
-        let (z, iterations) = problem.solve_adaptive(z, &mut None)?;
+        let (z, iterations) = problem.solve_adaptive(z)?;
         problem.orbit(&z, iterations, steer0)
     }
 
@@ -1326,7 +1372,7 @@ impl NonlinearModel {
         let scale = EnergyScale::new(self, speed, handlebar)?;
         let mut problem = Problem::new(self, opts.collocation, 0.0, pitch0);
         for x in states {
-            problem.energy += problem.energy_derivatives(x)?.0 / states.len() as f64;
+            problem.energy += problem.energy_at(x)? / states.len() as f64;
         }
         let nodes = problem.nodes();
         // The guess at the nodes: the samples, linearly interpolated round the period.
@@ -1341,15 +1387,14 @@ impl NonlinearModel {
             z.rows_mut(5 * g, 5).copy_from_slice(&x);
         }
         z[5 * nodes] = period;
-        let mut symbolic = None;
-        let (z0, iterations) = problem.solve_adaptive(z, &mut symbolic)?;
+        let (z0, iterations) = problem.solve_adaptive(z)?;
         let first = problem.orbit(&z0, iterations, steer0)?;
         let sign = match direction {
             EnergyDirection::Up => 1.0,
             EnergyDirection::Down => -1.0,
         };
         problem.energy = first.energy + sign * scale.de_dv.abs() * opts.step;
-        let (z1, iterations) = problem.solve(z0.clone(), &mut symbolic)?;
+        let (z1, iterations) = problem.solve(z0.clone())?;
         let second = problem.orbit(&z1, iterations, steer0)?;
         let period = first.period;
         self.continue_branch(
@@ -1411,7 +1456,6 @@ impl NonlinearModel {
         let secant = &last - extend(&solutions[n - 2], orbits[n - 2].energy);
         let mut tangent = &secant / norm(&secant);
         let mut ds = opts.step;
-        let mut symbolic = None;
         let mut end = BranchEnd::MaxOrbits;
         let mut last_error: Option<BikeError> = None;
         while orbits.len() < opts.max_orbits {
@@ -1424,20 +1468,17 @@ impl NonlinearModel {
             }
             // The arclength row weighs the tangent by W².
             let row = tangent.component_mul(&weights).component_mul(&weights);
-            let system = |z: &DVector<f64>| -> Result<(DVector<f64>, Vec<Entry>), BikeError> {
-                let base = z.rows(0, size - 1).into_owned();
-                let (r, mut jac) = problem.system_at(&base, energy_of(z[size - 1]))?;
-                let mut out = DVector::zeros(size);
-                out.rows_mut(0, size - 1).copy_from(&r);
-                out[size - 1] = row.dot(&(z - &last)) - ds;
-                jac.push(Triplet::new(5 * nodes + 1, size - 1, -de_dv));
-                for (i, w) in row.iter().enumerate() {
-                    jac.push(Triplet::new(size - 1, i, *w));
-                }
-                Ok((out, jac))
+            let system = |z: &DVector<f64>| -> Result<Blocks, BikeError> {
+                // The energy as a third border unknown: in the level row, and the arclength
+                // row over every unknown.
+                let mut b = problem.system_at(z, energy_of(z[size - 1]), 3)?;
+                b.extra[1].0[size - 1] = -de_dv;
+                b.extra
+                    .push((row.as_slice().to_vec(), row.dot(&(z - &last)) - ds));
+                Ok(b)
             };
             let predicted = &last + &tangent * ds;
-            let (z, iterations) = match problem.newton(predicted, &mut symbolic, system) {
+            let (z, iterations) = match problem.newton(predicted, system) {
                 Ok(solution) => solution,
                 Err(e) => {
                     last_error = Some(e);
