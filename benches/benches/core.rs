@@ -280,15 +280,28 @@ fn orbits(c: &mut Criterion) {
             o
         })
     });
-    // The goal's branch: 100 orbits by pseudo-arclength, round the energy folds.
+    // The goal's branch: 100 orbits by pseudo-arclength, round the energy folds, with
+    // their Floquet multipliers; then the same with its 10 notable points located.
     let branch = BranchOptions {
         max_orbits: 100,
+        locate_points: false,
         ..BranchOptions::default()
     };
     group.bench_function("branch_100_orbits_arclength_floquet", |b| {
         b.iter(|| {
             let o = bike.orbit_branch(&hopf, black_box(&branch)).unwrap();
             assert_eq!(o.orbits.len(), 100);
+            o
+        })
+    });
+    let located = BranchOptions {
+        locate_points: true,
+        ..branch
+    };
+    group.bench_function("branch_100_orbits_arclength_points_located", |b| {
+        b.iter(|| {
+            let o = bike.orbit_branch(&hopf, black_box(&located)).unwrap();
+            assert!(o.points.iter().all(|p| p.located));
             o
         })
     });

@@ -16,7 +16,7 @@
 //! - `eigen`: 10,001 speeds with critical speeds;
 //! - `sweep`: 200 × 200 bicycles, critical speeds on the coarse grid;
 //! - `orbits`: 100 periodic weave orbits by pseudo-arclength from the Hopf point, with
-//!   Floquet multipliers (`COUNT=n` for n orbits).
+//!   Floquet multipliers (`COUNT=n` for n orbits, `LOCATE=1` to locate the notable points).
 
 use bike_core::simulate::{Inputs, SimOptions};
 use bike_core::{LinearModel, NonlinearModel, Parameters, SpeedGrid};
@@ -128,14 +128,16 @@ fn main() {
             let hopf = bike.weave_hopf(Handlebar::Forward).unwrap();
             let opts = BranchOptions {
                 max_orbits: count.unwrap_or(100),
+                locate_points: std::env::var("LOCATE").is_ok(),
                 ..BranchOptions::default()
             };
             let start = std::time::Instant::now();
             let branch = bike.orbit_branch(&hopf, &opts).unwrap();
             let iterations: usize = branch.orbits.iter().map(|o| o.iterations).sum();
             eprintln!(
-                "{} orbits, {iterations} Newton iterations, {:.3} s",
+                "{} orbits, {iterations} Newton iterations, {} points, {:.3} s",
                 branch.orbits.len(),
+                branch.points.len(),
                 start.elapsed().as_secs_f64()
             );
         }

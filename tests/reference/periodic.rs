@@ -256,14 +256,26 @@ fn arclength_continuation_goes_round_the_energy_fold() {
         orbits[k - 1].energy
     );
     assert!((3.4..3.6).contains(&fold.mean_speed), "{}", fold.mean_speed);
-    // The figures docs/nonlinear-stability.md quotes: the lowest energy 1313.1 J near
-    // 3.49 m/s, a period of 3.8 s and a lean amplitude of 21 degrees there.
+    // The orbit next to it: the lowest energy among the orbits found.
     let low = &orbits[k - 1];
     assert!((1313.0..1313.3).contains(&low.energy), "{}", low.energy);
     assert!((3.47..3.51).contains(&low.mean_speed), "{}", low.mean_speed);
-    assert!((3.7..3.9).contains(&low.period), "{}", low.period);
-    let lean = low.lean_amplitude.to_degrees();
-    assert!((20.5..21.5).contains(&lean), "{lean}");
+    // The figures docs/nonlinear-stability.md quotes, at the located fold: the lowest
+    // energy 1313.07 J at 3.4855 m/s, a period of 3.78 s and a lean amplitude of 21.2
+    // degrees.
+    assert!(
+        (1313.065..1313.075).contains(&fold.energy),
+        "{}",
+        fold.energy
+    );
+    assert!(
+        (3.4850..3.4860).contains(&fold.mean_speed),
+        "{}",
+        fold.mean_speed
+    );
+    assert!((3.775..3.785).contains(&fold.period), "{}", fold.period);
+    let lean = fold.lean_amplitude.to_degrees();
+    assert!((21.15..21.25).contains(&lean), "{lean}");
     // A multiplier through +1 within one orbit of the fold.
     assert!(
         branch
@@ -277,11 +289,36 @@ fn arclength_continuation_goes_round_the_energy_fold() {
     let first = &branch.points[0];
     assert_eq!(first.kind, BranchPointKind::CyclicFold);
     assert!(!first.stable_after && orbits[first.index - 1].stable);
+    // At 3.995 m/s, as the guide says.
     assert!(
-        (3.9..4.05).contains(&first.mean_speed),
+        (3.9945..3.9955).contains(&first.mean_speed),
         "{}",
         first.mean_speed
     );
+    // Every point is located on the branch, by its own test function. Two independent
+    // ones agree at the fold: the energy component of the branch's tangent, and a
+    // multiplier at +1 (from the monodromy matrix alone), to within their location
+    // (1e-6 of the arclength step in m/s).
+    assert!(
+        branch.points.iter().all(|p| p.located),
+        "{:?}",
+        branch.points
+    );
+    let cyclic_at_fold = branch
+        .points
+        .iter()
+        .find(|p| p.kind == BranchPointKind::CyclicFold && p.index == k)
+        .expect("a cyclic fold at the energy fold");
+    assert!((cyclic_at_fold.mean_speed - fold.mean_speed).abs() < 1e-5);
+    assert!((cyclic_at_fold.energy - fold.energy).abs() < 1e-9 * fold.energy);
+    // The fold is the least energy of the branch there, below both neighbouring orbits.
+    assert!(fold.energy < orbits[k - 1].energy && fold.energy < orbits[k].energy);
+    // Away from the fold, the crossing multiplier is 1 at the located point (the two
+    // trivial ones meet it there; the monodromy matrix's error splits the three).
+    for p in branch.points.iter().filter(|p| p.index != k) {
+        let m = p.multiplier.expect("a change of stability");
+        assert!((m[0] - 1.0).hypot(m[1]) < 1e-2, "{p:?}");
+    }
     // Orbits on both sides of the fold are true orbits.
     for o in [&orbits[k - 2], &orbits[k + 1]] {
         let e = return_error(&bike, o);

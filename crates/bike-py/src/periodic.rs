@@ -16,7 +16,7 @@ use pyo3::types::{PyComplex, PyDict, PyList};
 #[pymethods]
 impl Bicycle {
     #[doc = stub_doc!("Bicycle.periodic_orbits")]
-    #[pyo3(signature = (handlebar="forward", max_orbits=20, step=0.02, intervals=40, continuation="energy", start=None, direction="down"))]
+    #[pyo3(signature = (handlebar="forward", max_orbits=20, step=0.02, intervals=40, continuation="energy", start=None, direction="down", adaptive_mesh=false))]
     #[allow(clippy::too_many_arguments)]
     fn periodic_orbits<'py>(
         &self,
@@ -28,6 +28,7 @@ impl Bicycle {
         continuation: &str,
         start: Option<&Bound<'py, PyAny>>,
         direction: &str,
+        adaptive_mesh: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
         let arclength = args::choice(
             "continuation",
@@ -42,6 +43,7 @@ impl Bicycle {
         let h = crate::nonlinear::handlebar(handlebar)?;
         let opts = CollocationOptions {
             intervals: args::count("intervals", intervals)?,
+            adaptive_mesh,
             ..CollocationOptions::default()
         };
         let max_orbits = args::count("max_orbits", max_orbits)?;
@@ -151,11 +153,14 @@ fn set_branch(py: Python<'_>, d: &Bound<'_, PyDict>, b: &OrbitBranch) -> PyResul
         pd.set_item("index", p.index)?;
         pd.set_item("mean_speed", p.mean_speed)?;
         pd.set_item("energy", p.energy)?;
+        pd.set_item("period", p.period)?;
+        pd.set_item("lean_amplitude", p.lean_amplitude)?;
         match p.multiplier {
             Some([re, im]) => pd.set_item("multiplier", PyComplex::from_doubles(py, re, im))?,
             None => pd.set_item("multiplier", py.None())?,
         }
         pd.set_item("stable_after", p.stable_after)?;
+        pd.set_item("located", p.located)?;
         points.append(pd)?;
     }
     d.set_item("points", points)?;

@@ -119,12 +119,38 @@ def test_arclength_branches_match_the_cli(bike_bin):
     for a, b in zip(o["points"], cli["points"]):
         assert a["kind"] == b["kind"] and a["index"] == b["index"] and a["energy"] == b["energy"]
         assert a["multiplier"] == complex(*b["multiplier"])
+        for key in ("mean_speed", "period", "lean_amplitude", "located"):
+            assert a[key] == b[key]
+        # Located between the two orbits it lies between, on the unit circle.
+        assert a["located"] and abs(a["multiplier"] - 1) < 1e-2
+        before, after = o["orbits"][a["index"] - 1], o["orbits"][a["index"]]
+        assert min(before["period"], after["period"]) < a["period"] < max(before["period"], after["period"])
     # The loss of stability: the orbit before is stable, the one after is not.
     first = o["points"][0]
     assert first["kind"] == "cyclic-fold"
     assert o["orbits"][first["index"] - 1]["stable"] and not o["orbits"][first["index"]]["stable"]
     # Continuation in energy gives no points.
     assert "points" not in BIKE.periodic_orbits(max_orbits=2)
+
+
+def test_the_adaptive_mesh_switch_matches_the_cli(bike_bin):
+    """`adaptive_mesh=True` is `bike orbits --adaptive-mesh`: on a coarse mesh the adapted
+    orbits differ from the equal-mesh ones (the mesh moved) and equal the CLI's."""
+    args = dict(max_orbits=12, step=0.05, intervals=10)
+    adapted = BIKE.periodic_orbits(adaptive_mesh=True, **args)
+    equal = BIKE.periodic_orbits(**args)
+    out = subprocess.run(
+        [str(bike_bin), "orbits", "--max-orbits", "12", "--step", "0.05", "--intervals", "10",
+         "--adaptive-mesh", "--format", "json"],
+        capture_output=True, text=True, check=True,
+    )
+    cli = json.loads(out.stdout)
+    assert [a["period"] for a in adapted["orbits"]] == [b["period"] for b in cli["orbits"]]
+    moved = [a["times"] for a in adapted["orbits"]][-1]
+    assert np.ptp(np.diff(moved)) > 1e-3 * moved[1]
+    assert adapted["orbits"][-1]["period"] != equal["orbits"][-1]["period"]
+    with pytest.raises(TypeError):
+        BIKE.periodic_orbits(adaptive_mesh="yes")
 
 
 def test_orbits_mcap_reads_back(bike_bin, tmp_path):

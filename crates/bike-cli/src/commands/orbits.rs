@@ -250,8 +250,11 @@ fn points_json(points: &[BranchPoint]) -> Value {
                 "index": p.index,
                 "mean_speed": p.mean_speed,
                 "energy": p.energy,
+                "period": p.period,
+                "lean_amplitude": p.lean_amplitude,
                 "multiplier": p.multiplier,
                 "stable_after": p.stable_after,
+                "located": p.located,
             })
         })
         .collect()
@@ -262,12 +265,16 @@ fn branch_table(b: &OrbitBranch) -> String {
     for p in &b.points {
         let _ = writeln!(
             out,
-            "{} between orbits {} and {}: mean speed {:.6} m/s, energy {:.6} J{}",
+            "{} between orbits {} and {}{}: mean speed {:.6} m/s, energy {:.6} J, period {:.6} s, \
+             lean amplitude {:.4} deg{}",
             p.kind.as_str(),
             p.index - 1,
             p.index,
+            if p.located { "" } else { " (midway)" },
             p.mean_speed,
             p.energy,
+            p.period,
+            p.lean_amplitude.to_degrees(),
             if p.stable_after {
                 ", stable after"
             } else {

@@ -118,6 +118,9 @@ pub struct PeriodicOrbit {
     /// Whether every non-trivial multiplier lies inside the unit circle (orbital stability
     /// within the energy level).
     pub stable: bool,
+    /// The monodromy matrix over one period from `state` (row-major; the Floquet
+    /// multipliers are its eigenvalues), of the collocated variational equations.
+    pub monodromy: [[f64; 5]; 5],
 }
 
 impl PeriodicOrbit {
@@ -514,7 +517,7 @@ impl<'a> Problem<'a> {
     /// matrix is `Φ_{N−1} ⋯ Φ_0`. Its error is the collocation's (the superconvergent order
     /// `2m` at the mesh points); [`NonlinearModel::monodromy`] integrates the variational
     /// equations instead, as a check.
-    fn floquet(&self, z: &DVector<f64>) -> Result<(Vec<[f64; 2]>, bool), BikeError> {
+    fn floquet(&self, z: &DVector<f64>) -> Result<SMatrix<f64, 5, 5>, BikeError> {
         let (n, m) = (self.opts.intervals, self.opts.degree);
         let nodes = self.nodes();
         let t = z[5 * nodes];
@@ -556,7 +559,7 @@ impl<'a> Problem<'a> {
             let phi = SMatrix::<f64, 5, 5>::from_fn(|r, c| y[(5 * (m - 1) + r, c)]);
             monodromy = phi * monodromy;
         }
-        floquet_multipliers(monodromy)
+        Ok(monodromy)
     }
 
     /// Residual and Jacobian at the unknowns `z = [X_0, …, X_{Nm−1}, T, λ]`, by mesh
@@ -608,15 +611,55 @@ impl<'a> Problem<'a> {
         Ok(b)
     }
 
-    /// Newton's method from `z` on the collocation system, condensed interval by interval.
-    fn solve(&self, z: DVector<f64>) -> Result<(DVector<f64>, usize), BikeError> {
-        self.newton(z, |z| self.system(z))
+    /// The pseudo-arclength system at `z = [X_0, …, X_{Nm−1}, T, λ, e]`: the collocation
+    /// system on the level `E = scale.reference + scale.de_dv e`, and `⟨z − last, row⟩ =
+    /// ds` (`row` the tangent weighed by the norm's weights squared).
+    fn arclength_system(
+        &self,
+        z: &DVector<f64>,
+        scale: &EnergyScale,
+        row: &DVector<f64>,
+        last: &DVector<f64>,
+        ds: f64,
+    ) -> Result<Blocks, BikeError> {
+        let size = z.len();
+        let mut b = self.system_at(z, scale.reference + scale.de_dv * z[size - 1], 3)?;
+        b.extra[1].0[size - 1] = -scale.de_dv;
+        b.extra
+            .push((row.as_slice().to_vec(), row.dot(&(z - last)) - ds));
+        Ok(b)
     }
 
-    /// Newton's method on `system`.
+    /// `dz/ds` along the branch at the solution `z` of the arclength system (`J dz/ds = ∂r/∂s`:
+    /// the same Jacobian, the residual 1 in the arclength row and 0 elsewhere).
+    fn branch_tangent(
+        &self,
+        z: &DVector<f64>,
+        scale: &EnergyScale,
+        row: &DVector<f64>,
+        last: &DVector<f64>,
+    ) -> Result<DVector<f64>, BikeError> {
+        let mut b = self.arclength_system(z, scale, row, last, 0.0)?;
+        b.residuals.fill(0.0);
+        for (k, (_, r)) in b.extra.iter_mut().enumerate() {
+            *r = if k == 2 { 1.0 } else { 0.0 };
+        }
+        let singular = NumericalError::Singular {
+            system: "collocation system of the periodic orbit",
+        };
+        Ok(DVector::from_vec(condensed::solve(&b).ok_or(singular)?))
+    }
+
+    /// Newton's method from `z` on the collocation system, condensed interval by interval.
+    fn solve(&self, z: DVector<f64>) -> Result<(DVector<f64>, usize), BikeError> {
+        self.newton(z, self.opts.tolerance, |z| self.system(z))
+    }
+
+    /// Newton's method on `system`, to `tolerance` (scaled by the unknowns).
     fn newton(
         &self,
         mut z: DVector<f64>,
+        tolerance: f64,
         system: impl Fn(&DVector<f64>) -> Result<Blocks, BikeError>,
     ) -> Result<(DVector<f64>, usize), BikeError> {
         let singular = || NumericalError::Singular {
@@ -642,7 +685,7 @@ impl<'a> Problem<'a> {
             } else {
                 f64::INFINITY
             };
-            if size.min(left) <= self.opts.tolerance * scale {
+            if size.min(left) <= tolerance * scale {
                 return Ok((z, iteration));
             }
             previous = size;
@@ -685,10 +728,12 @@ impl<'a> Problem<'a> {
         let rr = self.model.parameters().rR;
         // The mean of w over the period: Gauss quadrature of the collocation polynomials.
         let mean_speed = -rr * self.mean_rear_wheel_rate(z);
-        let (floquet_multipliers, stable) = self.floquet(z)?;
+        let monodromy = self.floquet(z)?;
+        let (floquet_multipliers, stable) = floquet_multipliers(monodromy)?;
         Ok(PeriodicOrbit {
             floquet_multipliers,
             stable,
+            monodromy: std::array::from_fn(|r| std::array::from_fn(|c| monodromy[(r, c)])),
             period,
             energy,
             unfolding: z[5 * nodes + 1],
@@ -725,6 +770,9 @@ pub struct BranchOptions {
     pub max_period_ratio: f64,
     /// The mesh and Newton's method.
     pub collocation: CollocationOptions,
+    /// Locate the notable points on the branch (each costs a few corrector solves), or
+    /// report them midway between the two orbits they lie between.
+    pub locate_points: bool,
 }
 
 impl Default for BranchOptions {
@@ -736,6 +784,7 @@ impl Default for BranchOptions {
             max_step: 0.1,
             max_period_ratio: 10.0,
             collocation: CollocationOptions::default(),
+            locate_points: true,
         }
     }
 }
@@ -822,22 +871,161 @@ impl BranchPointKind {
     }
 }
 
-/// A notable point of a branch, between orbits `index − 1` and `index`.
+/// A notable point of a branch, between orbits `index − 1` and `index`: located on the
+/// branch where its test function is zero ([`BranchOptions::locate_points`]), or else
+/// midway between the two orbits.
+///
+/// The test functions, zero exactly at the point and of opposite signs on either side:
+/// - energy fold: the energy component of the branch's tangent `dz/ds` (from the Jacobian
+///   of the arclength system);
+/// - cyclic fold (a multiplier through +1): the sum of the principal 3×3 minors of `I − Φ`,
+///   `Φ` the monodromy matrix, which is `q(1)` for the characteristic polynomial `(μ − 1)²
+///   q(μ)`: the product of `1 − μ` over the non-trivial multipliers, found without telling
+///   them from the trivial pair at 1 (which an error splits);
+/// - period doubling (through −1): `det(I + Φ)`;
+/// - torus (a complex pair through the circle): `|μ|² − 1` of the complex pair nearest it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BranchPoint {
     /// What happens there.
     pub kind: BranchPointKind,
     /// The orbit just past the point (the point lies between this orbit and the one before).
     pub index: usize,
-    /// Mean forward speed, m/s, and energy, J, midway between the two orbits.
+    /// Mean forward speed of the orbit at the point, m/s.
     pub mean_speed: f64,
-    /// See `mean_speed`.
+    /// Its energy, J.
     pub energy: f64,
-    /// For a change of stability, the crossing multiplier `[re, im]` on the orbit past the
-    /// point (the non-trivial one nearest the unit circle); `None` for an energy fold.
+    /// Its period, s.
+    pub period: f64,
+    /// Its largest |lean|, rad.
+    pub lean_amplitude: f64,
+    /// For a change of stability, the crossing multiplier `[re, im]`: where located, the
+    /// non-trivial one nearest +1 (cyclic fold), −1 (period doubling) or the unit circle
+    /// (torus) at the point (at a cyclic fold three multipliers meet at 1, and the error of
+    /// the monodromy matrix splits them by about its cube root); otherwise the non-trivial
+    /// one nearest the circle on the orbit past the point. `None` for an energy fold.
     pub multiplier: Option<[f64; 2]>,
     /// Whether the orbits are stable past the point.
     pub stable_after: bool,
+    /// Whether the point was located (its test function zero to `1e-6` of the step in
+    /// arclength, `1e-4` where the corrector fails closer to it, as it may at a branch
+    /// point), or lies midway between the two orbits (the search failed or was not asked
+    /// for).
+    pub located: bool,
+}
+
+impl BranchPoint {
+    /// The point of kind `kind` midway between orbits `before` and `after` (`index`).
+    fn midway(
+        kind: BranchPointKind,
+        before: &PeriodicOrbit,
+        after: &PeriodicOrbit,
+        index: usize,
+        multiplier: Option<[f64; 2]>,
+    ) -> Self {
+        BranchPoint {
+            kind,
+            index,
+            mean_speed: 0.5 * (before.mean_speed + after.mean_speed),
+            energy: 0.5 * (before.energy + after.energy),
+            period: 0.5 * (before.period + after.period),
+            lean_amplitude: 0.5 * (before.lean_amplitude + after.lean_amplitude),
+            multiplier,
+            stable_after: after.stable,
+            located: false,
+        }
+    }
+
+    /// The point at the orbit `at`, where its test function is zero.
+    fn place_at(&mut self, at: &PeriodicOrbit) {
+        self.mean_speed = at.mean_speed;
+        self.energy = at.energy;
+        self.period = at.period;
+        self.lean_amplitude = at.lean_amplitude;
+        if self.multiplier.is_some() {
+            // The crossing multiplier: the non-trivial one nearest +1, −1 or the circle.
+            let distance = |m: &[f64; 2]| match self.kind {
+                BranchPointKind::CyclicFold => (m[0] - 1.0).hypot(m[1]),
+                BranchPointKind::PeriodDoubling => (m[0] + 1.0).hypot(m[1]),
+                _ => (m[0].hypot(m[1]) - 1.0).abs(),
+            };
+            self.multiplier = at.floquet_multipliers[2..]
+                .iter()
+                .min_by(|a, b| distance(a).total_cmp(&distance(b)))
+                .copied();
+        }
+        self.located = true;
+    }
+}
+
+/// The test function of a change of stability of kind `kind` at `orbit` (see
+/// [`BranchPoint`]).
+fn crossing_test(kind: BranchPointKind, orbit: &PeriodicOrbit) -> f64 {
+    let phi = SMatrix::<f64, 5, 5>::from_fn(|r, c| orbit.monodromy[r][c]);
+    let identity = SMatrix::<f64, 5, 5>::identity();
+    match kind {
+        BranchPointKind::CyclicFold => {
+            let a = identity - phi;
+            let mut sum = 0.0;
+            for i in 0..5 {
+                for j in i + 1..5 {
+                    for k in j + 1..5 {
+                        let idx = [i, j, k];
+                        sum += nalgebra::Matrix3::from_fn(|r, c| a[(idx[r], idx[c])]).determinant();
+                    }
+                }
+            }
+            sum
+        }
+        BranchPointKind::PeriodDoubling => (identity + phi).determinant(),
+        BranchPointKind::Torus | BranchPointKind::EnergyFold => orbit.floquet_multipliers[2..]
+            .iter()
+            .filter(|m| m[1] != 0.0)
+            .map(|m| m[0] * m[0] + m[1] * m[1] - 1.0)
+            .min_by(|a, b| a.abs().total_cmp(&b.abs()))
+            .unwrap_or(f64::NAN),
+    }
+}
+
+/// The zero of a function `g` on `[0, width]` from its values at the ends, `(g0, p0)` and
+/// `(g1, p1)` of opposite signs (with what each point carries), by the Illinois variant of
+/// regula falsi, until the bracket is below `1e-6 width`. `eval(s, a, b)` gives `g(s)` and
+/// what the point carries, from the two ends of the bracket `a` and `b` (each `(s, what it
+/// carries)`, for a predictor); the last point is returned (`None` where `g0` and `g1` do
+/// not bracket a zero). Where an evaluation fails with the bracket already below `1e-4
+/// width`, the last point found is returned.
+fn illinois<P>(
+    width: f64,
+    (g0, p0): (f64, P),
+    (g1, p1): (f64, P),
+    mut eval: impl FnMut(f64, (f64, &P), (f64, &P)) -> Result<(f64, P), BikeError>,
+) -> Result<Option<P>, BikeError> {
+    let product = g0 * g1;
+    if product.is_nan() || product >= 0.0 {
+        return Ok(None);
+    }
+    let (mut a, mut ga, mut pa) = (0.0, g0, p0);
+    let (mut b, mut gb, mut pb) = (width, g1, p1);
+    for _ in 0..40 {
+        let s = (a * gb - b * ga) / (gb - ga);
+        let (g, p) = match eval(s, (a, &pa), (b, &pb)) {
+            Ok(found) => found,
+            Err(_) if (b - a).abs() <= 1e-4 * width => return Ok(Some(pb)),
+            Err(e) => return Err(e),
+        };
+        if g == 0.0 || !g.is_finite() {
+            return Ok(Some(p));
+        }
+        if g * gb < 0.0 {
+            (a, ga, pa) = (b, gb, pb);
+        } else {
+            ga *= 0.5;
+        }
+        (b, gb, pb) = (s, g, p);
+        if (b - a).abs() <= 1e-6 * width {
+            break;
+        }
+    }
+    Ok(Some(pb))
 }
 
 /// A branch of periodic orbits by pseudo-arclength continuation.
@@ -929,7 +1117,6 @@ fn check_collocation(opts: &CollocationOptions) -> Result<(), BikeError> {
     Ok(())
 }
 
-/// The non-trivial multipliers of `orbit` outside the unit circle.
 /// The eigenvalues of a monodromy matrix as Floquet multipliers `[re, im]`: the two nearest
 /// 1 (the trivial ones) first, then the others by decreasing modulus; and whether every
 /// non-trivial one lies inside the unit circle.
@@ -953,6 +1140,7 @@ fn floquet_multipliers(monodromy: SMatrix<f64, 5, 5>) -> Result<(Vec<[f64; 2]>, 
     Ok((out, stable))
 }
 
+/// The non-trivial multipliers of `orbit` outside the unit circle.
 fn unstable_multipliers(orbit: &PeriodicOrbit) -> usize {
     orbit.floquet_multipliers[2..]
         .iter()
@@ -971,14 +1159,13 @@ fn stability_point(
         return None;
     }
     let (kind, multiplier) = stability_change(after);
-    Some(BranchPoint {
+    Some(BranchPoint::midway(
         kind,
+        before,
+        after,
         index,
-        mean_speed: 0.5 * (before.mean_speed + after.mean_speed),
-        energy: 0.5 * (before.energy + after.energy),
-        multiplier: Some(multiplier),
-        stable_after: after.stable,
-    })
+        Some(multiplier),
+    ))
 }
 
 /// The kind of a change of stability, from the non-trivial multiplier of `orbit` nearest the
@@ -1000,6 +1187,90 @@ fn stability_change(orbit: &PeriodicOrbit) -> (BranchPointKind, [f64; 2]) {
         BranchPointKind::PeriodDoubling
     };
     (kind, m)
+}
+
+/// One step of the pseudo-arclength continuation: from the solution `last` along the
+/// tangent (`row`, weighed) by `ds` to the solution `next`.
+struct Step<'a> {
+    problem: &'a Problem<'a>,
+    scale: &'a EnergyScale,
+    row: &'a DVector<f64>,
+    last: &'a DVector<f64>,
+    next: &'a DVector<f64>,
+    ds: f64,
+    steer0: f64,
+}
+
+impl Step<'_> {
+    /// The solution and orbit at arclength `s` of the step (Newton's method from
+    /// `predicted`).
+    fn orbit_at(
+        &self,
+        s: f64,
+        predicted: DVector<f64>,
+    ) -> Result<(DVector<f64>, PeriodicOrbit), BikeError> {
+        // Near a branch point (a cyclic fold where the energy does not fold) the Jacobian is
+        // nearly singular and round-off leaves corrections of about 1e-9 of the unknowns, so
+        // the corrector stops there.
+        let tolerance = self.problem.opts.tolerance.max(1e-9);
+        let (z, iterations) = self.problem.newton(predicted, tolerance, |y| {
+            self.problem
+                .arclength_system(y, self.scale, self.row, self.last, s)
+        })?;
+        let size = z.len();
+        let energy = self.scale.reference + self.scale.de_dv * z[size - 1];
+        let orbit = self.problem.orbit_at(
+            &z.rows(0, size - 1).into_owned(),
+            energy,
+            iterations,
+            self.steer0,
+        )?;
+        Ok((z, orbit))
+    }
+
+    /// The test function of `kind` (see [`BranchPoint`]) at the solution `z`, orbit `orbit`.
+    fn test(
+        &self,
+        kind: BranchPointKind,
+        z: &DVector<f64>,
+        orbit: &PeriodicOrbit,
+    ) -> Result<f64, BikeError> {
+        Ok(match kind {
+            BranchPointKind::EnergyFold => {
+                let tangent = self
+                    .problem
+                    .branch_tangent(z, self.scale, self.row, self.last)?;
+                tangent[z.len() - 1]
+            }
+            kind => crossing_test(kind, orbit),
+        })
+    }
+
+    /// The orbit where the test function of `kind` is zero between the step's ends (the
+    /// orbits `before` and `after`). Each corrector starts from the interpolation between
+    /// the solutions at the ends of the current bracket, so that it starts close even where
+    /// the point is a branch point (a cyclic fold where the energy does not fold), at which
+    /// the Jacobian itself is singular.
+    fn locate(
+        &self,
+        kind: BranchPointKind,
+        before: &PeriodicOrbit,
+        after: &PeriodicOrbit,
+    ) -> Result<Option<PeriodicOrbit>, BikeError> {
+        let g0 = self.test(kind, self.last, before)?;
+        let g1 = self.test(kind, self.next, after)?;
+        let found = illinois(
+            self.ds,
+            (g0, (self.last.clone(), before.clone())),
+            (g1, (self.next.clone(), after.clone())),
+            |s, (sa, (za, _)), (sb, (zb, _))| {
+                let predicted = za + (zb - za) * ((s - sa) / (sb - sa));
+                let (z, orbit) = self.orbit_at(s, predicted)?;
+                Ok((self.test(kind, &z, &orbit)?, (z, orbit)))
+            },
+        )?;
+        Ok(found.map(|(_, orbit)| orbit))
+    }
 }
 
 impl NonlinearModel {
@@ -1468,24 +1739,17 @@ impl NonlinearModel {
             }
             // The arclength row weighs the tangent by W².
             let row = tangent.component_mul(&weights).component_mul(&weights);
-            let system = |z: &DVector<f64>| -> Result<Blocks, BikeError> {
-                // The energy as a third border unknown: in the level row, and the arclength
-                // row over every unknown.
-                let mut b = problem.system_at(z, energy_of(z[size - 1]), 3)?;
-                b.extra[1].0[size - 1] = -de_dv;
-                b.extra
-                    .push((row.as_slice().to_vec(), row.dot(&(z - &last)) - ds));
-                Ok(b)
-            };
+            let system = |z: &DVector<f64>| problem.arclength_system(z, scale, &row, &last, ds);
             let predicted = &last + &tangent * ds;
-            let (z, iterations) = match problem.newton(predicted, system) {
-                Ok(solution) => solution,
-                Err(e) => {
-                    last_error = Some(e);
-                    ds *= 0.5;
-                    continue;
-                }
-            };
+            let (z, iterations) =
+                match problem.newton(predicted, opts.collocation.tolerance, system) {
+                    Ok(solution) => solution,
+                    Err(e) => {
+                        last_error = Some(e);
+                        ds *= 0.5;
+                        continue;
+                    }
+                };
             let energy = energy_of(z[size - 1]);
             let orbit = problem.orbit_at(
                 &z.rows(0, size - 1).into_owned(),
@@ -1496,21 +1760,33 @@ impl NonlinearModel {
             let secant = &z - &last;
             let next = &secant / norm(&secant);
             let before = orbits.last().expect("two orbits");
-            let (mean_speed, mid_energy) = (
-                0.5 * (before.mean_speed + orbit.mean_speed),
-                0.5 * (before.energy + energy),
-            );
+            let mut found = Vec::new();
             if next[size - 1] * tangent[size - 1] < 0.0 {
-                points.push(BranchPoint {
-                    kind: BranchPointKind::EnergyFold,
-                    index: orbits.len(),
-                    mean_speed,
-                    energy: mid_energy,
-                    multiplier: None,
-                    stable_after: orbit.stable,
-                });
+                found.push(BranchPoint::midway(
+                    BranchPointKind::EnergyFold,
+                    before,
+                    &orbit,
+                    orbits.len(),
+                    None,
+                ));
             }
-            points.extend(stability_point(before, &orbit, orbits.len()));
+            found.extend(stability_point(before, &orbit, orbits.len()));
+            for point in found.iter_mut().filter(|_| opts.locate_points) {
+                let step = Step {
+                    problem: &problem,
+                    scale,
+                    row: &row,
+                    last: &last,
+                    next: &z,
+                    ds,
+                    steer0,
+                };
+                // Where the search fails the point stays midway.
+                if let Ok(Some(at)) = step.locate(point.kind, before, &orbit) {
+                    point.place_at(&at);
+                }
+            }
+            points.extend(found);
             let stop = if orbit.period > opts.max_period_ratio * period {
                 Some(BranchEnd::PeriodDiverges)
             } else if orbit.lean_amplitude >= std::f64::consts::FRAC_PI_2 {

@@ -939,6 +939,7 @@ class Bicycle:
         continuation: str = "energy",
         start: Optional[Mapping[str, Any]] = None,
         direction: str = "down",
+        adaptive_mesh: bool = False,
     ) -> dict[str, Any]:
         """The Hopf point of straight running at the weave speed and the periodic weave
         motions born there (the keys of ``bike orbits --format json``).
@@ -954,13 +955,17 @@ class Bicycle:
         ``unfolding`` (zero for a true orbit), ``floquet_multipliers`` (5 complex: the two
         trivial ones, 1, first), ``stable``, ``state`` (where lean crosses zero upwards:
         ``lean, steer, lean_rate, steer_rate, rear_wheel_rate`` and ``speed``), ``times``
-        and ``states`` (the mesh points over a period, (n, 5)).
+        and ``states`` (the mesh points over a period, (n, 5)). ``adaptive_mesh=True`` moves
+        the mesh points orbit by orbit to equidistribute the collocation error, as ``bike
+        orbits --adaptive-mesh`` does (the number of intervals stays).
 
         ``continuation="arclength"`` follows the branch by pseudo-arclength instead (``step``
         the first arclength step, m/s), round folds in energy, and adds ``points`` (each
         ``kind``: ``"energy-fold"``, ``"cyclic-fold"``, ``"period-doubling"`` or ``"torus"``;
-        ``index`` of the orbit just past it, ``mean_speed`` (m/s), ``energy`` (J), the
-        crossing ``multiplier`` (complex, or None for an energy fold), ``stable_after``) and
+        ``index`` of the orbit just past it; ``mean_speed`` (m/s), ``energy`` (J), ``period``
+        (s) and ``lean_amplitude`` (rad) of the orbit at the point, located where its test
+        function is zero, ``located`` False where it lies midway instead; the crossing
+        ``multiplier`` (complex, or None for an energy fold), ``stable_after``) and
         ``end`` (``"max-orbits"``, ``"step-too-small"``, ``"period-diverges"``,
         ``"no-contact"``, ``"flat-limit"`` or ``"standstill"``).
 
