@@ -86,7 +86,8 @@ fn orbits_json_has_the_documented_keys() {
 
 /// `--continuation arclength` adds the notable points and the end of the branch; its first
 /// orbits are those of continuation in energy (the same start), and the first point is the
-/// loss of stability near 4 m/s, where the largest multiplier leaves the unit circle.
+/// loss of stability near 4 m/s, where the largest multiplier leaves the unit circle,
+/// located between the two orbits.
 #[test]
 fn arclength_branches_list_their_points_and_end() {
     let run = |continuation: &str| -> Value {
@@ -117,10 +118,22 @@ fn arclength_branches_list_their_points_and_end() {
     let index = first["index"].as_u64().unwrap() as usize;
     assert_eq!(orbits[index - 1]["stable"], true);
     assert_eq!(orbits[index]["stable"], false);
+    // Located on the branch between the two orbits: the crossing multiplier is 1 there.
+    assert_eq!(first["located"], true);
     let m = first["multiplier"].as_array().unwrap();
-    assert!(m[0].as_f64().unwrap() > 1.0 && m[1].as_f64().unwrap() == 0.0);
+    let (re, im) = (m[0].as_f64().unwrap(), m[1].as_f64().unwrap());
+    assert!((re - 1.0).hypot(im) < 1e-3, "{m:?}");
     let speed = first["mean_speed"].as_f64().unwrap();
     assert!((3.9..4.05).contains(&speed), "{speed}");
+    let period = first["period"].as_f64().unwrap();
+    let (before, after) = (
+        orbits[index - 1]["period"].as_f64().unwrap(),
+        orbits[index]["period"].as_f64().unwrap(),
+    );
+    assert!(
+        before < period && period < after,
+        "{before} {period} {after}"
+    );
     let table = stdout(&bike(&[
         "orbits",
         "--continuation",

@@ -65,11 +65,12 @@ pub struct CollocationOptions {
     pub max_iterations: usize,
     /// Move the mesh points after each orbit so that they equidistribute the collocation
     /// error (the estimated `(m+1)`-th derivative, as AUTO does), keeping the number of
-    /// intervals and so the sparsity pattern; off by default, the mesh stays equal. The
-    /// weave orbits are smooth and nearly harmonic, so equal intervals serve them well: on
-    /// 10 intervals the adapted mesh returns 5 to 40 % closer under the simulator for the
-    /// benchmark's orbits of 13 to 18 degrees of lean, moves too little to matter below
-    /// that, and does worse near the fold in energy (19 degrees and beyond).
+    /// intervals and so the shape of the Newton systems; off by default, the mesh stays
+    /// equal. The weave orbits are smooth and nearly harmonic, so equal intervals serve
+    /// them well: on 10 intervals the adapted mesh returns 5 to 40 % closer under the
+    /// simulator for the benchmark's orbits of 13 to 18 degrees of lean, moves too little
+    /// to matter below that, and does worse near the fold in energy (19 degrees and
+    /// beyond).
     pub adaptive_mesh: bool,
 }
 
@@ -428,7 +429,7 @@ impl<'a> Problem<'a> {
 
     /// Newton's method as [`Problem::solve`], then, while the mesh adapts
     /// ([`Problem::adapted_mesh`], at most twice), the solution carried onto the new mesh
-    /// and solved again there (the sparsity pattern is the same). The problem keeps the
+    /// and solved again there (the same number of unknowns). The problem keeps the
     /// final mesh; the solution is on it.
     fn solve_adaptive(&mut self, z: DVector<f64>) -> Result<(DVector<f64>, usize), BikeError> {
         let (mut z, mut iterations) = self.solve(z)?;

@@ -4,10 +4,10 @@
 //!
 //! Only lean and steer enter the configuration part (pitch, pose, speed map, partial
 //! velocities, mass matrix `M`); the rates enter through the speeds alone. So the
-//! configuration part is computed in dual numbers along lean and along steer (its values
-//! serve the derivatives along the three rates), and the speed part then once per
-//! direction. Scalar dual numbers throughout: they are plain pairs, cheaper to move than
-//! the vector ones. The energy is `E = ½ wᵀ M(q) w + V(q)` with `w` the independent speeds
+//! configuration part is computed twice, in dual numbers along lean and along steer (scalar
+//! ones, plain pairs, cheaper to move than the vector ones), with the speed part on each;
+//! the derivatives along the three rates take the speed part once more, in dual numbers
+//! along the three, on the configuration part's values. The energy is `E = ½ wᵀ M(q) w + V(q)` with `w` the independent speeds
 //! (the kinetic energy of the four bodies, since every velocity is `Σ_r v_r w_r` with the
 //! partial velocities `v_r` of `M`), so that `∂E/∂w = M w` from the configuration part's
 //! values, and `∂E/∂q` from `½ wᵀ M w + V` in the dual numbers of lean and steer.
@@ -24,6 +24,7 @@ use crate::scalar::Real;
 use nalgebra::{Const, U1};
 use num_dual::{Derivative, Dual64, DualVec};
 
+/// Dual numbers along the three rates.
 type D3 = DualVec<f64, Const<3>>;
 
 /// The bicycle's geometry in each scalar type the derivatives use.
@@ -111,7 +112,6 @@ pub(super) fn derivatives(
     pitch_guess: f64,
 ) -> Result<PointDerivatives, BikeError> {
     let w = [x[2], x[3], x[4]];
-    let constant = Dual64::from_re;
     // The configuration part along lean and along steer.
     let along = |k: usize| -> Result<(Pose<Dual64>, Configuration<Dual64>), BikeError> {
         let seeded = |i: usize| if i == k { 1.0 } else { 0.0 };
@@ -121,34 +121,30 @@ pub(super) fn derivatives(
     let (pose_lean, c_lean) = along(0)?;
     let (pose_steer, c_steer) = along(1)?;
     let (pose, c) = (pose_lean.lift(|v| v.re), c_lean.lift(|v| v.re));
-    let w_dual = w.map(constant);
-    // The rows of f: the kinematic ones, then the accelerations, one column per direction.
+    // The rows of f: the kinematic ones (lean' and steer' are the rates), then the
+    // accelerations: the columns of lean and steer from their configuration parts...
     let mut jacobian = [[0.0; 5]; 5];
     jacobian[0][2] = 1.0;
     jacobian[1][3] = 1.0;
-    let mut columns = Vec::with_capacity(5);
-    columns.push(accelerations(&geo.dual, &pose_lean, &c_lean, w_dual)?);
-    columns.push(accelerations(&geo.dual, &pose_steer, &c_steer, w_dual)?);
-    for (col, a) in columns.iter().enumerate() {
-        for k in 0..3 {
-            jacobian[2 + k][col] = a[k].eps;
+    let w_dual = w.map(Dual64::from_re);
+    let along_lean = accelerations(&geo.dual, &pose_lean, &c_lean, w_dual)?;
+    let along_steer = accelerations(&geo.dual, &pose_steer, &c_steer, w_dual)?;
+    for k in 0..3 {
+        jacobian[2 + k][0] = along_lean[k].eps;
+        jacobian[2 + k][1] = along_steer[k].eps;
+    }
+    // ... and the columns of the rates from the speed part along the three.
+    let lift = |v: f64| D3::from_re(v);
+    let seeded: [D3; 3] =
+        std::array::from_fn(|r| D3::new(w[r], Derivative::derivative_generic(Const::<3>, U1, r)));
+    let along_rates = accelerations(&geo.d3, &pose.lift(lift), &c.lift(lift), seeded)?;
+    for k in 0..3 {
+        let d = along_rates[k].eps.unwrap_generic(Const::<3>, U1);
+        for r in 0..3 {
+            jacobian[2 + k][2 + r] = d[r];
         }
     }
-    {
-        let lift = |v: f64| D3::from_re(v);
-        let (pose3, c3) = (pose.lift(lift), c.lift(lift));
-        let seeded: [D3; 3] = std::array::from_fn(|r| {
-            D3::new(w[r], Derivative::derivative_generic(Const::<3>, U1, r))
-        });
-        let a = accelerations(&geo.d3, &pose3, &c3, seeded)?;
-        for k in 0..3 {
-            let d = a[k].eps.unwrap_generic(Const::<3>, U1);
-            for r in 0..3 {
-                jacobian[2 + k][2 + r] = d[r];
-            }
-        }
-    }
-    let udot = columns[0].map(|v| v.re);
+    let udot = along_lean.map(|v| v.re);
     let rates = [x[2], x[3], udot[0], udot[1], udot[2]];
     // The energy: along lean and steer from the configuration part in dual numbers, along
     // the speeds from M w.
