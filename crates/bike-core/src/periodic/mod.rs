@@ -508,9 +508,9 @@ impl<'a> Problem<'a> {
         (x, dx)
     }
 
-    /// The Floquet multipliers of the collocation solution `z`: the eigenvalues of its
-    /// monodromy matrix, the variational equations `Y' = T ∂f/∂x Y` collocated as the orbit
-    /// is (the same mesh and Gauss points, the exact Jacobian at the solution: that of the
+    /// The monodromy matrix of the collocation solution `z` (its eigenvalues are the
+    /// Floquet multipliers): the variational equations `Y' = T ∂f/∂x Y` collocated as the
+    /// orbit is (the same mesh and Gauss points, the exact Jacobian at the solution: that of the
     /// last Newton system where it was made within `1e-9` of the solution, as it is after
     /// Newton's method converges, at the solution itself otherwise). On each mesh
     /// interval the collocation equations give the nodes inside and at the end from the
@@ -605,9 +605,9 @@ impl<'a> Problem<'a> {
         // Phase: lean zero at τ = 0. Level: the energy of the first node.
         let mut phase = b.zero_row();
         phase[0] = 1.0;
-        let first = point::derivatives(&self.geo, &node(0), self.pitch_guess)?;
+        let gradient = point::energy_gradient(&self.geo, &node(0), self.pitch_guess)?;
         let mut level = b.zero_row();
-        level[..5].copy_from_slice(&first.gradient);
+        level[..5].copy_from_slice(&gradient);
         b.extra = vec![(phase, z[0]), (level, self.energy_at(&node(0))? - energy)];
         Ok(b)
     }
@@ -624,11 +624,29 @@ impl<'a> Problem<'a> {
         ds: f64,
     ) -> Result<Blocks, BikeError> {
         let size = z.len();
-        let mut b = self.system_at(z, scale.reference + scale.de_dv * z[size - 1], 3)?;
+        let mut b = self.system_at(z, scale.energy(z[size - 1]), 3)?;
         b.extra[1].0[size - 1] = -scale.de_dv;
         b.extra
             .push((row.as_slice().to_vec(), row.dot(&(z - last)) - ds));
         Ok(b)
+    }
+
+    /// The orbit of a solution `z` of the arclength system (its last unknown the energy).
+    fn arclength_orbit(
+        &self,
+        z: &DVector<f64>,
+        scale: &EnergyScale,
+        iterations: usize,
+        steer0: f64,
+    ) -> Result<PeriodicOrbit, BikeError> {
+        let size = z.len();
+        let nodes_and_border = z.rows(0, size - 1).into_owned();
+        self.orbit_at(
+            &nodes_and_border,
+            scale.energy(z[size - 1]),
+            iterations,
+            steer0,
+        )
     }
 
     /// `dz/ds` along the branch at the solution `z` of the arclength system (`J dz/ds = ∂r/∂s`:
@@ -645,10 +663,9 @@ impl<'a> Problem<'a> {
         for (k, (_, r)) in b.extra.iter_mut().enumerate() {
             *r = if k == 2 { 1.0 } else { 0.0 };
         }
-        let singular = NumericalError::Singular {
-            system: "collocation system of the periodic orbit",
-        };
-        Ok(DVector::from_vec(condensed::solve(&b).ok_or(singular)?))
+        Ok(DVector::from_vec(
+            condensed::solve(&b).ok_or_else(singular_collocation)?,
+        ))
     }
 
     /// Newton's method from `z` on the collocation system, condensed interval by interval.
@@ -663,13 +680,11 @@ impl<'a> Problem<'a> {
         tolerance: f64,
         system: impl Fn(&DVector<f64>) -> Result<Blocks, BikeError>,
     ) -> Result<(DVector<f64>, usize), BikeError> {
-        let singular = || NumericalError::Singular {
-            system: "collocation system of the periodic orbit",
-        };
         let mut previous = f64::INFINITY;
         for iteration in 1..=self.opts.max_iterations {
             let blocks = system(&z)?;
-            let step = DVector::from_vec(condensed::solve(&blocks).ok_or_else(singular)?);
+            let step =
+                DVector::from_vec(condensed::solve(&blocks).ok_or_else(singular_collocation)?);
             z -= &step;
             let scale = z.amax().max(1.0);
             if !z.iter().all(|v| v.is_finite()) {
@@ -978,6 +993,7 @@ fn crossing_test(kind: BranchPointKind, orbit: &PeriodicOrbit) -> f64 {
             sum
         }
         BranchPointKind::PeriodDoubling => (identity + phi).determinant(),
+        // Energy folds have their own test function, `Step::test`.
         BranchPointKind::Torus | BranchPointKind::EnergyFold => orbit.floquet_multipliers[2..]
             .iter()
             .filter(|m| m[1] != 0.0)
@@ -1088,6 +1104,11 @@ impl EnergyScale {
         }
         Ok(EnergyScale { reference, de_dv })
     }
+
+    /// The energy of the arclength unknown `e`, J.
+    fn energy(&self, e: f64) -> f64 {
+        self.reference + self.de_dv * e
+    }
 }
 
 /// Which way along the energy a branch through a given orbit goes first
@@ -1116,6 +1137,13 @@ fn check_collocation(opts: &CollocationOptions) -> Result<(), BikeError> {
         .into());
     }
     Ok(())
+}
+
+/// The error of a singular collocation system.
+fn singular_collocation() -> NumericalError {
+    NumericalError::Singular {
+        system: "collocation system of the periodic orbit",
+    }
 }
 
 /// The eigenvalues of a monodromy matrix as Floquet multipliers `[re, im]`: the two nearest
@@ -1218,14 +1246,9 @@ impl Step<'_> {
             self.problem
                 .arclength_system(y, self.scale, self.row, self.last, s)
         })?;
-        let size = z.len();
-        let energy = self.scale.reference + self.scale.de_dv * z[size - 1];
-        let orbit = self.problem.orbit_at(
-            &z.rows(0, size - 1).into_owned(),
-            energy,
-            iterations,
-            self.steer0,
-        )?;
+        let orbit = self
+            .problem
+            .arclength_orbit(&z, self.scale, iterations, self.steer0)?;
         Ok((z, orbit))
     }
 
@@ -1702,7 +1725,6 @@ impl NonlinearModel {
         for k in 1..orbits.len() {
             points.extend(stability_point(&orbits[k - 1], &orbits[k], k));
         }
-        let energy_of = |e: f64| reference + de_dv * e;
         let rr = self.parameters().rR;
         let node_weight = 1.0 / (nodes as f64).sqrt();
         let weights = DVector::from_fn(size, |i, _| {
@@ -1751,13 +1773,7 @@ impl NonlinearModel {
                         continue;
                     }
                 };
-            let energy = energy_of(z[size - 1]);
-            let orbit = problem.orbit_at(
-                &z.rows(0, size - 1).into_owned(),
-                energy,
-                iterations,
-                steer0,
-            )?;
+            let orbit = problem.arclength_orbit(&z, scale, iterations, steer0)?;
             let secant = &z - &last;
             let next = &secant / norm(&secant);
             let before = orbits.last().expect("two orbits");

@@ -99,6 +99,55 @@ fn configuration<T: Real>(
     Configuration::rear_wheel(geo, [T::zero(); 3], lean, steer, pitch_guess)
 }
 
+/// A pose and its configuration part in dual numbers along one direction.
+type Along = (Pose<Dual64>, Configuration<Dual64>);
+
+/// The configuration parts along lean and along steer (dual numbers) at `x`.
+fn along_lean_and_steer(
+    geo: &Geometries,
+    x: &[f64; 5],
+    pitch_guess: f64,
+) -> Result<[Along; 2], BikeError> {
+    let along = |k: usize| {
+        let seeded = |i: usize| if i == k { 1.0 } else { 0.0 };
+        let (lean, steer) = (Dual64::new(x[0], seeded(0)), Dual64::new(x[1], seeded(1)));
+        configuration(&geo.dual, lean, steer, pitch_guess)
+    };
+    Ok([along(0)?, along(1)?])
+}
+
+/// `∇E` from the configuration parts along lean and along steer, `∂E/∂w = M w` from their
+/// values.
+fn gradient(geo: &Geometries, parts: &[Along; 2], w: [f64; 3]) -> [f64; 5] {
+    let [(pose_lean, c_lean), (pose_steer, c_steer)] = parts;
+    let m = c_lean.mass_matrix();
+    let mut gradient = [
+        energy_of(&geo.dual, pose_lean, c_lean, w).eps,
+        energy_of(&geo.dual, pose_steer, c_steer, w).eps,
+        0.0,
+        0.0,
+        0.0,
+    ];
+    for r in 0..3 {
+        gradient[2 + r] = (0..3).map(|s| m[3 * r + s].re * w[s]).sum();
+    }
+    gradient
+}
+
+/// `∇E(x)`.
+pub(super) fn energy_gradient(
+    geo: &Geometries,
+    x: &[f64; 5],
+    pitch_guess: f64,
+) -> Result<[f64; 5], BikeError> {
+    let w = [x[2], x[3], x[4]];
+    Ok(gradient(
+        geo,
+        &along_lean_and_steer(geo, x, pitch_guess)?,
+        w,
+    ))
+}
+
 /// `E(x)`, J.
 pub(super) fn energy(geo: &Geometries, x: &[f64; 5], pitch_guess: f64) -> Result<f64, BikeError> {
     let (pose, c) = configuration(&geo.plain, x[0], x[1], pitch_guess)?;
@@ -112,14 +161,8 @@ pub(super) fn derivatives(
     pitch_guess: f64,
 ) -> Result<PointDerivatives, BikeError> {
     let w = [x[2], x[3], x[4]];
-    // The configuration part along lean and along steer.
-    let along = |k: usize| -> Result<(Pose<Dual64>, Configuration<Dual64>), BikeError> {
-        let seeded = |i: usize| if i == k { 1.0 } else { 0.0 };
-        let (lean, steer) = (Dual64::new(x[0], seeded(0)), Dual64::new(x[1], seeded(1)));
-        configuration(&geo.dual, lean, steer, pitch_guess)
-    };
-    let (pose_lean, c_lean) = along(0)?;
-    let (pose_steer, c_steer) = along(1)?;
+    let parts = along_lean_and_steer(geo, x, pitch_guess)?;
+    let [(pose_lean, c_lean), (pose_steer, c_steer)] = &parts;
     let (pose, c) = (pose_lean.lift(|v| v.re), c_lean.lift(|v| v.re));
     // The rows of f: the kinematic ones (lean' and steer' are the rates), then the
     // accelerations: the columns of lean and steer from their configuration parts...
@@ -127,8 +170,8 @@ pub(super) fn derivatives(
     jacobian[0][2] = 1.0;
     jacobian[1][3] = 1.0;
     let w_dual = w.map(Dual64::from_re);
-    let along_lean = accelerations(&geo.dual, &pose_lean, &c_lean, w_dual)?;
-    let along_steer = accelerations(&geo.dual, &pose_steer, &c_steer, w_dual)?;
+    let along_lean = accelerations(&geo.dual, pose_lean, c_lean, w_dual)?;
+    let along_steer = accelerations(&geo.dual, pose_steer, c_steer, w_dual)?;
     for k in 0..3 {
         jacobian[2 + k][0] = along_lean[k].eps;
         jacobian[2 + k][1] = along_steer[k].eps;
@@ -146,19 +189,7 @@ pub(super) fn derivatives(
     }
     let udot = along_lean.map(|v| v.re);
     let rates = [x[2], x[3], udot[0], udot[1], udot[2]];
-    // The energy: along lean and steer from the configuration part in dual numbers, along
-    // the speeds from M w.
-    let m = c.mass_matrix();
-    let mut gradient = [
-        energy_of(&geo.dual, &pose_lean, &c_lean, w).eps,
-        energy_of(&geo.dual, &pose_steer, &c_steer, w).eps,
-        0.0,
-        0.0,
-        0.0,
-    ];
-    for r in 0..3 {
-        gradient[2 + r] = (0..3).map(|s| m[3 * r + s] * w[s]).sum();
-    }
+    let gradient = gradient(geo, &parts, w);
     Ok(PointDerivatives {
         rates,
         jacobian,
@@ -201,6 +232,10 @@ mod tests {
             let e = hands_free_energy(&g5, &seeded, guess).unwrap();
             let g = e.eps.unwrap_generic(Const::<5>, U1);
             assert!((energy(&geo, &x, guess).unwrap() - e.re).abs() < 1e-11 * e.re.abs());
+            let g0 = energy_gradient(&geo, &x, guess).unwrap();
+            for c in 0..5 {
+                assert!((g0[c] - g[c]).abs() < 1e-11 * g.amax(), "∂E/∂x{c}");
+            }
             let d = derivatives(&geo, &x, guess).unwrap();
             let scale = ne.iter().map(|v| v.re.abs()).fold(1.0, f64::max);
             for (r, v) in ne.iter().enumerate() {
