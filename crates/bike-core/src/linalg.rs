@@ -53,6 +53,7 @@ pub fn solve_in_place<T: Real>(a: &mut [T], b: &mut [T], n: usize) -> Option<()>
 /// Solve a 3×3 system `a x = b` (row-major) by Cramer's rule, for small well-conditioned
 /// systems such as a reduced mass matrix. `None` when `|det|` is below `1e-14` times the
 /// product of the row norms.
+#[inline(always)]
 pub fn solve3<T: Real>(a: &[T; 9], b: &[T; 3]) -> Option<[T; 3]> {
     let c00 = a[4] * a[8] - a[5] * a[7];
     let c01 = a[5] * a[6] - a[3] * a[8];

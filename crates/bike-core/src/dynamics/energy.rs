@@ -7,6 +7,7 @@ use crate::kinematics::{Geometry, Motion, Pose};
 use crate::scalar::{Real, konst};
 
 /// Kinetic energy, J.
+#[inline(always)]
 pub fn kinetic_energy<T: Real>(geo: &Geometry<T>, x: &Pose<T>, m: &Motion<T>) -> T {
     let orient = [&x.rear_frame, &x.rear_frame, &x.front_frame, &x.front_frame];
     let mut t = T::zero();
@@ -20,6 +21,7 @@ pub fn kinetic_energy<T: Real>(geo: &Geometry<T>, x: &Pose<T>, m: &Motion<T>) ->
 }
 
 /// Potential energy of gravity, J (zero with every mass centre on the ground).
+#[inline(always)]
 pub fn potential_energy<T: Real>(geo: &Geometry<T>, x: &Pose<T>) -> T {
     let z = [
         x.rear_centre.z,

@@ -115,6 +115,7 @@ pub type WheelForces<T> = [Vector3<T>; 2];
 /// Q]` (N, inertial axes, z down), the forces from the accelerations in closed form
 /// ([`contact_forces`]), the bodies' accelerations assembled from what the fast path already
 /// has (the accelerations at `wdot = 0` and the partial velocities).
+#[inline(always)]
 pub fn accelerations_and_contact_forces<T: Real>(
     geo: &Geometry<T>,
     x: &Pose<T>,
@@ -159,6 +160,7 @@ pub fn contact_forces<T: Real>(
 }
 
 /// [`contact_forces`] from the bodies' motion and accelerations.
+#[inline(always)]
 fn balance<T: Real>(
     geo: &Geometry<T>,
     x: &Pose<T>,
@@ -499,6 +501,7 @@ impl<T: Real> BodyTerms<'_, T> {
 
 /// The map `N` (8×3) from independent to all speeds, `u = N w`, and the factored dependent
 /// block of the constraint matrix. `None` at a singular partition.
+#[inline(always)]
 fn speed_map<T: Real>(
     partition: Partition,
     x: &Pose<T>,
@@ -519,6 +522,7 @@ fn speed_map<T: Real>(
 
 /// All speeds `u` from the independent ones `w` at configuration `x` (the rolling
 /// constraints solved through the default partition); `None` where it is singular.
+#[inline(always)]
 pub fn speeds<T: Real>(x: &Pose<T>, w: [T; 3]) -> Option<[T; 8]> {
     let (n, _) = speed_map(Partition::REAR_WHEEL, x)?;
     Some(std::array::from_fn(|k| {
@@ -530,6 +534,7 @@ pub fn speeds<T: Real>(x: &Pose<T>, w: [T; 3]) -> Option<[T; 8]> {
 /// each speed alone produces: every point turns about the axis of that speed through a point
 /// of the chain (P for yaw and lean, the rear wheel centre for pitch, the steer point for
 /// steer), or the wheel spins alone.
+#[inline(always)]
 fn constraint_columns<T: Real>(x: &Pose<T>) -> [[T; 5]; 8] {
     use crate::kinematics::coordinate::*;
     let o = Vector3::<T>::zeros();
@@ -583,6 +588,7 @@ struct WorldInertia<T: Real> {
 }
 
 impl<T: Real> WorldInertia<T> {
+    #[inline(always)]
     fn new(geo: &Geometry<T>, x: &Pose<T>) -> Self {
         let world = |r: &Matrix3<T>, i: &Matrix3<T>| -> [T; 6] {
             let (ixx, iyy, izz, ixz) = (i[(0, 0)], i[(1, 1)], i[(2, 2)], i[(0, 2)]);
@@ -653,6 +659,7 @@ struct DependentBlock<T: Real> {
 }
 
 impl<T: Real> DependentBlock<T> {
+    #[inline(always)]
     fn new(a: &[[T; 5]; 8], dependent: &[usize; 5]) -> Option<Self> {
         use crate::kinematics::coordinate::{X, Y};
         use crate::scalar::re;

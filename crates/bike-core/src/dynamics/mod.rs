@@ -13,6 +13,7 @@ pub mod lagrange;
 pub mod newton_euler;
 
 use crate::error::{BikeError, NumericalError, ParameterError, StateError};
+use crate::isa::Isa;
 use crate::kinematics::{
     Geometry, constraint_matrix, contact_velocities, coordinate, motion, pitch, pose,
 };
@@ -520,7 +521,12 @@ impl NonlinearModel {
         finite("steer_torque", torques.steer)?;
         finite("drive_torque", torques.drive)?;
         let w = INDEPENDENT_SPEEDS.map(|k| s.u[k]);
-        let (_, udot) = kane::accelerations(&self.geometry, &x, w, torques.to_array())
+        let tau = torques.to_array();
+        let (_, udot) = Isa::detect()
+            .run(
+                #[inline(always)]
+                || kane::accelerations(&self.geometry, &x, w, tau),
+            )
             .ok_or(singular_partition(&s.q))?;
         if udot.iter().all(|v| v.is_finite()) {
             Ok(udot)
@@ -586,11 +592,10 @@ impl NonlinearModel {
         independent: [f64; 3],
         torques: Torques,
     ) -> Option<([f64; 8], [f64; 8])> {
-        kane::accelerations(
-            &self.geometry,
-            &pose(&self.geometry, q),
-            independent,
-            torques.to_array(),
+        let tau = torques.to_array();
+        Isa::detect().run(
+            #[inline(always)]
+            || kane::accelerations(&self.geometry, &pose(&self.geometry, q), independent, tau),
         )
     }
 

@@ -270,6 +270,7 @@ pub fn pose<T: Real>(geo: &Geometry<T>, q: &[T; 8]) -> Pose<T> {
 
 /// [`pose`] from the sines and cosines of lean and pitch and the steer rotation, where a
 /// pitch solve has computed them ([`PitchSolution`]).
+#[inline(always)]
 pub(crate) fn pose_from<T: Real>(
     geo: &Geometry<T>,
     q: &[T; 8],

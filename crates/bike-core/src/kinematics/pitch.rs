@@ -154,6 +154,7 @@ impl PitchGuess {
 
 /// [`pitch`] in `f64`, with its [`PitchSolution`]; Newton's method starts from `guess`, the
 /// last solution in a simulation, whose sine and cosine it reuses (one `sin_cos` fewer).
+#[inline(always)]
 pub(crate) fn pitch_solution(
     geo: &Geometry<f64>,
     lean: f64,
@@ -210,7 +211,56 @@ fn small_sin_cos(x: f64) -> (f64, f64) {
     )
 }
 
+/// Newton's method on the constraint from `th` (with its sine and cosine, if known);
+/// returns the root and whether the height there is at round-off. The sine and cosine follow
+/// the iterate by rotations through the (small) steps.
+#[inline(always)]
+fn newton(c64: &Constraint<f64>, mut th: f64, sin_cos: Option<(f64, f64)>) -> Option<(Root, bool)> {
+    let scale = c64.r_r + c64.r_f;
+    let mut last_step = f64::INFINITY;
+    let (mut sin, mut cos) = sin_cos.unwrap_or_else(|| th.sin_cos());
+    for _ in 0..50 {
+        let (v, d) = c64.eval_sin_cos(sin, cos);
+        if !v.is_finite() || !d.is_finite() || d == 0.0 {
+            return None;
+        }
+        let step = v / d;
+        th -= step;
+        if step.abs() <= 1e-3 {
+            let (ds, dc) = small_sin_cos(step);
+            (sin, cos) = (sin * dc - cos * ds, cos * dc + sin * ds);
+        } else {
+            (sin, cos) = th.sin_cos();
+        }
+        // Converged when the step is at round-off; or when, in quadratic convergence
+        // (`step ≈ K last²`), the error left after it, `K step² ≈ step³ / last²`, is at
+        // round-off; or when it has stopped shrinking once small: near the flat limit
+        // `d` is small and the height's round-off keeps the step above 1e-15.
+        let round_off = 1e-16 * (1.0 + th.abs());
+        let tiny = step.abs() <= 10.0 * round_off;
+        let quadratic = step.abs() <= 1e-7
+            && step.abs() <= 1e-2 * last_step
+            && step.abs().powi(3) <= round_off * last_step * last_step;
+        let stalled = step.abs() < 1e-9 && step.abs() >= 0.5 * last_step;
+        if tiny || quadratic || stalled {
+            let small = tiny || quadratic || v.abs() <= 1e-12 * scale;
+            let ok = small && th.abs() < std::f64::consts::PI;
+            return Some((
+                Root {
+                    pitch: th,
+                    sin,
+                    cos,
+                },
+                ok,
+            ));
+        }
+        last_step = step.abs();
+    }
+    None
+}
+
 /// Newton's method from `guess`, on the branch nearest it; else a scan of `(-pi, pi)`.
+#[inline(always)]
 fn solve(
     c64: &Constraint<f64>,
     lean: f64,
@@ -218,61 +268,25 @@ fn solve(
     guess: f64,
     guess_sin_cos: Option<(f64, f64)>,
 ) -> Result<Root, StateError> {
-    let f = |th: f64| c64.eval(th);
-    let scale = c64.r_r + c64.r_f;
-    // Newton's method; returns the root and whether the height there is at round-off. The
-    // sine and cosine follow the iterate by rotations through the (small) steps.
-    let newton = |mut th: f64, sin_cos: Option<(f64, f64)>| -> Option<(Root, bool)> {
-        let mut last_step = f64::INFINITY;
-        let (mut sin, mut cos) = sin_cos.unwrap_or_else(|| th.sin_cos());
-        for _ in 0..50 {
-            let (v, d) = c64.eval_sin_cos(sin, cos);
-            if !v.is_finite() || !d.is_finite() || d == 0.0 {
-                return None;
-            }
-            let step = v / d;
-            th -= step;
-            if step.abs() <= 1e-3 {
-                let (ds, dc) = small_sin_cos(step);
-                (sin, cos) = (sin * dc - cos * ds, cos * dc + sin * ds);
-            } else {
-                (sin, cos) = th.sin_cos();
-            }
-            // Converged when the step is at round-off; or when, in quadratic convergence
-            // (`step ≈ K last²`), the error left after it, `K step² ≈ step³ / last²`, is at
-            // round-off; or when it has stopped shrinking once small: near the flat limit
-            // `d` is small and the height's round-off keeps the step above 1e-15.
-            let round_off = 1e-16 * (1.0 + th.abs());
-            let tiny = step.abs() <= 10.0 * round_off;
-            let quadratic = step.abs() <= 1e-7
-                && step.abs() <= 1e-2 * last_step
-                && step.abs().powi(3) <= round_off * last_step * last_step;
-            let stalled = step.abs() < 1e-9 && step.abs() >= 0.5 * last_step;
-            if tiny || quadratic || stalled {
-                let small = tiny || quadratic || v.abs() <= 1e-12 * scale;
-                let ok = small && th.abs() < std::f64::consts::PI;
-                return Some((
-                    Root {
-                        pitch: th,
-                        sin,
-                        cos,
-                    },
-                    ok,
-                ));
-            }
-            last_step = step.abs();
-        }
-        None
-    };
-    let accept = |th: f64| {
-        let (v, d) = f(th);
-        th.abs() < std::f64::consts::PI && v.abs() <= 1e-12 * scale && d.is_finite()
-    };
-    if let Some((root, true)) = newton(guess, guess_sin_cos) {
+    if let Some((root, true)) = newton(c64, guess, guess_sin_cos) {
         if (root.pitch - guess).abs() < 1.0 {
             return Ok(root);
         }
     }
+    scan(c64, lean, steer, guess)
+}
+
+/// The roots of the constraint bracketed on a scan of `(-pi, pi)`, the one nearest `guess`
+/// (where Newton's method from the guess fails or leaves its branch).
+#[cold]
+#[inline(never)]
+fn scan(c64: &Constraint<f64>, lean: f64, steer: f64, guess: f64) -> Result<Root, StateError> {
+    let f = |th: f64| c64.eval(th);
+    let scale = c64.r_r + c64.r_f;
+    let accept = |th: f64| {
+        let (v, d) = f(th);
+        th.abs() < std::f64::consts::PI && v.abs() <= 1e-12 * scale && d.is_finite()
+    };
     // Bracket the roots on a scan of (-pi, pi) and keep the one nearest the guess.
     let n = 256;
     let grid: Vec<f64> = (0..=n)
@@ -282,7 +296,8 @@ fn solve(
     for w in grid.windows(2) {
         let (a, b) = (f(w[0]).0, f(w[1]).0);
         if a.is_finite() && b.is_finite() && (a > 0.0) != (b > 0.0) {
-            if let Some((r, _)) = brent(|t| f(t).0, w[0], w[1], 1e-15).and_then(|t| newton(t, None))
+            if let Some((r, _)) =
+                brent(|t| f(t).0, w[0], w[1], 1e-15).and_then(|t| newton(c64, t, None))
             {
                 let nearer = best
                     .as_ref()

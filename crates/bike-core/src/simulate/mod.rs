@@ -10,6 +10,7 @@
 //! interpolant.
 
 pub mod dop853;
+mod evaluation;
 mod inputs;
 mod linear;
 mod tableau;
@@ -17,14 +18,12 @@ mod tableau;
 pub use inputs::*;
 pub use linear::*;
 
-use crate::dynamics::energy::{kinetic_energy, potential_energy};
 use crate::dynamics::{ContactForces, NonlinearModel, ReducedState};
 use crate::error::{BikeError, InputError};
-use crate::kinematics::{
-    Geometry, PitchGuess, PitchSolution, Pose, contact_velocities, coordinate::*, motion,
-    pitch_solution, pose_from,
-};
+use crate::isa::Isa;
+use crate::kinematics::{PitchGuess, coordinate::*};
 use dop853::{Outcome, Statistics, Tolerances, integrate_pieces};
+use evaluation::{SamplePoint, rates, sample};
 use serde::{Deserialize, Serialize};
 use std::cell::Cell;
 
@@ -257,31 +256,6 @@ fn reduced<const N: usize>(s: &ReducedState) -> [f64; N] {
     std::array::from_fn(|k| y.get(k).copied().unwrap_or(0.0))
 }
 
-/// The speeds the input torques may use, from an integrated state vector: feedback needs the
-/// lean and steer rates and the rear wheel rate, which are states (the others are left
-/// zero).
-fn known_rates<const N: usize>(y: &[f64; N]) -> [f64; 8] {
-    let mut u = [0.0; 8];
-    u[LEAN] = y[7];
-    u[STEER] = y[8];
-    u[REAR_WHEEL] = y[9];
-    u
-}
-
-/// Coordinates and pose of a reduced state vector, the pitch solved from `guess`. (Inlined:
-/// returned through a call, the pose is a copy of 600 bytes per evaluation.)
-#[inline(always)]
-fn configuration<const N: usize>(
-    geo: &Geometry<f64>,
-    y: &[f64; N],
-    guess: &PitchGuess,
-) -> Option<([f64; 8], Pose<f64>, PitchSolution)> {
-    let p = pitch_solution(geo, y[3], y[4], guess).ok()?;
-    let q = [y[0], y[1], y[2], y[3], p.pitch, y[4], y[5], y[6]];
-    let x = pose_from(geo, &q, p.lean_sin_cos, p.pitch_sin_cos, &p.steer_rotation);
-    Some((q, x, p))
-}
-
 impl NonlinearModel {
     /// Simulate from `initial` with the given input torques.
     ///
@@ -319,21 +293,23 @@ impl NonlinearModel {
     ) -> Result<Trajectory, BikeError> {
         opts.validate()?;
         inputs.validate()?;
+        let isa = Isa::detect();
         if inputs.is_hands_free() {
-            self.simulate_states::<10>(initial, inputs, opts, control)
+            self.simulate_states::<10>(initial, inputs, opts, control, isa)
         } else {
-            self.simulate_states::<13>(initial, inputs, opts, control)
+            self.simulate_states::<13>(initial, inputs, opts, control, isa)
         }
     }
 
     /// The simulation with `N` integrated states: the ten of the reduced state, and the
-    /// inputs' work when `N` is 13.
+    /// inputs' work when `N` is 13; its evaluations and samples run in `isa`.
     fn simulate_states<const N: usize>(
         &self,
         initial: &ReducedState,
         inputs: &Inputs,
         opts: &SimOptions,
         control: &RunControl<'_>,
+        isa: Isa,
     ) -> Result<Trajectory, BikeError> {
         let start = self.state(initial)?;
         let y0: [f64; N] = reduced(initial);
@@ -342,32 +318,10 @@ impl NonlinearModel {
         let last_pitch = Cell::new(PitchGuess::new(start.q[PITCH]));
         let geo = *self.geometry();
         let rhs = |segment: (f64, f64), t: f64, y: &[f64; N]| -> Option<[f64; N]> {
-            let (q, x, solution) = configuration(&geo, y, &last_pitch.get())?;
-            last_pitch.set(PitchGuess::from_solution(&solution));
-            let tau = inputs.torques(
-                segment_time(t, segment),
-                &q,
-                &known_rates(y),
-                -geo.rR * y[9],
-            );
-            let (u, udot) =
-                crate::dynamics::kane::accelerations(&geo, &x, [y[7], y[8], y[9]], tau)?;
-            let rates = [
-                u[X],
-                u[Y],
-                u[YAW],
-                u[LEAN],
-                u[STEER],
-                u[REAR_WHEEL],
-                u[FRONT_WHEEL],
-                udot[LEAN],
-                udot[STEER],
-                udot[REAR_WHEEL],
-            ];
-            let powers = Inputs::powers(&tau, &u);
-            Some(std::array::from_fn(|k| {
-                if k < 10 { rates[k] } else { powers[k - 10] }
-            }))
+            isa.run(
+                #[inline(always)]
+                || rates(&geo, inputs, &last_pitch, segment, t, y),
+            )
         };
         let e0 = self.energy(&start);
         // Samples at the rate, the start and a possible event time; capped so that a huge
@@ -394,35 +348,24 @@ impl NonlinearModel {
         let mut sample_pitch = PitchGuess::new(start.q[PITCH]);
         let mut record = |out: &mut Trajectory, time: f64, y: &[f64; N]| -> Sample {
             let geo = self.geometry();
-            let Some((q, x, solution)) = configuration(geo, y, &sample_pitch) else {
+            let point = isa.run(
+                #[inline(always)]
+                || sample(geo, inputs, opts.contact_forces, &sample_pitch, time, y),
+            );
+            let Some(SamplePoint {
+                q,
+                u,
+                tau,
+                forces,
+                energy: e,
+                residual,
+                pitch,
+            }) = point
+            else {
                 return Sample::Invalid;
             };
-            let w = [y[7], y[8], y[9]];
-            let tau = inputs.torques(time, &q, &known_rates(y), -geo.rR * y[9]);
-            // With contact forces, the speeds come with the accelerations the forces are
-            // computed from (Kane's, the forces in closed form).
-            let (u, forces) = if opts.contact_forces {
-                match crate::dynamics::kane::accelerations_and_contact_forces(geo, &x, w, tau) {
-                    Some((u, _, f)) => (u, Some(f)),
-                    None => return Sample::Invalid,
-                }
-            } else {
-                match crate::dynamics::kane::speeds(&x, w) {
-                    Some(u) => (u, None),
-                    None => return Sample::Invalid,
-                }
-            };
-            sample_pitch = PitchGuess::from_solution(&solution);
-            let m = motion(&x, &u);
-            let rolling = contact_velocities(&x, &m)
-                .iter()
-                .map(|v| v.abs())
-                .fold(0.0, f64::max);
-            out.max_constraint_residual = out
-                .max_constraint_residual
-                .max(x.front_contact.z.abs())
-                .max(rolling);
-            let e = kinetic_energy(geo, &x, &m) + potential_energy(geo, &x);
+            sample_pitch = pitch;
+            out.max_constraint_residual = out.max_constraint_residual.max(residual);
             let work: [f64; 3] = std::array::from_fn(|k| y.get(10 + k).copied().unwrap_or(0.0));
             out.energy_drift = out
                 .energy_drift

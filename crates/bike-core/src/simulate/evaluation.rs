@@ -1,0 +1,197 @@
+//! The simulation's innermost work: the rates of the integrated state at one evaluation
+//! ([`rates`]) and the quantities recorded at one sample ([`sample`]). Everything they call
+//! is inlined into them, so that the simulation runs them compiled for the processor's
+//! instruction set (`crate::isa::Isa::run`); every instruction set gives the same numbers
+//! (checked in the tests).
+
+use super::Inputs;
+use super::inputs::segment_time;
+use crate::dynamics::energy::{kinetic_energy, potential_energy};
+use crate::dynamics::kane::{self, WheelForces};
+use crate::kinematics::{
+    Geometry, PitchGuess, PitchSolution, Pose, contact_velocities, coordinate::*, motion,
+    pitch_solution, pose_from,
+};
+use std::cell::Cell;
+
+/// The speeds the input torques may use, from an integrated state vector: feedback needs the
+/// lean and steer rates and the rear wheel rate, which are states (the others are left
+/// zero).
+#[inline(always)]
+fn known_rates<const N: usize>(y: &[f64; N]) -> [f64; 8] {
+    let mut u = [0.0; 8];
+    u[LEAN] = y[7];
+    u[STEER] = y[8];
+    u[REAR_WHEEL] = y[9];
+    u
+}
+
+/// Coordinates and pose of a reduced state vector, the pitch solved from `guess`. (Inlined:
+/// returned through a call, the pose is a copy of 600 bytes per evaluation.)
+#[inline(always)]
+fn configuration<const N: usize>(
+    geo: &Geometry<f64>,
+    y: &[f64; N],
+    guess: &PitchGuess,
+) -> Option<([f64; 8], Pose<f64>, PitchSolution)> {
+    let p = pitch_solution(geo, y[3], y[4], guess).ok()?;
+    let q = [y[0], y[1], y[2], y[3], p.pitch, y[4], y[5], y[6]];
+    let x = pose_from(geo, &q, p.lean_sin_cos, p.pitch_sin_cos, &p.steer_rotation);
+    Some((q, x, p))
+}
+
+/// The rates of the integrated state `y` (the reduced state, then the inputs' work when `N`
+/// is 13) at time `t` (s) of the input piece `segment`: the coordinates' rates from the
+/// speeds, the independent speeds' from Kane's equations ([`kane::accelerations`]), the
+/// work's from the input powers. The pitch is solved from the last evaluation's, which
+/// `last_pitch` holds and is given this one's. `None` where the state has no valid
+/// configuration.
+#[inline(always)]
+pub(super) fn rates<const N: usize>(
+    geo: &Geometry<f64>,
+    inputs: &Inputs,
+    last_pitch: &Cell<PitchGuess>,
+    segment: (f64, f64),
+    t: f64,
+    y: &[f64; N],
+) -> Option<[f64; N]> {
+    let (q, x, solution) = configuration(geo, y, &last_pitch.get())?;
+    last_pitch.set(PitchGuess::from_solution(&solution));
+    let tau = inputs.torques(
+        segment_time(t, segment),
+        &q,
+        &known_rates(y),
+        -geo.rR * y[9],
+    );
+    let (u, udot) = kane::accelerations(geo, &x, [y[7], y[8], y[9]], tau)?;
+    let rates = [
+        u[X],
+        u[Y],
+        u[YAW],
+        u[LEAN],
+        u[STEER],
+        u[REAR_WHEEL],
+        u[FRONT_WHEEL],
+        udot[LEAN],
+        udot[STEER],
+        udot[REAR_WHEEL],
+    ];
+    let powers = Inputs::powers(&tau, &u);
+    Some(std::array::from_fn(|k| {
+        if k < 10 { rates[k] } else { powers[k - 10] }
+    }))
+}
+
+/// What one sample records of the integrated state, before it is stored.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct SamplePoint {
+    /// Coordinates (order of [`crate::kinematics::coordinate`]).
+    pub q: [f64; 8],
+    /// Speeds.
+    pub u: [f64; 8],
+    /// Input torques `[T_phi, T_delta, T_d]`, N m.
+    pub tau: [f64; 3],
+    /// Forces of the ground on the wheels, if asked for.
+    pub forces: Option<WheelForces<f64>>,
+    /// Total energy, J.
+    pub energy: f64,
+    /// The larger of the front contact's height (m) and the largest contact-point velocity
+    /// (m/s).
+    pub residual: f64,
+    /// The pitch, where the next sample's solve starts.
+    pub pitch: PitchGuess,
+}
+
+/// The coordinates, speeds, torques, energy and constraint residual of the integrated state
+/// `y` at `time` (s), with the contact forces if `contact_forces` (from Kane's accelerations
+/// in closed form, [`kane::accelerations_and_contact_forces`], whose speeds are then the
+/// ones recorded), the pitch solved from `guess`. `None` where the state has no valid
+/// configuration.
+#[inline(always)]
+pub(super) fn sample<const N: usize>(
+    geo: &Geometry<f64>,
+    inputs: &Inputs,
+    contact_forces: bool,
+    guess: &PitchGuess,
+    time: f64,
+    y: &[f64; N],
+) -> Option<SamplePoint> {
+    let (q, x, solution) = configuration(geo, y, guess)?;
+    let w = [y[7], y[8], y[9]];
+    let tau = inputs.torques(time, &q, &known_rates(y), -geo.rR * y[9]);
+    let (u, forces) = if contact_forces {
+        let (u, _, f) = kane::accelerations_and_contact_forces(geo, &x, w, tau)?;
+        (u, Some(f))
+    } else {
+        (kane::speeds(&x, w)?, None)
+    };
+    let m = motion(&x, &u);
+    let rolling = contact_velocities(&x, &m)
+        .iter()
+        .map(|v| v.abs())
+        .fold(0.0, f64::max);
+    Some(SamplePoint {
+        q,
+        u,
+        tau,
+        forces,
+        energy: kinetic_energy(geo, &x, &m) + potential_energy(geo, &x),
+        residual: x.front_contact.z.abs().max(rolling),
+        pitch: PitchGuess::from_solution(&solution),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::isa::Isa;
+    use crate::simulate::{RunControl, Signal, SimOptions};
+    use crate::{NonlinearModel, Parameters, ReducedState};
+
+    /// Every instruction set this processor has gives the baseline's trajectory bit for bit:
+    /// a hands-free run (ten states) and one with a steer torque pulse (thirteen), both with
+    /// contact forces at the samples, and one without them.
+    #[test]
+    fn every_instruction_set_gives_the_same_numbers() {
+        let bike = NonlinearModel::new(&Parameters::benchmark()).unwrap();
+        let start = ReducedState {
+            lean_rate: 0.5,
+            rear_wheel_rate: -4.6 / 0.3,
+            ..Default::default()
+        };
+        let pulse = Inputs {
+            steer: Signal::Pulse {
+                start: 0.5,
+                duration: 0.2,
+                value: 2.0,
+            },
+            ..Default::default()
+        };
+        let opts = SimOptions {
+            duration: 4.0,
+            ..Default::default()
+        };
+        let run = |inputs: &Inputs, opts: &SimOptions, isa: Isa| {
+            let control = RunControl::default();
+            if inputs.is_hands_free() {
+                bike.simulate_states::<10>(&start, inputs, opts, &control, isa)
+            } else {
+                bike.simulate_states::<13>(&start, inputs, opts, &control, isa)
+            }
+            .unwrap()
+        };
+        let without_forces = SimOptions {
+            contact_forces: false,
+            ..opts
+        };
+        for (inputs, opts) in [
+            (&Inputs::default(), &opts),
+            (&pulse, &opts),
+            (&Inputs::default(), &without_forces),
+        ] {
+            let baseline = run(inputs, opts, Isa::Baseline);
+            assert!(baseline.evaluations > 100 && baseline.time.len() == 401);
+            assert_eq!(run(inputs, opts, Isa::detect()), baseline);
+        }
+    }
+}
