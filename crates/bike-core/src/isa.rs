@@ -8,7 +8,8 @@
 //! AVX2 where the processor has it. Nothing else changes: Rust never fuses a multiply and
 //! an add on its own (no `mul_add` is written in these paths), and every operation is the
 //! same IEEE one in either encoding, so both give the same numbers bit for bit (checked in
-//! the tests of the simulation and here).
+//! the tests of the simulation and here). `BIKE_ISA=baseline` in the environment
+//! ([`ISA_VARIABLE`]) keeps a process in the baseline code.
 
 /// An instruction set to run hot code in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -22,15 +23,27 @@ pub(crate) enum Isa {
     Avx2,
 }
 
+/// The environment variable that, set to `baseline`, keeps every run in the baseline
+/// instruction set: for tools that emulate the processor and do not know every AVX
+/// instruction (Valgrind 3.19 stops at a register-to-register `vmovq`).
+pub const ISA_VARIABLE: &str = "BIKE_ISA";
+
 impl Isa {
-    /// The best instruction set of this processor (a cached look-up after the first call).
+    /// The best instruction set of this processor, unless [`ISA_VARIABLE`] is `baseline`
+    /// (decided once per process).
     #[inline]
     pub(crate) fn detect() -> Self {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            return Isa::Avx2;
-        }
-        Isa::Baseline
+        static CHOSEN: std::sync::OnceLock<Isa> = std::sync::OnceLock::new();
+        *CHOSEN.get_or_init(|| {
+            if std::env::var(ISA_VARIABLE).is_ok_and(|v| v.eq_ignore_ascii_case("baseline")) {
+                return Isa::Baseline;
+            }
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx2") {
+                return Isa::Avx2;
+            }
+            Isa::Baseline
+        })
     }
 
     /// `f()`, compiled for this instruction set where `f` is an `#[inline(always)]` closure

@@ -12,7 +12,7 @@ pub mod error;
 pub mod geometry;
 pub mod hopf;
 pub mod io;
-mod isa;
+pub mod isa;
 pub mod kinematics;
 pub mod linalg;
 pub mod linear;

@@ -358,3 +358,57 @@ fn support_json_has_the_documented_keys() {
     assert_input_error(&bike(&["support", "--start-speed", "-1"]), "speed");
     assert_input_error(&bike(&["support", "--speeds", "5:1:1"]), "speed");
 }
+
+/// `BIKE_ISA=baseline` keeps the run in the baseline instruction set, and its samples and
+/// summary are the same, byte for byte, as the default run's (AVX2 where the processor has
+/// it): a hands-free run with contact forces and one pushed by a steer torque.
+#[test]
+fn sim_gives_the_same_output_in_every_instruction_set() {
+    let dir = scratch("sim-isa");
+    let run = |args: &[&str], baseline: bool| {
+        let csv = dir.join(if baseline {
+            "baseline.csv"
+        } else {
+            "default.csv"
+        });
+        let mut c = Command::new(env!("CARGO_BIN_EXE_bike"));
+        c.args(args)
+            .arg("--format")
+            .arg("json")
+            .arg("--csv")
+            .arg(&csv);
+        if baseline {
+            c.env("BIKE_ISA", "baseline");
+        } else {
+            c.env_remove("BIKE_ISA");
+        }
+        let o = c.output().expect("bike runs");
+        assert!(o.status.success(), "{}", stderr(&o));
+        (o.stdout, std::fs::read(&csv).expect("the samples"))
+    };
+    let hands_free = [
+        "sim",
+        "--speed",
+        "4.6",
+        "--lean-rate",
+        "0.5",
+        "--duration",
+        "5",
+    ];
+    let pushed = [
+        "sim",
+        "--speed",
+        "4.0",
+        "--steer-torque",
+        "pulse:1:0.1:2",
+        "--duration",
+        "3",
+    ];
+    for args in [&hands_free[..], &pushed[..]] {
+        let (summary, samples) = run(args, false);
+        assert!(samples.len() > 10_000, "{} bytes", samples.len());
+        let (baseline_summary, baseline_samples) = run(args, true);
+        assert_eq!(baseline_summary, summary, "{args:?}");
+        assert_eq!(baseline_samples, samples, "{args:?}");
+    }
+}

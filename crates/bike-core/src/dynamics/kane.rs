@@ -718,6 +718,7 @@ impl<T: Real> DependentBlock<T> {
     }
 
     /// The dependent speeds `z` (in the partition's order) with `A_d z = r`.
+    #[inline(always)]
     fn solve(&self, r: [T; 5]) -> [T; 5] {
         let reduced = [r[2] - r[0], r[3] - r[1], r[4]];
         let m = &self.lu;
