@@ -4,12 +4,17 @@
 //! and the speed map inlined into them) are straight-line floating-point code. In the
 //! baseline x86-64 instruction set (SSE2) arithmetic has two operands, so a third of that
 //! code's instructions are register copies; AVX's three-operand (VEX) forms remove most of
-//! them, a fifth of a simulation's instructions. [`Isa::run`] runs a closure compiled for
+//! them, a fifth of a simulation's instructions. `Isa::run` runs a closure compiled for
 //! AVX2 where the processor has it. Nothing else changes: Rust never fuses a multiply and
 //! an add on its own (no `mul_add` is written in these paths), and every operation is the
 //! same IEEE one in either encoding, so both give the same numbers bit for bit (checked in
 //! the tests of the simulation and here). `BIKE_ISA=baseline` in the environment
 //! ([`ISA_VARIABLE`]) keeps a process in the baseline code.
+//!
+//! Only code inlined into the closure is compiled for AVX2, so the functions those closures
+//! call (the speed map and the dependent block's solve, the world inertias, the pose, the
+//! pitch solve, the energies, the contact forces, `solve3`) are `#[inline(always)]`: a call
+//! out to baseline code would also spill every live floating-point register around it.
 
 /// An instruction set to run hot code in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
