@@ -2,10 +2,10 @@
 //!
 //! The innermost functions of a simulation (Kane's equations with the pitch solve, the pose
 //! and the speed map inlined into them) are straight-line floating-point code. In the
-//! baseline x86-64 instruction set (SSE2) arithmetic has two operands, so a third of that
-//! code's instructions are register copies; AVX's three-operand (VEX) forms remove most of
-//! them, a fifth of a simulation's instructions. `Isa::run` runs a closure compiled for
-//! AVX2 where the processor has it. Nothing else changes: Rust never fuses a multiply and
+//! baseline x86-64 instruction set (SSE2) arithmetic has two operands, so that code is two
+//! fifths `movapd` (a third of them copies between registers, the rest loads and spills);
+//! compiled with AVX's three-operand (VEX) forms, a simulation takes a fifth fewer
+//! instructions. `Isa::run` runs a closure compiled for AVX2 where the processor has it. Nothing else changes: Rust never fuses a multiply and
 //! an add on its own (no `mul_add` is written in these paths), and every operation is the
 //! same IEEE one in either encoding, so both give the same numbers bit for bit (checked in
 //! the tests of the simulation and here). `BIKE_ISA=baseline` in the environment
