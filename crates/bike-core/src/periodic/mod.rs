@@ -1008,8 +1008,8 @@ fn crossing_test(kind: BranchPointKind, orbit: &PeriodicOrbit) -> f64 {
 /// regula falsi, until the bracket is below `1e-6 width`. `eval(s, a, b)` gives `g(s)` and
 /// what the point carries, from the two ends of the bracket `a` and `b` (each `(s, what it
 /// carries)`, for a predictor); the last point is returned (`None` where `g0` and `g1` do
-/// not bracket a zero). Where an evaluation fails with the bracket already below `1e-4
-/// width`, the last point found is returned.
+/// not bracket a zero, or `g` is not finite inside). Where an evaluation fails with the
+/// bracket already below `1e-4 width`, the last point found is returned.
 fn illinois<P>(
     width: f64,
     (g0, p0): (f64, P),
@@ -1029,7 +1029,12 @@ fn illinois<P>(
             Err(_) if (b - a).abs() <= 1e-4 * width => return Ok(Some(pb)),
             Err(e) => return Err(e),
         };
-        if g == 0.0 || !g.is_finite() {
+        if !g.is_finite() {
+            // No value of the test function there (a torus test with no complex pair): no
+            // zero to report.
+            return Ok(None);
+        }
+        if g == 0.0 {
             return Ok(Some(p));
         }
         if g * gb < 0.0 {
@@ -1788,7 +1793,7 @@ impl NonlinearModel {
                 ));
             }
             found.extend(stability_point(before, &orbit, orbits.len()));
-            for point in found.iter_mut().filter(|_| opts.locate_points) {
+            if opts.locate_points {
                 let step = Step {
                     problem: &problem,
                     scale,
@@ -1798,9 +1803,11 @@ impl NonlinearModel {
                     ds,
                     steer0,
                 };
-                // Where the search fails the point stays midway.
-                if let Ok(Some(at)) = step.locate(point.kind, before, &orbit) {
-                    point.place_at(&at);
+                for point in &mut found {
+                    // Where the search fails the point stays midway.
+                    if let Ok(Some(at)) = step.locate(point.kind, before, &orbit) {
+                        point.place_at(&at);
+                    }
                 }
             }
             points.extend(found);

@@ -7,10 +7,11 @@
 //! configuration part is computed twice, in dual numbers along lean and along steer (scalar
 //! ones, plain pairs, cheaper to move than the vector ones), with the speed part on each;
 //! the derivatives along the three rates take the speed part once more, in dual numbers
-//! along the three, on the configuration part's values. The energy is `E = ½ wᵀ M(q) w + V(q)` with `w` the independent speeds
-//! (the kinetic energy of the four bodies, since every velocity is `Σ_r v_r w_r` with the
-//! partial velocities `v_r` of `M`), so that `∂E/∂w = M w` from the configuration part's
-//! values, and `∂E/∂q` from `½ wᵀ M w + V` in the dual numbers of lean and steer.
+//! along the three, on the configuration part's values. The energy is
+//! `E = ½ wᵀ M(q) w + V(q)` with `w` the independent speeds (the kinetic energy of the four
+//! bodies, since every velocity is `Σ_r v_r w_r` with the partial velocities `v_r` of `M`),
+//! so that `∂E/∂w = M w` from the configuration part's values, and `∂E/∂q` from
+//! `½ wᵀ M w + V` in the dual numbers of lean and steer.
 //!
 //! Checked against Newton–Euler's rates and the energy of the four bodies (both in dual
 //! numbers along every variable) in the tests.
