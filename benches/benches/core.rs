@@ -101,7 +101,7 @@ fn dynamics(c: &mut Criterion) {
 fn simulate(c: &mut Criterion) {
     use bike_core::NonlinearModel;
     use bike_core::simulate::dop853::Tolerances;
-    use bike_core::simulate::{Inputs, SimOptions};
+    use bike_core::simulate::{Inputs, RunControl, SimOptions};
     let p = Parameters::benchmark();
     let bike = NonlinearModel::new(&p).unwrap();
     // IFToMM manoeuvre M2 at the peer's tolerances rtol = atol = 1e-10 (the speed goal of
@@ -154,6 +154,32 @@ fn simulate(c: &mut Criterion) {
                 .unwrap()
         })
     });
+    // The same runs with the samples recorded on the second core, pipelined with the
+    // integration (what `bike sim` does); the last is `bike sim`'s own run (default
+    // tolerances, atol = 1e-12, with contact forces).
+    let threaded = RunControl {
+        sample_thread: true,
+        ..Default::default()
+    };
+    let cli = SimOptions {
+        duration: 20.0,
+        ..Default::default()
+    };
+    for (name, opts) in [
+        ("iftomm_4p6_20s_100hz_sample_thread", &opts),
+        (
+            "iftomm_4p6_20s_100hz_with_contact_forces_sample_thread",
+            &with_forces,
+        ),
+        ("bike_sim_4p6_20s_sample_thread", &cli),
+    ] {
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                bike.simulate_with(black_box(&start), &Inputs::default(), opts, &threaded)
+                    .unwrap()
+            })
+        });
+    }
     group.finish();
 }
 

@@ -374,8 +374,8 @@ impl NonlinearModel {
         };
         let control = RunControl {
             cancel,
-            progress: None,
             stop: Some(&settled),
+            ..Default::default()
         };
         let inputs = Inputs {
             feedback: feedback.cloned(),

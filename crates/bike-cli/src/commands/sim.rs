@@ -239,9 +239,11 @@ pub fn run(a: SimArgs) -> Result<(), Failure> {
         .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
     let progress = |f: f64| bar.set_position((f.clamp(0.0, 1.0) * 1000.0) as u64);
+    // One run: its samples on the second core, pipelined with the integration.
     let control = bike_core::simulate::RunControl {
         cancel: Some(&INTERRUPTED),
         progress: Some(&progress),
+        sample_thread: true,
         ..Default::default()
     };
     let SimRun {

@@ -1364,7 +1364,7 @@ impl NonlinearModel {
             ..Tolerances::default()
         };
         let mut last = y0;
-        let (outcome, _) = integrate(f, 0.0, y0, period, &tol, |step| {
+        let (outcome, _) = integrate(f, 0.0, y0, period, &tol, |step, _| {
             last = step.y1;
             true
         });

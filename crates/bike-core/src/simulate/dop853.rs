@@ -110,6 +110,17 @@ pub struct Statistics {
     pub evaluations: usize,
 }
 
+impl Statistics {
+    /// The counters of this integration and `other` together.
+    fn plus(&self, other: &Statistics) -> Statistics {
+        Statistics {
+            accepted: self.accepted + other.accepted,
+            rejected: self.rejected + other.rejected,
+            evaluations: self.evaluations + other.evaluations,
+        }
+    }
+}
+
 fn error_scale<const N: usize>(y0: &[f64; N], y1: &[f64; N], tol: &Tolerances) -> [f64; N] {
     std::array::from_fn(|k| tol.atol + tol.rtol * y0[k].abs().max(y1[k].abs()))
 }
@@ -149,15 +160,15 @@ fn advance<const N: usize>(y: &[f64; N], h: f64, w: &[f64], k: &[[f64; N]; 16]) 
 }
 
 /// Integrate `y' = f(t, y)` from `t0` to `t_end`. `f` returns `None` where it cannot be
-/// evaluated. After every accepted step `observe` receives the step; returning `false`
-/// stops the integration.
+/// evaluated. After every accepted step `observe` receives the step and the counters so far
+/// (that step included); returning `false` stops the integration.
 pub fn integrate<const N: usize>(
     mut f: impl FnMut(f64, &[f64; N]) -> Option<[f64; N]>,
     t0: f64,
     y0: [f64; N],
     t_end: f64,
     tol: &Tolerances,
-    mut observe: impl FnMut(&DenseStep<N>) -> bool,
+    mut observe: impl FnMut(&DenseStep<N>, &Statistics) -> bool,
 ) -> (Outcome, Statistics) {
     let mut stats = Statistics::default();
     let mut t = t0;
@@ -271,7 +282,7 @@ pub fn integrate<const N: usize>(
             t = if last { t_end } else { t + h };
             y = y_new;
             fy = f_new;
-            if !observe(&step) {
+            if !observe(&step, &stats) {
                 return (Outcome::Stopped, stats);
             }
             let error = error.max(dense_error);
@@ -295,13 +306,14 @@ pub fn integrate<const N: usize>(
 /// [`integrate`] over consecutive pieces `[(t0, t1), (t1, t2), ...]`, restarting at each
 /// joint from where the last piece ended (for right-hand sides that jump there, such as
 /// input torques). `f` receives the current piece with each evaluation. Stops at the first
-/// piece that does not finish; the counters are summed over the pieces.
+/// piece that does not finish; the counters are summed over the pieces (those `observe`
+/// receives too).
 pub fn integrate_pieces<const N: usize>(
     mut f: impl FnMut((f64, f64), f64, &[f64; N]) -> Option<[f64; N]>,
     pieces: &[(f64, f64)],
     y0: [f64; N],
     tol: &Tolerances,
-    mut observe: impl FnMut(&DenseStep<N>) -> bool,
+    mut observe: impl FnMut(&DenseStep<N>, &Statistics) -> bool,
 ) -> (Outcome, Statistics) {
     let mut stats = Statistics::default();
     let mut y = y0;
@@ -313,14 +325,12 @@ pub fn integrate_pieces<const N: usize>(
             y,
             piece.1,
             tol,
-            |step| {
+            |step, s| {
                 y_end = step.y1;
-                observe(step)
+                observe(step, &stats.plus(s))
             },
         );
-        stats.accepted += s.accepted;
-        stats.rejected += s.rejected;
-        stats.evaluations += s.evaluations;
+        stats = stats.plus(&s);
         if outcome != Outcome::Finished {
             return (outcome, stats);
         }
@@ -395,7 +405,7 @@ mod tests {
             [1.0, 0.0],
             20.0,
             &tol,
-            |s| {
+            |s, _| {
                 let t1 = s.t0 + s.h;
                 worst_step = worst_step.max((s.y1[0] - t1.cos()).abs());
                 for i in 1..10 {
@@ -433,7 +443,7 @@ mod tests {
                 [1.0],
                 4.0,
                 &tol,
-                |s| {
+                |s, _| {
                     end = s.y1[0];
                     true
                 },

@@ -69,7 +69,7 @@ impl LinearModel {
             &inputs.segments(opts.duration),
             x0,
             &opts.tolerances,
-            |s| {
+            |s, _| {
                 let t1 = s.t0 + s.h;
                 while (next as f64) * dt <= t1 + 1e-12 * t1.max(1.0) {
                     let ts = (next as f64 * dt).min(opts.duration);

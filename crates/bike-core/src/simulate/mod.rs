@@ -13,6 +13,7 @@ pub mod dop853;
 mod evaluation;
 mod inputs;
 mod linear;
+mod recording;
 mod tableau;
 
 pub use inputs::*;
@@ -23,9 +24,11 @@ use crate::error::{BikeError, InputError};
 use crate::isa::Isa;
 use crate::kinematics::{PitchGuess, coordinate::*};
 use dop853::{Outcome, Statistics, Tolerances, integrate_pieces};
-use evaluation::{SamplePoint, rates, sample};
+use evaluation::rates;
+use recording::{Recorder, Sampler, expected_samples};
 use serde::{Deserialize, Serialize};
 use std::cell::Cell;
+use std::sync::atomic::AtomicBool;
 
 /// Most output samples one run records (`duration × rate + 1`): ten million samples of
 /// every series take a few gigabytes.
@@ -102,24 +105,6 @@ impl Default for SimOptions {
     }
 }
 
-/// What recording one sample found.
-enum Sample {
-    Ok,
-    Invalid,
-    WheelLift,
-}
-
-impl Sample {
-    /// The end of the run this sample at `time` (s) calls for, if any.
-    fn end(self, time: f64) -> Option<(SimulationEnd, f64)> {
-        match self {
-            Sample::Ok => None,
-            Sample::Invalid => Some((SimulationEnd::InvalidState, time)),
-            Sample::WheelLift => Some((SimulationEnd::WheelLift, time)),
-        }
-    }
-}
-
 /// Outside control of a running simulation.
 #[derive(Default)]
 pub struct RunControl<'a> {
@@ -130,7 +115,19 @@ pub struct RunControl<'a> {
     /// A condition on the samples so far, checked after every step that recorded one: when
     /// it holds, the run ends there with [`SimulationEnd::Stopped`] (a basin's "recovered").
     pub stop: Option<&'a dyn Fn(&Trajectory) -> bool>,
+    /// Record the samples on a second thread while this one integrates, a pipeline
+    /// (`recording`): the same trajectory to the bit, in about the time of the integration
+    /// alone. Worth it for one long run on a machine with a core to spare (`bike sim` sets
+    /// it); not for runs inside parallel sweeps, whose threads keep every core busy already.
+    /// Ignored where `stop` is set (it needs the samples as the run goes) and for runs of
+    /// fewer than [`SAMPLE_THREAD_MIN`] samples, where starting the thread costs more than it
+    /// saves.
+    pub sample_thread: bool,
 }
+
+/// The fewest samples a run records on a second thread ([`RunControl::sample_thread`]):
+/// starting one costs some 50 µs, the time of about 25 samples with contact forces.
+pub const SAMPLE_THREAD_MIN: usize = 100;
 
 /// Why a simulation ended.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -302,7 +299,8 @@ impl NonlinearModel {
     }
 
     /// The simulation with `N` integrated states: the ten of the reduced state, and the
-    /// inputs' work when `N` is 13; its evaluations and samples run in `isa`.
+    /// inputs' work when `N` is 13; its evaluations and samples run in `isa`. The samples are
+    /// recorded on a second thread where `control` asks for it ([`recording`]).
     fn simulate_states<const N: usize>(
         &self,
         initial: &ReducedState,
@@ -313,9 +311,68 @@ impl NonlinearModel {
     ) -> Result<Trajectory, BikeError> {
         let start = self.state(initial)?;
         let y0: [f64; N] = reduced(initial);
+        let geo = self.geometry();
+        let pitch = PitchGuess::new(start.q[PITCH]);
+        let mut recorder = Recorder::<N>::new(geo, inputs, opts, isa, self.energy(&start), pitch);
+        let threaded = control.sample_thread
+            && control.stop.is_none()
+            && expected_samples(opts) >= SAMPLE_THREAD_MIN;
+        if !threaded {
+            let mut sampler = Sampler::Here(&mut recorder);
+            let (end, stats) =
+                self.integrate_run((y0, pitch), inputs, opts, control, isa, &mut sampler);
+            return Ok(finish(recorder.out, end, stats, opts));
+        }
+        let ended = AtomicBool::new(false);
+        std::thread::scope(|scope| {
+            let (queue, requests) = std::sync::mpsc::channel();
+            let ended = &ended;
+            let follower = scope.spawn(move || {
+                let end = recording::follow(&mut recorder, requests, ended);
+                (recorder.out, end)
+            });
+            let mut sampler = Sampler::Queued {
+                queue,
+                ended,
+                steps: Vec::new(),
+                last: None,
+            };
+            let (end, stats) =
+                self.integrate_run((y0, pitch), inputs, opts, control, isa, &mut sampler);
+            let steps = sampler.into_steps();
+            let (out, sample_end) = follower
+                .join()
+                .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+            // A sample that ended the run ends it there, with the counters of its step,
+            // whatever the integrator did after it.
+            Ok(match sample_end {
+                Some((reason, time, step)) => finish(
+                    out,
+                    Some((reason, time)),
+                    (Outcome::Stopped, steps[step]),
+                    opts,
+                ),
+                None => finish(out, end, stats, opts),
+            })
+        })
+    }
+
+    /// Integrate from `start`, the integrated state with the pitch its first solve starts
+    /// from, and put the samples in `sampler` (the start first); returns the end the
+    /// integration found (by its observer: a sample, a fall, a stop, a cancel; or by the
+    /// integrator itself) and the integrator's counters.
+    fn integrate_run<const N: usize>(
+        &self,
+        (y0, pitch): ([f64; N], PitchGuess),
+        inputs: &Inputs,
+        opts: &SimOptions,
+        control: &RunControl<'_>,
+        isa: Isa,
+        sampler: &mut Sampler<'_, '_, N>,
+    ) -> (Option<(SimulationEnd, f64)>, (Outcome, Statistics)) {
         // The pitch of the last evaluation (with its sine and cosine), where the next one's
         // Newton iteration starts.
-        let last_pitch = Cell::new(PitchGuess::new(start.q[PITCH]));
+        let last_pitch = Cell::new(pitch);
         let geo = *self.geometry();
         let rhs = |segment: (f64, f64), t: f64, y: &[f64; N]| -> Option<[f64; N]> {
             isa.run(
@@ -323,164 +380,115 @@ impl NonlinearModel {
                 || rates(&geo, inputs, &last_pitch, segment, t, y),
             )
         };
-        let e0 = self.energy(&start);
-        // Samples at the rate, the start and a possible event time; capped so that a huge
-        // rate grows the vectors as it goes instead of reserving up front.
-        let expected = ((opts.duration * opts.rate).min(1e6) as usize) + 2;
-        let mut out = Trajectory {
-            time: Vec::with_capacity(expected),
-            q: Vec::with_capacity(expected),
-            u: Vec::with_capacity(expected),
-            energy: Vec::with_capacity(expected),
-            work: Vec::with_capacity(expected),
-            speed: Vec::with_capacity(expected),
-            end_reason: SimulationEnd::EndTime,
-            end_time: opts.duration,
-            steps: 0,
-            rejected_steps: 0,
-            evaluations: 0,
-            energy_drift: 0.0,
-            max_constraint_residual: 0.0,
-            inputs: Vec::with_capacity(expected),
-            contact_forces: Vec::with_capacity(if opts.contact_forces { expected } else { 0 }),
-        };
-        // As for the evaluations, from sample to sample.
-        let mut sample_pitch = PitchGuess::new(start.q[PITCH]);
-        let mut record = |out: &mut Trajectory, time: f64, y: &[f64; N]| -> Sample {
-            let geo = self.geometry();
-            let point = isa.run(
-                #[inline(always)]
-                || sample(geo, inputs, opts.contact_forces, &sample_pitch, time, y),
-            );
-            let Some(SamplePoint {
-                q,
-                u,
-                tau,
-                forces,
-                energy: e,
-                residual,
-                pitch,
-            }) = point
-            else {
-                return Sample::Invalid;
-            };
-            sample_pitch = pitch;
-            out.max_constraint_residual = out.max_constraint_residual.max(residual);
-            let work: [f64; 3] = std::array::from_fn(|k| y.get(10 + k).copied().unwrap_or(0.0));
-            out.energy_drift = out
-                .energy_drift
-                .max((e - e0 - work.iter().sum::<f64>()).abs() / e0.abs().max(1e-300));
-            out.time.push(time);
-            out.q.push(q);
-            out.u.push(u);
-            out.energy.push(e);
-            out.work.push(work);
-            out.speed.push(-geo.rR * u[REAR_WHEEL]);
-            out.inputs.push(tau);
-            if let Some(f) = forces {
-                out.contact_forces.push(ContactForces::from(f));
-                // z is down: the ground pushes with a negative z component.
-                if f[0].z > 0.0 || f[1].z > 0.0 {
-                    return Sample::WheelLift;
-                }
-            }
-            Sample::Ok
-        };
-        record(&mut out, 0.0, &y0);
+        sampler.take(0.0, &y0, 0, false);
         let dt = 1.0 / opts.rate;
         let mut next_sample = 1usize;
         let mut end: Option<(SimulationEnd, f64)> = None;
         // One integration per smooth stretch of the input signals, so that no step crosses
         // a jump of a torque (a pulse shorter than the steps would otherwise be missed).
         let segments = inputs.segments(opts.duration);
-        let (outcome, stats): (Outcome, Statistics) =
-            integrate_pieces(rhs, &segments, y0, &opts.tolerances, |step| {
-                let t1 = step.t0 + step.h;
-                // Fall: |lean| reaching the fall angle inside the step, located by bisection
-                // on the interpolant.
-                let fallen = |y: &[f64; N]| y[3].abs() >= opts.fall_angle;
-                let fall_time = if fallen(&step.y1) {
-                    let (mut a, mut b) = (step.t0, t1);
-                    for _ in 0..60 {
-                        let m = 0.5 * (a + b);
-                        if fallen(&step.at(m)) {
-                            b = m;
-                        } else {
-                            a = m;
-                        }
-                    }
-                    Some(b)
-                } else {
-                    None
-                };
-                let horizon = fall_time.unwrap_or(t1);
-                let sampled_before = next_sample;
-                while (next_sample as f64) * dt <= horizon + 1e-12 * horizon.max(1.0) {
-                    let ts = (next_sample as f64 * dt).min(opts.duration);
-                    end = record(&mut out, ts, &step.at(ts.min(t1))).end(ts);
-                    if end.is_some() {
-                        return false;
-                    }
-                    next_sample += 1;
-                }
-                // The end state, where the duration is not a whole number of sample periods.
-                if fall_time.is_none()
-                    && t1 >= opts.duration
-                    && out
-                        .time
-                        .last()
-                        .is_some_and(|&l| l < opts.duration * (1.0 - 1e-12))
-                {
-                    end = record(&mut out, opts.duration, &step.y1).end(opts.duration);
-                    if end.is_some() {
-                        return false;
+        let result = integrate_pieces(rhs, &segments, y0, &opts.tolerances, |step, stats| {
+            let index = sampler.step(stats);
+            let t1 = step.t0 + step.h;
+            // Fall: |lean| reaching the fall angle inside the step, located by bisection
+            // on the interpolant.
+            let fallen = |y: &[f64; N]| y[3].abs() >= opts.fall_angle;
+            let fall_time = if fallen(&step.y1) {
+                let (mut a, mut b) = (step.t0, t1);
+                for _ in 0..60 {
+                    let m = 0.5 * (a + b);
+                    if fallen(&step.at(m)) {
+                        b = m;
+                    } else {
+                        a = m;
                     }
                 }
-                if next_sample > sampled_before && control.stop.is_some_and(|stop| stop(&out)) {
-                    end = Some((
-                        SimulationEnd::Stopped,
-                        out.time.last().copied().unwrap_or(0.0),
-                    ));
+                Some(b)
+            } else {
+                None
+            };
+            let horizon = fall_time.unwrap_or(t1);
+            let sampled_before = next_sample;
+            while (next_sample as f64) * dt <= horizon + 1e-12 * horizon.max(1.0) {
+                let ts = (next_sample as f64 * dt).min(opts.duration);
+                end = sampler.take(ts, &step.at(ts.min(t1)), index, true);
+                if end.is_some() {
                     return false;
                 }
-                if control
-                    .cancel
-                    .is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed))
-                {
-                    end = Some((
-                        SimulationEnd::Interrupted,
-                        out.time.last().copied().unwrap_or(0.0),
-                    ));
+                next_sample += 1;
+            }
+            // The end state, where the duration is not a whole number of sample periods.
+            if fall_time.is_none()
+                && t1 >= opts.duration
+                && sampler
+                    .last_time()
+                    .is_some_and(|l| l < opts.duration * (1.0 - 1e-12))
+            {
+                end = sampler.take(opts.duration, &step.y1, index, true);
+                if end.is_some() {
                     return false;
                 }
-                if let Some(progress) = control.progress {
-                    progress(horizon / opts.duration);
+            }
+            if sampler.ended() {
+                return false;
+            }
+            let stopped = match (control.stop, sampler.trajectory()) {
+                (Some(stop), Some(out)) => next_sample > sampled_before && stop(out),
+                _ => false,
+            };
+            if stopped {
+                end = Some((SimulationEnd::Stopped, sampler.last_time().unwrap_or(0.0)));
+                return false;
+            }
+            if control
+                .cancel
+                .is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed))
+            {
+                end = Some((
+                    SimulationEnd::Interrupted,
+                    sampler.last_time().unwrap_or(0.0),
+                ));
+                return false;
+            }
+            if let Some(progress) = control.progress {
+                progress(horizon / opts.duration);
+            }
+            if let Some(tf) = fall_time {
+                if sampler.last_time().is_none_or(|l| l < tf) {
+                    sampler.take(tf, &step.at(tf), index, false);
                 }
-                if let Some(tf) = fall_time {
-                    if out.time.last().is_none_or(|&l| l < tf) {
-                        record(&mut out, tf, &step.at(tf));
-                    }
-                    end = Some((SimulationEnd::Fell, tf));
-                    return false;
-                }
-                true
-            });
-        out.steps = stats.accepted;
-        out.rejected_steps = stats.rejected;
-        out.evaluations = stats.evaluations;
-        let (reason, time) = match (end, outcome) {
-            (Some(e), _) => e,
-            (None, Outcome::Finished) => (SimulationEnd::EndTime, opts.duration),
-            (None, Outcome::RhsFailed { time }) => (SimulationEnd::InvalidState, time),
-            (None, Outcome::StepTooSmall { time }) => (SimulationEnd::StepTooSmall, time),
-            (None, Outcome::TooManySteps { time }) => (SimulationEnd::TooManySteps, time),
-            (None, Outcome::Stopped) => (
-                SimulationEnd::InvalidState,
-                out.time.last().copied().unwrap_or(0.0),
-            ),
-        };
-        out.end_reason = reason;
-        out.end_time = time;
-        Ok(out)
+                end = Some((SimulationEnd::Fell, tf));
+                return false;
+            }
+            true
+        });
+        (end, result)
     }
+}
+
+/// The run's trajectory `out` with its end and the integrator's counters: the end the
+/// observer found, else the integrator's outcome.
+fn finish(
+    mut out: Trajectory,
+    end: Option<(SimulationEnd, f64)>,
+    (outcome, stats): (Outcome, Statistics),
+    opts: &SimOptions,
+) -> Trajectory {
+    out.steps = stats.accepted;
+    out.rejected_steps = stats.rejected;
+    out.evaluations = stats.evaluations;
+    let (reason, time) = match (end, outcome) {
+        (Some(e), _) => e,
+        (None, Outcome::Finished) => (SimulationEnd::EndTime, opts.duration),
+        (None, Outcome::RhsFailed { time }) => (SimulationEnd::InvalidState, time),
+        (None, Outcome::StepTooSmall { time }) => (SimulationEnd::StepTooSmall, time),
+        (None, Outcome::TooManySteps { time }) => (SimulationEnd::TooManySteps, time),
+        (None, Outcome::Stopped) => (
+            SimulationEnd::InvalidState,
+            out.time.last().copied().unwrap_or(0.0),
+        ),
+    };
+    out.end_reason = reason;
+    out.end_time = time;
+    out
 }
