@@ -250,10 +250,13 @@ impl<const N: usize> Sampler<'_, '_, N> {
     }
 }
 
-/// How many times the sample thread looks at an empty queue before it sleeps: at about
-/// 10–40 ns a look, up to a millisecond, longer than one step takes, so that it rarely
-/// sleeps and the integrating thread rarely pays for a wake-up.
-const SPINS: u32 = 1 << 15;
+/// How the sample thread waits at an empty queue: it looks again `SPINS` times with a spin
+/// hint in between, then `YIELDS` times giving its core to any other thread in between, then
+/// sleeps until a request comes. The integrating thread queues a step's samples about every
+/// 10 µs; a sleeping sample thread costs it a wake-up (a system call) per step, while a
+/// yielding one gives way to it where the two share a core.
+const SPINS: u32 = 200;
+const YIELDS: u32 = 500;
 
 /// The sample thread: records the requests of `queue` in order until the queue closes or a
 /// checked sample ends the run; then sets `ended` and returns that end with its step's
@@ -270,6 +273,11 @@ pub(super) fn follow<const N: usize>(
             Err(TryRecvError::Empty) if idle < SPINS => {
                 idle += 1;
                 std::hint::spin_loop();
+                continue;
+            }
+            Err(TryRecvError::Empty) if idle < SPINS + YIELDS => {
+                idle += 1;
+                std::thread::yield_now();
                 continue;
             }
             Err(TryRecvError::Empty) => match queue.recv() {
