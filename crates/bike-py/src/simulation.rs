@@ -53,7 +53,7 @@ impl Bicycle {
                         rate=100.0, steer_torque=None, lean_torque=None, drive_torque=None,
                         cruise_speed=None, cruise_gain=20.0, cruise_max_torque=15.0,
                         controller="none",
-                        rtol=1e-10, atol=1e-12, contact_forces=true))]
+                        rtol=1e-10, atol=1e-12, contact_forces=true, sample_thread=false))]
     #[allow(clippy::too_many_arguments)]
     fn simulate<'py>(
         &self,
@@ -75,6 +75,7 @@ impl Bicycle {
         rtol: f64,
         atol: f64,
         contact_forces: bool,
+        sample_thread: bool,
     ) -> PyResult<Simulation> {
         use bike_core::simulate::{Controller, Inputs, RunControl, SimOptions, dop853::Tolerances};
         // Named as the caller passed it (the state's rear wheel rate is derived from it).
@@ -123,6 +124,7 @@ impl Bicycle {
             let control = RunControl {
                 cancel: Some(cancel),
                 progress: None,
+                sample_thread,
                 ..Default::default()
             };
             model.simulate_with(&initial, &inputs, &opts, &control)

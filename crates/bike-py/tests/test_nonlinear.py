@@ -202,6 +202,17 @@ def test_simulate_without_contact_forces():
     assert np.array_equal(full["q"], lean["q"]) and np.array_equal(full["u"], lean["u"])
 
 
+def test_simulate_on_a_sample_thread_gives_the_same_run():
+    # Bit for bit, with the end found by a sample (a wheel lifts at 3 m/s) and without.
+    bike = Bicycle.benchmark()
+    for speed, end in ((4.6, "end_time"), (3.0, "wheel_lift")):
+        alone = bike.simulate(speed, lean_rate=0.5, duration=3.0)
+        threaded = bike.simulate(speed, lean_rate=0.5, duration=3.0, sample_thread=True)
+        assert alone["end_reason"] == end
+        assert threaded == alone
+        assert np.array_equal(threaded["contact_forces"], alone["contact_forces"])
+
+
 def test_simulate_bad_options():
     bike = Bicycle.benchmark()
     with pytest.raises(ValueError, match="torque signal"):

@@ -610,6 +610,7 @@ class Bicycle:
         rtol: float = 1e-10,
         atol: float = 1e-12,
         contact_forces: bool = True,
+        sample_thread: bool = False,
     ) -> Simulation:
         """Simulate the nonlinear bicycle from upright-ish initial conditions.
 
@@ -627,7 +628,10 @@ class Bicycle:
         changes) or ``"gains:K11,...,K24"``. ``contact_forces=False`` skips the contact forces at the
         samples (from Kane's accelerations in closed form, about a third of a run's cost; the
         ``contact_forces`` array is then empty). The samples are at multiples of ``1/rate``
-        and at the end time. Returns a :class:`Simulation`.
+        and at the end time. ``sample_thread=True`` records them on a second thread while this
+        one integrates: the same run bit for bit, in about the time of the integration alone
+        (as ``bike sim`` runs); worth it for one long run with a core to spare, not inside a
+        pool of workers that keeps every core busy already. Returns a :class:`Simulation`.
 
         A Ctrl-C ends the run where it is and returns it, its ``end_reason``
         ``"interrupted"``.
