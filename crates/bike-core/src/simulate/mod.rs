@@ -333,6 +333,7 @@ impl NonlinearModel {
             });
             let mut sampler = Sampler::Queued {
                 queue,
+                batch: Vec::with_capacity(recording::BATCH),
                 ended,
                 steps: Vec::new(),
                 last: None,

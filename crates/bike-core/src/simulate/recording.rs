@@ -3,14 +3,15 @@
 //!
 //! A sample costs about as much as a right-hand side evaluation (the pitch solve, the
 //! dependent speeds, the energy and, with contact forces, Kane's accelerations and the force
-//! balance), and at 100 Hz a run records a third as many samples as it evaluates. The
+//! balance), and at 100 Hz a run records one sample for every two or three evaluations. The
 //! integrator needs nothing back from a sample, only whether it ends the run, so the two can
 //! run as a pipeline: the integrating thread interpolates the state at each sample time and
-//! queues it ([`Sampler::Queued`]); the sample thread ([`follow`]) records the queue in order.
+//! queues it ([`Sampler::Queued`]), in batches of [`BATCH`] samples; the sample thread
+//! ([`follow`]) records the queue in order, and sleeps between batches.
 //! Both threads do exactly the arithmetic the single-threaded run does, in the same order on
 //! each of the two chains of pitch guesses (the evaluations' and the samples'), so the
 //! trajectory is the same to the bit. Where a sample ends the run (a wheel lifts, or the
-//! state leaves the model), the integrator may have gone a few steps further; the run is cut
+//! state leaves the model), the integrator may have gone up to a batch further; the run is cut
 //! back to that sample with the counters of the step it fell in, as the single-threaded run
 //! would have stopped there.
 
@@ -22,7 +23,7 @@ use crate::kinematics::coordinate::REAR_WHEEL;
 use crate::kinematics::{Geometry, PitchGuess};
 use crate::simulate::dop853::Statistics;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{Receiver, Sender, TryRecvError};
+use std::sync::mpsc::{Receiver, Sender};
 
 /// What recording one sample found.
 pub(super) enum Sample {
@@ -165,7 +166,9 @@ pub(super) enum Sampler<'r, 'a, const N: usize> {
     Here(&'r mut Recorder<'a, N>),
     /// Queued for the sample thread ([`follow`]).
     Queued {
-        queue: Sender<Request<N>>,
+        queue: Sender<Vec<Request<N>>>,
+        /// The samples not sent yet.
+        batch: Vec<Request<N>>,
         /// Set by the sample thread when a sample ended the run.
         ended: &'r AtomicBool,
         /// The integrator's counters after each accepted step, by step index.
@@ -201,16 +204,19 @@ impl<const N: usize> Sampler<'_, '_, N> {
                 let found = recorder.record(time, y);
                 if checked { found.end(time) } else { None }
             }
-            Sampler::Queued { queue, last, .. } => {
+            Sampler::Queued {
+                queue, batch, last, ..
+            } => {
                 *last = Some(time);
-                // The sample thread closes the queue only after a sample ended the run,
-                // which `ended` then reports.
-                let _ = queue.send(Request {
+                batch.push(Request {
                     time,
                     y: *y,
                     step,
                     checked,
                 });
+                if batch.len() >= BATCH {
+                    send(queue, batch);
+                }
                 None
             }
         }
@@ -233,11 +239,20 @@ impl<const N: usize> Sampler<'_, '_, N> {
     }
 
     /// The counters after each accepted step, by step index (none where the samples are
-    /// recorded on this thread); closes the queue, so that the sample thread finishes.
+    /// recorded on this thread); sends the last batch and closes the queue, so that the
+    /// sample thread finishes.
     pub(super) fn into_steps(self) -> Vec<Statistics> {
         match self {
             Sampler::Here(_) => Vec::new(),
-            Sampler::Queued { steps, .. } => steps,
+            Sampler::Queued {
+                queue,
+                mut batch,
+                steps,
+                ..
+            } => {
+                send(&queue, &mut batch);
+                steps
+            }
         }
     }
 
@@ -250,54 +265,46 @@ impl<const N: usize> Sampler<'_, '_, N> {
     }
 }
 
-/// How the sample thread waits at an empty queue: it looks again `SPINS` times with a spin
-/// hint in between, then `YIELDS` times giving its core to any other thread in between, then
-/// sleeps until a request comes. The integrating thread queues a step's samples about every
-/// 10 µs; a sleeping sample thread costs it a wake-up (a system call) per step, while a
-/// yielding one gives way to it where the two share a core.
-const SPINS: u32 = 200;
-const YIELDS: u32 = 500;
+/// Samples per batch: the sample thread sleeps between batches (where it shares a physical
+/// core with the integrating thread, a busy wait would slow that thread down), and each batch
+/// costs the integrating thread one wake-up of it, a system call; 64 samples, a dozen steps
+/// and some 100 µs of the sample thread's work, make the wake-ups a few per cent of that
+/// work and leave at most that much to record after the integration ends.
+pub(super) const BATCH: usize = 64;
+
+/// Send the samples of `batch` (if any) to the sample thread, leaving `batch` empty.
+fn send<const N: usize>(queue: &Sender<Vec<Request<N>>>, batch: &mut Vec<Request<N>>) {
+    if batch.is_empty() {
+        return;
+    }
+    let full = std::mem::replace(batch, Vec::with_capacity(BATCH));
+    // The sample thread closes the queue only after a sample ended the run, which `ended`
+    // then reports.
+    let _ = queue.send(full);
+}
 
 /// The sample thread: records the requests of `queue` in order until the queue closes or a
 /// checked sample ends the run; then sets `ended` and returns that end with its step's
 /// index.
 pub(super) fn follow<const N: usize>(
     recorder: &mut Recorder<'_, N>,
-    queue: Receiver<Request<N>>,
+    queue: Receiver<Vec<Request<N>>>,
     ended: &AtomicBool,
 ) -> Option<(SimulationEnd, f64, usize)> {
-    let mut idle = 0u32;
-    loop {
-        let request = match queue.try_recv() {
-            Ok(r) => r,
-            Err(TryRecvError::Empty) if idle < SPINS => {
-                idle += 1;
-                std::hint::spin_loop();
+    for batch in queue {
+        for request in batch {
+            let found = recorder.record(request.time, &request.y);
+            if !request.checked {
                 continue;
             }
-            Err(TryRecvError::Empty) if idle < SPINS + YIELDS => {
-                idle += 1;
-                std::thread::yield_now();
-                continue;
+            if let Some((end, time)) = found.end(request.time) {
+                ended.store(true, Ordering::Release);
+                return Some((end, time, request.step));
             }
-            Err(TryRecvError::Empty) => match queue.recv() {
-                Ok(r) => r,
-                Err(_) => return None,
-            },
-            Err(TryRecvError::Disconnected) => return None,
-        };
-        idle = 0;
-        let found = recorder.record(request.time, &request.y);
-        if !request.checked {
-            continue;
-        }
-        if let Some((end, time)) = found.end(request.time) {
-            ended.store(true, Ordering::Release);
-            return Some((end, time, request.step));
         }
     }
+    None
 }
-
 #[cfg(test)]
 mod tests {
     use super::*;
