@@ -126,7 +126,8 @@ pub struct RunControl<'a> {
 }
 
 /// The fewest samples a run records on a second thread ([`RunControl::sample_thread`]):
-/// starting one costs some 50 µs, the time of about 25 samples with contact forces.
+/// a thread takes some 100 µs from its start to its first work on a 2-core virtual machine,
+/// the time of about 50 samples with contact forces.
 pub const SAMPLE_THREAD_MIN: usize = 100;
 
 /// Why a simulation ended.
@@ -350,7 +351,10 @@ impl NonlinearModel {
                 Some((reason, time, step)) => finish(
                     out,
                     Some((reason, time)),
-                    (Outcome::Stopped, steps[step]),
+                    (
+                        Outcome::Stopped,
+                        steps.get(step).copied().unwrap_or(stats.1),
+                    ),
                     opts,
                 ),
                 None => finish(out, end, stats, opts),

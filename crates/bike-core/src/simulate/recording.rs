@@ -265,11 +265,11 @@ impl<const N: usize> Sampler<'_, '_, N> {
     }
 }
 
-/// Samples per batch: the sample thread sleeps between batches (where it shares a physical
-/// core with the integrating thread, a busy wait would slow that thread down), and each batch
-/// costs the integrating thread one wake-up of it, a system call; 64 samples, a dozen steps
-/// and some 100 µs of the sample thread's work, make the wake-ups a few per cent of that
-/// work and leave at most that much to record after the integration ends.
+/// Samples per batch. The sample thread sleeps between batches instead of waiting busily
+/// (which leaves a core spinning and measured no faster), so each batch costs the integrating
+/// thread one wake-up of it, a system call. 64 samples, a dozen steps and some 100 µs of the
+/// sample thread's work, keep that to about thirty wake-ups in a 20 s run at 100 Hz and
+/// leave at most that much work after the integration ends.
 pub(super) const BATCH: usize = 64;
 
 /// Send the samples of `batch` (if any) to the sample thread, leaving `batch` empty.
