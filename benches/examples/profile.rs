@@ -9,7 +9,8 @@
 //! Workloads:
 //! - `m2`: IFToMM M2, 20 s at rtol = atol = 1e-10, 100 Hz; `m2-forces`: the same with
 //!   contact forces at the samples (`RATE=1` samples the M2 runs at 1 Hz instead of 100 Hz:
-//!   the difference is what the samples cost);
+//!   the difference is what the samples cost; `SAMPLE_THREAD=1` records them on a second
+//!   thread, `RunControl::sample_thread`);
 //! - `lane-change`: the 180-node least-effort lane change (`RAYON_NUM_THREADS=1` for one
 //!   core); `node`: one node's derivatives of its system, 1,000 times each, timed;
 //! - `kane`: Kane's equations at one state, 100,000 times;
@@ -18,7 +19,7 @@
 //! - `orbits`: 100 periodic weave orbits by pseudo-arclength from the Hopf point, with
 //!   Floquet multipliers (`COUNT=n` for n orbits, `LOCATE=1` to locate the notable points).
 
-use bike_core::simulate::{Inputs, SimOptions};
+use bike_core::simulate::{Inputs, RunControl, SimOptions};
 use bike_core::{LinearModel, NonlinearModel, Parameters, SpeedGrid};
 use std::hint::black_box;
 
@@ -32,8 +33,12 @@ fn m2(contact_forces: bool) {
         contact_forces,
         ..opts
     };
+    let control = RunControl {
+        sample_thread: std::env::var_os("SAMPLE_THREAD").is_some(),
+        ..Default::default()
+    };
     let run = bike
-        .simulate(&start, &Inputs::default(), &opts)
+        .simulate_with(&start, &Inputs::default(), &opts, &control)
         .expect("M2 runs");
     eprintln!(
         "{} steps, {} rejected, {} evaluations, energy drift {:.1e}",
