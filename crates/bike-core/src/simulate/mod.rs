@@ -318,48 +318,50 @@ impl NonlinearModel {
         let threaded = control.sample_thread
             && control.stop.is_none()
             && expected_samples(opts) >= SAMPLE_THREAD_MIN;
-        if !threaded {
-            let mut sampler = Sampler::Here(&mut recorder);
-            let (end, stats) =
-                self.integrate_run((y0, pitch), inputs, opts, control, isa, &mut sampler);
-            return Ok(finish(recorder.out, end, stats, opts));
-        }
-        let ended = AtomicBool::new(false);
-        std::thread::scope(|scope| {
-            let (queue, requests) = std::sync::mpsc::channel();
-            let ended = &ended;
-            let follower = scope.spawn(move || {
-                let end = recording::follow(&mut recorder, requests, ended);
-                (recorder.out, end)
-            });
-            let mut sampler = Sampler::Queued {
-                queue,
-                batch: Vec::with_capacity(recording::BATCH),
-                ended,
-                steps: Vec::new(),
-                last: None,
-            };
-            let (end, stats) =
-                self.integrate_run((y0, pitch), inputs, opts, control, isa, &mut sampler);
-            let steps = sampler.into_steps();
-            let (out, sample_end) = follower
-                .join()
-                .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
-            // A sample that ended the run ends it there, with the counters of its step,
-            // whatever the integrator did after it.
-            Ok(match sample_end {
-                Some((reason, time, step)) => finish(
-                    out,
-                    Some((reason, time)),
-                    (
-                        Outcome::Stopped,
-                        steps.get(step).copied().unwrap_or(stats.1),
+        if threaded {
+            let ended = AtomicBool::new(false);
+            let run = std::thread::scope(|scope| {
+                let (queue, requests) = std::sync::mpsc::channel();
+                let (recorder, ended) = (&mut recorder, &ended);
+                let follower = std::thread::Builder::new()
+                    .name("bike-samples".into())
+                    .spawn_scoped(scope, move || recording::follow(recorder, requests, ended))
+                    // Where no thread can be started, the run records its samples here.
+                    .ok()?;
+                let mut sampler = Sampler::Queued {
+                    queue,
+                    batch: Vec::with_capacity(recording::BATCH),
+                    ended,
+                    steps: Vec::new(),
+                    last: None,
+                };
+                let (end, stats) =
+                    self.integrate_run((y0, pitch), inputs, opts, control, isa, &mut sampler);
+                let steps = sampler.into_steps();
+                let sample_end = follower
+                    .join()
+                    .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+                // A sample that ended the run ends it there, with the counters of its step,
+                // whatever the integrator did after it.
+                Some(match sample_end {
+                    Some((reason, time, step)) => (
+                        Some((reason, time)),
+                        (
+                            Outcome::Stopped,
+                            steps.get(step).copied().unwrap_or(stats.1),
+                        ),
                     ),
-                    opts,
-                ),
-                None => finish(out, end, stats, opts),
-            })
-        })
+                    None => (end, stats),
+                })
+            });
+            if let Some((end, stats)) = run {
+                return Ok(finish(recorder.out, end, stats, opts));
+            }
+        }
+        let mut sampler = Sampler::Here(&mut recorder);
+        let (end, stats) =
+            self.integrate_run((y0, pitch), inputs, opts, control, isa, &mut sampler);
+        Ok(finish(recorder.out, end, stats, opts))
     }
 
     /// Integrate from `start`, the integrated state with the pitch its first solve starts
