@@ -5,11 +5,12 @@
 //! baseline x86-64 instruction set (SSE2) arithmetic has two operands, so that code is two
 //! fifths `movapd` (a third of them copies between registers, the rest loads and spills);
 //! compiled with AVX's three-operand (VEX) forms, a simulation takes a fifth fewer
-//! instructions. `Isa::run` runs a closure compiled for AVX2 where the processor has it. Nothing else changes: Rust never fuses a multiply and
-//! an add on its own (no `mul_add` is written in these paths), and every operation is the
-//! same IEEE one in either encoding, so both give the same numbers bit for bit (checked in
-//! the tests of the simulation and here). `BIKE_ISA=baseline` in the environment
-//! ([`ISA_VARIABLE`]) keeps a process in the baseline code.
+//! instructions. `Isa::run` runs a closure compiled for AVX2 where the processor has it.
+//! Nothing else changes: Rust never fuses a multiply and an add on its own (no `mul_add` is
+//! written in these paths), and every operation is the same IEEE one in either encoding, so
+//! both give the same numbers bit for bit (checked in the tests of the simulation and here).
+//! `BIKE_ISA=baseline` in the environment ([`ISA_VARIABLE`]) keeps a process in the baseline
+//! code.
 //!
 //! Only code inlined into the closure is compiled for AVX2, so the functions those closures
 //! call (the speed map and the dependent block's solve, the world inertias, the pose, the

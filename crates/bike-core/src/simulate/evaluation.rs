@@ -145,28 +145,16 @@ pub(super) fn sample<const N: usize>(
 mod tests {
     use super::*;
     use crate::isa::Isa;
-    use crate::simulate::{RunControl, Signal, SimOptions};
-    use crate::{NonlinearModel, Parameters, ReducedState};
+    use crate::simulate::test_runs::{benchmark, rolling, steer_pulse};
+    use crate::simulate::{RunControl, SimOptions};
 
     /// Every instruction set this processor has gives the baseline's trajectory bit for bit:
     /// a hands-free run (ten states) and one with a steer torque pulse (thirteen), both with
     /// contact forces at the samples, and one without them.
     #[test]
     fn every_instruction_set_gives_the_same_numbers() {
-        let bike = NonlinearModel::new(&Parameters::benchmark()).unwrap();
-        let start = ReducedState {
-            lean_rate: 0.5,
-            rear_wheel_rate: -4.6 / 0.3,
-            ..Default::default()
-        };
-        let pulse = Inputs {
-            steer: Signal::Pulse {
-                start: 0.5,
-                duration: 0.2,
-                value: 2.0,
-            },
-            ..Default::default()
-        };
+        let (bike, start) = (benchmark(), rolling(4.6, 0.5));
+        let pulse = steer_pulse();
         let opts = SimOptions {
             duration: 4.0,
             ..Default::default()

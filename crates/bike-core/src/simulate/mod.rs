@@ -499,3 +499,34 @@ fn finish(
     out.end_time = time;
     out
 }
+
+/// What the tests of the simulation's modules run: the benchmark bicycle, rolling at a speed
+/// with a lean rate, and a 2 N m steer torque pulse from 0.5 s to 0.7 s.
+#[cfg(test)]
+mod test_runs {
+    use super::{Inputs, Signal};
+    use crate::{NonlinearModel, Parameters, ReducedState};
+
+    pub(super) fn benchmark() -> NonlinearModel {
+        NonlinearModel::new(&Parameters::benchmark()).unwrap()
+    }
+
+    /// The benchmark upright at `speed` (m/s) with lean rate `lean_rate` (rad/s).
+    pub(super) fn rolling(speed: f64, lean_rate: f64) -> ReducedState {
+        ReducedState {
+            lean_rate,
+            ..ReducedState::rolling(speed, Parameters::benchmark().rR)
+        }
+    }
+
+    pub(super) fn steer_pulse() -> Inputs {
+        Inputs {
+            steer: Signal::Pulse {
+                start: 0.5,
+                duration: 0.2,
+                value: 2.0,
+            },
+            ..Default::default()
+        }
+    }
+}

@@ -308,8 +308,8 @@ pub(super) fn follow<const N: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::simulate::test_runs::{benchmark, rolling, steer_pulse};
     use crate::simulate::{RunControl, SAMPLE_THREAD_MIN, Signal};
-    use crate::{NonlinearModel, Parameters, ReducedState};
 
     /// The pipelined run gives the single-threaded trajectory bit for bit, counters and end
     /// included, for every way a run ends: at the end time (a duration that is no whole
@@ -319,20 +319,8 @@ mod tests {
     /// and where the state leaves the model, found by the integrator.
     #[test]
     fn the_sample_thread_gives_the_same_trajectory() {
-        let bike = NonlinearModel::new(&Parameters::benchmark()).unwrap();
-        let rolling = |speed: f64, lean_rate: f64| ReducedState {
-            lean_rate,
-            rear_wheel_rate: -speed / 0.3,
-            ..Default::default()
-        };
-        let pulse = Inputs {
-            steer: Signal::Pulse {
-                start: 0.5,
-                duration: 0.2,
-                value: 2.0,
-            },
-            ..Default::default()
-        };
+        let bike = benchmark();
+        let pulse = steer_pulse();
         let yank = Inputs {
             steer: Signal::Step {
                 start: 0.1,
