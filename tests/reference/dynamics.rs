@@ -391,7 +391,17 @@ fn pivoting_partition_is_detected_and_the_null_space_still_works() {
     // Upright, the partition fails with the steer turned past a right angle, where the
     // ground line of the front axle through Q passes through the rear contact P: the front
     // wheel then turns about P and the rear wheel rate is no longer free.
-    let steer = bike_core::roots::brent(det, 1.5, 1.8, 1e-15).expect("a sign change");
+    let (mut lo, mut hi) = (1.5, 1.8);
+    assert!(det(lo) * det(hi) < 0.0, "a sign change");
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if det(mid) * det(lo) > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let steer = 0.5 * (lo + hi);
     let q = [
         0.0,
         0.0,

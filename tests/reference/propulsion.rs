@@ -208,7 +208,7 @@ fn the_scheduled_controller_carries_the_bicycle_from_walking_pace() {
 #[test]
 fn the_riding_support_study_of_the_benchmark() {
     use bike_core::control::GainSchedule;
-    use bike_core::control::riding::{RidingSupportOptions, riding_support};
+    use bike_core::riding_support::{RidingSupportOptions, riding_support};
     let p = Parameters::benchmark();
     let bike = NonlinearModel::new(&p).unwrap();
     let linear = LinearModel::new(&p).unwrap();

@@ -12,14 +12,13 @@ pub mod error;
 pub mod geometry;
 pub mod hopf;
 pub mod io;
-pub mod isa;
 pub mod kinematics;
-pub mod linalg;
 pub mod linear;
+mod numerics;
 pub mod optimal;
 pub mod parameters;
 pub mod periodic;
-pub mod roots;
+pub mod riding_support;
 pub mod scalar;
 pub mod simulate;
 pub mod steady;
@@ -32,8 +31,8 @@ pub use dynamics::{
     Accelerations, ContactForces, Method, NonlinearModel, ReducedState, State, Torques,
 };
 pub use eigen::{
-    C64, Coalescence, CriticalSpeeds, Crossing, Eigen, EigenSweep, Mode, SpeedGrid,
-    StabilityChange, StableRange,
+    Coalescence, CriticalSpeeds, Crossing, Eigen, EigenSweep, Mode, SpeedGrid, StabilityChange,
+    StableRange,
 };
 pub use error::{BikeError, InputError, NumericalError, OutputError, ParameterError, StateError};
 pub use geometry::{DESIGN_KEYS, Design};
@@ -49,6 +48,7 @@ pub use parameters::{
     FileFormat, FileNote, PARAMETER_KEYS, ParameterFile, ParameterWarning, Parameters,
     PrincipalParameters,
 };
+pub use scalar::C64;
 pub use simulate::dop853::Tolerances;
 pub use simulate::{
     Controller, Inputs, LinearTrajectory, Signal, SimOptions, SimulationEnd, Trajectory,

@@ -6,7 +6,7 @@ use crate::bicycle::Bicycle;
 use crate::errors::to_py;
 use crate::simulation::Simulation;
 use bike_core::control::GainSchedule;
-use bike_core::control::riding::{RidingSupportOptions, riding_support};
+use bike_core::riding_support::{RidingSupportOptions, riding_support};
 use bike_core::simulate::Cruise;
 use numpy::IntoPyArray;
 use numpy::ndarray::Array1;
@@ -70,7 +70,7 @@ impl Bicycle {
         d.set_item("uncontrolled_end_time", study.uncontrolled_end.1)?;
         d.set_item("lowest_held_speed", study.lowest_held_speed)?;
         d.set_item("lowest_hands_free_speed", study.lowest_hands_free_speed)?;
-        let column = |f: fn(&bike_core::control::riding::PushTolerance) -> f64| {
+        let column = |f: fn(&bike_core::riding_support::PushTolerance) -> f64| {
             Array1::from_iter(study.tolerance.iter().map(f))
         };
         d.set_item("speeds", column(|t| t.speed).into_pyarray(py))?;

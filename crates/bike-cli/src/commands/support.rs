@@ -5,7 +5,7 @@ use super::load_nonlinear_bicycle;
 use crate::Failure;
 use crate::output::emit;
 use bike_core::control::GainSchedule;
-use bike_core::control::riding::{RidingSupport, RidingSupportOptions, riding_support};
+use bike_core::riding_support::{RidingSupport, RidingSupportOptions, riding_support};
 use bike_core::simulate::Cruise;
 use bike_core::{LinearModel, NonlinearModel, SpeedGrid};
 use clap::{Args, ValueEnum};

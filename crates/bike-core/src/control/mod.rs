@@ -1,13 +1,11 @@
-//! Balance control: linear-quadratic regulators for the linear model, gain scheduling over
-//! speed, and riding support ([`riding`]).
+//! Balance control: linear-quadratic regulators for the linear model and gain scheduling over
+//! speed (the riding-support study that rides with them is [`riding_support`](crate::riding_support)).
 //!
 //! The continuous algebraic Riccati equation `Aᵀ P + P A - P B R⁻¹ Bᵀ P + Q = 0` is solved
 //! by the matrix sign function of the Hamiltonian `H = [[A, -B R⁻¹ Bᵀ], [-Q, -Aᵀ]]`
 //! (Newton's iteration with determinant scaling; Roberts 1980, Byers 1987), then
 //! `[W12; W22 + I] P = -[W11 + I; W21]` in the least-squares sense with `W = sign(H)`. The gain
 //! is `K = R⁻¹ Bᵀ P`, for the feedback `f = -K x`.
-
-pub mod riding;
 
 use crate::error::{BikeError, InputError, NumericalError};
 use crate::linear::LinearModel;

@@ -18,7 +18,7 @@ use super::{DEPENDENT_SPEEDS, INDEPENDENT_SPEEDS};
 use crate::error::{BikeError, StateError};
 use crate::kinematics::coordinate;
 use crate::kinematics::{Geometry, Motion, Pose, acceleration, motion};
-use crate::linalg::solve3;
+use crate::numerics::linalg::solve3;
 use crate::scalar::{Real, re};
 use nalgebra::{Matrix3, Vector3};
 

@@ -21,7 +21,7 @@ use super::energy::{kinetic_energy, potential_energy};
 use crate::kinematics::{
     Geometry, constraint_matrix, contact_velocities, coordinate, motion, pose,
 };
-use crate::linalg::solve_in_place;
+use crate::numerics::linalg::solve_in_place;
 use crate::parameters::Parameters;
 use crate::scalar::Real;
 use nalgebra::{Const, SVector};

@@ -13,11 +13,11 @@ pub mod lagrange;
 pub mod newton_euler;
 
 use crate::error::{BikeError, NumericalError, ParameterError, StateError};
-use crate::isa::Isa;
 use crate::kinematics::{
     Geometry, constraint_matrix, contact_velocities, coordinate, motion, pitch, pose,
 };
-use crate::linalg::solve_in_place;
+use crate::numerics::isa::Isa;
+use crate::numerics::linalg::solve_in_place;
 use crate::parameters::Parameters;
 use crate::scalar::{Real, re};
 use serde::{Deserialize, Serialize};

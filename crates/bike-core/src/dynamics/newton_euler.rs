@@ -14,7 +14,7 @@
 //! rigid-body acceleration relations of [`crate::kinematics::acceleration`].
 
 use crate::kinematics::{Geometry, Pose, acceleration, body, constraint_matrix, motion, skew};
-use crate::linalg::solve_in_place;
+use crate::numerics::linalg::solve_in_place;
 use crate::scalar::Real;
 use nalgebra::{Matrix3, SMatrix, Vector3};
 

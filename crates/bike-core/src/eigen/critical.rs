@@ -11,7 +11,7 @@ use super::tracking::{is_complex, newton_factors, track_branches};
 use super::{C64, EigenSweep, Mode};
 use crate::error::{BikeError, InputError};
 use crate::linear::LinearModel;
-use crate::roots::brent;
+use crate::numerics::roots::brent;
 use serde::Serialize;
 
 /// Absolute tolerance of critical speeds, m/s.

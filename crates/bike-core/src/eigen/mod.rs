@@ -29,11 +29,10 @@ pub use tracking::*;
 
 use crate::error::{BikeError, InputError, NumericalError};
 use crate::linear::LinearModel;
-use nalgebra::{Complex, Matrix4, Schur, Vector4};
+use nalgebra::{Matrix4, Schur, Vector4};
 use serde::Serialize;
 
-/// Complex number type of eigenvalues and eigenvectors.
-pub type C64 = Complex<f64>;
+pub use crate::scalar::C64;
 
 /// The classic modes of the benchmark bicycle (Meijaard et al. 2007, §5), and the pairs
 /// they form where two of them merge.

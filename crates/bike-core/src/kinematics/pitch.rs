@@ -10,7 +10,7 @@
 
 use super::{Geometry, e_y, rot_axis};
 use crate::error::StateError;
-use crate::roots::brent;
+use crate::numerics::roots::brent;
 use crate::scalar::{Real, konst, re};
 
 /// The lean- and steer-dependent parts of the holonomic constraint, computed once for a

@@ -230,8 +230,8 @@ impl SecondOrder {
     }
 
     /// The two roots of `m s² + c s + k`, 1/s.
-    pub fn roots(&self) -> [crate::C64; 2] {
-        let disc = crate::C64::new(self.c * self.c - 4.0 * self.m * self.k, 0.0).sqrt();
+    pub fn roots(&self) -> [crate::scalar::C64; 2] {
+        let disc = crate::scalar::C64::new(self.c * self.c - 4.0 * self.m * self.k, 0.0).sqrt();
         let two_m = 2.0 * self.m;
         [(-self.c + disc) / two_m, (-self.c - disc) / two_m]
     }

@@ -8,7 +8,7 @@
 //! `s`. The frequency response is `G(i ω)`.
 
 use super::LinearModel;
-use crate::eigen::C64;
+use crate::scalar::C64;
 use nalgebra::Matrix2;
 
 /// The transfer functions `G(s) = N(s) / d(s)` at one speed: `numerators[i][j]` from input

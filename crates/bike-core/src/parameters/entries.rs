@@ -1,11 +1,62 @@
 //! How the keys of a parameter file are read: the benchmark keys, and what BicycleParameters
 //! files hold besides them — a forward speed `v` and the keys of other bodies (ignored, with
 //! a note), redundant keys (checked against what the model assumes), repeated keys (refused).
-//! The module docs of [`files`](super::files) give the rules for users.
+//! The module docs of [`files`](super::files) give the rules for users; [`ParameterFile`] is
+//! what a file gives, with [`FileNote`]s on what was set aside (read by
+//! [`ParameterFile::read`]).
 
-use super::files::{FileNote, ParameterFile};
 use super::{PARAMETER_KEYS, Parameters};
 use crate::error::ParameterError;
+
+/// What a parameter file held besides the benchmark parameters, set aside while reading it.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum FileNote {
+    /// Keys read and ignored, and why.
+    Ignored {
+        /// The keys, in file order.
+        keys: Vec<String>,
+        /// Why they are ignored.
+        reason: &'static str,
+    },
+    /// The file holds another parameterization, converted to the benchmark one.
+    Converted {
+        /// The parameterization it holds.
+        from: &'static str,
+    },
+    /// Keys the file does not give, taken from a preset (design files).
+    Defaulted {
+        /// The keys, in declaration order.
+        keys: Vec<String>,
+        /// The preset they come from.
+        from: &'static str,
+    },
+}
+
+impl std::fmt::Display for FileNote {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            FileNote::Ignored { keys, reason } => {
+                write!(f, "ignored {}: {reason}", keys.join(", "))
+            }
+            FileNote::Converted { from } => {
+                write!(f, "converted from the {from} parameterization")
+            }
+            FileNote::Defaulted { keys, from } => {
+                write!(f, "not given, so the {from} preset's: {}", keys.join(", "))
+            }
+        }
+    }
+}
+
+/// A parameter set as read from a file, with what was set aside.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParameterFile {
+    /// The benchmark parameters (not validated).
+    pub parameters: Parameters,
+    /// What was ignored or converted, in the order met.
+    pub notes: Vec<FileNote>,
+}
 
 /// One `key = value` of a file and where it was (`" (line 3)"`, or empty).
 pub(super) struct Entry {

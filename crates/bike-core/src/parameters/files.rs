@@ -19,7 +19,7 @@
 //!
 //! Other keys, missing benchmark keys and keys given twice are errors.
 
-use super::entries::{Entry, benchmark_set};
+use super::entries::{Entry, ParameterFile, benchmark_set};
 use super::{Parameters, PrincipalParameters};
 use crate::error::ParameterError;
 use std::path::Path;
@@ -64,56 +64,6 @@ impl std::fmt::Display for FileFormat {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.as_str())
     }
-}
-
-/// What a parameter file held besides the benchmark parameters, set aside while reading it.
-#[derive(Debug, Clone, PartialEq)]
-#[non_exhaustive]
-pub enum FileNote {
-    /// Keys read and ignored, and why.
-    Ignored {
-        /// The keys, in file order.
-        keys: Vec<String>,
-        /// Why they are ignored.
-        reason: &'static str,
-    },
-    /// The file holds another parameterization, converted to the benchmark one.
-    Converted {
-        /// The parameterization it holds.
-        from: &'static str,
-    },
-    /// Keys the file does not give, taken from a preset (design files).
-    Defaulted {
-        /// The keys, in declaration order.
-        keys: Vec<String>,
-        /// The preset they come from.
-        from: &'static str,
-    },
-}
-
-impl std::fmt::Display for FileNote {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            FileNote::Ignored { keys, reason } => {
-                write!(f, "ignored {}: {reason}", keys.join(", "))
-            }
-            FileNote::Converted { from } => {
-                write!(f, "converted from the {from} parameterization")
-            }
-            FileNote::Defaulted { keys, from } => {
-                write!(f, "not given, so the {from} preset's: {}", keys.join(", "))
-            }
-        }
-    }
-}
-
-/// A parameter set as read from a file, with what was set aside.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ParameterFile {
-    /// The benchmark parameters (not validated).
-    pub parameters: Parameters,
-    /// What was ignored or converted, in the order met.
-    pub notes: Vec<FileNote>,
 }
 
 impl ParameterFile {

@@ -16,6 +16,7 @@ mod sets;
 mod validation;
 
 pub use conversions::*;
+pub use entries::{FileNote, ParameterFile};
 pub use files::*;
 pub use principal::*;
 pub use validation::*;

@@ -13,8 +13,7 @@
 
 use super::Parameters;
 use super::conversions::{rot_y, tensor};
-use super::entries::{Aside, Entry, SPEED_IGNORED, agrees};
-use super::files::{FileNote, ParameterFile};
+use super::entries::{Aside, Entry, FileNote, ParameterFile, SPEED_IGNORED, agrees};
 use crate::error::ParameterError;
 use nalgebra::{Matrix3, Vector3};
 

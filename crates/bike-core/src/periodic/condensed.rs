@@ -19,7 +19,7 @@
 //! singularity the whole has (at a fold, the arclength row keeps it regular). The work grows
 //! like the number of intervals, about 0.4 Mflop for 40 intervals of degree 4.
 
-use crate::linalg::solve_in_place;
+use crate::numerics::linalg::solve_in_place;
 
 /// A collocation Newton system `J d = r` (the residual `r`; `d` is the Newton correction,
 /// subtracted from the unknowns).

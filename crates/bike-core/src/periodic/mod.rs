@@ -45,6 +45,7 @@ use crate::dynamics::{NonlinearModel, ReducedState};
 use crate::error::{BikeError, InputError, NumericalError, StateError};
 use crate::hopf::HopfPoint;
 use crate::linear::Handlebar;
+use crate::numerics::roots::illinois;
 use condensed::Blocks;
 use nalgebra::{DMatrix, DVector, SMatrix};
 use serde::Serialize;
@@ -1003,53 +1004,6 @@ fn crossing_test(kind: BranchPointKind, orbit: &PeriodicOrbit) -> f64 {
     }
 }
 
-/// The zero of a function `g` on `[0, width]` from its values at the ends, `(g0, p0)` and
-/// `(g1, p1)` of opposite signs (with what each point carries), by the Illinois variant of
-/// regula falsi, until the bracket is below `1e-6 width`. `eval(s, a, b)` gives `g(s)` and
-/// what the point carries, from the two ends of the bracket `a` and `b` (each `(s, what it
-/// carries)`, for a predictor); the last point is returned (`None` where `g0` and `g1` do
-/// not bracket a zero, or `g` is not finite inside). Where an evaluation fails with the
-/// bracket already below `1e-4 width`, the last point found is returned.
-fn illinois<P>(
-    width: f64,
-    (g0, p0): (f64, P),
-    (g1, p1): (f64, P),
-    mut eval: impl FnMut(f64, (f64, &P), (f64, &P)) -> Result<(f64, P), BikeError>,
-) -> Result<Option<P>, BikeError> {
-    let product = g0 * g1;
-    if product.is_nan() || product >= 0.0 {
-        return Ok(None);
-    }
-    let (mut a, mut ga, mut pa) = (0.0, g0, p0);
-    let (mut b, mut gb, mut pb) = (width, g1, p1);
-    for _ in 0..40 {
-        let s = (a * gb - b * ga) / (gb - ga);
-        let (g, p) = match eval(s, (a, &pa), (b, &pb)) {
-            Ok(found) => found,
-            Err(_) if (b - a).abs() <= 1e-4 * width => return Ok(Some(pb)),
-            Err(e) => return Err(e),
-        };
-        if !g.is_finite() {
-            // No value of the test function there (a torus test with no complex pair): no
-            // zero to report.
-            return Ok(None);
-        }
-        if g == 0.0 {
-            return Ok(Some(p));
-        }
-        if g * gb < 0.0 {
-            (a, ga, pa) = (b, gb, pb);
-        } else {
-            ga *= 0.5;
-        }
-        (b, gb, pb) = (s, g, p);
-        if (b - a).abs() <= 1e-6 * width {
-            break;
-        }
-    }
-    Ok(Some(pb))
-}
-
 /// A branch of periodic orbits by pseudo-arclength continuation.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct OrbitBranch {
@@ -1288,7 +1242,7 @@ impl Step<'_> {
     ) -> Result<Option<PeriodicOrbit>, BikeError> {
         let g0 = self.test(kind, self.last, before)?;
         let g1 = self.test(kind, self.next, after)?;
-        let found = illinois(
+        let found = illinois::<_, BikeError>(
             self.ds,
             (g0, (self.last.clone(), before.clone())),
             (g1, (self.next.clone(), after.clone())),

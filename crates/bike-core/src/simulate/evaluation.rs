@@ -1,7 +1,7 @@
 //! The simulation's innermost work: the rates of the integrated state at one evaluation
 //! ([`rates`]) and the quantities recorded at one sample ([`sample`]). Everything they call
 //! is inlined into them, so that the simulation runs them compiled for the processor's
-//! instruction set (`crate::isa::Isa::run`); every instruction set gives the same numbers
+//! instruction set (`crate::numerics::isa::Isa::run`); every instruction set gives the same numbers
 //! (checked in the tests).
 
 use super::Inputs;
@@ -144,7 +144,7 @@ pub(super) fn sample<const N: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::isa::Isa;
+    use crate::numerics::isa::Isa;
     use crate::simulate::test_runs::{benchmark, rolling, steer_pulse};
     use crate::simulate::{RunControl, SimOptions};
 

@@ -21,8 +21,8 @@ pub use linear::*;
 
 use crate::dynamics::{ContactForces, NonlinearModel, ReducedState};
 use crate::error::{BikeError, InputError};
-use crate::isa::Isa;
 use crate::kinematics::{PitchGuess, coordinate::*};
+use crate::numerics::isa::Isa;
 use dop853::{Outcome, Statistics, Tolerances, integrate_pieces};
 use evaluation::rates;
 use recording::{Recorder, Sampler, expected_samples};

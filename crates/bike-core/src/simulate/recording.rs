@@ -18,9 +18,9 @@
 use super::evaluation::{SamplePoint, sample};
 use super::{Inputs, SimOptions, SimulationEnd, Trajectory};
 use crate::dynamics::ContactForces;
-use crate::isa::Isa;
 use crate::kinematics::coordinate::REAR_WHEEL;
 use crate::kinematics::{Geometry, PitchGuess};
+use crate::numerics::isa::Isa;
 use crate::simulate::dop853::Statistics;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, Sender};

@@ -28,7 +28,7 @@
 
 use crate::kinematics::coordinate::*;
 use crate::kinematics::{Geometry, Motion, Pose, acceleration, constraint_matrix, motion, pose};
-use crate::linalg::solve_in_place;
+use crate::numerics::linalg::solve_in_place;
 use crate::scalar::{Real, re};
 use nalgebra::Vector3;
 

@@ -32,11 +32,11 @@ pub use families::{
 pub use torque_map::TorqueMap;
 
 use crate::dynamics::{ContactForces, State, newton_euler};
-use crate::eigen::C64;
 use crate::error::{BikeError, InputError, NumericalError, ParameterError, StateError};
 use crate::kinematics::Geometry;
 use crate::kinematics::coordinate::*;
 use crate::parameters::Parameters;
+use crate::scalar::C64;
 use equations::{Coefficients, coefficients, hands_free_function, steady_pose};
 use nalgebra::{Const, U1, Vector3};
 use num_dual::{Derivative, DualNum, DualVec};

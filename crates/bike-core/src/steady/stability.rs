@@ -14,9 +14,9 @@
 //! independent where it pivots about its contact, nor the front wheel's where it does).
 
 use crate::dynamics::kane::{Partition, accelerations_in};
-use crate::eigen::C64;
 use crate::kinematics::coordinate::*;
 use crate::kinematics::{Geometry, pitch, pose};
+use crate::scalar::C64;
 use nalgebra::{Const, Matrix4, SMatrix, SVector, U1};
 use num_dual::{Derivative, DualVec};
 

@@ -32,7 +32,7 @@ pub(crate) enum Isa {
 /// The environment variable that, set to `baseline`, keeps every run in the baseline
 /// instruction set: for tools that emulate the processor and do not know every AVX
 /// instruction (Valgrind 3.19 stops at a register-to-register `vmovq`).
-pub const ISA_VARIABLE: &str = "BIKE_ISA";
+pub(crate) const ISA_VARIABLE: &str = "BIKE_ISA";
 
 impl Isa {
     /// The best instruction set of this processor, unless [`ISA_VARIABLE`] is `baseline`

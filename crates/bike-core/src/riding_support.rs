@@ -10,8 +10,8 @@
 //! ([`controlled_disturbance_tolerance`]) beside the hands-free figure, whose lowest speed
 //! of recovery is the lowest speed the controller can hold.
 
-use super::GainSchedule;
 use crate::basin::{BasinOptions, Perturbation, controlled_disturbance_tolerance};
+use crate::control::GainSchedule;
 use crate::dynamics::{NonlinearModel, ReducedState};
 use crate::error::{BikeError, InputError};
 use crate::kinematics::coordinate::STEER;
@@ -101,7 +101,7 @@ pub struct RidingSupport {
 ///
 /// ```no_run
 /// use bike_core::control::GainSchedule;
-/// use bike_core::control::riding::{RidingSupportOptions, riding_support};
+/// use bike_core::riding_support::{RidingSupportOptions, riding_support};
 /// use bike_core::{LinearModel, NonlinearModel, Parameters};
 /// let p = Parameters::benchmark();
 /// let schedule = GainSchedule::riding_support(&LinearModel::new(&p).unwrap()).unwrap();
