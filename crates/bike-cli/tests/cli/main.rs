@@ -8,6 +8,7 @@ mod optimize;
 mod orbits;
 mod outputs;
 mod params;
+mod reference;
 mod serve;
 mod sweep;
 mod turns;
