@@ -358,7 +358,7 @@ fn manoeuvres(c: &mut Criterion) {
                 &SolverOptions::default(),
             )
             .unwrap();
-            assert!(s.converged);
+            assert!(s.converged());
             s
         })
     });
@@ -374,7 +374,7 @@ fn manoeuvres(c: &mut Criterion) {
                 &SolverOptions::default(),
             )
             .unwrap();
-            assert!(s.converged);
+            assert!(s.converged());
             s
         })
     });
@@ -391,7 +391,7 @@ fn manoeuvres(c: &mut Criterion) {
         b.iter(|| {
             let s = path_following(&bike, black_box(&arc), &tracking, &SolverOptions::default())
                 .unwrap();
-            assert!(s.converged);
+            assert!(s.converged());
             s
         })
     });

@@ -94,7 +94,10 @@ fn the_linear_minimum_effort_transfer_matches_the_gramian() {
                 vec![1.0],
             );
             let s = solve(&system, &problem, &SolverOptions::default()).unwrap();
-            assert!(s.converged && s.iterations == 1, "{v} m/s, {nodes}: {s:?}");
+            assert!(
+                s.converged() && s.iterations == 1,
+                "{v} m/s, {nodes}: {s:?}"
+            );
             assert!(s.stationarity < 1e-8 && s.max_constraint_violation < 1e-10);
             errors.push((s.objective - exact) / exact);
         }
@@ -152,7 +155,7 @@ fn playback_errors(bike: &NonlinearModel, rule: Collocation) -> Vec<f64> {
         m.collocation = rule;
         let s = lane_change_with(bike, 1.0, 18.0, &m, &SolverOptions::default()).unwrap();
         assert!(
-            s.converged && s.stationarity < 1e-8 && s.max_constraint_violation < 1e-8,
+            s.converged() && s.stationarity < 1e-8 && s.max_constraint_violation < 1e-8,
             "{nodes}: {} iterations, stationarity {:e}",
             s.iterations,
             s.stationarity
@@ -327,7 +330,7 @@ fn a_torque_bound_is_kept_and_a_slack_bound_changes_nothing() {
     let mut m = Manoeuvre::new(ManoeuvreObjective::Effort, 5.0, 90);
     m.max_steer_torque = 1.5 * peak;
     let slack = lane_change_with(&bike, 1.0, 18.0, &m, &o).unwrap();
-    assert!(slack.converged && slack.complementarity < 1e-8);
+    assert!(slack.converged() && slack.complementarity < 1e-8);
     assert!(
         (slack.objective - free.objective).abs() < 1e-8 * free.objective,
         "{} vs {}",
@@ -336,7 +339,7 @@ fn a_torque_bound_is_kept_and_a_slack_bound_changes_nothing() {
     );
     m.max_steer_torque = 0.6 * peak;
     let tight = lane_change_with(&bike, 1.0, 18.0, &m, &o).unwrap();
-    assert!(tight.converged, "{} iterations", tight.iterations);
+    assert!(tight.converged(), "{} iterations", tight.iterations);
     assert!(tight.stationarity < 1e-8 && tight.max_constraint_violation < 1e-8);
     let bound = m.max_steer_torque;
     assert!(tight.inputs.iter().all(|u| u[0].abs() < bound));
@@ -361,7 +364,7 @@ fn the_least_time_straight_run_is_the_rolling_mass_at_full_torque() {
     let mut m = Manoeuvre::new(ManoeuvreObjective::Time, 5.0, 60);
     m.drive_effort_weight = 0.0;
     let s = lane_change_with(&bike, 0.0, 18.0, &m, &SolverOptions::default()).unwrap();
-    assert!(s.converged && s.stationarity < 1e-8 && s.complementarity < 1e-8);
+    assert!(s.converged() && s.stationarity < 1e-8 && s.complementarity < 1e-8);
     let mass = p.mR + p.mB + p.mH + p.mF;
     let equivalent = mass + p.IRyy / (p.rR * p.rR) + p.IFyy / (p.rF * p.rF);
     let a = (10.0 / p.rR) / equivalent;
@@ -398,7 +401,7 @@ fn the_tracking_objective_is_the_squared_distance_to_the_path() {
     let bike = NonlinearModel::new(&p).unwrap();
     let m = Manoeuvre::new(ManoeuvreObjective::Tracking, 5.0, 90);
     let s = lane_change_with(&bike, 1.0, 18.0, &m, &SolverOptions::default()).unwrap();
-    assert!(s.converged && s.stationarity < 1e-8 && s.max_constraint_violation < 1e-8);
+    assert!(s.converged() && s.stationarity < 1e-8 && s.max_constraint_violation < 1e-8);
     let (shift, length) = (1.0, 18.0);
     // The curve (continued straight beyond x = L) and its first two derivatives.
     let curve = |x: f64| -> (f64, f64, f64) {
@@ -449,7 +452,7 @@ fn the_optimum_does_not_improve_under_small_feasible_perturbations() {
     let bike = NonlinearModel::new(&p).unwrap();
     let nodes = 46;
     let s = lane_change(&bike, 5.0, 1.0, 18.0, nodes, &SolverOptions::default()).unwrap();
-    assert!(s.converged);
+    assert!(s.converged());
     let system = SteerControlled::new(&bike);
     let h = s.times[1] - s.times[0];
     let t_end = *s.times.last().unwrap();

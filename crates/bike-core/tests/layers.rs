@@ -426,10 +426,7 @@ fn graph(src: &Path, readme: &str) -> Graph {
             let target = if files.contains(&sibling) && !fronts.contains_key(&sibling) {
                 Some(child.clone())
             } else {
-                fronts
-                    .get(parent)
-                    .and_then(|r| r.get(child))
-                    .cloned()
+                fronts.get(parent).and_then(|r| r.get(child)).cloned()
             };
             if let Some(target) = target {
                 let me = s.module.last().unwrap().clone();

@@ -67,7 +67,7 @@ impl Overrides {
 /// The solution as the dict of `bike optimize --format json`, with arrays at the nodes.
 fn dict_of<'py>(py: Python<'py>, s: &Solution, drive: bool) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item("converged", s.converged)?;
+    d.set_item("converged", s.converged())?;
     d.set_item("iterations", s.iterations)?;
     d.set_item("objective", s.objective)?;
     d.set_item("max_constraint_violation", s.max_constraint_violation)?;

@@ -5,8 +5,8 @@ use crate::Failure;
 use crate::output::emit;
 use bike_core::NonlinearModel;
 use bike_core::optimal::{
-    Collocation, Manoeuvre, ManoeuvreObjective, Path, STATE_NAMES, Solution, SolverOptions,
-    lane_change_with, nodes_trajectory, path_following,
+    Collocation, Manoeuvre, ManoeuvreObjective, Path, STATE_NAMES, Solution, SolverEnd,
+    SolverOptions, lane_change_with, nodes_trajectory, path_following,
 };
 use clap::{Args, Subcommand, ValueEnum};
 use serde_json::{Value, json};
@@ -188,16 +188,22 @@ fn solve_and_report(
         }
         Format::Table => table(&s, &m, path.is_some()),
     };
-    if !s.converged {
+    if !s.converged() {
         // The last iterate, for the record, and a one-line failure.
         emit(&text, None)?;
+        let how = match s.end {
+            SolverEnd::NoAcceptableStep => {
+                format!("found no acceptable step after {} iterations", s.iterations)
+            }
+            _ => format!("did not converge in {} iterations", s.iterations),
+        };
         return Err(Failure {
             code: 1,
             message: format!(
-                "the {what} did not converge in {} iterations (constraint violation {:.1e}, \
-                 stationarity {:.1e}); the last iterate is printed: try a gentler manoeuvre, \
-                 a longer length, looser bounds or more nodes",
-                s.iterations, s.max_constraint_violation, s.stationarity
+                "the {what} {how} (constraint violation {:.1e}, stationarity {:.1e}); the last \
+                 iterate is printed: try a gentler manoeuvre, a longer length, looser bounds or \
+                 more nodes",
+                s.max_constraint_violation, s.stationarity
             ),
         });
     }
@@ -234,7 +240,7 @@ pub fn json_of(s: &Solution, drive: bool) -> Value {
         })
         .collect();
     json!({
-        "converged": s.converged,
+        "converged": s.converged(),
         "iterations": s.iterations,
         "objective": s.objective,
         "max_constraint_violation": s.max_constraint_violation,
@@ -253,7 +259,8 @@ fn table(s: &Solution, m: &Manoeuvre, tracking: bool) -> String {
     let _ = writeln!(
         out,
         "converged:                {} after {} iterations",
-        s.converged, s.iterations
+        s.converged(),
+        s.iterations
     );
     let mut terms = vec![format!("{} ∫ T_delta²", m.effort_weight)];
     if m.drive {

@@ -3,6 +3,7 @@
 //! ([`linalg`]), scalar root finding on a bracket ([`roots`]), and hot code compiled for the
 //! processor's instruction set, chosen at run time ([`isa`]).
 
+pub(crate) mod interior_point;
 pub(crate) mod isa;
 pub(crate) mod linalg;
 pub(crate) mod roots;

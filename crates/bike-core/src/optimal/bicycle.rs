@@ -2,10 +2,9 @@
 //! following of a given path.
 
 use super::path::{Path, PathTracking};
-use super::{
-    Collocation, ControlSystem, NoRunningCost, NodeLinearization, Problem, Solution, SolverOptions,
-    dual, hyper_dual, solve_with,
-};
+use super::problem::{Collocation, Problem, Solution, SolverOptions};
+use super::system::{ControlSystem, NoRunningCost, NodeLinearization, dual, hyper_dual};
+use super::transcription::solve_with;
 use crate::dynamics::NonlinearModel;
 use crate::dynamics::kane::Configuration;
 use crate::error::{BikeError, InputError, NumericalError};
@@ -429,7 +428,7 @@ impl Manoeuvre {
 /// use bike_core::{NonlinearModel, Parameters};
 /// let bike = NonlinearModel::new(&Parameters::benchmark()).unwrap();
 /// let s = lane_change(&bike, 5.0, 1.0, 18.0, 40, &SolverOptions::default()).unwrap();
-/// assert!(s.converged && s.stationarity < 1e-8);
+/// assert!(s.converged() && s.stationarity < 1e-8);
 /// assert!((s.states[39][1] - 1.0).abs() < 1e-9);
 /// ```
 pub fn lane_change(
