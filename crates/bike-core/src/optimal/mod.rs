@@ -20,20 +20,22 @@
 //! inputs are piecewise linear between the nodes, as a
 //! [`Signal::Table`](crate::simulate::Signal::Table) plays them back.
 
-mod bicycle;
+mod manoeuvre;
 mod nlp;
 mod path;
 mod problem;
+mod steer_controlled;
 mod system;
 mod transcription;
 
-pub use bicycle::{
-    Manoeuvre, ManoeuvreObjective, STATE_NAMES, SteerControlled, lane_change, lane_change_problem,
-    lane_change_with, nodes_trajectory, path_following,
+pub use manoeuvre::{
+    Manoeuvre, ManoeuvreObjective, lane_change, lane_change_problem, lane_change_with,
+    nodes_trajectory, path_following,
 };
 pub use nlp::{Entry, Nlp};
 pub use path::{Path, PathTracking};
 pub use problem::{Collocation, Problem, Solution, SolverEnd, SolverOptions};
+pub use steer_controlled::{STATE_NAMES, SteerControlled};
 pub use system::{
     ControlSystem, NoRunningCost, NodeLinearization, RunningCost, node_hessian, node_jacobian,
 };
