@@ -11,13 +11,17 @@
 
 pub mod dop853;
 mod evaluation;
+mod feedback;
 mod inputs;
 mod linear;
 mod recording;
+mod signal;
 mod tableau;
 
+pub use feedback::*;
 pub use inputs::*;
 pub use linear::*;
+pub use signal::*;
 
 use crate::dynamics::{ContactForces, NonlinearModel, ReducedState};
 use crate::error::{BikeError, InputError};
