@@ -4,7 +4,6 @@
 //! file helpers here.
 //!
 //! A simulation's channels, with log times in nanoseconds of simulated time:
-
 //! - `/bicycle/state` (JSON, schema `bike.State`): time, every coordinate and rate, forward
 //!   speed, energy;
 //! - `/bicycle/contact_forces` (JSON, `bike.ContactForces`): forces of the ground on the
