@@ -5,20 +5,18 @@
 //! one job per core, and answers 400 with `{"error": "one line"}` for bad input.
 
 use super::AppState;
-use crate::Failure;
+use super::cache::AnswerCache;
+use super::reply::{ApiError, Reply, json_response};
+use super::request::{MAX_BODY, arguments, bicycle, limit, log_frequencies, object};
 use crate::commands::{eig, sim, sweep, turns};
 use axum::body::Bytes;
 use axum::extract::State;
 use axum::extract::rejection::BytesRejection;
 use axum::http::{StatusCode, header};
 use axum::response::{IntoResponse, Response};
-use bike_core::Bicycle;
-use clap::{Args, FromArgMatches};
 use serde_json::{Map, Value, json};
 use std::sync::Arc;
 
-/// The largest request body, bytes.
-pub const MAX_BODY: usize = 1 << 20;
 /// The most speeds an eigenvalue request may ask for.
 pub const MAX_SPEEDS: usize = 100_001;
 /// The most samples a simulation request may ask for.
@@ -29,111 +27,6 @@ pub const MAX_SWEEP_WORK: usize = 2_000_000;
 pub const MAX_FAMILY_POINTS: usize = 5_000;
 /// The most frequencies of a frequency response.
 pub const MAX_FREQUENCIES: usize = 10_000;
-
-/// A JSON body with its status.
-pub fn json_response(status: StatusCode, value: &Value) -> Response {
-    (
-        status,
-        [(header::CONTENT_TYPE, "application/json")],
-        serde_json::to_vec(value).expect("JSON of finite numbers"),
-    )
-        .into_response()
-}
-
-/// An answer that is not a success: its status and one line.
-#[derive(Debug)]
-pub struct ApiError {
-    status: StatusCode,
-    message: String,
-}
-
-impl ApiError {
-    /// Bad input (400).
-    pub fn bad(message: impl Into<String>) -> Self {
-        ApiError {
-            status: StatusCode::BAD_REQUEST,
-            message: message.into(),
-        }
-    }
-}
-
-impl From<Failure> for ApiError {
-    fn from(f: Failure) -> Self {
-        ApiError {
-            // Numerical failures on valid input are no bad request, but no server fault
-            // either: the request cannot be answered.
-            status: if f.code == 1 {
-                StatusCode::UNPROCESSABLE_ENTITY
-            } else {
-                StatusCode::BAD_REQUEST
-            },
-            message: f.message.replace('\n', " "),
-        }
-    }
-}
-
-impl From<bike_core::ParameterError> for ApiError {
-    fn from(e: bike_core::ParameterError) -> Self {
-        Failure::from(e).into()
-    }
-}
-
-impl From<bike_core::BikeError> for ApiError {
-    fn from(e: bike_core::BikeError) -> Self {
-        Failure::from(e).into()
-    }
-}
-
-impl IntoResponse for ApiError {
-    fn into_response(self) -> Response {
-        json_response(self.status, &json!({"error": self.message}))
-    }
-}
-
-/// What an endpoint answers: JSON, or a file to download.
-pub enum Reply {
-    /// A JSON body.
-    Json(Value),
-    /// A file: its bytes, content type and name.
-    File(Vec<u8>, &'static str, String),
-}
-
-impl IntoResponse for Reply {
-    fn into_response(self) -> Response {
-        match self {
-            Reply::Json(v) => json_response(StatusCode::OK, &v),
-            Reply::File(bytes, kind, name) => (
-                [
-                    (header::CONTENT_TYPE, kind.to_string()),
-                    (
-                        header::CONTENT_DISPOSITION,
-                        format!("attachment; filename=\"{name}\""),
-                    ),
-                ],
-                bytes,
-            )
-                .into_response(),
-        }
-    }
-}
-
-/// Parse the body as a JSON object.
-fn object(body: Result<Bytes, BytesRejection>) -> Result<Map<String, Value>, ApiError> {
-    let body = body.map_err(|e| match e {
-        BytesRejection::FailedToBufferBody(_) => ApiError {
-            status: StatusCode::PAYLOAD_TOO_LARGE,
-            message: format!("the request body is larger than the limit of {MAX_BODY} bytes"),
-        },
-        other => ApiError::bad(format!("cannot read the request body: {other}")),
-    })?;
-    let text = std::str::from_utf8(&body).map_err(|_| ApiError::bad("the body is not UTF-8"))?;
-    let text = if text.trim().is_empty() { "{}" } else { text };
-    match serde_json::from_str::<Value>(text) {
-        Ok(Value::Object(map)) => Ok(map),
-        Ok(_) => Err(ApiError::bad("the body must be a JSON object")),
-        Err(e) => Err(ApiError::bad(format!("malformed JSON: {e}"))),
-    }
-}
 
 /// Run `work` on a blocking thread once a job slot is free.
 async fn job(
@@ -167,143 +60,11 @@ async fn compute<T: Send + 'static>(
         return Err(ApiError::bad("the server is shutting down"));
     };
     tokio::task::spawn_blocking(work).await.unwrap_or_else(|_| {
-        Err(ApiError {
-            status: StatusCode::INTERNAL_SERVER_ERROR,
-            message: "the computation failed unexpectedly".into(),
-        })
+        Err(ApiError::with_status(
+            StatusCode::INTERNAL_SERVER_ERROR,
+            "the computation failed unexpectedly",
+        ))
     })
-}
-
-/// The last answers of `/api/eig`, by request: page loads and many viewers of one bicycle
-/// ask the same again. A request that arrives while its answer is being computed waits for
-/// that computation instead of queueing for one of its own. Bounded, oldest first out.
-#[derive(Default)]
-pub struct AnswerCache {
-    entries: std::sync::Mutex<std::collections::VecDeque<(String, Answer)>>,
-}
-
-/// One request's answer, computed once.
-type Answer = Arc<tokio::sync::OnceCell<Bytes>>;
-
-impl AnswerCache {
-    /// How many answers are kept (each about 180 kB at 1,001 speeds).
-    const CAPACITY: usize = 64;
-
-    /// The cell of `key`'s answer, new and empty if it has none.
-    fn cell(&self, key: &str) -> Answer {
-        let mut entries = self
-            .entries
-            .lock()
-            .unwrap_or_else(std::sync::PoisonError::into_inner);
-        if let Some((_, cell)) = entries.iter().find(|(k, _)| k == key) {
-            return cell.clone();
-        }
-        if entries.len() == Self::CAPACITY {
-            entries.pop_front();
-        }
-        let cell = Answer::default();
-        entries.push_back((key.to_string(), cell.clone()));
-        cell
-    }
-
-    /// Let go of `key`'s answer (those waiting for it still get it).
-    fn forget(&self, key: &str) {
-        let mut entries = self
-            .entries
-            .lock()
-            .unwrap_or_else(std::sync::PoisonError::into_inner);
-        entries.retain(|(k, _)| k != key);
-    }
-
-    /// Whether a request of `key` and its answer of `answer` bytes are kept: those of the
-    /// page's size are (about 180 kB at 1,001 speeds); a large upload or grid is not, so the
-    /// cache holds at most `CAPACITY` MiB.
-    fn keeps(key: &str, answer: usize) -> bool {
-        key.len() <= 64 * 1024 && answer <= 1024 * 1024 - 64 * 1024
-    }
-}
-
-/// The request's bicycle (the benchmark when it names none).
-fn bicycle(request: &Map<String, Value>) -> Result<Bicycle, ApiError> {
-    let spec = request
-        .get("bicycle")
-        .cloned()
-        .unwrap_or_else(|| Value::String("benchmark".into()));
-    Ok(bike_core::bicycles::from_spec(&spec)?)
-}
-
-/// The command-line arguments of a request's options: `{"speeds": "0:10:0.01"}` becomes
-/// `--speeds=0:10:0.01`, `true` a flag, an array a repeated option. Only the `allowed` keys
-/// (and `bicycle` and the server's own `extra` keys) may appear.
-fn flags(
-    request: &Map<String, Value>,
-    allowed: &[&str],
-    extra: &[&str],
-) -> Result<Vec<String>, ApiError> {
-    let mut out = vec!["bike".to_string()];
-    for (key, value) in request {
-        if key == "bicycle" || extra.contains(&key.as_str()) {
-            continue;
-        }
-        if !allowed.contains(&key.as_str()) {
-            return Err(ApiError::bad(format!(
-                "unknown option `{key}` (options: {})",
-                allowed.join(", ")
-            )));
-        }
-        let flag = format!("--{}", key.replace('_', "-"));
-        let values = match value {
-            Value::Array(items) => items.clone(),
-            other => vec![other.clone()],
-        };
-        for v in values {
-            match v {
-                Value::Bool(true) => out.push(flag.clone()),
-                Value::Bool(false) => {}
-                Value::String(s) => out.push(format!("{flag}={s}")),
-                Value::Number(n) => out.push(format!("{flag}={n}")),
-                other => {
-                    return Err(ApiError::bad(format!(
-                        "option `{key}` must be a string, number or boolean, got {other}"
-                    )));
-                }
-            }
-        }
-    }
-    Ok(out)
-}
-
-/// A command's arguments from a request, parsed by the command's own parser (defaults,
-/// units and checks exactly as on the command line).
-fn arguments<A: Args + FromArgMatches>(
-    request: &Map<String, Value>,
-    allowed: &[&str],
-    extra: &[&str],
-) -> Result<A, ApiError> {
-    let command = A::augment_args(clap::Command::new("bike").no_binary_name(false));
-    let matches = command
-        .try_get_matches_from(flags(request, allowed, extra)?)
-        .map_err(|e| {
-            let text = e.to_string();
-            let line = text
-                .lines()
-                .map(str::trim)
-                .find(|l| !l.is_empty())
-                .unwrap_or("invalid options")
-                .trim_start_matches("error: ")
-                .replace("--", "");
-            ApiError::bad(line)
-        })?;
-    A::from_arg_matches(&matches).map_err(|e| ApiError::bad(e.to_string()))
-}
-
-fn limit(what: &str, asked: f64, most: f64) -> Result<(), ApiError> {
-    if asked > most {
-        return Err(ApiError::bad(format!(
-            "{what}: {asked} is more than the limit of {most} for one request"
-        )));
-    }
-    Ok(())
 }
 
 /// `GET /api/presets`: the presets, the server's default bicycle (as a spec), the keys.
@@ -590,54 +351,4 @@ fn response_work(request: Map<String, Value>) -> Result<Reply, ApiError> {
         "eigenvalues": eigen.values.iter().map(|l| pair(*l)).collect::<Vec<_>>(),
         "eigenvectors": eigen.vectors.iter().map(|v| v.iter().map(|z| pair(*z)).collect::<Vec<_>>()).collect::<Vec<_>>(),
     })))
-}
-
-/// `FROM:TO:POINTS` frequencies (rad/s), log spaced.
-fn log_frequencies(spec: &str) -> Result<Vec<f64>, ApiError> {
-    let bad = || {
-        ApiError::bad(format!(
-            "frequencies: expected FROM:TO:POINTS with 0 < FROM < TO (rad/s) and 2 to {MAX_FREQUENCIES} points, got `{spec}`"
-        ))
-    };
-    let parts: Vec<&str> = spec.split(':').collect();
-    let [from, to, n] = parts[..] else {
-        return Err(bad());
-    };
-    let (from, to, n) = (
-        from.trim().parse::<f64>().map_err(|_| bad())?,
-        to.trim().parse::<f64>().map_err(|_| bad())?,
-        n.trim().parse::<usize>().map_err(|_| bad())?,
-    );
-    if !(from > 0.0 && to > from && to.is_finite() && (2..=MAX_FREQUENCIES).contains(&n)) {
-        return Err(bad());
-    }
-    let (a, b) = (from.ln(), to.ln());
-    Ok((0..n)
-        .map(|i| (a + (b - a) * i as f64 / (n - 1) as f64).exp())
-        .collect())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// A request's answer is kept under its own key, the same cell for the same request,
-    /// and the oldest is let go when the cache is full.
-    #[test]
-    fn the_answer_cache_keeps_the_latest_requests() {
-        let cache = AnswerCache::default();
-        let first = cache.cell("a");
-        first.set(Bytes::from_static(b"1")).unwrap();
-        assert_eq!(cache.cell("a").get(), Some(&Bytes::from_static(b"1")));
-        assert_eq!(cache.cell("b").get(), None);
-        for k in 0..AnswerCache::CAPACITY {
-            cache.cell(&k.to_string());
-        }
-        assert_eq!(cache.cell("a").get(), None);
-        cache.forget("0");
-        assert!(cache.entries.lock().unwrap().iter().all(|(k, _)| k != "0"));
-        assert!(AnswerCache::keeps("{}", 180_000));
-        assert!(!AnswerCache::keeps("{}", 17_600_000));
-        assert!(!AnswerCache::keeps(&"x".repeat(100_000), 180_000));
-    }
 }

@@ -40,7 +40,7 @@ pub async fn asset(Path(name): Path<String>) -> Response {
 
 /// Anything else: 404 with a JSON line.
 pub async fn not_found() -> Response {
-    super::api::json_response(
+    super::reply::json_response(
         StatusCode::NOT_FOUND,
         &serde_json::json!({"error": "no such page or endpoint"}),
     )

@@ -9,6 +9,9 @@
 
 pub mod api;
 mod assets;
+mod cache;
+mod reply;
+mod request;
 
 use crate::Failure;
 use axum::Router;
@@ -41,7 +44,7 @@ pub struct AppState {
     /// The bicycle the page opens with, as a request names it.
     pub default_spec: serde_json::Value,
     /// The last eigenvalue answers.
-    pub answers: api::AnswerCache,
+    pub answers: cache::AnswerCache,
 }
 
 /// The explorer's routes: the page and its assets, and the API.
@@ -57,7 +60,7 @@ pub fn app(state: Arc<AppState>) -> Router {
         .route("/api/design", post(api::design))
         .route("/api/response", post(api::response))
         .fallback(assets::not_found)
-        .layer(DefaultBodyLimit::max(api::MAX_BODY))
+        .layer(DefaultBodyLimit::max(request::MAX_BODY))
         .with_state(state)
 }
 
@@ -78,7 +81,7 @@ pub fn state(bicycle: &str) -> Result<Arc<AppState>, Failure> {
     Ok(Arc::new(AppState {
         jobs: tokio::sync::Semaphore::new(cores),
         default_spec,
-        answers: api::AnswerCache::default(),
+        answers: cache::AnswerCache::default(),
     }))
 }
 
