@@ -4,6 +4,7 @@
 
 pub mod basin;
 pub mod bicycles;
+pub mod bodies;
 pub mod control;
 pub mod coordinates;
 pub mod dynamics;
@@ -27,6 +28,7 @@ pub mod units;
 
 pub use bicycles::Bicycle;
 pub use bicycles::PRESETS;
+pub use bodies::RigidBody;
 pub use dynamics::{
     Accelerations, ContactForces, Method, NonlinearModel, ReducedState, State, Torques,
 };

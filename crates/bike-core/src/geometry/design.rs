@@ -413,13 +413,10 @@ impl Design {
 
     /// The benchmark parameters of this design (validated).
     pub fn parameters(&self, name: Option<String>) -> Result<Parameters, ParameterError> {
-        let [rw, b, h, fw] = self.bodies()?;
-        let ib = b.inertia();
-        let ih = h.inertia();
-        let irw = rw.inertia();
-        let ifw = fw.inertia();
-        let [xb, zb] = b.centre();
-        let [xh, zh] = h.centre();
+        let [rw, b, h, fw] = self.bodies()?.map(|body| body.rigid_body());
+        let (ib, ih, irw, ifw) = (b.inertia, h.inertia, rw.inertia, fw.inertia);
+        let (xb, zb) = (b.centre.x, b.centre.z);
+        let (xh, zh) = (h.centre.x, h.centre.z);
         let p = Parameters {
             name,
             w: self.wheelbase,
@@ -427,25 +424,25 @@ impl Design {
             lam: self.steer_axis_tilt(),
             g: self.g,
             rR: self.rear_wheel_diameter / 2.0,
-            mR: rw.mass(),
+            mR: rw.mass,
             IRxx: irw[(0, 0)],
             IRyy: irw[(1, 1)],
             xB: xb,
             zB: zb,
-            mB: b.mass(),
+            mB: b.mass,
             IBxx: ib[(0, 0)],
             IByy: ib[(1, 1)],
             IBzz: ib[(2, 2)],
             IBxz: ib[(0, 2)],
             xH: xh,
             zH: zh,
-            mH: h.mass(),
+            mH: h.mass,
             IHxx: ih[(0, 0)],
             IHyy: ih[(1, 1)],
             IHzz: ih[(2, 2)],
             IHxz: ih[(0, 2)],
             rF: self.front_wheel_diameter / 2.0,
-            mF: fw.mass(),
+            mF: fw.mass,
             IFxx: ifw[(0, 0)],
             IFyy: ifw[(1, 1)],
         };

@@ -1,11 +1,12 @@
 //! Simple solids with closed-form inertias, placed in the bicycle's plane of symmetry, and
-//! their combination into rigid bodies by the parallel-axis theorem.
+//! their combination into rigid bodies ([`RigidBody::combine`]: the parallel-axis theorem).
 //!
 //! Axes are the benchmark's (x forward, y right, z down, origin at the rear contact). Every
 //! solid lies symmetric about the x-z plane: its centre has `y = 0` and its own axis turns in
 //! that plane, so each body's inertia has the benchmark's planar form
 //! `[[xx, 0, xz], [0, yy, 0], [xz, 0, zz]]`.
 
+use crate::bodies::RigidBody;
 use nalgebra::{Matrix3, Vector3};
 
 /// The shape of a solid, with its dimensions (m).
@@ -109,6 +110,16 @@ impl Solid {
         }
     }
 
+    /// The solid as a rigid body: its mass at its centre `(x, 0, z)` with its
+    /// [`central_inertia`](Self::central_inertia).
+    pub fn rigid_body(&self) -> RigidBody {
+        RigidBody::new(
+            self.mass,
+            Vector3::new(self.centre[0], 0.0, self.centre[1]),
+            self.central_inertia(),
+        )
+    }
+
     /// Inertia about the solid's own centre in the benchmark axes, kg m².
     pub fn central_inertia(&self) -> Matrix3<f64> {
         let [a, l, t] = self.shape.moments_per_mass().map(|k| k * self.mass);
@@ -131,31 +142,10 @@ pub struct Body {
 }
 
 impl Body {
-    /// Total mass, kg.
-    pub fn mass(&self) -> f64 {
-        self.parts.iter().map(|p| p.mass).sum()
-    }
-
-    /// Mass centre `(x, z)`, m (the origin for a massless body).
-    pub fn centre(&self) -> [f64; 2] {
-        let m = self.mass();
-        if m == 0.0 {
-            return [0.0, 0.0];
-        }
-        let x = self.parts.iter().map(|p| p.mass * p.centre[0]).sum::<f64>() / m;
-        let z = self.parts.iter().map(|p| p.mass * p.centre[1]).sum::<f64>() / m;
-        [x, z]
-    }
-
-    /// Inertia about the body's mass centre, benchmark axes, kg m²: each part's central
-    /// inertia moved there by the parallel-axis theorem `I + m (|d|² 1 - d dᵀ)`.
-    pub fn inertia(&self) -> Matrix3<f64> {
-        let [xc, zc] = self.centre();
-        self.parts.iter().fold(Matrix3::zeros(), |acc, p| {
-            let d = Vector3::new(p.centre[0] - xc, 0.0, p.centre[1] - zc);
-            acc + p.central_inertia()
-                + (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * p.mass
-        })
+    /// The body as one rigid body ([`RigidBody::combine`] of its parts).
+    pub fn rigid_body(&self) -> RigidBody {
+        let parts: Vec<RigidBody> = self.parts.iter().map(Solid::rigid_body).collect();
+        RigidBody::combine(&parts)
     }
 }
 
@@ -288,9 +278,10 @@ mod tests {
                 },
             ],
         };
-        let [x, z] = body.centre();
+        let whole = body.rigid_body();
+        let (x, z) = (whole.centre.x, whole.centre.z);
         assert!((x - 1.0 / 3.0).abs() < 1e-15 && (z + 1.0 / 3.0).abs() < 1e-15);
-        let total = body.inertia();
+        let total = whole.inertia;
         // Rod centre offset (1/6, -1/6), point offset (-1/3, 1/3).
         let yy = k + 2.0 * (2.0 / 36.0) + 1.0 * (2.0 / 9.0);
         let xx = i[(0, 0)] + 2.0 / 36.0 + 1.0 / 9.0;

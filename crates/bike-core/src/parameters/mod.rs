@@ -8,6 +8,7 @@
 //! Axes are those of the reference configuration (upright, steer zero): x forward, y right,
 //! z down, origin at the rear contact point. Mass centres above the ground have negative z.
 
+mod bodies;
 mod conversions;
 mod entries;
 mod files;

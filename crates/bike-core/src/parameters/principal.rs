@@ -14,6 +14,7 @@
 use super::Parameters;
 use super::conversions::{rot_y, tensor};
 use super::entries::{Aside, Entry, FileNote, ParameterFile, SPEED_IGNORED, agrees};
+use crate::bodies::RigidBody;
 use crate::error::ParameterError;
 use nalgebra::{Matrix3, Vector3};
 
@@ -136,19 +137,18 @@ impl PrincipalParameters {
     /// tensor turned from its principal axes into the benchmark axes, wheel moments
     /// `m k²`. Not validated.
     pub fn to_benchmark(&self, name: Option<String>) -> Parameters {
-        let mB = self.mD + self.mP;
-        let (xB, zB) = (
-            (self.mD * self.xD + self.mP * self.xP) / mB,
-            (self.mD * self.zD + self.mP * self.zP) / mB,
+        let frame = RigidBody::new(
+            self.mD,
+            Vector3::new(self.xD, 0.0, self.zD),
+            inertia(self.mD, self.kDaa, self.kDyy, self.kDbb, self.alphaD),
         );
-        let parallel = |m: f64, x: f64, z: f64| {
-            let d = Vector3::new(x - xB, 0.0, z - zB);
-            (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * m
-        };
-        let ib = inertia(self.mD, self.kDaa, self.kDyy, self.kDbb, self.alphaD)
-            + parallel(self.mD, self.xD, self.zD)
-            + inertia(self.mP, self.kPaa, self.kPyy, self.kPbb, self.alphaP)
-            + parallel(self.mP, self.xP, self.zP);
+        let rider = RigidBody::new(
+            self.mP,
+            Vector3::new(self.xP, 0.0, self.zP),
+            inertia(self.mP, self.kPaa, self.kPyy, self.kPbb, self.alphaP),
+        );
+        let b = RigidBody::combine(&[frame, rider]);
+        let (mB, xB, zB, ib) = (b.mass, b.centre.x, b.centre.z, b.inertia);
         let ih = inertia(self.mH, self.kHaa, self.kHyy, self.kHbb, self.alphaH);
         Parameters {
             name,

@@ -104,7 +104,7 @@ enum Definiteness {
 }
 
 /// One body's inertia: its label, keys and principal moments.
-struct Body {
+struct BodyMoments {
     body: &'static str,
     fields: &'static str,
     moments: [f64; 3],
@@ -113,29 +113,29 @@ struct Body {
 impl Parameters {
     /// The four bodies' principal moments: frames from their tensors, wheels as
     /// `(Ixx, Ixx, Iyy)`.
-    fn bodies(&self) -> [Body; 4] {
+    fn body_moments(&self) -> [BodyMoments; 4] {
         let wheel = |diametral: f64, polar: f64| {
             let mut m = [diametral, diametral, polar];
             m.sort_by(f64::total_cmp);
             m
         };
         [
-            Body {
+            BodyMoments {
                 body: "R",
                 fields: "IRxx, IRyy",
                 moments: wheel(self.IRxx, self.IRyy),
             },
-            Body {
+            BodyMoments {
                 body: "B",
                 fields: "IBxx, IByy, IBzz, IBxz",
                 moments: principal_moments(self.IBxx, self.IByy, self.IBzz, self.IBxz),
             },
-            Body {
+            BodyMoments {
                 body: "H",
                 fields: "IHxx, IHyy, IHzz, IHxz",
                 moments: principal_moments(self.IHxx, self.IHyy, self.IHzz, self.IHxz),
             },
-            Body {
+            BodyMoments {
                 body: "F",
                 fields: "IFxx, IFyy",
                 moments: wheel(self.IFxx, self.IFyy),
@@ -257,7 +257,7 @@ impl Parameters {
     /// relative allowance of a few ulps for planar bodies and thin rings, which satisfy it
     /// with equality.
     fn warnings(&self) -> Vec<ParameterWarning> {
-        self.bodies()
+        self.body_moments()
             .into_iter()
             .filter_map(|b| {
                 let [i1, i2, i3] = b.moments;
@@ -296,7 +296,7 @@ impl Parameters {
 
     /// The frames' tensors are positive definite (or semidefinite to round-off).
     fn check_frame_inertias(&self, definiteness: Definiteness) -> Result<(), ParameterError> {
-        for b in &self.bodies()[1..3] {
+        for b in &self.body_moments()[1..3] {
             let m = b.moments;
             let refused = match definiteness {
                 Definiteness::Positive => m[0] <= 0.0,

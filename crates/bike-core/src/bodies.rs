@@ -1,0 +1,242 @@
+//! Rigid bodies: a mass, its mass centre and its inertia tensor about the mass centre, in the
+//! benchmark axes (x forward, y right, z down, origin at the rear contact; kg, m, kg m²).
+//!
+//! [`RigidBody`] carries the operations every model of the bicycle needs: the inertia about
+//! another point by the parallel-axis theorem, `I_P = I + m (|d|² 1 − d dᵀ)` with `d` from
+//! `P` to the mass centre; a body turned about the origin, `I' = R I Rᵀ`; a composite of
+//! several bodies (masses added, the mass centre their weighted mean, the inertia the sum of
+//! the parts' inertias moved to it); and the remainder of a composite once parts are taken
+//! out, its inverse. The four bodies of the benchmark bicycle
+//! ([`Parameters::bodies`](crate::Parameters::bodies)), the whole bicycle and its front
+//! assembly of the benchmark paper's appendix, the bodies built from simple solids
+//! ([`geometry`](crate::geometry)) and the principal parameter sets all use them.
+
+use nalgebra::{Matrix3, Vector3};
+
+/// A rigid body: mass (kg), mass centre (m) and inertia tensor about the mass centre (kg m²),
+/// in the benchmark axes.
+///
+/// ```
+/// use bike_core::RigidBody;
+/// use bike_core::nalgebra::Vector3;
+/// // Two 1 kg point masses 2 m apart along x: the composite's centre is midway and its
+/// // inertia about it is 2 × 1 kg × (1 m)² about y and z.
+/// let a = RigidBody::point(1.0, Vector3::new(0.0, 0.0, 0.0));
+/// let b = RigidBody::point(1.0, Vector3::new(2.0, 0.0, 0.0));
+/// let both = RigidBody::combine(&[a, b]);
+/// assert_eq!(both.centre, Vector3::new(1.0, 0.0, 0.0));
+/// assert_eq!([both.inertia[(0, 0)], both.inertia[(1, 1)], both.inertia[(2, 2)]], [0.0, 2.0, 2.0]);
+/// // Taking one out gives the other back.
+/// let rest = both.without(&[a]);
+/// assert!((rest.centre - b.centre).norm() < 1e-15 && rest.inertia.norm() < 1e-15);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RigidBody {
+    /// Mass, kg.
+    pub mass: f64,
+    /// Mass centre, m.
+    pub centre: Vector3<f64>,
+    /// Inertia tensor about the mass centre, kg m².
+    pub inertia: Matrix3<f64>,
+}
+
+/// The parallel-axis term `m (|d|² 1 − d dᵀ)` of a mass `m` (kg) at offset `d` (m): what its
+/// inertia gains about a point `d` away from it.
+pub fn parallel_axis(mass: f64, d: &Vector3<f64>) -> Matrix3<f64> {
+    (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * mass
+}
+
+impl RigidBody {
+    /// A body of `mass` (kg) at `centre` (m) with `inertia` (kg m²) about its centre.
+    pub fn new(mass: f64, centre: Vector3<f64>, inertia: Matrix3<f64>) -> Self {
+        RigidBody {
+            mass,
+            centre,
+            inertia,
+        }
+    }
+
+    /// A point mass (kg) at `centre` (m).
+    pub fn point(mass: f64, centre: Vector3<f64>) -> Self {
+        RigidBody::new(mass, centre, Matrix3::zeros())
+    }
+
+    /// A body symmetric about the x-z plane (the bicycle's plane of symmetry): mass (kg),
+    /// mass centre `(x, 0, z)` (m) and the inertia `[xx, yy, zz, xz]` (kg m²) of the tensor
+    /// `[[xx, 0, xz], [0, yy, 0], [xz, 0, zz]]`.
+    pub fn planar(mass: f64, x: f64, z: f64, [xx, yy, zz, xz]: [f64; 4]) -> Self {
+        RigidBody::new(
+            mass,
+            Vector3::new(x, 0.0, z),
+            Matrix3::new(xx, 0.0, xz, 0.0, yy, 0.0, xz, 0.0, zz),
+        )
+    }
+
+    /// The inertia's entries `[xx, yy, zz, xz]` (kg m²), as [`planar`](Self::planar) takes
+    /// them.
+    pub fn planar_inertia(&self) -> [f64; 4] {
+        let i = &self.inertia;
+        [i[(0, 0)], i[(1, 1)], i[(2, 2)], i[(0, 2)]]
+    }
+
+    /// The inertia tensor about `point` (m), kg m²: [`parallel_axis`] of the offset from
+    /// `point` to the mass centre added to the central inertia.
+    pub fn inertia_about(&self, point: &Vector3<f64>) -> Matrix3<f64> {
+        self.inertia + parallel_axis(self.mass, &(self.centre - point))
+    }
+
+    /// The moment of inertia about the line through `point` (m) along the unit vector
+    /// `axis`, kg m².
+    pub fn moment_about_line(&self, point: &Vector3<f64>, axis: &Vector3<f64>) -> f64 {
+        axis.dot(&(self.inertia_about(point) * axis))
+    }
+
+    /// The body turned about the origin by the rotation matrix `r` (its columns the turned
+    /// axes): centre `r c`, inertia `r I rᵀ`.
+    pub fn rotated(&self, r: &Matrix3<f64>) -> Self {
+        RigidBody::new(self.mass, r * self.centre, r * self.inertia * r.transpose())
+    }
+
+    /// The body moved by `offset` (m), unturned.
+    pub fn translated(&self, offset: &Vector3<f64>) -> Self {
+        RigidBody::new(self.mass, self.centre + offset, self.inertia)
+    }
+
+    /// The composite of `parts` moving as one: the sum of the masses, the mass-weighted mean
+    /// of the centres (the origin for a massless composite), and the sum of the parts'
+    /// inertias about it.
+    pub fn combine(parts: &[RigidBody]) -> Self {
+        let mass: f64 = parts.iter().map(|p| p.mass).sum();
+        let centre = if mass == 0.0 {
+            Vector3::zeros()
+        } else {
+            Vector3::new(
+                parts.iter().map(|p| p.mass * p.centre.x).sum::<f64>() / mass,
+                parts.iter().map(|p| p.mass * p.centre.y).sum::<f64>() / mass,
+                parts.iter().map(|p| p.mass * p.centre.z).sum::<f64>() / mass,
+            )
+        };
+        let inertia = parts.iter().fold(Matrix3::zeros(), |acc, p| {
+            acc + p.inertia + parallel_axis(p.mass, &(p.centre - centre))
+        });
+        RigidBody::new(mass, centre, inertia)
+    }
+
+    /// What remains of this composite once `parts` are taken out: the body `r` with
+    /// `combine([r, parts…]) = self`. Its mass is this mass less the parts' (its centre the
+    /// origin where nothing is left).
+    pub fn without(&self, parts: &[RigidBody]) -> Self {
+        let mass = self.mass - parts.iter().map(|p| p.mass).sum::<f64>();
+        let moment = self.centre * self.mass
+            - parts
+                .iter()
+                .map(|p| p.centre * p.mass)
+                .sum::<Vector3<f64>>();
+        let centre = if mass == 0.0 {
+            Vector3::zeros()
+        } else {
+            moment / mass
+        };
+        // The composite's inertia about its centre is the sum of every part's about it.
+        let mut inertia = self.inertia - parallel_axis(mass, &(centre - self.centre));
+        for p in parts {
+            inertia -= p.inertia + parallel_axis(p.mass, &(p.centre - self.centre));
+        }
+        RigidBody::new(mass, centre, inertia)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn close(a: &Matrix3<f64>, b: &Matrix3<f64>) -> bool {
+        (a - b).norm() <= 1e-13 * (1.0 + b.norm())
+    }
+
+    /// A uniform rod of mass m and length L along x: `m L²/12` about its centre across it and
+    /// `m L²/3` about an end (the closed forms), by the parallel-axis theorem.
+    #[test]
+    fn the_parallel_axis_theorem_gives_the_rod_about_its_end() {
+        let (m, l) = (2.0, 1.5);
+        let across = m * l * l / 12.0;
+        let rod = RigidBody::new(
+            m,
+            Vector3::new(l / 2.0, 0.0, 0.0),
+            Matrix3::from_diagonal(&Vector3::new(0.0, across, across)),
+        );
+        let end = rod.inertia_about(&Vector3::zeros());
+        assert!((end[(1, 1)] - m * l * l / 3.0).abs() < 1e-15);
+        assert!((end[(2, 2)] - m * l * l / 3.0).abs() < 1e-15);
+        assert_eq!(end[(0, 0)], 0.0);
+        // About the line through the end along z: the same; along x: nothing.
+        let z = Vector3::z();
+        assert!((rod.moment_about_line(&Vector3::zeros(), &z) - m * l * l / 3.0).abs() < 1e-15);
+        assert_eq!(rod.moment_about_line(&Vector3::zeros(), &Vector3::x()), 0.0);
+    }
+
+    /// A point mass off both axes in the x-z plane: the products of inertia about the
+    /// origin are `-m x z` (the tensor's sign).
+    #[test]
+    fn a_point_mass_has_the_tensor_s_products() {
+        let p = RigidBody::point(3.0, Vector3::new(0.5, 0.0, -2.0));
+        let i = p.inertia_about(&Vector3::zeros());
+        let want = Matrix3::new(12.0, 0.0, 3.0, 0.0, 12.75, 0.0, 3.0, 0.0, 0.75);
+        assert!(close(&i, &want), "{i}");
+    }
+
+    /// Combining is associative up to round-off, the composite about any point is the sum of
+    /// the parts about it, and taking parts out undoes the combination.
+    #[test]
+    fn composites_add_and_remainders_subtract() {
+        let a = RigidBody::planar(2.0, 0.3, -0.9, [0.4, 0.5, 0.2, 0.05]);
+        let b = RigidBody::planar(1.5, 1.0, -0.4, [0.1, 0.2, 0.15, -0.02]);
+        let c = RigidBody::point(0.7, Vector3::new(-0.2, 0.1, -0.3));
+        let all = RigidBody::combine(&[a, b, c]);
+        let nested = RigidBody::combine(&[RigidBody::combine(&[a, b]), c]);
+        assert!((all.mass - 4.2).abs() < 1e-15);
+        assert!((all.centre - nested.centre).norm() < 1e-15);
+        assert!(close(&all.inertia, &nested.inertia));
+        let p = Vector3::new(0.9, -0.3, 0.2);
+        let sum = a.inertia_about(&p) + b.inertia_about(&p) + c.inertia_about(&p);
+        assert!(close(&all.inertia_about(&p), &sum));
+        let rest = all.without(&[b, c]);
+        assert!((rest.mass - a.mass).abs() < 1e-14);
+        assert!((rest.centre - a.centre).norm() < 1e-14);
+        assert!(close(&rest.inertia, &a.inertia), "{}", rest.inertia);
+        // A massless composite sits at the origin with no inertia.
+        let none = RigidBody::combine(&[]);
+        assert_eq!(
+            (none.mass, none.centre, none.inertia),
+            (0.0, Vector3::zeros(), Matrix3::zeros())
+        );
+    }
+
+    /// Turning a body carries its tensor along: a rod on the x axis turned by 90° about y
+    /// (x turns to -z) lies on the z axis, with no moment about it.
+    #[test]
+    fn a_turned_body_carries_its_tensor_along() {
+        let rod = RigidBody::new(
+            1.0,
+            Vector3::new(1.0, 0.0, 0.0),
+            Matrix3::from_diagonal(&Vector3::new(0.0, 1.0, 1.0)),
+        );
+        let (s, k) = std::f64::consts::FRAC_PI_2.sin_cos();
+        // Rotation about y: x turns towards -z.
+        let r = Matrix3::new(k, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, k);
+        let turned = rod.rotated(&r);
+        assert!((turned.centre - Vector3::new(0.0, 0.0, -1.0)).norm() < 1e-15);
+        let want = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, 0.0));
+        assert!(close(&turned.inertia, &want), "{}", turned.inertia);
+        // Its moment about the vertical line through the origin: the parallel-axis term 0
+        // (the centre lies on it) plus its own, 0 along its length.
+        assert!(
+            turned
+                .moment_about_line(&Vector3::zeros(), &Vector3::z())
+                .abs()
+                < 1e-15
+        );
+        let moved = turned.translated(&Vector3::new(0.0, 0.0, 1.0));
+        assert!(moved.centre.norm() < 1e-15);
+    }
+}

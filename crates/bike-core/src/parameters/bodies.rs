@@ -1,0 +1,103 @@
+//! The four rigid bodies of a parameter set: rear wheel `R`, rear frame `B` (with the rider),
+//! front frame `H` (fork and handlebar) and front wheel `F`, in the benchmark axes.
+
+#![allow(non_snake_case)] // the published symbols
+
+use super::Parameters;
+use crate::bodies::RigidBody;
+
+impl Parameters {
+    /// The rear wheel `R`: mass `mR` at its centre `(0, 0, -rR)`, diametral moment `IRxx`
+    /// (about x and z) and polar moment `IRyy`.
+    pub fn rear_wheel(&self) -> RigidBody {
+        RigidBody::planar(
+            self.mR,
+            0.0,
+            -self.rR,
+            [self.IRxx, self.IRyy, self.IRxx, 0.0],
+        )
+    }
+
+    /// The rear frame `B` (with the rider): mass `mB` at `(xB, 0, zB)`, inertia `IB*`.
+    pub fn rear_frame(&self) -> RigidBody {
+        RigidBody::planar(
+            self.mB,
+            self.xB,
+            self.zB,
+            [self.IBxx, self.IByy, self.IBzz, self.IBxz],
+        )
+    }
+
+    /// The front frame `H` (fork and handlebar): mass `mH` at `(xH, 0, zH)`, inertia `IH*`.
+    pub fn front_frame(&self) -> RigidBody {
+        RigidBody::planar(
+            self.mH,
+            self.xH,
+            self.zH,
+            [self.IHxx, self.IHyy, self.IHzz, self.IHxz],
+        )
+    }
+
+    /// The front wheel `F`: mass `mF` at its centre `(w, 0, -rF)`, diametral moment `IFxx`
+    /// and polar moment `IFyy`.
+    pub fn front_wheel(&self) -> RigidBody {
+        RigidBody::planar(
+            self.mF,
+            self.w,
+            -self.rF,
+            [self.IFxx, self.IFyy, self.IFxx, 0.0],
+        )
+    }
+
+    /// The four bodies `[R, B, H, F]`.
+    ///
+    /// ```
+    /// use bike_core::{Parameters, RigidBody};
+    /// let p = Parameters::benchmark();
+    /// let whole = RigidBody::combine(&p.bodies());
+    /// assert_eq!(whole.mass, 94.0); // 2 + 85 + 4 + 3 kg
+    /// assert_eq!(p.with_bodies(&p.bodies()), p);
+    /// ```
+    pub fn bodies(&self) -> [RigidBody; 4] {
+        [
+            self.rear_wheel(),
+            self.rear_frame(),
+            self.front_frame(),
+            self.front_wheel(),
+        ]
+    }
+
+    /// This bicycle's geometry (`w`, `c`, `lam`, `g`, `rR`, `rF`) and name with the masses
+    /// and inertias of `bodies` `[R, B, H, F]`, and the frames' mass centres. The wheels' centres
+    /// are where the geometry puts them (their bodies' centres are not read), and each body
+    /// must be symmetric about the x-z plane (its `y` offset and its `xy` and `yz` products
+    /// are not read). Not validated.
+    pub fn with_bodies(&self, [r, b, h, f]: &[RigidBody; 4]) -> Parameters {
+        let [IBxx, IByy, IBzz, IBxz] = b.planar_inertia();
+        let [IHxx, IHyy, IHzz, IHxz] = h.planar_inertia();
+        Parameters {
+            name: self.name.clone(),
+            mR: r.mass,
+            IRxx: r.inertia[(0, 0)],
+            IRyy: r.inertia[(1, 1)],
+            xB: b.centre.x,
+            zB: b.centre.z,
+            mB: b.mass,
+            IBxx,
+            IByy,
+            IBzz,
+            IBxz,
+            xH: h.centre.x,
+            zH: h.centre.z,
+            mH: h.mass,
+            IHxx,
+            IHyy,
+            IHzz,
+            IHxz,
+            mF: f.mass,
+            IFxx: f.inertia[(0, 0)],
+            IFyy: f.inertia[(1, 1)],
+            ..self.clone()
+        }
+    }
+}
