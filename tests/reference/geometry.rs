@@ -43,9 +43,9 @@ fn road_bike_parameters_follow_from_its_dimensions() {
     let wheels = d.rim_mass.iter().chain(&d.hub_mass).sum::<f64>();
     let hand = d.rider_mass + tubes + d.fork_mass + d.handlebar_mass + wheels;
     assert!((total - hand).abs() < 1e-12, "{total} vs {hand}");
-    assert_eq!(rw.mass(), d.rim_mass[0] + d.hub_mass[0]);
-    assert_eq!(fw.mass(), d.rim_mass[1] + d.hub_mass[1]);
-    assert!((h.mass() - d.fork_mass - d.handlebar_mass).abs() < 1e-15);
+    assert_eq!(rw.rigid_body().mass, d.rim_mass[0] + d.hub_mass[0]);
+    assert_eq!(fw.rigid_body().mass, d.rim_mass[1] + d.hub_mass[1]);
+    assert!((h.rigid_body().mass - d.fork_mass - d.handlebar_mass).abs() < 1e-15);
     // A plausible road bicycle with rider: mass centre about 1 m up, 0.4 m ahead.
     assert!(
         p.zB < -0.8 && p.zB > -1.1 && p.xB > 0.3 && p.xB < 0.5,
