@@ -8,7 +8,7 @@
 
 use super::CanonicalMatrices;
 use crate::parameters::Parameters;
-use nalgebra::Matrix2;
+use nalgebra::{Matrix2, Vector3};
 
 /// Whole-bicycle and front-assembly quantities of the benchmark appendix (eqs. A1–A22),
 /// SI units. Named as in the paper.
@@ -57,34 +57,18 @@ impl AssemblyQuantities {
     /// Compute from a parameter set (not validated here).
     pub fn new(p: &Parameters) -> Self {
         let (s, k) = p.lam.sin_cos();
-        let mT = p.mR + p.mB + p.mH + p.mF;
-        let xT = (p.xB * p.mB + p.xH * p.mH + p.w * p.mF) / mT;
-        let zT = (-p.rR * p.mR + p.zB * p.mB + p.zH * p.mH - p.rF * p.mF) / mT;
-        let ITxx = p.IRxx
-            + p.IBxx
-            + p.IHxx
-            + p.IFxx
-            + p.mR * p.rR * p.rR
-            + p.mB * p.zB * p.zB
-            + p.mH * p.zH * p.zH
-            + p.mF * p.rF * p.rF;
-        let ITxz = p.IBxz + p.IHxz - p.mB * p.xB * p.zB - p.mH * p.xH * p.zH + p.mF * p.w * p.rF;
-        // Wheels are axisymmetric: IRzz = IRxx, IFzz = IFxx.
-        let ITzz = p.IRxx
-            + p.IBzz
-            + p.IHzz
-            + p.IFxx
-            + p.mB * p.xB * p.xB
-            + p.mH * p.xH * p.xH
-            + p.mF * p.w * p.w;
-        let mA = p.mH + p.mF;
-        let xA = (p.xH * p.mH + p.w * p.mF) / mA;
-        let zA = (p.zH * p.mH - p.rF * p.mF) / mA;
-        let IAxx = p.IHxx + p.IFxx + p.mH * (p.zH - zA).powi(2) + p.mF * (p.rF + zA).powi(2);
-        let IAxz = p.IHxz - p.mH * (p.xH - xA) * (p.zH - zA) + p.mF * (p.w - xA) * (p.rF + zA);
-        let IAzz = p.IHzz + p.IFxx + p.mH * (p.xH - xA).powi(2) + p.mF * (p.w - xA).powi(2);
-        let uA = (xA - p.w - p.c) * k - zA * s;
-        let IAll = mA * uA * uA + IAxx * s * s + 2.0 * IAxz * s * k + IAzz * k * k;
+        // The whole bicycle about the rear contact (A1–A6) and the front assembly about its
+        // mass centre (A9–A11), as rigid bodies.
+        let total = p.whole_bicycle();
+        let it = total.inertia_about(&Vector3::zeros());
+        let (mT, xT, zT) = (total.mass, total.centre.x, total.centre.z);
+        let (ITxx, ITxz, ITzz) = (it[(0, 0)], it[(0, 2)], it[(2, 2)]);
+        let front = p.front_assembly();
+        let (mA, xA, zA) = (front.mass, front.centre.x, front.centre.z);
+        let [IAxx, _, IAzz, IAxz] = front.planar_inertia();
+        // Its offset from the steer axis and moment about it (A12, A13), and its products of
+        // inertia about the steer axis with x and z (A14, A15).
+        let (uA, IAll) = p.front_assembly_about_steer_axis();
         let IAlx = -mA * uA * zA + IAxx * s + IAxz * k;
         let IAlz = mA * uA * xA + IAxz * s + IAzz * k;
         let mu = p.c / p.w * k;

@@ -5,6 +5,7 @@
 
 use super::Parameters;
 use crate::bodies::RigidBody;
+use nalgebra::Vector3;
 
 impl Parameters {
     /// The rear wheel `R`: mass `mR` at its centre `(0, 0, -rR)`, diametral moment `IRxx`
@@ -65,6 +66,38 @@ impl Parameters {
             self.front_frame(),
             self.front_wheel(),
         ]
+    }
+
+    /// The whole bicycle `T = R + B + H + F` as one body (Meijaard et al. 2007, eqs. A1–A6).
+    pub fn whole_bicycle(&self) -> RigidBody {
+        RigidBody::combine(&self.bodies())
+    }
+
+    /// The front assembly `A = H + F`, what turns with the handlebar, as one body (eqs.
+    /// A9–A11).
+    pub fn front_assembly(&self) -> RigidBody {
+        RigidBody::combine(&[self.front_frame(), self.front_wheel()])
+    }
+
+    /// The steer axis: its point on the ground, `(w + c, 0, 0)` (m), and its unit direction
+    /// `(sin lam, 0, cos lam)`, down along the axis.
+    pub fn steer_axis(&self) -> (Vector3<f64>, Vector3<f64>) {
+        let (s, k) = self.lam.sin_cos();
+        (
+            Vector3::new(self.w + self.c, 0.0, 0.0),
+            Vector3::new(s, 0.0, k),
+        )
+    }
+
+    /// The perpendicular distance of the front assembly's mass centre ahead of the steer
+    /// axis, `uA = (xA − w − c) cos(lam) − zA sin(lam)` (m, eq. A12), and the assembly's
+    /// moment of inertia about the steer axis `IAλλ` (kg m², eq. A13).
+    pub fn front_assembly_about_steer_axis(&self) -> (f64, f64) {
+        let a = self.front_assembly();
+        let (s, k) = self.lam.sin_cos();
+        let u = (a.centre.x - self.w - self.c) * k - a.centre.z * s;
+        let (point, axis) = self.steer_axis();
+        (u, a.moment_about_line(&point, &axis))
     }
 
     /// This bicycle's geometry (`w`, `c`, `lam`, `g`, `rR`, `rF`) and name with the masses

@@ -15,6 +15,7 @@
 #![allow(non_snake_case)] // the published symbols
 
 use super::Parameters;
+use crate::bodies::RigidBody;
 use crate::error::ParameterError;
 use nalgebra::Matrix3;
 use serde::{Deserialize, Serialize};
@@ -259,63 +260,27 @@ pub struct WholeBicycle {
     pub angular_momentum_per_speed: [f64; 2],
 }
 
-/// Parallel-axis shift of a planar tensor `[xx, yy, zz, xz]` by mass `m` at offset `(x, z)`
-/// (positive: from the body's centre to a farther point; negative mass removes).
-fn shift(i: [f64; 4], m: f64, x: f64, z: f64) -> [f64; 4] {
-    [
-        i[0] + m * z * z,
-        i[1] + m * (x * x + z * z),
-        i[2] + m * x * x,
-        i[3] - m * x * z,
-    ]
-}
-
-fn add(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3]]
-}
-
-fn sub(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3]]
-}
-
 impl WholeBicycle {
-    /// The notes' quantities of a benchmark parameter set.
+    /// The notes' quantities of a benchmark parameter set: the whole bicycle and the front
+    /// assembly as rigid bodies ([`Parameters::whole_bicycle`],
+    /// [`Parameters::front_assembly`]).
     pub fn from_benchmark(p: &Parameters) -> Self {
-        let (s, k) = p.lam.sin_cos();
-        let bodies = [
-            (p.mR, 0.0, -p.rR, [p.IRxx, p.IRyy, p.IRxx, 0.0]),
-            (p.mB, p.xB, p.zB, [p.IBxx, p.IByy, p.IBzz, p.IBxz]),
-            (p.mH, p.xH, p.zH, [p.IHxx, p.IHyy, p.IHzz, p.IHxz]),
-            (p.mF, p.w, -p.rF, [p.IFxx, p.IFyy, p.IFxx, 0.0]),
-        ];
-        let combine = |set: &[(f64, f64, f64, [f64; 4])]| {
-            let m: f64 = set.iter().map(|b| b.0).sum();
-            let x = set.iter().map(|b| b.0 * b.1).sum::<f64>() / m;
-            let z = set.iter().map(|b| b.0 * b.2).sum::<f64>() / m;
-            let i = set.iter().fold([0.0; 4], |acc, b| {
-                add(acc, shift(b.3, b.0, b.1 - x, b.2 - z))
-            });
-            (m, x, z, i)
-        };
-        let (mT, xT, zT, IT) = combine(&bodies);
-        let (mA, xA, zA, IA) = combine(&bodies[2..]);
-        let uA = (xA - p.w - p.c) * k - zA * s;
-        // Inertia about the steer axis: about the parallel line through the mass centre plus
-        // the transfer to the axis.
-        let IAll = IA[0] * s * s + 2.0 * IA[3] * s * k + IA[2] * k * k + mA * uA * uA;
+        let total = p.whole_bicycle();
+        let front = p.front_assembly();
+        let (uA, IAll) = p.front_assembly_about_steer_axis();
         WholeBicycle {
             w: p.w,
             c: p.c,
             lam: p.lam,
             g: p.g,
-            mT,
-            xT,
-            zT,
-            IT,
-            mA,
-            xA,
-            zA,
-            IA,
+            mT: total.mass,
+            xT: total.centre.x,
+            zT: total.centre.z,
+            IT: total.planar_inertia(),
+            mA: front.mass,
+            xA: front.centre.x,
+            zA: front.centre.z,
+            IA: front.planar_inertia(),
             uA,
             IAll,
             rR: p.rR,
@@ -334,30 +299,24 @@ impl WholeBicycle {
         let [mR, mF] = self.wheel_mass;
         let [IRxx, IFxx] = self.wheel_diametral_inertia;
         let [IRyy, IFyy] = self.wheel_polar_inertia;
-        let remove = |m: f64,
-                      x: f64,
-                      z: f64,
-                      i: [f64; 4],
-                      parts: &[(f64, f64, f64, [f64; 4])]|
-         -> (f64, f64, f64, [f64; 4]) {
-            // The remainder of a composite body after taking parts out.
-            let mr = m - parts.iter().map(|p| p.0).sum::<f64>();
-            let xr = (m * x - parts.iter().map(|p| p.0 * p.1).sum::<f64>()) / mr;
-            let zr = (m * z - parts.iter().map(|p| p.0 * p.2).sum::<f64>()) / mr;
-            // Inertia of the composite about its centre = sum of the parts' shifted ones.
-            let mut ir = i;
-            for q in parts {
-                ir = sub(ir, shift(q.3, q.0, q.1 - x, q.2 - z));
-            }
-            // `ir` is the remainder's inertia about the composite centre: shift it back.
-            let ir = sub(ir, shift([0.0; 4], mr, xr - x, zr - z));
-            (mr, xr, zr, ir)
-        };
-        let front_wheel = (mF, self.w, -self.rF, [IFxx, IFyy, IFxx, 0.0]);
-        let rear_wheel = (mR, 0.0, -self.rR, [IRxx, IRyy, IRxx, 0.0]);
-        let (mH, xH, zH, IH) = remove(self.mA, self.xA, self.zA, self.IA, &[front_wheel]);
-        let assembly = (self.mA, self.xA, self.zA, self.IA);
-        let (mB, xB, zB, IB) = remove(self.mT, self.xT, self.zT, self.IT, &[rear_wheel, assembly]);
+        let rear_wheel = RigidBody::planar(mR, 0.0, -self.rR, [IRxx, IRyy, IRxx, 0.0]);
+        let front_wheel = RigidBody::planar(mF, self.w, -self.rF, [IFxx, IFyy, IFxx, 0.0]);
+        let assembly = RigidBody::planar(self.mA, self.xA, self.zA, self.IA);
+        let total = RigidBody::planar(self.mT, self.xT, self.zT, self.IT);
+        let front_frame = assembly.without(&[front_wheel]);
+        let rear_frame = total.without(&[rear_wheel, assembly]);
+        let (mH, xH, zH, IH) = (
+            front_frame.mass,
+            front_frame.centre.x,
+            front_frame.centre.z,
+            front_frame.planar_inertia(),
+        );
+        let (mB, xB, zB, IB) = (
+            rear_frame.mass,
+            rear_frame.centre.x,
+            rear_frame.centre.z,
+            rear_frame.planar_inertia(),
+        );
         let p = Parameters {
             name,
             w: self.w,
