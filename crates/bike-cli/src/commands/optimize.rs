@@ -193,7 +193,10 @@ fn solve_and_report(
         emit(&text, None)?;
         let how = match s.end {
             SolverEnd::NoAcceptableStep => {
-                format!("found no acceptable step after {} iterations", s.iterations)
+                format!(
+                    "did not converge: no acceptable step after {} iterations",
+                    s.iterations
+                )
             }
             _ => format!("did not converge in {} iterations", s.iterations),
         };

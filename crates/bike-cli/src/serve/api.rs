@@ -306,7 +306,8 @@ fn design_work(request: Map<String, Value>) -> Result<Reply, ApiError> {
 
 /// `POST /api/response`: at one speed, the transfer functions from the steer torque to lean
 /// and steer with their frequency response (`"frequencies": "FROM:TO:POINTS"`, rad/s, log
-/// spaced; default `0.1:100:200`) and the eigenvalues and eigenvectors (mode shapes).
+/// spaced; default `0.1:100:200`) and the eigenvalues, eigenvectors (mode shapes) and modes
+/// (`weave`, `capsize`, … as `bike eig` labels them).
 pub async fn response(
     state: State<Arc<AppState>>,
     body: Result<Bytes, BytesRejection>,
@@ -340,6 +341,7 @@ fn response_work(request: Map<String, Value>) -> Result<Reply, ApiError> {
         .unwrap_or("0.1:100:200");
     let omegas = log_frequencies(spec)?;
     let eigen = model.eigen(speed)?;
+    let modes = model.eigen_modes(speed)?;
     let pair = |z: bike_core::C64| [z.re, z.im];
     let response = model.steer_response(speed, &omegas);
     Ok(Reply::Json(json!({
@@ -350,5 +352,6 @@ fn response_work(request: Map<String, Value>) -> Result<Reply, ApiError> {
         "steer": response.iter().map(|r| pair(r.steer)).collect::<Vec<_>>(),
         "eigenvalues": eigen.values.iter().map(|l| pair(*l)).collect::<Vec<_>>(),
         "eigenvectors": eigen.vectors.iter().map(|v| v.iter().map(|z| pair(*z)).collect::<Vec<_>>()).collect::<Vec<_>>(),
+        "modes": modes,
     })))
 }

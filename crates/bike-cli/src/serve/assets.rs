@@ -5,16 +5,56 @@ use axum::http::{StatusCode, header};
 use axum::response::{IntoResponse, Response};
 
 /// `(name, content type, bytes)` of every asset under `/assets/`.
-const ASSETS: [(&str, &str, &[u8]); 3] = [
+const ASSETS: [(&str, &str, &[u8]); 11] = [
     (
         "app.js",
         "text/javascript; charset=utf-8",
         include_bytes!("../../web/app.js"),
     ),
     (
+        "design.js",
+        "text/javascript; charset=utf-8",
+        include_bytes!("../../web/design.js"),
+    ),
+    (
+        "eigen.js",
+        "text/javascript; charset=utf-8",
+        include_bytes!("../../web/eigen.js"),
+    ),
+    (
         "plots.js",
         "text/javascript; charset=utf-8",
         include_bytes!("../../web/plots.js"),
+    ),
+    (
+        "response.js",
+        "text/javascript; charset=utf-8",
+        include_bytes!("../../web/response.js"),
+    ),
+    (
+        "side-view.js",
+        "text/javascript; charset=utf-8",
+        include_bytes!("../../web/side-view.js"),
+    ),
+    (
+        "simulation.js",
+        "text/javascript; charset=utf-8",
+        include_bytes!("../../web/simulation.js"),
+    ),
+    (
+        "state.js",
+        "text/javascript; charset=utf-8",
+        include_bytes!("../../web/state.js"),
+    ),
+    (
+        "sweep.js",
+        "text/javascript; charset=utf-8",
+        include_bytes!("../../web/sweep.js"),
+    ),
+    (
+        "turns.js",
+        "text/javascript; charset=utf-8",
+        include_bytes!("../../web/turns.js"),
     ),
     (
         "style.css",

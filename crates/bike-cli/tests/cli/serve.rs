@@ -280,6 +280,58 @@ fn the_api_answers_what_the_cli_prints() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// The frequency response labels its eigenvalues as `bike eig` labels them at that speed:
+/// each takes the mode of the nearest eigenvalue of the sweep's row there (what the page did
+/// itself before the server said), on the benchmark and on a bicycle whose capsize and
+/// caster eigenvalues merge at low speed (BicycleParameters' Fisher).
+#[test]
+fn the_response_labels_its_modes_as_the_eigenvalue_sweep_does() {
+    let server = Server::start(&[]);
+    let fisher = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tests/data/bicycleparameters/text/FisherBenchmark.txt"
+    ))
+    .unwrap();
+    let fisher = json!({"file": {"name": "FisherBenchmark.txt", "text": fisher}});
+    for (bicycle, speed) in [
+        (json!("benchmark"), 5.0),
+        (json!("benchmark"), 0.3),
+        (fisher.clone(), 1.0),
+        (fisher, 7.0),
+    ] {
+        let (status, r) = server.post(
+            "/api/response",
+            &json!({"bicycle": bicycle, "speed": speed, "frequencies": "0.1:10:2"}),
+        );
+        assert_eq!(status, 200, "{r}");
+        let (_, e) = server.post(
+            "/api/eig",
+            &json!({"bicycle": bicycle, "speeds": "0:10:0.01"}),
+        );
+        let row = (speed / 0.01_f64).round() as usize;
+        let pair = |z: &Value| (z[0].as_f64().unwrap(), z[1].as_f64().unwrap());
+        let sweep: Vec<(f64, f64)> = e["eigenvalues"][row]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(pair)
+            .collect();
+        for (k, z) in r["eigenvalues"].as_array().unwrap().iter().enumerate() {
+            let (re, im) = pair(z);
+            let nearest = (0..4)
+                .min_by(|&a, &b| {
+                    let d = |j: usize| (sweep[j].0 - re).hypot(sweep[j].1 - im);
+                    d(a).total_cmp(&d(b))
+                })
+                .unwrap();
+            assert_eq!(
+                r["modes"][k], e["modes"][row][nearest],
+                "{bicycle} at {speed} m/s: eigenvalue {k}"
+            );
+        }
+    }
+}
+
 /// Every class of bad input answers its status and one line of JSON; the page and its
 /// assets are served.
 #[test]

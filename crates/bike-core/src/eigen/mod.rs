@@ -142,6 +142,46 @@ impl LinearModel {
         })
     }
 
+    /// The mode of each eigenvalue of [`LinearModel::eigen`] at speed `v` (m/s), in the same
+    /// order, as `bike eig` labels it ([`EigenSweep::labels`]): the branches are followed from
+    /// standstill to 10 m/s (to `v` where it is faster; backwards for a negative `v`) on a
+    /// grid of 0.01 m/s with `v` among its speeds, since a branch's mode is decided by the
+    /// whole range (the weave is the pair that turns oscillatory), and each eigenvalue at `v`
+    /// takes the label of the nearest one there.
+    ///
+    /// ```
+    /// use bike_core::{LinearModel, Mode, Parameters};
+    /// let model = LinearModel::new(&Parameters::benchmark()).unwrap();
+    /// // At 5 m/s: capsize (the real eigenvalue nearest zero), the weave pair, caster.
+    /// let modes = model.eigen_modes(5.0).unwrap();
+    /// assert_eq!(modes, [Mode::Capsize, Mode::Weave, Mode::Weave, Mode::Caster]);
+    /// ```
+    pub fn eigen_modes(&self, v: f64) -> Result<[Mode; 4], BikeError> {
+        check_speed(v)?;
+        let end = v
+            .abs()
+            .clamp(10.0, 100.0)
+            .copysign(if v < 0.0 { -1.0 } else { 1.0 });
+        let steps = (end.abs() / 0.01).round() as usize;
+        let mut speeds: Vec<f64> = (0..=steps).map(|i| end * i as f64 / steps as f64).collect();
+        let at = speeds.partition_point(|s| s.abs() < v.abs());
+        if speeds.get(at) != Some(&v) {
+            speeds.insert(at, v);
+        }
+        let sweep = self.eigen_sweep(&speeds)?;
+        let (ends, labels) = (sweep.eigenvalues[at], sweep.labels[at]);
+        Ok(self.eigenvalues(v)?.map(|lambda| {
+            let nearest = (0..4)
+                .min_by(|&a, &b| {
+                    (ends[a] - lambda)
+                        .norm()
+                        .total_cmp(&(ends[b] - lambda).norm())
+                })
+                .expect("four eigenvalues");
+            labels[nearest]
+        }))
+    }
+
     /// Unit eigenvector of `A(v)` for the eigenvalue `lambda`, from the null vector `x` of
     /// the 2×2 matrix `M λ² + v C1 λ + g K0 + v² K2` (the state eigenvector is `[x, λ x]`).
     pub fn eigenvector(&self, v: f64, lambda: C64) -> Vector4<C64> {
