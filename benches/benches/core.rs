@@ -286,8 +286,8 @@ fn basins(c: &mut Criterion) {
 /// periodic weave motions from it with Floquet multipliers: 10 on energy levels, and the
 /// goal's 100 by pseudo-arclength (under 1 s on one core).
 fn orbits(c: &mut Criterion) {
+    use bike_core::Handlebar;
     use bike_core::NonlinearModel;
-    use bike_core::linear::Handlebar;
     use bike_core::periodic::{BranchOptions, CollocationOptions};
     let bike = NonlinearModel::new(&Parameters::benchmark()).unwrap();
     let mut group = c.benchmark_group("orbits");

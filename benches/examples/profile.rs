@@ -126,7 +126,7 @@ fn main() {
         Some("orbits") => {
             // The branch of the criterion bench: 100 orbits by pseudo-arclength from the
             // Hopf point, with Floquet multipliers (`COUNT` orbits instead).
-            use bike_core::linear::Handlebar;
+            use bike_core::Handlebar;
             use bike_core::periodic::BranchOptions;
             let count = std::env::var("COUNT").ok().and_then(|c| c.parse().ok());
             let bike = NonlinearModel::new(&p).unwrap();

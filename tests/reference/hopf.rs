@@ -3,9 +3,9 @@
 //! weave motion the normal form predicts next to the weave speed is the one the nonlinear
 //! bicycle settles onto.
 
+use bike_core::Handlebar;
 use bike_core::hopf::Criticality;
 use bike_core::kinematics::coordinate::LEAN;
-use bike_core::linear::Handlebar;
 use bike_core::simulate::{Inputs, SimOptions};
 use bike_core::{LinearModel, NonlinearModel, Parameters, ReducedState};
 

@@ -3,7 +3,7 @@
 //! point, the linear model's eigenvalues (Floquet multipliers of the smallest orbits) and
 //! the mirror symmetry.
 
-use bike_core::linear::Handlebar;
+use bike_core::Handlebar;
 use bike_core::periodic::{CollocationOptions, PeriodicOrbit};
 use bike_core::simulate::dop853::Tolerances;
 use bike_core::simulate::{Inputs, SimOptions};

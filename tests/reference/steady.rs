@@ -4,11 +4,12 @@
 //! residuals, the Lagrange equations at every reported point, mirror and time-reversal
 //! symmetry).
 
+use bike_core::Handlebar;
 use bike_core::kinematics::coordinate::*;
 use bike_core::steady::{
-    Family, FamilyEnd, FamilyHandlebar, FamilyOptions, HandlebarSide, SpecialKind, SteadyTurn,
-    SteadyTurns, wrap,
+    Family, FamilyEnd, FamilyHandlebar, FamilyOptions, SpecialKind, SteadyTurn, SteadyTurns,
 };
+use bike_core::units::wrap_angle as wrap;
 use bike_core::{C64, Method, NonlinearModel, Parameters, Torques};
 use bike_tests::{basu_mandal2007, complex_list, multiset_distance};
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -126,9 +127,7 @@ fn stable_motions_lie_on_the_reversed_handlebar_parts_only() {
         let stable: Vec<&SteadyTurn> = f.points.iter().filter(|p| p.stable).collect();
         assert!(!stable.is_empty(), "{label} has no stable point");
         assert!(
-            stable
-                .iter()
-                .all(|p| p.handlebar == HandlebarSide::Reversed),
+            stable.iter().all(|p| p.handlebar == Handlebar::Reversed),
             "{label}: a stable point with the handlebar forward"
         );
         // One interval: its ends are stability changes located by bisection.
@@ -173,7 +172,7 @@ fn every_table_2_motion_is_solved_from_its_radius() {
         let t = turns().solve(m.radius, guess).unwrap();
         assert_matches(&t, &m, "solved from a rough guess");
         // Without guesses: among all the families' turns of that radius and handlebar side.
-        let side = HandlebarSide::of(m.steer);
+        let side = Handlebar::of(m.steer);
         let all = turns().at_radius(m.radius, Some(side)).unwrap();
         assert!(
             all.iter().any(|t| (t.lean - m.lean).abs() < TABLE2_TOL),
@@ -560,7 +559,7 @@ fn enum_names_match_their_serialization() {
     for k in [Upright, Pivot, SpeedFold, LeanFold, StabilityChange] {
         assert_eq!(serde_json::to_value(k).unwrap(), k.as_str());
     }
-    for h in [HandlebarSide::Forward, HandlebarSide::Reversed] {
+    for h in [Handlebar::Forward, Handlebar::Reversed] {
         assert_eq!(serde_json::to_value(h).unwrap(), h.as_str());
     }
     for h in [

@@ -23,7 +23,8 @@
 
 use crate::dynamics::{NonlinearModel, ReducedState};
 use crate::error::{BikeError, InputError};
-use crate::linear::{Handlebar, LinearModel};
+use crate::kinematics::Handlebar;
+use crate::linear::LinearModel;
 use crate::simulate::dop853::Tolerances;
 use crate::simulate::{Feedback, Inputs, RunControl, SimOptions, SimulationEnd, Trajectory};
 use rayon::prelude::*;

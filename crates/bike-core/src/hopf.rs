@@ -31,7 +31,7 @@
 use crate::dynamics::{Method, NonlinearModel, hands_free_energy, hands_free_rates};
 use crate::error::{BikeError, NumericalError};
 use crate::kinematics::Geometry;
-use crate::linear::Handlebar;
+use crate::kinematics::Handlebar;
 use nalgebra::{Complex, Matrix4, Vector4};
 use num_dual::{DualNum, HyperHyperDual64};
 use serde::Serialize;

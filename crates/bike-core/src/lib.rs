@@ -15,6 +15,7 @@ pub mod hopf;
 pub mod io;
 pub mod kinematics;
 pub mod linear;
+pub mod names;
 mod numerics;
 pub mod optimal;
 pub mod parameters;
@@ -39,13 +40,14 @@ pub use eigen::{
 pub use error::{BikeError, InputError, NumericalError, OutputError, ParameterError, StateError};
 pub use geometry::{DESIGN_KEYS, Design};
 /// The indices of the coordinates and speeds in `q` and `u` (`coordinate::LEAN`, …).
-pub use kinematics::coordinate;
+pub use kinematics::{Handlebar, coordinate};
 pub use linear::{
-    AssemblyQuantities, CanonicalMatrices, Gyroscopic, Handlebar, LinearModel, Linearization,
-    SecondOrder, canonical_matrices,
+    AssemblyQuantities, CanonicalMatrices, Gyroscopic, LinearModel, Linearization, SecondOrder,
+    canonical_matrices,
 };
 /// The linear-algebra crate of the public API (matrices and complex numbers).
 pub use nalgebra;
+pub use names::Named;
 pub use parameters::{
     FileFormat, FileNote, PARAMETER_KEYS, ParameterFile, ParameterWarning, Parameters,
     PrincipalParameters,
@@ -55,7 +57,5 @@ pub use simulate::dop853::Tolerances;
 pub use simulate::{
     Controller, Inputs, LinearTrajectory, Signal, SimOptions, SimulationEnd, Trajectory,
 };
-pub use steady::{
-    Family, FamilyEnd, FamilyOptions, HandlebarSide, SteadyTurn, SteadyTurns, TorqueMap,
-};
+pub use steady::{Family, FamilyEnd, FamilyOptions, SteadyTurn, SteadyTurns, TorqueMap};
 pub use sweep::{Axis, Sweep, SweepPoint, sweep, sweep_design};

@@ -75,3 +75,15 @@ pub fn parse_angle_grid(text: &str) -> Result<[f64; 3], InputError> {
     }
     Ok(out)
 }
+
+/// Wrap an angle into `(-pi, pi]`.
+pub fn wrap_angle(a: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    let mut w = a % TAU;
+    if w > PI {
+        w -= TAU;
+    } else if w <= -PI {
+        w += TAU;
+    }
+    w
+}

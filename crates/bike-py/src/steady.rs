@@ -5,21 +5,22 @@
 use crate::args;
 use crate::bicycle::Bicycle;
 use crate::errors::to_py;
-use bike_core::steady::{Family, FamilyOptions, HandlebarSide, SteadyTurn, SteadyTurns};
+use bike_core::Handlebar;
+use bike_core::steady::{Family, FamilyOptions, SteadyTurn, SteadyTurns};
 use numpy::ndarray::{Array1, Array2};
 use numpy::{Complex64, IntoPyArray};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-fn side(handlebar: Option<&str>) -> PyResult<Option<HandlebarSide>> {
+fn side(handlebar: Option<&str>) -> PyResult<Option<Handlebar>> {
     handlebar
         .map(|h| {
             args::choice(
                 "handlebar",
                 h,
                 &[
-                    ("forward", HandlebarSide::Forward),
-                    ("reversed", HandlebarSide::Reversed),
+                    ("forward", Handlebar::Forward),
+                    ("reversed", Handlebar::Reversed),
                 ],
             )
         })

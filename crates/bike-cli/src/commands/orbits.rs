@@ -4,9 +4,9 @@
 use super::load_bicycle;
 use crate::Failure;
 use crate::output::emit;
+use bike_core::Handlebar;
 use bike_core::NonlinearModel;
 use bike_core::hopf::HopfPoint;
-use bike_core::linear::Handlebar;
 use bike_core::periodic::{
     BranchOptions, BranchPoint, CollocationOptions, EnergyDirection, OrbitBranch, PeriodicOrbit,
 };

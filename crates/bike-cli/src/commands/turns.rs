@@ -4,7 +4,8 @@
 use super::load_nonlinear_bicycle;
 use crate::Failure;
 use crate::output::emit;
-use bike_core::steady::{Family, FamilyOptions, HandlebarSide, SteadyTurn, SteadyTurns};
+use bike_core::Handlebar;
+use bike_core::steady::{Family, FamilyOptions, SteadyTurn, SteadyTurns};
 use clap::{Args, Subcommand, ValueEnum};
 use serde_json::{Value, json};
 use std::collections::BTreeMap;
@@ -35,11 +36,11 @@ pub enum Side {
     Reversed,
 }
 
-impl From<Side> for HandlebarSide {
+impl From<Side> for Handlebar {
     fn from(s: Side) -> Self {
         match s {
-            Side::Forward => HandlebarSide::Forward,
-            Side::Reversed => HandlebarSide::Reversed,
+            Side::Forward => Handlebar::Forward,
+            Side::Reversed => Handlebar::Reversed,
         }
     }
 }
@@ -320,7 +321,7 @@ fn solve(a: SolveArgs) -> Result<(), Failure> {
     let bicycle = load_nonlinear_bicycle(&a.bicycle)?;
     let p = &bicycle.parameters;
     let turns = SteadyTurns::new(p)?;
-    let side = a.handlebar.map(HandlebarSide::from);
+    let side = a.handlebar.map(Handlebar::from);
     let t = if a.zero_gravity {
         let guess = match (a.lean_guess, a.steer_guess) {
             (None, None) => None,

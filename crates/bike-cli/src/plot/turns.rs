@@ -2,7 +2,8 @@
 
 use super::{Frame, Key, Legend, PALETTE, chart, failed, render};
 use crate::Failure;
-use bike_core::steady::{Family, SpecialKind, wrap};
+use bike_core::steady::{Family, SpecialKind};
+use bike_core::units::wrap_angle as wrap;
 use plotters::prelude::*;
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::path::Path;

@@ -12,8 +12,10 @@
 //! `(w + c, 0, 0)` along `s = (sin lam, 0, cos lam)` (pointing down), mass centres
 //! `(xB, 0, zB)` and `(xH, 0, zH)`.
 
+mod handlebar;
 mod pitch;
 
+pub use handlebar::Handlebar;
 pub use pitch::*;
 
 use crate::parameters::Parameters;

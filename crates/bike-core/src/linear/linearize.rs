@@ -12,47 +12,10 @@
 use super::{CanonicalMatrices, LinearModel};
 use crate::dynamics::{Method, NonlinearModel, reduced_accelerations};
 use crate::error::{BikeError, InputError, NumericalError};
-use crate::kinematics::{Geometry, coordinate};
+use crate::kinematics::{Geometry, Handlebar, coordinate};
 use crate::scalar::Real;
 use nalgebra::{Const, Matrix2, Matrix4, Matrix4x2, U1};
 use num_dual::{Derivative, Dual64, DualVec};
-use serde::Serialize;
-
-/// `forward` or `reversed`.
-impl std::fmt::Display for Handlebar {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.as_str())
-    }
-}
-
-/// Which straight-running equilibrium: handlebar forward (steer 0) or reversed (steer pi).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Handlebar {
-    /// Steer 0.
-    #[default]
-    Forward,
-    /// Steer pi: the same bicycle with the front assembly turned around.
-    Reversed,
-}
-
-impl Handlebar {
-    /// `forward` or `reversed`, as serialized.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Handlebar::Forward => "forward",
-            Handlebar::Reversed => "reversed",
-        }
-    }
-
-    /// The steer angle of the equilibrium, rad.
-    pub fn steer(self) -> f64 {
-        match self {
-            Handlebar::Forward => 0.0,
-            Handlebar::Reversed => std::f64::consts::PI,
-        }
-    }
-}
 
 /// The linearized equations about upright straight running at one speed.
 #[derive(Debug, Clone, Copy, PartialEq)]

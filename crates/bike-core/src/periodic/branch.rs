@@ -10,7 +10,7 @@ use super::orbit::{CollocationOptions, PeriodicOrbit};
 use crate::dynamics::NonlinearModel;
 use crate::error::{BikeError, InputError, StateError};
 use crate::hopf::HopfPoint;
-use crate::linear::Handlebar;
+use crate::kinematics::Handlebar;
 use nalgebra::DVector;
 use serde::Serialize;
 

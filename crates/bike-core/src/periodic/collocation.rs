@@ -11,7 +11,7 @@ use super::orbit::{CollocationOptions, PeriodicOrbit, floquet_multipliers};
 use super::point;
 use crate::dynamics::NonlinearModel;
 use crate::error::{BikeError, InputError, NumericalError};
-use crate::linear::Handlebar;
+use crate::kinematics::Handlebar;
 use nalgebra::{DMatrix, DVector, SMatrix};
 
 /// The collocation problem of one energy level.

@@ -8,7 +8,7 @@ use super::orbit::{CollocationOptions, PeriodicOrbit};
 use crate::dynamics::NonlinearModel;
 use crate::error::{BikeError, InputError, NumericalError};
 use crate::hopf::HopfPoint;
-use crate::linear::Handlebar;
+use crate::kinematics::Handlebar;
 use nalgebra::DVector;
 
 /// Orbits of a branch, their collocation solutions, and the mesh these are on.

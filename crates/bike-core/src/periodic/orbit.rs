@@ -5,7 +5,7 @@
 use super::point;
 use crate::dynamics::{NonlinearModel, ReducedState};
 use crate::error::{BikeError, InputError, NumericalError};
-use crate::linear::Handlebar;
+use crate::kinematics::Handlebar;
 use nalgebra::SMatrix;
 use serde::Serialize;
 

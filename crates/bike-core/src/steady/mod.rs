@@ -33,52 +33,17 @@ pub use torque_map::TorqueMap;
 
 use crate::dynamics::{ContactForces, State, newton_euler};
 use crate::error::{BikeError, InputError, NumericalError, ParameterError, StateError};
-use crate::kinematics::Geometry;
 use crate::kinematics::coordinate::*;
+use crate::kinematics::{Geometry, Handlebar};
 use crate::parameters::Parameters;
 use crate::scalar::C64;
+use crate::units::wrap_angle;
 use equations::{Coefficients, coefficients, hands_free_function, steady_pose};
 use nalgebra::{Const, U1, Vector3};
 use num_dual::{Derivative, DualNum, DualVec};
 use serde::Serialize;
 
 pub(crate) type D2 = DualVec<f64, Const<2>>;
-
-/// Which way the handlebar points: forward when `|steer| < pi/2`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum HandlebarSide {
-    /// `|steer| < pi/2`.
-    Forward,
-    /// `|steer| >= pi/2`.
-    Reversed,
-}
-
-/// `forward` or `reversed`.
-impl std::fmt::Display for HandlebarSide {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.as_str())
-    }
-}
-
-impl HandlebarSide {
-    /// The side of a steer angle (rad).
-    pub fn of(steer: f64) -> Self {
-        if wrap(steer).abs() < std::f64::consts::FRAC_PI_2 {
-            HandlebarSide::Forward
-        } else {
-            HandlebarSide::Reversed
-        }
-    }
-
-    /// `forward` or `reversed`, as serialized.
-    pub fn as_str(&self) -> &'static str {
-        match self {
-            HandlebarSide::Forward => "forward",
-            HandlebarSide::Reversed => "reversed",
-        }
-    }
-}
 
 /// One steady circular motion, rolling the rear wheel forward.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -90,7 +55,7 @@ pub struct SteadyTurn {
     /// Pitch from the holonomic constraint, rad.
     pub pitch: f64,
     /// Handlebar side of the steer angle.
-    pub handlebar: HandlebarSide,
+    pub handlebar: Handlebar,
     /// Rear wheel rate, rad/s (negative rolling forward).
     pub rear_wheel_rate: f64,
     /// Front wheel rate, rad/s (negative rolling forward with the handlebar forward).
@@ -141,18 +106,6 @@ pub struct SteadyTurns {
     parameters: Parameters,
     geometry: Geometry<f64>,
     g: f64,
-}
-
-/// Wrap an angle into `(-pi, pi]`.
-pub fn wrap(a: f64) -> f64 {
-    use std::f64::consts::{PI, TAU};
-    let mut w = a % TAU;
-    if w > PI {
-        w -= TAU;
-    } else if w <= -PI {
-        w += TAU;
-    }
-    w
 }
 
 fn not_converged(what: &'static str) -> BikeError {
@@ -289,7 +242,7 @@ impl SteadyTurns {
             lean,
             steer,
             pitch: c.pitch,
-            handlebar: HandlebarSide::of(steer),
+            handlebar: Handlebar::of(steer),
             yaw_rate: yaw,
             rear_wheel_rate: u[REAR_WHEEL],
             front_wheel_rate: u[FRONT_WHEEL],
@@ -353,7 +306,7 @@ impl SteadyTurns {
             // Damp steps larger than 0.2 rad.
             let len = dx.hypot(dy);
             let k = if len > 0.2 { 0.2 / len } else { 1.0 };
-            p = [p[0] - k * dx, wrap(p[1] - k * dy)];
+            p = [p[0] - k * dx, wrap_angle(p[1] - k * dy)];
             if len < 1e-14 {
                 return Some(p);
             }
@@ -440,7 +393,7 @@ impl SteadyTurns {
     /// reversed: where the linearized stiffness `g K0 + v² K2` is singular, m/s (`None` when
     /// no real speed makes it so).
     pub fn capsize_speed(&self, reversed: bool) -> Result<Option<f64>, BikeError> {
-        use crate::linear::Handlebar;
+        use crate::kinematics::Handlebar;
         let model = crate::dynamics::NonlinearModel::new(&self.parameters)?;
         let h = if reversed {
             Handlebar::Reversed

@@ -17,7 +17,7 @@ impl SteadyTurns {
     }
 
     pub(super) fn capsize_end(&self, n: &Node) -> End {
-        let reversed = HandlebarSide::of(n.p[1]) == HandlebarSide::Reversed;
+        let reversed = Handlebar::of(n.p[1]) == Handlebar::Reversed;
         End {
             label: if reversed { "C" } else { "B" }.into(),
             reason: FamilyEnd::CapsizeBifurcation,
@@ -38,7 +38,7 @@ impl SteadyTurns {
     /// distance to the flat limit through the last points.
     pub(super) fn flat_end(&self, nodes: &[Node]) -> End {
         let last = nodes.last().expect("nodes");
-        let reversed = HandlebarSide::of(last.p[1]) == HandlebarSide::Reversed;
+        let reversed = Handlebar::of(last.p[1]) == Handlebar::Reversed;
         let sample: Vec<(f64, f64)> = nodes
             .iter()
             .rev()

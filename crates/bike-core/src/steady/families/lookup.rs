@@ -22,11 +22,11 @@ impl SteadyTurns {
                     continue;
                 }
                 let near = if k0.abs() < k1.abs() { &w[0] } else { &w[1] };
-                let guess = [mirror * near.lean, wrap(mirror * near.steer)];
+                let guess = [mirror * near.lean, wrap_angle(mirror * near.steer)];
                 if let Ok(t) = self.solve(radius, guess) {
-                    let fresh = out
-                        .iter()
-                        .all(|o| (o.lean - t.lean).abs() + wrap(o.steer - t.steer).abs() > 1e-8);
+                    let fresh = out.iter().all(|o| {
+                        (o.lean - t.lean).abs() + wrap_angle(o.steer - t.steer).abs() > 1e-8
+                    });
                     if fresh && dist([t.lean, t.steer], guess) < 0.1 {
                         out.push(t);
                     }
@@ -41,7 +41,7 @@ impl SteadyTurns {
     pub fn at_radius(
         &self,
         radius: f64,
-        side: Option<HandlebarSide>,
+        side: Option<Handlebar>,
     ) -> Result<Vec<SteadyTurn>, BikeError> {
         if !radius.is_finite() || radius == 0.0 {
             return Err(InputError::InvalidOption {
@@ -69,7 +69,7 @@ impl SteadyTurns {
         radius: f64,
         lean_guess: Option<f64>,
         steer_guess: Option<f64>,
-        side: Option<HandlebarSide>,
+        side: Option<Handlebar>,
     ) -> Result<SteadyTurn, BikeError> {
         if lean_guess.is_none() && steer_guess.is_none() {
             return self
@@ -81,8 +81,8 @@ impl SteadyTurns {
                         reason: format!(
                             "no hands-free turn of radius {radius} m{} on the families",
                             match side {
-                                Some(HandlebarSide::Forward) => " with the handlebar forward",
-                                Some(HandlebarSide::Reversed) => " with the handlebar reversed",
+                                Some(Handlebar::Forward) => " with the handlebar forward",
+                                Some(Handlebar::Reversed) => " with the handlebar reversed",
                                 None => "",
                             }
                         ),
@@ -93,7 +93,7 @@ impl SteadyTurns {
         let p = self.parameters();
         let kinematic = (p.w / radius).atan() / p.lam.cos();
         let steer = steer_guess.unwrap_or(match side {
-            Some(HandlebarSide::Reversed) => wrap(kinematic + PI),
+            Some(Handlebar::Reversed) => wrap_angle(kinematic + PI),
             _ => kinematic,
         });
         self.solve(radius, [lean_guess.unwrap_or(0.0), steer])

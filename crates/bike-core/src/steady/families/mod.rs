@@ -35,9 +35,11 @@ mod scan;
 mod special;
 mod trace;
 
-use super::{HandlebarSide, SteadyTurn, SteadyTurns, wrap};
+use super::{SteadyTurn, SteadyTurns};
 use crate::error::{BikeError, InputError};
+use crate::kinematics::Handlebar;
 use crate::kinematics::coordinate::*;
+use crate::units::wrap_angle;
 use serde::Serialize;
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -253,7 +255,7 @@ pub(super) struct Node {
 }
 
 pub(super) fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
-    (a[0] - b[0]).hypot(wrap(a[1] - b[1]))
+    (a[0] - b[0]).hypot(wrap_angle(a[1] - b[1]))
 }
 
 /// Largest speed-scale squared traced, m²/s² (speeds of 10 km/s): beyond it a curve has
@@ -387,12 +389,12 @@ impl SteadyTurns {
             .unwrap_or(0.0);
         if deepest < 0.0 {
             for n in nodes.iter_mut() {
-                n.p = [-n.p[0], wrap(-n.p[1])];
+                n.p = [-n.p[0], wrap_angle(-n.p[1])];
             }
             for e in ends.iter_mut() {
                 // `+ 0.0` keeps exact zeros positive.
                 e.lean = -e.lean + 0.0;
-                e.steer = wrap(-e.steer) + 0.0;
+                e.steer = wrap_angle(-e.steer) + 0.0;
                 e.radius_rear_wheel_centre = e.radius_rear_wheel_centre.map(|r| -r);
             }
         }
@@ -408,12 +410,9 @@ impl SteadyTurns {
                 self.turn_on_curve(n)
             })
             .collect::<Result<_, _>>()?;
-        let handlebar = if points.iter().all(|p| p.handlebar == HandlebarSide::Forward) {
+        let handlebar = if points.iter().all(|p| p.handlebar == Handlebar::Forward) {
             FamilyHandlebar::Forward
-        } else if points
-            .iter()
-            .all(|p| p.handlebar == HandlebarSide::Reversed)
-        {
+        } else if points.iter().all(|p| p.handlebar == Handlebar::Reversed) {
             FamilyHandlebar::Reversed
         } else {
             FamilyHandlebar::Mixed

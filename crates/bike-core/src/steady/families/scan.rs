@@ -48,7 +48,12 @@ impl SteadyTurns {
     /// The root of `h` in a bracket by bisection, if the speed there is real.
     pub(super) fn refine(&self, k: &Bracket) -> Option<[f64; 2]> {
         let (a, b) = (k.a, k.b);
-        let point = |t: f64| [a[0] + t * (b[0] - a[0]), wrap(a[1] + t * wrap(b[1] - a[1]))];
+        let point = |t: f64| {
+            [
+                a[0] + t * (b[0] - a[0]),
+                wrap_angle(a[1] + t * wrap_angle(b[1] - a[1])),
+            ]
+        };
         let (mut lo, mut hi, mut flo) = (0.0, 1.0, k.fa);
         for _ in 0..30 {
             let mid = 0.5 * (lo + hi);

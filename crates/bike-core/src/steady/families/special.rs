@@ -49,7 +49,7 @@ impl SteadyTurns {
             if (a.lean > 0.0) != (b.lean > 0.0) {
                 // Upright exactly: Newton on h(0, steer) = 0.
                 let f = a.lean / (a.lean - b.lean);
-                let guess = a.steer + f * wrap(b.steer - a.steer);
+                let guess = a.steer + f * wrap_angle(b.steer - a.steer);
                 push(
                     SpecialKind::Upright,
                     self.upright_point(guess, nodes[i].pitch),
@@ -100,7 +100,7 @@ impl SteadyTurns {
         for _ in 0..40 {
             let (h, g, _) = self.curve([0.0, d], pitch_guess).ok()?;
             let step = h / g[1];
-            d = wrap(d - step);
+            d = wrap_angle(d - step);
             if step.abs() < 1e-14 {
                 let (_, _, c) = self.curve([0.0, d], pitch_guess).ok()?;
                 let s2 = c.hands_free_s2(self.gravity());

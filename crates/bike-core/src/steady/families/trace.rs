@@ -26,14 +26,14 @@ impl SteadyTurns {
         let mut x = q;
         for it in 0..10 {
             let (h, g, c) = self.curve(x, pitch_guess).ok()?;
-            let r2 = t[0] * (x[0] - q[0]) + t[1] * wrap(x[1] - q[1]);
+            let r2 = t[0] * (x[0] - q[0]) + t[1] * wrap_angle(x[1] - q[1]);
             let det = g[0] * t[1] - g[1] * t[0];
             if !det.is_finite() || det == 0.0 {
                 return None;
             }
             let dx = (h * t[1] - r2 * g[1]) / det;
             let dy = (r2 * g[0] - h * t[0]) / det;
-            x = [x[0] - dx, wrap(x[1] - dy)];
+            x = [x[0] - dx, wrap_angle(x[1] - dy)];
             // Quadratic convergence: after a step below 1e-10 rad the error is at round-off.
             // The gradient, pitch and speed of the last iterate serve the step control only;
             // reported turns are evaluated afresh at `x`.
@@ -89,7 +89,7 @@ impl SteadyTurns {
                 };
                 return Some((nodes, self.plain_end(&last, reason)));
             }
-            let q = [last.p[0] + h * t[0], wrap(last.p[1] + h * t[1])];
+            let q = [last.p[0] + h * t[0], wrap_angle(last.p[1] + h * t[1])];
             if q[0].abs() >= FRAC_PI_2 {
                 h *= 0.5;
                 continue;
@@ -124,7 +124,7 @@ impl SteadyTurns {
                     let f = last.s2 / (last.s2 - node.s2);
                     let guess = [
                         last.p[0] + f * (node.p[0] - last.p[0]),
-                        last.p[1] + f * wrap(node.p[1] - last.p[1]),
+                        last.p[1] + f * wrap_angle(node.p[1] - last.p[1]),
                     ];
                     let end = self
                         .static_point(guess)
@@ -157,7 +157,7 @@ impl SteadyTurns {
                 } else {
                     let guess = [
                         0.5 * (last.p[0] + node.p[0]),
-                        wrap(last.p[1] + 0.5 * wrap(node.p[1] - last.p[1])),
+                        wrap_angle(last.p[1] + 0.5 * wrap_angle(node.p[1] - last.p[1])),
                     ];
                     let k = self
                         .zero_gravity_point(guess)
@@ -281,10 +281,10 @@ impl SteadyTurns {
 
     /// The point of the curve on the chord between two nodes at fraction `f`.
     pub(super) fn between(&self, a: &Node, b: &Node, f: f64) -> Option<Node> {
-        let d = [b.p[0] - a.p[0], wrap(b.p[1] - a.p[1])];
+        let d = [b.p[0] - a.p[0], wrap_angle(b.p[1] - a.p[1])];
         let len = d[0].hypot(d[1]);
         let t = [d[0] / len, d[1] / len];
-        let q = [a.p[0] + f * d[0], wrap(a.p[1] + f * d[1])];
+        let q = [a.p[0] + f * d[0], wrap_angle(a.p[1] + f * d[1])];
         self.correct(q, t, a.pitch).map(|x| x.0)
     }
 }
