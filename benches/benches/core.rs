@@ -43,14 +43,14 @@ fn eigen(c: &mut Criterion) {
 }
 
 fn dynamics(c: &mut Criterion) {
-    use bike_core::{Handlebar, Method, NonlinearModel};
+    use bike_core::{Formulation, Handlebar, NonlinearModel};
     let bike = NonlinearModel::new(&Parameters::benchmark()).unwrap();
     let reduced = bike_benches::generic_state();
     let state = bike.state(&reduced).unwrap();
     let tau = bike_benches::GENERIC_TORQUES;
     c.bench_function("dynamics/newton_euler_with_contact_forces", |b| {
         b.iter(|| {
-            bike.accelerations(black_box(&state), tau, Method::NewtonEuler)
+            bike.accelerations(black_box(&state), tau, Formulation::NewtonEuler)
                 .unwrap()
         })
     });
@@ -63,7 +63,7 @@ fn dynamics(c: &mut Criterion) {
     });
     c.bench_function("dynamics/lagrange_by_ad", |b| {
         b.iter(|| {
-            bike.accelerations(black_box(&state), tau, Method::Lagrange)
+            bike.accelerations(black_box(&state), tau, Formulation::Lagrange)
                 .unwrap()
         })
     });
@@ -91,7 +91,7 @@ fn dynamics(c: &mut Criterion) {
     group.sample_size(20);
     group.bench_function("linearize_newton_euler", |b| {
         b.iter(|| {
-            bike.linearize(black_box(5.0), Handlebar::Forward, Method::NewtonEuler)
+            bike.linearize(black_box(5.0), Handlebar::Forward, Formulation::NewtonEuler)
                 .unwrap()
         })
     });
@@ -184,12 +184,12 @@ fn simulate(c: &mut Criterion) {
 }
 
 fn sweeps(c: &mut Criterion) {
-    use bike_core::sweep::{Axis, sweep};
+    use bike_core::sweep::{SweepAxis, sweep};
     let p = Parameters::benchmark();
     let coarse = "0:10:0.1".parse::<SpeedGrid>().unwrap().speeds().unwrap();
     let fine = "0:10:0.01".parse::<SpeedGrid>().unwrap().speeds().unwrap();
-    let trail: Axis = "c=0:0.199:0.001".parse().unwrap();
-    let tilt: Axis = "lam=0.1:0.498:0.002".parse().unwrap();
+    let trail: SweepAxis = "c=0:0.199:0.001".parse().unwrap();
+    let tilt: SweepAxis = "lam=0.1:0.498:0.002".parse().unwrap();
     assert_eq!((trail.values.len(), tilt.values.len()), (200, 200));
     let mut group = c.benchmark_group("sweep");
     group.sample_size(10);
@@ -207,7 +207,7 @@ fn sweeps(c: &mut Criterion) {
         })
     });
     // 1,000 bicycles, eigenvalues at 1,001 speeds each.
-    let wheelbase: Axis = "w=0.8:1.2995:0.0005".parse().unwrap();
+    let wheelbase: SweepAxis = "w=0.8:1.2995:0.0005".parse().unwrap();
     assert_eq!(wheelbase.values.len(), 1000);
     group.bench_function("1d_1000x1001_speeds", |b| {
         b.iter(|| {

@@ -116,10 +116,10 @@ fn main() {
             eprintln!("weave speed {:?}", c.weave_speed);
         }
         Some("sweep") => {
-            use bike_core::sweep::{Axis, sweep};
+            use bike_core::sweep::{SweepAxis, sweep};
             let coarse = "0:10:0.1".parse::<SpeedGrid>().unwrap().speeds().unwrap();
-            let trail: Axis = "c=0:0.199:0.001".parse().unwrap();
-            let tilt: Axis = "lam=0.1:0.498:0.002".parse().unwrap();
+            let trail: SweepAxis = "c=0:0.199:0.001".parse().unwrap();
+            let tilt: SweepAxis = "lam=0.1:0.498:0.002".parse().unwrap();
             let s = sweep(&p, &[trail, tilt], &coarse, None, None).unwrap();
             eprintln!("{} points", s.points.len());
         }

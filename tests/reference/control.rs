@@ -4,7 +4,7 @@
 
 use bike_core::simulate::{Inputs, RunControl, SimOptions, SimulationEnd};
 use bike_core::steady::{FamilyOptions, SteadyTurns};
-use bike_core::sweep::{Axis, sweep, sweep_design};
+use bike_core::sweep::{SweepAxis, sweep, sweep_design};
 use bike_core::{BikeError, Design, LinearModel, NonlinearModel, Parameters, ReducedState};
 use std::sync::atomic::AtomicBool;
 
@@ -108,8 +108,8 @@ fn sweeps_refuse_oversized_grids_and_keys_that_fix_one_quantity() {
     let values = |n: usize| (0..n).map(|i| 0.05 + i as f64 * 1e-6).collect::<Vec<_>>();
     let speeds: Vec<f64> = (0..=100).map(|i| i as f64 * 0.1).collect();
     let big = [
-        Axis::new("c", values(5000)).unwrap(),
-        Axis::new("w", values(5000).iter().map(|x| x + 1.0).collect()).unwrap(),
+        SweepAxis::new("c", values(5000)).unwrap(),
+        SweepAxis::new("w", values(5000).iter().map(|x| x + 1.0).collect()).unwrap(),
     ];
     let err = sweep(&Parameters::benchmark(), &big, &speeds, None, None).unwrap_err();
     assert!(err.to_string().contains("limit"), "{err}");
@@ -122,8 +122,8 @@ fn sweeps_refuse_oversized_grids_and_keys_that_fix_one_quantity() {
         ("rider_mass", "mB"),
     ] {
         let axes = [
-            Axis::new(a, vec![0.06]).unwrap(),
-            Axis::new(b, vec![0.5]).unwrap(),
+            SweepAxis::new(a, vec![0.06]).unwrap(),
+            SweepAxis::new(b, vec![0.5]).unwrap(),
         ];
         let err = sweep_design(&road, &axes, &speeds, None, None).unwrap_err();
         assert!(
@@ -133,8 +133,8 @@ fn sweeps_refuse_oversized_grids_and_keys_that_fix_one_quantity() {
     }
     // Keys that do not override each other are swept together.
     let axes = [
-        Axis::new("trail", vec![0.05, 0.07]).unwrap(),
-        Axis::new("head_angle", vec![1.2, 1.3]).unwrap(),
+        SweepAxis::new("trail", vec![0.05, 0.07]).unwrap(),
+        SweepAxis::new("head_angle", vec![1.2, 1.3]).unwrap(),
     ];
     assert!(sweep_design(&road, &axes, &speeds, None, None).is_ok());
 }

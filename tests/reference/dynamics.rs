@@ -3,7 +3,7 @@
 
 use bike_core::coordinates::{from_basu_mandal, map_motion, to_basu_mandal};
 use bike_core::kinematics::coordinate::*;
-use bike_core::{Method, NonlinearModel, Parameters, ReducedState, State, Torques};
+use bike_core::{Formulation, FullState, NonlinearModel, Parameters, ReducedState, Torques};
 use bike_tests::strategies;
 use bike_tests::{basu_mandal2007, meijaard2007};
 use proptest::prelude::*;
@@ -67,7 +67,7 @@ fn basu_mandal_table_1_accelerations() {
         })
         .unwrap();
     assert!(max_rel(&state.u, &u) < 1e-11, "{:?} vs {u:?}", state.u);
-    for method in [Method::NewtonEuler, Method::Lagrange] {
+    for method in [Formulation::NewtonEuler, Formulation::Lagrange] {
         let a = bike
             .accelerations(&state, Torques::default(), method)
             .unwrap();
@@ -106,7 +106,7 @@ fn static_upright_normal_forces() {
     assert!(c.rear[0].abs() < 1e-9 && c.rear[1].abs() < 1e-9 && c.front[0].abs() < 1e-9);
 }
 
-fn random_state(bike: &NonlinearModel, x: [f64; 10]) -> Option<State> {
+fn random_state(bike: &NonlinearModel, x: [f64; 10]) -> Option<FullState> {
     bike.state(&ReducedState {
         x: x[0],
         y: x[1],
@@ -153,8 +153,8 @@ proptest! {
         let bike = NonlinearModel::new(&p).unwrap();
         let Some(s) = random_state(&bike, x) else { return Ok(()); };
         let tau = Torques { lean: tl, steer: ts, drive: td };
-        let ne = bike.accelerations(&s, tau, Method::NewtonEuler).unwrap();
-        let la = bike.accelerations(&s, tau, Method::Lagrange).unwrap();
+        let ne = bike.accelerations(&s, tau, Formulation::NewtonEuler).unwrap();
+        let la = bike.accelerations(&s, tau, Formulation::Lagrange).unwrap();
         let rel = max_rel(&ne.udot, &la.udot);
         prop_assert!(rel < 1e-11, "rel {rel:e}: {:?} vs {:?}", ne.udot, la.udot);
         // The fast path (Kane's equations in the independent speeds) agrees too. It goes
@@ -163,7 +163,7 @@ proptest! {
         // its inverse determinant, so its tolerance is 1e-9 times the block's determinant
         // upright over its determinant here (at least 1); the two full formulations above
         // need no partition and agree to 1e-11.
-        let ka = bike.accelerations(&s, tau, Method::Kane).unwrap();
+        let ka = bike.accelerations(&s, tau, Formulation::Kane).unwrap();
         let rel = max_rel(&ka.udot, &ne.udot);
         let det = |q: &[f64; 8]| bike_core::dynamics::partition_determinant(bike.geometry(), q).abs();
         let upright = bike.state(&ReducedState::default()).unwrap();
@@ -176,7 +176,7 @@ proptest! {
     /// The closed form of the contact forces from the accelerations, fed with Newton–Euler's
     /// accelerations, gives Newton–Euler's forces (which it solves for together with the
     /// accelerations) to 1e-11 of the largest force, on random bicycles, states and torques.
-    /// Through Kane's accelerations (`Method::Kane`) the forces agree to 1e-10 where the
+    /// Through Kane's accelerations (`Formulation::Kane`) the forces agree to 1e-10 where the
     /// speed partition is conditioned about as well as upright (its determinant at least half
     /// the upright one); towards pivoting Kane's accelerations carry the round-off the test
     /// above allows, and the forces follow them.
@@ -187,7 +187,7 @@ proptest! {
         let bike = NonlinearModel::new(&p).unwrap();
         let Some(s) = random_state(&bike, x) else { return Ok(()); };
         let tau = Torques { lean: tl, steer: ts, drive: td };
-        let ne = bike.accelerations(&s, tau, Method::NewtonEuler).unwrap();
+        let ne = bike.accelerations(&s, tau, Formulation::NewtonEuler).unwrap();
         let f = ne.contact_forces.unwrap();
         let theirs = [f.rear, f.front].concat();
         let scale = theirs.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -202,7 +202,7 @@ proptest! {
         let det = |q: &[f64; 8]| bike_core::dynamics::partition_determinant(geo, q).abs();
         let upright = bike.state(&ReducedState::default()).unwrap();
         if 2.0 * det(&s.q) >= det(&upright.q) {
-            let k = bike.accelerations(&s, tau, Method::Kane).unwrap().contact_forces.unwrap();
+            let k = bike.accelerations(&s, tau, Formulation::Kane).unwrap().contact_forces.unwrap();
             let kane = [k.rear, k.front].concat();
             prop_assert!(worst(&kane) <= 1e-10, "{:e}: {kane:?} vs {theirs:?}", worst(&kane));
         }
@@ -217,7 +217,7 @@ proptest! {
         let bike = NonlinearModel::new(&p).unwrap();
         let Some(s) = random_state(&bike, x) else { return Ok(()); };
         let tau = Torques { lean: tl, steer: ts, drive: td };
-        for method in [Method::Kane, Method::NewtonEuler] {
+        for method in [Formulation::Kane, Formulation::NewtonEuler] {
             match (bike.accelerations(&s, tau, method), bike.udot(&s, tau, method)) {
                 (Ok(all), Ok(udot)) => prop_assert_eq!(all.udot, udot),
                 (Err(a), Err(b)) => prop_assert_eq!(a.to_string(), b.to_string()),
@@ -235,7 +235,7 @@ proptest! {
         let bike = NonlinearModel::new(&p).unwrap();
         let Some(s) = random_state(&bike, x) else { return Ok(()); };
         let tau = Torques { lean: tl, steer: ts, drive: td };
-        for method in [Method::NewtonEuler, Method::Lagrange] {
+        for method in [Formulation::NewtonEuler, Formulation::Lagrange] {
             let a = bike.accelerations(&s, tau, method).unwrap();
             let rate = bike.energy_rate(&s, &a.udot);
             let power = tl * s.u[LEAN] + ts * s.u[STEER] - td * s.u[REAR_WHEEL];
@@ -262,8 +262,8 @@ proptest! {
     fn mirror_symmetry(x in state_strategy(), tl in -20.0f64..20.0, ts in -10.0f64..10.0, td in -20.0f64..20.0) {
         let bike = benchmark();
         let (Some(s), Some(m)) = (random_state(&bike, x), random_state(&bike, mirror(x))) else { return Ok(()); };
-        let a = bike.accelerations(&s, Torques { lean: tl, steer: ts, drive: td }, Method::NewtonEuler).unwrap();
-        let b = bike.accelerations(&m, Torques { lean: -tl, steer: -ts, drive: td }, Method::NewtonEuler).unwrap();
+        let a = bike.accelerations(&s, Torques { lean: tl, steer: ts, drive: td }, Formulation::NewtonEuler).unwrap();
+        let b = bike.accelerations(&m, Torques { lean: -tl, steer: -ts, drive: td }, Formulation::NewtonEuler).unwrap();
         let sign = [1.0, -1.0, -1.0, -1.0, 1.0, -1.0, 1.0, 1.0];
         let scale = a.udot.iter().map(|v| v.abs()).fold(1.0, f64::max);
         for k in 0..8 {
@@ -286,7 +286,7 @@ proptest! {
         r[8] = -r[8];
         r[9] = -r[9];
         let (Some(s), Some(t)) = (random_state(&bike, x), random_state(&bike, r)) else { return Ok(()); };
-        for method in [Method::NewtonEuler, Method::Lagrange] {
+        for method in [Formulation::NewtonEuler, Formulation::Lagrange] {
             let a = bike.accelerations(&s, Torques::default(), method).unwrap();
             let b = bike.accelerations(&t, Torques::default(), method).unwrap();
             let scale = a.udot.iter().map(|v| v.abs()).fold(1.0, f64::max);
@@ -337,14 +337,14 @@ fn bad_states_are_errors() {
         .unwrap();
     let mut inconsistent = good;
     inconsistent.u[YAW] += 0.5;
-    let e = bike.accelerations(&inconsistent, Torques::default(), Method::Lagrange);
+    let e = bike.accelerations(&inconsistent, Torques::default(), Formulation::Lagrange);
     assert!(
         matches!(e, Err(BikeError::State(StateError::Inconsistent { .. }))),
         "{e:?}"
     );
     let mut off_ground = good;
     off_ground.q[PITCH] += 0.01;
-    let e = bike.accelerations(&off_ground, Torques::default(), Method::NewtonEuler);
+    let e = bike.accelerations(&off_ground, Torques::default(), Formulation::NewtonEuler);
     assert!(
         matches!(e, Err(BikeError::State(StateError::NoContact { .. }))),
         "{e:?}"
@@ -355,7 +355,7 @@ fn bad_states_are_errors() {
             lean: f64::INFINITY,
             ..Default::default()
         },
-        Method::NewtonEuler,
+        Formulation::NewtonEuler,
     );
     assert!(
         matches!(
@@ -432,12 +432,12 @@ fn pivoting_partition_is_detected_and_the_null_space_still_works() {
     let basis = bike.speed_basis(&q).unwrap();
     let u: [f64; 8] =
         std::array::from_fn(|k| 0.7 * basis[0][k] - 1.3 * basis[1][k] + 2.0 * basis[2][k]);
-    let s = State { q, u };
+    let s = FullState { q, u };
     let ne = bike
-        .accelerations(&s, Torques::default(), Method::NewtonEuler)
+        .accelerations(&s, Torques::default(), Formulation::NewtonEuler)
         .unwrap();
     let la = bike
-        .accelerations(&s, Torques::default(), Method::Lagrange)
+        .accelerations(&s, Torques::default(), Formulation::Lagrange)
         .unwrap();
     assert!(
         max_rel(&ne.udot, &la.udot) < 1e-10,

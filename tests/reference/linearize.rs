@@ -3,7 +3,7 @@
 //! speed.
 
 use bike_core::{
-    CanonicalMatrices, Crossing, Handlebar, LinearModel, Method, NonlinearModel, Parameters,
+    CanonicalMatrices, Crossing, Formulation, Handlebar, LinearModel, NonlinearModel, Parameters,
     SpeedGrid, canonical_matrices,
 };
 use bike_tests::basu_mandal2007;
@@ -33,7 +33,11 @@ fn benchmark_linearization_equals_closed_form() {
     let bike = NonlinearModel::new(&p).unwrap();
     let closed = canonical_matrices(&p);
     let model = LinearModel::new(&p).unwrap();
-    for method in [Method::NewtonEuler, Method::Lagrange, Method::Kane] {
+    for method in [
+        Formulation::NewtonEuler,
+        Formulation::Lagrange,
+        Formulation::Kane,
+    ] {
         for v in [0.0, 3.0, 5.0, 10.0] {
             let lin = bike.linearize(v, Handlebar::Forward, method).unwrap();
             matrices_agree(&lin.matrices, &closed, 1e-10).unwrap();
@@ -62,7 +66,7 @@ fn basu_mandal_straight_motion_equations() {
     let bike = NonlinearModel::new(&Parameters::benchmark()).unwrap();
     for v in [0.0, 1.0, 4.0] {
         let a = bike
-            .linearize(v, Handlebar::Forward, Method::NewtonEuler)
+            .linearize(v, Handlebar::Forward, Formulation::NewtonEuler)
             .unwrap()
             .a;
         let expected = [
@@ -94,7 +98,7 @@ fn reversed_handlebar_capsize_speed() {
         .unwrap();
     let p = Parameters::benchmark();
     let bike = NonlinearModel::new(&p).unwrap();
-    for method in [Method::NewtonEuler, Method::Lagrange] {
+    for method in [Formulation::NewtonEuler, Formulation::Lagrange] {
         let lin = bike.linearize(0.0, Handlebar::Reversed, method).unwrap();
         assert!(
             lin.pitch.abs() > 1e-3,
@@ -131,7 +135,7 @@ proptest! {
     fn random_bicycles_linearize_to_the_closed_form(p in strategies::parameters()) {
         let bike = NonlinearModel::new(&p).unwrap();
         let closed = canonical_matrices(&p);
-        for method in [Method::NewtonEuler, Method::Lagrange] {
+        for method in [Formulation::NewtonEuler, Formulation::Lagrange] {
             let lin = bike.linearize(4.0, Handlebar::Forward, method).unwrap();
             if let Err(e) = matrices_agree(&lin.matrices, &closed, 1e-10) {
                 return Err(TestCaseError::fail(format!("{method:?}: {e}")));

@@ -5,7 +5,7 @@
 use bike_core::kinematics::coordinate::*;
 use bike_core::simulate::dop853::Tolerances;
 use bike_core::simulate::{Controller, Inputs, Signal, SimOptions, SimulationEnd};
-use bike_core::{LinearModel, Method, NonlinearModel, Parameters, ReducedState, Torques};
+use bike_core::{Formulation, LinearModel, NonlinearModel, Parameters, ReducedState, Torques};
 
 /// Upright and straight, the bicycle under a drive torque `T_d` is one rolling mass: by the
 /// balance of power, `T_d v / rR = (m + IRyy / rR² + IFyy / rF²) v v'` with `m` the total
@@ -32,7 +32,11 @@ fn an_upright_bicycle_under_a_drive_torque_accelerates_as_one_rolling_mass() {
                 drive,
                 ..Default::default()
             };
-            for method in [Method::NewtonEuler, Method::Lagrange, Method::Kane] {
+            for method in [
+                Formulation::NewtonEuler,
+                Formulation::Lagrange,
+                Formulation::Kane,
+            ] {
                 let a = bike.accelerations(&s, tau, method).unwrap();
                 let forward = -p.rR * a.udot[REAR_WHEEL];
                 assert!(

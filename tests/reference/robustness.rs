@@ -10,7 +10,7 @@ use bike_core::nalgebra::{Matrix2, Matrix4};
 use bike_core::simulate::{Inputs, SimOptions};
 use bike_core::steady::SteadyTurns;
 use bike_core::{
-    LinearModel, Method, NonlinearModel, PARAMETER_KEYS, Parameters, ReducedState, SpeedGrid,
+    Formulation, LinearModel, NonlinearModel, PARAMETER_KEYS, Parameters, ReducedState, SpeedGrid,
     Torques,
 };
 use proptest::prelude::*;
@@ -83,12 +83,12 @@ proptest! {
         if let Ok(model) = NonlinearModel::new(&p) {
             let _ = model.pitch(r.lean, r.steer);
             if let Ok(s) = model.state(&r) {
-                for m in [Method::NewtonEuler, Method::Lagrange, Method::Kane] {
+                for m in [Formulation::NewtonEuler, Formulation::Lagrange, Formulation::Kane] {
                     let _ = model.accelerations(&s, Torques { lean: v, steer: -v, drive: v }, m);
                 }
                 let _ = model.energy(&s);
             }
-            let _ = model.linearize(v, bike_core::Handlebar::Forward, Method::NewtonEuler);
+            let _ = model.linearize(v, bike_core::Handlebar::Forward, Formulation::NewtonEuler);
         }
     }
 
@@ -99,15 +99,15 @@ proptest! {
         let _ = model.pitch(r.lean, r.steer);
         if let Ok(s) = model.state(&r) {
             prop_assert!(s.q.iter().chain(&s.u).all(|x| x.is_finite()), "{s:?}");
-            for m in [Method::NewtonEuler, Method::Lagrange, Method::Kane] {
+            for m in [Formulation::NewtonEuler, Formulation::Lagrange, Formulation::Kane] {
                 if let Ok(a) = model.accelerations(&s, Torques { lean: t, steer: t, drive: t }, m) {
                     prop_assert!(a.udot.iter().all(|x| x.is_finite()), "{m:?} {s:?} {a:?}");
                 }
             }
         }
-        let s = bike_core::State { q, u };
+        let s = bike_core::FullState { q, u };
         let _ = model.check_state(&s);
-        let _ = model.accelerations(&s, Torques::default(), Method::NewtonEuler);
+        let _ = model.accelerations(&s, Torques::default(), Formulation::NewtonEuler);
         let _ = model.fast_accelerations(&q, [u[0], u[1], u[2]], Torques::default());
         let lam = Parameters::benchmark().lam;
         let _ = from_moore(&to_moore(&q, lam), lam);

@@ -381,7 +381,7 @@ fn a_violent_steer_step_lifts_a_wheel() {
 /// the violent steer step.
 #[test]
 fn recorded_contact_forces_are_newton_euler_s() {
-    use bike_core::dynamics::{Method, State, Torques};
+    use bike_core::dynamics::{Formulation, FullState, Torques};
     let (p, bike) = benchmark();
     let pulse = Inputs {
         steer: Signal::Pulse {
@@ -413,13 +413,13 @@ fn recorded_contact_forces_are_newton_euler_s() {
         let run = bike.simulate(&initial, &inputs, &opts).unwrap();
         assert_eq!(run.contact_forces.len(), run.time.len());
         for i in 0..run.time.len() {
-            let s = State {
+            let s = FullState {
                 q: run.q[i],
                 u: run.u[i],
             };
             let [lean, steer, drive] = run.inputs[i];
             let ne = bike
-                .accelerations(&s, Torques { lean, steer, drive }, Method::NewtonEuler)
+                .accelerations(&s, Torques { lean, steer, drive }, Formulation::NewtonEuler)
                 .unwrap()
                 .contact_forces
                 .unwrap();

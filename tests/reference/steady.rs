@@ -7,10 +7,10 @@
 use bike_core::Handlebar;
 use bike_core::kinematics::coordinate::*;
 use bike_core::steady::{
-    Family, FamilyEnd, FamilyHandlebar, FamilyOptions, SpecialKind, SteadyTurn, SteadyTurns,
+    FamilyEnd, FamilyHandlebar, FamilyOptions, SpecialKind, SteadyTurn, SteadyTurns, TurnFamily,
 };
 use bike_core::units::wrap_angle as wrap;
-use bike_core::{C64, Method, NonlinearModel, Parameters, Torques};
+use bike_core::{C64, Formulation, NonlinearModel, Parameters, Torques};
 use bike_tests::{basu_mandal2007, complex_list, multiset_distance};
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::sync::OnceLock;
@@ -21,12 +21,12 @@ fn turns() -> &'static SteadyTurns {
 }
 
 /// The benchmark's families, traced once for all tests.
-fn families() -> &'static [Family] {
-    static F: OnceLock<Vec<Family>> = OnceLock::new();
+fn families() -> &'static [TurnFamily] {
+    static F: OnceLock<Vec<TurnFamily>> = OnceLock::new();
     F.get_or_init(|| turns().families(&FamilyOptions::default()).unwrap())
 }
 
-fn family(label: &str) -> &'static Family {
+fn family(label: &str) -> &'static TurnFamily {
     families()
         .iter()
         .find(|f| f.label == label)
@@ -91,7 +91,7 @@ fn assert_matches(t: &SteadyTurn, m: &Motion, how: &str) {
 fn benchmark_has_the_three_families_of_the_paper() {
     let labels: Vec<&str> = families().iter().map(|f| f.label.as_str()).collect();
     assert_eq!(labels, ["B-A", "C-E", "F-K"]);
-    let reasons = |f: &Family| [f.ends[0].reason, f.ends[1].reason];
+    let reasons = |f: &TurnFamily| [f.ends[0].reason, f.ends[1].reason];
     assert_eq!(
         reasons(family("B-A")),
         [FamilyEnd::CapsizeBifurcation, FamilyEnd::StaticEquilibrium]
@@ -347,7 +347,7 @@ fn every_point_is_hands_free_and_satisfies_the_lagrange_equations() {
         // lean, steer and wheel accelerations, and the velocity turning at the yaw rate.
         for t in f.points.iter().step_by(5) {
             let a = bike
-                .accelerations(&t.state, Torques::default(), Method::Lagrange)
+                .accelerations(&t.state, Torques::default(), Formulation::Lagrange)
                 .unwrap();
             let u = &t.state.u;
             let scale = u.iter().fold(1.0_f64, |m, v| m.max(v.abs())).powi(2);
@@ -505,7 +505,7 @@ fn held_turns_through_a_hands_free_motion_need_no_steer_torque() {
             ..Default::default()
         };
         let a = bike
-            .accelerations(&t.state, torques, Method::Lagrange)
+            .accelerations(&t.state, torques, Formulation::Lagrange)
             .unwrap();
         for k in [LEAN, STEER, PITCH, REAR_WHEEL, FRONT_WHEEL, YAW] {
             assert!(

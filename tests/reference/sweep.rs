@@ -1,6 +1,6 @@
 //! Parameter sweeps: each point equals the single-bicycle analysis exactly; bad grids fail.
 
-use bike_core::sweep::{Axis, sweep};
+use bike_core::sweep::{SweepAxis, sweep};
 use bike_core::{LinearModel, Parameters, SpeedGrid};
 
 fn speeds() -> Vec<f64> {
@@ -10,7 +10,7 @@ fn speeds() -> Vec<f64> {
 #[test]
 fn every_point_equals_the_direct_analysis() {
     let base = Parameters::benchmark();
-    let axes: Vec<Axis> = vec![
+    let axes: Vec<SweepAxis> = vec![
         "c=0:0.12:0.03".parse().unwrap(),
         "lam=0.2:0.4:0.1".parse().unwrap(),
     ];
@@ -68,10 +68,10 @@ fn bad_grids_are_errors() {
         "c",
         "c=0:1:0",
     ] {
-        assert!(bad.parse::<Axis>().is_err(), "{bad}");
+        assert!(bad.parse::<SweepAxis>().is_err(), "{bad}");
     }
     let base = Parameters::benchmark();
-    let c: Axis = "c=0:0.1:0.05".parse().unwrap();
+    let c: SweepAxis = "c=0:0.1:0.05".parse().unwrap();
     assert!(sweep(&base, &[], &speeds(), None, None).is_err());
     assert!(sweep(&base, &[c.clone(), c.clone()], &speeds(), None, None).is_err());
     assert!(
@@ -117,11 +117,11 @@ fn a_sweep_can_be_cancelled() {
 #[test]
 fn geometric_sweeps_rebuild_the_design_at_each_point() {
     use bike_core::geometry::Design;
-    use bike_core::sweep::{Axis, sweep_design};
+    use bike_core::sweep::{SweepAxis, sweep_design};
     let d = Design::road_bike();
     let speeds: Vec<f64> = (0..=100).map(|i| i as f64 * 0.1).collect();
-    let trail: Axis = "trail=0.03:0.09:0.03".parse().unwrap();
-    let head: Axis = "head_angle=1.22:1.30:0.04".parse().unwrap();
+    let trail: SweepAxis = "trail=0.03:0.09:0.03".parse().unwrap();
+    let head: SweepAxis = "head_angle=1.22:1.30:0.04".parse().unwrap();
     let s = sweep_design(&d, &[trail, head], &speeds, None, None).unwrap();
     assert_eq!(s.keys, ["trail", "head_angle"]);
     assert_eq!(s.points.len(), 9);
@@ -142,11 +142,11 @@ fn geometric_sweeps_rebuild_the_design_at_each_point() {
     }
     // Geometric names need a design; an unknown name is refused at parse time.
     let base = bike_core::Parameters::benchmark();
-    let trail: Axis = "trail=0.03:0.09:0.03".parse().unwrap();
+    let trail: SweepAxis = "trail=0.03:0.09:0.03".parse().unwrap();
     let e = bike_core::sweep::sweep(&base, &[trail], &speeds, None, None).unwrap_err();
     assert!(e.to_string().contains("geometric"), "{e}");
     let e = "tyre_pressure=1:2:1"
-        .parse::<Axis>()
+        .parse::<SweepAxis>()
         .unwrap_err()
         .to_string();
     assert!(e.contains("tyre_pressure") && e.contains("trail"), "{e}");
@@ -156,8 +156,8 @@ fn geometric_sweeps_rebuild_the_design_at_each_point() {
 /// and result for result.
 #[test]
 fn degree_grids_equal_radian_grids() {
-    let degrees: Axis = "head_angle=68deg:75deg:1deg".parse().unwrap();
-    let radians: Axis = format!(
+    let degrees: SweepAxis = "head_angle=68deg:75deg:1deg".parse().unwrap();
+    let radians: SweepAxis = format!(
         "head_angle={}:{}:{}",
         68f64.to_radians(),
         75f64.to_radians(),
@@ -174,6 +174,9 @@ fn degree_grids_equal_radian_grids() {
     assert_eq!(a, b);
     assert!(a.points.iter().all(|p| p.result.is_ok()));
     // Degrees on a key that is no angle are refused.
-    let e = "c=1deg:2deg:1deg".parse::<Axis>().unwrap_err().to_string();
+    let e = "c=1deg:2deg:1deg"
+        .parse::<SweepAxis>()
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("not an angle"), "{e}");
 }

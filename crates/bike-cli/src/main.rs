@@ -8,6 +8,7 @@
 // (`sine:AMPLITUDE:FREQUENCY[:PHASE]`), not rustdoc links.
 #![allow(rustdoc::broken_intra_doc_links)]
 
+mod args;
 mod commands;
 mod output;
 mod plot;

@@ -28,7 +28,7 @@
 //! the real part of the weave pair on the level) has periodic orbits of radius
 //! `|z| = sqrt(-α / (ω l1))`, i.e. of lean amplitude `2 |z| |q_phi|` for `q` so normalized.
 
-use crate::dynamics::{Method, NonlinearModel, hands_free_energy, hands_free_rates};
+use crate::dynamics::{Formulation, NonlinearModel, hands_free_energy, hands_free_rates};
 use crate::error::{BikeError, NumericalError};
 use crate::kinematics::Geometry;
 use crate::kinematics::Handlebar;
@@ -114,7 +114,7 @@ impl NonlinearModel {
         handlebar: Handlebar,
     ) -> Result<crate::linear::LinearModel, BikeError> {
         Ok(self
-            .linearize(1.0, handlebar, Method::NewtonEuler)?
+            .linearize(1.0, handlebar, Formulation::NewtonEuler)?
             .model(self.parameters().g))
     }
 

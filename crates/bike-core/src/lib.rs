@@ -31,7 +31,7 @@ pub use bicycles::Bicycle;
 pub use bicycles::PRESETS;
 pub use bodies::RigidBody;
 pub use dynamics::{
-    Accelerations, ContactForces, Method, NonlinearModel, ReducedState, State, Torques,
+    Accelerations, ContactForces, Formulation, FullState, NonlinearModel, ReducedState, Torques,
 };
 pub use eigen::{
     Coalescence, CriticalSpeeds, Crossing, Eigen, EigenSweep, Mode, SpeedGrid, StabilityChange,
@@ -57,5 +57,5 @@ pub use simulate::dop853::Tolerances;
 pub use simulate::{
     Controller, Inputs, LinearTrajectory, Signal, SimOptions, SimulationEnd, Trajectory,
 };
-pub use steady::{Family, FamilyEnd, FamilyOptions, SteadyTurn, SteadyTurns, TorqueMap};
-pub use sweep::{Axis, Sweep, SweepPoint, sweep, sweep_design};
+pub use steady::{FamilyEnd, FamilyOptions, SteadyTurn, SteadyTurns, TorqueMap, TurnFamily};
+pub use sweep::{Sweep, SweepAxis, SweepPoint, sweep, sweep_design};

@@ -16,14 +16,14 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 /// One varied parameter: a benchmark key and its values.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Axis {
+pub struct SweepAxis {
     /// Benchmark key.
     pub key: &'static str,
     /// Values, in the key's SI unit.
     pub values: Vec<f64>,
 }
 
-impl Axis {
+impl SweepAxis {
     /// An axis of `values` (SI units) for `key`, a benchmark key or a geometric name
     /// ([`DESIGN_KEYS`]); errors name an unknown key or a non-finite value.
     pub fn new(key: &str, values: Vec<f64>) -> Result<Self, InputError> {
@@ -33,7 +33,7 @@ impl Axis {
                 reason: format!("`{key}` has a non-finite value {v}"),
             });
         }
-        Ok(Axis { key, values })
+        Ok(SweepAxis { key, values })
     }
 
     fn key(key: &str) -> Result<&'static str, InputError> {
@@ -56,7 +56,7 @@ impl Axis {
 /// be written in degrees.
 pub const ANGLE_KEYS: [&str; 2] = ["lam", "head_angle"];
 
-impl std::str::FromStr for Axis {
+impl std::str::FromStr for SweepAxis {
     type Err = InputError;
 
     /// `KEY=START:STOP:STEP`, e.g. `c=0:0.15:0.005` (STOP included when on the grid); the
@@ -64,18 +64,18 @@ impl std::str::FromStr for Axis {
     /// ([`crate::units::parse_angle`] for each part).
     ///
     /// ```
-    /// use bike_core::sweep::Axis;
-    /// let degrees: Axis = "head_angle=68deg:70deg:1deg".parse().unwrap();
+    /// use bike_core::sweep::SweepAxis;
+    /// let degrees: SweepAxis = "head_angle=68deg:70deg:1deg".parse().unwrap();
     /// assert_eq!(degrees.values.len(), 3);
     /// assert!((degrees.values[2] - 70f64.to_radians()).abs() < 1e-15);
-    /// assert!("c=1deg:2deg:1deg".parse::<Axis>().is_err()); // trail is no angle
+    /// assert!("c=1deg:2deg:1deg".parse::<SweepAxis>().is_err()); // trail is no angle
     /// ```
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let bad = |reason: String| InputError::InvalidGrid { reason };
         let (key, range) = s
             .split_once('=')
             .ok_or_else(|| bad(format!("expected KEY=START:STOP:STEP, got `{s}`")))?;
-        let key = Axis::key(key.trim())?;
+        let key = SweepAxis::key(key.trim())?;
         let units = range.split(':').any(crate::units::in_degrees);
         if units && !ANGLE_KEYS.contains(&key) {
             return Err(bad(format!(
@@ -89,7 +89,7 @@ impl std::str::FromStr for Axis {
         })?;
         let grid = crate::eigen::SpeedGrid { start, stop, step };
         let values = grid.speeds().map_err(|e| bad(e.to_string()))?;
-        Ok(Axis { key, values })
+        Ok(SweepAxis { key, values })
     }
 }
 
@@ -148,7 +148,7 @@ pub struct Sweep {
 /// done.
 pub fn sweep(
     base: &Parameters,
-    axes: &[Axis],
+    axes: &[SweepAxis],
     speeds: &[f64],
     cancel: Option<&AtomicBool>,
     progress: Option<&(dyn Fn(usize) + Sync)>,
@@ -195,7 +195,7 @@ pub fn fixed_by(design_key: &str) -> &'static [&'static str] {
 /// ([`Design::set`]), reduced to its benchmark parameters, then the benchmark keys set.
 pub fn sweep_design(
     base: &Design,
-    axes: &[Axis],
+    axes: &[SweepAxis],
     speeds: &[f64],
     cancel: Option<&AtomicBool>,
     progress: Option<&(dyn Fn(usize) + Sync)>,
@@ -229,7 +229,7 @@ pub fn sweep_design(
 }
 
 fn grid_sweep(
-    axes: &[Axis],
+    axes: &[SweepAxis],
     speeds: &[f64],
     cancel: Option<&AtomicBool>,
     progress: Option<&(dyn Fn(usize) + Sync)>,

@@ -109,17 +109,14 @@ pub fn rows(obj: &Bound<'_, PyAny>, arg: &str, cols: usize) -> PyResult<Array2<f
     Ok(m.to_owned())
 }
 
-/// One of `choices`, or an error that names the argument and lists them.
-pub fn choice<T: Copy>(arg: &str, value: &str, choices: &[(&str, T)]) -> PyResult<T> {
-    choices
-        .iter()
-        .find(|(name, _)| *name == value)
-        .map(|(_, t)| *t)
-        .ok_or_else(|| {
-            let names: Vec<String> = choices.iter().map(|(n, _)| format!("'{n}'")).collect();
-            bad(format!(
-                "`{arg}` must be one of {}, got {value:?}",
-                names.join(", ")
-            ))
-        })
+/// A choice bike-core names (`handlebar="forward"`), by its name; a `ValueError` naming the
+/// argument and the choices otherwise.
+pub fn named<T: bike_core::Named>(arg: &str, value: &str) -> PyResult<T> {
+    T::from_name(value).map_err(|_| {
+        let names: Vec<String> = T::names().iter().map(|n| format!("'{n}'")).collect();
+        bad(format!(
+            "`{arg}` must be one of {}, got {value:?}",
+            names.join(", ")
+        ))
+    })
 }

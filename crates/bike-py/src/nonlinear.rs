@@ -5,36 +5,21 @@ use crate::bicycle::Bicycle;
 use crate::errors::to_py;
 use bike_core::coordinates::{from_basu_mandal, from_moore, map_motion, to_basu_mandal, to_moore};
 use bike_core::kinematics::coordinate::*;
-use bike_core::{Handlebar, Method, NonlinearModel, ReducedState, State, Torques};
+use bike_core::{Formulation, FullState, Handlebar, NonlinearModel, ReducedState, Torques};
 use numpy::ndarray::{Array1, Array2};
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-fn method(name: &str) -> PyResult<Method> {
-    args::choice(
-        "method",
-        name,
-        &[
-            ("newton-euler", Method::NewtonEuler),
-            ("newton_euler", Method::NewtonEuler),
-            ("lagrange", Method::Lagrange),
-            ("kane", Method::Kane),
-        ],
-    )
+/// A formulation argument: `newton-euler` (or `newton_euler`), `lagrange` or `kane`.
+fn method(name: &str) -> PyResult<Formulation> {
+    args::named("method", &name.replace('_', "-"))
 }
 
 /// A handlebar argument: `forward` or `reversed`.
 pub(crate) fn handlebar(name: &str) -> PyResult<Handlebar> {
-    args::choice(
-        "handlebar",
-        name,
-        &[
-            ("forward", Handlebar::Forward),
-            ("reversed", Handlebar::Reversed),
-        ],
-    )
+    args::named("handlebar", name)
 }
 
 const REDUCED_KEYS: [&str; 10] = [
@@ -51,7 +36,7 @@ const REDUCED_KEYS: [&str; 10] = [
 ];
 
 /// A state from a dict of independent quantities (completed by the model) or a `(q, u)` pair.
-fn state_from(model: &NonlinearModel, obj: &Bound<'_, PyAny>) -> PyResult<State> {
+fn state_from(model: &NonlinearModel, obj: &Bound<'_, PyAny>) -> PyResult<FullState> {
     if let Ok(d) = obj.cast::<PyDict>() {
         let mut r = ReducedState::default();
         for (k, v) in d.iter() {
@@ -90,7 +75,7 @@ fn state_from(model: &NonlinearModel, obj: &Bound<'_, PyAny>) -> PyResult<State>
         return model.state(&r).map_err(to_py);
     }
     if let Ok((q, u)) = obj.extract::<(Bound<'_, PyAny>, Bound<'_, PyAny>)>() {
-        let s = State {
+        let s = FullState {
             q: args::vector(&q, "q")?,
             u: args::vector(&u, "u")?,
         };
@@ -237,8 +222,8 @@ impl Bicycle {
             }
             None => vec![torques_from(torques)?; n],
         };
-        let states: Vec<State> = (0..n)
-            .map(|i| State {
+        let states: Vec<FullState> = (0..n)
+            .map(|i| FullState {
                 q: std::array::from_fn(|k| q[(i, k)]),
                 u: std::array::from_fn(|k| u[(i, k)]),
             })

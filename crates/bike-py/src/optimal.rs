@@ -1,67 +1,36 @@
 //! `Bicycle.optimize_lane_change` and `Bicycle.optimize_path`: bike-core's optimal
 //! manoeuvres as dicts of numpy arrays.
 
-use crate::args::{bad, choice, rows};
+use crate::args::{bad, named, rows};
 use crate::bicycle::Bicycle;
 use crate::errors::to_py;
 use bike_core::optimal::{
-    Collocation, Manoeuvre, ManoeuvreObjective, Path, STATE_NAMES, Solution, SolverOptions,
-    lane_change_with, path_following,
+    Collocation, Manoeuvre, ManoeuvreObjective, ManoeuvreSettings, Path, STATE_NAMES, Solution,
+    SolverOptions, lane_change_with, path_following,
 };
 use numpy::IntoPyArray;
 use numpy::ndarray::Array1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-/// The objectives by name.
-const OBJECTIVES: [(&str, ManoeuvreObjective); 3] = [
-    ("effort", ManoeuvreObjective::Effort),
-    ("tracking", ManoeuvreObjective::Tracking),
-    ("time", ManoeuvreObjective::Time),
-];
-
-/// The collocation rules by name.
-const COLLOCATIONS: [(&str, Collocation); 2] = [
-    ("trapezoidal", Collocation::Trapezoidal),
-    ("backward-euler", Collocation::BackwardEuler),
-];
-
-/// The weights and bounds a caller may override.
-struct Overrides {
-    effort_weight: Option<f64>,
-    tracking_weight: Option<f64>,
-    time_weight: Option<f64>,
-    drive: bool,
-    max_steer_torque: Option<f64>,
-    max_drive_torque: Option<f64>,
-    max_lean: Option<f64>,
-}
-
-impl Overrides {
-    fn manoeuvre(
-        &self,
-        objective: &str,
-        collocation: &str,
-        speed: f64,
-        nodes: usize,
-        following: bool,
-    ) -> PyResult<Manoeuvre> {
-        let kind = choice("objective", objective, &OBJECTIVES)?;
-        let mut m = if following {
-            Manoeuvre::following(kind, speed, nodes)
-        } else {
-            Manoeuvre::new(kind, speed, nodes)
-        };
-        m.effort_weight = self.effort_weight.unwrap_or(m.effort_weight);
-        m.tracking_weight = self.tracking_weight.unwrap_or(m.tracking_weight);
-        m.time_weight = self.time_weight.unwrap_or(m.time_weight);
-        m.drive |= self.drive;
-        m.max_steer_torque = self.max_steer_torque.unwrap_or(m.max_steer_torque);
-        m.max_drive_torque = self.max_drive_torque.unwrap_or(m.max_drive_torque);
-        m.max_lean = self.max_lean.unwrap_or(m.max_lean);
-        m.collocation = choice("collocation", collocation, &COLLOCATIONS)?;
-        Ok(m)
-    }
+/// The weights and bounds a caller may override, and the manoeuvre they make.
+#[allow(clippy::too_many_arguments)]
+fn manoeuvre(
+    objective: &str,
+    collocation: &str,
+    speed: f64,
+    nodes: usize,
+    following: bool,
+    settings: ManoeuvreSettings,
+) -> PyResult<Manoeuvre> {
+    let kind = named::<ManoeuvreObjective>("objective", objective)?;
+    let settings = ManoeuvreSettings {
+        collocation: named::<Collocation>("collocation", collocation)?,
+        ..settings
+    };
+    Ok(Manoeuvre::configured(
+        kind, speed, nodes, following, &settings,
+    ))
 }
 
 /// The solution as the dict of `bike optimize --format json`, with arrays at the nodes.
@@ -114,7 +83,7 @@ impl Bicycle {
         collocation: &str,
     ) -> PyResult<Bound<'py, PyDict>> {
         let model = self.nonlinear()?;
-        let m = Overrides {
+        let settings = ManoeuvreSettings {
             effort_weight,
             tracking_weight,
             time_weight,
@@ -122,8 +91,9 @@ impl Bicycle {
             max_steer_torque,
             max_drive_torque,
             max_lean,
-        }
-        .manoeuvre(objective, collocation, speed, nodes, false)?;
+            ..Default::default()
+        };
+        let m = manoeuvre(objective, collocation, speed, nodes, false, settings)?;
         let s = crate::interrupt::raising(py, |_| {
             lane_change_with(model, shift, length, &m, &SolverOptions::default())
         })?
@@ -155,7 +125,7 @@ impl Bicycle {
         let points = rows(path, "path", 2)?;
         let points: Vec<(f64, f64)> = points.rows().into_iter().map(|r| (r[0], r[1])).collect();
         let path = Path::new(&points).map_err(|e| bad(format!("`path`: {e}")))?;
-        let m = Overrides {
+        let settings = ManoeuvreSettings {
             effort_weight,
             tracking_weight,
             time_weight,
@@ -163,8 +133,9 @@ impl Bicycle {
             max_steer_torque,
             max_drive_torque,
             max_lean,
-        }
-        .manoeuvre(objective, "trapezoidal", speed, nodes, true)?;
+            ..Default::default()
+        };
+        let m = manoeuvre(objective, "trapezoidal", speed, nodes, true, settings)?;
         let s = crate::interrupt::raising(py, |_| {
             path_following(model, &path, &m, &SolverOptions::default())
         })?

@@ -6,7 +6,7 @@ use crate::bicycle::Bicycle;
 use crate::errors::to_py;
 use crate::simulation::Simulation;
 use bike_core::periodic::{
-    BranchOptions, CollocationOptions, EnergyDirection, OrbitBranch, PeriodicOrbit,
+    BranchOptions, CollocationOptions, Continuation, EnergyDirection, OrbitBranch, PeriodicOrbit,
 };
 use numpy::ndarray::{Array1, Array2};
 use numpy::{Complex64, IntoPyArray};
@@ -30,16 +30,9 @@ impl Bicycle {
         direction: &str,
         adaptive_mesh: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let arclength = args::choice(
-            "continuation",
-            continuation,
-            &[("energy", false), ("arclength", true)],
-        )?;
-        let direction = args::choice(
-            "direction",
-            direction,
-            &[("up", EnergyDirection::Up), ("down", EnergyDirection::Down)],
-        )?;
+        let arclength =
+            args::named::<Continuation>("continuation", continuation)? == Continuation::Arclength;
+        let direction = args::named::<EnergyDirection>("direction", direction)?;
         let h = crate::nonlinear::handlebar(handlebar)?;
         let opts = CollocationOptions {
             intervals: args::count("intervals", intervals)?,

@@ -6,7 +6,7 @@ use crate::args;
 use crate::bicycle::Bicycle;
 use crate::errors::to_py;
 use bike_core::Handlebar;
-use bike_core::steady::{Family, FamilyOptions, SteadyTurn, SteadyTurns};
+use bike_core::steady::{FamilyOptions, SteadyTurn, SteadyTurns, TurnFamily};
 use numpy::ndarray::{Array1, Array2};
 use numpy::{Complex64, IntoPyArray};
 use pyo3::prelude::*;
@@ -14,16 +14,7 @@ use pyo3::types::{PyDict, PyList};
 
 fn side(handlebar: Option<&str>) -> PyResult<Option<Handlebar>> {
     handlebar
-        .map(|h| {
-            args::choice(
-                "handlebar",
-                h,
-                &[
-                    ("forward", Handlebar::Forward),
-                    ("reversed", Handlebar::Reversed),
-                ],
-            )
-        })
+        .map(|h| args::named::<Handlebar>("handlebar", h))
         .transpose()
 }
 
@@ -76,7 +67,7 @@ fn turn_dict<'py>(py: Python<'py>, t: &SteadyTurn) -> PyResult<Bound<'py, PyDict
     Ok(d)
 }
 
-fn family_dict<'py>(py: Python<'py>, f: &Family) -> PyResult<Bound<'py, PyDict>> {
+fn family_dict<'py>(py: Python<'py>, f: &TurnFamily) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("label", &f.label)?;
     d.set_item("handlebar", f.handlebar.as_str())?;

@@ -18,7 +18,7 @@ impl Bicycle {
         vary: &Bound<'py, PyDict>,
         speeds: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        use bike_core::sweep::{Axis, sweep};
+        use bike_core::sweep::{SweepAxis, sweep};
         let mut axes = Vec::new();
         for (k, v) in vary.iter() {
             let key: String = k.extract().map_err(|_| {
@@ -28,7 +28,7 @@ impl Bicycle {
                 ))
             })?;
             let values = args::numbers(&v, &format!("vary[{key:?}]"))?;
-            axes.push(Axis::new(&key, values).map_err(to_py)?);
+            axes.push(SweepAxis::new(&key, values).map_err(to_py)?);
         }
         let speeds: Vec<f64> = match speeds {
             Some(s) if !s.is_none() => args::numbers(s, "speeds")?,

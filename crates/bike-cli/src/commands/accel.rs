@@ -2,23 +2,23 @@
 
 use super::load_nonlinear_bicycle;
 use crate::Failure;
+use crate::args::{BICYCLE_HELP, Format, OUTPUT_HELP, angle, formats, named_among};
 use crate::output::emit;
 use bike_core::kinematics::coordinate::*;
-use bike_core::{Method, NonlinearModel, ReducedState, Torques};
-use clap::{Args, ValueEnum};
+use bike_core::{Formulation, NonlinearModel, ReducedState, Torques};
+use clap::Args;
 use serde_json::json;
 use std::path::PathBuf;
 
 #[derive(Debug, Args)]
 pub struct AccelArgs {
-    /// Preset name (`benchmark`) or parameter file.
-    #[arg(long, default_value = "benchmark")]
+    #[arg(long, default_value = "benchmark", help = BICYCLE_HELP)]
     bicycle: String,
     /// Lean angle, rad, or degrees with deg (positive to the right).
-    #[arg(long, allow_hyphen_values = true, value_parser = super::angle, default_value_t = 0.0)]
+    #[arg(long, allow_hyphen_values = true, value_parser = angle, default_value_t = 0.0)]
     lean: f64,
     /// Steer angle, rad, or degrees with deg (positive to the right).
-    #[arg(long, allow_hyphen_values = true, value_parser = super::angle, default_value_t = 0.0)]
+    #[arg(long, allow_hyphen_values = true, value_parser = angle, default_value_t = 0.0)]
     steer: f64,
     /// Lean rate, rad/s.
     #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
@@ -30,7 +30,7 @@ pub struct AccelArgs {
     #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
     rear_wheel_rate: f64,
     /// Yaw angle, rad, or degrees with deg.
-    #[arg(long, allow_hyphen_values = true, value_parser = super::angle, default_value_t = 0.0)]
+    #[arg(long, allow_hyphen_values = true, value_parser = angle, default_value_t = 0.0)]
     yaw: f64,
     /// Steer torque T_delta, N m (on the front frame about the steer axis).
     #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
@@ -43,35 +43,13 @@ pub struct AccelArgs {
     #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
     drive_torque: f64,
     /// Formulation that computes the accelerations.
-    #[arg(long, value_enum, default_value_t = MethodArg::NewtonEuler)]
-    method: MethodArg,
+    #[arg(long, value_parser = named_among(&[Formulation::NewtonEuler, Formulation::Lagrange]), default_value_t = Formulation::NewtonEuler)]
+    method: Formulation,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::Table)]
+    #[arg(long, value_parser = formats(&[Format::Table, Format::Json]), default_value_t = Format::Table)]
     format: Format,
-    /// Write to this file instead of stdout.
-    #[arg(long)]
+    #[arg(long, help = OUTPUT_HELP)]
     output: Option<PathBuf>,
-}
-
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum MethodArg {
-    NewtonEuler,
-    Lagrange,
-}
-
-impl From<MethodArg> for Method {
-    fn from(m: MethodArg) -> Self {
-        match m {
-            MethodArg::NewtonEuler => Method::NewtonEuler,
-            MethodArg::Lagrange => Method::Lagrange,
-        }
-    }
-}
-
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum Format {
-    Table,
-    Json,
 }
 
 pub fn run(a: AccelArgs) -> Result<(), Failure> {
@@ -92,7 +70,7 @@ pub fn run(a: AccelArgs) -> Result<(), Failure> {
         steer: a.steer_torque,
         drive: a.drive_torque,
     };
-    let acc = bike.accelerations(&state, torques, a.method.into())?;
+    let acc = bike.accelerations(&state, torques, a.method)?;
     // Contact forces come from Newton-Euler whichever method gave the accelerations.
     let forces = match acc.contact_forces {
         Some(f) => f,
@@ -100,7 +78,7 @@ pub fn run(a: AccelArgs) -> Result<(), Failure> {
     };
     let energy = bike.energy(&state);
     let report = json!({
-        "method": Method::from(a.method),
+        "method": a.method,
         "pitch": state.q[PITCH],
         "lean_acceleration": acc.udot[LEAN],
         "steer_acceleration": acc.udot[STEER],
@@ -115,7 +93,7 @@ pub fn run(a: AccelArgs) -> Result<(), Failure> {
     });
     let text = match a.format {
         Format::Json => serde_json::to_string_pretty(&report).expect("finite JSON") + "\n",
-        Format::Table => {
+        _ => {
             let mut out = String::new();
             let row = |out: &mut String, k: &str, v: String, unit: &str| {
                 out.push_str(&format!("{k:<26}{v:>24} {unit}\n"));

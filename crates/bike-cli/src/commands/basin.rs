@@ -3,10 +3,11 @@
 
 use super::load_bicycle;
 use crate::Failure;
+use crate::args::{BICYCLE_HELP, Format, OUTPUT_HELP, formats, parsed};
 use crate::output::emit;
 use bike_core::basin::{Basin, BasinOptions, Perturbation, basin, disturbance_tolerance};
 use bike_core::{NonlinearModel, SpeedGrid};
-use clap::{Args, ValueEnum};
+use clap::Args;
 use serde_json::{Value, json};
 use std::fmt::Write;
 use std::path::PathBuf;
@@ -14,15 +15,14 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 #[derive(Debug, Args)]
 pub struct BasinArgs {
-    /// Preset name (`benchmark`) or parameter file.
-    #[arg(long, default_value = "benchmark")]
+    #[arg(long, default_value = "benchmark", help = BICYCLE_HELP)]
     bicycle: String,
     /// Forward speed of the rear contact, m/s (a basin at one speed).
     #[arg(long, required_unless_present = "speeds", conflicts_with = "speeds")]
     speed: Option<f64>,
     /// Speeds START:STOP:STEP, m/s: the disturbance tolerance in the one `--vary` direction
     /// at each (the largest recoverable value up to the --vary grid's largest |value|).
-    #[arg(long, value_parser = parse_speeds)]
+    #[arg(long, value_parser = parsed::<SpeedGrid>)]
     speeds: Option<SpeedGrid>,
     /// A perturbation of upright straight running, NAME=START:STOP:STEP with NAME `lean`,
     /// `steer` (rad, or degrees with deg), `lean_rate` or `steer_rate` (rad/s); once or twice.
@@ -32,24 +32,13 @@ pub struct BasinArgs {
     #[arg(long, default_value_t = BasinOptions::default().duration)]
     duration: f64,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::Csv)]
+    #[arg(long, value_parser = formats(&[Format::Csv, Format::Json]), default_value_t = Format::Csv)]
     format: Format,
-    /// Write to this file instead of stdout.
-    #[arg(long)]
+    #[arg(long, help = OUTPUT_HELP)]
     output: Option<PathBuf>,
     /// Plot: the basin map (or curve), or the tolerance against speed (.svg, .png).
     #[arg(long)]
     plot: Option<PathBuf>,
-}
-
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum Format {
-    Csv,
-    Json,
-}
-
-fn parse_speeds(s: &str) -> Result<SpeedGrid, String> {
-    s.parse::<SpeedGrid>().map_err(|e| e.to_string())
 }
 
 /// `NAME=START:STOP:STEP` (or comma-separated values), angles in rad or with `deg`.
@@ -123,7 +112,7 @@ pub fn run(a: BasinArgs) -> Result<(), Failure> {
             }
             match a.format {
                 Format::Json => serde_json::to_string(&basin_json(&b)).expect("finite JSON") + "\n",
-                Format::Csv => basin_csv(&b),
+                _ => basin_csv(&b),
             }
         }
         (None, Some(grid)) => {
@@ -152,7 +141,7 @@ pub fn run(a: BasinArgs) -> Result<(), Failure> {
                         .expect("finite JSON")
                         + "\n"
                 }
-                Format::Csv => {
+                _ => {
                     let mut out = format!("speed,{0},{0}_fails\n", p.as_str());
                     for (v, (lo, hi)) in speeds.iter().zip(&t) {
                         let hi = hi.map(|h| h.to_string()).unwrap_or_default();

@@ -2,50 +2,37 @@
 
 use super::load_bicycle;
 use crate::Failure;
-use crate::commands::linearize::HandlebarArg;
+use crate::args::{BICYCLE_HELP, Format, OUTPUT_HELP, formats, named, parsed};
 use crate::output::emit;
 use crate::plot;
 use bike_core::{
-    CriticalSpeeds, EigenSweep, Handlebar, LinearModel, Method, Mode, NonlinearModel, Parameters,
-    SpeedGrid,
+    CriticalSpeeds, EigenSweep, Formulation, Handlebar, LinearModel, Mode, NonlinearModel,
+    Parameters, SpeedGrid,
 };
-use clap::{Args, ValueEnum};
+use clap::Args;
 use serde_json::Value;
 use std::fmt::Write;
 use std::path::PathBuf;
 
 #[derive(Debug, Args)]
 pub struct EigArgs {
-    /// Preset name (`benchmark`) or parameter file (.toml, .json, BicycleParameters .txt).
-    #[arg(long, default_value = "benchmark")]
+    #[arg(long, default_value = "benchmark", help = BICYCLE_HELP)]
     bicycle: String,
     /// Speeds START:STOP:STEP in m/s (STOP included when on the grid).
-    #[arg(long, default_value = "0:10:0.01", value_parser = parse_speeds)]
+    #[arg(long, default_value = "0:10:0.01", value_parser = parsed::<SpeedGrid>)]
     speeds: SpeedGrid,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = EigFormat::Table)]
-    format: EigFormat,
-    /// Write the output to this file instead of stdout.
-    #[arg(long)]
+    #[arg(long, value_parser = formats(&[Format::Table, Format::Csv, Format::Json]), default_value_t = Format::Table)]
+    format: Format,
+    #[arg(long, help = OUTPUT_HELP)]
     output: Option<PathBuf>,
     /// Draw eigenvalues against speed to this file (.svg or .png).
     #[arg(long)]
     plot: Option<PathBuf>,
     /// Straight running with the handlebar forward (closed-form canonical matrices) or
     /// reversed (steer pi; canonical matrices from the exact linearization).
-    #[arg(long, value_enum, default_value_t = HandlebarArg::Forward)]
-    handlebar: HandlebarArg,
-}
-
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum EigFormat {
-    Table,
-    Csv,
-    Json,
-}
-
-fn parse_speeds(s: &str) -> Result<SpeedGrid, String> {
-    s.parse::<SpeedGrid>().map_err(|e| e.to_string())
+    #[arg(long, value_parser = named::<Handlebar>(), default_value_t = Handlebar::Forward)]
+    handlebar: Handlebar,
 }
 
 pub fn run(args: EigArgs) -> Result<(), Failure> {
@@ -56,11 +43,9 @@ pub fn run(args: EigArgs) -> Result<(), Failure> {
     let p = &bicycle.parameters;
     let (sweep, critical) = analyse(p, &args)?;
     let text = match args.format {
-        EigFormat::Table => table(&bicycle.label, &sweep, &critical),
-        EigFormat::Csv => csv(&sweep),
-        EigFormat::Json => {
-            serde_json::to_string(&json_report(p, &sweep, &critical)).expect("finite JSON") + "\n"
-        }
+        Format::Table => table(&bicycle.label, &sweep, &critical),
+        Format::Csv => csv(&sweep),
+        _ => serde_json::to_string(&json_report(p, &sweep, &critical)).expect("finite JSON") + "\n",
     };
     if let Some(path) = &args.plot {
         plot::eigenvalues(path, &bicycle.label, &sweep, &critical)?;
@@ -71,9 +56,9 @@ pub fn run(args: EigArgs) -> Result<(), Failure> {
 /// The eigenvalue sweep and critical speeds of `p` as `args` ask (speeds, handlebar).
 pub fn analyse(p: &Parameters, args: &EigArgs) -> Result<(EigenSweep, CriticalSpeeds), Failure> {
     let model = match args.handlebar {
-        HandlebarArg::Forward => LinearModel::new(p)?,
-        HandlebarArg::Reversed => NonlinearModel::new(p)?
-            .linearize(0.0, Handlebar::Reversed, Method::NewtonEuler)?
+        Handlebar::Forward => LinearModel::new(p)?,
+        Handlebar::Reversed => NonlinearModel::new(p)?
+            .linearize(0.0, Handlebar::Reversed, Formulation::NewtonEuler)?
             .model(p.g),
     };
     let speeds = args.speeds.speeds()?;

@@ -2,55 +2,32 @@
 
 use super::load_nonlinear_bicycle;
 use crate::Failure;
-use crate::commands::accel::MethodArg;
+use crate::args::{BICYCLE_HELP, Format, OUTPUT_HELP, formats, named, named_among};
 use crate::output::emit;
 use bike_core::nalgebra::{Dim, Matrix, RawStorage};
-use bike_core::{Handlebar, NonlinearModel};
-use clap::{Args, ValueEnum};
+use bike_core::{Formulation, Handlebar, NonlinearModel};
+use clap::Args;
 use serde_json::{Value, json};
 use std::path::PathBuf;
 
 #[derive(Debug, Args)]
 pub struct LinearizeArgs {
-    /// Preset name (`benchmark`) or parameter file.
-    #[arg(long, default_value = "benchmark")]
+    #[arg(long, default_value = "benchmark", help = BICYCLE_HELP)]
     bicycle: String,
     /// Forward speed of the rear contact, m/s.
     #[arg(long, allow_negative_numbers = true)]
     speed: f64,
     /// Straight running with the handlebar forward (steer 0) or reversed (steer pi).
-    #[arg(long, value_enum, default_value_t = HandlebarArg::Forward)]
-    handlebar: HandlebarArg,
+    #[arg(long, value_parser = named::<Handlebar>(), default_value_t = Handlebar::Forward)]
+    handlebar: Handlebar,
     /// Formulation that is differentiated.
-    #[arg(long, value_enum, default_value_t = MethodArg::NewtonEuler)]
-    method: MethodArg,
+    #[arg(long, value_parser = named_among(&[Formulation::NewtonEuler, Formulation::Lagrange]), default_value_t = Formulation::NewtonEuler)]
+    method: Formulation,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::Table)]
+    #[arg(long, value_parser = formats(&[Format::Table, Format::Json]), default_value_t = Format::Table)]
     format: Format,
-    /// Write to this file instead of stdout.
-    #[arg(long)]
+    #[arg(long, help = OUTPUT_HELP)]
     output: Option<PathBuf>,
-}
-
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum HandlebarArg {
-    Forward,
-    Reversed,
-}
-
-impl From<HandlebarArg> for Handlebar {
-    fn from(h: HandlebarArg) -> Self {
-        match h {
-            HandlebarArg::Forward => Handlebar::Forward,
-            HandlebarArg::Reversed => Handlebar::Reversed,
-        }
-    }
-}
-
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum Format {
-    Table,
-    Json,
 }
 
 /// Rows of a matrix as nested JSON arrays.
@@ -66,7 +43,7 @@ pub fn run(a: LinearizeArgs) -> Result<(), Failure> {
     let bicycle = load_nonlinear_bicycle(&a.bicycle)?;
     let p = &bicycle.parameters;
     let bike = NonlinearModel::new(p)?;
-    let lin = bike.linearize(a.speed, a.handlebar.into(), a.method.into())?;
+    let lin = bike.linearize(a.speed, a.handlebar, a.method)?;
     let c = &lin.matrices;
     let text = match a.format {
         Format::Json => {
@@ -83,7 +60,7 @@ pub fn run(a: LinearizeArgs) -> Result<(), Failure> {
             });
             serde_json::to_string_pretty(&report).expect("finite JSON") + "\n"
         }
-        Format::Table => {
+        _ => {
             let mut out = format!(
                 "# linearization about upright straight running, handlebar {}, v = {} m/s, pitch {} rad\n",
                 lin.handlebar, lin.speed, lin.pitch

@@ -26,11 +26,6 @@ fn read_bicycle(name: &str) -> Result<Bicycle, Failure> {
     Ok(bicycle)
 }
 
-/// An angle typed by a user: radians, or degrees with `deg` (`--lean 5deg`).
-pub fn angle(s: &str) -> Result<f64, String> {
-    bike_core::units::parse_angle(s).map_err(|e| e.to_string())
-}
-
 /// Print the warnings of a validation on stderr.
 pub fn print_warnings(name: &str, warnings: &[ParameterWarning]) {
     for w in warnings {

@@ -1,14 +1,15 @@
 //! `bike optimize`: optimal manoeuvres by direct collocation.
 
-use super::{angle, load_nonlinear_bicycle};
+use super::load_nonlinear_bicycle;
 use crate::Failure;
+use crate::args::{BICYCLE_HELP, Format, angle, formats, named};
 use crate::output::emit;
 use bike_core::NonlinearModel;
 use bike_core::optimal::{
-    Collocation, Manoeuvre, ManoeuvreObjective, Path, STATE_NAMES, Solution, SolverEnd,
-    SolverOptions, lane_change_with, nodes_trajectory, path_following,
+    Collocation, Manoeuvre, ManoeuvreObjective, ManoeuvreSettings, Path, STATE_NAMES, Solution,
+    SolverEnd, SolverOptions, lane_change_with, nodes_trajectory, path_following,
 };
-use clap::{Args, Subcommand, ValueEnum};
+use clap::{Args, Subcommand};
 use serde_json::{Value, json};
 use std::fmt::Write;
 use std::path::PathBuf;
@@ -32,8 +33,8 @@ pub struct LaneChangeArgs {
     length: f64,
     /// What to minimize: `effort` (∫ T_delta²), `tracking` (the squared distance to a
     /// quintic lane-change path) or `time` (with the drive torque, bounded torques).
-    #[arg(long, value_enum, default_value_t = Objective::Effort)]
-    objective: Objective,
+    #[arg(long, value_parser = named::<ManoeuvreObjective>(), default_value_t = ManoeuvreObjective::Effort)]
+    objective: ManoeuvreObjective,
     #[command(flatten)]
     common: ManoeuvreArgs,
 }
@@ -45,8 +46,8 @@ pub struct PathArgs {
     path: PathBuf,
     /// What to minimize: `tracking` (the squared distance to the path, with a little
     /// effort); `effort` needs a --tracking-weight.
-    #[arg(long, value_enum, default_value_t = Objective::Tracking)]
-    objective: Objective,
+    #[arg(long, value_parser = named::<ManoeuvreObjective>(), default_value_t = ManoeuvreObjective::Tracking)]
+    objective: ManoeuvreObjective,
     #[command(flatten)]
     common: ManoeuvreArgs,
 }
@@ -54,8 +55,7 @@ pub struct PathArgs {
 /// The options both manoeuvres share.
 #[derive(Debug, Args)]
 pub struct ManoeuvreArgs {
-    /// Preset name (`benchmark`) or parameter file.
-    #[arg(long, default_value = "benchmark")]
+    #[arg(long, default_value = "benchmark", help = BICYCLE_HELP)]
     bicycle: String,
     /// Forward speed at the start, m/s.
     #[arg(long, allow_negative_numbers = true, default_value_t = 5.0)]
@@ -87,10 +87,10 @@ pub struct ManoeuvreArgs {
     max_lean: Option<f64>,
     /// The collocation rule: `trapezoidal` (second order) or `backward-euler` (first
     /// order, opty's default).
-    #[arg(long, value_enum, default_value_t = Rule::Trapezoidal)]
-    collocation: Rule,
+    #[arg(long, value_parser = named::<Collocation>(), default_value_t = Collocation::Trapezoidal)]
+    collocation: Collocation,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::Table)]
+    #[arg(long, value_parser = formats(&[Format::Table, Format::Json]), default_value_t = Format::Table)]
     format: Format,
     /// Write the manoeuvre as an MCAP file (opens in Foxglove).
     #[arg(long)]
@@ -98,25 +98,6 @@ pub struct ManoeuvreArgs {
     /// Plot the path, lean and steer, and the torques (.svg or .png).
     #[arg(long)]
     plot: Option<PathBuf>,
-}
-
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum Objective {
-    Effort,
-    Tracking,
-    Time,
-}
-
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum Rule {
-    Trapezoidal,
-    BackwardEuler,
-}
-
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum Format {
-    Table,
-    Json,
 }
 
 pub fn run(c: OptimizeCommand) -> Result<(), Failure> {
@@ -151,7 +132,7 @@ pub fn run(c: OptimizeCommand) -> Result<(), Failure> {
 /// `solve`, reported, written and plotted.
 fn solve_and_report(
     a: &ManoeuvreArgs,
-    objective: Objective,
+    objective: ManoeuvreObjective,
     what: &str,
     path: Option<&Path>,
     solve: impl Fn(&NonlinearModel, &Manoeuvre) -> Result<Solution, bike_core::BikeError>,
@@ -161,32 +142,23 @@ fn solve_and_report(
     }
     let bicycle = load_nonlinear_bicycle(&a.bicycle)?;
     let model = NonlinearModel::new(&bicycle.parameters)?;
-    let kind = match objective {
-        Objective::Effort => ManoeuvreObjective::Effort,
-        Objective::Tracking => ManoeuvreObjective::Tracking,
-        Objective::Time => ManoeuvreObjective::Time,
+    let settings = ManoeuvreSettings {
+        effort_weight: a.effort_weight,
+        tracking_weight: a.tracking_weight,
+        time_weight: a.time_weight,
+        drive: a.drive,
+        max_steer_torque: a.max_steer_torque,
+        max_drive_torque: a.max_drive_torque,
+        max_lean: a.max_lean,
+        collocation: a.collocation,
     };
-    let mut m = match path {
-        Some(_) => Manoeuvre::following(kind, a.speed, a.nodes),
-        None => Manoeuvre::new(kind, a.speed, a.nodes),
-    };
-    m.effort_weight = a.effort_weight.unwrap_or(m.effort_weight);
-    m.tracking_weight = a.tracking_weight.unwrap_or(m.tracking_weight);
-    m.time_weight = a.time_weight.unwrap_or(m.time_weight);
-    m.drive |= a.drive;
-    m.max_steer_torque = a.max_steer_torque.unwrap_or(m.max_steer_torque);
-    m.max_drive_torque = a.max_drive_torque.unwrap_or(m.max_drive_torque);
-    m.max_lean = a.max_lean.unwrap_or(m.max_lean);
-    m.collocation = match a.collocation {
-        Rule::Trapezoidal => Collocation::Trapezoidal,
-        Rule::BackwardEuler => Collocation::BackwardEuler,
-    };
+    let m = Manoeuvre::configured(objective, a.speed, a.nodes, path.is_some(), &settings);
     let s = solve(&model, &m)?;
     let text = match a.format {
         Format::Json => {
             serde_json::to_string_pretty(&json_of(&s, m.drive)).expect("finite JSON") + "\n"
         }
-        Format::Table => table(&s, &m, path.is_some()),
+        _ => table(&s, &m, path.is_some()),
     };
     if !s.converged() {
         // The last iterate, for the record, and a one-line failure.

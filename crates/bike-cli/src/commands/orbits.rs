@@ -3,26 +3,27 @@
 
 use super::load_bicycle;
 use crate::Failure;
+use crate::args::{BICYCLE_HELP, Format, formats, named};
 use crate::output::emit;
 use bike_core::Handlebar;
 use bike_core::NonlinearModel;
 use bike_core::hopf::HopfPoint;
 use bike_core::periodic::{
-    BranchOptions, BranchPoint, CollocationOptions, EnergyDirection, OrbitBranch, PeriodicOrbit,
+    BranchOptions, BranchPoint, CollocationOptions, Continuation, EnergyDirection, OrbitBranch,
+    PeriodicOrbit,
 };
-use clap::{Args, ValueEnum};
+use clap::Args;
 use serde_json::{Value, json};
 use std::fmt::Write;
 use std::path::PathBuf;
 
 #[derive(Debug, Args)]
 pub struct OrbitsArgs {
-    /// Preset name (`benchmark`) or parameter file.
-    #[arg(long, default_value = "benchmark")]
+    #[arg(long, default_value = "benchmark", help = BICYCLE_HELP)]
     bicycle: String,
     /// Straight running with the handlebar forward or turned through pi.
-    #[arg(long, value_enum, default_value_t = HandlebarArg::Forward)]
-    handlebar: HandlebarArg,
+    #[arg(long, value_parser = named::<Handlebar>(), default_value_t = Handlebar::Forward)]
+    handlebar: Handlebar,
     /// Orbits of the branch to compute.
     #[arg(long, default_value_t = 20)]
     max_orbits: usize,
@@ -32,7 +33,7 @@ pub struct OrbitsArgs {
     step: f64,
     /// How the branch is followed: on energy levels `step` apart (stops at a fold in
     /// energy), or by pseudo-arclength (round folds, with the notable points and the end).
-    #[arg(long, value_enum, default_value_t = Continuation::Energy)]
+    #[arg(long, value_parser = named::<Continuation>(), default_value_t = Continuation::Energy)]
     continuation: Continuation,
     /// Start from an approximately periodic run instead of the Hopf point: a CSV file of
     /// `bike sim --csv` (its columns `time`, `lean`, `steer`, `lean_rate`, `steer_rate`,
@@ -41,8 +42,8 @@ pub struct OrbitsArgs {
     #[arg(long, value_name = "CSV")]
     from: Option<PathBuf>,
     /// With `--from`: which way along the energy the branch goes first.
-    #[arg(long, value_enum, default_value_t = Direction::Down, requires = "from")]
-    direction: Direction,
+    #[arg(long, value_parser = named::<EnergyDirection>(), default_value_t = EnergyDirection::Down, requires = "from")]
+    direction: EnergyDirection,
     /// Mesh intervals of the collocation.
     #[arg(long, default_value_t = CollocationOptions::default().intervals)]
     intervals: usize,
@@ -51,7 +52,7 @@ pub struct OrbitsArgs {
     #[arg(long)]
     adaptive_mesh: bool,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::Table)]
+    #[arg(long, value_parser = formats(&[Format::Table, Format::Json]), default_value_t = Format::Table)]
     format: Format,
     /// Write to this file instead of stdout; a name ending in `.mcap` gets the branch as
     /// MCAP channels (`/orbits/hopf`, `/orbits/branch`) and one period of `--mcap-orbits`
@@ -67,30 +68,6 @@ pub struct OrbitsArgs {
     plot: Option<PathBuf>,
 }
 
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum HandlebarArg {
-    Forward,
-    Reversed,
-}
-
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum Continuation {
-    Energy,
-    Arclength,
-}
-
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum Direction {
-    Up,
-    Down,
-}
-
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum Format {
-    Table,
-    Json,
-}
-
 pub fn run(a: OrbitsArgs) -> Result<(), Failure> {
     if let Some(path) = &a.plot {
         crate::plot::check_plot_path(path)?;
@@ -104,10 +81,7 @@ pub fn run(a: OrbitsArgs) -> Result<(), Failure> {
     }
     let bicycle = load_bicycle(&a.bicycle)?;
     let model = NonlinearModel::new(&bicycle.parameters)?;
-    let handlebar = match a.handlebar {
-        HandlebarArg::Forward => Handlebar::Forward,
-        HandlebarArg::Reversed => Handlebar::Reversed,
-    };
+    let handlebar = a.handlebar;
     let hopf = model.weave_hopf(handlebar)?;
     let opts = CollocationOptions {
         intervals: a.intervals,
@@ -119,10 +93,7 @@ pub fn run(a: OrbitsArgs) -> Result<(), Failure> {
         (Some(path), _) => {
             let (times, states) = read_run(path)?;
             let start = model.orbit_from_samples(&times, &states, handlebar, &opts)?;
-            let direction = match a.direction {
-                Direction::Up => EnergyDirection::Up,
-                Direction::Down => EnergyDirection::Down,
-            };
+            let direction = a.direction;
             Some(model.orbit_branch_from(
                 &start.times,
                 &start.states,
@@ -179,7 +150,7 @@ pub fn run(a: OrbitsArgs) -> Result<(), Failure> {
             }
             serde_json::to_string(&value).expect("finite JSON") + "\n"
         }
-        Format::Table => {
+        _ => {
             let mut text = table(&hopf, &orbits);
             if let Some(b) = &branch {
                 text += &branch_table(b);

@@ -2,25 +2,23 @@
 
 use super::load_bicycle;
 use crate::Failure;
+use crate::args::{BICYCLE_HELP, Format, OUTPUT_HELP, formats};
 use crate::output::emit;
 use bike_core::LinearModel;
 use bike_core::geometry::files::DesignFile;
-use clap::{Subcommand, ValueEnum};
+use clap::Subcommand;
 use std::path::PathBuf;
 
 #[derive(Debug, Subcommand)]
 pub enum ParamsCommand {
     /// Print a parameter set (benchmark keys, SI units, radians).
     Show {
-        /// Preset name (`benchmark`), parameter file (.toml, .json, .yml, BicycleParameters
-        /// .txt) or design file.
-        #[arg(long, default_value = "benchmark")]
+        #[arg(long, default_value = "benchmark", help = BICYCLE_HELP)]
         bicycle: String,
         /// Output format.
-        #[arg(long, value_enum, default_value_t = ParamsFormat::Toml)]
-        format: ParamsFormat,
-        /// Write to this file instead of stdout.
-        #[arg(long)]
+        #[arg(long, value_parser = formats(&[Format::Toml, Format::Json]), default_value_t = Format::Toml)]
+        format: Format,
+        #[arg(long, help = OUTPUT_HELP)]
         output: Option<PathBuf>,
         /// Show the dimensions of a bicycle built from its geometry (`road-bike`, a design
         /// file) instead of its benchmark parameters; in TOML, angles also in degrees.
@@ -39,12 +37,6 @@ pub enum ParamsCommand {
     },
 }
 
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum ParamsFormat {
-    Toml,
-    Json,
-}
-
 pub fn run(command: ParamsCommand) -> Result<(), Failure> {
     match command {
         ParamsCommand::Show {
@@ -56,17 +48,17 @@ pub fn run(command: ParamsCommand) -> Result<(), Failure> {
             let bicycle = load_bicycle(&name)?;
             let p = &bicycle.parameters;
             let text = match (design, &bicycle.design, format) {
-                (false, _, ParamsFormat::Toml) => p.to_toml_string(),
-                (false, _, ParamsFormat::Json) => p.to_json_string() + "\n",
+                (false, _, Format::Toml) => p.to_toml_string(),
+                (false, _, _) => p.to_json_string() + "\n",
                 (true, None, _) => {
                     return Err(Failure::input(format!(
                         "--design: `{name}` is not built from its geometry (road-bike or a design file)"
                     )));
                 }
-                (true, Some(d), ParamsFormat::Toml) => {
+                (true, Some(d), Format::Toml) => {
                     DesignFile::to_toml_string(d, Some(&bicycle.label))
                 }
-                (true, Some(d), ParamsFormat::Json) => {
+                (true, Some(d), _) => {
                     let mut v = serde_json::to_value(d).expect("a design serializes");
                     v["name"] = bicycle.label.clone().into();
                     serde_json::to_string_pretty(&v).expect("JSON") + "\n"

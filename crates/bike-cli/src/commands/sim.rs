@@ -2,6 +2,7 @@
 
 use super::load_nonlinear_bicycle;
 use crate::Failure;
+use crate::args::{BICYCLE_HELP, Format, angle, formats};
 use crate::output::{emit, write_file};
 use crate::plot;
 use bike_core::kinematics::coordinate::*;
@@ -10,24 +11,23 @@ use bike_core::simulate::{
     Controller, Cruise, Inputs, LinearTrajectory, Signal, SimOptions, Trajectory,
 };
 use bike_core::{LinearModel, NonlinearModel, ReducedState};
-use clap::{Args, ValueEnum};
+use clap::Args;
 use serde_json::json;
 use std::fmt::Write;
 use std::path::PathBuf;
 
 #[derive(Debug, Args)]
 pub struct SimArgs {
-    /// Preset name (`benchmark`) or parameter file.
-    #[arg(long, default_value = "benchmark")]
+    #[arg(long, default_value = "benchmark", help = BICYCLE_HELP)]
     bicycle: String,
     /// Initial forward speed of the rear contact, m/s.
     #[arg(long, allow_negative_numbers = true, default_value_t = 4.6)]
     speed: f64,
     /// Initial lean, rad, or degrees with deg (5deg).
-    #[arg(long, allow_hyphen_values = true, value_parser = super::angle, default_value_t = 0.0)]
+    #[arg(long, allow_hyphen_values = true, value_parser = angle, default_value_t = 0.0)]
     lean: f64,
     /// Initial steer, rad, or degrees with deg.
-    #[arg(long, allow_hyphen_values = true, value_parser = super::angle, default_value_t = 0.0)]
+    #[arg(long, allow_hyphen_values = true, value_parser = angle, default_value_t = 0.0)]
     steer: f64,
     /// Initial lean rate, rad/s.
     #[arg(long, allow_negative_numbers = true, default_value_t = 0.5)]
@@ -97,14 +97,8 @@ pub struct SimArgs {
     #[arg(long)]
     plot: Option<PathBuf>,
     /// Summary format.
-    #[arg(long, value_enum, default_value_t = Format::Table)]
+    #[arg(long, value_parser = formats(&[Format::Table, Format::Json]), default_value_t = Format::Table)]
     format: Format,
-}
-
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum Format {
-    Table,
-    Json,
 }
 
 /// The torque signal of the flag `flag` (named in the error).
@@ -272,7 +266,7 @@ pub fn run(a: SimArgs) -> Result<(), Failure> {
             serde_json::to_string_pretty(&summary_json(&run, lin.as_ref())).expect("finite JSON")
                 + "\n"
         }
-        Format::Table => summary_table(&run),
+        _ => summary_table(&run),
     };
     emit(&text, None)
 }

@@ -3,12 +3,13 @@
 
 use super::load_nonlinear_bicycle;
 use crate::Failure;
+use crate::args::{BICYCLE_HELP, Format, OUTPUT_HELP, angle, formats, parsed};
 use crate::output::emit;
 use bike_core::control::GainSchedule;
 use bike_core::riding_support::{RidingSupport, RidingSupportOptions, riding_support};
 use bike_core::simulate::Cruise;
 use bike_core::{LinearModel, NonlinearModel, SpeedGrid};
-use clap::{Args, ValueEnum};
+use clap::Args;
 use serde_json::{Value, json};
 use std::fmt::Write;
 use std::path::PathBuf;
@@ -16,14 +17,13 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 #[derive(Debug, Args)]
 pub struct SupportArgs {
-    /// Preset name (`benchmark`) or parameter file.
-    #[arg(long, default_value = "benchmark")]
+    #[arg(long, default_value = "benchmark", help = BICYCLE_HELP)]
     bicycle: String,
     /// Forward speed at the start of the ride, m/s.
     #[arg(long, allow_negative_numbers = true, default_value_t = 1.0)]
     start_speed: f64,
     /// Lean at the start of the ride, rad, or degrees with deg.
-    #[arg(long, allow_hyphen_values = true, value_parser = super::angle, default_value_t = 0.05)]
+    #[arg(long, allow_hyphen_values = true, value_parser = angle, default_value_t = 0.05)]
     start_lean: f64,
     /// Cruising speed the drive brings the bicycle to and holds, m/s.
     #[arg(long, allow_negative_numbers = true, default_value_t = 5.0)]
@@ -35,27 +35,16 @@ pub struct SupportArgs {
     #[arg(long, allow_negative_numbers = true, default_value_t = 20.0)]
     duration: f64,
     /// Speeds of the push study START:STOP:STEP, m/s.
-    #[arg(long, default_value = "0.25:8:0.25", value_parser = parse_speeds)]
+    #[arg(long, default_value = "0.25:8:0.25", value_parser = parsed::<SpeedGrid>)]
     speeds: SpeedGrid,
     /// The lean-rate push a held speed must survive, rad/s.
     #[arg(long, allow_negative_numbers = true, default_value_t = 0.2)]
     hold_push: f64,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::Table)]
+    #[arg(long, value_parser = formats(&[Format::Table, Format::Json]), default_value_t = Format::Table)]
     format: Format,
-    /// Write to this file instead of stdout.
-    #[arg(long)]
+    #[arg(long, help = OUTPUT_HELP)]
     output: Option<PathBuf>,
-}
-
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum Format {
-    Table,
-    Json,
-}
-
-fn parse_speeds(s: &str) -> Result<SpeedGrid, String> {
-    s.parse::<SpeedGrid>().map_err(|e| e.to_string())
 }
 
 pub fn run(a: SupportArgs) -> Result<(), Failure> {
@@ -84,7 +73,7 @@ pub fn run(a: SupportArgs) -> Result<(), Failure> {
     let study = study?;
     let text = match a.format {
         Format::Json => serde_json::to_string_pretty(&json_of(&study)).expect("finite JSON") + "\n",
-        Format::Table => table(&study, &opts),
+        _ => table(&study, &opts),
     };
     emit(&text, a.output.as_deref())
 }

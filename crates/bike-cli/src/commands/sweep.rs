@@ -2,54 +2,39 @@
 
 use super::load_bicycle;
 use crate::Failure;
+use crate::args::{BICYCLE_HELP, Format, OUTPUT_HELP, formats, parsed};
 use crate::output::emit;
 use bike_core::SpeedGrid;
 use bike_core::geometry::design::DESIGN_KEYS;
-use bike_core::sweep::{ANGLE_KEYS, Axis, sweep, sweep_design};
-use clap::{Args, ValueEnum};
+use bike_core::sweep::{ANGLE_KEYS, SweepAxis, sweep, sweep_design};
+use clap::Args;
 use serde_json::{Value, json};
 use std::fmt::Write;
 use std::path::PathBuf;
 
 #[derive(Debug, Args)]
 pub struct SweepArgs {
-    /// Preset name (`benchmark`) or parameter file.
-    #[arg(long, default_value = "benchmark")]
+    #[arg(long, default_value = "benchmark", help = BICYCLE_HELP)]
     bicycle: String,
     /// A varied parameter, KEY=START:STOP:STEP (SI units; angles in rad, or degrees with deg:
     /// head_angle=68deg:75deg:1deg); give it once or twice. KEY is a
     /// benchmark key (`c`, `lam`, `w`, `rF`, ...) or, with a bicycle built from its geometry
     /// (`--bicycle road-bike`), a geometric name: `trail`, `head_angle`, `wheelbase`,
     /// `front_wheel_diameter`, `fork_offset`, `chainstay`, `rider_mass`, `rider_height`.
-    #[arg(long, required = true, value_parser = parse_axis)]
-    vary: Vec<Axis>,
+    #[arg(long, required = true, value_parser = parsed::<SweepAxis>)]
+    vary: Vec<SweepAxis>,
     /// Speeds START:STOP:STEP in m/s at which each bicycle is analysed. The grid only brackets
     /// the critical speeds, which are refined to 1e-13 m/s, so it can be coarse.
-    #[arg(long, default_value = "0:10:0.1", value_parser = parse_speeds)]
+    #[arg(long, default_value = "0:10:0.1", value_parser = parsed::<SpeedGrid>)]
     speeds: SpeedGrid,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::Csv)]
+    #[arg(long, value_parser = formats(&[Format::Csv, Format::Json]), default_value_t = Format::Csv)]
     format: Format,
-    /// Write to this file instead of stdout.
-    #[arg(long)]
+    #[arg(long, help = OUTPUT_HELP)]
     output: Option<PathBuf>,
     /// Plot: critical speeds against one parameter, or a stability map of two (.svg, .png).
     #[arg(long)]
     plot: Option<PathBuf>,
-}
-
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum Format {
-    Csv,
-    Json,
-}
-
-fn parse_axis(s: &str) -> Result<Axis, String> {
-    s.parse::<Axis>().map_err(|e| e.to_string())
-}
-
-fn parse_speeds(s: &str) -> Result<SpeedGrid, String> {
-    s.parse::<SpeedGrid>().map_err(|e| e.to_string())
 }
 
 /// A sweep in which no bicycle could be analysed is bad input: its first error, with a hint
@@ -134,7 +119,7 @@ pub fn run(a: SweepArgs) -> Result<(), Failure> {
     }
     let text = match a.format {
         Format::Json => serde_json::to_string(&json(&s)).expect("finite JSON") + "\n",
-        Format::Csv => {
+        _ => {
             let mut out = s.keys.join(",");
             out.push_str(",weave_speed,capsize_speed,stable_from,stable_to,error\n");
             let num = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_default();

@@ -3,10 +3,11 @@
 
 use super::load_nonlinear_bicycle;
 use crate::Failure;
+use crate::args::{BICYCLE_HELP, Format, OUTPUT_HELP, angle, formats, named};
 use crate::output::emit;
 use bike_core::Handlebar;
-use bike_core::steady::{Family, FamilyOptions, SteadyTurn, SteadyTurns};
-use clap::{Args, Subcommand, ValueEnum};
+use bike_core::steady::{FamilyOptions, SteadyTurn, SteadyTurns, TurnFamily};
+use clap::{Args, Subcommand};
 use serde_json::{Value, json};
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -23,35 +24,12 @@ pub enum TurnsCommand {
     TorqueMap(TorqueMapArgs),
 }
 
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum Format {
-    Table,
-    Csv,
-    Json,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, ValueEnum)]
-pub enum Side {
-    Forward,
-    Reversed,
-}
-
-impl From<Side> for Handlebar {
-    fn from(s: Side) -> Self {
-        match s {
-            Side::Forward => Handlebar::Forward,
-            Side::Reversed => Handlebar::Reversed,
-        }
-    }
-}
-
 #[derive(Debug, Args)]
 pub struct FamiliesArgs {
-    /// Preset name (`benchmark`) or parameter file.
-    #[arg(long, default_value = "benchmark")]
+    #[arg(long, default_value = "benchmark", help = BICYCLE_HELP)]
     bicycle: String,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::Table)]
+    #[arg(long, value_parser = formats(&[Format::Table, Format::Csv, Format::Json]), default_value_t = Format::Table)]
     format: Format,
     /// Write to this file instead of stdout; a name ending in `.mcap` gets the families and
     /// points as MCAP channels (`/steady/families`, `/steady/points`).
@@ -62,7 +40,7 @@ pub struct FamiliesArgs {
     #[arg(long)]
     plot: Option<PathBuf>,
     /// Largest continuation step, rad, or degrees with deg.
-    #[arg(long, value_parser = super::angle, default_value_t = FamilyOptions::default().max_step)]
+    #[arg(long, value_parser = angle, default_value_t = FamilyOptions::default().max_step)]
     max_step: f64,
     /// Fewest points per family.
     #[arg(long, default_value_t = FamilyOptions::default().min_points)]
@@ -71,8 +49,7 @@ pub struct FamiliesArgs {
 
 #[derive(Debug, Args)]
 pub struct SolveArgs {
-    /// Preset name (`benchmark`) or parameter file.
-    #[arg(long, default_value = "benchmark")]
+    #[arg(long, default_value = "benchmark", help = BICYCLE_HELP)]
     bicycle: String,
     /// Radius of the rear wheel centre's path, m: positive for a turn to the right, negative
     /// to the left.
@@ -84,14 +61,14 @@ pub struct SolveArgs {
     radius: Option<f64>,
     /// Lean to start Newton's method from, rad, or degrees with deg. Without guesses the turn is looked up on the
     /// traced families (the one leaning least, on the chosen handlebar side).
-    #[arg(long, allow_hyphen_values = true, value_parser = super::angle)]
+    #[arg(long, allow_hyphen_values = true, value_parser = angle)]
     lean_guess: Option<f64>,
     /// Steer to start Newton's method from, rad, or degrees with deg.
-    #[arg(long, allow_hyphen_values = true, value_parser = super::angle)]
+    #[arg(long, allow_hyphen_values = true, value_parser = angle)]
     steer_guess: Option<f64>,
     /// Handlebar side of the turn looked up on the families (and of the default steer guess).
-    #[arg(long, value_enum)]
-    handlebar: Option<Side>,
+    #[arg(long, value_parser = named::<Handlebar>())]
+    handlebar: Option<Handlebar>,
     /// Solve with gravity set to zero: the infinite-speed limit K (any speed; `--radius` is
     /// then not needed; without guesses, from the K ends of the families).
     #[arg(long)]
@@ -100,14 +77,13 @@ pub struct SolveArgs {
     #[arg(long, default_value_t = 1.0)]
     speed: f64,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::Table)]
+    #[arg(long, value_parser = formats(&[Format::Table, Format::Json]), default_value_t = Format::Table)]
     format: Format,
 }
 
 #[derive(Debug, Args)]
 pub struct TorqueMapArgs {
-    /// Preset name (`benchmark`) or parameter file.
-    #[arg(long, default_value = "benchmark")]
+    #[arg(long, default_value = "benchmark", help = BICYCLE_HELP)]
     bicycle: String,
     /// Rear contact speeds, m/s: START:STOP:STEP or a comma-separated list.
     #[arg(long, allow_hyphen_values = true, default_value = "2:8:1")]
@@ -116,10 +92,9 @@ pub struct TorqueMapArgs {
     #[arg(long, allow_hyphen_values = true, default_value = "5,10,20,50")]
     radii: String,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::Csv)]
+    #[arg(long, value_parser = formats(&[Format::Csv, Format::Json]), default_value_t = Format::Csv)]
     format: Format,
-    /// Write to this file instead of stdout.
-    #[arg(long)]
+    #[arg(long, help = OUTPUT_HELP)]
     output: Option<PathBuf>,
 }
 
@@ -190,7 +165,7 @@ fn families(a: FamiliesArgs) -> Result<(), Failure> {
             }
             out
         }
-        Format::Table => families_table(&bicycle.label, &fams),
+        _ => families_table(&bicycle.label, &fams),
     };
     emit(&text, a.output.as_deref())
 }
@@ -199,7 +174,7 @@ fn families(a: FamiliesArgs) -> Result<(), Failure> {
 pub fn families_of(
     p: &bike_core::Parameters,
     a: &FamiliesArgs,
-) -> Result<(SteadyTurns, Vec<Family>, FamilyOptions), Failure> {
+) -> Result<(SteadyTurns, Vec<TurnFamily>, FamilyOptions), Failure> {
     let turns = SteadyTurns::new(p)?;
     let options = FamilyOptions {
         max_step: a.max_step,
@@ -212,7 +187,7 @@ pub fn families_of(
 }
 
 /// The `--format json` object of `bike turns families`; its keys are an interface.
-pub fn families_json(p: &bike_core::Parameters, turns: &SteadyTurns, fams: &[Family]) -> Value {
+pub fn families_json(p: &bike_core::Parameters, turns: &SteadyTurns, fams: &[TurnFamily]) -> Value {
     let list: Vec<Value> = fams.iter().map(family_json).collect();
     json!({
         "bicycle": p.name,
@@ -233,7 +208,7 @@ fn opt(x: Option<f64>, digits: usize) -> String {
     }
 }
 
-fn families_table(label: &str, fams: &[Family]) -> String {
+fn families_table(label: &str, fams: &[TurnFamily]) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
@@ -282,7 +257,7 @@ fn families_table(label: &str, fams: &[Family]) -> String {
 
 /// The keys scripts rely on (`label`, `handlebar`, `ends[{label, reason}]`, `points{…}`), and
 /// more.
-fn family_json(f: &Family) -> Value {
+fn family_json(f: &TurnFamily) -> Value {
     let col = |g: &dyn Fn(&SteadyTurn) -> Value| -> Value {
         Value::Array(f.points.iter().map(g).collect())
     };
@@ -321,7 +296,7 @@ fn solve(a: SolveArgs) -> Result<(), Failure> {
     let bicycle = load_nonlinear_bicycle(&a.bicycle)?;
     let p = &bicycle.parameters;
     let turns = SteadyTurns::new(p)?;
-    let side = a.handlebar.map(Handlebar::from);
+    let side = a.handlebar;
     let t = if a.zero_gravity {
         let guess = match (a.lean_guess, a.steer_guess) {
             (None, None) => None,
@@ -338,7 +313,7 @@ fn solve(a: SolveArgs) -> Result<(), Failure> {
         Format::Json | Format::Csv => {
             serde_json::to_string(&turn_json(&t)).expect("finite JSON") + "\n"
         }
-        Format::Table => turn_table(&t),
+        _ => turn_table(&t),
     };
     emit(&text, None)
 }
@@ -425,7 +400,7 @@ fn torque_map(a: TorqueMapArgs) -> Result<(), Failure> {
             .expect("finite JSON")
                 + "\n"
         }
-        Format::Csv | Format::Table => {
+        _ => {
             let mut out = String::from(
                 "speed,radius_rear_wheel_centre,lean,steer,handlebar,steer_torque,stable\n",
             );

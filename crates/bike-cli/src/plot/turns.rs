@@ -2,7 +2,7 @@
 
 use super::{Frame, Key, Legend, PALETTE, chart, failed, render};
 use crate::Failure;
-use bike_core::steady::{Family, SpecialKind};
+use bike_core::steady::{SpecialKind, TurnFamily};
 use bike_core::units::wrap_angle as wrap;
 use plotters::prelude::*;
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -11,7 +11,7 @@ use std::path::Path;
 /// Draw lean and steer of every hands-free steady turn of `label`'s bicycle against
 /// arctan(front wheel speed / 4 m/s), with all four images of each family (mirror and time
 /// reversal), families coloured, stable parts thick, to `path` (.svg or .png).
-pub fn turns(path: &Path, label: &str, families: &[Family]) -> Result<(), Failure> {
+pub fn turns(path: &Path, label: &str, families: &[TurnFamily]) -> Result<(), Failure> {
     render!(
         path,
         &format!("Hands-free steady turns of {label}"),
@@ -20,7 +20,7 @@ pub fn turns(path: &Path, label: &str, families: &[Family]) -> Result<(), Failur
     )
 }
 
-fn draw<DB: DrawingBackend>(frame: &Frame<DB>, families: &[Family]) -> Result<(), String>
+fn draw<DB: DrawingBackend>(frame: &Frame<DB>, families: &[TurnFamily]) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {

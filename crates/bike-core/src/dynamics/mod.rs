@@ -25,7 +25,7 @@ use serde::{Deserialize, Serialize};
 /// Which derivation computes the accelerations.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 #[serde(rename_all = "kebab-case")]
-pub enum Method {
+pub enum Formulation {
     /// Newton–Euler with contact forces (Basu-Mandal et al. 2007, §5).
     #[default]
     NewtonEuler,
@@ -36,6 +36,8 @@ pub enum Method {
     /// ([`kane::accelerations_and_contact_forces`]).
     Kane,
 }
+
+crate::named!(Formulation, "formulation", [NewtonEuler => "newton-euler", Lagrange => "lagrange", Kane => "kane"]);
 
 /// Input torques, N m.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
@@ -62,7 +64,7 @@ impl Torques {
 /// [`kinematics::coordinate`](crate::kinematics::coordinate) for the order), consistent with
 /// the holonomic and rolling constraints.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct State {
+pub struct FullState {
     /// Coordinates `[x, y, yaw, lean, pitch, steer, rear_wheel, front_wheel]` (m, rad).
     pub q: [f64; 8],
     /// Their time derivatives (m/s, rad/s).
@@ -257,7 +259,7 @@ pub fn partition_determinant<T: Real>(geo: &Geometry<T>, q: &[T; 8]) -> T {
 pub fn reduced_accelerations<T: Real>(
     p: &Parameters,
     geo: &Geometry<T>,
-    method: Method,
+    method: Formulation,
     coordinates: [T; 7],
     rates: [T; 3],
     torques: [T; 3],
@@ -273,19 +275,19 @@ pub fn reduced_accelerations<T: Real>(
         // Kane's method solves the rolling constraints itself (its speed map): one pose, and
         // the dependent speeds from it. Only where it fails is the general solve run, for its
         // error (a singular partition) before the generic one.
-        Method::Kane => match kane::accelerations(geo, &pose(geo, &q), rates, torques) {
+        Formulation::Kane => match kane::accelerations(geo, &pose(geo, &q), rates, torques) {
             Some(solution) => solution,
             None => {
                 dependent_speeds(geo, &q, rates)?;
                 return Err(singular.into());
             }
         },
-        Method::NewtonEuler => {
+        Formulation::NewtonEuler => {
             let u = dependent_speeds(geo, &q, rates)?;
             let udot = newton_euler::accelerations(geo, &pose(geo, &q), &u, torques);
             (u, udot.ok_or(singular)?.0)
         }
-        Method::Lagrange => {
+        Formulation::Lagrange => {
             let u = dependent_speeds(geo, &q, rates)?;
             (
                 u,
@@ -311,7 +313,7 @@ pub fn hands_free_rates<T: Real>(
     let (_, _, udot) = reduced_accelerations(
         p,
         geo,
-        Method::NewtonEuler,
+        Formulation::NewtonEuler,
         [z, z, z, x[0], x[1], z, z],
         [x[2], x[3], x[4]],
         [z, z, z],
@@ -338,13 +340,13 @@ pub fn hands_free_energy<T: Real>(
 /// The nonlinear Whipple–Carvallo bicycle for one validated parameter set (`f64`).
 ///
 /// ```
-/// use bike_core::{Method, NonlinearModel, Parameters, ReducedState, Torques};
+/// use bike_core::{Formulation, NonlinearModel, Parameters, ReducedState, Torques};
 /// let bike = NonlinearModel::new(&Parameters::benchmark()).unwrap();
 /// let state = bike
 ///     .state(&ReducedState { lean: 0.1, rear_wheel_rate: -4.0 / 0.3, ..Default::default() })
 ///     .unwrap();
-/// let ne = bike.accelerations(&state, Torques::default(), Method::NewtonEuler).unwrap();
-/// let la = bike.accelerations(&state, Torques::default(), Method::Lagrange).unwrap();
+/// let ne = bike.accelerations(&state, Torques::default(), Formulation::NewtonEuler).unwrap();
+/// let la = bike.accelerations(&state, Torques::default(), Formulation::Lagrange).unwrap();
 /// assert!((ne.udot[3] - la.udot[3]).abs() < 1e-10);
 /// ```
 #[derive(Debug, Clone)]
@@ -387,7 +389,7 @@ impl NonlinearModel {
     }
 
     /// Complete a reduced state: pitch and dependent speeds.
-    pub fn state(&self, r: &ReducedState) -> Result<State, BikeError> {
+    pub fn state(&self, r: &ReducedState) -> Result<FullState, BikeError> {
         for (f, v) in [
             ("x", r.x),
             ("y", r.y),
@@ -422,7 +424,7 @@ impl NonlinearModel {
             }
             .into());
         }
-        Ok(State { q, u })
+        Ok(FullState { q, u })
     }
 
     /// An orthonormal basis (three vectors) of the speeds allowed by the rolling constraints
@@ -447,12 +449,12 @@ impl NonlinearModel {
 
     /// Check that a full state is finite and satisfies the constraints (pitch to 1e-9 m of
     /// front contact height, rolling to 1e-9 m/s relative to the speed scale).
-    pub fn check_state(&self, s: &State) -> Result<(), StateError> {
+    pub fn check_state(&self, s: &FullState) -> Result<(), StateError> {
         self.checked_pose(s).map(|_| ())
     }
 
     /// [`check_state`](Self::check_state), returning the pose it computed.
-    fn checked_pose(&self, s: &State) -> Result<crate::kinematics::Pose<f64>, StateError> {
+    fn checked_pose(&self, s: &FullState) -> Result<crate::kinematics::Pose<f64>, StateError> {
         for k in 0..8 {
             finite(coordinate::NAMES[k], s.q[k])?;
             finite(coordinate::NAMES[k], s.u[k])?;
@@ -481,9 +483,9 @@ impl NonlinearModel {
     /// A state whose accelerations overflow is an error ([`NumericalError::Overflow`]).
     pub fn accelerations(
         &self,
-        s: &State,
+        s: &FullState,
         torques: Torques,
-        method: Method,
+        method: Formulation,
     ) -> Result<Accelerations, BikeError> {
         let a = self.accelerations_unchecked(s, torques, method)?;
         let forces = a
@@ -506,14 +508,19 @@ impl NonlinearModel {
     /// errors.
     ///
     /// ```
-    /// use bike_core::{Method, NonlinearModel, Parameters, ReducedState, Torques};
+    /// use bike_core::{Formulation, NonlinearModel, Parameters, ReducedState, Torques};
     /// let bike = NonlinearModel::new(&Parameters::benchmark()).unwrap();
     /// let s = bike.state(&ReducedState { lean: 0.1, rear_wheel_rate: -15.0, ..Default::default() }).unwrap();
-    /// let all = bike.accelerations(&s, Torques::default(), Method::Kane).unwrap();
-    /// assert_eq!(bike.udot(&s, Torques::default(), Method::Kane).unwrap(), all.udot);
+    /// let all = bike.accelerations(&s, Torques::default(), Formulation::Kane).unwrap();
+    /// assert_eq!(bike.udot(&s, Torques::default(), Formulation::Kane).unwrap(), all.udot);
     /// ```
-    pub fn udot(&self, s: &State, torques: Torques, method: Method) -> Result<[f64; 8], BikeError> {
-        if method != Method::Kane {
+    pub fn udot(
+        &self,
+        s: &FullState,
+        torques: Torques,
+        method: Formulation,
+    ) -> Result<[f64; 8], BikeError> {
+        if method != Formulation::Kane {
             return self.accelerations(s, torques, method).map(|a| a.udot);
         }
         let x = self.checked_pose(s)?;
@@ -540,9 +547,9 @@ impl NonlinearModel {
 
     fn accelerations_unchecked(
         &self,
-        s: &State,
+        s: &FullState,
         torques: Torques,
-        method: Method,
+        method: Formulation,
     ) -> Result<Accelerations, BikeError> {
         let x = self.checked_pose(s)?;
         finite("lean_torque", torques.lean)?;
@@ -553,7 +560,7 @@ impl NonlinearModel {
             system: "constrained system of the equations of motion",
         };
         match method {
-            Method::NewtonEuler => {
+            Formulation::NewtonEuler => {
                 let (udot, f) =
                     newton_euler::accelerations(&self.geometry, &x, &s.u, tau).ok_or(singular)?;
                 Ok(Accelerations {
@@ -561,7 +568,7 @@ impl NonlinearModel {
                     contact_forces: Some(f.into()),
                 })
             }
-            Method::Lagrange => {
+            Formulation::Lagrange => {
                 let udot =
                     lagrange::accelerations(&self.parameters, &s.q, &s.u, tau).ok_or(singular)?;
                 Ok(Accelerations {
@@ -569,7 +576,7 @@ impl NonlinearModel {
                     contact_forces: None,
                 })
             }
-            Method::Kane => {
+            Formulation::Kane => {
                 let w = INDEPENDENT_SPEEDS.map(|k| s.u[k]);
                 let (_, udot, f) =
                     kane::accelerations_and_contact_forces(&self.geometry, &x, w, tau)
@@ -600,13 +607,17 @@ impl NonlinearModel {
     }
 
     /// Contact forces of the ground on the wheels (Newton–Euler), N.
-    pub fn contact_forces(&self, s: &State, torques: Torques) -> Result<ContactForces, BikeError> {
-        let a = self.accelerations(s, torques, Method::NewtonEuler)?;
+    pub fn contact_forces(
+        &self,
+        s: &FullState,
+        torques: Torques,
+    ) -> Result<ContactForces, BikeError> {
+        let a = self.accelerations(s, torques, Formulation::NewtonEuler)?;
         Ok(a.contact_forces.expect("Newton-Euler gives contact forces"))
     }
 
     /// Total energy `T + V`, J.
-    pub fn energy(&self, s: &State) -> f64 {
+    pub fn energy(&self, s: &FullState) -> f64 {
         let x = pose(&self.geometry, &s.q);
         energy::kinetic_energy(&self.geometry, &x, &motion(&x, &s.u))
             + energy::potential_energy(&self.geometry, &x)
@@ -614,7 +625,7 @@ impl NonlinearModel {
 
     /// Time derivative of the total energy along the given accelerations, W (exact, by a
     /// directional derivative).
-    pub fn energy_rate(&self, s: &State, udot: &[f64; 8]) -> f64 {
+    pub fn energy_rate(&self, s: &FullState, udot: &[f64; 8]) -> f64 {
         use num_dual::Dual64;
         let geo = Geometry::<Dual64>::new(&self.parameters);
         let t = Dual64::from_re(0.0).derivative();

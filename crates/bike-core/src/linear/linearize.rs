@@ -10,7 +10,7 @@
 //! are `-M` times the position and rate blocks of the Jacobian at speed `v`.
 
 use super::{CanonicalMatrices, LinearModel};
-use crate::dynamics::{Method, NonlinearModel, reduced_accelerations};
+use crate::dynamics::{Formulation, NonlinearModel, reduced_accelerations};
 use crate::error::{BikeError, InputError, NumericalError};
 use crate::kinematics::{Geometry, Handlebar, coordinate};
 use crate::scalar::Real;
@@ -50,12 +50,12 @@ impl NonlinearModel {
         &self,
         v: f64,
         handlebar: Handlebar,
-        method: Method,
+        method: Formulation,
         pitch_guess: f64,
     ) -> Result<[[f64; 6]; 2], BikeError> {
         match method {
             // One pass with a 6-component dual number.
-            Method::NewtonEuler | Method::Kane => {
+            Formulation::NewtonEuler | Formulation::Kane => {
                 let seed = |x: f64, i: usize| {
                     D6::new(x, Derivative::derivative_generic(Const::<6>, U1, i))
                 };
@@ -69,7 +69,7 @@ impl NonlinearModel {
             // The Lagrange formulation already differentiates twice inside; nesting a
             // 6-component dual there would make every scalar ~9 kB. Six passes with a
             // one-component dual, on a thread with room for the nested numbers, instead.
-            Method::Lagrange => std::thread::scope(|scope| {
+            Formulation::Lagrange => std::thread::scope(|scope| {
                 std::thread::Builder::new()
                     .stack_size(256 << 20)
                     .spawn_scoped(scope, || {
@@ -104,7 +104,7 @@ impl NonlinearModel {
         &self,
         v: f64,
         handlebar: Handlebar,
-        method: Method,
+        method: Formulation,
         pitch_guess: f64,
         seed: impl Fn(f64, usize) -> T,
     ) -> Result<[T; 8], BikeError> {
@@ -130,10 +130,10 @@ impl NonlinearModel {
     /// Exact linearization about upright straight running at forward speed `v` (m/s).
     ///
     /// ```
-    /// use bike_core::{Handlebar, Method, NonlinearModel, Parameters, canonical_matrices};
+    /// use bike_core::{Handlebar, Formulation, NonlinearModel, Parameters, canonical_matrices};
     /// let p = Parameters::benchmark();
     /// let lin = NonlinearModel::new(&p).unwrap()
-    ///     .linearize(5.0, Handlebar::Forward, Method::NewtonEuler).unwrap();
+    ///     .linearize(5.0, Handlebar::Forward, Formulation::NewtonEuler).unwrap();
     /// let closed = canonical_matrices(&p);
     /// assert!((lin.matrices.k2 - closed.k2).norm() < 1e-10);
     /// ```
@@ -141,7 +141,7 @@ impl NonlinearModel {
         &self,
         v: f64,
         handlebar: Handlebar,
-        method: Method,
+        method: Formulation,
     ) -> Result<Linearization, BikeError> {
         if !v.is_finite() {
             return Err(InputError::InvalidSpeed { speed: v }.into());

@@ -21,6 +21,31 @@ pub enum ManoeuvreObjective {
     Time,
 }
 
+crate::named!(ManoeuvreObjective, "objective", [Effort => "effort", Tracking => "tracking", Time => "time"]);
+
+/// What a user may set on a manoeuvre beyond its objective's defaults, as the shells take it
+/// (`--effort-weight`, `max_lean=…`): each `None` keeps the objective's default
+/// ([`Manoeuvre::configured`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ManoeuvreSettings {
+    /// Weight of `∫ T_delta² dt`, per N² m² s.
+    pub effort_weight: Option<f64>,
+    /// Weight of `∫ d² dt` to the path, per m² s.
+    pub tracking_weight: Option<f64>,
+    /// Weight of the duration, per s (positive frees the duration).
+    pub time_weight: Option<f64>,
+    /// Add the drive torque on the rear wheel as an input (the time objective always has it).
+    pub drive: bool,
+    /// Bound on |steer torque|, N m.
+    pub max_steer_torque: Option<f64>,
+    /// Bound on |drive torque|, N m.
+    pub max_drive_torque: Option<f64>,
+    /// Bound on |lean|, rad.
+    pub max_lean: Option<f64>,
+    /// The collocation rule.
+    pub collocation: Collocation,
+}
+
 /// The weights, inputs and bounds of a manoeuvre.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Manoeuvre {
@@ -99,6 +124,41 @@ impl Manoeuvre {
             tracking_weight: m.tracking_weight.max(1.0),
             ..m
         }
+    }
+
+    /// The manoeuvre of `objective` at `speed` (m/s) on `nodes` nodes ([`new`](Self::new),
+    /// or [`following`](Self::following) a path when `following`), with what `settings` sets
+    /// in place of the defaults; the drive is added when either asks for it.
+    ///
+    /// ```
+    /// use bike_core::optimal::{Manoeuvre, ManoeuvreObjective, ManoeuvreSettings};
+    /// let settings = ManoeuvreSettings { max_lean: Some(0.3), ..Default::default() };
+    /// let m = Manoeuvre::configured(ManoeuvreObjective::Effort, 5.0, 60, false, &settings);
+    /// assert_eq!(m.max_lean, 0.3);
+    /// assert_eq!(m.effort_weight, Manoeuvre::new(ManoeuvreObjective::Effort, 5.0, 60).effort_weight);
+    /// ```
+    pub fn configured(
+        objective: ManoeuvreObjective,
+        speed: f64,
+        nodes: usize,
+        following: bool,
+        settings: &ManoeuvreSettings,
+    ) -> Manoeuvre {
+        let mut m = if following {
+            Manoeuvre::following(objective, speed, nodes)
+        } else {
+            Manoeuvre::new(objective, speed, nodes)
+        };
+        let s = settings;
+        m.effort_weight = s.effort_weight.unwrap_or(m.effort_weight);
+        m.tracking_weight = s.tracking_weight.unwrap_or(m.tracking_weight);
+        m.time_weight = s.time_weight.unwrap_or(m.time_weight);
+        m.drive |= s.drive;
+        m.max_steer_torque = s.max_steer_torque.unwrap_or(m.max_steer_torque);
+        m.max_drive_torque = s.max_drive_torque.unwrap_or(m.max_drive_torque);
+        m.max_lean = s.max_lean.unwrap_or(m.max_lean);
+        m.collocation = s.collocation;
+        m
     }
 
     fn validate(&self) -> Result<(), InputError> {

@@ -29,8 +29,8 @@ mod system;
 mod transcription;
 
 pub use manoeuvre::{
-    Manoeuvre, ManoeuvreObjective, lane_change, lane_change_problem, lane_change_with,
-    nodes_trajectory, path_following,
+    Manoeuvre, ManoeuvreObjective, ManoeuvreSettings, lane_change, lane_change_problem,
+    lane_change_with, nodes_trajectory, path_following,
 };
 pub use nlp::{Entry, Nlp};
 pub use path::{Path, PathTracking};

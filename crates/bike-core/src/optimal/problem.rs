@@ -15,6 +15,8 @@ pub enum Collocation {
     BackwardEuler,
 }
 
+crate::named!(Collocation, "collocation", [Trapezoidal => "trapezoidal", BackwardEuler => "backward-euler"]);
+
 impl Collocation {
     /// The weights `(a, b)` of `f_k` and `f_{k+1}` in the defect.
     pub(super) fn weights(self) -> (f64, f64) {

@@ -150,6 +150,23 @@ pub enum EnergyDirection {
     Down,
 }
 
+crate::named!(EnergyDirection, "direction", [Up => "up", Down => "down"]);
+
+/// How a branch of orbits from the Hopf point is followed: on energy levels a step apart
+/// ([`NonlinearModel::weave_orbits`], which stops at a fold in energy), or by
+/// pseudo-arclength ([`NonlinearModel::orbit_branch`], round folds, with the notable points
+/// and the end).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Continuation {
+    /// On energy levels a step apart.
+    #[default]
+    Energy,
+    /// By pseudo-arclength.
+    Arclength,
+}
+
+crate::named!(Continuation, "continuation", [Energy => "energy", Arclength => "arclength"]);
+
 impl NonlinearModel {
     /// The branch of periodic weave motions born at the Hopf point `hopf`, followed by
     /// pseudo-arclength continuation (Keller's method) through folds in energy, with its

@@ -47,6 +47,6 @@ mod mesh;
 mod orbit;
 mod point;
 
-pub use branch::{BranchEnd, BranchOptions, EnergyDirection, OrbitBranch};
+pub use branch::{BranchEnd, BranchOptions, Continuation, EnergyDirection, OrbitBranch};
 pub use branch_points::{BranchPoint, BranchPointKind};
 pub use orbit::{CollocationOptions, PeriodicOrbit};

@@ -27,11 +27,11 @@ pub mod stability;
 pub mod torque_map;
 
 pub use families::{
-    End, Family, FamilyEnd, FamilyHandlebar, FamilyOptions, SpecialKind, SpecialPoint,
+    End, FamilyEnd, FamilyHandlebar, FamilyOptions, SpecialKind, SpecialPoint, TurnFamily,
 };
 pub use torque_map::TorqueMap;
 
-use crate::dynamics::{ContactForces, State, newton_euler};
+use crate::dynamics::{ContactForces, FullState, newton_euler};
 use crate::error::{BikeError, InputError, NumericalError, ParameterError, StateError};
 use crate::kinematics::coordinate::*;
 use crate::kinematics::{Geometry, Handlebar};
@@ -93,7 +93,7 @@ pub struct SteadyTurn {
     /// The full state of the motion at zero yaw, position and wheel angles (to start a
     /// simulation from, or to check with the equations of motion).
     #[serde(skip)]
-    pub state: State,
+    pub state: FullState,
 }
 
 fn pairs<S: serde::Serializer>(v: &[C64; 4], s: S) -> Result<S::Ok, S::Error> {
@@ -260,7 +260,7 @@ impl SteadyTurns {
             friction,
             eigenvalues,
             stable: eigenvalues.iter().all(|l| l.re < 0.0),
-            state: State {
+            state: FullState {
                 q: [0.0, 0.0, 0.0, lean, c.pitch, steer, 0.0, 0.0],
                 u,
             },
@@ -401,7 +401,7 @@ impl SteadyTurns {
             Handlebar::Forward
         };
         let m = model
-            .linearize(0.0, h, crate::dynamics::Method::NewtonEuler)?
+            .linearize(0.0, h, crate::dynamics::Formulation::NewtonEuler)?
             .matrices;
         let g = self.g;
         let det = |v2: f64| (m.k0 * g + m.k2 * v2).determinant();

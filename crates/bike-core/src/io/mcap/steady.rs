@@ -20,7 +20,7 @@ use std::path::Path;
 pub fn write_steady_families(
     path: &Path,
     turns: &crate::steady::SteadyTurns,
-    families: &[crate::steady::Family],
+    families: &[crate::steady::TurnFamily],
     metadata: BTreeMap<String, String>,
 ) -> Result<(), OutputError> {
     write_atomically(path, |ctx, fail| {

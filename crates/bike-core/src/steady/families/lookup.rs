@@ -8,7 +8,7 @@ impl SteadyTurns {
     /// circle of `radius` (m, positive to the right): each sign change of the curvature
     /// error between neighbouring points, refined by [`SteadyTurns::solve`]. Ordered along
     /// the family.
-    pub fn on_family(&self, family: &Family, radius: f64) -> Vec<SteadyTurn> {
+    pub fn on_family(&self, family: &TurnFamily, radius: f64) -> Vec<SteadyTurn> {
         let mut out: Vec<SteadyTurn> = Vec::new();
         if !radius.is_finite() || radius == 0.0 {
             return out;

@@ -226,7 +226,7 @@ pub struct SpecialPoint {
 
 /// One family of hands-free steady turns.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Family {
+pub struct TurnFamily {
     /// The letters of its ends, `"B-A"`.
     pub label: String,
     /// Handlebar side.
@@ -280,7 +280,7 @@ impl SteadyTurns {
     /// assert_eq!(labels, ["B-A", "C-E", "F-K"]);
     /// # Ok::<(), bike_core::BikeError>(())
     /// ```
-    pub fn families(&self, o: &FamilyOptions) -> Result<Vec<Family>, BikeError> {
+    pub fn families(&self, o: &FamilyOptions) -> Result<Vec<TurnFamily>, BikeError> {
         self.families_with(o, None)
     }
 
@@ -290,7 +290,7 @@ impl SteadyTurns {
         &self,
         o: &FamilyOptions,
         cancel: Option<&std::sync::atomic::AtomicBool>,
-    ) -> Result<Vec<Family>, BikeError> {
+    ) -> Result<Vec<TurnFamily>, BikeError> {
         let cancelled = || cancel.is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed));
         let bad = |reason: String| -> BikeError { InputError::InvalidOption { reason }.into() };
         if self.gravity() == 0.0 {
@@ -355,7 +355,7 @@ impl SteadyTurns {
             }
             traced.push(path);
         }
-        let mut families: Vec<Family> = traced
+        let mut families: Vec<TurnFamily> = traced
             .into_iter()
             .map(|(nodes, ends)| {
                 if cancelled() {
@@ -374,7 +374,7 @@ impl SteadyTurns {
         mut nodes: Vec<Node>,
         mut ends: [End; 2],
         cancel: Option<&std::sync::atomic::AtomicBool>,
-    ) -> Result<Family, BikeError> {
+    ) -> Result<TurnFamily, BikeError> {
         // Ends in the paper's order of letters.
         let rank = |l: &str| "BCFEAK".find(l).unwrap_or(9);
         if rank(&ends[1].label) < rank(&ends[0].label) {
@@ -418,7 +418,7 @@ impl SteadyTurns {
             FamilyHandlebar::Mixed
         };
         let special_points = self.special_points(&nodes, &points);
-        Ok(Family {
+        Ok(TurnFamily {
             label: format!("{}-{}", ends[0].label, ends[1].label),
             handlebar,
             ends,

@@ -1,0 +1,64 @@
+//! What the subcommands' arguments share: the output formats, the `--bicycle` and `--output`
+//! help, and value parsers for anything bike-core parses (`FromStr`) or names
+//! ([`bike_core::Named`]), so that every command reads a speed grid, an angle or a choice the
+//! same way and `--help` lists the core's names.
+
+use bike_core::Named;
+use clap::builder::{PossibleValuesParser, TypedValueParser};
+
+/// The help of `--bicycle`.
+pub const BICYCLE_HELP: &str = "Preset name (`benchmark`, `road-bike`, `two-mass-skate`, `projection-method`), parameter file (.toml, .json, .yml, BicycleParameters .txt) or design file";
+
+/// The help of an `--output` that takes the formatted output.
+pub const OUTPUT_HELP: &str = "Write the output to this file instead of stdout";
+
+/// An output format. Each command offers some of them ([`formats`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// A table for people.
+    Table,
+    /// Comma-separated values.
+    Csv,
+    /// JSON, whose keys are an interface (docs/cli.md).
+    Json,
+    /// TOML (parameter sets).
+    Toml,
+}
+
+bike_core::named!(Format, "format", [Table => "table", Csv => "csv", Json => "json", Toml => "toml"]);
+
+/// The parser of a `--format` that offers `allowed` (listed in `--help` in that order).
+pub fn formats(allowed: &'static [Format]) -> impl TypedValueParser<Value = Format> {
+    PossibleValuesParser::new(allowed.iter().map(|f| f.as_str()))
+        .map(|s| Format::from_name(&s).expect("one of the possible values"))
+}
+
+/// The parser of a choice bike-core names (`--handlebar forward|reversed`): `--help` lists
+/// the core's names.
+pub fn named<T: Named + Clone + Send + Sync>() -> impl TypedValueParser<Value = T> {
+    PossibleValuesParser::new(T::names()).map(|s| T::from_name(&s).expect("a possible value"))
+}
+
+/// The parser of a choice among some of the values bike-core names (`--method
+/// newton-euler|lagrange` of the formulations).
+pub fn named_among<T: Named + Clone + Send + Sync>(
+    allowed: &'static [T],
+) -> impl TypedValueParser<Value = T> {
+    PossibleValuesParser::new(allowed.iter().map(|v| v.name()))
+        .map(|s| T::from_name(&s).expect("a possible value"))
+}
+
+/// The parser of anything bike-core reads from text (a speed grid, a sweep axis, a torque
+/// signal), its error as the message.
+pub fn parsed<T>(s: &str) -> Result<T, String>
+where
+    T: std::str::FromStr,
+    T::Err: std::fmt::Display,
+{
+    s.parse::<T>().map_err(|e| e.to_string())
+}
+
+/// An angle typed by a user: radians, or degrees with `deg` (`--lean 5deg`).
+pub fn angle(s: &str) -> Result<f64, String> {
+    bike_core::units::parse_angle(s).map_err(|e| e.to_string())
+}
