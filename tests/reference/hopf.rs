@@ -42,11 +42,7 @@ fn the_hopf_point_is_the_linear_models_weave_speed_and_frequency() {
     assert!((h.period - 2.0 * std::f64::consts::PI / 3.43503384866144).abs() < 1e-9);
     // The eigenvector is the linear model's: A q = i omega q with A from the closed forms.
     let (a, _) = linear.state_space(h.speed);
-    let q: Vec<bike_core::C64> = h
-        .eigenvector
-        .iter()
-        .map(|z| bike_core::C64::new(z[0], z[1]))
-        .collect();
+    let q = h.eigenvector;
     for i in 0..4 {
         let aq: bike_core::C64 = (0..4).map(|j| q[j] * a[(i, j)]).sum();
         let iwq = q[i] * bike_core::C64::new(0.0, h.frequency);

@@ -7,7 +7,7 @@ use bike_core::Handlebar;
 use bike_core::periodic::{CollocationOptions, PeriodicOrbit};
 use bike_core::simulate::dop853::Tolerances;
 use bike_core::simulate::{Inputs, SimOptions};
-use bike_core::{LinearModel, NonlinearModel, Parameters, ReducedState};
+use bike_core::{C64, LinearModel, NonlinearModel, Parameters, ReducedState};
 
 fn branch(
     p: &Parameters,
@@ -136,7 +136,7 @@ fn near_the_hopf_point_the_orbits_are_the_normal_forms() {
     real.sort_by(|a, b| b.total_cmp(a));
     let mu = &smallest.floquet_multipliers;
     for m in &mu[..2] {
-        assert!((m[0] - 1.0).abs() < 1e-5 && m[1].abs() < 1e-5, "{m:?}");
+        assert!((m.re - 1.0).abs() < 1e-5 && m.im.abs() < 1e-5, "{m:?}");
     }
     let t = smallest.period;
     let expected = [
@@ -146,7 +146,7 @@ fn near_the_hopf_point_the_orbits_are_the_normal_forms() {
     ];
     for (m, e) in mu[2..].iter().zip(expected) {
         // Compared as exponents (the caster's multiplier is about 1e-10).
-        assert!((m[0].ln() / e.ln() - 1.0).abs() < 0.02, "{m:?} vs {e}");
+        assert!((m.re.ln() / e.ln() - 1.0).abs() < 0.02, "{m:?} vs {e}");
     }
     assert!(
         orbits.iter().all(|o| o.stable),
@@ -317,7 +317,7 @@ fn arclength_continuation_goes_round_the_energy_fold() {
     // trivial ones meet it there; the monodromy matrix's error splits the three).
     for p in branch.points.iter().filter(|p| p.index != k) {
         let m = p.multiplier.expect("a change of stability");
-        assert!((m[0] - 1.0).hypot(m[1]) < 1e-2, "{p:?}");
+        assert!((m.re - 1.0).hypot(m.im) < 1e-2, "{p:?}");
     }
     // Orbits on both sides of the fold are true orbits.
     for o in [&orbits[k - 2], &orbits[k + 1]] {
@@ -659,13 +659,9 @@ fn the_collocation_floquet_multipliers_are_the_variational_equations() {
         let phi = bike
             .monodromy(o.state, o.period, Handlebar::Forward)
             .unwrap();
-        let integrated: Vec<[f64; 2]> = phi
-            .complex_eigenvalues()
-            .iter()
-            .map(|z| [z.re, z.im])
-            .collect();
-        let distance = |a: &[f64; 2], b: &[f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]);
-        let modulus = |a: &[f64; 2]| a[0].hypot(a[1]);
+        let integrated: Vec<C64> = phi.complex_eigenvalues().iter().copied().collect();
+        let distance = |a: &C64, b: &C64| (a - b).norm();
+        let modulus = |a: &C64| a.norm();
         for (k, m) in o.floquet_multipliers.iter().enumerate() {
             let nearest = integrated
                 .iter()
@@ -674,7 +670,7 @@ fn the_collocation_floquet_multipliers_are_the_variational_equations() {
             let error = distance(nearest, m);
             if k < 2 {
                 assert!(
-                    distance(m, &[1.0, 0.0]) < 1e-3,
+                    distance(m, &C64::new(1.0, 0.0)) < 1e-3,
                     "trivial {m:?}, period {}",
                     o.period
                 );

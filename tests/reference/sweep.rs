@@ -17,7 +17,6 @@ fn every_point_equals_the_direct_analysis() {
     let s = sweep(&base, &axes, &speeds(), None, None).unwrap();
     assert_eq!(s.keys, vec!["c", "lam"]);
     assert_eq!(s.points.len(), 5 * 3);
-    assert!(!s.cancelled);
     for pt in &s.points {
         let mut p = base.clone();
         p.c = pt.values[0];
@@ -109,9 +108,8 @@ fn a_sweep_can_be_cancelled() {
         &speeds(),
         Some(&flag),
         None,
-    )
-    .unwrap();
-    assert!(s.cancelled && s.points.is_empty());
+    );
+    assert_eq!(s, Err(bike_core::BikeError::Interrupted));
 }
 
 #[test]

@@ -286,8 +286,6 @@ pub struct Basin {
     /// The refined boundary, ray by ray (rays that cross no boundary inside the grid have
     /// no point).
     pub boundary: Vec<BoundaryPoint>,
-    /// Whether the computation was cancelled (the points then stop where it was).
-    pub cancelled: bool,
 }
 
 impl NonlinearModel {
@@ -455,8 +453,8 @@ fn periodic(run: &Trajectory, r: &Recovery) -> bool {
 
 /// The basin of upright straight running at forward `speed` (m/s) over a grid of one or two
 /// perturbations (`vary`: each a perturbation and its values, rad or rad/s), in parallel.
-/// `cancel` stops it early (the result then says `cancelled`); `progress` is called with
-/// the number of runs done.
+/// `cancel` stops it with [`BikeError::Interrupted`]; `progress` is called with the number
+/// of runs done.
 pub fn basin(
     model: &NonlinearModel,
     speed: f64,
@@ -533,19 +531,19 @@ pub fn basin(
             Some(Ok(BasinPoint { values, outcome }))
         })
         .collect();
-    let cancelled = points.iter().any(Option::is_none);
+    if points.iter().any(Option::is_none) {
+        return Err(BikeError::Interrupted);
+    }
     let points: Vec<BasinPoint> = points.into_iter().flatten().collect::<Result<_, _>>()?;
-    let boundary = if cancelled {
-        Vec::new()
-    } else {
-        refine_boundary(vary, &points, opts, &run, &stopped)?
-    };
+    let boundary = refine_boundary(vary, &points, opts, &run, &stopped)?;
+    if stopped() {
+        return Err(BikeError::Interrupted);
+    }
     Ok(Basin {
         speed,
         vary: keys,
         points,
         boundary,
-        cancelled: cancelled || stopped(),
     })
 }
 

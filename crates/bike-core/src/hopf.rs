@@ -85,7 +85,7 @@ pub struct HopfPoint {
     pub criticality: Criticality,
     /// The critical eigenvector `q` (`A q = iω q`, unit norm, lean component real positive)
     /// over `[phi, delta, phi_dot, delta_dot]`, each entry `[re, im]`.
-    pub eigenvector: [[f64; 2]; 4],
+    pub eigenvector: [C64; 4],
     /// The lean amplitude of a periodic orbit per unit `sqrt(-α)`, rad·s^½: the orbit of a
     /// level whose weave pair has real part `α` (1/s, of the sign opposite to `l1`) has lean
     /// amplitude `sqrt(-α) · this`. NaN when degenerate.
@@ -192,7 +192,7 @@ impl NonlinearModel {
             energy: level.e0,
             first_lyapunov_coefficient: l1,
             criticality,
-            eigenvector: std::array::from_fn(|k| [q[k].re, q[k].im]),
+            eigenvector: std::array::from_fn(|k| q[k]),
             lean_amplitude_per_sqrt_alpha,
         })
     }

@@ -10,6 +10,7 @@
 use num_dual::DualNum;
 
 /// A complex number: eigenvalues and eigenvectors, Floquet multipliers, frequency responses.
+/// Serialized as `[re, im]`.
 pub type C64 = nalgebra::Complex<f64>;
 
 /// A real scalar: `f64` or a (possibly nested) dual number over `f64`.

@@ -139,13 +139,11 @@ pub struct Sweep {
     pub keys: Vec<&'static str>,
     /// Every grid point, the last axis varying fastest.
     pub points: Vec<SweepPoint>,
-    /// Whether the sweep was cancelled (the points then stop where it was).
-    pub cancelled: bool,
 }
 
 /// Sweep `axes` (one or two benchmark keys) around the `base` bicycle over `speeds` (m/s), in
-/// parallel. `cancel` stops the sweep early; `progress` is called with the number of points
-/// done.
+/// parallel. `cancel` stops the sweep with [`BikeError::Interrupted`]; `progress` is called
+/// with the number of points done.
 pub fn sweep(
     base: &Parameters,
     axes: &[SweepAxis],
@@ -291,10 +289,11 @@ fn grid_sweep(
             Some(SweepPoint { values, result })
         })
         .collect();
-    let cancelled = points.iter().any(Option::is_none);
+    if points.iter().any(Option::is_none) {
+        return Err(BikeError::Interrupted);
+    }
     Ok(Sweep {
         keys: axes.iter().map(|a| a.key).collect(),
         points: points.into_iter().flatten().collect(),
-        cancelled,
     })
 }

@@ -149,7 +149,7 @@ fn set_branch(py: Python<'_>, d: &Bound<'_, PyDict>, b: &OrbitBranch) -> PyResul
         pd.set_item("period", p.period)?;
         pd.set_item("lean_amplitude", p.lean_amplitude)?;
         match p.multiplier {
-            Some([re, im]) => pd.set_item("multiplier", PyComplex::from_doubles(py, re, im))?,
+            Some(m) => pd.set_item("multiplier", PyComplex::from_doubles(py, m.re, m.im))?,
             None => pd.set_item("multiplier", py.None())?,
         }
         pd.set_item("stable_after", p.stable_after)?;
@@ -173,7 +173,7 @@ fn orbit_dict<'py>(py: Python<'py>, o: &PeriodicOrbit) -> PyResult<Bound<'py, Py
     let mu: Vec<Complex64> = o
         .floquet_multipliers
         .iter()
-        .map(|m| Complex64::new(m[0], m[1]))
+        .map(|m| Complex64::new(m.re, m.im))
         .collect();
     od.set_item("floquet_multipliers", Array1::from_vec(mu).into_pyarray(py))?;
     let s = PyDict::new(py);

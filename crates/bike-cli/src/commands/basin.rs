@@ -103,10 +103,10 @@ pub fn run(a: BasinArgs) -> Result<(), Failure> {
                 Some(&progress),
             );
             bar.finish_and_clear();
-            let b = b?;
-            if b.cancelled {
-                return Err(interrupted());
-            }
+            let b = match b {
+                Err(bike_core::BikeError::Interrupted) => return Err(interrupted()),
+                other => other?,
+            };
             if let Some(path) = &a.plot {
                 crate::plot::basin(path, &bicycle.label, &b)?;
             }

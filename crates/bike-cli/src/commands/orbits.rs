@@ -316,7 +316,7 @@ fn table(hopf: &HopfPoint, orbits: &[PeriodicOrbit]) -> String {
     for o in orbits {
         let largest = o.floquet_multipliers[2..]
             .iter()
-            .map(|m| m[0].hypot(m[1]))
+            .map(|m| m.re.hypot(m.im))
             .fold(0.0, f64::max);
         let _ = writeln!(
             out,

@@ -6,6 +6,7 @@ use super::collocation::{EnergyScale, Problem};
 use super::orbit::PeriodicOrbit;
 use crate::error::BikeError;
 use crate::numerics::roots::illinois;
+use crate::scalar::C64;
 use nalgebra::{DVector, SMatrix};
 use serde::Serialize;
 
@@ -67,7 +68,7 @@ pub struct BranchPoint {
     /// (torus) at the point (at a cyclic fold three multipliers meet at 1, and the error of
     /// the monodromy matrix splits them by about its cube root); otherwise the non-trivial
     /// one nearest the circle on the orbit past the point. `None` for an energy fold.
-    pub multiplier: Option<[f64; 2]>,
+    pub multiplier: Option<C64>,
     /// Whether the orbits are stable past the point.
     pub stable_after: bool,
     /// Whether the point was located (its test function zero to `1e-6` of the step in
@@ -84,7 +85,7 @@ impl BranchPoint {
         before: &PeriodicOrbit,
         after: &PeriodicOrbit,
         index: usize,
-        multiplier: Option<[f64; 2]>,
+        multiplier: Option<C64>,
     ) -> Self {
         BranchPoint {
             kind,
@@ -107,10 +108,10 @@ impl BranchPoint {
         self.lean_amplitude = at.lean_amplitude;
         if self.multiplier.is_some() {
             // The crossing multiplier: the non-trivial one nearest +1, −1 or the circle.
-            let distance = |m: &[f64; 2]| match self.kind {
-                BranchPointKind::CyclicFold => (m[0] - 1.0).hypot(m[1]),
-                BranchPointKind::PeriodDoubling => (m[0] + 1.0).hypot(m[1]),
-                _ => (m[0].hypot(m[1]) - 1.0).abs(),
+            let distance = |m: &C64| match self.kind {
+                BranchPointKind::CyclicFold => (m.re - 1.0).hypot(m.im),
+                BranchPointKind::PeriodDoubling => (m.re + 1.0).hypot(m.im),
+                _ => (m.re.hypot(m.im) - 1.0).abs(),
             };
             self.multiplier = at.floquet_multipliers[2..]
                 .iter()
@@ -144,8 +145,8 @@ pub(super) fn crossing_test(kind: BranchPointKind, orbit: &PeriodicOrbit) -> f64
         // Energy folds have their own test function, `Step::test`.
         BranchPointKind::Torus | BranchPointKind::EnergyFold => orbit.floquet_multipliers[2..]
             .iter()
-            .filter(|m| m[1] != 0.0)
-            .map(|m| m[0] * m[0] + m[1] * m[1] - 1.0)
+            .filter(|m| m.im != 0.0)
+            .map(|m| m.re * m.re + m.im * m.im - 1.0)
             .min_by(|a, b| a.abs().total_cmp(&b.abs()))
             .unwrap_or(f64::NAN),
     }
@@ -155,7 +156,7 @@ pub(super) fn crossing_test(kind: BranchPointKind, orbit: &PeriodicOrbit) -> f64
 pub(super) fn unstable_multipliers(orbit: &PeriodicOrbit) -> usize {
     orbit.floquet_multipliers[2..]
         .iter()
-        .filter(|m| m[0].hypot(m[1]) > 1.0)
+        .filter(|m| m.re.hypot(m.im) > 1.0)
         .count()
 }
 
@@ -181,18 +182,18 @@ pub(super) fn stability_point(
 
 /// The kind of a change of stability, from the non-trivial multiplier of `orbit` nearest the
 /// unit circle (which has just crossed it).
-pub(super) fn stability_change(orbit: &PeriodicOrbit) -> (BranchPointKind, [f64; 2]) {
+pub(super) fn stability_change(orbit: &PeriodicOrbit) -> (BranchPointKind, C64) {
     let m = *orbit.floquet_multipliers[2..]
         .iter()
         .min_by(|a, b| {
-            (a[0].hypot(a[1]) - 1.0)
+            (a.re.hypot(a.im) - 1.0)
                 .abs()
-                .total_cmp(&(b[0].hypot(b[1]) - 1.0).abs())
+                .total_cmp(&(b.re.hypot(b.im) - 1.0).abs())
         })
         .expect("five multipliers");
-    let kind = if m[1].abs() > 1e-6 * m[0].hypot(m[1]) {
+    let kind = if m.im.abs() > 1e-6 * m.re.hypot(m.im) {
         BranchPointKind::Torus
-    } else if m[0] > 0.0 {
+    } else if m.re > 0.0 {
         BranchPointKind::CyclicFold
     } else {
         BranchPointKind::PeriodDoubling

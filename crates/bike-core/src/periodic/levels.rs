@@ -83,11 +83,7 @@ impl NonlinearModel {
         let pitch0 = crate::kinematics::pitch(self.geometry(), 0.0, steer0, 0.0)?;
         let linear = self.straight_running_linear(hopf.handlebar)?;
         let rr = self.parameters().rR;
-        let q: Vec<nalgebra::Complex<f64>> = hopf
-            .eigenvector
-            .iter()
-            .map(|z| nalgebra::Complex::new(z[0], z[1]))
-            .collect();
+        let q = hopf.eigenvector;
         let mut orbits: Vec<PeriodicOrbit> = Vec::new();
         let mut solutions: Vec<DVector<f64>> = Vec::new();
         // One number of intervals along the branch; the mesh points move with the orbits

@@ -6,6 +6,7 @@ use super::point;
 use crate::dynamics::{NonlinearModel, ReducedState};
 use crate::error::{BikeError, InputError, NumericalError};
 use crate::kinematics::Handlebar;
+use crate::scalar::C64;
 use nalgebra::SMatrix;
 use serde::Serialize;
 
@@ -70,9 +71,9 @@ pub struct PeriodicOrbit {
     pub states: Vec<[f64; 5]>,
     /// Newton iterations taken.
     pub iterations: usize,
-    /// The Floquet multipliers `[re, im]`: the two trivial ones (1: along the orbit and
+    /// The Floquet multipliers: the two trivial ones (1: along the orbit and
     /// across the energy levels) first, then the others by decreasing modulus.
-    pub floquet_multipliers: Vec<[f64; 2]>,
+    pub floquet_multipliers: Vec<C64>,
     /// Whether every non-trivial multiplier lies inside the unit circle (orbital stability
     /// within the energy level).
     pub stable: bool,
@@ -129,23 +130,19 @@ impl PeriodicOrbit {
 /// non-trivial one lies inside the unit circle.
 pub(super) fn floquet_multipliers(
     monodromy: SMatrix<f64, 5, 5>,
-) -> Result<(Vec<[f64; 2]>, bool), BikeError> {
+) -> Result<(Vec<C64>, bool), BikeError> {
     let schur = nalgebra::Schur::try_new(monodromy, 1e-15, 10_000).ok_or(
         NumericalError::NoConvergence {
             what: "Floquet multipliers",
             hint: " (the Schur decomposition of the monodromy matrix did not converge)",
         },
     )?;
-    let mut mu: Vec<nalgebra::Complex<f64>> = schur.complex_eigenvalues().iter().copied().collect();
+    let mut mu: Vec<C64> = schur.complex_eigenvalues().iter().copied().collect();
     mu.sort_by(|a, b| (a - 1.0).norm().total_cmp(&(b - 1.0).norm()));
     let (trivial, rest) = mu.split_at_mut(2);
     rest.sort_by(|a, b| b.norm().total_cmp(&a.norm()));
     let stable = rest.iter().all(|m| m.norm() < 1.0);
-    let out = trivial
-        .iter()
-        .chain(rest.iter())
-        .map(|m| [m.re, m.im])
-        .collect();
+    let out = trivial.iter().chain(rest.iter()).copied().collect();
     Ok((out, stable))
 }
 
