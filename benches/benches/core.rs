@@ -493,15 +493,15 @@ impl ripopt::NlpProblem for RipoptLaneChange<'_> {
         let z = self.nlp.start();
         let j = self.nlp.jacobian(&z).unwrap();
         (
-            j.iter().map(|e| e.0).collect(),
-            j.iter().map(|e| e.1).collect(),
+            j.iter().map(|e| e.row).collect(),
+            j.iter().map(|e| e.column).collect(),
         )
     }
     fn jacobian_values(&self, x: &[f64], _new_x: bool, vals: &mut [f64]) -> bool {
         match self.nlp.jacobian(x) {
             Ok(j) => {
                 for (v, e) in vals.iter_mut().zip(j) {
-                    *v = e.2;
+                    *v = e.value;
                 }
                 true
             }
@@ -513,8 +513,8 @@ impl ripopt::NlpProblem for RipoptLaneChange<'_> {
         let lambda = vec![0.0; self.nlp.sizes().1];
         let h = self.nlp.hessian(&z, 1.0, &lambda).unwrap();
         (
-            h.iter().map(|e| e.0).collect(),
-            h.iter().map(|e| e.1).collect(),
+            h.iter().map(|e| e.row).collect(),
+            h.iter().map(|e| e.column).collect(),
         )
     }
     fn hessian_values(
@@ -528,7 +528,7 @@ impl ripopt::NlpProblem for RipoptLaneChange<'_> {
         match self.nlp.hessian(x, obj_factor, lambda) {
             Ok(h) => {
                 for (v, e) in vals.iter_mut().zip(h) {
-                    *v = e.2;
+                    *v = e.value;
                 }
                 true
             }

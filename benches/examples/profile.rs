@@ -79,13 +79,13 @@ fn main() {
                 sys.rates(black_box(&z[..8]), &z[8..]).unwrap()[5]
             });
             time("linearization", &mut || {
-                sys.linearization(black_box(&z)).unwrap().1[3]
+                sys.linearization(black_box(&z)).unwrap().jacobian[3]
             });
             time("weighted_hessian", &mut || {
                 sys.weighted_hessian(black_box(&z), &mu, &lin).unwrap()[30]
             });
             time("node_jacobian (plain)", &mut || {
-                node_jacobian(&sys, black_box(&z)).unwrap().1[3]
+                node_jacobian(&sys, black_box(&z)).unwrap().jacobian[3]
             });
             time("node_hessian (plain)", &mut || {
                 node_hessian(&sys, black_box(&z), &mu).unwrap()[30]

@@ -223,7 +223,7 @@ fn the_exact_derivatives_match_central_differences() {
     let system = SteerControlled::new(&bike);
     let z = [1.0, -0.3, 0.2, 0.15, -0.1, 0.4, -0.7, -14.0, 0.8];
     let mu = [0.3, -1.2, 0.5, 2.0, -0.4, 1.1, 0.9, -0.6];
-    let (_, jac) = node_jacobian(&system, &z).unwrap();
+    let jac = node_jacobian(&system, &z).unwrap().jacobian;
     let h = node_hessian(&system, &z, &mu).unwrap();
     let step = 1e-6;
     for j in 0..9 {
@@ -241,8 +241,8 @@ fn the_exact_derivatives_match_central_differences() {
             );
         }
         // Column j of the Hessian of μᵀf: the difference of μᵀ J along direction j.
-        let (_, ju) = node_jacobian(&system, &up).unwrap();
-        let (_, jd) = node_jacobian(&system, &down).unwrap();
+        let ju = node_jacobian(&system, &up).unwrap().jacobian;
+        let jd = node_jacobian(&system, &down).unwrap().jacobian;
         for a in 0..9 {
             let weighted = |jac: &[f64]| (0..8).map(|i| mu[i] * jac[i * 9 + a]).sum::<f64>();
             let diff = (weighted(&ju) - weighted(&jd)) / (2.0 * step);
@@ -291,11 +291,11 @@ fn the_structured_derivatives_equal_the_plain_ones() {
             let nv = z.len();
             let plain = node_jacobian(&system, &z).unwrap();
             let structured = system.linearization(&z).unwrap();
-            let scale = plain.1.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let scale = plain.jacobian.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             for i in 0..8 {
-                assert!((plain.0[i] - structured.0[i]).abs() <= 1e-12 * scale);
+                assert!((plain.rates[i] - structured.rates[i]).abs() <= 1e-12 * scale);
                 for j in 0..nv {
-                    let (a, b) = (plain.1[i * nv + j], structured.1[i * nv + j]);
+                    let (a, b) = (plain.jacobian[i * nv + j], structured.jacobian[i * nv + j]);
                     assert!(
                         (a - b).abs() <= 1e-12 * scale,
                         "J ({i}, {j}), nv {nv}: {a} vs {b}"
@@ -466,7 +466,8 @@ fn the_optimum_does_not_improve_under_small_feasible_perturbations() {
             for _ in 0..20 {
                 let mut z = next.clone();
                 z.push(u[k + 1]);
-                let (f, jac) = node_jacobian(&system, &z).unwrap();
+                let lin = node_jacobian(&system, &z).unwrap();
+                let (f, jac) = (lin.rates, lin.jacobian);
                 let g = SVector::<f64, 8>::from_fn(|i, _| {
                     next[i] - xs[k][i] - 0.5 * h * (fk[i] + f[i])
                 });

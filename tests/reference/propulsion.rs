@@ -231,7 +231,7 @@ fn the_riding_support_study_of_the_benchmark() {
     assert!(lean == 0.0 && steer.abs() < 1e-3 * drive);
     assert!((gain - lean - steer - drive).abs() < 1e-10 * ride.energy[0].abs());
     assert!(study.peak_steer_torque > 0.0 && study.rms_steer_torque < study.peak_steer_torque);
-    let (end, time) = study.uncontrolled_end;
+    let (end, time) = (study.uncontrolled_end.reason, study.uncontrolled_end.time);
     assert!(
         matches!(end, SimulationEnd::Fell | SimulationEnd::InvalidState) && time < 2.0,
         "{end:?} at {time}"

@@ -123,7 +123,7 @@ impl NonlinearModel {
     /// first Lyapunov coefficient.
     ///
     /// ```
-    /// use bike_core::{NonlinearModel, Parameters, linear::Handlebar};
+    /// use bike_core::{Handlebar, NonlinearModel, Parameters};
     /// let bike = NonlinearModel::new(&Parameters::benchmark()).unwrap();
     /// let h = bike.weave_hopf(Handlebar::Forward).unwrap();
     /// assert!((h.speed - 4.29238253634111).abs() < 1e-9);

@@ -15,7 +15,7 @@ pub mod hopf;
 pub mod io;
 pub mod kinematics;
 pub mod linear;
-pub mod names;
+mod names;
 mod numerics;
 pub mod optimal;
 pub mod parameters;
@@ -27,9 +27,11 @@ pub mod steady;
 pub mod sweep;
 pub mod units;
 
+pub use basin::{Basin, BasinOptions, Perturbation};
 pub use bicycles::Bicycle;
 pub use bicycles::PRESETS;
 pub use bodies::RigidBody;
+pub use control::GainSchedule;
 pub use dynamics::{
     Accelerations, ContactForces, Formulation, FullState, NonlinearModel, ReducedState, Torques,
 };
@@ -39,6 +41,7 @@ pub use eigen::{
 };
 pub use error::{BikeError, InputError, NumericalError, OutputError, ParameterError, StateError};
 pub use geometry::{DESIGN_KEYS, Design};
+pub use hopf::{Criticality, HopfPoint};
 /// The indices of the coordinates and speeds in `q` and `u` (`coordinate::LEAN`, …).
 pub use kinematics::{Handlebar, coordinate};
 pub use linear::{
@@ -48,10 +51,13 @@ pub use linear::{
 /// The linear-algebra crate of the public API (matrices and complex numbers).
 pub use nalgebra;
 pub use names::Named;
+pub use optimal::{Manoeuvre, ManoeuvreObjective, ManoeuvreSettings};
 pub use parameters::{
-    FileFormat, FileNote, PARAMETER_KEYS, ParameterFile, ParameterWarning, Parameters,
-    PrincipalParameters,
+    FileFormat, FileNote, MooreParameters, PARAMETER_KEYS, ParameterFile, ParameterWarning,
+    Parameters, PrincipalParameters, WholeBicycle,
 };
+pub use periodic::{BranchOptions, CollocationOptions, OrbitBranch, PeriodicOrbit};
+pub use riding_support::{RidingSupport, RidingSupportOptions};
 pub use scalar::C64;
 pub use simulate::dop853::Tolerances;
 pub use simulate::{
@@ -59,3 +65,15 @@ pub use simulate::{
 };
 pub use steady::{FamilyEnd, FamilyOptions, SteadyTurn, SteadyTurns, TorqueMap, TurnFamily};
 pub use sweep::{Sweep, SweepAxis, SweepPoint, sweep, sweep_design};
+
+/// What most programs use: `use bike_core::prelude::*;` brings the parameters and the
+/// bicycles a user names, both models, their states and torques, the simulation's options
+/// and inputs, the steady turns, speed grids, the choices by name and the error type.
+pub mod prelude {
+    pub use crate::bicycles;
+    pub use crate::{
+        BikeError, C64, Formulation, Handlebar, Inputs, LinearModel, Named, NonlinearModel,
+        Parameters, ReducedState, Signal, SimOptions, SimulationEnd, SpeedGrid, SteadyTurns,
+        Torques,
+    };
+}

@@ -15,7 +15,7 @@ use crate::control::GainSchedule;
 use crate::dynamics::{NonlinearModel, ReducedState};
 use crate::error::{BikeError, InputError};
 use crate::kinematics::coordinate::STEER;
-use crate::simulate::{Cruise, Feedback, Inputs, SimOptions, SimulationEnd, Trajectory};
+use crate::simulate::{Cruise, Feedback, Inputs, RunEnd, SimOptions, SimulationEnd, Trajectory};
 use std::sync::atomic::AtomicBool;
 
 /// What to study.
@@ -76,7 +76,7 @@ pub struct RidingSupport {
     /// The controlled ride, sampled at 100 Hz.
     pub ride: Trajectory,
     /// How the same start ended without the controller, and when (s).
-    pub uncontrolled_end: (SimulationEnd, f64),
+    pub uncontrolled_end: RunEnd,
     /// First time (s) the ride's speed came within 1 % of the cruising speed.
     pub time_to_cruise: Option<f64>,
     /// Largest |steer torque| over the ride, N m.
@@ -213,7 +213,10 @@ pub fn riding_support(
     let lowest_held_speed = lowest(&|t| t.controlled >= opts.hold_push);
     let lowest_hands_free_speed = lowest(&|t| t.hands_free >= opts.hold_push);
     Ok(RidingSupport {
-        uncontrolled_end: (fallen.end_reason, fallen.end_time),
+        uncontrolled_end: RunEnd {
+            reason: fallen.end_reason,
+            time: fallen.end_time,
+        },
         ride,
         time_to_cruise,
         peak_steer_torque,

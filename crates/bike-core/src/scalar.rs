@@ -4,8 +4,8 @@
 //! Kinematics, energies, constraints and the equations of motion are written once, generic
 //! over [`Real`]: `f64` and the dual numbers of `num-dual` (including nested ones such as
 //! `Dual2Vec<Dual64, _>`), so that Jacobians and linearizations are exact. Only arithmetic
-//! and the elementary functions of [`num_dual::DualNum`] are used, and dense solves go through
-//! [`crate::numerics::linalg`], so no `nalgebra::RealField` bound is needed.
+//! and the elementary functions of [`num_dual::DualNum`] are used, and dense systems are solved
+//! by the crate's own Gaussian elimination, so no `nalgebra::RealField` bound is needed.
 
 use num_dual::DualNum;
 
@@ -20,12 +20,12 @@ impl<T: DualNum<Primitive = f64> + Copy + nalgebra::Scalar> Real for T {}
 
 /// The constant `x` as a [`Real`].
 #[inline]
-pub fn konst<T: Real>(x: f64) -> T {
+pub(crate) fn konst<T: Real>(x: f64) -> T {
     T::from(x)
 }
 
 /// The real (`f64`) part of a scalar.
 #[inline]
-pub fn re<T: Real>(x: T) -> f64 {
+pub(crate) fn re<T: Real>(x: T) -> f64 {
     x.re()
 }

@@ -66,8 +66,11 @@ impl Bicycle {
             work.set_item(name, study.work[k])?;
         }
         d.set_item("work", work)?;
-        d.set_item("uncontrolled_end_reason", study.uncontrolled_end.0.as_str())?;
-        d.set_item("uncontrolled_end_time", study.uncontrolled_end.1)?;
+        d.set_item(
+            "uncontrolled_end_reason",
+            study.uncontrolled_end.reason.as_str(),
+        )?;
+        d.set_item("uncontrolled_end_time", study.uncontrolled_end.time)?;
         d.set_item("lowest_held_speed", study.lowest_held_speed)?;
         d.set_item("lowest_hands_free_speed", study.lowest_hands_free_speed)?;
         let column = |f: fn(&bike_core::riding_support::PushTolerance) -> f64| {

@@ -98,7 +98,7 @@ pub fn json_of(s: &RidingSupport) -> Value {
             "work": {"lean": s.work[0], "steer": s.work[1], "drive": s.work[2]},
             "energy_drift": ride.energy_drift,
         },
-        "uncontrolled": {"end_reason": s.uncontrolled_end.0.as_str(), "end_time": s.uncontrolled_end.1},
+        "uncontrolled": {"end_reason": s.uncontrolled_end.reason.as_str(), "end_time": s.uncontrolled_end.time},
         "lowest_held_speed": s.lowest_held_speed,
         "lowest_hands_free_speed": s.lowest_hands_free_speed,
         "tolerance": tolerance,
@@ -136,7 +136,7 @@ fn table(s: &RidingSupport, o: &RidingSupportOptions) -> String {
     let _ = writeln!(
         out,
         "without the controller:  {} at {:.2} s",
-        s.uncontrolled_end.0, s.uncontrolled_end.1
+        s.uncontrolled_end.reason, s.uncontrolled_end.time
     );
     let _ = writeln!(
         out,

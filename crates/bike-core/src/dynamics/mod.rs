@@ -210,8 +210,16 @@ pub fn dependent_speeds<T: Real>(
     Ok(u)
 }
 
-/// Coordinates, speeds and accelerations `(q, u, udot)`.
-pub type CompletedState<T> = ([T; 8], [T; 8], [T; 8]);
+/// A state completed from its independent part, with its accelerations.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CompletedState<T> {
+    /// Coordinates `q` (pitch from the holonomic constraint).
+    pub q: [T; 8],
+    /// Speeds `u` (dependent ones from the rolling constraints).
+    pub u: [T; 8],
+    /// Accelerations `u'`.
+    pub udot: [T; 8],
+}
 
 /// Determinant of the 5×5 block of the constraint matrix for the dependent speeds of the
 /// default partition; it vanishes where `[lean_rate, steer_rate, rear_wheel_rate]` cannot
@@ -254,7 +262,7 @@ pub fn partition_determinant<T: Real>(geo: &Geometry<T>, q: &[T; 8]) -> T {
 
 /// Complete a reduced state (in any scalar type): pitch from the holonomic constraint
 /// (branch nearest `pitch_guess`), dependent speeds from the rolling constraints, then the
-/// accelerations by `method`. Returns `(q, u, udot)`.
+/// accelerations by `method`.
 #[allow(clippy::too_many_arguments)]
 pub fn reduced_accelerations<T: Real>(
     p: &Parameters,
@@ -295,7 +303,7 @@ pub fn reduced_accelerations<T: Real>(
             )
         }
     };
-    Ok((q, u, udot))
+    Ok(CompletedState { q, u, udot })
 }
 
 /// The reduced hands-free equations `x' = f(x)` for `x = [lean, steer, lean_rate, steer_rate,
@@ -310,7 +318,7 @@ pub fn hands_free_rates<T: Real>(
 ) -> Result<[T; 5], BikeError> {
     use crate::kinematics::coordinate::{LEAN, REAR_WHEEL, STEER};
     let z = T::from(0.0);
-    let (_, _, udot) = reduced_accelerations(
+    let CompletedState { udot, .. } = reduced_accelerations(
         p,
         geo,
         Formulation::NewtonEuler,
@@ -430,7 +438,7 @@ impl NonlinearModel {
     /// An orthonormal basis (three vectors) of the speeds allowed by the rolling constraints
     /// at configuration `q`: the null space of `A(q)`. Unlike the default partition it exists
     /// at every configuration, pivoting included; any combination of the three is a consistent
-    /// speed vector for [`State`].
+    /// speed vector for [`FullState`].
     pub fn speed_basis(&self, q: &[f64; 8]) -> Result<[[f64; 8]; 3], StateError> {
         for k in 0..8 {
             finite(coordinate::NAMES[k], q[k])?;

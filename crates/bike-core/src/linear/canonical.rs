@@ -68,7 +68,7 @@ impl AssemblyQuantities {
         let [IAxx, _, IAzz, IAxz] = front.planar_inertia();
         // Its offset from the steer axis and moment about it (A12, A13), and its products of
         // inertia about the steer axis with x and z (A14, A15).
-        let (uA, IAll) = p.front_assembly_about_steer_axis();
+        let (uA, IAll) = (p.front_assembly_offset(), p.front_assembly_steer_inertia());
         let IAlx = -mA * uA * zA + IAxx * s + IAxz * k;
         let IAlz = mA * uA * xA + IAxz * s + IAzz * k;
         let mu = p.c / p.w * k;

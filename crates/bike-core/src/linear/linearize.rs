@@ -122,9 +122,8 @@ impl NonlinearModel {
         ];
         let rates = [seed(0.0, 2), seed(0.0, 3), c(-v / p.rR)];
         let torques = [seed(0.0, 4), seed(0.0, 5), c(0.0)];
-        let (_, _, udot) =
-            reduced_accelerations(p, &geo, method, coords, rates, torques, pitch_guess)?;
-        Ok(udot)
+        let s = reduced_accelerations(p, &geo, method, coords, rates, torques, pitch_guess)?;
+        Ok(s.udot)
     }
 
     /// Exact linearization about upright straight running at forward speed `v` (m/s).

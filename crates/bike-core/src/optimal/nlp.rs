@@ -9,14 +9,26 @@ use crate::numerics::interior_point::Program;
 /// The collocation problem as the nonlinear program `min J(z)` subject to `c(z) = 0` and
 /// `l ≤ z ≤ u` over `z = [z_0, …, z_{N-1}, (T)]` (node variables `[x, u]` in order, the free
 /// duration last), for an external NLP solver with the interface of IPOPT: the same
-/// transcription [`solve_with`] solves, its derivatives exact (dual and hyper-dual numbers),
+/// transcription [`solve_with`](super::solve_with) solves, its derivatives exact (dual and hyper-dual numbers),
 /// its Jacobian and Hessian as triplets on a fixed pattern.
 pub struct Nlp<'a, S, C> {
     t: Transcription<'a, S, C>,
 }
 
-/// A sparse matrix entry: row, column, value.
-pub type Entry = (usize, usize, f64);
+/// An entry of a sparse matrix.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Entry {
+    /// Its row.
+    pub row: usize,
+    /// Its column.
+    pub column: usize,
+    /// Its value.
+    pub value: f64,
+}
+
+fn entry((row, column, value): (usize, usize, f64)) -> Entry {
+    Entry { row, column, value }
+}
 
 impl<'a, S: ControlSystem, C: RunningCost> Nlp<'a, S, C> {
     /// The program of `problem` for `system` with the running cost `cost`.
@@ -39,7 +51,7 @@ impl<'a, S: ControlSystem, C: RunningCost> Nlp<'a, S, C> {
         (self.t.lo.clone(), self.t.hi.clone())
     }
 
-    /// The starting point [`solve_with`] uses (the guess, inside the bounds).
+    /// The starting point [`solve_with`](super::solve_with) uses (the guess, inside the bounds).
     pub fn start(&self) -> Vec<f64> {
         self.t.start()
     }
@@ -77,7 +89,8 @@ impl<'a, S: ControlSystem, C: RunningCost> Nlp<'a, S, C> {
 
     /// The constraints' Jacobian, every structural entry in the same order at every `z`.
     pub fn jacobian(&self, z: &[f64]) -> Result<Vec<Entry>, BikeError> {
-        Ok(self.t.jacobian(z, &self.t.evaluate(z, true)?))
+        let triplets = self.t.jacobian(z, &self.t.evaluate(z, true)?);
+        Ok(triplets.into_iter().map(entry).collect())
     }
 
     /// The lower triangle (row ≥ column) of the Hessian of `σ J + λᵀ c`, every structural
@@ -97,20 +110,20 @@ impl<'a, S: ControlSystem, C: RunningCost> Nlp<'a, S, C> {
             for a in 0..nv {
                 for b in 0..=a {
                     let v = hk[a * nv + b] + sigma * h * t.omega(k) * e.costs[k].2[a * nv + b];
-                    out.push((k * nv + a, k * nv + b, v));
+                    out.push(entry((k * nv + a, k * nv + b, v)));
                 }
             }
             if t.free() {
-                let jk = &e.nodes[k].1;
+                let jk = &e.nodes[k].jacobian;
                 for j in 0..nv {
                     let v = sigma * hf * t.omega(k) * e.costs[k].1[j]
                         + (0..nx).map(|i| nu_k[i] * jk[i * nv + j]).sum::<f64>();
-                    out.push((t.nz - 1, k * nv + j, v));
+                    out.push(entry((t.nz - 1, k * nv + j, v)));
                 }
             }
         }
         if t.free() {
-            out.push((t.nz - 1, t.nz - 1, 0.0));
+            out.push(entry((t.nz - 1, t.nz - 1, 0.0)));
         }
         Ok(out)
     }

@@ -172,7 +172,10 @@ impl ControlSystem for SteerControlled<'_> {
         }
         jac[X * nv + YAW] = -f[Y];
         jac[Y * nv + YAW] = f[X];
-        Ok((f, jac))
+        Ok(NodeLinearization {
+            rates: f,
+            jacobian: jac,
+        })
     }
 
     /// The Hessian by hyper-dual numbers over the pairs that can be non-zero, the rest in
@@ -251,7 +254,7 @@ impl ControlSystem for SteerControlled<'_> {
                 weighted(self.rates_from(&gh, &p, &c, &d[..nx], &d[nx..])?),
             );
         }
-        let jac = &linearization.1;
+        let jac = &linearization.jacobian;
         for b in 0..nv {
             set(YAW, b, -mu[X] * jac[Y * nv + b] + mu[Y] * jac[X * nv + b]);
         }

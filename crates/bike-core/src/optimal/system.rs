@@ -77,15 +77,18 @@ impl RunningCost for NoRunningCost {
     }
 }
 
-/// Rates and Jacobian (row-major, `nx × (nx + nu)`) at one node.
-pub type NodeLinearization = (Vec<f64>, Vec<f64>);
+/// The rates and their Jacobian at one node.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NodeLinearization {
+    /// The rates `f(x, u)`, one per state.
+    pub rates: Vec<f64>,
+    /// Their Jacobian in `[x, u]`, row-major, `nx × (nx + nu)` (empty where not asked for).
+    pub jacobian: Vec<f64>,
+}
 
 /// Rates and Jacobian (row-major, `nx × (nx + nu)`) at `z = [x, u]`, exact by dual
 /// numbers, one direction at a time.
-pub fn node_jacobian<S: ControlSystem>(
-    s: &S,
-    z: &[f64],
-) -> Result<(Vec<f64>, Vec<f64>), BikeError> {
+pub fn node_jacobian<S: ControlSystem>(s: &S, z: &[f64]) -> Result<NodeLinearization, BikeError> {
     let (nx, nv) = (s.state_size(), z.len());
     let mut jac = vec![0.0; nx * nv];
     let mut f = vec![0.0; nx];
@@ -97,7 +100,10 @@ pub fn node_jacobian<S: ControlSystem>(
             f[i] = r[i].re;
         }
     }
-    Ok((f, jac))
+    Ok(NodeLinearization {
+        rates: f,
+        jacobian: jac,
+    })
 }
 
 /// Hessian (`nv × nv`, symmetric, row-major) of `μᵀ f` at `z = [x, u]`, exact by hyper-dual

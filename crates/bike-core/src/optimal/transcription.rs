@@ -241,7 +241,10 @@ impl<S: ControlSystem, C: RunningCost> Program for Transcription<'_, S, C> {
                 if derivatives {
                     self.system.linearization(zk)
                 } else {
-                    Ok((self.system.rates(&zk[..nx], &zk[nx..])?, Vec::new()))
+                    Ok(NodeLinearization {
+                        rates: self.system.rates(&zk[..nx], &zk[nx..])?,
+                        jacobian: Vec::new(),
+                    })
                 }
             })
             .collect::<Result<_, _>>()?;
@@ -296,7 +299,7 @@ impl<S: ControlSystem, C: RunningCost> Program for Transcription<'_, S, C> {
                 c.push(
                     z[(k + 1) * nv + i]
                         - z[k * nv + i]
-                        - h * (self.a * e.nodes[k].0[i] + self.b * e.nodes[k + 1].0[i]),
+                        - h * (self.a * e.nodes[k].rates[i] + self.b * e.nodes[k + 1].rates[i]),
                 );
             }
         }
@@ -314,7 +317,7 @@ impl<S: ControlSystem, C: RunningCost> Program for Transcription<'_, S, C> {
             for i in 0..nx {
                 let row = k * nx + i;
                 for (node, w, sign) in [(k, self.a, -1.0), (k + 1, self.b, 1.0)] {
-                    let jac = &e.nodes[node].1;
+                    let jac = &e.nodes[node].jacobian;
                     for j in 0..nv {
                         let mut v = -h * w * jac[i * nv + j];
                         if j == i {
@@ -324,7 +327,7 @@ impl<S: ControlSystem, C: RunningCost> Program for Transcription<'_, S, C> {
                     }
                 }
                 if self.free() {
-                    let v = -hf * (self.a * e.nodes[k].0[i] + self.b * e.nodes[k + 1].0[i]);
+                    let v = -hf * (self.a * e.nodes[k].rates[i] + self.b * e.nodes[k + 1].rates[i]);
                     out.push((row, self.nz - 1, v));
                 }
             }
@@ -363,7 +366,7 @@ impl<S: ControlSystem, C: RunningCost> Program for Transcription<'_, S, C> {
             (0..n)
                 .flat_map(|k| {
                     let (_, nu_k) = self.node_multipliers(z, lambda, k);
-                    let jk = &eval.nodes[k].1;
+                    let jk = &eval.nodes[k].jacobian;
                     (0..nv)
                         .map(|j| {
                             hf * self.omega(k) * eval.costs[k].1[j]

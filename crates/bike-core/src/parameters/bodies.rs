@@ -90,14 +90,17 @@ impl Parameters {
     }
 
     /// The perpendicular distance of the front assembly's mass centre ahead of the steer
-    /// axis, `uA = (xA − w − c) cos(lam) − zA sin(lam)` (m, eq. A12), and the assembly's
-    /// moment of inertia about the steer axis `IAλλ` (kg m², eq. A13).
-    pub fn front_assembly_about_steer_axis(&self) -> (f64, f64) {
+    /// axis, `uA = (xA − w − c) cos(lam) − zA sin(lam)`, m (eq. A12).
+    pub fn front_assembly_offset(&self) -> f64 {
         let a = self.front_assembly();
         let (s, k) = self.lam.sin_cos();
-        let u = (a.centre.x - self.w - self.c) * k - a.centre.z * s;
+        (a.centre.x - self.w - self.c) * k - a.centre.z * s
+    }
+
+    /// The front assembly's moment of inertia about the steer axis, `IAλλ`, kg m² (eq. A13).
+    pub fn front_assembly_steer_inertia(&self) -> f64 {
         let (point, axis) = self.steer_axis();
-        (u, a.moment_about_line(&point, &axis))
+        self.front_assembly().moment_about_line(&point, &axis)
     }
 
     /// This bicycle's geometry (`w`, `c`, `lam`, `g`, `rR`, `rF`) and name with the masses

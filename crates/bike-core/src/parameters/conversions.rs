@@ -263,11 +263,11 @@ pub struct WholeBicycle {
 impl WholeBicycle {
     /// The notes' quantities of a benchmark parameter set: the whole bicycle and the front
     /// assembly as rigid bodies ([`Parameters::whole_bicycle`],
-    /// [`Parameters::front_assembly`]).
+    /// [`Parameters::front_assembly`]), and the assembly about the steer axis.
     pub fn from_benchmark(p: &Parameters) -> Self {
         let total = p.whole_bicycle();
         let front = p.front_assembly();
-        let (uA, IAll) = p.front_assembly_about_steer_axis();
+        let (uA, IAll) = (p.front_assembly_offset(), p.front_assembly_steer_inertia());
         WholeBicycle {
             w: p.w,
             c: p.c,

@@ -37,7 +37,7 @@ impl BranchPointKind {
 }
 
 /// A notable point of a branch, between orbits `index − 1` and `index`: located on the
-/// branch where its test function is zero ([`BranchOptions::locate_points`]), or else
+/// branch where its test function is zero ([`BranchOptions::locate_points`](super::BranchOptions::locate_points)), or else
 /// midway between the two orbits.
 ///
 /// The test functions, zero exactly at the point and of opposite signs on either side:

@@ -30,7 +30,7 @@
 //! **Stability.** The Floquet multipliers are the eigenvalues of the monodromy matrix of the
 //! collocation system: the variational equations collocated as the orbit is, with the
 //! exact Jacobian, a product of one transfer matrix per mesh interval.
-//! [`NonlinearModel::monodromy`] integrates the variational equations instead (DOP853), the
+//! [`NonlinearModel::monodromy`](crate::NonlinearModel::monodromy) integrates the variational equations instead (DOP853), the
 //! check in the tests. Two multipliers are 1 (along the orbit, and across the energy levels)
 //! and are reported first, not as stability.
 //!

@@ -83,7 +83,7 @@ impl std::str::FromStr for Controller {
 }
 
 impl Controller {
-    /// The feedback for [`Inputs::feedback`]: none, the user gains, the LQR gain designed on
+    /// The feedback for [`Inputs::feedback`](super::Inputs::feedback): none, the user gains, the LQR gain designed on
     /// `model` at `speed` (m/s) with `Q = I`, `R = I` about steer 0, or the riding-support
     /// schedule of steer gains over speed.
     pub fn feedback(

@@ -134,6 +134,15 @@ pub struct RunControl<'a> {
 /// the time of about 50 samples with contact forces.
 pub const SAMPLE_THREAD_MIN: usize = 100;
 
+/// How a run ended, and when.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RunEnd {
+    /// Why it ended.
+    pub reason: SimulationEnd,
+    /// When, s.
+    pub time: f64,
+}
+
 /// Why a simulation ended.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]

@@ -24,7 +24,7 @@ pub const ORBIT_PAUSE: f64 = 0.5;
 ///   `state` and `speed`;
 /// - one period of each orbit of `periods` (pairs of an index into `orbits` and the run, for
 ///   instance [`PeriodicOrbit::one_period`](crate::periodic::PeriodicOrbit::one_period)),
-///   played one after another in the order given: the channels of [`write_simulation`]
+///   played one after another in the order given: the channels of [`write_simulation`](super::write_simulation)
 ///   (`/bicycle/state`, `/bicycle/contact_forces`, `/tf`, `/scene`), the state with two more
 ///   fields, `orbit` (the index) and `orbit_time` (s since the orbit's start; `time` runs on
 ///   through the file), and `/orbits/orbit` (`bike.PeriodicOrbit`), the orbit's message of
