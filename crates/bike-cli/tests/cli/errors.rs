@@ -27,6 +27,63 @@ fn bad_arguments_exit_2_with_one_line() {
     assert_input_error(&bike(&["frobnicate"]), "frobnicate");
 }
 
+/// Every other way a command fails: the command line (`{name}` stands for a file the test
+/// writes, `{missing}` for a folder that does not exist), the exit code, and a fragment of
+/// the one-line message.
+#[rustfmt::skip]
+const CASES: &[(&[&str], i32, &str)] = &[
+    // Parameter files and presets.
+    (&["eig", "--bicycle", "{syntax}"], 2, "cannot parse TOML"),
+    (&["eig", "--bicycle", "{yaml}"], 2, "cannot parse YAML parameter file"),
+    (&["eig", "--bicycle", "{repeated}"], 2, "`w` is given twice (line 3)"),
+    (&["eig", "--bicycle", "{parameterization}"], 2, "parameterization `moore` is not supported"),
+    (&["eig", "--bicycle", "{design}"], 2, "`head_angle` must be a number"),
+    (&["params", "check", "--strict", "{triangle}"], 2, "breaks the triangle inequality"),
+    (&["params", "show", "--design"], 2, "not built from its geometry"),
+    // Angles.
+    (&["sim", "--lean", "5degrees"], 2, "invalid angle `5degrees`"),
+    (&["sweep", "--vary", "c=1deg:2deg:1deg"], 2, "`c` is not an angle"),
+    (&["sweep", "--bicycle", "road-bike", "--vary", "head_angle=68:70:1"], 2, "angles are in radians"),
+    // Output paths.
+    (&["eig", "--output", "{folder}"], 2, "directory"),
+    (&["accel", "--bicycle", "two-mass-skate"], 2, "`rR` must be positive, got 0"),
+    (&["turns", "families", "--bicycle", "two-mass-skate"], 2, "`rR` must be positive"),
+    // Speeds and grids.
+    (&["linearize", "--speed", "nan"], 2, "speed must be a finite number"),
+    (&["eig", "--speeds", "0:1e9:1e-3"], 2, "more than the limit"),
+    (&["sweep", "--vary", "foo=0:1:1"], 2, "unknown parameter `foo`"),
+    (&["sweep", "--vary", "c=0:0.1:0.05", "--vary", "c=0:0.1:0.05"], 2, "`c` is varied twice"),
+    (&["sweep", "--vary", "trail=0.03:0.09:0.01"], 2, "needs a bicycle built from its geometry"),
+    (&["sweep", "--vary", "c=0:0.1:0.05", "--speeds", "0:10:0"], 2, "step must be positive"),
+    (&["turns", "torque-map", "--speeds", "1,nan", "--radii", "5"], 2, "--speeds 1,nan"),
+    (&["turns", "torque-map", "--speeds", "3", "--radii", "5:1:1"], 2, "--radii 5:1:1"),
+    (&["turns", "solve", "--radius", "1e12"], 2, "no hands-free turn of radius"),
+    // Simulation options and inputs.
+    (&["sim", "--rate", "0"], 2, "sample rate must be positive"),
+    (&["sim", "--rate", "1e9", "--duration", "100"], 2, "more than the limit"),
+    (&["sim", "--atol=-1"], 2, "rtol and atol must be positive"),
+    (&["sim", "--lean-rate", "inf"], 2, "`lean_rate` must be a finite number"),
+    (&["sim", "--steer-torque", "step:1"], 2, "invalid torque signal"),
+    (&["sim", "--steer-torque", "{bad_csv}"], 2, "invalid torque signal"),
+    (&["sim", "--controller", "gains:1,2,3"], 2, "gains:K11"),
+    (&["sim", "--bicycle", "two-mass-skate"], 2, "`rR` must be positive"),
+    // Output paths: nothing is written, and the message names the path.
+    (&["sim", "--duration", "0.1", "--output", "{missing}/run.mcap"], 2, "cannot write"),
+    (&["sim", "--duration", "0.1", "--csv", "{missing}/run.csv"], 2, "cannot write"),
+    (&["sim", "--duration", "0.1", "--plot", "{missing}/run.svg"], 2, "cannot write plot"),
+    (&["sim", "--duration", "0.1", "--plot", "run.gif"], 2, ".svg or .png"),
+    (&["turns", "families", "--output", "{missing}/families.mcap"], 2, "cannot write"),
+    (&["sweep", "--vary", "c=0:0.1:0.05", "--output", "{missing}/s.json"], 2, "cannot write"),
+    // Arguments clap refuses.
+    (&["sim", "--speed", "fast"], 2, "invalid value 'fast'"),
+    (&["sim", "--frobnicate"], 2, "--frobnicate"),
+    (&["params", "show", "penny"], 2, "penny"),
+    (&["sweep"], 2, "--vary"),
+    // Numerical failures on valid input exit 1.
+    (&["eig", "--speeds", "1e300:1e300:1"], 1, "did not converge"),
+    (&["sim", "--controller", "lqr", "--speed", "1e200", "--duration", "0.1"], 1, "Riccati"),
+];
+
 /// Every other way a command can fail: the exit code (2 bad input, 1 numerical failure) and
 /// a one-line message naming what is wrong. With the tests above this covers each failure
 /// the shell produces itself (`Failure::input`) and each kind of core error it passes on.
@@ -34,7 +91,6 @@ fn bad_arguments_exit_2_with_one_line() {
 fn remaining_error_paths_exit_with_their_codes() {
     let dir = scratch("errors");
     let missing = dir.join("no-such-dir");
-    let m = |name: &str| missing.join(name).to_str().unwrap().to_string();
     let syntax = dir.join("syntax.toml");
     std::fs::write(&syntax, "w = [1.0\n").unwrap();
     let csv = dir.join("few-columns.csv");
@@ -55,318 +111,26 @@ fn remaining_error_paths_exit_with_their_codes() {
     let good = stdout(&bike(&["params", "show"]));
     let triangle = write("triangle.toml", &good.replace("IByy = 11.0", "IByy = 30.0"));
     let folder = dir.to_str().unwrap().to_string();
-    let cases: Vec<(Vec<String>, i32, &str)> = vec![
-        // Parameter files and presets.
-        (
-            vec![
-                "eig".into(),
-                "--bicycle".into(),
-                syntax.to_str().unwrap().into(),
-            ],
-            2,
-            "cannot parse TOML",
-        ),
-        (
-            vec!["eig".into(), "--bicycle".into(), yaml],
-            2,
-            "cannot parse YAML parameter file",
-        ),
-        (
-            vec!["eig".into(), "--bicycle".into(), repeated],
-            2,
-            "`w` is given twice (line 3)",
-        ),
-        (
-            vec!["eig".into(), "--bicycle".into(), parameterization],
-            2,
-            "parameterization `moore` is not supported",
-        ),
-        (
-            vec!["eig".into(), "--bicycle".into(), design],
-            2,
-            "`head_angle` must be a number",
-        ),
-        (
-            vec!["params".into(), "check".into(), "--strict".into(), triangle],
-            2,
-            "breaks the triangle inequality",
-        ),
-        (
-            vec!["params".into(), "show".into(), "--design".into()],
-            2,
-            "not built from its geometry",
-        ),
-        // Angles.
-        (
-            vec!["sim".into(), "--lean".into(), "5degrees".into()],
-            2,
-            "invalid angle `5degrees`",
-        ),
-        (
-            vec!["sweep".into(), "--vary".into(), "c=1deg:2deg:1deg".into()],
-            2,
-            "`c` is not an angle",
-        ),
-        (
-            vec![
-                "sweep".into(),
-                "--bicycle".into(),
-                "road-bike".into(),
-                "--vary".into(),
-                "head_angle=68:70:1".into(),
-            ],
-            2,
-            "angles are in radians",
-        ),
-        // Output paths.
-        (
-            vec!["eig".into(), "--output".into(), folder],
-            2,
-            "directory",
-        ),
-        (
-            vec!["accel".into(), "--bicycle".into(), "two-mass-skate".into()],
-            2,
-            "`rR` must be positive, got 0",
-        ),
-        (
-            vec![
-                "turns".into(),
-                "families".into(),
-                "--bicycle".into(),
-                "two-mass-skate".into(),
-            ],
-            2,
-            "`rR` must be positive",
-        ),
-        // Speeds and grids.
-        (
-            vec!["linearize".into(), "--speed".into(), "nan".into()],
-            2,
-            "speed must be a finite number",
-        ),
-        (
-            vec!["eig".into(), "--speeds".into(), "0:1e9:1e-3".into()],
-            2,
-            "more than the limit",
-        ),
-        (
-            vec!["sweep".into(), "--vary".into(), "foo=0:1:1".into()],
-            2,
-            "unknown parameter `foo`",
-        ),
-        (
-            vec![
-                "sweep".into(),
-                "--vary".into(),
-                "c=0:0.1:0.05".into(),
-                "--vary".into(),
-                "c=0:0.1:0.05".into(),
-            ],
-            2,
-            "`c` is varied twice",
-        ),
-        (
-            vec![
-                "sweep".into(),
-                "--vary".into(),
-                "trail=0.03:0.09:0.01".into(),
-            ],
-            2,
-            "needs a bicycle built from its geometry",
-        ),
-        (
-            vec![
-                "sweep".into(),
-                "--vary".into(),
-                "c=0:0.1:0.05".into(),
-                "--speeds".into(),
-                "0:10:0".into(),
-            ],
-            2,
-            "step must be positive",
-        ),
-        (
-            vec![
-                "turns".into(),
-                "torque-map".into(),
-                "--speeds".into(),
-                "1,nan".into(),
-                "--radii".into(),
-                "5".into(),
-            ],
-            2,
-            "--speeds 1,nan",
-        ),
-        (
-            vec![
-                "turns".into(),
-                "torque-map".into(),
-                "--speeds".into(),
-                "3".into(),
-                "--radii".into(),
-                "5:1:1".into(),
-            ],
-            2,
-            "--radii 5:1:1",
-        ),
-        (
-            vec![
-                "turns".into(),
-                "solve".into(),
-                "--radius".into(),
-                "1e12".into(),
-            ],
-            2,
-            "no hands-free turn of radius",
-        ),
-        // Simulation options and inputs.
-        (
-            vec!["sim".into(), "--rate".into(), "0".into()],
-            2,
-            "sample rate must be positive",
-        ),
-        (
-            vec![
-                "sim".into(),
-                "--rate".into(),
-                "1e9".into(),
-                "--duration".into(),
-                "100".into(),
-            ],
-            2,
-            "more than the limit",
-        ),
-        (
-            vec!["sim".into(), "--atol=-1".into()],
-            2,
-            "rtol and atol must be positive",
-        ),
-        (
-            vec!["sim".into(), "--lean-rate".into(), "inf".into()],
-            2,
-            "`lean_rate` must be a finite number",
-        ),
-        (
-            vec!["sim".into(), "--steer-torque".into(), "step:1".into()],
-            2,
-            "invalid torque signal",
-        ),
-        (
-            vec!["sim".into(), "--steer-torque".into(), bad_csv.clone()],
-            2,
-            "invalid torque signal",
-        ),
-        (
-            vec!["sim".into(), "--controller".into(), "gains:1,2,3".into()],
-            2,
-            "gains:K11",
-        ),
-        (
-            vec!["sim".into(), "--bicycle".into(), "two-mass-skate".into()],
-            2,
-            "`rR` must be positive",
-        ),
-        // Output paths: nothing is written, and the message names the path.
-        (
-            vec![
-                "sim".into(),
-                "--duration".into(),
-                "0.1".into(),
-                "--output".into(),
-                m("run.mcap"),
-            ],
-            2,
-            "cannot write",
-        ),
-        (
-            vec![
-                "sim".into(),
-                "--duration".into(),
-                "0.1".into(),
-                "--csv".into(),
-                m("run.csv"),
-            ],
-            2,
-            "cannot write",
-        ),
-        (
-            vec![
-                "sim".into(),
-                "--duration".into(),
-                "0.1".into(),
-                "--plot".into(),
-                m("run.svg"),
-            ],
-            2,
-            "cannot write plot",
-        ),
-        (
-            vec![
-                "sim".into(),
-                "--duration".into(),
-                "0.1".into(),
-                "--plot".into(),
-                "run.gif".into(),
-            ],
-            2,
-            ".svg or .png",
-        ),
-        (
-            vec![
-                "turns".into(),
-                "families".into(),
-                "--output".into(),
-                m("families.mcap"),
-            ],
-            2,
-            "cannot write",
-        ),
-        (
-            vec![
-                "sweep".into(),
-                "--vary".into(),
-                "c=0:0.1:0.05".into(),
-                "--output".into(),
-                m("s.json"),
-            ],
-            2,
-            "cannot write",
-        ),
-        // Arguments clap refuses.
-        (
-            vec!["sim".into(), "--speed".into(), "fast".into()],
-            2,
-            "invalid value 'fast'",
-        ),
-        (vec!["sim".into(), "--frobnicate".into()], 2, "--frobnicate"),
-        (
-            vec!["params".into(), "show".into(), "penny".into()],
-            2,
-            "penny",
-        ),
-        (vec!["sweep".into()], 2, "--vary"),
-        // Numerical failures on valid input exit 1.
-        (
-            vec!["eig".into(), "--speeds".into(), "1e300:1e300:1".into()],
-            1,
-            "did not converge",
-        ),
-        (
-            vec![
-                "sim".into(),
-                "--controller".into(),
-                "lqr".into(),
-                "--speed".into(),
-                "1e200".into(),
-                "--duration".into(),
-                "0.1".into(),
-            ],
-            1,
-            "Riccati",
-        ),
+    let files: Vec<(&str, String)> = vec![
+        ("{missing}", missing.to_str().unwrap().to_string()),
+        ("{syntax}", syntax.to_str().unwrap().to_string()),
+        ("{bad_csv}", bad_csv),
+        ("{yaml}", yaml),
+        ("{repeated}", repeated),
+        ("{parameterization}", parameterization),
+        ("{design}", design),
+        ("{triangle}", triangle),
+        ("{folder}", folder),
     ];
-    for (args, code, fragment) in &cases {
+    for (template, code, fragment) in CASES {
+        let args: Vec<String> = template
+            .iter()
+            .map(|a| {
+                files
+                    .iter()
+                    .fold(a.to_string(), |a, (name, path)| a.replace(name, path))
+            })
+            .collect();
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
         let o = bike(&args);
         let e = stderr(&o);

@@ -183,7 +183,15 @@ fn the_api_answers_what_the_cli_prints() {
         let params = cli_json(&["params", "show", "--bicycle", cli, "--format", "json"]);
         assert_eq!(api["bicycle"], params, "design of {cli}");
     }
-    // Geometric names on designs, the handlebar reversed, and the families.
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Geometric names on designs, the handlebar reversed and the families answer what the CLI
+/// prints; the frequency response has the eigenvalues of `bike eig` at its speed; a run
+/// comes as MCAP; the presets are listed.
+#[test]
+fn the_api_answers_the_other_requests_as_the_cli_does() {
+    let server = Server::start(&[]);
     let (_, api) = server.post(
         "/api/sweep",
         &json!({"bicycle": "road-bike", "vary": "head_angle=70deg:74deg:2deg"}),
@@ -277,7 +285,6 @@ fn the_api_answers_what_the_cli_prints() {
     assert_eq!(status, 200);
     let presets: Value = serde_json::from_slice(&bytes).unwrap();
     assert_eq!(presets["presets"].as_array().unwrap().len(), 4);
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 /// The frequency response labels its eigenvalues as `bike eig` labels them at that speed:

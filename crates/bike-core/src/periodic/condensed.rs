@@ -144,24 +144,75 @@ fn substitute(a: &[f64], width: usize, pivots: std::ops::Range<usize>, known: &m
     }
 }
 
-/// The solution `d` of `J d = r`, or `None` where the system is singular.
+/// The sizes of a condensed solve: `n` intervals of degree `m`, `nb` border unknowns and as
+/// many extra rows, the nodes, the `5(m − 1)` unknowns inside an interval, and the widths of
+/// the stage-1, condensed and stage-2 rows (each with its residual last).
+struct Shape {
+    n: usize,
+    m: usize,
+    nb: usize,
+    nodes: usize,
+    extra: usize,
+    inner: usize,
+    w1: usize,
+    w2: usize,
+    w3: usize,
+}
+
+/// The solution `d` of `J d = r`, or `None` where the system is singular: stage 1 condenses
+/// each interval onto its end nodes, stage 2 eliminates the mesh nodes along the chain, the
+/// last system gives `X_0` and the border, and back substitution the rest.
 pub(super) fn solve(b: &Blocks) -> Option<Vec<f64>> {
     let (n, m, nb) = (b.intervals, b.degree, b.border);
-    let nodes = n * m;
     let extra = b.extra.len();
     if extra != nb || n == 0 || m == 0 {
         return None;
     }
-    let width = b.width();
     let inner = 5 * (m - 1);
+    let shape = Shape {
+        n,
+        m,
+        nb,
+        nodes: n * m,
+        extra,
+        inner,
+        // Stage 1. Local columns: inside (5(m−1)), start node, end node, border, residual.
+        w1: inner + 10 + nb + 1,
+        // The condensed equations of each interval: 5 rows over start, end, border, residual.
+        w2: 10 + nb + 1,
+        // Stage 2. Columns: X_0, X_k, X_{k+1}, border, residual.
+        w3: 15 + nb + 1,
+    };
     // The extra rows over every unknown, changed as the elimination goes.
     let mut global: Vec<(Vec<f64>, f64)> = b.extra.clone();
-    // Stage 1. Local columns: inside (5(m−1)), start node, end node, border, residual.
-    let w1 = inner + 10 + nb + 1;
+    let (stage1, condensed) = condense_intervals(b, &shape, &mut global)?;
+    let (stage2, kept) = eliminate_chain(&condensed, &shape, &mut global)?;
+    let mut d = solve_last(&kept, &global, &shape, b.unknowns())?;
+    substitute_back(&stage1, &stage2, &shape, &mut d);
+    Some(d)
+}
+
+/// Stage 1: each interval's inside nodes eliminated, interval by interval; its pivot rows
+/// (for the back substitution) and its 5 condensed rows over the end nodes and the border.
+fn condense_intervals(
+    b: &Blocks,
+    shape: &Shape,
+    global: &mut [(Vec<f64>, f64)],
+) -> Option<(Vec<Vec<f64>>, Vec<f64>)> {
+    let Shape {
+        n,
+        m,
+        nb,
+        nodes,
+        extra,
+        inner,
+        w1,
+        w2,
+        ..
+    } = *shape;
+    let width = b.width();
     let rows1 = 5 * m + extra;
     let mut stage1: Vec<Vec<f64>> = Vec::with_capacity(n);
-    // The condensed equations of each interval: 5 rows over start, end, border, residual.
-    let w2 = 10 + nb + 1;
     let mut condensed = vec![0.0; n * 5 * w2];
     let node_column = |i: usize| -> usize {
         if i == 0 {
@@ -214,9 +265,27 @@ pub(super) fn solve(b: &Blocks) -> Option<Vec<f64>> {
         a.truncate(inner * w1);
         stage1.push(a);
     }
-    // Stage 2. Columns: X_0, X_k, X_{k+1}, border, residual; the 5 rows kept so far on top
-    // of interval k's 5, then the extra rows.
-    let w3 = 15 + nb + 1;
+    Some((stage1, condensed))
+}
+
+/// Stage 2: the mesh nodes `X_1, …, X_{N−1}` eliminated along the chain (the 5 rows kept so
+/// far on top of interval k's 5, then the extra rows); the pivot rows and the kept rows,
+/// over `X_0` and the border.
+fn eliminate_chain(
+    condensed: &[f64],
+    shape: &Shape,
+    global: &mut [(Vec<f64>, f64)],
+) -> Option<(Vec<Vec<f64>>, Vec<f64>)> {
+    let Shape {
+        n,
+        m,
+        nb,
+        nodes,
+        extra,
+        w2,
+        w3,
+        ..
+    } = *shape;
     let mut kept = vec![0.0; 5 * w3];
     for r in 0..5 {
         let src = &condensed[r * w2..(r + 1) * w2];
@@ -266,7 +335,18 @@ pub(super) fn solve(b: &Blocks) -> Option<Vec<f64>> {
         a.truncate(5 * w3);
         stage2.push(a);
     }
-    // The last system: X_0 (the chain's end is X_0 again) and the border.
+    Some((stage2, kept))
+}
+
+/// The last system: `X_0` (the chain's end is `X_0` again) and the border; the solution
+/// with those filled in.
+fn solve_last(
+    kept: &[f64],
+    global: &[(Vec<f64>, f64)],
+    shape: &Shape,
+    unknowns: usize,
+) -> Option<Vec<f64>> {
+    let Shape { nb, nodes, w3, .. } = *shape;
     let size = 5 + nb;
     let mut last = vec![0.0; size * size];
     let mut rhs = vec![0.0; size];
@@ -285,10 +365,24 @@ pub(super) fn solve(b: &Blocks) -> Option<Vec<f64>> {
         rhs[r] = *residual;
     }
     solve_in_place(&mut last, &mut rhs, size)?;
-    let mut d = vec![0.0; b.unknowns()];
+    let mut d = vec![0.0; unknowns];
     d[0..5].copy_from_slice(&rhs[0..5]);
     d[5 * nodes..].copy_from_slice(&rhs[5..]);
-    // Back through stage 2: X_k from its pivot rows, X_{k+1} known.
+    Some(d)
+}
+
+/// Back through stage 2 (`X_k` from its pivot rows, `X_{k+1}` known), then stage 1 (the
+/// nodes inside each interval).
+fn substitute_back(stage1: &[Vec<f64>], stage2: &[Vec<f64>], shape: &Shape, d: &mut [f64]) {
+    let Shape {
+        n,
+        m,
+        nodes,
+        inner,
+        w1,
+        w3,
+        ..
+    } = *shape;
     let mut known = vec![0.0; w3 - 1];
     for k in (1..n).rev() {
         let next = 5 * (((k + 1) * m) % nodes);
@@ -308,7 +402,6 @@ pub(super) fn solve(b: &Blocks) -> Option<Vec<f64>> {
         substitute(a, w1, 0..inner, &mut known);
         d[start + 5..start + 5 + inner].copy_from_slice(&known[..inner]);
     }
-    Some(d)
 }
 
 #[cfg(test)]

@@ -118,63 +118,7 @@ impl SteadyTurns {
                 continue;
             }
             if !(0.0..=MAX_S2).contains(&node.s2) {
-                let (r0, r1) = (self.rho(last.s2), self.rho(node.s2));
-                let static_end = node.s2.is_finite() && node.s2 < 0.0 && r0.abs() + r1.abs() < 1.0;
-                return Some(if static_end {
-                    let f = last.s2 / (last.s2 - node.s2);
-                    let guess = [
-                        last.p[0] + f * (node.p[0] - last.p[0]),
-                        last.p[1] + f * wrap_angle(node.p[1] - last.p[1]),
-                    ];
-                    let end = self
-                        .static_point(guess)
-                        .filter(|a| dist(*a, guess) < 4.0 * h);
-                    match end {
-                        Some(a) => {
-                            let radius = self.static_radius(a);
-                            nodes.push(Node {
-                                p: a,
-                                pitch: self
-                                    .coefficients(a[0], a[1])
-                                    .map(|c| c.pitch)
-                                    .unwrap_or(last.pitch),
-                                s2: 0.0,
-                            });
-                            (
-                                nodes,
-                                End {
-                                    label: "A".into(),
-                                    reason: FamilyEnd::StaticEquilibrium,
-                                    lean: a[0],
-                                    steer: a[1],
-                                    speed: Some(0.0),
-                                    radius_rear_wheel_centre: radius,
-                                },
-                            )
-                        }
-                        None => (nodes, self.plain_end(&last, FamilyEnd::StaticEquilibrium)),
-                    }
-                } else {
-                    let guess = [
-                        0.5 * (last.p[0] + node.p[0]),
-                        wrap_angle(last.p[1] + 0.5 * wrap_angle(node.p[1] - last.p[1])),
-                    ];
-                    let k = self
-                        .zero_gravity_point(guess)
-                        .filter(|k| dist(*k, guess) < 4.0 * h);
-                    let mut end = self.plain_end(&last, FamilyEnd::InfiniteSpeed);
-                    end.label = "K".into();
-                    end.speed = None;
-                    if let Some(k) = k {
-                        end.lean = k[0];
-                        end.steer = k[1];
-                        end.radius_rear_wheel_centre = self
-                            .solve_zero_gravity(k, 1.0)
-                            .ok()
-                            .map(|t| t.radius_rear_wheel_centre);
-                    }
-                    (nodes, end)
-                });
+                return Some(self.speed_limit_end(nodes, &last, &node, h));
             }
             if (self.rho(node.s2) - self.rho(last.s2)).abs() > 0.02 && h > 1e-6 {
                 h *= 0.5;
@@ -211,6 +155,75 @@ impl SteadyTurns {
             if iterations <= 3 {
                 h = (h * 1.5).min(o.max_step);
             }
+        }
+    }
+
+    /// The end of a family where the speed passes through zero (the static equilibrium,
+    /// point A, located between `last` and `node`) or through infinity (point K, the
+    /// zero-gravity turn): the nodes with the end's, and the end. `h` is the last step.
+    fn speed_limit_end(
+        &self,
+        mut nodes: Vec<Node>,
+        last: &Node,
+        node: &Node,
+        h: f64,
+    ) -> (Vec<Node>, End) {
+        let (r0, r1) = (self.rho(last.s2), self.rho(node.s2));
+        let static_end = node.s2.is_finite() && node.s2 < 0.0 && r0.abs() + r1.abs() < 1.0;
+        if static_end {
+            let f = last.s2 / (last.s2 - node.s2);
+            let guess = [
+                last.p[0] + f * (node.p[0] - last.p[0]),
+                last.p[1] + f * wrap_angle(node.p[1] - last.p[1]),
+            ];
+            let end = self
+                .static_point(guess)
+                .filter(|a| dist(*a, guess) < 4.0 * h);
+            match end {
+                Some(a) => {
+                    let radius = self.static_radius(a);
+                    nodes.push(Node {
+                        p: a,
+                        pitch: self
+                            .coefficients(a[0], a[1])
+                            .map(|c| c.pitch)
+                            .unwrap_or(last.pitch),
+                        s2: 0.0,
+                    });
+                    (
+                        nodes,
+                        End {
+                            label: "A".into(),
+                            reason: FamilyEnd::StaticEquilibrium,
+                            lean: a[0],
+                            steer: a[1],
+                            speed: Some(0.0),
+                            radius_rear_wheel_centre: radius,
+                        },
+                    )
+                }
+                None => (nodes, self.plain_end(last, FamilyEnd::StaticEquilibrium)),
+            }
+        } else {
+            let guess = [
+                0.5 * (last.p[0] + node.p[0]),
+                wrap_angle(last.p[1] + 0.5 * wrap_angle(node.p[1] - last.p[1])),
+            ];
+            let k = self
+                .zero_gravity_point(guess)
+                .filter(|k| dist(*k, guess) < 4.0 * h);
+            let mut end = self.plain_end(last, FamilyEnd::InfiniteSpeed);
+            end.label = "K".into();
+            end.speed = None;
+            if let Some(k) = k {
+                end.lean = k[0];
+                end.steer = k[1];
+                end.radius_rear_wheel_centre = self
+                    .solve_zero_gravity(k, 1.0)
+                    .ok()
+                    .map(|t| t.radius_rear_wheel_centre);
+            }
+            (nodes, end)
         }
     }
 
