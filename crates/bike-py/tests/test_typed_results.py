@@ -1,4 +1,4 @@
-"""The result dicts agree with the TypedDicts of the type stubs: every method whose stub
+"""The result dicts agree with their TypedDicts (``bikedyn.results``): every method whose stub
 return annotation names a TypedDict (or a list of them) is called on the benchmark bicycle
 with small arguments, and the dict it returns has exactly the keys of its TypedDict (keys of a
 ``total=False`` class may be left out, but some call must return each), recursively through
@@ -26,6 +26,7 @@ def stub_path():
 
 
 TREE = ast.parse(stub_path().read_text())
+RESULTS = ast.parse(pathlib.Path(bikedyn.results.__file__).read_text())
 
 
 class TypedDictSpec:
@@ -88,7 +89,7 @@ def functions(tree):
     return out
 
 
-TYPED_DICTS = typed_dicts(TREE)
+TYPED_DICTS = typed_dicts(RESULTS)
 FUNCTIONS = functions(TREE)
 
 
@@ -366,18 +367,14 @@ def test_the_stub_declares_the_result_dicts():
     assert "lean_acceleration" in TYPED_DICTS["AccelerationsDict"].required
 
 
-def test_the_typed_dicts_exist_only_for_the_type_checker():
-    """Each is ``@type_check_only`` (stubtest: it is missing at run time on purpose) and
-    neither the compiled module nor the package exports it."""
-    decorated = {
-        node.name
-        for node in TREE.body
-        if isinstance(node, ast.ClassDef)
-        and any(ast.unparse(d) in ("type_check_only", "typing.type_check_only") for d in node.decorator_list)
-    }
-    assert set(TYPED_DICTS) <= decorated, sorted(set(TYPED_DICTS) - decorated)
+def test_the_typed_dicts_are_the_results_module_s():
+    """Each is a class of ``bikedyn.results``, listed in its ``__all__`` (the private bases
+    aside), and not an attribute of the compiled module."""
+    public = {name for name in TYPED_DICTS if not name.startswith("_")}
+    assert public == set(bikedyn.results.__all__), sorted(public ^ set(bikedyn.results.__all__))
     for name in TYPED_DICTS:
-        assert not hasattr(_bikedyn, name) and not hasattr(bikedyn, name), name
+        assert isinstance(getattr(bikedyn.results, name), type), name
+        assert not hasattr(_bikedyn, name), name
 
 
 def test_no_method_returns_an_untyped_dict():

@@ -25,7 +25,7 @@ Examples
 
 import collections.abc as _abc
 
-from . import geometry, plot
+from . import geometry, plot, results
 from ._bikedyn import (
     PRESETS,
     Bicycle,
@@ -48,6 +48,7 @@ __all__ = [
     "FileWarning",
     "geometry",
     "plot",
+    "results",
     "InputError",
     "NumericalError",
     "ParameterError",

@@ -7,10 +7,8 @@ from typing import (
     Mapping,
     Optional,
     Sequence,
-    TypedDict,
     Union,
     final,
-    type_check_only,
 )
 
 import numpy as np
@@ -66,344 +64,36 @@ _Rows = npt.ArrayLike
 _StateLike = Union[Mapping[str, float], tuple[_Vector, _Vector]]
 _Motion = tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]
 
-# Result dicts of the methods below, key by key (type-checking only: none of these classes
-# exists at run time, and none is exported; import them under ``typing.TYPE_CHECKING``).
-# Keys that only some calls return are declared in a ``total=False`` subclass.
-
-# The forces of the ground on the wheels, N, each (3,) (x forward, y right, z down).
-@type_check_only
-class ContactForcesDict(TypedDict):
-    rear: npt.NDArray[np.float64]
-    front: npt.NDArray[np.float64]
-
-# Design.to_dict: every field of a design (m, rad, kg, kg/m, m/s²; pairs as lists).
-@type_check_only
-class DesignDict(TypedDict):
-    wheelbase: float
-    head_angle: float
-    fork_offset: float
-    rear_wheel_diameter: float
-    front_wheel_diameter: float
-    tyre_width: float
-    chainstay: float
-    bottom_bracket_drop: float
-    seat_tube_angle: float
-    seat_tube_length: float
-    head_tube_length: float
-    fork_length: float
-    handlebar: list[float]
-    handlebar_width: float
-    tube_density: float
-    tube_radius: float
-    fork_mass: float
-    handlebar_mass: float
-    rim_mass: list[float]
-    hub_mass: list[float]
-    rider_height: float
-    rider_mass: float
-    g: float
-
-# An element of CriticalSpeedsDict["stability_changes"]: one mode changing stability.
-@type_check_only
-class StabilityChangeDict(TypedDict):
-    speed: float
-    mode: str
-    crossing: str
-    becomes_stable: bool
-    frequency: float
-
-# An element of CriticalSpeedsDict["coalescences"]: two real eigenvalues meeting.
-@type_check_only
-class CoalescenceDict(TypedDict):
-    speed: float
-    value: float
-    mode: str
-    real_to_complex: bool
-
-# Bicycle.critical_speeds: weave and capsize speeds, stable ranges, changes, double roots.
-@type_check_only
-class CriticalSpeedsDict(TypedDict):
-    weave_speed: Optional[float]
-    capsize_speed: Optional[float]
-    stable_speed_ranges: list[tuple[Optional[float], Optional[float]]]
-    stability_changes: list[StabilityChangeDict]
-    coalescences: list[CoalescenceDict]
-
-# The keys of AccelerationsDict that every method returns.
-@type_check_only
-class _AccelerationsRequiredDict(TypedDict):
-    q: npt.NDArray[np.float64]
-    u: npt.NDArray[np.float64]
-    udot: npt.NDArray[np.float64]
-    pitch: float
-    lean_acceleration: float
-    steer_acceleration: float
-    rear_wheel_acceleration: float
-    yaw_rate: float
-    pitch_rate: float
-    front_wheel_rate: float
-    energy: float
-
-# Bicycle.accelerations: the state, its accelerations, energy (contact forces: not Lagrange).
-@type_check_only
-class AccelerationsDict(_AccelerationsRequiredDict, total=False):
-    contact_forces: ContactForcesDict
-
-# Bicycle.linearize: the canonical matrices, the state space (A, B) and the pitch.
-@type_check_only
-class LinearizationDict(TypedDict):
-    M: npt.NDArray[np.float64]
-    C1: npt.NDArray[np.float64]
-    K0: npt.NDArray[np.float64]
-    K2: npt.NDArray[np.float64]
-    A: npt.NDArray[np.float64]
-    B: npt.NDArray[np.float64]
-    pitch: float
-
-# Bicycle.sweep: eigenvalues and critical speeds over a grid of parameters.
-@type_check_only
-class SweepDict(TypedDict):
-    keys: list[str]
-    values: npt.NDArray[np.float64]
-    eigenvalues: npt.NDArray[np.complex128]
-    weave_speed: npt.NDArray[np.float64]
-    capsize_speed: npt.NDArray[np.float64]
-    errors: list[Optional[str]]
-
-# Bicycle.steady_turn: one steady circular motion (the keys of ``bike turns solve``).
-@type_check_only
-class SteadyTurnDict(TypedDict):
-    lean: float
-    steer: float
-    pitch: float
-    rear_wheel_rate: float
-    front_wheel_rate: float
-    yaw_rate: float
-    speed: float
-    front_contact_speed: float
-    radius_rear_contact: float
-    radius_rear_wheel_centre: float
-    radius_front_contact: float
-    lean_torque: float
-    steer_torque: float
-    handlebar: str
-    stable: bool
-    eigenvalues: npt.NDArray[np.complex128]
-    contact_forces: ContactForcesDict
-    friction: npt.NDArray[np.float64]
-
-# An element of CircularFamilyDict["ends"]: where and why a family of turns ends.
-@type_check_only
-class FamilyEndDict(TypedDict):
-    label: str
-    reason: str
-    lean: float
-    steer: float
-    speed: Optional[float]
-    radius_rear_wheel_centre: Optional[float]
-
-# An element of CircularFamilyDict["special_points"]: a notable steady turn of a family.
-@type_check_only
-class SpecialPointDict(SteadyTurnDict):
-    kind: str
-    index: int
-
-# CircularFamilyDict["points"]: the turns of a family as arrays over its points.
-@type_check_only
-class FamilyPointsDict(TypedDict):
-    lean: npt.NDArray[np.float64]
-    steer: npt.NDArray[np.float64]
-    pitch: npt.NDArray[np.float64]
-    speed: npt.NDArray[np.float64]
-    front_contact_speed: npt.NDArray[np.float64]
-    rear_wheel_rate: npt.NDArray[np.float64]
-    front_wheel_rate: npt.NDArray[np.float64]
-    yaw_rate: npt.NDArray[np.float64]
-    radius_rear_contact: npt.NDArray[np.float64]
-    radius_rear_wheel_centre: npt.NDArray[np.float64]
-    radius_front_contact: npt.NDArray[np.float64]
-    lean_torque: npt.NDArray[np.float64]
-    steer_torque: npt.NDArray[np.float64]
-    stable: npt.NDArray[np.bool_]
-    eigenvalues: npt.NDArray[np.complex128]
-
-# An element of Bicycle.circular_families: one family of hands-free steady turns.
-@type_check_only
-class CircularFamilyDict(TypedDict):
-    label: str
-    handlebar: str
-    ends: list[FamilyEndDict]
-    special_points: list[SpecialPointDict]
-    points: FamilyPointsDict
-
-# Bicycle.steer_torque_map: rider-held turns over a grid of speeds and radii.
-@type_check_only
-class SteerTorqueMapDict(TypedDict):
-    speeds: npt.NDArray[np.float64]
-    radii: npt.NDArray[np.float64]
-    lean: npt.NDArray[np.float64]
-    steer: npt.NDArray[np.float64]
-    steer_torque: npt.NDArray[np.float64]
-    found: npt.NDArray[np.bool_]
-    stable: npt.NDArray[np.bool_]
-
-# Bicycle.basin: the outcome at each grid point and the refined boundary.
-@type_check_only
-class BasinDict(TypedDict):
-    speed: float
-    vary: list[str]
-    values: npt.NDArray[np.float64]
-    recovered: npt.NDArray[np.bool_]
-    end_reason: list[str]
-    end_time: npt.NDArray[np.float64]
-    boundary: npt.NDArray[np.float64]
-    boundary_inside: npt.NDArray[np.float64]
-    boundary_outside: npt.NDArray[np.float64]
-
-# Bicycle.disturbance_tolerance: the largest recovered perturbation at each speed.
-@type_check_only
-class DisturbanceToleranceDict(TypedDict):
-    perturbation: str
-    speeds: npt.NDArray[np.float64]
-    tolerance: npt.NDArray[np.float64]
-    fails_at: npt.NDArray[np.float64]
-
-# The keys of OptimalManoeuvreDict that every manoeuvre returns.
-@type_check_only
-class _OptimalManoeuvreRequiredDict(TypedDict):
-    converged: bool
-    iterations: int
-    objective: float
-    max_constraint_violation: float
-    stationarity: float
-    complementarity: float
-    time: float
-    t: npt.NDArray[np.float64]
-    x: npt.NDArray[np.float64]
-    y: npt.NDArray[np.float64]
-    yaw: npt.NDArray[np.float64]
-    lean: npt.NDArray[np.float64]
-    steer: npt.NDArray[np.float64]
-    lean_rate: npt.NDArray[np.float64]
-    steer_rate: npt.NDArray[np.float64]
-    rear_wheel_rate: npt.NDArray[np.float64]
-    steer_torque: npt.NDArray[np.float64]
-
-# Bicycle.optimize_lane_change, Bicycle.optimize_path: the solver's report and the nodes.
-@type_check_only
-class OptimalManoeuvreDict(_OptimalManoeuvreRequiredDict, total=False):
-    drive_torque: npt.NDArray[np.float64]
-
-# RidingSupportDict["work"]: the work of each input torque over the ride, J.
-@type_check_only
-class InputWorkDict(TypedDict):
-    lean: float
-    steer: float
-    drive: float
-
-# Bicycle.riding_support: the controlled ride, its effort and the pushes survived.
-@type_check_only
-class RidingSupportDict(TypedDict):
-    end_reason: str
-    final_speed: float
-    time_to_cruise: Optional[float]
-    peak_steer_torque: float
-    rms_steer_torque: float
-    peak_steer_power: float
-    work: InputWorkDict
-    uncontrolled_end_reason: str
-    uncontrolled_end_time: float
-    lowest_held_speed: Optional[float]
-    lowest_hands_free_speed: Optional[float]
-    speeds: npt.NDArray[np.float64]
-    controlled: npt.NDArray[np.float64]
-    hands_free: npt.NDArray[np.float64]
-    ride: Simulation
-
-# PeriodicOrbitsDict["hopf"]: the Hopf point of straight running at the weave speed.
-@type_check_only
-class HopfPointDict(TypedDict):
-    handlebar: str
-    speed: float
-    frequency: float
-    period: float
-    energy: float
-    first_lyapunov_coefficient: float
-    criticality: str
-
-# PeriodicOrbitDict["state"]: the state where lean crosses zero upwards.
-@type_check_only
-class OrbitStateDict(TypedDict):
-    lean: float
-    steer: float
-    lean_rate: float
-    steer_rate: float
-    rear_wheel_rate: float
-    speed: float
-
-# Bicycle.periodic_orbit_from, an element of PeriodicOrbitsDict["orbits"]: one orbit.
-@type_check_only
-class PeriodicOrbitDict(TypedDict):
-    period: float
-    energy: float
-    mean_speed: float
-    lean_amplitude: float
-    steer_amplitude: float
-    unfolding: float
-    stable: bool
-    floquet_multipliers: npt.NDArray[np.complex128]
-    state: OrbitStateDict
-    times: npt.NDArray[np.float64]
-    states: npt.NDArray[np.float64]
-
-# An element of PeriodicOrbitsDict["points"]: a fold or stability change of the branch.
-@type_check_only
-class OrbitBranchPointDict(TypedDict):
-    kind: str
-    index: int
-    mean_speed: float
-    energy: float
-    period: float
-    lean_amplitude: float
-    multiplier: Optional[complex]
-    stable_after: bool
-    located: bool
-
-# The keys of PeriodicOrbitsDict that every continuation returns.
-@type_check_only
-class _PeriodicOrbitsRequiredDict(TypedDict):
-    hopf: HopfPointDict
-    orbits: list[PeriodicOrbitDict]
-
-# Bicycle.periodic_orbits: the Hopf point, the orbits (points, end: by pseudo-arclength only).
-@type_check_only
-class PeriodicOrbitsDict(_PeriodicOrbitsRequiredDict, total=False):
-    points: list[OrbitBranchPointDict]
-    end: str
-
-# Bicycle.whole_bicycle: the lean and steer equations notes' quantities (pairs as lists).
-@type_check_only
-class WholeBicycleDict(TypedDict):
-    w: float
-    c: float
-    lam: float
-    g: float
-    mT: float
-    xT: float
-    zT: float
-    IT: list[float]
-    mA: float
-    xA: float
-    zA: float
-    IA: list[float]
-    uA: float
-    IAll: float
-    rR: float
-    rF: float
-    wheel_mass: list[float]
-    wheel_diametral_inertia: list[float]
-    wheel_polar_inertia: list[float]
-    angular_momentum_per_speed: list[float]
+from .results import (
+    ContactForcesDict,
+    DesignDict,
+    StabilityChangeDict,
+    CoalescenceDict,
+    CriticalSpeedsDict,
+    _AccelerationsRequiredDict,
+    AccelerationsDict,
+    LinearizationDict,
+    SweepDict,
+    SteadyTurnDict,
+    FamilyEndDict,
+    SpecialPointDict,
+    FamilyPointsDict,
+    CircularFamilyDict,
+    SteerTorqueMapDict,
+    BasinDict,
+    DisturbanceToleranceDict,
+    _OptimalManoeuvreRequiredDict,
+    OptimalManoeuvreDict,
+    InputWorkDict,
+    RidingSupportDict,
+    HopfPointDict,
+    OrbitStateDict,
+    PeriodicOrbitDict,
+    OrbitBranchPointDict,
+    _PeriodicOrbitsRequiredDict,
+    PeriodicOrbitsDict,
+    WholeBicycleDict,
+)
 
 def from_basu_mandal(
     q: _Vector, qdot: Optional[_Vector] = None, qddot: Optional[_Vector] = None, *, lam: float, rR: float
