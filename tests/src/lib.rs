@@ -78,8 +78,9 @@ fn permute(idx: &mut Vec<usize>, k: usize, f: &mut impl FnMut(&[usize])) {
     }
 }
 
-/// The Rust code blocks of the guides in `docs/`, compiled and run as doc tests of this
-/// (unpublished) crate, so the published `bike-core` package needs no files outside it.
+/// The Rust code blocks of the guides in `docs/` and of the repository's README, compiled and
+/// run as doc tests of this (unpublished) crate, so the published `bike-core` package needs
+/// no files outside it.
 #[cfg(doctest)]
 mod guides {
     #[doc = include_str!("../../docs/getting-started.md")]
@@ -96,4 +97,6 @@ mod guides {
     struct NonlinearStability;
     #[doc = include_str!("../../docs/manoeuvres.md")]
     struct Manoeuvres;
+    #[doc = include_str!("../../README.md")]
+    struct Readme;
 }

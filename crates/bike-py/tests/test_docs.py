@@ -65,3 +65,25 @@ def test_package_readme_runs(tmp_path, monkeypatch):
         exec(compile(body, f"crates/bike-py/README.md[python {i}]", "exec"), namespace)
     assert abs(namespace["c"]["weave_speed"] - 4.2923825) < 1e-6
     assert namespace["run"].end_reason == "end_time"
+
+
+def test_repository_readme_runs(tmp_path, monkeypatch, bike_bin):
+    """The front page's examples: its Python block, and its `bike` line printing the weave
+    and capsize speeds (its Rust block is a doc test of the test crate)."""
+    readme = pathlib.Path(__file__).parents[3] / "README.md"
+    text = readme.read_text()
+    code = [body for lang, body in BLOCK.findall(text) if lang == "python"]
+    assert code
+    monkeypatch.chdir(tmp_path)
+    namespace = {"__name__": "repository_readme"}
+    for i, body in enumerate(code):
+        exec(compile(body, f"README.md[python {i}]", "exec"), namespace)
+    env = dict(os.environ, PATH=f"{pathlib.Path(bike_bin).parent}{os.pathsep}{os.environ['PATH']}")
+    lines = [line for lang, body in BLOCK.findall(text) if lang == "sh"
+             for line in body.splitlines() if line.startswith("bike ")]
+    assert lines
+    for command in lines:
+        out = subprocess.run(command, shell=True, cwd=tmp_path, env=env, capture_output=True, text=True)
+        assert out.returncode == 0, f"{command}: {out.stderr}"
+        weave, capsize = (float(x) for x in out.stdout.split())
+        assert abs(weave - 4.292382536341) < 1e-9 and abs(capsize - 6.024262015388) < 1e-9
