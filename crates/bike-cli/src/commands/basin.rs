@@ -156,7 +156,7 @@ pub fn run(a: BasinArgs) -> Result<(), Failure> {
     emit(&text, a.output.as_deref())
 }
 
-/// The `--format json` object of a basin; its keys are an interface (README, "bike basin").
+/// The `--format json` object of a basin; its keys are an interface (docs/cli.md, "bike basin").
 pub fn basin_json(b: &Basin) -> Value {
     let points: Vec<Value> = b
         .points

@@ -228,7 +228,7 @@ fn csv(sweep: &EigenSweep) -> String {
     out
 }
 
-/// The `--format json` object; its keys are an interface (README, "bike eig"). Serialized
+/// The `--format json` object; its keys are an interface (docs/cli.md, "bike eig"). Serialized
 /// straight from the sweep (no intermediate JSON tree): the explorer answers it for every
 /// slider move.
 #[derive(serde::Serialize)]

@@ -197,7 +197,7 @@ fn solve_and_report(
     emit(&text, None)
 }
 
-/// The `--format json` object; its keys are an interface (README, "bike optimize").
+/// The `--format json` object; its keys are an interface (docs/cli.md, "bike optimize").
 pub fn json_of(s: &Solution, drive: bool) -> Value {
     let nodes: Vec<Value> = s
         .times

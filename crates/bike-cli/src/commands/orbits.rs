@@ -257,7 +257,7 @@ fn branch_table(b: &OrbitBranch) -> String {
     out
 }
 
-/// The `--format json` object; its keys are an interface (README, "bike orbits").
+/// The `--format json` object; its keys are an interface (docs/cli.md, "bike orbits").
 pub fn json(hopf: &HopfPoint, orbits: &[PeriodicOrbit]) -> Value {
     let orbits: Vec<Value> = orbits
         .iter()

@@ -287,7 +287,7 @@ fn final_state(run: &Trajectory) -> serde_json::Value {
     })
 }
 
-/// The `--format json` summary; its keys are an interface (README, "bike sim").
+/// The `--format json` summary; its keys are an interface (docs/cli.md, "bike sim").
 pub fn summary_json(run: &Trajectory, lin: Option<&LinearTrajectory>) -> serde_json::Value {
     let mut v = json!({
         "end_reason": run.end_reason,

@@ -78,7 +78,7 @@ pub fn run(a: SupportArgs) -> Result<(), Failure> {
     emit(&text, a.output.as_deref())
 }
 
-/// The `--format json` object; its keys are an interface (README, "bike support").
+/// The `--format json` object; its keys are an interface (docs/cli.md, "bike support").
 pub fn json_of(s: &RidingSupport) -> Value {
     let ride = &s.ride;
     let tolerance: Vec<Value> = s

@@ -157,7 +157,7 @@ pub fn run(a: SweepArgs) -> Result<(), Failure> {
     emit(&text, a.output.as_deref())
 }
 
-/// The `--format json` object; its keys are an interface (README, "bike sweep").
+/// The `--format json` object; its keys are an interface (docs/cli.md, "bike sweep").
 pub fn json(s: &bike_core::Sweep) -> Value {
     let points: Vec<Value> = s
         .points
