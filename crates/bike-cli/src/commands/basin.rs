@@ -158,20 +158,7 @@ pub fn run(a: BasinArgs) -> Result<(), Failure> {
 
 /// The `--format json` object of a basin; its keys are an interface (docs/cli.md, "bike basin").
 pub fn basin_json(b: &Basin) -> Value {
-    let points: Vec<Value> = b
-        .points
-        .iter()
-        .map(|p| {
-            json!({
-                "values": p.values,
-                "recovered": p.outcome.recovered,
-                "end_reason": p.outcome.end_reason.as_str(),
-                "end_time": p.outcome.end_time,
-            })
-        })
-        .collect();
-    let vary: Vec<&str> = b.vary.iter().map(|p| p.as_str()).collect();
-    json!({"speed": b.speed, "vary": vary, "points": points, "boundary": b.boundary})
+    serde_json::to_value(b).expect("a basin of finite numbers serializes")
 }
 
 fn basin_csv(b: &Basin) -> String {
