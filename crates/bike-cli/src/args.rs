@@ -4,7 +4,10 @@
 //! same way and `--help` lists the core's names.
 
 use bike_core::Named;
+use clap::Args;
 use clap::builder::{PossibleValuesParser, TypedValueParser};
+use std::marker::PhantomData;
+use std::path::PathBuf;
 
 /// The help of `--bicycle`.
 pub const BICYCLE_HELP: &str = "Preset name (`benchmark`, `road-bike`, `two-mass-skate`, `projection-method`), parameter file (.toml, .json, .yml, BicycleParameters .txt) or design file";
@@ -61,4 +64,68 @@ where
 /// An angle typed by a user: radians, or degrees with `deg` (`--lean 5deg`).
 pub fn angle(s: &str) -> Result<f64, String> {
     bike_core::units::parse_angle(s).map_err(|e| e.to_string())
+}
+
+/// The formats a command offers, the first its default: a marker type per set, so that one
+/// [`Output`] block serves every command.
+pub trait Formats: std::fmt::Debug + Clone + Send + Sync + 'static {
+    /// The formats offered, the default first.
+    const OFFERED: &'static [Format];
+    /// The default's name (clap's `default_value_t` keeps one string for every instance of
+    /// a generic block, so the default is given by name).
+    const DEFAULT: &'static str;
+}
+
+/// `table` (the default) or `json`.
+#[derive(Debug, Clone)]
+pub struct TableJson;
+impl Formats for TableJson {
+    const OFFERED: &'static [Format] = &[Format::Table, Format::Json];
+    const DEFAULT: &'static str = "table";
+}
+
+/// `csv` (the default) or `json`.
+#[derive(Debug, Clone)]
+pub struct CsvJson;
+impl Formats for CsvJson {
+    const OFFERED: &'static [Format] = &[Format::Csv, Format::Json];
+    const DEFAULT: &'static str = "csv";
+}
+
+/// `table` (the default), `csv` or `json`.
+#[derive(Debug, Clone)]
+pub struct TableCsvJson;
+impl Formats for TableCsvJson {
+    const OFFERED: &'static [Format] = &[Format::Table, Format::Csv, Format::Json];
+    const DEFAULT: &'static str = "table";
+}
+
+/// The output flags of a command that prints one result: `--format` among the formats `F`
+/// offers, and `--output`.
+#[derive(Debug, Args)]
+pub struct Output<F: Formats> {
+    /// Output format.
+    #[arg(long, value_parser = formats(F::OFFERED), default_value = F::DEFAULT)]
+    pub format: Format,
+    /// Write the output to this file instead of stdout.
+    #[arg(long)]
+    pub output: Option<PathBuf>,
+    #[arg(skip)]
+    offered: PhantomData<F>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each set's default is its first format, and the name `--help` shows is its name.
+    #[test]
+    fn each_format_set_defaults_to_its_first() {
+        fn check<F: Formats>() {
+            assert_eq!(F::DEFAULT, F::OFFERED[0].as_str());
+        }
+        check::<TableJson>();
+        check::<CsvJson>();
+        check::<TableCsvJson>();
+    }
 }

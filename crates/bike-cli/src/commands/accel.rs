@@ -2,13 +2,12 @@
 
 use super::load_nonlinear_bicycle;
 use crate::Failure;
-use crate::args::{BICYCLE_HELP, Format, OUTPUT_HELP, angle, formats, named_among};
+use crate::args::{BICYCLE_HELP, Format, Output, TableJson, angle, named_among};
 use crate::output::emit;
 use bike_core::kinematics::coordinate::*;
 use bike_core::{Formulation, NonlinearModel, ReducedState, Torques};
 use clap::Args;
 use serde_json::json;
-use std::path::PathBuf;
 
 #[derive(Debug, Args)]
 pub struct AccelArgs {
@@ -45,11 +44,8 @@ pub struct AccelArgs {
     /// Formulation that computes the accelerations.
     #[arg(long, value_parser = named_among(&[Formulation::NewtonEuler, Formulation::Lagrange]), default_value_t = Formulation::NewtonEuler)]
     method: Formulation,
-    /// Output format.
-    #[arg(long, value_parser = formats(&[Format::Table, Format::Json]), default_value_t = Format::Table)]
-    format: Format,
-    #[arg(long, help = OUTPUT_HELP)]
-    output: Option<PathBuf>,
+    #[command(flatten)]
+    out: Output<TableJson>,
 }
 
 pub fn run(a: AccelArgs) -> Result<(), Failure> {
@@ -91,7 +87,7 @@ pub fn run(a: AccelArgs) -> Result<(), Failure> {
         "speeds": NAMES.iter().zip(state.u).map(|(k, v)| (k.to_string(), json!(v))).collect::<serde_json::Map<_, _>>(),
         "accelerations": NAMES.iter().zip(acc.udot).map(|(k, v)| (k.to_string(), json!(v))).collect::<serde_json::Map<_, _>>(),
     });
-    let text = match a.format {
+    let text = match a.out.format {
         Format::Json => serde_json::to_string_pretty(&report).expect("finite JSON") + "\n",
         _ => {
             let mut out = String::new();
@@ -128,5 +124,5 @@ pub fn run(a: AccelArgs) -> Result<(), Failure> {
             out
         }
     };
-    emit(&text, a.output.as_deref())
+    emit(&text, a.out.output.as_deref())
 }

@@ -3,7 +3,7 @@
 
 use super::load_bicycle;
 use crate::Failure;
-use crate::args::{BICYCLE_HELP, Format, OUTPUT_HELP, formats, parsed};
+use crate::args::{BICYCLE_HELP, CsvJson, Format, Output, parsed};
 use crate::output::emit;
 use bike_core::basin::{Basin, BasinOptions, Perturbation, basin, disturbance_tolerance};
 use bike_core::{NonlinearModel, SpeedGrid};
@@ -31,11 +31,8 @@ pub struct BasinArgs {
     /// Horizon of each run, s.
     #[arg(long, default_value_t = BasinOptions::default().duration)]
     duration: f64,
-    /// Output format.
-    #[arg(long, value_parser = formats(&[Format::Csv, Format::Json]), default_value_t = Format::Csv)]
-    format: Format,
-    #[arg(long, help = OUTPUT_HELP)]
-    output: Option<PathBuf>,
+    #[command(flatten)]
+    out: Output<CsvJson>,
     /// Plot: the basin map (or curve), or the tolerance against speed (.svg, .png).
     #[arg(long)]
     plot: Option<PathBuf>,
@@ -110,7 +107,7 @@ pub fn run(a: BasinArgs) -> Result<(), Failure> {
             if let Some(path) = &a.plot {
                 crate::plot::basin(path, &bicycle.label, &b)?;
             }
-            match a.format {
+            match a.out.format {
                 Format::Json => serde_json::to_string(&basin_json(&b)).expect("finite JSON") + "\n",
                 _ => basin_csv(&b),
             }
@@ -135,7 +132,7 @@ pub fn run(a: BasinArgs) -> Result<(), Failure> {
             if let Some(path) = &a.plot {
                 crate::plot::tolerance(path, &bicycle.label, *p, &speeds, &t)?;
             }
-            match a.format {
+            match a.out.format {
                 Format::Json => {
                     serde_json::to_string(&tolerance_json(*p, max, &speeds, &t))
                         .expect("finite JSON")
@@ -153,7 +150,7 @@ pub fn run(a: BasinArgs) -> Result<(), Failure> {
         }
         (None, None) => unreachable!("clap requires --speed or --speeds"),
     };
-    emit(&text, a.output.as_deref())
+    emit(&text, a.out.output.as_deref())
 }
 
 /// The `--format json` object of a basin; its keys are an interface (docs/cli.md, "bike basin").

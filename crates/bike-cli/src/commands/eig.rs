@@ -2,7 +2,7 @@
 
 use super::load_bicycle;
 use crate::Failure;
-use crate::args::{BICYCLE_HELP, Format, OUTPUT_HELP, formats, named, parsed};
+use crate::args::{BICYCLE_HELP, Format, Output, TableCsvJson, named, parsed};
 use crate::output::emit;
 use crate::plot;
 use bike_core::{
@@ -21,11 +21,8 @@ pub struct EigArgs {
     /// Speeds START:STOP:STEP in m/s (STOP included when on the grid).
     #[arg(long, default_value = "0:10:0.01", value_parser = parsed::<SpeedGrid>)]
     speeds: SpeedGrid,
-    /// Output format.
-    #[arg(long, value_parser = formats(&[Format::Table, Format::Csv, Format::Json]), default_value_t = Format::Table)]
-    format: Format,
-    #[arg(long, help = OUTPUT_HELP)]
-    output: Option<PathBuf>,
+    #[command(flatten)]
+    out: Output<TableCsvJson>,
     /// Draw eigenvalues against speed to this file (.svg or .png).
     #[arg(long)]
     plot: Option<PathBuf>,
@@ -42,7 +39,7 @@ pub fn run(args: EigArgs) -> Result<(), Failure> {
     let bicycle = load_bicycle(&args.bicycle)?;
     let p = &bicycle.parameters;
     let (sweep, critical) = analyse(p, &args)?;
-    let text = match args.format {
+    let text = match args.out.format {
         Format::Table => table(&bicycle.label, &sweep, &critical),
         Format::Csv => csv(&sweep),
         _ => serde_json::to_string(&json_report(p, &sweep, &critical)).expect("finite JSON") + "\n",
@@ -50,7 +47,7 @@ pub fn run(args: EigArgs) -> Result<(), Failure> {
     if let Some(path) = &args.plot {
         plot::eigenvalues(path, &bicycle.label, &sweep, &critical)?;
     }
-    emit(&text, args.output.as_deref())
+    emit(&text, args.out.output.as_deref())
 }
 
 /// The eigenvalue sweep and critical speeds of `p` as `args` ask (speeds, handlebar).

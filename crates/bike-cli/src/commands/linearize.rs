@@ -2,13 +2,12 @@
 
 use super::load_nonlinear_bicycle;
 use crate::Failure;
-use crate::args::{BICYCLE_HELP, Format, OUTPUT_HELP, formats, named, named_among};
+use crate::args::{BICYCLE_HELP, Format, Output, TableJson, named, named_among};
 use crate::output::emit;
 use bike_core::nalgebra::{Dim, Matrix, RawStorage};
 use bike_core::{Formulation, Handlebar, NonlinearModel};
 use clap::Args;
 use serde_json::{Value, json};
-use std::path::PathBuf;
 
 #[derive(Debug, Args)]
 pub struct LinearizeArgs {
@@ -23,11 +22,8 @@ pub struct LinearizeArgs {
     /// Formulation that is differentiated.
     #[arg(long, value_parser = named_among(&[Formulation::NewtonEuler, Formulation::Lagrange]), default_value_t = Formulation::NewtonEuler)]
     method: Formulation,
-    /// Output format.
-    #[arg(long, value_parser = formats(&[Format::Table, Format::Json]), default_value_t = Format::Table)]
-    format: Format,
-    #[arg(long, help = OUTPUT_HELP)]
-    output: Option<PathBuf>,
+    #[command(flatten)]
+    out: Output<TableJson>,
 }
 
 /// Rows of a matrix as nested JSON arrays.
@@ -45,7 +41,7 @@ pub fn run(a: LinearizeArgs) -> Result<(), Failure> {
     let bike = NonlinearModel::new(p)?;
     let lin = bike.linearize(a.speed, a.handlebar, a.method)?;
     let c = &lin.matrices;
-    let text = match a.format {
+    let text = match a.out.format {
         Format::Json => {
             let report = json!({
                 "speed": lin.speed,
@@ -81,5 +77,5 @@ pub fn run(a: LinearizeArgs) -> Result<(), Failure> {
             out
         }
     };
-    emit(&text, a.output.as_deref())
+    emit(&text, a.out.output.as_deref())
 }

@@ -3,7 +3,7 @@
 
 use super::load_nonlinear_bicycle;
 use crate::Failure;
-use crate::args::{BICYCLE_HELP, Format, OUTPUT_HELP, angle, formats, parsed};
+use crate::args::{BICYCLE_HELP, Format, Output, TableJson, angle, parsed};
 use crate::output::emit;
 use bike_core::control::GainSchedule;
 use bike_core::riding_support::{RidingSupport, RidingSupportOptions, riding_support};
@@ -12,7 +12,6 @@ use bike_core::{LinearModel, NonlinearModel, SpeedGrid};
 use clap::Args;
 use serde_json::{Value, json};
 use std::fmt::Write;
-use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 #[derive(Debug, Args)]
@@ -40,11 +39,8 @@ pub struct SupportArgs {
     /// The lean-rate push a held speed must survive, rad/s.
     #[arg(long, allow_negative_numbers = true, default_value_t = 0.2)]
     hold_push: f64,
-    /// Output format.
-    #[arg(long, value_parser = formats(&[Format::Table, Format::Json]), default_value_t = Format::Table)]
-    format: Format,
-    #[arg(long, help = OUTPUT_HELP)]
-    output: Option<PathBuf>,
+    #[command(flatten)]
+    out: Output<TableJson>,
 }
 
 pub fn run(a: SupportArgs) -> Result<(), Failure> {
@@ -71,11 +67,11 @@ pub fn run(a: SupportArgs) -> Result<(), Failure> {
         return Err(Failure::input("interrupted: nothing written"));
     }
     let study = study?;
-    let text = match a.format {
+    let text = match a.out.format {
         Format::Json => serde_json::to_string_pretty(&json_of(&study)).expect("finite JSON") + "\n",
         _ => table(&study, &opts),
     };
-    emit(&text, a.output.as_deref())
+    emit(&text, a.out.output.as_deref())
 }
 
 /// The `--format json` object; its keys are an interface (docs/cli.md, "bike support").

@@ -2,7 +2,7 @@
 
 use super::load_bicycle;
 use crate::Failure;
-use crate::args::{BICYCLE_HELP, Format, OUTPUT_HELP, formats, parsed};
+use crate::args::{BICYCLE_HELP, CsvJson, Format, Output, parsed};
 use crate::output::emit;
 use bike_core::SpeedGrid;
 use bike_core::geometry::design::DESIGN_KEYS;
@@ -27,11 +27,8 @@ pub struct SweepArgs {
     /// the critical speeds, which are refined to 1e-13 m/s, so it can be coarse.
     #[arg(long, default_value = "0:10:0.1", value_parser = parsed::<SpeedGrid>)]
     speeds: SpeedGrid,
-    /// Output format.
-    #[arg(long, value_parser = formats(&[Format::Csv, Format::Json]), default_value_t = Format::Csv)]
-    format: Format,
-    #[arg(long, help = OUTPUT_HELP)]
-    output: Option<PathBuf>,
+    #[command(flatten)]
+    out: Output<CsvJson>,
     /// Plot: critical speeds against one parameter, or a stability map of two (.svg, .png).
     #[arg(long)]
     plot: Option<PathBuf>,
@@ -120,7 +117,7 @@ pub fn run(a: SweepArgs) -> Result<(), Failure> {
     if let Some(path) = &a.plot {
         crate::plot::sweep(path, &bicycle.label, &s)?;
     }
-    let text = match a.format {
+    let text = match a.out.format {
         Format::Json => serde_json::to_string(&json(&s)).expect("finite JSON") + "\n",
         _ => {
             let mut out = s.keys.join(",");
@@ -154,7 +151,7 @@ pub fn run(a: SweepArgs) -> Result<(), Failure> {
             out
         }
     };
-    emit(&text, a.output.as_deref())
+    emit(&text, a.out.output.as_deref())
 }
 
 /// The `--format json` object; its keys are an interface (docs/cli.md, "bike sweep").

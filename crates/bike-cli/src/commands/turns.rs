@@ -3,7 +3,7 @@
 
 use super::load_nonlinear_bicycle;
 use crate::Failure;
-use crate::args::{BICYCLE_HELP, Format, OUTPUT_HELP, angle, formats, named};
+use crate::args::{BICYCLE_HELP, CsvJson, Format, Output, angle, formats, named};
 use crate::output::emit;
 use bike_core::Handlebar;
 use bike_core::steady::{FamilyOptions, SteadyTurn, SteadyTurns, TurnFamily};
@@ -91,11 +91,8 @@ pub struct TorqueMapArgs {
     /// Radii of the rear wheel centre's path, m (positive right): START:STOP:STEP or a list.
     #[arg(long, allow_hyphen_values = true, default_value = "5,10,20,50")]
     radii: String,
-    /// Output format.
-    #[arg(long, value_parser = formats(&[Format::Csv, Format::Json]), default_value_t = Format::Csv)]
-    format: Format,
-    #[arg(long, help = OUTPUT_HELP)]
-    output: Option<PathBuf>,
+    #[command(flatten)]
+    out: Output<CsvJson>,
 }
 
 pub fn run(c: TurnsCommand) -> Result<(), Failure> {
@@ -374,7 +371,7 @@ fn torque_map(a: TorqueMapArgs) -> Result<(), Failure> {
     let radii = values("radii", &a.radii)?;
     let turns = SteadyTurns::new(p)?;
     let map = turns.torque_map(&speeds, &radii)?;
-    let text = match a.format {
+    let text = match a.out.format {
         Format::Json => {
             let cells: Vec<Value> = map
                 .turns
@@ -429,5 +426,5 @@ fn torque_map(a: TorqueMapArgs) -> Result<(), Failure> {
             out
         }
     };
-    emit(&text, a.output.as_deref())
+    emit(&text, a.out.output.as_deref())
 }
