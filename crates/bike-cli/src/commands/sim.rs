@@ -272,35 +272,9 @@ pub fn run(a: SimArgs) -> Result<(), Failure> {
 }
 
 /// The work of each input from the start to the end, J.
-fn work_json(run: &Trajectory) -> serde_json::Value {
-    let w = run.work.last().copied().unwrap_or([0.0; 3]);
-    json!({"lean": w[0], "steer": w[1], "drive": w[2]})
-}
-
-fn final_state(run: &Trajectory) -> serde_json::Value {
-    let q = run.q.last().copied().unwrap_or([0.0; 8]);
-    let u = run.u.last().copied().unwrap_or([0.0; 8]);
-    json!({
-        "lean": q[LEAN], "steer": q[STEER], "pitch": q[PITCH], "yaw": q[YAW], "x": q[X], "y": q[Y],
-        "lean_rate": u[LEAN], "steer_rate": u[STEER], "rear_wheel_rate": u[REAR_WHEEL],
-        "speed": run.speed.last().copied().unwrap_or(0.0),
-    })
-}
-
 /// The `--format json` summary; its keys are an interface (docs/cli.md, "bike sim").
 pub fn summary_json(run: &Trajectory, lin: Option<&LinearTrajectory>) -> serde_json::Value {
-    let mut v = json!({
-        "end_reason": run.end_reason,
-        "end_time": run.end_time,
-        "steps": run.steps,
-        "rejected_steps": run.rejected_steps,
-        "evaluations": run.evaluations,
-        "energy_drift": run.energy_drift,
-        "work": work_json(run),
-        "max_constraint_residual": run.max_constraint_residual,
-        "samples": run.time.len(),
-        "final": final_state(run),
-    });
+    let mut v = serde_json::to_value(run.summary()).expect("a summary of finite numbers");
     if let Some(l) = lin {
         let x = l.state.last().copied().unwrap_or([0.0; 4]);
         v["linear_final"] =

@@ -16,12 +16,14 @@ mod inputs;
 mod linear;
 mod recording;
 mod signal;
+mod summary;
 mod tableau;
 
 pub use feedback::*;
 pub use inputs::*;
 pub use linear::*;
 pub use signal::*;
+pub use summary::{FinalState, InputWork, RunSummary};
 
 use crate::dynamics::{ContactForces, NonlinearModel, ReducedState};
 use crate::error::{BikeError, InputError};
