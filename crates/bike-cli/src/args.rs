@@ -12,9 +12,6 @@ use std::path::PathBuf;
 /// The help of `--bicycle`.
 pub const BICYCLE_HELP: &str = "Preset name (`benchmark`, `road-bike`, `two-mass-skate`, `projection-method`), parameter file (.toml, .json, .yml, BicycleParameters .txt) or design file";
 
-/// The help of an `--output` that takes the formatted output.
-pub const OUTPUT_HELP: &str = "Write the output to this file instead of stdout";
-
 /// An output format. Each command offers some of them ([`formats`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Format {
@@ -32,14 +29,13 @@ bike_core::named!(Format, "format", [Table => "table", Csv => "csv", Json => "js
 
 /// The parser of a `--format` that offers `allowed` (listed in `--help` in that order).
 pub fn formats(allowed: &'static [Format]) -> impl TypedValueParser<Value = Format> {
-    PossibleValuesParser::new(allowed.iter().map(|f| f.as_str()))
-        .map(|s| Format::from_name(&s).expect("one of the possible values"))
+    named_among(allowed)
 }
 
 /// The parser of a choice bike-core names (`--handlebar forward|reversed`): `--help` lists
 /// the core's names.
 pub fn named<T: Named + Clone + Send + Sync>() -> impl TypedValueParser<Value = T> {
-    PossibleValuesParser::new(T::names()).map(|s| T::from_name(&s).expect("a possible value"))
+    named_among(T::ALL)
 }
 
 /// The parser of a choice among some of the values bike-core names (`--method
@@ -92,6 +88,14 @@ impl Formats for CsvJson {
     const DEFAULT: &'static str = "csv";
 }
 
+/// `toml` (the default) or `json` (parameter sets).
+#[derive(Debug, Clone)]
+pub struct TomlJson;
+impl Formats for TomlJson {
+    const OFFERED: &'static [Format] = &[Format::Toml, Format::Json];
+    const DEFAULT: &'static str = "toml";
+}
+
 /// `table` (the default), `csv` or `json`.
 #[derive(Debug, Clone)]
 pub struct TableCsvJson;
@@ -127,5 +131,6 @@ mod tests {
         check::<TableJson>();
         check::<CsvJson>();
         check::<TableCsvJson>();
+        check::<TomlJson>();
     }
 }

@@ -77,15 +77,17 @@ impl Failure {
     }
 }
 
+/// A core error as a failure: numerical failures exit 1, the rest 2; an interrupted run
+/// (Ctrl-C) says that nothing was written.
 impl From<bike_core::BikeError> for Failure {
     fn from(e: bike_core::BikeError) -> Self {
-        let code = match e {
-            bike_core::BikeError::Numerical(_) => 1,
-            _ => 2,
-        };
-        Failure {
-            code,
-            message: e.to_string(),
+        match e {
+            bike_core::BikeError::Interrupted => Failure::input("interrupted: nothing written"),
+            bike_core::BikeError::Numerical(_) => Failure {
+                code: 1,
+                message: e.to_string(),
+            },
+            _ => Failure::input(e.to_string()),
         }
     }
 }

@@ -91,17 +91,6 @@ impl RigidBody {
         axis.dot(&(self.inertia_about(point) * axis))
     }
 
-    /// The body turned about the origin by the rotation matrix `r` (its columns the turned
-    /// axes): centre `r c`, inertia `r I rᵀ`.
-    pub fn rotated(&self, r: &Matrix3<f64>) -> Self {
-        RigidBody::new(self.mass, r * self.centre, r * self.inertia * r.transpose())
-    }
-
-    /// The body moved by `offset` (m), unturned.
-    pub fn translated(&self, offset: &Vector3<f64>) -> Self {
-        RigidBody::new(self.mass, self.centre + offset, self.inertia)
-    }
-
     /// The composite of `parts` moving as one: the sum of the masses, the mass-weighted mean
     /// of the centres (the origin for a massless composite), and the sum of the parts'
     /// inertias about it.
@@ -210,33 +199,5 @@ mod tests {
             (none.mass, none.centre, none.inertia),
             (0.0, Vector3::zeros(), Matrix3::zeros())
         );
-    }
-
-    /// Turning a body carries its tensor along: a rod on the x axis turned by 90° about y
-    /// (x turns to -z) lies on the z axis, with no moment about it.
-    #[test]
-    fn a_turned_body_carries_its_tensor_along() {
-        let rod = RigidBody::new(
-            1.0,
-            Vector3::new(1.0, 0.0, 0.0),
-            Matrix3::from_diagonal(&Vector3::new(0.0, 1.0, 1.0)),
-        );
-        let (s, k) = std::f64::consts::FRAC_PI_2.sin_cos();
-        // Rotation about y: x turns towards -z.
-        let r = Matrix3::new(k, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, k);
-        let turned = rod.rotated(&r);
-        assert!((turned.centre - Vector3::new(0.0, 0.0, -1.0)).norm() < 1e-15);
-        let want = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, 0.0));
-        assert!(close(&turned.inertia, &want), "{}", turned.inertia);
-        // Its moment about the vertical line through the origin: the parallel-axis term 0
-        // (the centre lies on it) plus its own, 0 along its length.
-        assert!(
-            turned
-                .moment_about_line(&Vector3::zeros(), &Vector3::z())
-                .abs()
-                < 1e-15
-        );
-        let moved = turned.translated(&Vector3::new(0.0, 0.0, 1.0));
-        assert!(moved.centre.norm() < 1e-15);
     }
 }

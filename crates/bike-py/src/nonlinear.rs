@@ -13,8 +13,10 @@ use pyo3::types::PyDict;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// A formulation argument: `newton-euler` (or `newton_euler`), `lagrange` or `kane`.
+/// An unknown name is reported as the user typed it.
 fn method(name: &str) -> PyResult<Formulation> {
-    args::named("method", &name.replace('_', "-"))
+    use bike_core::Named;
+    Formulation::from_name(&name.replace('_', "-")).or_else(|_| args::named("method", name))
 }
 
 /// A handlebar argument: `forward` or `reversed`.

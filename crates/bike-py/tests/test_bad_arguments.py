@@ -37,6 +37,8 @@ CASES = {
     "state text": (lambda: BIKE.state(lean="a"), bikedyn.InputError, "`lean`"),
     "state nan": (lambda: BIKE.state(lean=NAN), bikedyn.StateError, "lean"),
     "accelerations method": (lambda: BIKE.accelerations({}, method="x"), bikedyn.InputError, "`method`"),
+    # The name is reported as typed, not as rewritten for the lookup.
+    "method as typed": (lambda: BIKE.accelerations({}, method="newton_eul"), bikedyn.InputError, '"newton_eul"'),
     "accelerations torques": (lambda: BIKE.accelerations({}, torques=(1.0, 2.0, 3.0)), bikedyn.InputError, "`torques`"),
     "accelerations torque nan": (lambda: BIKE.accelerations({}, torques=[NAN, 0.0]), bikedyn.InputError, "`torques[0]`"),
     "accelerations state": (lambda: BIKE.accelerations([1, 2, 3]), bikedyn.InputError, "`state`"),

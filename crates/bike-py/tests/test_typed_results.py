@@ -372,9 +372,13 @@ def test_the_typed_dicts_are_the_results_module_s():
     aside), and not an attribute of the compiled module."""
     public = {name for name in TYPED_DICTS if not name.startswith("_")}
     assert public == set(bikedyn.results.__all__), sorted(public ^ set(bikedyn.results.__all__))
-    for name in TYPED_DICTS:
-        assert isinstance(getattr(bikedyn.results, name), type), name
+    for name, spec in TYPED_DICTS.items():
+        cls = getattr(bikedyn.results, name)
+        assert isinstance(cls, type), name
         assert not hasattr(_bikedyn, name), name
+        # The keys read from the stub's source are the ones Python's typing sees.
+        assert set(cls.__required_keys__) == set(spec.required), name
+        assert set(cls.__optional_keys__) == set(spec.optional), name
 
 
 def test_no_method_returns_an_untyped_dict():

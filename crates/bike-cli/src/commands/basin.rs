@@ -82,7 +82,6 @@ pub fn run(a: BasinArgs) -> Result<(), Failure> {
     };
     static INTERRUPTED: AtomicBool = AtomicBool::new(false);
     let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::Relaxed));
-    let interrupted = || Failure::input("interrupted: nothing written");
     let text = match (a.speed, &a.speeds) {
         (Some(speed), _) => {
             let total: usize = a.vary.iter().map(|(_, v)| v.len()).product();
@@ -100,10 +99,7 @@ pub fn run(a: BasinArgs) -> Result<(), Failure> {
                 Some(&progress),
             );
             bar.finish_and_clear();
-            let b = match b {
-                Err(bike_core::BikeError::Interrupted) => return Err(interrupted()),
-                other => other?,
-            };
+            let b = b?;
             if let Some(path) = &a.plot {
                 crate::plot::basin(path, &bicycle.label, &b)?;
             }
@@ -125,9 +121,6 @@ pub fn run(a: BasinArgs) -> Result<(), Failure> {
                 .unwrap_or(0.0);
             let speeds = grid.speeds()?;
             let t = disturbance_tolerance(&model, &speeds, *p, max, &opts, Some(&INTERRUPTED));
-            if INTERRUPTED.load(Ordering::Relaxed) {
-                return Err(interrupted());
-            }
             let t = t?;
             if let Some(path) = &a.plot {
                 crate::plot::tolerance(path, &bicycle.label, *p, &speeds, &t)?;

@@ -2,7 +2,7 @@
 
 use super::load_bicycle;
 use crate::Failure;
-use crate::args::{BICYCLE_HELP, Format, OUTPUT_HELP, formats};
+use crate::args::{BICYCLE_HELP, Format, Output, TomlJson};
 use crate::output::emit;
 use bike_core::LinearModel;
 use bike_core::geometry::files::DesignFile;
@@ -15,11 +15,8 @@ pub enum ParamsCommand {
     Show {
         #[arg(long, default_value = "benchmark", help = BICYCLE_HELP)]
         bicycle: String,
-        /// Output format.
-        #[arg(long, value_parser = formats(&[Format::Toml, Format::Json]), default_value_t = Format::Toml)]
-        format: Format,
-        #[arg(long, help = OUTPUT_HELP)]
-        output: Option<PathBuf>,
+        #[command(flatten)]
+        out: Output<TomlJson>,
         /// Show the dimensions of a bicycle built from its geometry (`road-bike`, a design
         /// file) instead of its benchmark parameters; in TOML, angles also in degrees.
         #[arg(long)]
@@ -41,13 +38,12 @@ pub fn run(command: ParamsCommand) -> Result<(), Failure> {
     match command {
         ParamsCommand::Show {
             bicycle: name,
-            format,
-            output,
+            out,
             design,
         } => {
             let bicycle = load_bicycle(&name)?;
             let p = &bicycle.parameters;
-            let text = match (design, &bicycle.design, format) {
+            let text = match (design, &bicycle.design, out.format) {
                 (false, _, Format::Toml) => p.to_toml_string(),
                 (false, _, _) => p.to_json_string() + "\n",
                 (true, None, _) => {
@@ -64,7 +60,7 @@ pub fn run(command: ParamsCommand) -> Result<(), Failure> {
                     serde_json::to_string_pretty(&v).expect("JSON") + "\n"
                 }
             };
-            emit(&text, output.as_deref())
+            emit(&text, out.output.as_deref())
         }
         ParamsCommand::Check { file, strict } => {
             let shown = file.display().to_string();

@@ -63,9 +63,6 @@ pub fn run(a: SupportArgs) -> Result<(), Failure> {
     static INTERRUPTED: AtomicBool = AtomicBool::new(false);
     let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::Relaxed));
     let study = riding_support(&model, &schedule, &opts, Some(&INTERRUPTED));
-    if INTERRUPTED.load(Ordering::Relaxed) {
-        return Err(Failure::input("interrupted: nothing written"));
-    }
     let study = study?;
     let text = match a.out.format {
         Format::Json => serde_json::to_string_pretty(&json_of(&study)).expect("finite JSON") + "\n",

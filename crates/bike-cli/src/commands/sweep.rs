@@ -110,9 +110,6 @@ pub fn run(a: SweepArgs) -> Result<(), Failure> {
     let progress = |n: usize| bar.set_position(n as u64);
     let s = compute(&bicycle, &a, Some(&INTERRUPTED), Some(&progress));
     bar.finish_and_clear();
-    if INTERRUPTED.load(std::sync::atomic::Ordering::Relaxed) {
-        return Err(Failure::input("interrupted: nothing written"));
-    }
     let s = s?;
     if let Some(path) = &a.plot {
         crate::plot::sweep(path, &bicycle.label, &s)?;

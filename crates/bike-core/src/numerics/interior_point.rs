@@ -820,7 +820,8 @@ mod tests {
 
     /// The projection of `a = (0.9, 0.2, -0.5)` onto `{Σ z = 1, 0 ≤ z ≤ 0.6}` is
     /// `clamp(a - τ, 0, 0.6)` with `τ = -0.2`: `(0.6, 0.4, 0)`, an upper and a lower bound
-    /// active (strictly: their multipliers 0.1 and 0.3), `λ = τ`.
+    /// active (strictly: their multipliers 0.5 and 0.3), `λ = τ`, and the objective
+    /// `½ |z - a|² = 0.19`.
     #[test]
     fn a_bounded_projection_is_found() {
         let p = Projection {
@@ -835,12 +836,13 @@ mod tests {
             assert!((z - want).abs() < 1e-8, "{:?}", out.z);
         }
         assert!((out.lambda[0] + 0.2).abs() < 1e-8, "{:?}", out.lambda);
-        assert!(out.complementarity <= 1e-10 && out.stationarity <= 1e-10);
+        assert!((out.objective - 0.19).abs() < 1e-8, "{}", out.objective);
     }
 
     /// With a dense last unknown `z2 ∈ [0, 1]` of cost `0.1 z2` beside `a = (0.9, 0.6)`: the
     /// KKT conditions `z0 - 0.9 + λ = z1 - 0.6 + λ = 0`, `0.1 + λ = z_L ≥ 0` put `z2` on its
-    /// bound and give `λ = 0.25`, `z = (0.65, 0.35, 0)` (the bordered solve).
+    /// bound and give `λ = 0.25`, `z = (0.65, 0.35, 0)` and the objective `½ (0.25² + 0.25²)
+    /// = 0.0625` (the bordered solve).
     #[test]
     fn a_dense_last_unknown_is_eliminated_by_the_bordered_solve() {
         let p = Projection {
@@ -855,6 +857,7 @@ mod tests {
             assert!((z - want).abs() < 1e-8, "{:?}", out.z);
         }
         assert!((out.lambda[0] - 0.25).abs() < 1e-8, "{:?}", out.lambda);
+        assert!((out.objective - 0.0625).abs() < 1e-8, "{}", out.objective);
     }
 
     /// Too few iterations end with the limit, not as converged.

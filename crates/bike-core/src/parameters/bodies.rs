@@ -57,7 +57,6 @@ impl Parameters {
     /// let p = Parameters::benchmark();
     /// let whole = RigidBody::combine(&p.bodies());
     /// assert_eq!(whole.mass, 94.0); // 2 + 85 + 4 + 3 kg
-    /// assert_eq!(p.with_bodies(&p.bodies()), p);
     /// ```
     pub fn bodies(&self) -> [RigidBody; 4] {
         [
@@ -101,39 +100,5 @@ impl Parameters {
     pub fn front_assembly_steer_inertia(&self) -> f64 {
         let (point, axis) = self.steer_axis();
         self.front_assembly().moment_about_line(&point, &axis)
-    }
-
-    /// This bicycle's geometry (`w`, `c`, `lam`, `g`, `rR`, `rF`) and name with the masses
-    /// and inertias of `bodies` `[R, B, H, F]`, and the frames' mass centres. The wheels' centres
-    /// are where the geometry puts them (their bodies' centres are not read), and each body
-    /// must be symmetric about the x-z plane (its `y` offset and its `xy` and `yz` products
-    /// are not read). Not validated.
-    pub fn with_bodies(&self, [r, b, h, f]: &[RigidBody; 4]) -> Parameters {
-        let [IBxx, IByy, IBzz, IBxz] = b.planar_inertia();
-        let [IHxx, IHyy, IHzz, IHxz] = h.planar_inertia();
-        Parameters {
-            name: self.name.clone(),
-            mR: r.mass,
-            IRxx: r.inertia[(0, 0)],
-            IRyy: r.inertia[(1, 1)],
-            xB: b.centre.x,
-            zB: b.centre.z,
-            mB: b.mass,
-            IBxx,
-            IByy,
-            IBzz,
-            IBxz,
-            xH: h.centre.x,
-            zH: h.centre.z,
-            mH: h.mass,
-            IHxx,
-            IHyy,
-            IHzz,
-            IHxz,
-            mF: f.mass,
-            IFxx: f.inertia[(0, 0)],
-            IFyy: f.inertia[(1, 1)],
-            ..self.clone()
-        }
     }
 }
