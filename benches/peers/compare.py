@@ -462,9 +462,10 @@ def basins(bike, peer):
         t = time.perf_counter()
         recovered = peer_point(phi, phi_dot)
         per_point.append(time.perf_counter() - t)
-        # The peer's model has no contact forces: where bikedyn stops at wheel lift (or finds
-        # no contact configuration) the peer runs on through, so those are not compared.
-        if b["end_reason"][k] not in ("wheel_lift", "failed"):
+        # The peer's model has no contact forces: where bikedyn stops at a wheel lift (or a
+        # loss of contact) the peer runs on through, so those are not compared; nor a
+        # numerical failure of ours (counted in the context column).
+        if b["end_reason"][k] not in ("wheel_lift", "no_contact", "failed"):
             compared += 1
             agree += recovered == bool(b["recovered"][k])
     n = len(b["values"])
@@ -560,7 +561,7 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--root", required=True)
     parser.add_argument("--no-write", action="store_true")
-    parser.add_argument("--only", choices=["lane-change"],
+    parser.add_argument("--only", choices=["lane-change", "basin"],
                         help="run one comparison and merge its row into docs/performance.md")
     args = parser.parse_args()
     bike = bikedyn.Bicycle.benchmark()
@@ -578,7 +579,12 @@ def main():
         )
 
     if args.only:
-        rows = lane_change(bike)
+        if args.only == "basin":
+            print("forming the peer's equations of motion and generating its code ...",
+                  file=sys.stderr)
+            rows = basins(bike, PeerModel(bike))
+        else:
+            rows = lane_change(bike)
         path = os.path.join(args.root, "docs", "performance.md")
         text = merge_rows(path, rows, table_line)
         print("\n".join(table_line(r) for r in rows))

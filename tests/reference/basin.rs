@@ -4,7 +4,7 @@
 
 use bike_core::basin::{BasinEnd, BasinOptions, Perturbation, basin, disturbance_tolerance};
 use bike_core::kinematics::coordinate::{LEAN, STEER};
-use bike_core::simulate::{Inputs, SimOptions};
+use bike_core::simulate::{Inputs, SimOptions, SimulationEnd};
 use bike_core::{NonlinearModel, Parameters, ReducedState};
 
 fn benchmark() -> NonlinearModel {
@@ -88,6 +88,84 @@ fn the_refined_boundary_straddles_recovery_under_direct_simulation() {
             p.values
         );
     }
+}
+
+/// Every point of a 20 x 20 basin (5 m/s, lean ±0.35 rad, lean rate ±3 rad/s, the region
+/// where runs fall and lift wheels between the 20 Hz samples) ends as a direct simulation
+/// from the same state with the same options ends (what `bike sim` runs): a fall, a wheel
+/// lift, a loss of contact or a failure at the same time to the bit (the two follow the same
+/// steps up to the end), and a recovery, a periodic motion or the time limit where the
+/// direct run reaches its end time. No point fails.
+#[test]
+fn the_basin_ends_every_run_as_a_direct_simulation_does() {
+    let bike = benchmark();
+    let opts = BasinOptions {
+        rays: 2,
+        bisections: 1,
+        ..BasinOptions::default()
+    };
+    let axis = |half: f64| -> Vec<f64> {
+        (0..20)
+            .map(|i| -half + 2.0 * half * i as f64 / 19.0)
+            .collect()
+    };
+    let vary = [
+        (Perturbation::Lean, axis(0.35)),
+        (Perturbation::LeanRate, axis(3.0)),
+    ];
+    let b = basin(&bike, 5.0, &vary, &opts, None, None).unwrap();
+    assert_eq!(b.points.len(), 400);
+    let sim = SimOptions {
+        duration: opts.duration,
+        rate: opts.rate,
+        tolerances: opts.tolerances,
+        fall_angle: opts.fall_angle,
+        contact_forces: true,
+    };
+    let mut ends = std::collections::BTreeMap::new();
+    for p in &b.points {
+        let mut s = ReducedState::rolling(5.0, Parameters::benchmark().rR);
+        Perturbation::Lean.apply(&mut s, p.values[0]);
+        Perturbation::LeanRate.apply(&mut s, p.values[1]);
+        let run = bike.simulate(&s, &Inputs::default(), &sim).unwrap();
+        let o = &p.outcome;
+        *ends.entry(o.end_reason.as_str()).or_insert(0) += 1;
+        let direct = match run.end_reason {
+            SimulationEnd::Fell => Some(BasinEnd::Fell),
+            SimulationEnd::WheelLift => Some(BasinEnd::WheelLift),
+            SimulationEnd::NoContact => Some(BasinEnd::NoContact),
+            SimulationEnd::EndTime => None,
+            e => {
+                assert!(e.is_numerical_failure(), "{e:?}");
+                Some(BasinEnd::Failed)
+            }
+        };
+        match direct {
+            Some(end) => {
+                assert_eq!(o.end_reason, end, "{:?}", p.values);
+                assert_eq!(o.end_time, run.end_time, "{:?}", p.values);
+            }
+            None => assert!(
+                matches!(
+                    o.end_reason,
+                    BasinEnd::Recovered | BasinEnd::Periodic | BasinEnd::TimeLimit
+                ),
+                "{:?} {:?}",
+                p.values,
+                o
+            ),
+        }
+        assert_ne!(
+            o.end_reason,
+            BasinEnd::Failed,
+            "{:?} {:?}",
+            p.values,
+            o.detail
+        );
+    }
+    // Both kinds of ends occur, so the comparison compares something.
+    assert!(ends.get("wheel_lift").is_some_and(|&n| n > 10), "{ends:?}");
+    assert!(ends.get("recovered").is_some_and(|&n| n > 10), "{ends:?}");
 }
 
 #[test]

@@ -155,7 +155,9 @@ fn the_energy_gain_is_the_work_of_every_input() {
 
 /// Riding support: from walking pace (1 m/s) under a drive torque, the scheduled steer
 /// controller keeps the bicycle up while it speeds up past 5 m/s; without it the same start
-/// collapses within two seconds (lean growing, the front wheel turning into the fall).
+/// collapses within two seconds (lean growing, the front wheel turning into the fall until
+/// it stands across the frame, where the rolling constraints leave no forward motion and the
+/// equations are singular, or a wheel lifts first).
 #[test]
 fn the_scheduled_controller_carries_the_bicycle_from_walking_pace() {
     let p = Parameters::benchmark();
@@ -194,7 +196,7 @@ fn the_scheduled_controller_carries_the_bicycle_from_walking_pace() {
     assert!(
         matches!(
             fell.end_reason,
-            SimulationEnd::Fell | SimulationEnd::InvalidState
+            SimulationEnd::Fell | SimulationEnd::WheelLift | SimulationEnd::SingularPartition
         ) && fell.end_time < 2.0,
         "{:?} at {}",
         fell.end_reason,
@@ -233,7 +235,7 @@ fn the_riding_support_study_of_the_benchmark() {
     assert!(study.peak_steer_torque > 0.0 && study.rms_steer_torque < study.peak_steer_torque);
     let (end, time) = (study.uncontrolled_end.reason, study.uncontrolled_end.time);
     assert!(
-        matches!(end, SimulationEnd::Fell | SimulationEnd::InvalidState) && time < 2.0,
+        matches!(end, SimulationEnd::Fell | SimulationEnd::WheelLift) && time < 2.0,
         "{end:?} at {time}"
     );
     // The controller holds the ride's start speed against the hold push, and never makes a

@@ -166,31 +166,92 @@ fn above_the_capsize_speed_the_bicycle_falls() {
     );
 }
 
-/// At 2 m/s the weave grows and the front wheel swings towards a right angle, where the
-/// default speed partition becomes singular (pivoting): without contact-force checks the run
-/// stops there with a reason; with them, a wheel lifts first as the steer whips round.
+/// At 2 m/s the weave grows and the steer whips round: a wheel lifts (a normal force reaches
+/// zero), located on the steps whether or not the contact forces are recorded, at the same
+/// time either way.
 #[test]
-fn a_slow_bicycle_stops_where_the_partition_fails() {
+fn a_slow_bicycle_ends_by_a_wheel_lift() {
     let (p, bike) = benchmark();
-    let opts = SimOptions {
-        contact_forces: false,
+    let run = |contact_forces: bool| {
+        let opts = SimOptions {
+            contact_forces,
+            ..Default::default()
+        };
+        bike.simulate(&start(&p, 2.0, 0.5), &Inputs::default(), &opts)
+            .unwrap()
+    };
+    let (checked, unrecorded) = (run(true), run(false));
+    assert_eq!(checked.end_reason, SimulationEnd::WheelLift);
+    assert_eq!(unrecorded.end_reason, SimulationEnd::WheelLift);
+    assert_eq!(checked.end_time, unrecorded.end_time);
+    assert_eq!(*checked.time.last().unwrap(), checked.end_time);
+    // At the located lift the smaller normal force is zero to the root finder's tolerance
+    // (some 1e-13 s of a force changing at about 1e3 N/s) and the interpolant's error.
+    let f = checked.contact_forces.last().unwrap();
+    let smaller = (-f.rear[2]).min(-f.front[2]);
+    assert!(smaller.abs() < 1e-6, "{smaller} N");
+}
+
+/// The end of a run from `y0` by an event, located on the steps' interpolant, against a
+/// bisection of direct runs: a run of duration `T` ends at `T` exactly (its last step is cut
+/// to end there, so its end state is a step's, not an interpolated one), and `before(run)`
+/// says from that end state whether the event is still to come. Forty bisections of the
+/// interval `[0.9 t, 1.1 t]` leave it at 1e-12 s; the two agree to 1e-8 s, the tolerance the
+/// tight integrator tolerances (1e-12) allow for an event function crossing zero at a
+/// finite rate.
+fn event_time_by_direct_runs(
+    bike: &NonlinearModel,
+    y0: &ReducedState,
+    reason: SimulationEnd,
+    before: impl Fn(&bike_core::simulate::Trajectory) -> bool,
+) -> (f64, f64) {
+    let opts = |duration: f64| SimOptions {
+        duration,
+        rate: 10.0,
+        tolerances: Tolerances {
+            rtol: 1e-12,
+            atol: 1e-12,
+            ..Tolerances::default()
+        },
         ..Default::default()
     };
-    let run = bike
-        .simulate(&start(&p, 2.0, 0.5), &Inputs::default(), &opts)
-        .unwrap();
-    assert_eq!(run.end_reason, SimulationEnd::InvalidState);
-    let steer = run.q.last().unwrap()[STEER];
-    assert!(steer.abs() > 1.0, "{steer}");
-    let checked = bike
-        .simulate(
-            &start(&p, 2.0, 0.5),
-            &Inputs::default(),
-            &SimOptions::default(),
-        )
-        .unwrap();
-    assert_eq!(checked.end_reason, SimulationEnd::WheelLift);
-    assert!(checked.end_time <= run.end_time);
+    let located = bike.simulate(y0, &Inputs::default(), &opts(30.0)).unwrap();
+    assert_eq!(located.end_reason, reason);
+    let t = located.end_time;
+    let (mut lo, mut hi) = (0.9 * t, 1.1 * t);
+    for _ in 0..40 {
+        let mid = 0.5 * (lo + hi);
+        let run = bike.simulate(y0, &Inputs::default(), &opts(mid)).unwrap();
+        let not_yet = run.end_reason == SimulationEnd::EndTime && before(&run);
+        if not_yet { lo = mid } else { hi = mid }
+    }
+    (t, 0.5 * (lo + hi))
+}
+
+/// A wheel lift (the case: 5 m/s, lean -0.21 rad, lean rate -1.2 rad/s, lifting
+/// near 10.36 s, between two 20 Hz samples) and a fall (8 m/s, lean rate 2 rad/s), each
+/// located on the interpolant, agree with a bisection of direct runs to 1e-8 s.
+#[test]
+fn events_are_located_as_direct_runs_find_them() {
+    let (p, bike) = benchmark();
+    let lifting = ReducedState {
+        lean: -0.21,
+        ..start(&p, 5.0, -1.2)
+    };
+    let pushing = |run: &bike_core::simulate::Trajectory| {
+        let f = run.contact_forces.last().unwrap();
+        f.rear[2] < 0.0 && f.front[2] < 0.0
+    };
+    let (t, direct) = event_time_by_direct_runs(&bike, &lifting, SimulationEnd::WheelLift, pushing);
+    assert!((t - 10.36).abs() < 0.01, "{t}");
+    assert!((t - direct).abs() < 1e-8, "{t} vs {direct}");
+
+    let upright = |run: &bike_core::simulate::Trajectory| {
+        run.q.last().unwrap()[LEAN].abs() < 60f64.to_radians()
+    };
+    let (t, direct) =
+        event_time_by_direct_runs(&bike, &start(&p, 8.0, 2.0), SimulationEnd::Fell, upright);
+    assert!((t - direct).abs() < 1e-8, "{t} vs {direct}");
 }
 
 /// The LQR gain designed on the linear model at 2 m/s (below the weave speed, where the

@@ -10,12 +10,17 @@
 //!   [`Recovery::tolerance`] (rad, rad/s) for [`Recovery::settle_time`], at a forward speed
 //!   where the linear model says straight running is asymptotically stable (so the motion,
 //!   that close to upright, decays as the linear model says, however slowly);
-//! - **fell**: |lean| reached the fall angle; **wheel lift**: a normal contact force would
-//!   have to pull (the contact forces are recorded at the samples for this);
+//! - **fell**: |lean| reached the fall angle; **wheel lift**: a normal contact force reached
+//!   zero (beyond it the ground would have to pull); **no contact**: the state left the
+//!   configurations with both wheels down. All three are located on the integrator's steps
+//!   ([`NonlinearModel::simulate`]), not at the samples, so a run ends as a direct
+//!   simulation from the same state does;
 //! - **time limit**: the horizon passed without either, and the end says whether the
 //!   motion had settled onto a periodic one (**periodic**: the lean amplitude of the last
 //!   two sixths of the run agree to [`PERIODIC_AMPLITUDE_CHANGE`] and exceed the tolerance);
-//! - a failure of the run itself (invalid state, step too small).
+//! - **failed**: a numerical failure of the run itself (a singular speed partition, a step
+//!   too small, too many steps), with which and the state where it happened in its
+//!   [`Outcome::detail`].
 //!
 //! Runs are independent and go in parallel (rayon). The boundary of the basin is refined by
 //! bisection along rays from the origin (no perturbation) of the slice: along each ray the
@@ -215,25 +220,29 @@ pub enum BasinEnd {
     Recovered,
     /// |lean| reached the fall angle.
     Fell,
-    /// A wheel would have left the ground.
+    /// A wheel's normal force reached zero: it would have left the ground.
     WheelLift,
+    /// The state left (or started outside) the configurations with both wheels on the
+    /// ground.
+    NoContact,
     /// The horizon passed with the motion settled onto a periodic one.
     Periodic,
     /// The horizon passed with neither.
     TimeLimit,
-    /// The run failed (no contact configuration, a singular speed partition, a step too
-    /// small, too many steps).
+    /// A numerical failure of the run (a singular speed partition, a step too small, too
+    /// many steps).
     Failed,
 }
 
 impl BasinEnd {
-    /// Its name in files: `recovered`, `fell`, `wheel_lift`, `periodic`, `time_limit`,
-    /// `failed`.
+    /// Its name in files: `recovered`, `fell`, `wheel_lift`, `no_contact`, `periodic`,
+    /// `time_limit`, `failed`.
     pub fn as_str(self) -> &'static str {
         match self {
             BasinEnd::Recovered => "recovered",
             BasinEnd::Fell => "fell",
             BasinEnd::WheelLift => "wheel_lift",
+            BasinEnd::NoContact => "no_contact",
             BasinEnd::Periodic => "periodic",
             BasinEnd::TimeLimit => "time_limit",
             BasinEnd::Failed => "failed",
@@ -242,7 +251,7 @@ impl BasinEnd {
 }
 
 /// The outcome of one perturbed run.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Outcome {
     /// Whether it recovered.
     pub recovered: bool,
@@ -250,6 +259,11 @@ pub struct Outcome {
     pub end_reason: BasinEnd,
     /// When, s.
     pub end_time: f64,
+    /// More on the end, where there is more: which wheel lifted (`rear wheel`, `front
+    /// wheel`); for `failed`, which failure and the state where it happened (`singular
+    /// partition at 10.4 s; lean -0.88 rad; steer -1.2 rad; lean rate 1.1 rad/s; steer rate
+    /// -18 rad/s`); for `no_contact`, the lean and steer.
+    pub detail: Option<String>,
 }
 
 /// One grid point of a basin.
@@ -383,11 +397,12 @@ impl NonlinearModel {
         let run = match self.simulate_with(&initial, &inputs, &sim, &control) {
             Ok(run) => run,
             // A perturbation the model cannot start from (no contact configuration).
-            Err(BikeError::State(_)) => {
+            Err(BikeError::State(e)) => {
                 return Ok(Outcome {
                     recovered: false,
-                    end_reason: BasinEnd::Failed,
+                    end_reason: BasinEnd::NoContact,
                     end_time: 0.0,
+                    detail: Some(format!("at the start: {e}")),
                 });
             }
             Err(e) => return Err(e),
@@ -396,6 +411,7 @@ impl NonlinearModel {
             SimulationEnd::Stopped => BasinEnd::Recovered,
             SimulationEnd::Fell => BasinEnd::Fell,
             SimulationEnd::WheelLift => BasinEnd::WheelLift,
+            SimulationEnd::NoContact => BasinEnd::NoContact,
             SimulationEnd::EndTime if periodic(&run, &recovery) => BasinEnd::Periodic,
             SimulationEnd::EndTime => BasinEnd::TimeLimit,
             SimulationEnd::Interrupted => return Err(BikeError::Interrupted),
@@ -405,7 +421,39 @@ impl NonlinearModel {
             recovered: end_reason == BasinEnd::Recovered,
             end_reason,
             end_time: run.end_time,
+            detail: detail(&run, end_reason),
         })
+    }
+}
+
+/// What more there is to say of a run's end `end` ([`Outcome::detail`]), from its last
+/// sample (at its end time: events and failures record one there).
+fn detail(run: &Trajectory, end: BasinEnd) -> Option<String> {
+    use crate::kinematics::coordinate::{LEAN, STEER};
+    let (q, u) = (run.q.last()?, run.u.last()?);
+    let state = format!(
+        "lean {:.6} rad; steer {:.6} rad; lean rate {:.6} rad/s; steer rate {:.6} rad/s",
+        q[LEAN], q[STEER], u[LEAN], u[STEER]
+    );
+    match end {
+        BasinEnd::WheelLift => {
+            let f = run.contact_forces.last()?;
+            // The one whose normal force (-z, z down) reached zero is the smaller.
+            Some(
+                if -f.rear[2] <= -f.front[2] {
+                    "rear wheel"
+                } else {
+                    "front wheel"
+                }
+                .into(),
+            )
+        }
+        BasinEnd::NoContact => Some(state),
+        BasinEnd::Failed => Some(format!(
+            "{} at {:.6} s; {state}",
+            run.end_reason, run.end_time
+        )),
+        _ => None,
     }
 }
 

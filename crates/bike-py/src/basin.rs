@@ -92,6 +92,12 @@ impl Bicycle {
             "end_time",
             Array1::from_iter(b.points.iter().map(|p| p.outcome.end_time)).into_pyarray(py),
         )?;
+        let details: Vec<Option<&str>> = b
+            .points
+            .iter()
+            .map(|p| p.outcome.detail.as_deref())
+            .collect();
+        d.set_item("detail", details)?;
         let m = b.boundary.len();
         for (key, pick) in [
             ("boundary", 0usize),

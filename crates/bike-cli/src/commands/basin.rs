@@ -153,20 +153,31 @@ pub fn basin_json(b: &Basin) -> Value {
 
 fn basin_csv(b: &Basin) -> String {
     let mut out: String = b.vary.iter().map(|p| format!("{},", p.as_str())).collect();
-    out.push_str("recovered,end_reason,end_time\n");
+    out.push_str("recovered,end_reason,end_time,detail\n");
     for p in &b.points {
         for v in &p.values {
             let _ = write!(out, "{v},");
         }
         let _ = writeln!(
             out,
-            "{},{},{}",
+            "{},{},{},{}",
             p.outcome.recovered,
             p.outcome.end_reason.as_str(),
-            p.outcome.end_time
+            p.outcome.end_time,
+            csv_field(p.outcome.detail.as_deref().unwrap_or(""))
         );
     }
     out
+}
+
+/// A text field of CSV: quoted (with its quotes doubled) where it holds a comma, a quote or
+/// a line break (RFC 4180).
+fn csv_field(text: &str) -> std::borrow::Cow<'_, str> {
+    if text.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", text.replace('"', "\"\"")).into()
+    } else {
+        text.into()
+    }
 }
 
 /// The `--speeds` JSON: per speed the largest recovering value and the smallest failing one

@@ -8,10 +8,11 @@ use bike_core::basin::{Basin, BasinEnd, Perturbation};
 use plotters::prelude::*;
 use std::path::Path;
 
-const ENDS: [BasinEnd; 6] = [
+const ENDS: [BasinEnd; 7] = [
     BasinEnd::Recovered,
     BasinEnd::Fell,
     BasinEnd::WheelLift,
+    BasinEnd::NoContact,
     BasinEnd::Periodic,
     BasinEnd::TimeLimit,
     BasinEnd::Failed,
@@ -22,6 +23,7 @@ fn colour(e: BasinEnd) -> RGBColor {
         BasinEnd::Recovered => STABLE,
         BasinEnd::Fell => RGBColor(240, 170, 160),
         BasinEnd::WheelLift => RGBColor(250, 205, 140),
+        BasinEnd::NoContact => RGBColor(205, 150, 200),
         BasinEnd::Periodic => PALETTE[3],
         BasinEnd::TimeLimit => RGBColor(200, 200, 200),
         BasinEnd::Failed => RGBColor(90, 90, 90),

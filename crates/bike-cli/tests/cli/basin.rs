@@ -23,7 +23,7 @@ fn basin_json_has_the_documented_keys_and_agrees_with_the_csv() {
     let points = j["points"].as_array().unwrap();
     assert_eq!(points.len(), 15);
     for p in points {
-        for key in ["values", "recovered", "end_reason", "end_time"] {
+        for key in ["values", "recovered", "end_reason", "end_time", "detail"] {
             assert!(p.get(key).is_some(), "{key}");
         }
     }
@@ -36,12 +36,16 @@ fn basin_json_has_the_documented_keys_and_agrees_with_the_csv() {
     assert!(!j["boundary"].as_array().unwrap().is_empty());
     let csv = stdout(&bike(&args));
     let rows: Vec<&str> = csv.lines().collect();
-    assert_eq!(rows[0], "lean_rate,lean,recovered,end_reason,end_time");
+    assert_eq!(
+        rows[0],
+        "lean_rate,lean,recovered,end_reason,end_time,detail"
+    );
     assert_eq!(rows.len(), 16);
     for (row, p) in rows[1..].iter().zip(points) {
         let cells: Vec<&str> = row.split(',').collect();
         assert_eq!(cells[2], p["recovered"].to_string());
         assert_eq!(cells[3], p["end_reason"].as_str().unwrap());
+        assert_eq!(cells[5], p["detail"].as_str().unwrap_or(""));
     }
 }
 

@@ -29,8 +29,9 @@ use crate::dynamics::{ContactForces, NonlinearModel, ReducedState};
 use crate::error::{BikeError, InputError};
 use crate::kinematics::{PitchGuess, coordinate::*};
 use crate::numerics::isa::Isa;
+use crate::numerics::roots::brent;
 use dop853::{Outcome, Statistics, Tolerances, integrate_pieces};
-use evaluation::rates;
+use evaluation::{RhsFailure, normal_forces, rates};
 use recording::{Recorder, Sampler, expected_samples};
 use serde::{Deserialize, Serialize};
 use std::cell::Cell;
@@ -153,25 +154,32 @@ pub enum SimulationEnd {
     EndTime,
     /// `|lean|` reached the fall angle.
     Fell,
-    /// A wheel's normal contact force changed sign (the ground would have to pull): the wheel
-    /// lifts off. Detected at the samples, when contact forces are recorded.
+    /// A wheel's normal contact force reached zero (beyond it the ground would have to
+    /// pull): the wheel lifts off. Located on every step, whether or not the contact forces
+    /// are recorded.
     WheelLift,
     /// Stopped from outside (a cancellation flag, e.g. Ctrl-C).
     Interrupted,
     /// Ended by the caller's condition on the samples ([`RunControl::stop`]).
     Stopped,
-    /// The state left the configurations the model can represent (no contact, or a
-    /// singular speed partition).
-    InvalidState,
-    /// The integrator's step size became too small.
+    /// The state left the configurations with both wheels on the ground: no pitch puts the
+    /// front wheel in contact at its lean and steer (the steps shrink onto that boundary).
+    NoContact,
+    /// A numerical failure: the speed partition of the equations (the rear wheel rate
+    /// independent) or the reduced mass matrix became singular: typically as the steer
+    /// swings through a right angle, where the front wheel stands across the frame, the
+    /// rolling constraints leave no forward motion and the contact forces grow without
+    /// bound.
+    SingularPartition,
+    /// A numerical failure: the integrator's step size became too small.
     StepTooSmall,
-    /// The integrator hit its step limit.
+    /// A numerical failure: the integrator hit its step limit.
     TooManySteps,
 }
 
 impl SimulationEnd {
     /// Its name in JSON and files: `end_time`, `fell`, `wheel_lift`, `interrupted`,
-    /// `stopped`, `invalid_state`, `step_too_small`, `too_many_steps`.
+    /// `stopped`, `no_contact`, `singular_partition`, `step_too_small`, `too_many_steps`.
     pub fn as_str(self) -> &'static str {
         match self {
             SimulationEnd::EndTime => "end_time",
@@ -179,10 +187,25 @@ impl SimulationEnd {
             SimulationEnd::WheelLift => "wheel_lift",
             SimulationEnd::Interrupted => "interrupted",
             SimulationEnd::Stopped => "stopped",
-            SimulationEnd::InvalidState => "invalid_state",
+            SimulationEnd::NoContact => "no_contact",
+            SimulationEnd::SingularPartition => "singular_partition",
             SimulationEnd::StepTooSmall => "step_too_small",
             SimulationEnd::TooManySteps => "too_many_steps",
         }
+    }
+}
+
+impl SimulationEnd {
+    /// Whether the run ended by a failure of the numerics (a singular partition, a step
+    /// too small, too many steps) rather than by the time, an event of the motion or the
+    /// caller.
+    pub fn is_numerical_failure(self) -> bool {
+        matches!(
+            self,
+            SimulationEnd::SingularPartition
+                | SimulationEnd::StepTooSmall
+                | SimulationEnd::TooManySteps
+        )
     }
 }
 
@@ -381,8 +404,17 @@ impl NonlinearModel {
 
     /// Integrate from `start`, the integrated state with the pitch its first solve starts
     /// from, and put the samples in `sampler` (the start first); returns the end the
-    /// integration found (by its observer: a sample, a fall, a stop, a cancel; or by the
+    /// integration found (by its observer: an event, a sample, a stop, a cancel; or by the
     /// integrator itself) and the integrator's counters.
+    ///
+    /// The events that end a run are located on each accepted step's interpolant: the fall
+    /// (`|lean|` reaching the fall angle, by bisection) and a wheel lift (the smaller normal
+    /// force reaching zero, by Brent's method on [`evaluation::normal_forces`] along the
+    /// interpolant; checked at every step's end and where an input piece starts, since a
+    /// jump of a torque can lift a wheel at once). The run ends at the earlier one with a
+    /// sample there. Where the state leaves the configurations with both wheels in contact,
+    /// the integrator's steps shrink onto that boundary ([`dop853::integrate`]) and the run
+    /// ends there, with a sample of the last state it reached.
     fn integrate_run<const N: usize>(
         &self,
         (y0, pitch): ([f64; N], PitchGuess),
@@ -395,23 +427,46 @@ impl NonlinearModel {
         // The pitch of the last evaluation (with its sine and cosine), where the next one's
         // Newton iteration starts.
         let last_pitch = Cell::new(pitch);
+        // Why the last evaluation that failed did.
+        let failure = Cell::new(None);
         let geo = *self.geometry();
         let rhs = |segment: (f64, f64), t: f64, y: &[f64; N]| -> Option<[f64; N]> {
             isa.run(
                 #[inline(always)]
                 || rates(&geo, inputs, &last_pitch, segment, t, y),
             )
+            .map_err(|e| failure.set(Some(e)))
+            .ok()
+        };
+        // The wheel-lift event function: the smaller normal force, N (its pitch solve starts
+        // from the evaluations' last pitch, which it leaves as it is).
+        let contact_margin = |segment: (f64, f64), t: f64, y: &[f64; N]| -> f64 {
+            match isa.run(
+                #[inline(always)]
+                || normal_forces(&geo, inputs, &last_pitch.get(), segment, t, y),
+            ) {
+                Ok([rear, front]) => rear.min(front),
+                // No configuration in contact there: as lifted.
+                Err(_) => -1.0,
+            }
         };
         sampler.take(0.0, &y0, 0, false);
         let dt = 1.0 / opts.rate;
         let mut next_sample = 1usize;
         let mut end: Option<(SimulationEnd, f64)> = None;
+        let mut last_step: Option<(f64, [f64; N], usize)> = None;
         // One integration per smooth stretch of the input signals, so that no step crosses
         // a jump of a torque (a pulse shorter than the steps would otherwise be missed).
         let segments = inputs.segments(opts.duration);
+        let mut piece = 0usize;
         let result = integrate_pieces(rhs, &segments, y0, &opts.tolerances, |step, stats| {
             let index = sampler.step(stats);
             let t1 = step.t0 + step.h;
+            last_step = Some((t1, step.y1, index));
+            while piece + 1 < segments.len() && step.t0 >= segments[piece].1 {
+                piece += 1;
+            }
+            let segment = segments[piece];
             // Fall: |lean| reaching the fall angle inside the step, located by bisection
             // on the interpolant.
             let fallen = |y: &[f64; N]| y[3].abs() >= opts.fall_angle;
@@ -429,7 +484,24 @@ impl NonlinearModel {
             } else {
                 None
             };
-            let horizon = fall_time.unwrap_or(t1);
+            // Wheel lift: at the start of a piece (a torque's jump), else inside the step.
+            let lift_time =
+                if step.t0 == segment.0 && contact_margin(segment, step.t0, &step.y0) < 0.0 {
+                    Some(step.t0)
+                } else if contact_margin(segment, t1, &step.y1) < 0.0 {
+                    let margin = |t: f64| contact_margin(segment, t, &step.at(t));
+                    let xtol = 1e-13 * t1.abs().max(1.0);
+                    Some(brent(margin, step.t0, t1, xtol).unwrap_or(step.t0))
+                } else {
+                    None
+                };
+            let event = match (fall_time, lift_time) {
+                (Some(f), Some(l)) if l < f => Some((SimulationEnd::WheelLift, l)),
+                (Some(f), _) => Some((SimulationEnd::Fell, f)),
+                (None, Some(l)) => Some((SimulationEnd::WheelLift, l)),
+                (None, None) => None,
+            };
+            let horizon = event.map_or(t1, |(_, t)| t);
             let sampled_before = next_sample;
             while (next_sample as f64) * dt <= horizon + 1e-12 * horizon.max(1.0) {
                 let ts = (next_sample as f64 * dt).min(opts.duration);
@@ -440,7 +512,7 @@ impl NonlinearModel {
                 next_sample += 1;
             }
             // The end state, where the duration is not a whole number of sample periods.
-            if fall_time.is_none()
+            if event.is_none()
                 && t1 >= opts.duration
                 && sampler
                     .last_time()
@@ -475,15 +547,38 @@ impl NonlinearModel {
             if let Some(progress) = control.progress {
                 progress(horizon / opts.duration);
             }
-            if let Some(tf) = fall_time {
-                if sampler.last_time().is_none_or(|l| l < tf) {
-                    sampler.take(tf, &step.at(tf), index, false);
+            if let Some((reason, te)) = event {
+                if sampler.last_time().is_none_or(|l| l < te) {
+                    sampler.take(te, &step.at(te), index, false);
                 }
-                end = Some((SimulationEnd::Fell, tf));
+                end = Some((reason, te));
                 return false;
             }
             true
         });
+        // A run the integrator ended: a sample of the last state it reached, and why.
+        if end.is_none() {
+            let failed_at = match result.0 {
+                Outcome::RhsFailed { time }
+                | Outcome::StepTooSmall { time }
+                | Outcome::TooManySteps { time } => Some(time),
+                Outcome::Finished | Outcome::Stopped => None,
+            };
+            if let (Some(time), Some((t1, y1, index))) = (failed_at, last_step) {
+                if t1 == time && sampler.last_time().is_some_and(|l| l < time) {
+                    sampler.take(time, &y1, index, false);
+                }
+            }
+            if let Outcome::RhsFailed { time } = result.0 {
+                end = Some((
+                    match failure.get() {
+                        Some(RhsFailure::NoContact) => SimulationEnd::NoContact,
+                        _ => SimulationEnd::SingularPartition,
+                    },
+                    time,
+                ));
+            }
+        }
         (end, result)
     }
 }
@@ -502,11 +597,13 @@ fn finish(
     let (reason, time) = match (end, outcome) {
         (Some(e), _) => e,
         (None, Outcome::Finished) => (SimulationEnd::EndTime, opts.duration),
-        (None, Outcome::RhsFailed { time }) => (SimulationEnd::InvalidState, time),
+        (None, Outcome::RhsFailed { time }) => (SimulationEnd::SingularPartition, time),
         (None, Outcome::StepTooSmall { time }) => (SimulationEnd::StepTooSmall, time),
         (None, Outcome::TooManySteps { time }) => (SimulationEnd::TooManySteps, time),
+        // A sample ended the run (on the sample thread): the state it could not record
+        // had no configuration in contact.
         (None, Outcome::Stopped) => (
-            SimulationEnd::InvalidState,
+            SimulationEnd::NoContact,
             out.time.last().copied().unwrap_or(0.0),
         ),
     };

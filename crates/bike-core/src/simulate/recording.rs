@@ -10,8 +10,9 @@
 //! ([`follow`]) records the queue in order, and sleeps between batches.
 //! Both threads do exactly the arithmetic the single-threaded run does, in the same order on
 //! each of the two chains of pitch guesses (the evaluations' and the samples'), so the
-//! trajectory is the same to the bit. Where a sample ends the run (a wheel lifts, or the
-//! state leaves the model), the integrator may have gone up to a batch further; the run is cut
+//! trajectory is the same to the bit. Where a sample ends the run (a wheel that lifted and
+//! landed again between two step ends, which only a sample sees, or a state it cannot
+//! record), the integrator may have gone up to a batch further; the run is cut
 //! back to that sample with the counters of the step it fell in, as the single-threaded run
 //! would have stopped there.
 
@@ -37,7 +38,7 @@ impl Sample {
     pub(super) fn end(self, time: f64) -> Option<(SimulationEnd, f64)> {
         match self {
             Sample::Ok => None,
-            Sample::Invalid => Some((SimulationEnd::InvalidState, time)),
+            Sample::Invalid => Some((SimulationEnd::NoContact, time)),
             Sample::WheelLift => Some((SimulationEnd::WheelLift, time)),
         }
     }
@@ -308,6 +309,7 @@ pub(super) fn follow<const N: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::simulate::dop853::Tolerances;
     use crate::simulate::test_runs::{benchmark, rolling, steer_pulse};
     use crate::simulate::{RunControl, SAMPLE_THREAD_MIN, Signal};
 
@@ -315,8 +317,9 @@ mod tests {
     /// included, for every way a run ends: at the end time (a duration that is no whole
     /// number of sample periods, so with an end sample), hands free and with a steer pulse
     /// (ten and thirteen states); by a fall; by a wheel lift (hands free and from a steer
-    /// torque step), found by a sample on the sample thread while the integrator has gone on;
-    /// and where the state leaves the model, found by the integrator.
+    /// torque step, and without contact forces recorded), located by the integrating thread
+    /// while the sample thread follows; and where the integrator gives up (too many steps),
+    /// with a sample of the last state it reached.
     #[test]
     fn the_sample_thread_gives_the_same_trajectory() {
         let bike = benchmark();
@@ -368,7 +371,19 @@ mod tests {
                 rolling(1.0, 0.5),
                 Inputs::default(),
                 opts(10.0, false),
-                SimulationEnd::InvalidState,
+                SimulationEnd::WheelLift,
+            ),
+            (
+                rolling(4.6, 0.5),
+                Inputs::default(),
+                SimOptions {
+                    tolerances: Tolerances {
+                        max_steps: 60,
+                        ..Tolerances::default()
+                    },
+                    ..opts(10.0, true)
+                },
+                SimulationEnd::TooManySteps,
             ),
         ];
         for (start, inputs, opts, reason) in cases {

@@ -181,7 +181,7 @@ class Simulation:
         shape (0, 2, 3) when the run was made with ``contact_forces=False``."""
     @property
     def end_reason(self) -> str:
-        """``end_time``, ``fell``, ``wheel_lift``, ``invalid_state``, ``interrupted``, ..."""
+        """``end_time``, ``fell``, ``wheel_lift``, ``no_contact`` (events located on the steps), ``interrupted``, or a numerical failure: ``singular_partition``, ``step_too_small``, ``too_many_steps``."""
     @property
     def end_time(self) -> float:
         """When the run ended, s."""
@@ -801,12 +801,14 @@ class Bicycle:
         ``lean_rate``, ``steer_rate`` in rad/s) and its increasing values; every grid point is
         simulated for up to ``duration`` s (in parallel) and ends ``recovered`` (lean, steer
         and their rates below ``tolerance`` for ``settle_time`` s at a speed where straight
-        running is linearly stable), ``fell``, ``wheel_lift``,
-        ``periodic`` (at the horizon, settled onto a periodic motion), ``time_limit`` or
-        ``failed``. The boundary is refined by ``bisections`` halvings along ``rays`` rays
+        running is linearly stable), ``fell``, ``wheel_lift``, ``no_contact`` (these three
+        located on the integrator's steps, as ``simulate`` finds them), ``periodic`` (at the
+        horizon, settled onto a periodic motion), ``time_limit`` or ``failed`` (a numerical
+        failure). The boundary is refined by ``bisections`` halvings along ``rays`` rays
         from the origin (two in 1-D). Returns ``speed``, ``vary`` (the names), ``values``
-        (n, k), ``recovered`` (n,), ``end_reason`` (n strings), ``end_time`` (n,; s) and
-        ``boundary``, ``boundary_inside``, ``boundary_outside`` (m, k): the refined boundary
+        (n, k), ``recovered`` (n,), ``end_reason`` (n strings), ``end_time`` (n,; s),
+        ``detail`` (n strings or None: which wheel lifted; for ``failed``, which failure and
+        the state where it happened) and ``boundary``, ``boundary_inside``, ``boundary_outside`` (m, k): the refined boundary
         points and the two ends of their final brackets (the inside recovers, the outside
         does not). A Ctrl-C stops it with ``KeyboardInterrupt``.
 

@@ -212,6 +212,7 @@ class BasinDict(TypedDict):
     recovered: npt.NDArray[np.bool_]
     end_reason: list[str]
     end_time: npt.NDArray[np.float64]
+    detail: list[str | None]
     boundary: npt.NDArray[np.float64]
     boundary_inside: npt.NDArray[np.float64]
     boundary_outside: npt.NDArray[np.float64]
