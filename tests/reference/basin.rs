@@ -168,6 +168,63 @@ fn the_basin_ends_every_run_as_a_direct_simulation_does() {
     assert!(ends.get("recovered").is_some_and(|&n| n > 10), "{ends:?}");
 }
 
+/// A recovery is a threshold located like an event: a run recovers `settle_time` after the
+/// deviation (the largest of |lean|, |steer|, |lean rate|, |steer rate|) last entered the
+/// tolerance band. Checked on direct runs from the same state with the same options: one
+/// that ends at that entry time ends with the deviation at the tolerance (to 1e-7, the
+/// interpolant's error at rtol 1e-8 against a step's own end state), and one sampled at
+/// 1 kHz up to the recovery stays inside the band from the entry on, having been outside
+/// just before it.
+#[test]
+fn a_recovery_is_located_where_the_motion_enters_the_band() {
+    let bike = benchmark();
+    let opts = BasinOptions::default();
+    for (speed, rate) in [(5.0, 0.5), (5.0, -1.5), (5.5, 0.5)] {
+        let push = [(Perturbation::LeanRate, rate)];
+        let o = bike.perturbed_run(speed, &push, &opts, None).unwrap();
+        assert_eq!(o.end_reason, BasinEnd::Recovered);
+        let entry = o.end_time - opts.recovery.settle_time;
+        let mut s = ReducedState::rolling(speed, Parameters::benchmark().rR);
+        Perturbation::LeanRate.apply(&mut s, rate);
+        let run = |duration: f64, rate: f64| {
+            let sim = SimOptions {
+                duration,
+                rate,
+                tolerances: opts.tolerances,
+                fall_angle: opts.fall_angle,
+                contact_forces: false,
+            };
+            bike.simulate(&s, &Inputs::default(), &sim).unwrap()
+        };
+        let deviation = |q: &[f64; 8], u: &[f64; 8]| {
+            q[LEAN]
+                .abs()
+                .max(q[STEER].abs())
+                .max(u[LEAN].abs())
+                .max(u[STEER].abs())
+        };
+        let at_entry = run(entry, 10.0);
+        assert_eq!(*at_entry.time.last().unwrap(), entry);
+        let d = deviation(at_entry.q.last().unwrap(), at_entry.u.last().unwrap());
+        assert!(
+            (d - opts.recovery.tolerance).abs() < 1e-7,
+            "{d} at {entry} s"
+        );
+        let dense = run(o.end_time, 1000.0);
+        for (k, &t) in dense.time.iter().enumerate() {
+            let d = deviation(&dense.q[k], &dense.u[k]);
+            if t > entry + 1e-3 {
+                assert!(
+                    d < opts.recovery.tolerance,
+                    "{d} at {t} s (entry {entry} s)"
+                );
+            }
+        }
+        let before = dense.time.iter().rposition(|&t| t < entry - 1e-3).unwrap();
+        assert!(deviation(&dense.q[before], &dense.u[before]) > opts.recovery.tolerance * 0.99);
+    }
+}
+
 #[test]
 fn the_basin_has_the_mirror_symmetry_of_the_bicycle() {
     // Lean and steer and their rates change sign together under the mirror image: the

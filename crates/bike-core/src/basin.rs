@@ -9,7 +9,9 @@
 //! - **recovered**: lean, steer and their rates have all stayed below
 //!   [`Recovery::tolerance`] (rad, rad/s) for [`Recovery::settle_time`], at a forward speed
 //!   where the linear model says straight running is asymptotically stable (so the motion,
-//!   that close to upright, decays as the linear model says, however slowly);
+//!   that close to upright, decays as the linear model says, however slowly); the time
+//!   of recovery is located too, `settle_time` after the last entry into the band found on
+//!   the interpolant ([`Settling`]);
 //! - **fell**: |lean| reached the fall angle; **wheel lift**: a normal contact force reached
 //!   zero (beyond it the ground would have to pull); **no contact**: the state left the
 //!   configurations with both wheels down. All three are located on the integrator's steps
@@ -31,7 +33,9 @@ use crate::error::{BikeError, InputError};
 use crate::kinematics::Handlebar;
 use crate::linear::LinearModel;
 use crate::simulate::dop853::Tolerances;
-use crate::simulate::{Feedback, Inputs, RunControl, SimOptions, SimulationEnd, Trajectory};
+use crate::simulate::{
+    Feedback, Inputs, RunControl, Settling, SimOptions, SimulationEnd, Trajectory,
+};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -382,12 +386,13 @@ impl NonlinearModel {
                     .is_ok_and(|e| e.iter().all(|l| l.re < 0.0))
             }
         };
-        let settled = |run: &Trajectory| {
-            settled_for(run, &recovery) && run.speed.last().is_some_and(|&v| stable_at(v))
-        };
         let control = RunControl {
             cancel,
-            stop: Some(&settled),
+            settle: Some(Settling {
+                tolerance: recovery.tolerance,
+                time: recovery.settle_time,
+                accept: &stable_at,
+            }),
             ..Default::default()
         };
         let inputs = Inputs {
@@ -408,7 +413,7 @@ impl NonlinearModel {
             Err(e) => return Err(e),
         };
         let end_reason = match run.end_reason {
-            SimulationEnd::Stopped => BasinEnd::Recovered,
+            SimulationEnd::Settled => BasinEnd::Recovered,
             SimulationEnd::Fell => BasinEnd::Fell,
             SimulationEnd::WheelLift => BasinEnd::WheelLift,
             SimulationEnd::NoContact => BasinEnd::NoContact,
@@ -455,33 +460,6 @@ fn detail(run: &Trajectory, end: BasinEnd) -> Option<String> {
         )),
         _ => None,
     }
-}
-
-/// The largest of |lean|, |steer|, |lean rate|, |steer rate| at sample `i`.
-fn deviation(run: &Trajectory, i: usize) -> f64 {
-    use crate::kinematics::coordinate::{LEAN, STEER};
-    let (q, u) = (&run.q[i], &run.u[i]);
-    q[LEAN]
-        .abs()
-        .max(q[STEER].abs())
-        .max(u[LEAN].abs())
-        .max(u[STEER].abs())
-}
-
-/// Whether the samples of the last `settle_time` all lie within the tolerance.
-fn settled_for(run: &Trajectory, r: &Recovery) -> bool {
-    let Some(&last) = run.time.last() else {
-        return false;
-    };
-    if last < r.settle_time {
-        return false;
-    }
-    run.time
-        .iter()
-        .enumerate()
-        .rev()
-        .take_while(|(_, t)| **t >= last - r.settle_time - 1e-12)
-        .all(|(i, _)| deviation(run, i) < r.tolerance)
 }
 
 /// Whether the lean amplitude of the last sixth of the run matches that of the sixth before

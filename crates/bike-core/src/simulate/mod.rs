@@ -119,17 +119,42 @@ pub struct RunControl<'a> {
     pub cancel: Option<&'a std::sync::atomic::AtomicBool>,
     /// Called after every step with the fraction of the duration done.
     pub progress: Option<&'a dyn Fn(f64)>,
-    /// A condition on the samples so far, checked after every step that recorded one: when
-    /// it holds, the run ends there with [`SimulationEnd::Stopped`] (a basin's "recovered").
-    pub stop: Option<&'a dyn Fn(&Trajectory) -> bool>,
+    /// A settling test that ends the run with [`SimulationEnd::Settled`] (a basin's
+    /// "recovered").
+    pub settle: Option<Settling<'a>>,
     /// Record the samples on a second thread while this one integrates, a pipeline
     /// (`recording`): the same trajectory to the bit, in about the time of the integration
     /// alone. Worth it for one long run on a machine with a core to spare (`bike sim` sets
     /// it); not for runs inside parallel sweeps, whose threads keep every core busy already.
-    /// Ignored where `stop` is set (it needs the samples as the run goes) and for runs of
-    /// fewer than [`SAMPLE_THREAD_MIN`] samples, where starting the thread costs more than it
-    /// saves.
+    /// Ignored for runs of fewer than [`SAMPLE_THREAD_MIN`] samples, where starting the
+    /// thread costs more than it saves.
     pub sample_thread: bool,
+}
+
+/// The end of a run that has settled near upright: `|lean|`, `|steer|` (rad), `|lean rate|`
+/// and `|steer rate|` (rad/s) all below `tolerance` for `time` s on end, where `accept`
+/// holds of the forward speed (m/s) at that moment.
+///
+/// A threshold located like the events: on each step the test is made at the step's end and
+/// at its samples, and the last entry into the band, between a point outside and the next
+/// inside, is found by Brent's method on the interpolant; the run settles exactly `time` s
+/// after it.
+#[derive(Clone, Copy)]
+pub struct Settling<'a> {
+    /// Bound on the four, rad and rad/s.
+    pub tolerance: f64,
+    /// How long they must stay below it, s.
+    pub time: f64,
+    /// A condition on the forward speed at the settling time (for a basin: that straight
+    /// running is asymptotically stable there).
+    pub accept: &'a dyn Fn(f64) -> bool,
+}
+
+impl Settling<'_> {
+    /// How far inside the band the integrated state `y` is (negative outside).
+    fn margin<const N: usize>(&self, y: &[f64; N]) -> f64 {
+        self.tolerance - y[3].abs().max(y[4].abs()).max(y[7].abs()).max(y[8].abs())
+    }
 }
 
 /// The fewest samples a run records on a second thread ([`RunControl::sample_thread`]):
@@ -160,8 +185,8 @@ pub enum SimulationEnd {
     WheelLift,
     /// Stopped from outside (a cancellation flag, e.g. Ctrl-C).
     Interrupted,
-    /// Ended by the caller's condition on the samples ([`RunControl::stop`]).
-    Stopped,
+    /// Settled near upright ([`RunControl::settle`]).
+    Settled,
     /// The state left the configurations with both wheels on the ground: no pitch puts the
     /// front wheel in contact at its lean and steer (the steps shrink onto that boundary).
     NoContact,
@@ -179,14 +204,14 @@ pub enum SimulationEnd {
 
 impl SimulationEnd {
     /// Its name in JSON and files: `end_time`, `fell`, `wheel_lift`, `interrupted`,
-    /// `stopped`, `no_contact`, `singular_partition`, `step_too_small`, `too_many_steps`.
+    /// `settled`, `no_contact`, `singular_partition`, `step_too_small`, `too_many_steps`.
     pub fn as_str(self) -> &'static str {
         match self {
             SimulationEnd::EndTime => "end_time",
             SimulationEnd::Fell => "fell",
             SimulationEnd::WheelLift => "wheel_lift",
             SimulationEnd::Interrupted => "interrupted",
-            SimulationEnd::Stopped => "stopped",
+            SimulationEnd::Settled => "settled",
             SimulationEnd::NoContact => "no_contact",
             SimulationEnd::SingularPartition => "singular_partition",
             SimulationEnd::StepTooSmall => "step_too_small",
@@ -353,9 +378,7 @@ impl NonlinearModel {
         let geo = self.geometry();
         let pitch = PitchGuess::new(start.q[PITCH]);
         let mut recorder = Recorder::<N>::new(geo, inputs, opts, isa, self.energy(&start), pitch);
-        let threaded = control.sample_thread
-            && control.stop.is_none()
-            && expected_samples(opts) >= SAMPLE_THREAD_MIN;
+        let threaded = control.sample_thread && expected_samples(opts) >= SAMPLE_THREAD_MIN;
         if threaded {
             let ended = AtomicBool::new(false);
             let run = std::thread::scope(|scope| {
@@ -459,6 +482,8 @@ impl NonlinearModel {
         // a jump of a torque (a pulse shorter than the steps would otherwise be missed).
         let segments = inputs.segments(opts.duration);
         let mut piece = 0usize;
+        // When the state last entered the settling band, s (none while outside it).
+        let mut inside_since: Option<f64> = None;
         let result = integrate_pieces(rhs, &segments, y0, &opts.tolerances, |step, stats| {
             let index = sampler.step(stats);
             let t1 = step.t0 + step.h;
@@ -495,14 +520,47 @@ impl NonlinearModel {
                 } else {
                     None
                 };
-            let event = match (fall_time, lift_time) {
+            let mut event = match (fall_time, lift_time) {
                 (Some(f), Some(l)) if l < f => Some((SimulationEnd::WheelLift, l)),
                 (Some(f), _) => Some((SimulationEnd::Fell, f)),
                 (None, Some(l)) => Some((SimulationEnd::WheelLift, l)),
                 (None, None) => None,
             };
+            // Settling: the band's last entry tracked over the step's samples and end.
+            if let Some(settle) = &control.settle {
+                let margin = |t: f64| settle.margin(&step.at(t));
+                let mut points: Vec<f64> = (next_sample..)
+                    .map(|k| k as f64 * dt)
+                    .take_while(|&t| t < t1)
+                    .collect();
+                points.push(t1);
+                let mut last = (step.t0, settle.margin(&step.y0));
+                for t in points {
+                    let here = if t == t1 {
+                        settle.margin(&step.y1)
+                    } else {
+                        margin(t)
+                    };
+                    if here <= 0.0 {
+                        inside_since = None;
+                    } else if last.1 <= 0.0 || inside_since.is_none() {
+                        let xtol = 1e-13 * t.abs().max(1.0);
+                        inside_since = Some(brent(margin, last.0, t, xtol).unwrap_or(last.0));
+                    }
+                    last = (t, here);
+                }
+                if let Some(entry) = inside_since {
+                    let ts = entry + settle.time;
+                    let speed = |t: f64| -geo.rR * step.at(t)[9];
+                    if ts <= t1
+                        && event.is_none_or(|(_, te)| ts < te)
+                        && (settle.accept)(speed(ts.max(step.t0)))
+                    {
+                        event = Some((SimulationEnd::Settled, ts.max(step.t0)));
+                    }
+                }
+            }
             let horizon = event.map_or(t1, |(_, t)| t);
-            let sampled_before = next_sample;
             while (next_sample as f64) * dt <= horizon + 1e-12 * horizon.max(1.0) {
                 let ts = (next_sample as f64 * dt).min(opts.duration);
                 end = sampler.take(ts, &step.at(ts.min(t1)), index, true);
@@ -524,14 +582,6 @@ impl NonlinearModel {
                 }
             }
             if sampler.ended() {
-                return false;
-            }
-            let stopped = match (control.stop, sampler.trajectory()) {
-                (Some(stop), Some(out)) => next_sample > sampled_before && stop(out),
-                _ => false,
-            };
-            if stopped {
-                end = Some((SimulationEnd::Stopped, sampler.last_time().unwrap_or(0.0)));
                 return false;
             }
             if control

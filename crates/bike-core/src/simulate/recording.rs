@@ -256,14 +256,6 @@ impl<const N: usize> Sampler<'_, '_, N> {
             }
         }
     }
-
-    /// The samples so far, where they are recorded on this thread.
-    pub(super) fn trajectory(&self) -> Option<&Trajectory> {
-        match self {
-            Sampler::Here(recorder) => Some(&recorder.out),
-            Sampler::Queued { .. } => None,
-        }
-    }
 }
 
 /// Samples per batch. The sample thread sleeps between batches instead of waiting busily
