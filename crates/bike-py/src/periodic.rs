@@ -57,12 +57,10 @@ impl Bicycle {
                         &branch_options,
                     )?,
                     None if arclength => model.orbit_branch(&hopf, &branch_options)?,
-                    None => {
-                        let orbits = model.weave_orbits(&hopf, max_orbits, step, &opts)?;
-                        return Ok::<_, bike_core::BikeError>((hopf, orbits, None));
-                    }
+                    None => model.weave_orbit_levels(&hopf, max_orbits, step, &opts)?,
                 };
-                Ok((hopf, std::mem::take(&mut branch.orbits), Some(branch)))
+                let orbits = std::mem::take(&mut branch.orbits);
+                Ok::<_, bike_core::BikeError>((hopf, orbits, branch))
             })
             .map_err(to_py)?;
         let d = PyDict::new(py);
@@ -83,9 +81,7 @@ impl Bicycle {
             list.append(orbit_dict(py, o)?)?;
         }
         d.set_item("orbits", list)?;
-        if let Some(b) = &branch {
-            set_branch(py, &d, b)?;
-        }
+        set_branch(py, &d, &branch)?;
         Ok(d)
     }
 

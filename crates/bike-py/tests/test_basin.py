@@ -129,8 +129,12 @@ def test_arclength_branches_match_the_cli(bike_bin):
     first = o["points"][0]
     assert first["kind"] == "cyclic-fold"
     assert o["orbits"][first["index"] - 1]["stable"] and not o["orbits"][first["index"]]["stable"]
-    # Continuation in energy gives no points.
-    assert "points" not in BIKE.periodic_orbits(max_orbits=2)
+    # Continuation in energy gives no points, and says how it ended: all found, or stopped
+    # past the fold in energy near 3.48 m/s.
+    levels = BIKE.periodic_orbits(max_orbits=2)
+    assert levels["points"] == [] and levels["end"] == "max-orbits"
+    short = BIKE.periodic_orbits(max_orbits=100)
+    assert short["end"] == "no-convergence" and len(short["orbits"]) < 100
 
 
 def test_the_adaptive_mesh_switch_matches_the_cli(bike_bin):

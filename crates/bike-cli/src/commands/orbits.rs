@@ -9,8 +9,8 @@ use bike_core::Handlebar;
 use bike_core::NonlinearModel;
 use bike_core::hopf::HopfPoint;
 use bike_core::periodic::{
-    BranchOptions, BranchPoint, CollocationOptions, Continuation, EnergyDirection, OrbitBranch,
-    PeriodicOrbit,
+    BranchEnd, BranchOptions, BranchPoint, CollocationOptions, Continuation, EnergyDirection,
+    OrbitBranch, PeriodicOrbit,
 };
 use clap::Args;
 use serde_json::{Value, json};
@@ -94,22 +94,21 @@ pub fn run(a: OrbitsArgs) -> Result<(), Failure> {
             let (times, states) = read_run(path)?;
             let start = model.orbit_from_samples(&times, &states, handlebar, &opts)?;
             let direction = a.direction;
-            Some(model.orbit_branch_from(
+            model.orbit_branch_from(
                 &start.times,
                 &start.states,
                 start.period,
                 handlebar,
                 direction,
                 &branch_options,
-            )?)
+            )?
         }
-        (None, Continuation::Energy) => None,
-        (None, Continuation::Arclength) => Some(model.orbit_branch(&hopf, &branch_options)?),
+        (None, Continuation::Energy) => {
+            model.weave_orbit_levels(&hopf, a.max_orbits, a.step, &opts)?
+        }
+        (None, Continuation::Arclength) => model.orbit_branch(&hopf, &branch_options)?,
     };
-    let orbits = match &mut branch {
-        Some(b) => std::mem::take(&mut b.orbits),
-        None => model.weave_orbits(&hopf, a.max_orbits, a.step, &opts)?,
-    };
+    let orbits = std::mem::take(&mut branch.orbits);
     if let Some(path) = &a.plot {
         // Straight running's stable speeds, from its linear model (a range open at the end
         // of the speed grid runs on past the plot).
@@ -144,19 +143,11 @@ pub fn run(a: OrbitsArgs) -> Result<(), Failure> {
     let text = match a.format {
         Format::Json => {
             let mut value = json(&hopf, &orbits);
-            if let Some(b) = &branch {
-                value["points"] = points_json(&b.points);
-                value["end"] = json!(b.end.as_str());
-            }
+            value["points"] = points_json(&branch.points);
+            value["end"] = json!(branch.end.as_str());
             serde_json::to_string(&value).expect("finite JSON") + "\n"
         }
-        _ => {
-            let mut text = table(&hopf, &orbits);
-            if let Some(b) = &branch {
-                text += &branch_table(b);
-            }
-            text
-        }
+        _ => table(&hopf, &orbits) + &branch_table(&branch),
     };
     emit(&text, a.output.as_deref())
 }
@@ -253,7 +244,14 @@ fn branch_table(b: &OrbitBranch) -> String {
             }
         );
     }
-    let _ = writeln!(out, "the branch ends: {}", b.end);
+    let remedy = match b.end {
+        BranchEnd::NoConvergence => {
+            " (no orbit on the next energy level, as past a fold in energy; \
+             --continuation arclength goes round folds)"
+        }
+        _ => "",
+    };
+    let _ = writeln!(out, "the branch ends: {}{remedy}", b.end);
     out
 }
 

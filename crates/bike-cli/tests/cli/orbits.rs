@@ -79,12 +79,24 @@ fn orbits_json_has_the_documented_keys() {
     }
     let table = stdout(&bike(&["orbits", "--max-orbits", "2"]));
     assert!(
-        table.contains("supercritical") && table.lines().count() == 4,
+        table.contains("supercritical") && table.lines().count() == 5,
         "{table}"
     );
+    assert_eq!(table.lines().last(), Some("the branch ends: max orbits"));
+    // Past the fold in energy near 3.48 m/s the levels hold no orbit: the branch says so,
+    // with the remedy, in the table and in JSON.
+    let short = ["orbits", "--max-orbits", "100"];
+    let table = stdout(&bike(&short));
+    assert!(table.contains("no convergence") && table.contains("--continuation arclength"));
+    let j: Value = serde_json::from_str(&stdout(&bike(
+        &[&short[..], &["--format", "json"]].concat(),
+    )))
+    .unwrap();
+    assert_eq!(j["end"], "no-convergence");
+    assert!(j["orbits"].as_array().unwrap().len() < 100);
 }
 
-/// `--continuation arclength` adds the notable points and the end of the branch; its first
+/// `--continuation arclength` lists the notable points (none on energy levels); its first
 /// orbits are those of continuation in energy (the same start), and the first point is the
 /// loss of stability near 4 m/s, where the largest multiplier leaves the unit circle,
 /// located between the two orbits.
@@ -104,7 +116,8 @@ fn arclength_branches_list_their_points_and_end() {
         serde_json::from_str(&stdout(&o)).unwrap()
     };
     let (arc, energy) = (run("arclength"), run("energy"));
-    assert!(energy.get("points").is_none() && energy.get("end").is_none());
+    assert_eq!(energy["points"], serde_json::json!([]));
+    assert_eq!(energy["end"], "max-orbits");
     assert_eq!(arc["end"], "max-orbits");
     let orbits = arc["orbits"].as_array().unwrap();
     assert_eq!(orbits.len(), 14);

@@ -4,7 +4,7 @@
 
 use super::branch_points::{BranchPoint, BranchPointKind, Step, stability_point};
 use super::collocation::{EnergyScale, Problem, check_collocation};
-use super::levels::{NaturalBranch, interpolate};
+use super::levels::{LevelsEnd, NaturalBranch, interpolate};
 use super::mesh::remesh;
 use super::orbit::{CollocationOptions, PeriodicOrbit};
 use crate::dynamics::NonlinearModel;
@@ -84,6 +84,10 @@ pub enum BranchEnd {
     FlatLimit,
     /// The mean forward speed reached zero.
     Standstill,
+    /// Newton's method found no orbit on the next energy level (continuation in energy,
+    /// [`NonlinearModel::weave_orbit_levels`]): past a fold in energy the levels hold no orbit
+    /// nearby; continuation by pseudo-arclength goes round folds.
+    NoConvergence,
 }
 
 impl BranchEnd {
@@ -96,6 +100,7 @@ impl BranchEnd {
             BranchEnd::NoContact => "no-contact",
             BranchEnd::FlatLimit => "flat-limit",
             BranchEnd::Standstill => "standstill",
+            BranchEnd::NoConvergence => "no-convergence",
         }
     }
 }
@@ -168,6 +173,31 @@ pub enum Continuation {
 crate::named!(Continuation, "continuation", [Energy => "energy", Arclength => "arclength"]);
 
 impl NonlinearModel {
+    /// [`NonlinearModel::weave_orbits`] as a branch that says how it ended: `max-orbits`
+    /// when all `count` were found, `standstill` where the next level's speed would be zero
+    /// or less, `no-convergence` where Newton's method found no orbit on the next level
+    /// (typically just past a fold in energy, where the levels beyond hold no orbit nearby:
+    /// continuation by pseudo-arclength, [`NonlinearModel::orbit_branch`], goes round it).
+    /// It lists no notable points.
+    pub fn weave_orbit_levels(
+        &self,
+        hopf: &HopfPoint,
+        count: usize,
+        step: f64,
+        opts: &CollocationOptions,
+    ) -> Result<OrbitBranch, BikeError> {
+        let ((orbits, _, _), end) = self.natural_branch(hopf, count, step, opts)?;
+        Ok(OrbitBranch {
+            orbits,
+            points: Vec::new(),
+            end: match end {
+                LevelsEnd::AllFound => BranchEnd::MaxOrbits,
+                LevelsEnd::Standstill => BranchEnd::Standstill,
+                LevelsEnd::NoConvergence => BranchEnd::NoConvergence,
+            },
+        })
+    }
+
     /// The branch of periodic weave motions born at the Hopf point `hopf`, followed by
     /// pseudo-arclength continuation (Keller's method) through folds in energy, with its
     /// notable points and the reason it ends.
@@ -192,7 +222,7 @@ impl NonlinearModel {
         opts: &BranchOptions,
     ) -> Result<OrbitBranch, BikeError> {
         check_branch_options(opts)?;
-        let (orbits, solutions, mesh) =
+        let ((orbits, solutions, mesh), _) =
             self.natural_branch(hopf, 2, opts.step, &opts.collocation)?;
         if orbits.len() < 2 {
             return Ok(OrbitBranch {

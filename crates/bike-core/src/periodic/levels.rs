@@ -14,6 +14,17 @@ use nalgebra::DVector;
 /// Orbits of a branch, their collocation solutions, and the mesh these are on.
 pub(super) type NaturalBranch = (Vec<PeriodicOrbit>, Vec<DVector<f64>>, Vec<f64>);
 
+/// How a continuation over energy levels ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum LevelsEnd {
+    /// Every orbit asked for was found.
+    AllFound,
+    /// The next level's speed would be zero or less.
+    Standstill,
+    /// Newton's method found no orbit on the next level.
+    NoConvergence,
+}
+
 /// The samples `states` at `times` (increasing, at least two), linearly interpolated at `t`
 /// (extrapolated beyond the ends); with `period`, the samples are one period of a periodic
 /// motion, and past the last one the interpolation runs to the first at time `period`.
@@ -40,7 +51,8 @@ impl NonlinearModel {
     /// (from [`NonlinearModel::weave_hopf`]), on the energy levels of straight running at
     /// speeds `step`, `2 step`, … m/s away from the weave speed on the side where the
     /// orbits exist (below it when supercritical). The branch ends early where Newton's
-    /// method fails; the orbits found are returned.
+    /// method fails; the orbits found are returned ([`NonlinearModel::weave_orbit_levels`]
+    /// says how the branch ended).
     pub fn weave_orbits(
         &self,
         hopf: &HopfPoint,
@@ -48,18 +60,18 @@ impl NonlinearModel {
         step: f64,
         opts: &CollocationOptions,
     ) -> Result<Vec<PeriodicOrbit>, BikeError> {
-        Ok(self.natural_branch(hopf, count, step, opts)?.0)
+        Ok(self.natural_branch(hopf, count, step, opts)?.0.0)
     }
 
     /// [`NonlinearModel::weave_orbits`] with the collocation solutions of the orbits, all on
-    /// the last orbit's mesh, and that mesh.
+    /// the last orbit's mesh, and that mesh; and how the branch ended.
     pub(super) fn natural_branch(
         &self,
         hopf: &HopfPoint,
         count: usize,
         step: f64,
         opts: &CollocationOptions,
-    ) -> Result<NaturalBranch, BikeError> {
+    ) -> Result<(NaturalBranch, LevelsEnd), BikeError> {
         if !(step.is_finite() && step > 0.0) || count == 0 || count > 10_000 {
             return Err(InputError::InvalidOption {
                 reason: format!(
@@ -89,9 +101,11 @@ impl NonlinearModel {
         // One number of intervals along the branch; the mesh points move with the orbits
         // (the earlier solutions are carried onto each new mesh for the secant).
         let mut mesh = uniform_mesh(opts.intervals);
+        let mut end = LevelsEnd::AllFound;
         for k in 1..=count {
             let speed = hopf.speed + side * step * k as f64;
             if speed <= 0.0 {
+                end = LevelsEnd::Standstill;
                 break;
             }
             let level = self.straight_running_energy(speed, hopf.handlebar)?;
@@ -136,11 +150,14 @@ impl NonlinearModel {
                     }
                     solutions.push(z);
                 }
-                Err(_) if !orbits.is_empty() => break,
+                Err(_) if !orbits.is_empty() => {
+                    end = LevelsEnd::NoConvergence;
+                    break;
+                }
                 Err(e) => return Err(e),
             }
         }
-        Ok((orbits, solutions, mesh))
+        Ok(((orbits, solutions, mesh), end))
     }
 
     /// The periodic orbit near an approximately periodic motion given by samples: `times`

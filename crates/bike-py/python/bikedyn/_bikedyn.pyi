@@ -90,7 +90,6 @@ from .results import (
     OrbitStateDict,
     PeriodicOrbitDict,
     OrbitBranchPointDict,
-    _PeriodicOrbitsRequiredDict,
     PeriodicOrbitsDict,
     WholeBicycleDict,
 )
@@ -1004,8 +1003,12 @@ class Bicycle:
         the mesh points orbit by orbit to equidistribute the collocation error, as ``bike
         orbits --adaptive-mesh`` does (the number of intervals stays).
 
+        On energy levels the branch stops at a fold in energy, where the next level holds no
+        orbit nearby: ``end`` says how it ended (``"max-orbits"`` when all were found,
+        ``"no-convergence"`` there, ``"standstill"``), and ``points`` is empty.
+
         ``continuation="arclength"`` follows the branch by pseudo-arclength instead (``step``
-        the first arclength step, m/s), round folds in energy, and adds ``points`` (each
+        the first arclength step, m/s), round folds in energy, and lists ``points`` (each
         ``kind``: ``"energy-fold"``, ``"cyclic-fold"``, ``"period-doubling"`` or ``"torus"``;
         ``index`` of the orbit just past it; ``mean_speed`` (m/s), ``energy`` (J), ``period``
         (s) and ``lean_amplitude`` (rad) of the orbit at the point, located where its test

@@ -317,13 +317,11 @@ class OrbitBranchPointDict(TypedDict):
     stable_after: bool
     located: bool
 
-# The keys of PeriodicOrbitsDict that every continuation returns.
-class _PeriodicOrbitsRequiredDict(TypedDict):
+# Bicycle.periodic_orbits: the Hopf point, the orbits, the notable points (pseudo-arclength
+# only; empty on energy levels) and how the branch ended.
+class PeriodicOrbitsDict(TypedDict):
     hopf: HopfPointDict
     orbits: list[PeriodicOrbitDict]
-
-# Bicycle.periodic_orbits: the Hopf point, the orbits (points, end: by pseudo-arclength only).
-class PeriodicOrbitsDict(_PeriodicOrbitsRequiredDict, total=False):
     points: list[OrbitBranchPointDict]
     end: str
 
