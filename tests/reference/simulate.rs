@@ -638,3 +638,29 @@ fn signals_built_in_rust_are_validated() {
         }
     );
 }
+
+/// Sample times are the times people write: at 100 Hz the k-th sample is at the decimal
+/// `k/100` s (10.7 s, not 1070 × 0.01 = 10.700000000000001 s), for a nonlinear run and its
+/// linear companion.
+#[test]
+fn sample_times_are_decimal() {
+    let (p, bike) = benchmark();
+    let opts = SimOptions {
+        duration: 12.0,
+        contact_forces: false,
+        ..Default::default()
+    };
+    let y0 = start(&p, 5.0, 0.3);
+    let run = bike.simulate(&y0, &Inputs::default(), &opts).unwrap();
+    let linear = LinearModel::new(&p)
+        .unwrap()
+        .simulate(5.0, [0.0, 0.0, 0.3, 0.0], &Inputs::default(), &opts)
+        .unwrap();
+    for times in [&run.time, &linear.time] {
+        assert_eq!(times.len(), 1201);
+        for (k, t) in times.iter().enumerate() {
+            let written: f64 = format!("{}.{:02}", k / 100, k % 100).parse().unwrap();
+            assert_eq!(*t, written, "sample {k}");
+        }
+    }
+}

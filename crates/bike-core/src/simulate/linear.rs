@@ -53,7 +53,8 @@ impl LinearModel {
             u[STEER] = x[3];
             inputs.torques(t, &q, &u, v)
         };
-        let dt = 1.0 / opts.rate;
+        // Sample times k / rate, as people write them (10.7 s, not 1070 × 0.01 s).
+        let at_sample = |k: usize| k as f64 / opts.rate;
         let mut out = LinearTrajectory {
             time: vec![0.0],
             state: vec![x0],
@@ -71,8 +72,8 @@ impl LinearModel {
             &opts.tolerances,
             |s, _| {
                 let t1 = s.t0 + s.h;
-                while (next as f64) * dt <= t1 + 1e-12 * t1.max(1.0) {
-                    let ts = (next as f64 * dt).min(opts.duration);
+                while at_sample(next) <= t1 + 1e-12 * t1.max(1.0) {
+                    let ts = at_sample(next).min(opts.duration);
                     out.time.push(ts);
                     out.state.push(s.at(ts.min(t1)));
                     next += 1;

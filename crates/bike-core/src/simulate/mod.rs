@@ -474,7 +474,8 @@ impl NonlinearModel {
             }
         };
         sampler.take(0.0, &y0, 0, false);
-        let dt = 1.0 / opts.rate;
+        // Sample times k / rate, as people write them (10.7 s, not 1070 × 0.01 s).
+        let at_sample = |k: usize| k as f64 / opts.rate;
         let mut next_sample = 1usize;
         let mut end: Option<(SimulationEnd, f64)> = None;
         let mut last_step: Option<(f64, [f64; N], usize)> = None;
@@ -530,7 +531,7 @@ impl NonlinearModel {
             if let Some(settle) = &control.settle {
                 let margin = |t: f64| settle.margin(&step.at(t));
                 let mut points: Vec<f64> = (next_sample..)
-                    .map(|k| k as f64 * dt)
+                    .map(at_sample)
                     .take_while(|&t| t < t1)
                     .collect();
                 points.push(t1);
@@ -561,8 +562,8 @@ impl NonlinearModel {
                 }
             }
             let horizon = event.map_or(t1, |(_, t)| t);
-            while (next_sample as f64) * dt <= horizon + 1e-12 * horizon.max(1.0) {
-                let ts = (next_sample as f64 * dt).min(opts.duration);
+            while at_sample(next_sample) <= horizon + 1e-12 * horizon.max(1.0) {
+                let ts = at_sample(next_sample).min(opts.duration);
                 end = sampler.take(ts, &step.at(ts.min(t1)), index, true);
                 if end.is_some() {
                     return false;
