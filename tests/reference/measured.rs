@@ -256,3 +256,59 @@ fn principal_sets_convert_as_bicycleparameters_converts_them() {
     let e = Parameters::from_yaml_str(&bad).unwrap_err().to_string();
     assert!(e.contains("`xF` = 1.2 must equal w = 1.121"), "{e}");
 }
+
+/// The stability changes of a bicycle from the grid `start:stop:step`.
+fn changes_on(p: &Parameters, start: f64, stop: f64, step: f64) -> Vec<(f64, Mode, bool)> {
+    let speeds = SpeedGrid { start, stop, step }.speeds().unwrap();
+    let model = LinearModel::new(p).unwrap();
+    let c = model
+        .eigen_sweep(&speeds)
+        .unwrap()
+        .critical_speeds()
+        .unwrap();
+    c.changes
+        .iter()
+        .map(|c| (c.speed, c.mode, c.becomes_stable))
+        .collect()
+}
+
+/// The stability changes do not depend on the grid: on the benchmark and every measured
+/// bicycle, random grids from 0–0.5 m/s to 10 m/s (steps of 0.05–1 m/s) give the changes of
+/// the 0.01 m/s grid, each to 1e-10 m/s (both refine the same roots to 1e-13), wherever every
+/// stretch between two changes holds a grid point (where one does not, the scan of the grid
+/// cannot see both ends of it; the case is skipped). The benchmark on 0:10:5, where the weave
+/// pair forms between the samples 0 and 5 m/s, lists the weave's change once.
+#[test]
+fn stability_changes_do_not_depend_on_the_grid() {
+    use proptest::prelude::*;
+    use proptest::test_runner::{Config, TestRunner};
+    let mut bicycles = vec![Parameters::benchmark()];
+    for (file, _) in files() {
+        bicycles.push(ParameterFile::read(data().join(&file)).unwrap().parameters);
+    }
+    let fine: Vec<_> = bicycles
+        .iter()
+        .map(|p| changes_on(p, 0.0, 10.0, 0.01))
+        .collect();
+    let coarse = changes_on(&Parameters::benchmark(), 0.0, 10.0, 5.0);
+    assert_eq!(coarse.len(), fine[0].len(), "{coarse:?}");
+    let mut runner = TestRunner::new(Config::with_cases(200));
+    let cases = (0..bicycles.len(), 0.0f64..0.5, 0.05f64..1.0);
+    runner
+        .run(&cases, |(b, start, step)| {
+            let want = &fine[b];
+            // Every change beyond the first grid point, and a grid point between each two.
+            let mut edges = vec![start];
+            edges.extend(want.iter().map(|c| c.0));
+            edges.push(10.0);
+            prop_assume!(edges.windows(2).all(|w| w[1] - w[0] > step));
+            let got = changes_on(&bicycles[b], start, 10.0, step);
+            prop_assert_eq!(got.len(), want.len(), "{:?} vs {:?}", got, want);
+            for (g, w) in got.iter().zip(want) {
+                prop_assert!((g.0 - w.0).abs() < 1e-10, "{:?} vs {:?}", g, w);
+                prop_assert_eq!((g.1, g.2), (w.1, w.2));
+            }
+            Ok(())
+        })
+        .unwrap();
+}

@@ -341,6 +341,15 @@ impl EigenSweep {
             }
         }
         changes.sort_by(|a, b| a.speed.total_cmp(&b.speed));
+        // Both members of a complex pair cross at one speed; where the pair formed between
+        // two samples (a coarse grid) the test above sees two real columns cross and keeps
+        // both: keep one, so that the changes do not depend on the grid.
+        changes.dedup_by(|b, a| {
+            a.crossing == Crossing::Oscillatory
+                && b.crossing == Crossing::Oscillatory
+                && a.becomes_stable == b.becomes_stable
+                && (a.speed - b.speed).abs() <= 1e3 * SPEED_TOLERANCE * a.speed.abs().max(1.0)
+        });
         coalescences.sort_by(|a, b| a.speed.total_cmp(&b.speed));
         let stable_speed_ranges = self.stable_ranges(&changes)?;
         let forward = |c: &&StabilityChange| c.speed >= 0.0;
