@@ -101,7 +101,17 @@ fn torques_from(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Torques> {
                 let [lean, steer, drive] = args::vector::<3>(o, "torques")?;
                 return Ok(Torques { lean, steer, drive });
             }
-            let [lean, steer] = args::vector::<2>(o, "torques")?;
+            let [lean, steer] = args::vector::<2>(o, "torques").map_err(|e| {
+                // Both lengths are accepted: say so where the length is what is wrong.
+                match args::numbers(o, "torques") {
+                    Ok(v) if v.len() != 2 => args::bad(format!(
+                        "`torques` must have shape (2,) (lean, steer) or (3,) (lean, steer, \
+                         drive), got ({},)",
+                        v.len()
+                    )),
+                    _ => e,
+                }
+            })?;
             Ok(Torques {
                 lean,
                 steer,

@@ -37,6 +37,7 @@ CASES = {
     "state text": (lambda: BIKE.state(lean="a"), bikedyn.InputError, "`lean`"),
     "state nan": (lambda: BIKE.state(lean=NAN), bikedyn.StateError, "lean"),
     "accelerations method": (lambda: BIKE.accelerations({}, method="x"), bikedyn.InputError, "`method`"),
+    "torques length": (lambda: BIKE.accelerations({}, torques=[1, 2, 3, 4]), bikedyn.InputError, "(2,) (lean, steer) or (3,) (lean, steer, drive), got (4,)"),
     # The name is reported as typed, not as rewritten for the lookup.
     "method as typed": (lambda: BIKE.accelerations({}, method="newton_eul"), bikedyn.InputError, '"newton_eul"'),
     "accelerations torques": (lambda: BIKE.accelerations({}, torques=(1.0, 2.0, 3.0)), bikedyn.InputError, "`torques`"),

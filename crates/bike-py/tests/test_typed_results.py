@@ -381,6 +381,20 @@ def test_the_typed_dicts_are_the_results_module_s():
         assert set(cls.__optional_keys__) == set(spec.optional), name
 
 
+def test_every_public_name_imports_from_the_package():
+    """What the compiled module's stub lists in ``__all__`` and what the package lists both
+    import as ``from bikedyn import NAME``."""
+    listed = next(
+        ast.literal_eval(node.value)
+        for node in TREE.body
+        if isinstance(node, ast.Assign) and any(getattr(t, "id", "") == "__all__" for t in node.targets)
+    )
+    for name in set(listed) | set(bikedyn.__all__):
+        namespace: dict = {}
+        exec(f"from bikedyn import {name}", namespace)
+        assert namespace[name] is getattr(_bikedyn, name, namespace[name]), name
+
+
 def test_no_method_returns_an_untyped_dict():
     """A new method (or key) that returns ``dict[str, Any]`` needs its TypedDict."""
     bare = [name for name, f in FUNCTIONS.items() if f.returns is not None and untyped(f.returns)]

@@ -27,8 +27,10 @@ import collections.abc as _abc
 
 from . import geometry, plot, results
 from ._bikedyn import (
+    DESIGN_KEYS,
     PRESETS,
     Bicycle,
+    Design,
     FileWarning,
     InputError,
     NumericalError,
@@ -45,6 +47,8 @@ from ._bikedyn import (
 
 __all__ = [
     "Bicycle",
+    "Design",
+    "DESIGN_KEYS",
     "FileWarning",
     "geometry",
     "plot",
