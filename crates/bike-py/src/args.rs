@@ -109,6 +109,12 @@ pub fn rows(obj: &Bound<'_, PyAny>, arg: &str, cols: usize) -> PyResult<Array2<f
     Ok(m.to_owned())
 }
 
+/// Whether `obj` is a 2-D array-like of numbers with `cols` columns (finite or not).
+pub fn table_shaped(obj: &Bound<'_, PyAny>, cols: usize) -> bool {
+    obj.extract::<PyArrayLike2<'_, f64, AllowTypeChange>>()
+        .is_ok_and(|a| a.as_array().ncols() == cols)
+}
+
 /// A choice bike-core names (`handlebar="forward"`), by its name; a `ValueError` naming the
 /// argument and the choices otherwise.
 pub fn named<T: bike_core::Named>(arg: &str, value: &str) -> PyResult<T> {

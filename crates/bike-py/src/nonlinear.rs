@@ -41,6 +41,7 @@ const REDUCED_KEYS: [&str; 10] = [
 fn state_from(model: &NonlinearModel, obj: &Bound<'_, PyAny>) -> PyResult<FullState> {
     if let Ok(d) = obj.cast::<PyDict>() {
         let mut r = ReducedState::default();
+        let mut speed = None;
         for (k, v) in d.iter() {
             let key: String = k.extract().map_err(|_| {
                 args::bad(format!(
@@ -54,6 +55,10 @@ fn state_from(model: &NonlinearModel, obj: &Bound<'_, PyAny>) -> PyResult<FullSt
                     args::describe(&v)
                 ))
             })?;
+            if key == "speed" {
+                speed = Some(value);
+                continue;
+            }
             let slot = match key.as_str() {
                 "x" => &mut r.x,
                 "y" => &mut r.y,
@@ -67,12 +72,25 @@ fn state_from(model: &NonlinearModel, obj: &Bound<'_, PyAny>) -> PyResult<FullSt
                 "rear_wheel_rate" => &mut r.rear_wheel_rate,
                 _ => {
                     return Err(args::bad(format!(
-                        "unknown state quantity `{key}` (known: {})",
+                        "unknown state quantity `{key}` (known: {}, speed)",
                         REDUCED_KEYS.join(", ")
                     )));
                 }
             };
             *slot = value;
+        }
+        // `speed`, the forward speed of the rear contact (m/s), in place of the rear wheel
+        // rate it fixes (negative when rolling forward).
+        if let Some(v) = speed {
+            if d.contains("rear_wheel_rate")? {
+                return Err(args::bad(
+                    "give `speed` or `rear_wheel_rate`, not both (one fixes the other)",
+                ));
+            }
+            if !v.is_finite() {
+                return Err(to_py(bike_core::InputError::InvalidSpeed { speed: v }));
+            }
+            r.rear_wheel_rate = ReducedState::rolling(v, model.parameters().rR).rear_wheel_rate;
         }
         return model.state(&r).map_err(to_py);
     }

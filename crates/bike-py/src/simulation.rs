@@ -35,6 +35,12 @@ fn parse_signal(
         }
     } else if let Ok(rows) = args::rows(o, arg, 2) {
         Signal::Table(rows.rows().into_iter().map(|r| (r[0], r[1])).collect())
+    } else if let Some(e) = args::table_shaped(o, 2)
+        .then(|| args::rows(o, arg, 2).err())
+        .flatten()
+    {
+        // A table of the right shape whose numbers are not all finite: say which.
+        return Err(e);
     } else {
         return Err(args::bad(format!(
             "`{arg}` must be a number (N m), a signal string such as 'step:1:0.5' or \

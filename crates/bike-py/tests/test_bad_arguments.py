@@ -38,6 +38,9 @@ CASES = {
     "state nan": (lambda: BIKE.state(lean=NAN), bikedyn.StateError, "lean"),
     "accelerations method": (lambda: BIKE.accelerations({}, method="x"), bikedyn.InputError, "`method`"),
     "torques length": (lambda: BIKE.accelerations({}, torques=[1, 2, 3, 4]), bikedyn.InputError, "(2,) (lean, steer) or (3,) (lean, steer, drive), got (4,)"),
+    "torque table nan": (lambda: BIKE.simulate(5.0, steer_torque=np.array([[0.0, 1.0], [1.0, NAN]])), bikedyn.InputError, "`steer_torque[3]` must be finite"),
+    "state speed twice": (lambda: BIKE.state(speed=5.0, rear_wheel_rate=-10.0), bikedyn.InputError, "`speed` or `rear_wheel_rate`"),
+    "state speed nan": (lambda: BIKE.state(speed=NAN), bikedyn.InputError, "speed"),
     # The name is reported as typed, not as rewritten for the lookup.
     "method as typed": (lambda: BIKE.accelerations({}, method="newton_eul"), bikedyn.InputError, '"newton_eul"'),
     "accelerations torques": (lambda: BIKE.accelerations({}, torques=(1.0, 2.0, 3.0)), bikedyn.InputError, "`torques`"),
@@ -51,7 +54,7 @@ CASES = {
     "batch method": (lambda: BIKE.accelerations_batch([Q], [U], method="euler"), bikedyn.InputError, "`method`"),
     "batch inconsistent": (lambda: BIKE.accelerations_batch([Q, Q], [U, U + [0, 1, 0, 0, 0, 0, 0, 0]]), bikedyn.StateError, "state 1"),
     "contact_forces torques": (lambda: BIKE.contact_forces({}, torques="none"), bikedyn.InputError, "`torques`"),
-    "energy state": (lambda: BIKE.energy({"speed": 3.0}), bikedyn.InputError, "`speed`"),
+    "energy state": (lambda: BIKE.energy({"velocity": 3.0}), bikedyn.InputError, "`velocity`"),
     "linearize handlebar": (lambda: BIKE.linearize(5, handlebar="back"), bikedyn.InputError, "`handlebar`"),
     "linearize method": (lambda: BIKE.linearize(5, method="x"), bikedyn.InputError, "`method`"),
     "simulate speed": (lambda: BIKE.simulate(NAN), bikedyn.InputError, "speed"),

@@ -89,14 +89,32 @@ def test_state_and_conversions_round_trip():
     assert m[0][4] == pytest.approx(q[4] + lam)
 
 
+def test_a_state_by_its_speed_is_the_simulation_s_start():
+    """``speed`` stands in for the rear wheel rate as in ``simulate``: the state completed
+    from it is the first sample of a run started at that speed, and the speed of that state's
+    rear contact (``-rR u[6]``) is the speed given."""
+    bike = Bicycle.benchmark()
+    q, u = bike.state(lean=0.05, lean_rate=0.3, speed=4.6)
+    run = bike.simulate(4.6, lean=0.05, lean_rate=0.3, duration=0.1, contact_forces=False)
+    # The run's samples compute the dependent speeds by another path (Kane's speed map):
+    # the same to round-off.
+    np.testing.assert_array_equal(q, run.q[0])
+    np.testing.assert_allclose(u, run.u[0], rtol=1e-15, atol=1e-15)
+    assert -bike.parameters["rR"] * u[6] == pytest.approx(4.6, rel=1e-15)
+    by_speed = bike.accelerations({"lean": 0.05, "speed": 4.6})
+    by_rate = bike.accelerations({"lean": 0.05, "rear_wheel_rate": float(u[6])})
+    for key in ("q", "u", "udot"):
+        np.testing.assert_array_equal(by_speed[key], by_rate[key], err_msg=key)
+
+
 def test_bad_states_raise_value_errors():
     bike = Bicycle.benchmark()
     with pytest.raises(bikedyn.StateError, match="no contact configuration"):
         bike.accelerations({"lean": 1.7})
     with pytest.raises(ValueError, match="lean_rate"):
         bike.accelerations({"lean_rate": math.nan})
-    with pytest.raises(ValueError, match="unknown state quantity `speed`"):
-        bike.accelerations({"speed": 3.0})
+    with pytest.raises(ValueError, match="unknown state quantity `velocity`"):
+        bike.accelerations({"velocity": 3.0})
     q, u = bike.state(lean=0.2, rear_wheel_rate=-8.0)
     u = u.copy()
     u[2] += 1.0

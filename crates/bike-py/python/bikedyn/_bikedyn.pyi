@@ -500,6 +500,8 @@ class Bicycle:
     def state(self, **quantities: float) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """Complete a state from independent quantities (``lean, steer, lean_rate, steer_rate,
         rear_wheel_rate, yaw, x, y, rear_wheel, front_wheel``): returns ``(q, u)``.
+        ``speed``, the forward speed of the rear contact (m/s), may stand in for
+        ``rear_wheel_rate`` (``-speed / rR``), as in :meth:`simulate`; not both.
 
         Coordinates ``q = [x, y, yaw, lean, pitch, steer, rear_wheel, front_wheel]`` and
         ``u = dq/dt``; pitch from the holonomic constraint, the other rates from the rolling
@@ -511,6 +513,9 @@ class Bicycle:
         >>> q, u = Bicycle.benchmark().state(lean=0.1, rear_wheel_rate=-10.0)
         >>> q.shape, round(float(u[0]), 6)
         ((8,), 3.0)
+        >>> q, u = Bicycle.benchmark().state(lean=0.1, speed=3.0)
+        >>> round(float(u[6]), 6)
+        -10.0
         """
     def accelerations(
         self,
