@@ -61,6 +61,7 @@ pub fn app(state: Arc<AppState>) -> Router {
         .route("/api/response", post(api::response))
         .fallback(assets::not_found)
         .layer(DefaultBodyLimit::max(request::MAX_BODY))
+        .layer(axum::middleware::from_fn(request::refuse_declared_oversize))
         .with_state(state)
 }
 

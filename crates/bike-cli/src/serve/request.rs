@@ -12,13 +12,37 @@ use serde_json::{Map, Value};
 
 /// The largest request body, bytes.
 pub const MAX_BODY: usize = 1 << 20;
+/// The refusal of a body over [`MAX_BODY`].
+fn too_large() -> ApiError {
+    ApiError::with_status(
+        StatusCode::PAYLOAD_TOO_LARGE,
+        format!("the request body is larger than the limit of {MAX_BODY} bytes"),
+    )
+}
+
+/// Refuse a request whose `Content-Length` declares more than [`MAX_BODY`] at once, from its
+/// header: before its body is read, so that a client that sent `Expect: 100-continue` gets
+/// the 413 instead of a `100 Continue` (which reading the body would send first).
+pub(super) async fn refuse_declared_oversize(
+    request: axum::extract::Request,
+    next: axum::middleware::Next,
+) -> axum::response::Response {
+    use axum::response::IntoResponse;
+    let declared = request
+        .headers()
+        .get(axum::http::header::CONTENT_LENGTH)
+        .and_then(|v| v.to_str().ok())
+        .and_then(|v| v.trim().parse::<u64>().ok());
+    if declared.is_some_and(|n| n > MAX_BODY as u64) {
+        return too_large().into_response();
+    }
+    next.run(request).await
+}
+
 /// Parse the body as a JSON object.
 pub(super) fn object(body: Result<Bytes, BytesRejection>) -> Result<Map<String, Value>, ApiError> {
     let body = body.map_err(|e| match e {
-        BytesRejection::FailedToBufferBody(_) => ApiError::with_status(
-            StatusCode::PAYLOAD_TOO_LARGE,
-            format!("the request body is larger than the limit of {MAX_BODY} bytes"),
-        ),
+        BytesRejection::FailedToBufferBody(_) => too_large(),
         other => ApiError::bad(format!("cannot read the request body: {other}")),
     })?;
     let text = std::str::from_utf8(&body).map_err(|_| ApiError::bad("the body is not UTF-8"))?;

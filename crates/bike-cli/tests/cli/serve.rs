@@ -463,6 +463,31 @@ fn bad_requests_are_answered_with_their_status_and_one_line() {
     }
 }
 
+/// A body declared larger than the limit is refused from its header, at once: a client that
+/// asks `Expect: 100-continue` gets 413, never a `100 Continue` that would invite the body.
+#[test]
+fn an_oversized_body_is_refused_before_it_is_sent() {
+    let server = Server::start(&[]);
+    let mut stream = TcpStream::connect(&server.address).unwrap();
+    write!(
+        stream,
+        "POST /api/eig HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n\
+         Content-Length: 2000000\r\nExpect: 100-continue\r\nConnection: close\r\n\r\n"
+    )
+    .unwrap();
+    // Read the reply without sending a byte of the body; the server closes after it. (A
+    // server that waited for the body would never answer: the timeout, generous on any
+    // machine for an answer from a header, fails the test instead of hanging it.)
+    stream
+        .set_read_timeout(Some(std::time::Duration::from_secs(30)))
+        .unwrap();
+    let mut reply = String::new();
+    stream.read_to_string(&mut reply).unwrap();
+    assert!(reply.starts_with("HTTP/1.1 413"), "{reply}");
+    assert!(!reply.contains("100 Continue"), "{reply}");
+    assert!(reply.contains("larger than the limit"), "{reply}");
+}
+
 /// The server listens on loopback by default, warns for another address, and Ctrl-C stops
 /// it cleanly.
 #[test]
