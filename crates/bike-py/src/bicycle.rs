@@ -110,7 +110,8 @@ pub(crate) fn speed_arg(py: Python<'_>, speed: Option<f64>, v: Option<f64>) -> P
                 &py.get_type::<pyo3::exceptions::PyDeprecationWarning>()
                     .into_any(),
                 c"the argument `v` is now called `speed`; `v` will be removed in a later release",
-                2,
+                // The caller's line (the innermost Python frame; this call has none).
+                1,
             )?;
             v
         }

@@ -36,7 +36,8 @@ create_exception!(
 /// Issue a Python warning of `category` with `message` (pointing at the caller's line).
 pub fn warn<C: pyo3::PyTypeInfo>(py: Python<'_>, message: &str) -> PyResult<()> {
     let text = std::ffi::CString::new(message.replace('\0', " ")).expect("no NUL left");
-    PyErr::warn(py, &py.get_type::<C>().into_any(), &text, 2)
+    // Level 1 is the innermost Python frame: the caller's (this function has none).
+    PyErr::warn(py, &py.get_type::<C>().into_any(), &text, 1)
 }
 
 /// Convert a core error into the matching Python exception, keeping the core's message.

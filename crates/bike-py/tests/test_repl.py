@@ -162,6 +162,22 @@ def test_speed_is_the_argument_everywhere_and_v_an_old_alias():
     assert BIKE.simulate(speed=4.0, duration=0.1).speed[0] == pytest.approx(4.0, rel=1e-12)
 
 
+def test_warnings_point_at_the_caller_s_line():
+    """A warning names the line that called bikedyn (so that a DeprecationWarning shows
+    under the default filters, which show those attributed to ``__main__``), not ``sys:1``."""
+    import inspect
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        line = inspect.currentframe().f_lineno + 1
+        BIKE.state_space(v=5.0)
+    assert len(caught) == 1
+    assert caught[0].filename == __file__ and caught[0].lineno == line, (caught[0].filename, caught[0].lineno)
+    # Run as a script, the default filters show it, with its line.
+    script = "import bikedyn\nbikedyn.Bicycle.benchmark().state_space(v=5.0)\n"
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True)
+    assert "<string>:2: DeprecationWarning" in out.stderr, out.stderr
+
+
 def test_csv_torque_tables_as_the_simulation_guide_shows(tmp_path):
     table = tmp_path / "push.csv"
     table.write_text("time,value\n0.0,0.0\n0.5,1.0\n1.0,0.0\n")
