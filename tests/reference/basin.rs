@@ -115,13 +115,7 @@ fn the_basin_ends_every_run_as_a_direct_simulation_does() {
     ];
     let b = basin(&bike, 5.0, &vary, &opts, None, None).unwrap();
     assert_eq!(b.points.len(), 400);
-    let sim = SimOptions {
-        duration: opts.duration,
-        rate: opts.rate,
-        tolerances: opts.tolerances,
-        fall_angle: opts.fall_angle,
-        contact_forces: true,
-    };
+    let sim = opts.simulation();
     let mut ends = std::collections::BTreeMap::new();
     for p in &b.points {
         let mut s = ReducedState::rolling(5.0, Parameters::benchmark().rR);
@@ -190,9 +184,8 @@ fn a_recovery_is_located_where_the_motion_enters_the_band() {
             let sim = SimOptions {
                 duration,
                 rate,
-                tolerances: opts.tolerances,
-                fall_angle: opts.fall_angle,
                 contact_forces: false,
+                ..opts.simulation()
             };
             bike.simulate(&s, &Inputs::default(), &sim).unwrap()
         };

@@ -204,6 +204,13 @@ impl BasinOptions {
                 self.rays, self.bisections
             )));
         }
+        self.simulation().validate()
+    }
+
+    /// The options of each run, as a direct simulation ([`NonlinearModel::simulate`]) takes
+    /// them: the horizon, rate, tolerances and fall angle, with the contact forces recorded
+    /// (which wheel lifted is read from them).
+    pub fn simulation(&self) -> SimOptions {
         SimOptions {
             duration: self.duration,
             rate: self.rate,
@@ -211,7 +218,6 @@ impl BasinOptions {
             fall_angle: self.fall_angle,
             contact_forces: true,
         }
-        .validate()
     }
 }
 
@@ -366,13 +372,7 @@ impl NonlinearModel {
             }
             p.apply(&mut initial, value);
         }
-        let sim = SimOptions {
-            duration: opts.duration,
-            rate: opts.rate,
-            tolerances: opts.tolerances,
-            fall_angle: opts.fall_angle,
-            contact_forces: true,
-        };
+        let sim = opts.simulation();
         let recovery = opts.recovery;
         // A settled motion counts as recovered only at a speed where straight running is
         // asymptotically stable.
