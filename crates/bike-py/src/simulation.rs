@@ -165,6 +165,28 @@ const KEYS: [&str; 15] = [
     "max_constraint_residual",
 ];
 
+/// The channels of the state by name: each coordinate (`lean`, …, the names of
+/// [`bike_core::kinematics::coordinate::NAMES`], the columns of `q`) and its rate
+/// (`lean_rate`, …, the columns of `u`).
+fn channel(name: &str) -> Option<(bool, usize)> {
+    use bike_core::kinematics::coordinate::NAMES;
+    if let Some(i) = NAMES.iter().position(|n| *n == name) {
+        return Some((false, i));
+    }
+    let base = name.strip_suffix("_rate")?;
+    NAMES.iter().position(|n| *n == base).map(|i| (true, i))
+}
+
+/// Every key of a run: its attributes, then the sixteen channels.
+fn all_keys() -> Vec<String> {
+    use bike_core::kinematics::coordinate::NAMES;
+    KEYS.iter()
+        .map(|k| k.to_string())
+        .chain(NAMES.iter().map(|n| n.to_string()))
+        .chain(NAMES.iter().map(|n| format!("{n}_rate")))
+        .collect()
+}
+
 #[doc = stub_doc!("Simulation")]
 #[pyclass(frozen, module = "bikedyn._bikedyn")]
 pub struct Simulation {
@@ -278,40 +300,60 @@ impl Simulation {
     fn max_constraint_residual(&self) -> f64 {
         self.run.max_constraint_residual
     }
-    /// Item access by name, e.g. ``run["q"]``: the same values as the attributes.
+    /// Item access by name, e.g. ``run["q"]`` (the same values as the attributes) or
+    /// ``run["lean"]`` (a column of ``q`` or ``u``).
     fn __getitem__<'py>(
         slf: &Bound<'py, Self>,
         key: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        match key.extract::<String>() {
-            Ok(name) if KEYS.contains(&name.as_str()) => slf.getattr(name.as_str()),
+        let name = key.extract::<String>().ok();
+        match name.as_deref() {
+            Some(n) if KEYS.contains(&n) => slf.getattr(n),
+            Some(n) if channel(n).is_some() => {
+                let (rate, i) = channel(n).expect("checked");
+                let run = &slf.get().run;
+                let rows = if rate { &run.u } else { &run.q };
+                let column = Array1::from_iter(rows.iter().map(|r| r[i]));
+                Ok(column.into_pyarray(slf.py()).into_any())
+            }
             _ => Err(pyo3::exceptions::PyKeyError::new_err(key.clone().unbind())),
         }
     }
     fn __contains__(&self, key: &Bound<'_, PyAny>) -> bool {
         key.extract::<String>()
-            .is_ok_and(|k| KEYS.contains(&k.as_str()))
+            .is_ok_and(|k| KEYS.contains(&k.as_str()) || channel(&k).is_some())
     }
     fn __len__(&self) -> usize {
-        KEYS.len()
+        all_keys().len()
     }
     fn __iter__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        PyList::new(py, KEYS)?
+        PyList::new(py, all_keys())?
             .into_any()
             .try_iter()
             .map(Bound::into_any)
     }
     #[doc = stub_doc!("Simulation.keys")]
-    fn keys(&self) -> Vec<&'static str> {
-        KEYS.to_vec()
+    fn keys(&self) -> Vec<String> {
+        all_keys()
     }
     #[doc = stub_doc!("Simulation.values")]
     fn values<'py>(slf: &Bound<'py, Self>) -> PyResult<Vec<Bound<'py, PyAny>>> {
-        KEYS.iter().map(|k| slf.getattr(*k)).collect()
+        let py = slf.py();
+        all_keys()
+            .iter()
+            .map(|k| Self::__getitem__(slf, &pyo3::types::PyString::new(py, k).into_any()))
+            .collect()
     }
     #[doc = stub_doc!("Simulation.items")]
-    fn items<'py>(slf: &Bound<'py, Self>) -> PyResult<Vec<(&'static str, Bound<'py, PyAny>)>> {
-        KEYS.iter().map(|k| Ok((*k, slf.getattr(*k)?))).collect()
+    fn items<'py>(slf: &Bound<'py, Self>) -> PyResult<Vec<(String, Bound<'py, PyAny>)>> {
+        let py = slf.py();
+        all_keys()
+            .into_iter()
+            .map(|k| {
+                let v = Self::__getitem__(slf, &pyo3::types::PyString::new(py, &k).into_any())?;
+                Ok((k, v))
+            })
+            .collect()
     }
     #[doc = stub_doc!("Simulation.get")]
     #[pyo3(signature = (key, default=None))]

@@ -123,7 +123,16 @@ def test_a_simulation_is_a_read_only_mapping():
     run = BIKE.simulate(4.6, lean_rate=0.5, duration=0.5)
     assert isinstance(run, collections.abc.Mapping)
     assert "q" in run and "nope" not in run and 3 not in run
-    assert list(run) == run.keys() and len(run) == len(run.keys()) == 15
+    assert list(run) == run.keys() and len(run) == len(run.keys()) == 31
+    # The state's channels by name: the columns of q, then those of u with `_rate`.
+    names = ["x", "y", "yaw", "lean", "pitch", "steer", "rear_wheel", "front_wheel"]
+    assert run.keys()[15:] == names + [n + "_rate" for n in names]
+    for i, n in enumerate(names):
+        np.testing.assert_array_equal(run[n], run.q[:, i])
+        np.testing.assert_array_equal(run[n + "_rate"], run.u[:, i])
+    assert "lean" in run and "lean_rate" in run and "nope_rate" not in run
+    # The speed of the rear contact is -rR times the rear wheel rate.
+    np.testing.assert_allclose(run["speed"], -BIKE.parameters["rR"] * run["rear_wheel_rate"], rtol=1e-15)
     d = dict(run)
     np.testing.assert_array_equal(d["q"], run.q)
     assert d["end_reason"] == run.end_reason == "end_time"

@@ -138,8 +138,11 @@ class Simulation:
 
     A run is an immutable value and a read-only mapping (registered as a
     :class:`collections.abc.Mapping`): its items are its attributes by name (``run["q"]``,
-    ``"q" in run``, ``dict(run)``, ``run.keys()``). It pickles (the bicycle, the samples
-    exactly and the options travel along) and ``copy.copy`` returns the run itself.
+    ``"q" in run``, ``dict(run)``, ``run.keys()``), then the state's channels by the names of
+    the columns of ``q`` (``run["lean"]`` is ``run.q[:, 3]``: ``x, y, yaw, lean, pitch, steer,
+    rear_wheel, front_wheel``) and of ``u``, each with ``_rate`` (``run["yaw_rate"]`` is
+    ``run.u[:, 2]``). Time is ``run["time"]``. It pickles (the bicycle, the samples exactly
+    and the options travel along) and ``copy.copy`` returns the run itself.
 
     Examples
     --------
@@ -147,7 +150,9 @@ class Simulation:
     >>> from bikedyn import Bicycle
     >>> run = Bicycle.benchmark().simulate(4.6, lean_rate=0.5, duration=0.5)
     >>> "q" in run, len(run), run.keys()[:3]
-    (True, 15, ['time', 'q', 'u'])
+    (True, 31, ['time', 'q', 'u'])
+    >>> bool((run["lean"] == run.q[:, 3]).all()), bool((run["yaw_rate"] == run.u[:, 2]).all())
+    (True, True)
     >>> pickle.loads(pickle.dumps(run)) == run
     True
     """
@@ -208,7 +213,7 @@ class Simulation:
     def __deepcopy__(self, memo: Any, /) -> Simulation: ...
     def __reduce__(self) -> tuple[Any, ...]: ...
     def keys(self) -> list[str]:
-        """The names of the items, in the order of the attributes."""
+        """The names of the items: the attributes, then the channels of ``q`` and of ``u``."""
     def values(self) -> list[Any]:
         """The values of the items, in the order of :meth:`keys`."""
     def items(self) -> list[tuple[str, Any]]:
