@@ -168,7 +168,7 @@ fn the_basin_ends_every_run_as_a_direct_simulation_does() {
 /// that ends at that entry time ends with the deviation at the tolerance (to 1e-7, the
 /// interpolant's error at rtol 1e-8 against a step's own end state), and one sampled at
 /// 1 kHz up to the recovery stays inside the band from the entry on, having been outside
-/// just before it.
+/// just before it (the entry is the last crossing).
 #[test]
 fn a_recovery_is_located_where_the_motion_enters_the_band() {
     let bike = benchmark();
@@ -214,7 +214,11 @@ fn a_recovery_is_located_where_the_motion_enters_the_band() {
             }
         }
         let before = dense.time.iter().rposition(|&t| t < entry - 1e-3).unwrap();
-        assert!(deviation(&dense.q[before], &dense.u[before]) > opts.recovery.tolerance * 0.99);
+        let d = deviation(&dense.q[before], &dense.u[before]);
+        assert!(
+            d > opts.recovery.tolerance,
+            "{d} before the entry at {entry} s"
+        );
     }
 }
 

@@ -114,28 +114,25 @@ fn torques_from(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Torques> {
     match obj {
         None => Ok(Torques::default()),
         Some(o) if o.is_none() => Ok(Torques::default()),
-        Some(o) => {
-            if args::numbers(o, "torques").is_ok_and(|v| v.len() == 3) {
+        Some(o) => match args::numbers(o, "torques").map(|v| v.len()) {
+            Ok(3) => {
                 let [lean, steer, drive] = args::vector::<3>(o, "torques")?;
-                return Ok(Torques { lean, steer, drive });
+                Ok(Torques { lean, steer, drive })
             }
-            let [lean, steer] = args::vector::<2>(o, "torques").map_err(|e| {
-                // Both lengths are accepted: say so where the length is what is wrong.
-                match args::numbers(o, "torques") {
-                    Ok(v) if v.len() != 2 => args::bad(format!(
-                        "`torques` must have shape (2,) (lean, steer) or (3,) (lean, steer, \
-                         drive), got ({},)",
-                        v.len()
-                    )),
-                    _ => e,
-                }
-            })?;
-            Ok(Torques {
-                lean,
-                steer,
-                drive: 0.0,
-            })
-        }
+            // Both lengths are accepted: say so where the length is what is wrong.
+            Ok(n) if n != 2 => Err(args::bad(format!(
+                "`torques` must have shape (2,) (lean, steer) or (3,) (lean, steer, drive), \
+                 got ({n},)"
+            ))),
+            _ => {
+                let [lean, steer] = args::vector::<2>(o, "torques")?;
+                Ok(Torques {
+                    lean,
+                    steer,
+                    drive: 0.0,
+                })
+            }
+        },
     }
 }
 

@@ -33,20 +33,19 @@ fn parse_signal(
             }
             None => spec.parse::<Signal>().map_err(named)?,
         }
-    } else if let Ok(rows) = args::rows(o, arg, 2) {
-        Signal::Table(rows.rows().into_iter().map(|r| (r[0], r[1])).collect())
-    } else if let Some(e) = args::table_shaped(o, 2)
-        .then(|| args::rows(o, arg, 2).err())
-        .flatten()
-    {
-        // A table of the right shape whose numbers are not all finite: say which.
-        return Err(e);
     } else {
-        return Err(args::bad(format!(
-            "`{arg}` must be a number (N m), a signal string such as 'step:1:0.5' or \
-             'csv:PATH', or an array of (time, value) rows, got {}",
-            args::describe(o)
-        )));
+        match args::rows(o, arg, 2) {
+            Ok(rows) => Signal::Table(rows.rows().into_iter().map(|r| (r[0], r[1])).collect()),
+            // A table of the right shape whose numbers are not all finite: say which.
+            Err(e) if args::table_shaped(o, 2) => return Err(e),
+            Err(_) => {
+                return Err(args::bad(format!(
+                    "`{arg}` must be a number (N m), a signal string such as 'step:1:0.5' or \
+                     'csv:PATH', or an array of (time, value) rows, got {}",
+                    args::describe(o)
+                )));
+            }
+        }
     };
     signal.validate().map_err(named)?;
     Ok(signal)

@@ -530,11 +530,10 @@ impl NonlinearModel {
             // Settling: the band's last entry tracked over the step's samples and end.
             if let Some(settle) = &control.settle {
                 let margin = |t: f64| settle.margin(&step.at(t));
-                let mut points: Vec<f64> = (next_sample..)
+                let points = (next_sample..)
                     .map(at_sample)
                     .take_while(|&t| t < t1)
-                    .collect();
-                points.push(t1);
+                    .chain(std::iter::once(t1));
                 let mut last = (step.t0, settle.margin(&step.y0));
                 for t in points {
                     let here = if t == t1 {
