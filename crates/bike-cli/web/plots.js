@@ -104,19 +104,54 @@ export function chart(svg, { x, y, xLabel, yLabel, logX = false, title = null })
   };
   return {
     sx, sy, svg, data,
-    /** A polyline through [x, y] points; NaN breaks it. */
+    /**
+     * A polyline through [x, y] points; NaN breaks it. It is cut where it leaves the plot
+     * area and starts again where it comes back (Liang–Barsky on each segment, in pixels), so
+     * nothing is drawn outside the axes and no point is far off the page.
+     */
     line(points, { color = "#1f77b4", width = 2, dash = null, opacity = 1, cls = "" } = {}) {
-      let run = [];
+      let run = "";
+      let count = 0;
       const flush = () => {
-        if (run.length > 1) {
-          const a = { points: path(run), fill: "none", stroke: color, "stroke-width": width, opacity, class: cls };
+        if (count > 1) {
+          const a = { points: run, fill: "none", stroke: color, "stroke-width": width, opacity, class: cls };
           if (dash) a["stroke-dasharray"] = dash;
           el("polyline", a, data);
         }
-        run = [];
+        run = "";
+        count = 0;
       };
-      for (const p of points) {
-        if (Number.isFinite(p[0]) && Number.isFinite(p[1])) run.push(p); else flush();
+      const put = (px, py) => {
+        if (run) run += " ";
+        run += `${Math.round(px * 10) / 10},${Math.round(py * 10) / 10}`;
+        count += 1;
+      };
+      const [left, right, top, bottom] = [m.left, m.left + w, m.top, m.top + h];
+      let last = null;
+      for (const [a, b] of points) {
+        if (!Number.isFinite(a) || !Number.isFinite(b) || (logX && a <= 0)) {
+          flush();
+          last = null;
+          continue;
+        }
+        const p = [sx(a), sy(b)];
+        if (!last) {
+          if (p[0] >= left && p[0] <= right && p[1] >= top && p[1] <= bottom) put(p[0], p[1]);
+          last = p;
+          continue;
+        }
+        const seg = clipSegment(last, p, left, right, top, bottom);
+        if (!seg) {
+          flush();
+        } else {
+          if (seg.entered) {
+            flush();
+            put(seg.from[0], seg.from[1]);
+          }
+          put(seg.to[0], seg.to[1]);
+          if (seg.left) flush();
+        }
+        last = p;
       }
       flush();
     },
@@ -163,6 +198,31 @@ export function chart(svg, { x, y, xLabel, yLabel, logX = false, title = null })
     text([px, py], s, { cls = "note", anchor = "start" } = {}) {
       el("text", { x: sx(px), y: sy(py), class: cls, "text-anchor": anchor }, data).textContent = s;
     },
+  };
+}
+
+/**
+ * The part of the segment p → q inside the rectangle [left, right] × [top, bottom]
+ * (Liang–Barsky): `from` and `to`, with `entered` when p is outside (the segment comes in)
+ * and `left` when q is outside (it goes out); null when no part is inside.
+ */
+function clipSegment(p, q, left, right, top, bottom) {
+  const dx = q[0] - p[0];
+  const dy = q[1] - p[1];
+  let t0 = 0;
+  let t1 = 1;
+  for (const [den, num] of [[-dx, p[0] - left], [dx, right - p[0]], [-dy, p[1] - top], [dy, bottom - p[1]]]) {
+    if (den === 0) {
+      if (num < 0) return null;
+    } else {
+      const t = num / den;
+      if (den < 0) t0 = Math.max(t0, t); else t1 = Math.min(t1, t);
+    }
+  }
+  if (t0 > t1) return null;
+  return {
+    from: [p[0] + t0 * dx, p[1] + t0 * dy], to: [p[0] + t1 * dx, p[1] + t1 * dy],
+    entered: t0 > 0, left: t1 < 1,
   };
 }
 

@@ -25,15 +25,25 @@ export async function runSim() {
 function drawSim() {
   const t = state.sim.trajectory;
   const deg = (v) => (v * 180) / Math.PI;
-  const c = chart($("sim-plot"), {
-    x: [0, t.time[t.time.length - 1] || 1], y: extent([...t.lean.map(deg), ...t.steer.map(deg)]),
-    xLabel: "time [s]", yLabel: "angle [°]",
-  });
+  const y = extent([...t.lean.map(deg), ...t.steer.map(deg)]);
+  const end = t.time[t.time.length - 1] || 1;
+  const c = chart($("sim-plot"), { x: [0, end], y, xLabel: "time [s]", yLabel: "angle [°]" });
   c.line(t.time.map((s, i) => [s, deg(t.lean[i])]), { color: COLORS.capsize });
   c.line(t.time.map((s, i) => [s, deg(t.steer[i])]), { color: COLORS.weave });
   if (t.linear) {
-    c.line(t.linear.time.map((s, i) => [s, deg(t.linear.lean[i])]), { color: COLORS.capsize, dash: "5 3", width: 1.5 });
-    c.line(t.linear.time.map((s, i) => [s, deg(t.linear.steer[i])]), { color: COLORS.weave, dash: "5 3", width: 1.5 });
+    // The linear companion up to its first sample outside the nonlinear run's angles: past
+    // it, a growing linear weave would only cross the plot as strokes.
+    const l = t.linear;
+    const inside = (v) => deg(v) >= y[0] && deg(v) <= y[1];
+    const exit = l.time.findIndex((_, i) => !inside(l.lean[i]) || !inside(l.steer[i]));
+    const last = exit < 0 ? l.time.length : exit + 1;
+    const shown = (values) => l.time.slice(0, last).map((s, i) => [s, deg(values[i])]);
+    c.line(shown(l.lean), { color: COLORS.capsize, dash: "5 3", width: 1.5 });
+    c.line(shown(l.steer), { color: COLORS.weave, dash: "5 3", width: 1.5 });
+    if (exit >= 0) {
+      c.text([end, y[1] - 0.08 * (y[1] - y[0])], `linear model leaves the axes at ${l.time[exit].toFixed(2)} s`,
+        { cls: "note linear-exit", anchor: "end" });
+    }
   }
   legend($("sim-legend"), [["lean", COLORS.capsize, false], ["steer", COLORS.weave, false], ["linear model", "#666", true]]);
   // The path seen from above: x forward, y to the right (drawn downwards, as on a map

@@ -225,3 +225,114 @@ def test_a_shared_link_restores_the_design(driver, server):
     WebDriverWait(driver, 30).until(lambda d: d.find_elements(By.CSS_SELECTOR, "#path-plot polyline"))
     driver.save_screenshot(str(SHOTS / "compare.png"))
     assert console_errors(driver) == []
+
+
+# Every label's text boxes (the glyphs, not the label's own box, which holds its input)
+# against every visible control's box: a label must not run under a slider, a number box, a
+# list or a button. Text boxes come from a Range over the label's text nodes. And no control
+# may stick out of a scrolling panel, half hidden.
+OVERLAPS = """
+const shown = (e) => {
+  const r = e.getBoundingClientRect();
+  return r.width > 0 && r.height > 0 && getComputedStyle(e).visibility !== "hidden";
+};
+const controls = [...document.querySelectorAll("input, select, button, textarea")]
+  .filter((e) => e.type !== "file" && e.type !== "hidden" && shown(e));
+const meets = (a, b) =>
+  a.left < b.right - 0.5 && b.left < a.right - 0.5 && a.top < b.bottom - 0.5 && b.top < a.bottom - 0.5;
+const found = [];
+for (const label of document.querySelectorAll("label")) {
+  if (!shown(label)) continue;
+  const walker = document.createTreeWalker(label, NodeFilter.SHOW_TEXT);
+  for (let node = walker.nextNode(); node; node = walker.nextNode()) {
+    if (!node.textContent.trim()) continue;
+    const range = document.createRange();
+    range.selectNodeContents(node);
+    for (const box of range.getClientRects()) {
+      for (const control of controls) {
+        if (meets(box, control.getBoundingClientRect())) {
+          found.push(`"${node.textContent.trim()}" runs under #${control.id || control.tagName}`);
+        }
+      }
+    }
+  }
+}
+// And no control hidden in part by a scrolling panel it overflows.
+for (const control of controls) {
+  const r = control.getBoundingClientRect();
+  for (let a = control.parentElement; a; a = a.parentElement) {
+    const style = getComputedStyle(a);
+    if (style.overflowX === "visible" || a === document.body || a === document.documentElement) continue;
+    const box = a.getBoundingClientRect();
+    if (r.left < box.left - 0.5 || r.right > box.left + a.clientWidth + 0.5) {
+      found.push(`#${control.id || control.tagName} overflows #${a.id || a.tagName}`);
+    }
+  }
+}
+return found;
+"""
+
+
+def test_labels_stay_clear_of_their_controls_at_the_narrowest_width(driver, server):
+    """At 1,280 px, the narrowest width the page supports, with every panel of the road bike
+    shown (its geometric sliders and the benchmark parameters)."""
+    driver.set_window_size(1280, 1900)
+    try:
+        ready(driver, server)
+        driver.find_element(By.CSS_SELECTOR, "#preset option[value='road-bike']").click()
+        WebDriverWait(driver, 20).until(lambda d: d.find_element(By.ID, "geometry").is_displayed())
+        idle(driver)
+        labels = driver.execute_script("return document.querySelectorAll('label').length")
+        assert labels >= 15, labels
+        assert driver.execute_script(OVERLAPS) == []
+        driver.save_screenshot(str(SHOTS / "narrowest.png"))
+    finally:
+        driver.set_window_size(1500, 1900)
+
+
+# The points of every polyline of a plot against its frame: a curve leaving the axes is cut
+# at their edge, not drawn outside them under a clip mask.
+OUTSIDE_FRAME = """
+const svg = document.getElementById(arguments[0]);
+const frame = svg.querySelector("rect.frame");
+const [x, y, w, h] = ["x", "y", "width", "height"].map((k) => Number(frame.getAttribute(k)));
+const outside = [];
+for (const line of svg.querySelectorAll("polyline")) {
+  for (const pair of line.getAttribute("points").trim().split(/\\s+/)) {
+    const [px, py] = pair.split(",").map(Number);
+    if (px < x - 0.1 || px > x + w + 0.1 || py < y - 0.1 || py > y + h + 0.1) outside.push(pair);
+  }
+}
+return outside;
+"""
+
+
+def test_the_linear_companion_ends_where_it_leaves_the_axes(driver, server):
+    """Below the weave speed the linear model's weave grows past the nonlinear run's axes: it
+    is drawn up to the axes' edge and no further, and the plot says when it left."""
+    ready(driver, server)
+    driver.find_element(By.CSS_SELECTOR, "#preset option[value='road-bike']").click()
+    WebDriverWait(driver, 20).until(lambda d: d.find_element(By.ID, "geometry").is_displayed())
+    idle(driver)
+    driver.find_element(By.ID, "sim-run").click()
+    WebDriverWait(driver, 30).until(lambda d: d.find_elements(By.CSS_SELECTOR, "#sim-plot polyline"))
+    assert driver.execute_script(OUTSIDE_FRAME, "sim-plot") == []
+    # The page's run, asked of the API again: the companion stops at its first sample
+    # outside the nonlinear run's range of angles (the plot's y range, padded by 5 %).
+    import math
+    import urllib.request
+    body = json.dumps({"bicycle": "road-bike", "speed": 4.6, "lean_rate": 0.5, "duration": 10,
+                       "linear": True, "trajectory": True}).encode()
+    request = urllib.request.Request(server.rstrip("/") + "/api/sim", data=body,
+                                     headers={"Content-Type": "application/json"})
+    with urllib.request.urlopen(request) as reply:
+        t = json.loads(reply.read())["trajectory"]
+    angles = [math.degrees(v) for v in t["lean"] + t["steer"]]
+    lo, hi = min(angles), max(angles)
+    lo, hi = lo - 0.05 * (hi - lo), hi + 0.05 * (hi - lo)
+    linear = t["linear"]
+    exit_time = next(s for s, a, b in zip(linear["time"], linear["lean"], linear["steer"])
+                     if not (lo <= math.degrees(a) <= hi and lo <= math.degrees(b) <= hi))
+    note = driver.find_element(By.CSS_SELECTOR, "#sim-plot text.linear-exit").text
+    assert note == f"linear model leaves the axes at {exit_time:.2f} s", note
+    assert console_errors(driver) == []
