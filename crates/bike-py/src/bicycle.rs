@@ -136,8 +136,9 @@ fn default_speeds() -> Vec<f64> {
 
 fn critical_dict<'py>(py: Python<'py>, c: &CriticalSpeeds) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item("weave_speed", c.weave_speed)?;
-    d.set_item("capsize_speed", c.capsize_speed)?;
+    // NaN where there is none, as in `sweep`'s arrays: one way of saying "none".
+    d.set_item("weave_speed", c.weave_speed.unwrap_or(f64::NAN))?;
+    d.set_item("capsize_speed", c.capsize_speed.unwrap_or(f64::NAN))?;
     let ranges: Vec<(Option<f64>, Option<f64>)> = c
         .stable_speed_ranges
         .iter()

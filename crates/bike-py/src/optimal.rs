@@ -42,8 +42,8 @@ fn dict_of<'py>(py: Python<'py>, s: &Solution, drive: bool) -> PyResult<Bound<'p
     d.set_item("max_constraint_violation", s.max_constraint_violation)?;
     d.set_item("stationarity", s.stationarity)?;
     d.set_item("complementarity", s.complementarity)?;
-    d.set_item("time", s.times.last().copied())?;
-    d.set_item("t", Array1::from_vec(s.times.clone()).into_pyarray(py))?;
+    d.set_item("duration", s.times.last().copied())?;
+    d.set_item("time", Array1::from_vec(s.times.clone()).into_pyarray(py))?;
     for (k, name) in STATE_NAMES.into_iter().enumerate() {
         let column = Array1::from_iter(s.states.iter().map(|x| x[k]));
         d.set_item(name, column.into_pyarray(py))?;

@@ -109,18 +109,18 @@ impl Bicycle {
     }
 }
 
-/// The `times`, `states` and `period` of an orbit dict (`start` of `periodic_orbits`).
+/// The `time`, `states` and `period` of an orbit dict (`start` of `periodic_orbits`).
 fn start_orbit(start: &Bound<'_, PyAny>) -> PyResult<(Vec<f64>, Vec<[f64; 5]>, f64)> {
     let item = |key: &str| {
         start.get_item(key).map_err(|_| {
             args::bad(format!(
-                "`start` must be an orbit (a dict with `times`, `states` and `period`, as \
+                "`start` must be an orbit (a dict with `time`, `states` and `period`, as \
                  `periodic_orbit_from` returns), got {} without `{key}`",
                 args::describe(start)
             ))
         })
     };
-    let times = args::numbers(&item("times")?, "start['times']")?;
+    let times = args::numbers(&item("time")?, "start['time']")?;
     let states = args::rows(&item("states")?, "start['states']", 5)?;
     let period: f64 = item("period")?
         .extract()
@@ -187,7 +187,7 @@ fn orbit_dict<'py>(py: Python<'py>, o: &PeriodicOrbit) -> PyResult<Bound<'py, Py
     }
     s.set_item("speed", o.speed)?;
     od.set_item("state", s)?;
-    od.set_item("times", Array1::from_vec(o.times.clone()).into_pyarray(py))?;
+    od.set_item("time", Array1::from_vec(o.times.clone()).into_pyarray(py))?;
     let n = o.states.len();
     od.set_item(
         "states",

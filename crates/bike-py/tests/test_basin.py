@@ -99,7 +99,7 @@ def test_periodic_orbits_match_the_cli_and_the_simulator(bike_bin):
                         rtol=1e-12, atol=1e-12, contact_forces=False)
     np.testing.assert_allclose(run.q[-1, [3, 5]], [s["lean"], s["steer"]], atol=1e-8)
     np.testing.assert_allclose(run.u[-1, [3, 5]], [s["lean_rate"], s["steer_rate"]], atol=1e-8)
-    assert first["states"].shape == (40, 5) and first["times"][0] == 0.0
+    assert first["states"].shape == (40, 5) and first["time"][0] == 0.0
     with pytest.raises(bikedyn.InputError, match="`handlebar`"):
         BIKE.periodic_orbits(handlebar="up")
     with pytest.raises(bikedyn.InputError, match="`max_orbits`"):
@@ -150,7 +150,7 @@ def test_the_adaptive_mesh_switch_matches_the_cli(bike_bin):
     )
     cli = json.loads(out.stdout)
     assert [a["period"] for a in adapted["orbits"]] == [b["period"] for b in cli["orbits"]]
-    moved = [a["times"] for a in adapted["orbits"]][-1]
+    moved = [a["time"] for a in adapted["orbits"]][-1]
     assert np.ptp(np.diff(moved)) > 1e-3 * moved[1]
     assert adapted["orbits"][-1]["period"] != equal["orbits"][-1]["period"]
     with pytest.raises(TypeError):

@@ -1,5 +1,5 @@
-"""The guides in docs/ are tested: their Python blocks run (each guide's blocks in order, in
-one namespace, their asserts checking the numbers the text quotes), and every `bike ...`
+"""The guides in docs/ are tested: their Python blocks run (each alone, in a namespace of its
+own, printing its headline numbers, its asserts checking the numbers the text quotes), and every `bike ...`
 line of their shell blocks runs with the built binary and exits 0. Their Rust blocks are
 doc tests of the test crate (see `guides` in tests/src/lib.rs). The package's own README
 (its page on a package index) runs too."""
@@ -31,11 +31,14 @@ def test_every_guide_exists_and_has_code():
 
 
 @pytest.mark.parametrize("name", GUIDES)
-def test_python_blocks(name, tmp_path, monkeypatch):
+def test_python_blocks(name, tmp_path, monkeypatch, capsys):
+    """Each block alone, as a reader copies it into a fresh session: in its own namespace
+    (no names from an earlier block), and it prints its headline numbers."""
     monkeypatch.chdir(tmp_path)
-    namespace = {"__name__": f"docs_{name}"}
     for i, code in enumerate(blocks(name, "python")):
-        exec(compile(code, f"docs/{name}.md[python {i}]", "exec"), namespace)
+        where = f"docs/{name}.md[python {i}]"
+        exec(compile(code, where, "exec"), {"__name__": f"docs_{name}_{i}"})
+        assert capsys.readouterr().out.strip(), f"{where} prints nothing"
 
 
 @pytest.mark.parametrize("name", GUIDES)

@@ -27,8 +27,8 @@ def test_the_lane_change_matches_the_cli_and_its_playback(bike_bin, tmp_path):
     assert abs(lc["y"][-1] - 1.0) < 1e-9 and abs(lc["yaw"][-1]) < 1e-9
     # Played back open loop (torque linear between nodes), the motion passes the nodes to the
     # trapezoidal rule's discretization error (about 2e-3 m in x on 90 nodes).
-    table = np.column_stack([lc["t"], lc["steer_torque"]])
-    run = bike.simulate(5.0, duration=lc["time"], rate=89 / lc["time"], steer_torque=table,
+    table = np.column_stack([lc["time"], lc["steer_torque"]])
+    run = bike.simulate(5.0, duration=lc["duration"], rate=89 / lc["duration"], steer_torque=table,
                         rtol=1e-12, atol=1e-12, contact_forces=False)
     assert run.q.shape[0] == 90
     assert np.abs(run.q[:, 1] - lc["y"]).max() < 5e-3
@@ -61,7 +61,7 @@ def test_path_following_matches_the_cli_and_the_time_objective_frees_the_duratio
     # Starting upright it cannot turn in at once, but it ends close to the path's end.
     assert np.hypot(run["x"][-1] - arc[-1, 0], run["y"][-1] - arc[-1, 1]) < 0.5
     fast = bike.optimize_lane_change(nodes=40, objective="time")
-    assert fast["converged"] and fast["time"] < 3.6 and fast["drive_torque"].max() <= 10.0
+    assert fast["converged"] and fast["duration"] < 3.6 and fast["drive_torque"].max() <= 10.0
     assert abs(fast["x"][-1] - 18.0) < 1e-9
 
 
@@ -83,5 +83,5 @@ def test_the_least_time_along_a_path_ends_at_its_end_sooner_and_matches_the_cli(
     assert np.hypot(fast["x"][-1] - arc[-1, 0], fast["y"][-1] - arc[-1, 1]) < 1e-9
     # Under the drive it is sooner than cruising at 5 m/s takes (the arc is 18 m long),
     # with both torques within their default bounds of 10 N m.
-    assert fast["time"] < 18.0 / 5.0
+    assert fast["duration"] < 18.0 / 5.0
     assert np.abs(fast["drive_torque"]).max() <= 10.0 and np.abs(fast["steer_torque"]).max() <= 10.0

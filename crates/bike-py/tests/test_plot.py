@@ -33,11 +33,42 @@ def test_eigenvalue_plot_draws_the_eigenvalues():
     assert len(ax.patches) == 1
     # A legend of the modes, the weave pair's two columns in one colour.
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    c = bike.critical_speeds(v)
     assert labels == [
-        "weave (real part)", "weave (imaginary part)", "capsize (real part)", "caster (real part)"
+        "weave (real part)", "weave (imaginary part)", "capsize (real part)", "caster (real part)",
+        "stable from 4.2924 to 6.0243 m/s",
+        f"weave speed {c['weave_speed']:.4f} m/s", f"capsize speed {c['capsize_speed']:.4f} m/s",
     ]
     lines = ax.get_lines()
     assert lines[0].get_color() == lines[2].get_color() != lines[4].get_color()
+    # The weave and capsize speeds drawn where critical_speeds puts them, the shaded band
+    # between them; the title names the bicycle, as bike eig --plot does.
+    assert lines[8].get_xdata()[0] == c["weave_speed"] and lines[9].get_xdata()[0] == c["capsize_speed"]
+    band = ax.patches[0].get_x(), ax.patches[0].get_x() + ax.patches[0].get_width()
+    assert band == pytest.approx(c["stable_speed_ranges"][0], abs=1e-12)
+    assert ax.get_title() == "Eigenvalues of benchmark against forward speed"
+    # The band around zero (the caster's real part, below -10 1/s at speed, runs off it).
+    assert ax.get_ylim() == (-10.5, 10.5)
+
+
+def test_eigenvalue_plot_of_two_bicycles_tells_them_apart():
+    import matplotlib.pyplot as plt
+    _, ax = plt.subplots()
+    road = bikedyn.geometry.Design.road_bike().bicycle("road")
+    plot.eigenvalues(bikedyn.Bicycle.benchmark(), ax=ax, label="benchmark")
+    plot.eigenvalues(road, ax=ax, label="road bike")
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert len(labels) == len(set(labels))
+    assert "benchmark: weave speed 4.2924 m/s" in labels
+    assert f"road bike: weave speed {road.critical_speeds()['weave_speed']:.4f} m/s" in labels
+    assert ax.get_title() == "Eigenvalues against forward speed"
+
+
+def test_eigenvalue_plot_takes_one_speed():
+    bike = bikedyn.Bicycle.benchmark()
+    ax = plot.eigenvalues(bike, 5.0)
+    np.testing.assert_array_equal(ax.get_lines()[0].get_xdata(), [5.0])
+    np.testing.assert_array_equal(ax.get_lines()[0].get_ydata(), bike.eigenvalues([5.0])[:, 0].real)
 
 
 def test_eigenvalue_plot_takes_speeds_in_any_order():

@@ -473,7 +473,8 @@ class Bicycle:
         """Weave and capsize speeds (m/s), stable speed ranges, stability changes and double roots.
 
         The speed range defaults to 0 to 10 m/s in steps of 0.01 m/s; critical speeds are
-        refined to 1e-13 m/s within it. Each stable range is a tuple ``(from, to)`` whose end
+        refined to 1e-13 m/s within it; a critical speed the grid does not hold is NaN (as in
+        :meth:`sweep`). Each stable range is a tuple ``(from, to)`` whose end
         is ``None`` where the bicycle is still stable at the end of the speed grid (the range
         extends at least that far). Negative speeds (riding backwards) mirror the forward
         eigenvalues; the weave and capsize speeds are forward speeds.
@@ -889,8 +890,8 @@ class Bicycle:
         trapezoidal one.
 
         Returns ``converged``, ``iterations``, ``objective``, ``max_constraint_violation``,
-        ``stationarity``, ``complementarity``, ``time`` (s) and, at the nodes, the arrays
-        ``t``, ``x``, ``y``, ``yaw``, ``lean``, ``steer``, ``lean_rate``, ``steer_rate``,
+        ``stationarity``, ``complementarity``, ``duration`` (s) and, at the nodes, the arrays
+        ``time`` (s), ``x``, ``y``, ``yaw``, ``lean``, ``steer``, ``lean_rate``, ``steer_rate``,
         ``rear_wheel_rate``, ``steer_torque`` (N m) and, with the drive, ``drive_torque``
         (N m); when it did not converge, the solver's last iterate with ``converged`` False.
 
@@ -907,7 +908,7 @@ class Bicycle:
         >>> lc["converged"], bool(abs(lc["y"][-1] - 1.0) < 1e-9), lc["steer_torque"].shape
         (True, True, (60,))
         >>> fast = Bicycle.benchmark().optimize_lane_change(nodes=40, objective="time")
-        >>> bool(fast["time"] < 3.6), bool(fast["drive_torque"].max() <= 10.0)
+        >>> bool(fast["duration"] < 3.6), bool(fast["drive_torque"].max() <= 10.0)
         (True, True)
         """
     def optimize_path(
@@ -948,7 +949,7 @@ class Bicycle:
         >>> a = np.linspace(0.0, 1.2, 40)
         >>> arc = np.column_stack([15 * np.sin(a), 15 * (1 - np.cos(a))])
         >>> run = Bicycle.benchmark().optimize_path(arc, nodes=60)
-        >>> run["converged"], run["t"].shape
+        >>> run["converged"], run["time"].shape
         (True, (60,))
         """
     def riding_support(
@@ -1008,7 +1009,7 @@ class Bicycle:
         ``mean_speed`` (m/s), ``lean_amplitude`` and ``steer_amplitude`` (rad),
         ``unfolding`` (zero for a true orbit), ``floquet_multipliers`` (5 complex: the two
         trivial ones, 1, first), ``stable``, ``state`` (where lean crosses zero upwards:
-        ``lean, steer, lean_rate, steer_rate, rear_wheel_rate`` and ``speed``), ``times``
+        ``lean, steer, lean_rate, steer_rate, rear_wheel_rate`` and ``speed``), ``time``
         and ``states`` (the mesh points over a period, (n, 5)). ``adaptive_mesh=True`` moves
         the mesh points orbit by orbit to equidistribute the collocation error, as ``bike
         orbits --adaptive-mesh`` does (the number of intervals stays).
@@ -1027,7 +1028,7 @@ class Bicycle:
         ``end`` (``"max-orbits"``, ``"step-too-small"``, ``"period-diverges"``,
         ``"no-contact"``, ``"flat-limit"`` or ``"standstill"``).
 
-        ``start``, an orbit (a dict with ``times``, ``states`` and ``period``, as
+        ``start``, an orbit (a dict with ``time``, ``states`` and ``period``, as
         :meth:`periodic_orbit_from` returns, or an element of ``orbits``), follows the branch
         through that orbit instead, by pseudo-arclength (``points`` and ``end`` too), first
         towards lower (``direction="down"``) or higher (``"up"``) energy; its first orbit is

@@ -43,17 +43,43 @@ def _column_modes(labels: Sequence[Sequence[str]]) -> list[str]:
     return out
 
 
-def eigenvalues(bicycle: Any, speeds: Optional[Sequence[float]] = None, ax: Any = None) -> Any:
-    """Eigenvalues (1/s) of ``bicycle`` against speed (m/s, default 0 to 10 in 0.01; any
-    order, sorted here).
+def _range_text(lo: Optional[float], hi: Optional[float], first: float, last: float) -> str:
+    """A stable range as ``bike eig`` writes it: ``4.2924 to 6.0243 m/s``, an open end as
+    ``at most`` the grid's first or ``at least`` its last speed."""
+    a = f"at most {first:g}" if lo is None else f"{lo:.4f}"
+    b = f"at least {last:g} m/s (the end of the speed grid)" if hi is None else f"{hi:.4f} m/s"
+    return f"{a} to {b}"
+
+
+def eigenvalues(
+    bicycle: Any,
+    speeds: Optional[Any] = None,
+    ax: Any = None,
+    label: Optional[str] = None,
+) -> Any:
+    """Eigenvalues (1/s) of ``bicycle`` against speed (m/s, default 0 to 10 in 0.01; a
+    number or any sequence, in any order, sorted here): the figure of ``bike eig --plot``
+    (Meijaard et al. 2007, Figure 3).
 
     Real parts solid, imaginary parts (positive) dotted, one colour per mode (the two
-    columns of the weave pair share one), with a legend of the modes; the stable speed ranges
-    are shaded. Returns the axes.
+    columns of the weave pair share one); the stable speed ranges shaded and named in the
+    legend (``stable from 4.2924 to 6.0243 m/s``); the weave and capsize speeds marked by
+    dashed vertical lines with their values; the band of eigenvalues around zero that
+    decides stability (at most ±10 1/s) shown, as in the paper. On a new figure the title
+    names the bicycle (``label``, else its name). ``label`` also starts every legend entry,
+    so that two bicycles drawn on one ``ax`` tell apart (``label="benchmark"``,
+    ``label="road bike"``). Returns the axes.
     """
     plt = _pyplot()
-    v = np.linspace(0.0, 10.0, 1001) if speeds is None else np.sort(np.asarray(speeds, dtype=float))
+    if speeds is None:
+        v = np.linspace(0.0, 10.0, 1001)
+    else:
+        v = np.sort(np.atleast_1d(np.asarray(speeds, dtype=float)).ravel())
     ev = bicycle.eigenvalues(v)
+    critical = bicycle.critical_speeds(v)
+    name = label if label is not None else (bicycle.name or "the bicycle")
+    prefix = f"{label}: " if label is not None else ""
+    fresh = ax is None or not (ax.lines or ax.patches)
     if ax is None:
         _, ax = plt.subplots()
     colours: dict[str, Any] = {}
@@ -63,20 +89,42 @@ def eigenvalues(bicycle: Any, speeds: Optional[Sequence[float]] = None, ax: Any 
             v,
             ev[:, k].real,
             color=colours.get(mode),
-            label=f"{mode} (real part)" if first else "_nolegend_",
+            label=f"{prefix}{mode} (real part)" if first else "_nolegend_",
         )[0]
         colours.setdefault(mode, line.get_color())
         imag = np.where(ev[:, k].imag > 0, ev[:, k].imag, np.nan)
         oscillates = first and bool(np.isfinite(imag).any())
         ax.plot(v, imag, ":", color=line.get_color(),
-                label=f"{mode} (imaginary part)" if oscillates else "_nolegend_")
-    for lo, hi in bicycle.critical_speeds(v)["stable_speed_ranges"]:
+                label=f"{prefix}{mode} (imaginary part)" if oscillates else "_nolegend_")
+    for lo, hi in critical["stable_speed_ranges"]:
         # An end of None: still stable at the end of the grid.
-        ax.axvspan(v[0] if lo is None else lo, v[-1] if hi is None else hi, color="0.9", zorder=0)
+        ax.axvspan(v[0] if lo is None else lo, v[-1] if hi is None else hi,
+                   color="#bee4be", alpha=0.7, zorder=0,
+                   label=f"{prefix}stable from {_range_text(lo, hi, v[0], v[-1])}")
+    for what in ["weave", "capsize"]:
+        speed = critical[f"{what}_speed"]
+        if np.isfinite(speed):
+            # Black for one bicycle; in an overlay, in the colour of its weave.
+            colour = "k" if label is None else colours.get("weave", "k")
+            ax.axvline(speed, color=colour, ls="--", lw=1,
+                       label=f"{prefix}{what} speed {speed:.4f} m/s")
+    # The band around zero that decides stability, as bike eig draws it (and the band of
+    # the bicycles already drawn on these axes).
+    finite = ev[np.isfinite(ev)]
+    lo = min(0.0, float(np.min(finite.real, initial=0.0)), -float(np.max(np.abs(finite.imag), initial=0.0)))
+    hi = max(0.0, float(np.max(finite.real, initial=0.0)), float(np.max(np.abs(finite.imag), initial=0.0)))
+    y0, y1 = max(lo, -10.0) - 0.5, min(hi, 10.0) + 0.5
+    if not fresh:
+        y0, y1 = min(y0, ax.get_ylim()[0]), max(y1, ax.get_ylim()[1])
+    ax.set_ylim(y0, y1)
     ax.axhline(0.0, color="k", lw=0.5)
-    ax.set_xlabel("speed v (m/s)")
-    ax.set_ylabel("eigenvalue (1/s)")
-    ax.legend()
+    ax.set_xlabel("forward speed v (m/s)")
+    ax.set_ylabel("eigenvalue: real part (solid), imaginary part (dotted) (1/s)")
+    if fresh:
+        ax.set_title(f"Eigenvalues of {name} against forward speed")
+    elif ax.get_title() and not ax.get_title().startswith("Eigenvalues against"):
+        ax.set_title("Eigenvalues against forward speed")
+    ax.legend(fontsize="small")
     return ax
 
 
@@ -167,7 +215,7 @@ def manoeuvre(result: Any, path: Any = None, axes: Any = None) -> Any:
     axes[0].set_xlabel("x (m)")
     axes[0].set_ylabel("y (m, right)")
     axes[0].legend()
-    t = result["t"]
+    t = result["time"]
     axes[1].plot(t, np.degrees(result["lean"]), label="lean")
     axes[1].plot(t, np.degrees(result["steer"]), label="steer")
     axes[1].set_ylabel("angle (deg)")

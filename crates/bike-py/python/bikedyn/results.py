@@ -90,8 +90,8 @@ class CoalescenceDict(TypedDict):
 
 # Bicycle.critical_speeds: weave and capsize speeds, stable ranges, changes, double roots.
 class CriticalSpeedsDict(TypedDict):
-    weave_speed: Optional[float]
-    capsize_speed: Optional[float]
+    weave_speed: float
+    capsize_speed: float
     stable_speed_ranges: list[tuple[Optional[float], Optional[float]]]
     stability_changes: list[StabilityChangeDict]
     coalescences: list[CoalescenceDict]
@@ -232,8 +232,8 @@ class _OptimalManoeuvreRequiredDict(TypedDict):
     max_constraint_violation: float
     stationarity: float
     complementarity: float
-    time: float
-    t: npt.NDArray[np.float64]
+    duration: float
+    time: npt.NDArray[np.float64]
     x: npt.NDArray[np.float64]
     y: npt.NDArray[np.float64]
     yaw: npt.NDArray[np.float64]
@@ -302,7 +302,7 @@ class PeriodicOrbitDict(TypedDict):
     stable: bool
     floquet_multipliers: npt.NDArray[np.complex128]
     state: OrbitStateDict
-    times: npt.NDArray[np.float64]
+    time: npt.NDArray[np.float64]
     states: npt.NDArray[np.float64]
 
 # An element of PeriodicOrbitsDict["points"]: a fold or stability change of the branch.
