@@ -126,3 +126,99 @@ pub fn named<T: bike_core::Named>(arg: &str, value: &str) -> PyResult<T> {
         ))
     })
 }
+
+/// A real-number argument named `name`: a float, an int, a numpy scalar (anything with
+/// `__float__`), else an [`InputError`] naming the argument and what it got. pyo3's own
+/// extraction raises a `TypeError` that does not name it (only a note does).
+pub fn real_named(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<f64> {
+    obj.extract::<f64>().map_err(|_| {
+        let shown = obj
+            .repr()
+            .map(|r| r.to_string())
+            .unwrap_or_default()
+            .chars()
+            .take(40)
+            .collect::<String>();
+        bad(format!(
+            "`{name}` must be a real number, got {} {shown}",
+            describe(obj)
+        ))
+    })
+}
+
+/// One extractor per argument name, for `#[pyo3(from_py_with = args::real::NAME)]`.
+macro_rules! extractors {
+    ($module:ident, $out:ty, $body:expr, [$($name:ident),* $(,)?]) => {
+        #[allow(non_snake_case)]
+        pub mod $module {
+            use pyo3::prelude::*;
+            $(
+                #[doc = concat!("The argument `", stringify!($name), "`.")]
+                pub fn $name(obj: &Bound<'_, PyAny>) -> PyResult<$out> {
+                    $body(obj, stringify!($name))
+                }
+            )*
+        }
+    };
+}
+
+/// [`real_named`], or `None` for `None`.
+pub fn optional_real_named(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Option<f64>> {
+    if obj.is_none() {
+        Ok(None)
+    } else {
+        real_named(obj, name).map(Some)
+    }
+}
+
+extractors!(
+    real,
+    f64,
+    super::real_named,
+    [
+        atol,
+        cruise_gain,
+        cruise_max_torque,
+        cruise_speed,
+        duration,
+        hold_push,
+        lam,
+        lean,
+        lean_rate,
+        length,
+        max_drive_torque,
+        max_step,
+        max_value,
+        rR,
+        rate,
+        rtol,
+        settle_time,
+        shift,
+        speed,
+        start_lean,
+        start_speed,
+        steer,
+        steer_rate,
+        step,
+        tolerance
+    ]
+);
+extractors!(
+    optional_real,
+    Option<f64>,
+    super::optional_real_named,
+    [
+        cruise_speed,
+        effort_weight,
+        lean_guess,
+        max_drive_torque,
+        max_lean,
+        max_steer_torque,
+        radius,
+        speed,
+        steer_guess,
+        time_weight,
+        tracking_weight,
+        v
+    ]
+);

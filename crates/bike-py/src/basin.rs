@@ -43,11 +43,11 @@ impl Bicycle {
     fn basin<'py>(
         &self,
         py: Python<'py>,
-        speed: f64,
+        #[pyo3(from_py_with = args::real::speed)] speed: f64,
         vary: &Bound<'py, PyDict>,
-        duration: f64,
-        tolerance: f64,
-        settle_time: f64,
+        #[pyo3(from_py_with = args::real::duration)] duration: f64,
+        #[pyo3(from_py_with = args::real::tolerance)] tolerance: f64,
+        #[pyo3(from_py_with = args::real::settle_time)] settle_time: f64,
         rays: i64,
         bisections: i64,
     ) -> PyResult<Bound<'py, PyDict>> {
@@ -122,10 +122,10 @@ impl Bicycle {
         py: Python<'py>,
         speeds: &Bound<'py, PyAny>,
         perturbation: &str,
-        max_value: f64,
-        duration: f64,
-        tolerance: f64,
-        settle_time: f64,
+        #[pyo3(from_py_with = args::real::max_value)] max_value: f64,
+        #[pyo3(from_py_with = args::real::duration)] duration: f64,
+        #[pyo3(from_py_with = args::real::tolerance)] tolerance: f64,
+        #[pyo3(from_py_with = args::real::settle_time)] settle_time: f64,
         bisections: i64,
     ) -> PyResult<Bound<'py, PyDict>> {
         let model = self.nonlinear()?;

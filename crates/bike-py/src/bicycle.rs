@@ -1,5 +1,6 @@
 //! `Bicycle`: a validated benchmark parameter set and its linear model.
 
+use crate::args;
 use crate::errors::to_py;
 use bike_core::{CriticalSpeeds, EigenSweep, LinearModel, NonlinearModel, Parameters, SpeedGrid};
 use numpy::ndarray::{Array1, Array2};
@@ -287,8 +288,8 @@ impl Bicycle {
     fn state_space<'py>(
         &self,
         py: Python<'py>,
-        speed: Option<f64>,
-        v: Option<f64>,
+        #[pyo3(from_py_with = args::optional_real::speed)] speed: Option<f64>,
+        #[pyo3(from_py_with = args::optional_real::v)] v: Option<f64>,
     ) -> PyResult<Pair<'py, PyArray2<f64>, PyArray2<f64>>> {
         let (a, b) = self.model.state_space(speed_arg(py, speed, v)?);
         Ok((matrix(py, &a), matrix(py, &b)))
@@ -299,8 +300,8 @@ impl Bicycle {
     fn eigen<'py>(
         &self,
         py: Python<'py>,
-        speed: Option<f64>,
-        v: Option<f64>,
+        #[pyo3(from_py_with = args::optional_real::speed)] speed: Option<f64>,
+        #[pyo3(from_py_with = args::optional_real::v)] v: Option<f64>,
     ) -> PyResult<Pair<'py, PyArray1<Complex64>, PyArray2<Complex64>>> {
         let e = self.model.eigen(speed_arg(py, speed, v)?).map_err(to_py)?;
         let values = Array1::from_iter(e.values.iter().copied()).into_pyarray(py);

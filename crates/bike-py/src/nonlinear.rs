@@ -150,7 +150,11 @@ fn matrix<'py, const R: usize, const C: usize>(
 #[pymethods]
 impl Bicycle {
     #[doc = stub_doc!("Bicycle.pitch")]
-    fn pitch(&self, lean: f64, steer: f64) -> PyResult<f64> {
+    fn pitch(
+        &self,
+        #[pyo3(from_py_with = args::real::lean)] lean: f64,
+        #[pyo3(from_py_with = args::real::steer)] steer: f64,
+    ) -> PyResult<f64> {
         self.nonlinear()?.pitch(lean, steer).map_err(to_py)
     }
 
@@ -310,10 +314,10 @@ impl Bicycle {
     fn linearize<'py>(
         &self,
         py: Python<'py>,
-        speed: Option<f64>,
+        #[pyo3(from_py_with = args::optional_real::speed)] speed: Option<f64>,
         handlebar: &str,
         method: &str,
-        v: Option<f64>,
+        #[pyo3(from_py_with = args::optional_real::v)] v: Option<f64>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let v = crate::bicycle::speed_arg(py, speed, v)?;
         let h = self::handlebar(handlebar)?;
@@ -397,8 +401,8 @@ pub fn from_basu_mandal_motion<'py>(
     q: &Bound<'py, PyAny>,
     qdot: Option<&Bound<'py, PyAny>>,
     qddot: Option<&Bound<'py, PyAny>>,
-    lam: f64,
-    rR: f64,
+    #[pyo3(from_py_with = args::real::lam)] lam: f64,
+    #[pyo3(from_py_with = args::real::rR)] rR: f64,
 ) -> PyResult<Motion8<'py>> {
     conversion_parameters(lam, Some(rR))?;
     let (q, qd, qdd) = (
@@ -421,8 +425,8 @@ pub fn to_basu_mandal_motion<'py>(
     q: &Bound<'py, PyAny>,
     u: Option<&Bound<'py, PyAny>>,
     udot: Option<&Bound<'py, PyAny>>,
-    lam: f64,
-    rR: f64,
+    #[pyo3(from_py_with = args::real::lam)] lam: f64,
+    #[pyo3(from_py_with = args::real::rR)] rR: f64,
 ) -> PyResult<Motion8<'py>> {
     conversion_parameters(lam, Some(rR))?;
     let (q, u, a) = motion8(q, u, udot)?;
@@ -440,7 +444,7 @@ pub fn from_moore_motion<'py>(
     q: &Bound<'py, PyAny>,
     u: Option<&Bound<'py, PyAny>>,
     udot: Option<&Bound<'py, PyAny>>,
-    lam: f64,
+    #[pyo3(from_py_with = args::real::lam)] lam: f64,
 ) -> PyResult<Motion8<'py>> {
     conversion_parameters(lam, None)?;
     let (q, u, a) = motion8(q, u, udot)?;
@@ -455,7 +459,7 @@ pub fn to_moore_motion<'py>(
     q: &Bound<'py, PyAny>,
     u: Option<&Bound<'py, PyAny>>,
     udot: Option<&Bound<'py, PyAny>>,
-    lam: f64,
+    #[pyo3(from_py_with = args::real::lam)] lam: f64,
 ) -> PyResult<Motion8<'py>> {
     conversion_parameters(lam, None)?;
     let (q, u, a) = motion8(q, u, udot)?;

@@ -1,6 +1,7 @@
 //! `Bicycle.optimize_lane_change` and `Bicycle.optimize_path`: bike-core's optimal
 //! manoeuvres as dicts of numpy arrays.
 
+use crate::args;
 use crate::args::{bad, named, rows};
 use crate::bicycle::Bicycle;
 use crate::errors::to_py;
@@ -68,18 +69,18 @@ impl Bicycle {
     fn optimize_lane_change<'py>(
         &self,
         py: Python<'py>,
-        speed: f64,
-        shift: f64,
-        length: f64,
+        #[pyo3(from_py_with = args::real::speed)] speed: f64,
+        #[pyo3(from_py_with = args::real::shift)] shift: f64,
+        #[pyo3(from_py_with = args::real::length)] length: f64,
         nodes: usize,
         objective: &str,
-        effort_weight: Option<f64>,
-        tracking_weight: Option<f64>,
-        time_weight: Option<f64>,
+        #[pyo3(from_py_with = args::optional_real::effort_weight)] effort_weight: Option<f64>,
+        #[pyo3(from_py_with = args::optional_real::tracking_weight)] tracking_weight: Option<f64>,
+        #[pyo3(from_py_with = args::optional_real::time_weight)] time_weight: Option<f64>,
         drive: bool,
-        max_steer_torque: Option<f64>,
-        max_drive_torque: Option<f64>,
-        max_lean: Option<f64>,
+        #[pyo3(from_py_with = args::optional_real::max_steer_torque)] max_steer_torque: Option<f64>,
+        #[pyo3(from_py_with = args::optional_real::max_drive_torque)] max_drive_torque: Option<f64>,
+        #[pyo3(from_py_with = args::optional_real::max_lean)] max_lean: Option<f64>,
         collocation: &str,
     ) -> PyResult<Bound<'py, PyDict>> {
         let model = self.nonlinear()?;
@@ -110,16 +111,16 @@ impl Bicycle {
         &self,
         py: Python<'py>,
         path: &Bound<'py, PyAny>,
-        speed: f64,
+        #[pyo3(from_py_with = args::real::speed)] speed: f64,
         nodes: usize,
         objective: &str,
-        effort_weight: Option<f64>,
-        tracking_weight: Option<f64>,
-        time_weight: Option<f64>,
+        #[pyo3(from_py_with = args::optional_real::effort_weight)] effort_weight: Option<f64>,
+        #[pyo3(from_py_with = args::optional_real::tracking_weight)] tracking_weight: Option<f64>,
+        #[pyo3(from_py_with = args::optional_real::time_weight)] time_weight: Option<f64>,
         drive: bool,
-        max_steer_torque: Option<f64>,
-        max_drive_torque: Option<f64>,
-        max_lean: Option<f64>,
+        #[pyo3(from_py_with = args::optional_real::max_steer_torque)] max_steer_torque: Option<f64>,
+        #[pyo3(from_py_with = args::optional_real::max_drive_torque)] max_drive_torque: Option<f64>,
+        #[pyo3(from_py_with = args::optional_real::max_lean)] max_lean: Option<f64>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let model = self.nonlinear()?;
         let points = rows(path, "path", 2)?;

@@ -23,7 +23,7 @@ impl Bicycle {
         py: Python<'py>,
         handlebar: &str,
         max_orbits: i64,
-        step: f64,
+        #[pyo3(from_py_with = args::real::step)] step: f64,
         intervals: i64,
         continuation: &str,
         start: Option<&Bound<'py, PyAny>>,

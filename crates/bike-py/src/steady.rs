@@ -130,12 +130,12 @@ impl Bicycle {
     fn steady_turn<'py>(
         &self,
         py: Python<'py>,
-        radius: Option<f64>,
-        lean_guess: Option<f64>,
-        steer_guess: Option<f64>,
+        #[pyo3(from_py_with = args::optional_real::radius)] radius: Option<f64>,
+        #[pyo3(from_py_with = args::optional_real::lean_guess)] lean_guess: Option<f64>,
+        #[pyo3(from_py_with = args::optional_real::steer_guess)] steer_guess: Option<f64>,
         handlebar: Option<&str>,
         zero_gravity: bool,
-        speed: Option<f64>,
+        #[pyo3(from_py_with = args::optional_real::speed)] speed: Option<f64>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let side = side(handlebar)?;
         for (name, x) in [
@@ -189,7 +189,7 @@ impl Bicycle {
     fn circular_families<'py>(
         &self,
         py: Python<'py>,
-        max_step: f64,
+        #[pyo3(from_py_with = args::real::max_step)] max_step: f64,
         min_points: i64,
     ) -> PyResult<Bound<'py, PyList>> {
         let turns = SteadyTurns::new(self.parameters_ref()).map_err(to_py)?;

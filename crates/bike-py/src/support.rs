@@ -22,13 +22,13 @@ impl Bicycle {
     fn riding_support<'py>(
         &self,
         py: Python<'py>,
-        start_speed: f64,
-        start_lean: f64,
-        cruise_speed: f64,
-        max_drive_torque: f64,
-        duration: f64,
+        #[pyo3(from_py_with = args::real::start_speed)] start_speed: f64,
+        #[pyo3(from_py_with = args::real::start_lean)] start_lean: f64,
+        #[pyo3(from_py_with = args::real::cruise_speed)] cruise_speed: f64,
+        #[pyo3(from_py_with = args::real::max_drive_torque)] max_drive_torque: f64,
+        #[pyo3(from_py_with = args::real::duration)] duration: f64,
         speeds: Option<&Bound<'py, PyAny>>,
-        hold_push: f64,
+        #[pyo3(from_py_with = args::real::hold_push)] hold_push: f64,
     ) -> PyResult<Bound<'py, PyDict>> {
         let model = self.nonlinear()?.clone();
         let linear = bike_core::LinearModel::new(model.parameters()).map_err(to_py)?;
