@@ -38,7 +38,7 @@ pub fn run(args: EigArgs) -> Result<(), Failure> {
     }
     let bicycle = load_bicycle(&args.bicycle)?;
     let p = &bicycle.parameters;
-    let (sweep, critical) = analyse(p, &args)?;
+    let (sweep, critical) = analyse(p, &args, None)?;
     let text = match args.out.format {
         Format::Table => table(&bicycle.label, &sweep, &critical),
         Format::Csv => csv(&sweep),
@@ -51,7 +51,13 @@ pub fn run(args: EigArgs) -> Result<(), Failure> {
 }
 
 /// The eigenvalue sweep and critical speeds of `p` as `args` ask (speeds, handlebar).
-pub fn analyse(p: &Parameters, args: &EigArgs) -> Result<(EigenSweep, CriticalSpeeds), Failure> {
+/// The eigenvalue sweep and critical speeds `args` asks for; `cancel` stops the sweep with
+/// `Interrupted` (the server sets it when a client goes away).
+pub fn analyse(
+    p: &Parameters,
+    args: &EigArgs,
+    cancel: Option<&std::sync::atomic::AtomicBool>,
+) -> Result<(EigenSweep, CriticalSpeeds), Failure> {
     let model = match args.handlebar {
         Handlebar::Forward => LinearModel::new(p)?,
         Handlebar::Reversed => NonlinearModel::new(p)?
@@ -59,7 +65,7 @@ pub fn analyse(p: &Parameters, args: &EigArgs) -> Result<(EigenSweep, CriticalSp
             .model(p.g),
     };
     let speeds = args.speeds.speeds()?;
-    let sweep = model.eigen_sweep(&speeds)?;
+    let sweep = model.eigen_sweep_with(&speeds, cancel)?;
     let critical = sweep.critical_speeds()?;
     Ok((sweep, critical))
 }

@@ -109,7 +109,7 @@ fn families(a: FamiliesArgs) -> Result<(), Failure> {
     }
     let bicycle = load_nonlinear_bicycle(&a.bicycle)?;
     let p = &bicycle.parameters;
-    let (turns, fams, options) = families_of(p, &a)?;
+    let (turns, fams, options) = families_of(p, &a, None)?;
     if let Some(path) = &a.plot {
         crate::plot::turns(path, &bicycle.label, &fams)?;
     }
@@ -167,10 +167,12 @@ fn families(a: FamiliesArgs) -> Result<(), Failure> {
     emit(&text, a.output.as_deref())
 }
 
-/// The families of hands-free steady turns of `p` with the options of `a`.
+/// The families of hands-free steady turns of `p` with the options of `a`; `cancel` stops
+/// the tracing with `Interrupted`.
 pub fn families_of(
     p: &bike_core::Parameters,
     a: &FamiliesArgs,
+    cancel: Option<&std::sync::atomic::AtomicBool>,
 ) -> Result<(SteadyTurns, Vec<TurnFamily>, FamilyOptions), Failure> {
     let turns = SteadyTurns::new(p)?;
     let options = FamilyOptions {
@@ -179,7 +181,7 @@ pub fn families_of(
         max_points: FamilyOptions::default().max_points.max(a.min_points),
         ..FamilyOptions::default()
     };
-    let fams = turns.families(&options)?;
+    let fams = turns.families_with(&options, cancel)?;
     Ok((turns, fams, options))
 }
 

@@ -3,6 +3,11 @@
 //! its name, runs that command's own analysis and JSON (so a response is what
 //! `bike CMD --format json` prints for the same input), off the async runtime with at most
 //! one job per core, and answers 400 with `{"error": "one line"}` for bad input.
+//!
+//! A job whose client goes away (its connection closes, so the server drops the request) is
+//! cancelled: its flag is set and the analysis stops at its next check. Beyond
+//! [`AppState::max_queued`] jobs waiting or running, a request is answered 503 with
+//! `Retry-After`.
 
 use super::AppState;
 use super::cache::AnswerCache;
@@ -16,6 +21,7 @@ use axum::http::{StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use serde_json::{Map, Value, json};
 use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 /// The most speeds an eigenvalue request may ask for.
 pub const MAX_SPEEDS: usize = 100_001;
@@ -32,34 +38,63 @@ pub const MAX_FREQUENCIES: usize = 10_000;
 async fn job(
     state: Arc<AppState>,
     body: Result<Bytes, BytesRejection>,
-    work: fn(Map<String, Value>) -> Result<Reply, ApiError>,
+    work: fn(Map<String, Value>, &AtomicBool) -> Result<Reply, ApiError>,
 ) -> Response {
-    match object(body) {
-        Ok(request) => run(state, move || work(request)).await,
-        Err(e) => e.into_response(),
-    }
-}
-
-/// Run a closure on a blocking thread once a job slot is free.
-async fn run(
-    state: Arc<AppState>,
-    work: impl FnOnce() -> Result<Reply, ApiError> + Send + 'static,
-) -> Response {
-    match compute(&state, work).await {
+    let request = match object(body) {
+        Ok(request) => request,
+        Err(e) => return e.into_response(),
+    };
+    match compute(&state, move |cancel| work(request, cancel)).await {
         Ok(reply) => reply.into_response(),
         Err(e) => e.into_response(),
     }
 }
 
-/// [`run`]'s work, with its answer or error.
+/// A job counted in [`AppState::queued`] while it waits or runs: held by the request until
+/// the work starts, then by the work, so the count (and the job permit, held alongside) is
+/// given back when the CPU is, not when a client goes away.
+struct Slot(Arc<AtomicUsize>);
+
+impl Drop for Slot {
+    fn drop(&mut self) {
+        self.0.fetch_sub(1, Ordering::Relaxed);
+    }
+}
+
+/// Sets a job's cancellation flag when dropped: with the request's future, when its client
+/// goes away (the server drops the request), or once the answer is in.
+struct CancelOnDrop(Arc<AtomicBool>);
+
+impl Drop for CancelOnDrop {
+    fn drop(&mut self) {
+        self.0.store(true, Ordering::Relaxed);
+    }
+}
+
+/// `work` on a blocking thread once a job slot is free, with its answer or error; `work`
+/// is handed the flag that is set if the request is dropped before it ends. Refused with
+/// 503 when [`AppState::max_queued`] jobs wait or run already.
 async fn compute<T: Send + 'static>(
     state: &AppState,
-    work: impl FnOnce() -> Result<T, ApiError> + Send + 'static,
+    work: impl FnOnce(&AtomicBool) -> Result<T, ApiError> + Send + 'static,
 ) -> Result<T, ApiError> {
-    let Ok(_permit) = state.jobs.acquire().await else {
+    if state.queued.fetch_add(1, Ordering::Relaxed) >= state.max_queued {
+        state.queued.fetch_sub(1, Ordering::Relaxed);
+        return Err(ApiError::busy(state.max_queued));
+    }
+    let slot = Slot(state.queued.clone());
+    let cancel = CancelOnDrop(Arc::new(AtomicBool::new(false)));
+    let Ok(permit) = state.jobs.clone().acquire_owned().await else {
         return Err(ApiError::bad("the server is shutting down"));
     };
-    tokio::task::spawn_blocking(work).await.unwrap_or_else(|_| {
+    let flag = cancel.0.clone();
+    tokio::task::spawn_blocking(move || {
+        let answer = work(&flag);
+        drop((permit, slot));
+        answer
+    })
+    .await
+    .unwrap_or_else(|_| {
         Err(ApiError::with_status(
             StatusCode::INTERNAL_SERVER_ERROR,
             "the computation failed unexpectedly",
@@ -110,6 +145,20 @@ pub async fn presets(State(state): State<Arc<AppState>>) -> Response {
     )
 }
 
+/// `GET /api/status`: the CPU jobs waiting or running (`queued`), those running
+/// (`running`), and the most that may wait or run (`max_queued`).
+pub async fn status(State(state): State<Arc<AppState>>) -> Response {
+    let running = super::cores() - state.jobs.available_permits();
+    json_response(
+        StatusCode::OK,
+        &json!({
+            "queued": state.queued.load(Ordering::Relaxed),
+            "running": running,
+            "max_queued": state.max_queued,
+        }),
+    )
+}
+
 /// `POST /api/eig`: `bike eig --format json`. An answer asked for again (the same request)
 /// comes from the cache, also for requests that arrive while it is computed. Refusals are
 /// not kept: each is checked again (that is cheap).
@@ -124,7 +173,7 @@ pub async fn eig(
     let key = Value::Object(request.clone()).to_string();
     let cell = state.answers.cell(&key);
     let answer = cell
-        .get_or_try_init(|| compute(&state, move || eig_work(request)))
+        .get_or_try_init(|| compute(&state, move |cancel| eig_work(request, cancel)))
         .await;
     match answer {
         Ok(bytes) => {
@@ -145,12 +194,12 @@ pub async fn eig(
     }
 }
 
-fn eig_work(request: Map<String, Value>) -> Result<Bytes, ApiError> {
+fn eig_work(request: Map<String, Value>, cancel: &AtomicBool) -> Result<Bytes, ApiError> {
     let b = bicycle(&request)?;
     b.parameters.validate_linear()?;
     let args: eig::EigArgs = arguments(&request, &["speeds", "handlebar"], &[])?;
     limit("speeds", eig::speed_count(&args) as f64, MAX_SPEEDS as f64)?;
-    let (sweep, critical) = eig::analyse(&b.parameters, &args)?;
+    let (sweep, critical) = eig::analyse(&b.parameters, &args, Some(cancel))?;
     let report = eig::json_report(&b.parameters, &sweep, &critical);
     Ok(Bytes::from(
         serde_json::to_vec(&report).expect("JSON of finite numbers"),
@@ -179,7 +228,7 @@ const SIM_OPTIONS: [&str; 13] = [
     "linear",
 ];
 
-fn sim_work(request: Map<String, Value>) -> Result<Reply, ApiError> {
+fn sim_work(request: Map<String, Value>, cancel: &AtomicBool) -> Result<Reply, ApiError> {
     let b = bicycle(&request)?;
     b.parameters.validate()?;
     let args: sim::SimArgs = arguments(&request, &SIM_OPTIONS, &["trajectory", "format"])?;
@@ -197,7 +246,10 @@ fn sim_work(request: Map<String, Value>) -> Result<Reply, ApiError> {
         .get("format")
         .and_then(Value::as_str)
         .unwrap_or("json");
-    let control = bike_core::simulate::RunControl::default();
+    let control = bike_core::simulate::RunControl {
+        cancel: Some(cancel),
+        ..Default::default()
+    };
     let run = sim::simulate(&b.parameters, &args, &control)?;
     match format {
         "mcap" => {
@@ -231,7 +283,7 @@ pub async fn turns(state: State<Arc<AppState>>, body: Result<Bytes, BytesRejecti
     job(state.0, body, turns_work).await
 }
 
-fn turns_work(request: Map<String, Value>) -> Result<Reply, ApiError> {
+fn turns_work(request: Map<String, Value>, cancel: &AtomicBool) -> Result<Reply, ApiError> {
     let b = bicycle(&request)?;
     b.parameters.validate()?;
     let args: turns::FamiliesArgs = arguments(&request, &["max_step", "min_points"], &[])?;
@@ -240,7 +292,7 @@ fn turns_work(request: Map<String, Value>) -> Result<Reply, ApiError> {
         turns::family_points(&args) as f64,
         MAX_FAMILY_POINTS as f64,
     )?;
-    let (t, fams, _) = turns::families_of(&b.parameters, &args)?;
+    let (t, fams, _) = turns::families_of(&b.parameters, &args, Some(cancel))?;
     Ok(Reply::Json(turns::families_json(&b.parameters, &t, &fams)))
 }
 
@@ -249,7 +301,7 @@ pub async fn sweep(state: State<Arc<AppState>>, body: Result<Bytes, BytesRejecti
     job(state.0, body, sweep_work).await
 }
 
-fn sweep_work(request: Map<String, Value>) -> Result<Reply, ApiError> {
+fn sweep_work(request: Map<String, Value>, cancel: &AtomicBool) -> Result<Reply, ApiError> {
     let b = bicycle(&request)?;
     b.parameters.validate_linear()?;
     let args: sweep::SweepArgs = arguments(&request, &["vary", "speeds"], &[])?;
@@ -258,7 +310,7 @@ fn sweep_work(request: Map<String, Value>) -> Result<Reply, ApiError> {
         sweep::work(&args) as f64,
         MAX_SWEEP_WORK as f64,
     )?;
-    let s = sweep::compute(&b, &args, None, None)?;
+    let s = sweep::compute(&b, &args, Some(cancel), None)?;
     Ok(Reply::Json(sweep::json(&s)))
 }
 
@@ -269,7 +321,8 @@ pub async fn design(state: State<Arc<AppState>>, body: Result<Bytes, BytesReject
     job(state.0, body, design_work).await
 }
 
-fn design_work(request: Map<String, Value>) -> Result<Reply, ApiError> {
+/// Quick (one bicycle's quantities): not cancelled.
+fn design_work(request: Map<String, Value>, _: &AtomicBool) -> Result<Reply, ApiError> {
     if let Some(key) = request.keys().find(|k| *k != "bicycle") {
         return Err(ApiError::bad(format!(
             "unknown option `{key}` (options: bicycle)"
@@ -315,7 +368,8 @@ pub async fn response(
     job(state.0, body, response_work).await
 }
 
-fn response_work(request: Map<String, Value>) -> Result<Reply, ApiError> {
+/// Quick (one speed, at most [`MAX_FREQUENCIES`] frequencies): not cancelled.
+fn response_work(request: Map<String, Value>, _: &AtomicBool) -> Result<Reply, ApiError> {
     if let Some(key) = request
         .keys()
         .find(|k| !["bicycle", "speed", "frequencies"].contains(&k.as_str()))

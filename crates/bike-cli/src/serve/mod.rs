@@ -35,12 +35,20 @@ pub struct ServeArgs {
     /// Open the page in the default browser.
     #[arg(long)]
     open: bool,
+    /// The most computations that may wait or run at once; beyond them a request is
+    /// answered 503 with Retry-After.
+    #[arg(long, default_value_t = 1024, value_parser = clap::value_parser!(u32).range(1..))]
+    max_queued: u32,
 }
 
 /// What the handlers share.
 pub struct AppState {
     /// One permit per core: the CPU jobs that may run at once.
-    pub jobs: tokio::sync::Semaphore,
+    pub jobs: Arc<tokio::sync::Semaphore>,
+    /// The CPU jobs waiting for a permit or running.
+    pub queued: Arc<std::sync::atomic::AtomicUsize>,
+    /// The most jobs that may wait or run (`--max-queued`).
+    pub max_queued: usize,
     /// The bicycle the page opens with, as a request names it.
     pub default_spec: serde_json::Value,
     /// The last eigenvalue answers.
@@ -53,6 +61,7 @@ pub fn app(state: Arc<AppState>) -> Router {
         .route("/", get(assets::index))
         .route("/assets/{name}", get(assets::asset))
         .route("/api/presets", get(api::presets))
+        .route("/api/status", get(api::status))
         .route("/api/eig", post(api::eig))
         .route("/api/sim", post(api::sim))
         .route("/api/turns", post(api::turns))
@@ -67,7 +76,7 @@ pub fn app(state: Arc<AppState>) -> Router {
 
 /// The state of a server whose page opens with `bicycle` (resolved here, where files may be
 /// read: the operator named it).
-pub fn state(bicycle: &str) -> Result<Arc<AppState>, Failure> {
+pub fn state(bicycle: &str, max_queued: usize) -> Result<Arc<AppState>, Failure> {
     let b = crate::commands::load_bicycle(bicycle)?;
     let default_spec = match (bike_core::bicycles::preset(bicycle), &b.design) {
         (Some(_), _) => serde_json::Value::String(bicycle.to_string()),
@@ -78,12 +87,18 @@ pub fn state(bicycle: &str) -> Result<Arc<AppState>, Failure> {
         }
         (None, None) => b.parameters.to_json_value(),
     };
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     Ok(Arc::new(AppState {
-        jobs: tokio::sync::Semaphore::new(cores),
+        jobs: Arc::new(tokio::sync::Semaphore::new(cores())),
+        queued: Arc::default(),
+        max_queued,
         default_spec,
         answers: cache::AnswerCache::default(),
     }))
+}
+
+/// The cores, one CPU job each.
+fn cores() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
 }
 
 /// Connections that may wait to be accepted. The operating system's default of 128 drops
@@ -110,7 +125,7 @@ async fn listen_on(host: &str, port: u16) -> std::io::Result<tokio::net::TcpList
 }
 
 pub fn run(a: ServeArgs) -> Result<(), Failure> {
-    let state = state(&a.bicycle)?;
+    let state = state(&a.bicycle, a.max_queued as usize)?;
     let runtime = tokio::runtime::Builder::new_multi_thread()
         .enable_all()
         .build()

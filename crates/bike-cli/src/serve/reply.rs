@@ -32,6 +32,16 @@ impl ApiError {
         }
     }
 
+    /// Too many jobs waiting already (503, with `Retry-After`).
+    pub fn busy(max_queued: usize) -> Self {
+        ApiError {
+            status: StatusCode::SERVICE_UNAVAILABLE,
+            message: format!(
+                "the server is busy: {max_queued} requests are waiting or running; retry in a second"
+            ),
+        }
+    }
+
     /// Bad input (400).
     pub fn bad(message: impl Into<String>) -> Self {
         ApiError {
@@ -70,7 +80,13 @@ impl From<bike_core::BikeError> for ApiError {
 
 impl IntoResponse for ApiError {
     fn into_response(self) -> Response {
-        json_response(self.status, &json!({"error": self.message}))
+        let mut response = json_response(self.status, &json!({"error": self.message}));
+        if self.status == StatusCode::SERVICE_UNAVAILABLE {
+            response
+                .headers_mut()
+                .insert(header::RETRY_AFTER, header::HeaderValue::from_static("1"));
+        }
+        response
     }
 }
 

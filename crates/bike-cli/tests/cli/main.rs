@@ -10,6 +10,7 @@ mod outputs;
 mod params;
 mod reference;
 mod serve;
+mod serve_misuse;
 mod sweep;
 mod turns;
 

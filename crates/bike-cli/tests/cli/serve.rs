@@ -488,6 +488,103 @@ fn an_oversized_body_is_refused_before_it_is_sent() {
     assert!(reply.contains("larger than the limit"), "{reply}");
 }
 
+/// The server's count of CPU jobs waiting or running (`GET /api/status`).
+fn jobs(server: &Server) -> (u64, u64) {
+    let (status, v) = {
+        let (status, bytes) = server.request("GET", "/api/status", b"");
+        (status, serde_json::from_slice::<Value>(&bytes).unwrap())
+    };
+    assert_eq!(status, 200, "{v}");
+    (
+        v["queued"].as_u64().unwrap(),
+        v["running"].as_u64().unwrap(),
+    )
+}
+
+/// The finest steady-turn families a request may ask for: about 1.2 s of one core here.
+fn heavy_request(server: &Server) -> Vec<u8> {
+    let body = json!({"bicycle": "benchmark", "max_step": "0.001", "min_points": 5000}).to_string();
+    [
+        server.head("POST", "/api/turns", body.len()).into_bytes(),
+        body.into_bytes(),
+    ]
+    .concat()
+}
+
+/// Six clients send the finest families request and go away. The server cancels their
+/// work: it is idle again well within the time one of them takes (1.2 s here; the work is
+/// checked for cancellation every 256 continuation steps), and answers the next request.
+#[test]
+fn abandoned_requests_are_cancelled() {
+    let server = Server::start(&[]);
+    let request = heavy_request(&server);
+    let clients: Vec<TcpStream> = (0..6)
+        .map(|_| {
+            let mut stream = TcpStream::connect(&server.address).unwrap();
+            stream.write_all(&request).unwrap();
+            stream
+        })
+        .collect();
+    // Until every request has arrived and two are computing.
+    let start = std::time::Instant::now();
+    while jobs(&server) != (6, 2) {
+        assert!(start.elapsed().as_secs() < 30, "{:?}", jobs(&server));
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    drop(clients);
+    let gone = std::time::Instant::now();
+    while jobs(&server) != (0, 0) {
+        assert!(
+            gone.elapsed().as_secs_f64() < 0.5,
+            "still computing for clients that went away: {:?}",
+            jobs(&server)
+        );
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    eprintln!(
+        "six abandoned families requests: idle {:.0} ms after the clients went away",
+        gone.elapsed().as_secs_f64() * 1e3
+    );
+    let (status, v) = server.post("/api/eig", &json!({"bicycle": "benchmark"}));
+    assert_eq!(status, 200, "{v}");
+}
+
+/// Beyond `--max-queued` jobs waiting or running, a request is answered 503 with
+/// Retry-After at once, and the jobs in progress are not disturbed.
+#[test]
+fn a_full_queue_answers_503_with_retry_after() {
+    let server = Server::start(&["--max-queued", "3"]);
+    let request = heavy_request(&server);
+    let clients: Vec<TcpStream> = (0..3)
+        .map(|_| {
+            let mut stream = TcpStream::connect(&server.address).unwrap();
+            stream.write_all(&request).unwrap();
+            stream
+        })
+        .collect();
+    let start = std::time::Instant::now();
+    while jobs(&server).0 != 3 {
+        assert!(start.elapsed().as_secs() < 30, "{:?}", jobs(&server));
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    let mut stream = TcpStream::connect(&server.address).unwrap();
+    stream.write_all(&request).unwrap();
+    let mut reply = Vec::new();
+    stream.read_to_end(&mut reply).unwrap();
+    let head = String::from_utf8_lossy(&reply).to_ascii_lowercase();
+    assert!(head.starts_with("http/1.1 503"), "{head}");
+    assert!(head.contains("retry-after: 1"), "{head}");
+    assert!(head.contains("the server is busy"), "{head}");
+    // The three are still there, and go when their clients do.
+    assert_eq!(jobs(&server).0, 3);
+    drop(clients);
+    let gone = std::time::Instant::now();
+    while jobs(&server) != (0, 0) {
+        assert!(gone.elapsed().as_secs_f64() < 1.0, "{:?}", jobs(&server));
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+}
+
 /// The server listens on loopback by default, warns for another address, and Ctrl-C stops
 /// it cleanly.
 #[test]
