@@ -76,6 +76,22 @@ pub fn register_font() {
     });
 }
 
+/// Write RGB `pixels` of a [`SIZE`] figure to `path` as PNG: 8 bits per channel, adaptive
+/// filtering (as plotters' own encoder did: the same filtered scanlines) and the default
+/// deflate level (it used the fastest: these files are about a third the size).
+pub fn write_png(path: &std::path::Path, pixels: &[u8]) -> Result<(), String> {
+    let file = std::fs::File::create(path).map_err(|e| e.to_string())?;
+    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), SIZE.0, SIZE.1);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_compression(png::Compression::Default);
+    encoder.set_filter(png::FilterType::Sub);
+    encoder.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
+    let mut writer = encoder.write_header().map_err(|e| e.to_string())?;
+    writer.write_image_data(pixels).map_err(|e| e.to_string())?;
+    writer.finish().map_err(|e| e.to_string())
+}
+
 /// A drawing error in words.
 pub fn failed<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>) -> String {
     e.to_string()
@@ -97,11 +113,19 @@ macro_rules! render {
                 frame.present()
             }),
             Some(false) => bike_core::io::output::write_with(path, |tmp| {
-                let root = plotters::prelude::BitMapBackend::new(tmp, $crate::plot::SIZE)
+                let (w, h) = $crate::plot::SIZE;
+                let mut pixels = vec![0u8; 3 * w as usize * h as usize];
+                {
+                    let root = plotters::prelude::BitMapBackend::with_buffer(
+                        &mut pixels,
+                        $crate::plot::SIZE,
+                    )
                     .into_drawing_area();
-                let frame = $crate::plot::Frame::new(root, title)?;
-                $draw(&frame $(, $arg)*)?;
-                frame.present()
+                    let frame = $crate::plot::Frame::new(root, title)?;
+                    $draw(&frame $(, $arg)*)?;
+                    frame.present()?;
+                }
+                $crate::plot::write_png(tmp, &pixels)
             }),
             None => return $crate::plot::check_plot_path(path),
         };

@@ -83,8 +83,25 @@ fn eig_csv_output_and_plots_are_written_to_files() {
     assert!(svg_text.contains("<svg") && svg_text.contains("capsize"));
     let o = bike(&["eig", "--plot", png.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let bytes = std::fs::read(&png).unwrap();
-    assert_eq!(&bytes[1..4], b"PNG");
+    // The PNG decodes to the figure's size, on white, with the stable band drawn: its
+    // green at 70 % over white, (190, 228, 190) · 0.7 + 255 · 0.3, over a wide stretch.
+    let decoder = png::Decoder::new(std::fs::File::open(&png).unwrap());
+    let mut reader = decoder.read_info().unwrap();
+    let mut pixels = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut pixels).unwrap();
+    assert_eq!((info.width, info.height), (1200, 720));
+    assert_eq!(info.color_type, png::ColorType::Rgb);
+    assert_eq!(&pixels[..3], &[255, 255, 255]);
+    let band = [209.5, 236.1, 209.5];
+    let green = pixels
+        .chunks(3)
+        .filter(|p| {
+            p.iter()
+                .zip(band)
+                .all(|(&c, b)| (c as f64 - b).abs() <= 1.5)
+        })
+        .count();
+    assert!(green > 20_000, "{green} pixels of the stable band");
     // No temporary files are left behind.
     let names: Vec<_> = std::fs::read_dir(&dir)
         .unwrap()
