@@ -109,6 +109,36 @@ pub fn rows(obj: &Bound<'_, PyAny>, arg: &str, cols: usize) -> PyResult<Array2<f
     Ok(m.to_owned())
 }
 
+/// [`rows`] copied into `out` (cleared first, its capacity kept: a buffer reused from call
+/// to call allocates nothing): the number of rows.
+pub fn rows_into(
+    obj: &Bound<'_, PyAny>,
+    arg: &str,
+    cols: usize,
+    out: &mut Vec<f64>,
+) -> PyResult<usize> {
+    let a: PyArrayLike2<'_, f64, AllowTypeChange> = obj.extract().map_err(|_| {
+        bad(format!(
+            "`{arg}` must be a 2-D array of numbers of shape (n, {cols}), got {}",
+            describe(obj)
+        ))
+    })?;
+    let m = a.as_array();
+    if m.ncols() != cols {
+        return Err(bad(format!(
+            "`{arg}` must have shape (n, {cols}), got {}",
+            shape(m.shape())
+        )));
+    }
+    out.clear();
+    match m.as_slice() {
+        Some(contiguous) => out.extend_from_slice(contiguous),
+        None => out.extend(m.iter().copied()),
+    }
+    finite(arg, out.iter().copied())?;
+    Ok(m.nrows())
+}
+
 /// Whether `obj` is a 2-D array-like of numbers with `cols` columns (finite or not).
 pub fn table_shaped(obj: &Bound<'_, PyAny>, cols: usize) -> bool {
     obj.extract::<PyArrayLike2<'_, f64, AllowTypeChange>>()

@@ -147,6 +147,16 @@ fn matrix<'py, const R: usize, const C: usize>(
     Array2::from_shape_fn((R, C), |(i, j)| m[(i, j)]).into_pyarray(py)
 }
 
+/// The most numbers each buffer of [`BATCH_SCRATCH`] keeps between calls (8 MB).
+const BATCH_KEEP: usize = 1 << 20;
+
+thread_local! {
+    /// The copies of `q`, `u` and a torque table that [`Bicycle::accelerations_batch`]
+    /// reads while the GIL is released, kept between calls on this thread.
+    static BATCH_SCRATCH: std::cell::RefCell<(Vec<f64>, Vec<f64>, Vec<f64>)> =
+        const { std::cell::RefCell::new((Vec::new(), Vec::new(), Vec::new())) };
+}
+
 #[pymethods]
 impl Bicycle {
     #[doc = stub_doc!("Bicycle.pitch")]
@@ -219,69 +229,82 @@ impl Bicycle {
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let model = self.nonlinear()?;
         let method = self::method(method)?;
-        let (q, u) = (args::rows(q, "q", 8)?, args::rows(u, "u", 8)?);
-        if q.nrows() != u.nrows() {
-            return Err(args::bad(format!(
-                "`q` and `u` must have the same number of rows, got shapes {} and {}",
-                args::shape(q.shape()),
-                args::shape(u.shape())
-            )));
-        }
-        let n = q.nrows();
-        let table = torques.filter(|t| !t.is_none()).and_then(|t| {
-            args::rows(t, "torques", 3)
-                .or_else(|_| args::rows(t, "torques", 2))
-                .ok()
-        });
-        let tau: Vec<Torques> = match table {
-            Some(t) => {
-                if t.nrows() != n {
-                    return Err(args::bad(format!(
-                        "`torques` must be one pair (or triple) or have shape ({n}, 2) or \
-                         ({n}, 3), got {}",
-                        args::shape(t.shape())
-                    )));
-                }
-                t.rows()
-                    .into_iter()
-                    .map(|r| Torques {
-                        lean: r[0],
-                        steer: r[1],
-                        drive: r.get(2).copied().unwrap_or(0.0),
-                    })
-                    .collect()
+        // The inputs are copied (the GIL is released while they are read) into buffers kept
+        // from call to call on this thread, and the accelerations written straight into the
+        // array returned: one fresh allocation per call, not five (the fresh pages of a
+        // batch of 10,000 states cost it about a third of its time in page faults).
+        BATCH_SCRATCH.with_borrow_mut(|scratch| {
+            let (qs, us, ts) = (&mut scratch.0, &mut scratch.1, &mut scratch.2);
+            let n = args::rows_into(q, "q", 8, qs)?;
+            let rows = args::rows_into(u, "u", 8, us)?;
+            if rows != n {
+                return Err(args::bad(format!(
+                    "`q` and `u` must have the same number of rows, got shapes ({n}, 8) and ({rows}, 8)"
+                )));
             }
-            None => vec![torques_from(torques)?; n],
-        };
-        let states: Vec<FullState> = (0..n)
-            .map(|i| FullState {
-                q: std::array::from_fn(|k| q[(i, k)]),
-                u: std::array::from_fn(|k| u[(i, k)]),
-            })
-            .collect();
-        let evaluate = |cancel: Option<&AtomicBool>| {
-            let mut out = Vec::with_capacity(n);
-            for (i, (s, t)) in states.iter().zip(&tau).enumerate() {
-                if i % 1024 == 0 && cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
-                    return Err((i, bike_core::BikeError::Interrupted));
+            let per_state = match torques.filter(|t| !t.is_none()) {
+                Some(t) if args::table_shaped(t, 3) || args::table_shaped(t, 2) => {
+                    let cols = if args::table_shaped(t, 3) { 3 } else { 2 };
+                    let rows = args::rows_into(t, "torques", cols, ts)?;
+                    if rows != n {
+                        return Err(args::bad(format!(
+                            "`torques` must be one pair (or triple) or have shape ({n}, 2) or \
+                             ({n}, 3), got ({rows}, {cols})"
+                        )));
+                    }
+                    Some(cols)
                 }
-                out.push(model.udot(s, *t, method).map_err(|e| (i, e))?);
+                _ => None,
+            };
+            let fixed = match per_state {
+                Some(_) => Torques::default(),
+                None => torques_from(torques)?,
+            };
+            let torque = |i: usize| match per_state {
+                Some(cols) => Torques {
+                    lean: ts[i * cols],
+                    steer: ts[i * cols + 1],
+                    drive: if cols == 3 { ts[i * cols + 2] } else { 0.0 },
+                },
+                None => fixed,
+            };
+            let evaluate = |cancel: Option<&AtomicBool>| {
+                let mut out = Array2::<f64>::zeros((n, 8));
+                for (i, mut row) in out.rows_mut().into_iter().enumerate() {
+                    if i % 1024 == 0 && cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+                        return Err((i, bike_core::BikeError::Interrupted));
+                    }
+                    let state = FullState {
+                        q: std::array::from_fn(|k| qs[8 * i + k]),
+                        u: std::array::from_fn(|k| us[8 * i + k]),
+                    };
+                    let udot = model.udot(&state, torque(i), method).map_err(|e| (i, e))?;
+                    for (o, a) in row.iter_mut().zip(udot) {
+                        *o = a;
+                    }
+                }
+                Ok(out)
+            };
+            // Short batches run in place; long ones where Ctrl-C can stop them.
+            let udot = if n <= 100_000 {
+                py.detach(|| evaluate(None))
+            } else {
+                crate::interrupt::raising(py, |c| evaluate(Some(c)))?
+            };
+            let udot = udot.map_err(|(i, e)| {
+                let err = to_py(e);
+                let message = format!("state {i}: {}", err.value(py));
+                let err_type = err.get_type(py);
+                PyErr::from_type(err_type, message)
+            })?;
+            // Keep what a batch of up to 131,072 states needs, no more.
+            for buffer in [qs, us, ts] {
+                if buffer.capacity() > BATCH_KEEP {
+                    *buffer = Vec::new();
+                }
             }
-            Ok(out)
-        };
-        // Short batches run in place; long ones where Ctrl-C can stop them.
-        let udot = if n <= 100_000 {
-            py.detach(|| evaluate(None))
-        } else {
-            crate::interrupt::raising(py, |c| evaluate(Some(c)))?
-        };
-        let udot = udot.map_err(|(i, e)| {
-            let err = to_py(e);
-            let message = format!("state {i}: {}", err.value(py));
-            let err_type = err.get_type(py);
-            PyErr::from_type(err_type, message)
-        })?;
-        Ok(Array2::from_shape_fn((n, 8), |(i, k)| udot[i][k]).into_pyarray(py))
+            Ok(udot.into_pyarray(py))
+        })
     }
     #[doc = stub_doc!("Bicycle.contact_forces")]
     #[pyo3(signature = (state, torques=None))]
