@@ -2,9 +2,9 @@
 //!
 //! The server is a shell like the rest of the CLI: its endpoints ([`api`]) parse a request,
 //! run the analysis of the CLI command of the same name and answer that command's JSON. The
-//! page's HTML, CSS and JavaScript modules are compiled into the binary ([`assets`]); nothing
-//! is fetched from elsewhere. CPU work runs on blocking threads, at most one job per core, so
-//! a long request (the steady-turn families) leaves the other cores to the sliders. Ctrl-C
+//! page's HTML, CSS and JavaScript modules are compiled into the binary (the `assets`
+//! module); nothing is fetched from elsewhere. CPU work runs on blocking threads, at most one
+//! job per core, so a long request (the steady-turn families) leaves the other cores to the sliders. Ctrl-C
 //! (or SIGTERM) lets the requests in progress finish and stops.
 
 pub mod api;
