@@ -90,21 +90,32 @@ pub fn numbers(obj: &Bound<'_, PyAny>, arg: &str) -> PyResult<Vec<f64>> {
     Ok(a.as_array().to_vec())
 }
 
-/// An `(n, cols)` array of finite numbers from any 2-D array-like.
-pub fn rows(obj: &Bound<'_, PyAny>, arg: &str, cols: usize) -> PyResult<Array2<f64>> {
-    let a: PyArrayLike2<'_, f64, AllowTypeChange> = obj.extract().map_err(|_| {
+/// An `(n, cols)` array-like of numbers, as a numpy array (a view where it is one of
+/// doubles already), its shape checked but not its numbers.
+fn table<'py>(
+    obj: &Bound<'py, PyAny>,
+    arg: &str,
+    cols: usize,
+) -> PyResult<PyArrayLike2<'py, f64, AllowTypeChange>> {
+    let a: PyArrayLike2<'py, f64, AllowTypeChange> = obj.extract().map_err(|_| {
         bad(format!(
             "`{arg}` must be a 2-D array of numbers of shape (n, {cols}), got {}",
             describe(obj)
         ))
     })?;
-    let m = a.as_array();
-    if m.ncols() != cols {
+    if a.as_array().ncols() != cols {
         return Err(bad(format!(
             "`{arg}` must have shape (n, {cols}), got {}",
-            shape(m.shape())
+            shape(a.as_array().shape())
         )));
     }
+    Ok(a)
+}
+
+/// An `(n, cols)` array of finite numbers from any 2-D array-like.
+pub fn rows(obj: &Bound<'_, PyAny>, arg: &str, cols: usize) -> PyResult<Array2<f64>> {
+    let a = table(obj, arg, cols)?;
+    let m = a.as_array();
     finite(arg, m.iter().copied())?;
     Ok(m.to_owned())
 }
@@ -117,19 +128,8 @@ pub fn rows_into(
     cols: usize,
     out: &mut Vec<f64>,
 ) -> PyResult<usize> {
-    let a: PyArrayLike2<'_, f64, AllowTypeChange> = obj.extract().map_err(|_| {
-        bad(format!(
-            "`{arg}` must be a 2-D array of numbers of shape (n, {cols}), got {}",
-            describe(obj)
-        ))
-    })?;
+    let a = table(obj, arg, cols)?;
     let m = a.as_array();
-    if m.ncols() != cols {
-        return Err(bad(format!(
-            "`{arg}` must have shape (n, {cols}), got {}",
-            shape(m.shape())
-        )));
-    }
     out.clear();
     match m.as_slice() {
         Some(contiguous) => out.extend_from_slice(contiguous),

@@ -242,9 +242,12 @@ impl Bicycle {
                     "`q` and `u` must have the same number of rows, got shapes ({n}, 8) and ({rows}, 8)"
                 )));
             }
-            let per_state = match torques.filter(|t| !t.is_none()) {
-                Some(t) if args::table_shaped(t, 3) || args::table_shaped(t, 2) => {
-                    let cols = if args::table_shaped(t, 3) { 3 } else { 2 };
+            // A table of torques per state: (n, 3) with the drive, or (n, 2).
+            let table = torques
+                .filter(|t| !t.is_none())
+                .and_then(|t| Some((t, [3, 2].into_iter().find(|&c| args::table_shaped(t, c))?)));
+            let per_state = match table {
+                Some((t, cols)) => {
                     let rows = args::rows_into(t, "torques", cols, ts)?;
                     if rows != n {
                         return Err(args::bad(format!(
@@ -254,7 +257,7 @@ impl Bicycle {
                     }
                     Some(cols)
                 }
-                _ => None,
+                None => None,
             };
             let fixed = match per_state {
                 Some(_) => Torques::default(),

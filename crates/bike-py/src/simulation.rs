@@ -306,10 +306,9 @@ impl Simulation {
         key: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let name = key.extract::<String>().ok();
-        match name.as_deref() {
-            Some(n) if KEYS.contains(&n) => slf.getattr(n),
-            Some(n) if channel(n).is_some() => {
-                let (rate, i) = channel(n).expect("checked");
+        match name.as_deref().map(|n| (n, channel(n))) {
+            Some((n, _)) if KEYS.contains(&n) => slf.getattr(n),
+            Some((_, Some((rate, i)))) => {
                 let run = &slf.get().run;
                 let rows = if rate { &run.u } else { &run.q };
                 let column = Array1::from_iter(rows.iter().map(|r| r[i]));

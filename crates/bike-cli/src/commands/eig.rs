@@ -50,9 +50,8 @@ pub fn run(args: EigArgs) -> Result<(), Failure> {
     emit(&text, args.out.output.as_deref())
 }
 
-/// The eigenvalue sweep and critical speeds of `p` as `args` ask (speeds, handlebar).
-/// The eigenvalue sweep and critical speeds `args` asks for; `cancel` stops the sweep with
-/// `Interrupted` (the server sets it when a client goes away).
+/// The eigenvalue sweep and critical speeds of `p` as `args` ask (speeds, handlebar);
+/// `cancel` stops the sweep with `Interrupted` (the server sets it when a client goes away).
 pub fn analyse(
     p: &Parameters,
     args: &EigArgs,

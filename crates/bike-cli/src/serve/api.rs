@@ -148,7 +148,7 @@ pub async fn presets(State(state): State<Arc<AppState>>) -> Response {
 /// `GET /api/status`: the CPU jobs waiting or running (`queued`), those running
 /// (`running`), and the most that may wait or run (`max_queued`).
 pub async fn status(State(state): State<Arc<AppState>>) -> Response {
-    let running = super::cores() - state.jobs.available_permits();
+    let running = state.job_slots - state.jobs.available_permits();
     json_response(
         StatusCode::OK,
         &json!({

@@ -4,8 +4,8 @@
 //! run the analysis of the CLI command of the same name and answer that command's JSON. The
 //! page's HTML, CSS and JavaScript modules are compiled into the binary (the `assets`
 //! module); nothing is fetched from elsewhere. CPU work runs on blocking threads, at most one
-//! job per core, so a long request (the steady-turn families) leaves the other cores to the sliders. Ctrl-C
-//! (or SIGTERM) lets the requests in progress finish and stops.
+//! job per core, so a long request (the steady-turn families) leaves the other cores to the
+//! sliders. Ctrl-C (or SIGTERM) lets the requests in progress finish and stops.
 
 pub mod api;
 mod assets;
@@ -45,6 +45,8 @@ pub struct ServeArgs {
 pub struct AppState {
     /// One permit per core: the CPU jobs that may run at once.
     pub jobs: Arc<tokio::sync::Semaphore>,
+    /// The permits `jobs` started with (the cores).
+    pub job_slots: usize,
     /// The CPU jobs waiting for a permit or running.
     pub queued: Arc<std::sync::atomic::AtomicUsize>,
     /// The most jobs that may wait or run (`--max-queued`).
@@ -87,18 +89,15 @@ pub fn state(bicycle: &str, max_queued: usize) -> Result<Arc<AppState>, Failure>
         }
         (None, None) => b.parameters.to_json_value(),
     };
+    let slots = std::thread::available_parallelism().map_or(1, |n| n.get());
     Ok(Arc::new(AppState {
-        jobs: Arc::new(tokio::sync::Semaphore::new(cores())),
+        jobs: Arc::new(tokio::sync::Semaphore::new(slots)),
+        job_slots: slots,
         queued: Arc::default(),
         max_queued,
         default_spec,
         answers: cache::AnswerCache::default(),
     }))
-}
-
-/// The cores, one CPU job each.
-fn cores() -> usize {
-    std::thread::available_parallelism().map_or(1, |n| n.get())
 }
 
 /// Connections that may wait to be accepted. The operating system's default of 128 drops

@@ -511,39 +511,51 @@ fn heavy_request(server: &Server) -> Vec<u8> {
     .concat()
 }
 
+/// `n` clients that have sent `request` and wait for their answers (they go when dropped).
+fn clients(server: &Server, request: &[u8], n: usize) -> Vec<TcpStream> {
+    (0..n)
+        .map(|_| {
+            let mut stream = TcpStream::connect(&server.address).unwrap();
+            stream.write_all(request).unwrap();
+            stream
+        })
+        .collect()
+}
+
+/// Wait until the server's (queued, running) jobs satisfy `done`, polling; fail with `what`
+/// if they do not within `limit` s. The time it took.
+fn wait_for(server: &Server, limit: f64, what: &str, done: impl Fn((u64, u64)) -> bool) -> f64 {
+    let start = std::time::Instant::now();
+    while !done(jobs(server)) {
+        assert!(
+            start.elapsed().as_secs_f64() < limit,
+            "{what}: {:?}",
+            jobs(server)
+        );
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    start.elapsed().as_secs_f64()
+}
+
 /// Six clients send the finest families request and go away. The server cancels their
 /// work: it is idle again well within the time one of them takes (1.2 s here; the work is
 /// checked for cancellation every 256 continuation steps), and answers the next request.
 #[test]
 fn abandoned_requests_are_cancelled() {
     let server = Server::start(&[]);
-    let request = heavy_request(&server);
-    let clients: Vec<TcpStream> = (0..6)
-        .map(|_| {
-            let mut stream = TcpStream::connect(&server.address).unwrap();
-            stream.write_all(&request).unwrap();
-            stream
-        })
-        .collect();
+    let waiting = clients(&server, &heavy_request(&server), 6);
     // Until every request has arrived and two are computing.
-    let start = std::time::Instant::now();
-    while jobs(&server) != (6, 2) {
-        assert!(start.elapsed().as_secs() < 30, "{:?}", jobs(&server));
-        std::thread::sleep(std::time::Duration::from_millis(10));
-    }
-    drop(clients);
-    let gone = std::time::Instant::now();
-    while jobs(&server) != (0, 0) {
-        assert!(
-            gone.elapsed().as_secs_f64() < 0.5,
-            "still computing for clients that went away: {:?}",
-            jobs(&server)
-        );
-        std::thread::sleep(std::time::Duration::from_millis(5));
-    }
+    wait_for(&server, 30.0, "the six requests", |j| j == (6, 2));
+    drop(waiting);
+    let idle = wait_for(
+        &server,
+        0.5,
+        "still computing for clients that went away",
+        |j| j == (0, 0),
+    );
     eprintln!(
         "six abandoned families requests: idle {:.0} ms after the clients went away",
-        gone.elapsed().as_secs_f64() * 1e3
+        idle * 1e3
     );
     let (status, v) = server.post("/api/eig", &json!({"bicycle": "benchmark"}));
     assert_eq!(status, 200, "{v}");
@@ -555,18 +567,8 @@ fn abandoned_requests_are_cancelled() {
 fn a_full_queue_answers_503_with_retry_after() {
     let server = Server::start(&["--max-queued", "3"]);
     let request = heavy_request(&server);
-    let clients: Vec<TcpStream> = (0..3)
-        .map(|_| {
-            let mut stream = TcpStream::connect(&server.address).unwrap();
-            stream.write_all(&request).unwrap();
-            stream
-        })
-        .collect();
-    let start = std::time::Instant::now();
-    while jobs(&server).0 != 3 {
-        assert!(start.elapsed().as_secs() < 30, "{:?}", jobs(&server));
-        std::thread::sleep(std::time::Duration::from_millis(10));
-    }
+    let waiting = clients(&server, &request, 3);
+    wait_for(&server, 30.0, "the three requests", |j| j.0 == 3);
     let mut stream = TcpStream::connect(&server.address).unwrap();
     stream.write_all(&request).unwrap();
     let mut reply = Vec::new();
@@ -577,12 +579,8 @@ fn a_full_queue_answers_503_with_retry_after() {
     assert!(head.contains("the server is busy"), "{head}");
     // The three are still there, and go when their clients do.
     assert_eq!(jobs(&server).0, 3);
-    drop(clients);
-    let gone = std::time::Instant::now();
-    while jobs(&server) != (0, 0) {
-        assert!(gone.elapsed().as_secs_f64() < 1.0, "{:?}", jobs(&server));
-        std::thread::sleep(std::time::Duration::from_millis(5));
-    }
+    drop(waiting);
+    wait_for(&server, 1.0, "still computing", |j| j == (0, 0));
 }
 
 /// The server listens on loopback by default, warns for another address, and Ctrl-C stops

@@ -151,7 +151,9 @@ pub struct Settling<'a> {
 }
 
 impl Settling<'_> {
-    /// How far inside the band the integrated state `y` is (negative outside).
+    /// How far inside the band the integrated state `y` is (negative outside): `y[3]`,
+    /// `y[4]` are lean and steer, `y[7]`, `y[8]` their rates (the layout of
+    /// `evaluation::configuration`).
     fn margin<const N: usize>(&self, y: &[f64; N]) -> f64 {
         self.tolerance - y[3].abs().max(y[4].abs()).max(y[7].abs()).max(y[8].abs())
     }

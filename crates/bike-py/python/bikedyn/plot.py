@@ -111,8 +111,9 @@ def eigenvalues(
     # The band around zero that decides stability, as bike eig draws it (and the band of
     # the bicycles already drawn on these axes).
     finite = ev[np.isfinite(ev)]
-    lo = min(0.0, float(np.min(finite.real, initial=0.0)), -float(np.max(np.abs(finite.imag), initial=0.0)))
-    hi = max(0.0, float(np.max(finite.real, initial=0.0)), float(np.max(np.abs(finite.imag), initial=0.0)))
+    reach = float(np.max(np.abs(finite.imag), initial=0.0))
+    lo = min(float(np.min(finite.real, initial=0.0)), -reach)
+    hi = max(float(np.max(finite.real, initial=0.0)), reach)
     y0, y1 = max(lo, -10.0) - 0.5, min(hi, 10.0) + 0.5
     if not fresh:
         y0, y1 = min(y0, ax.get_ylim()[0]), max(y1, ax.get_ylim()[1])
