@@ -145,6 +145,26 @@ pub enum ParameterError {
         /// The model's assumption that fixes it.
         assumption: &'static str,
     },
+    /// A bench measurement (a key of a BicycleParameters `<Name>Measured.txt` file: `dF`,
+    /// `TcB1`, `alphaH2`, …) that is missing, not finite or out of range, or a set of them
+    /// that determines nothing (pendulum lines that do not intersect, a singular fit).
+    #[error("bench measurement `{key}`{location}: {reason}")]
+    Measurement {
+        /// The measurement key (or keys, `alphaB1, alphaB2`) as written.
+        key: String,
+        /// Where it was found (`" (line 3)"`), or empty.
+        location: String,
+        /// What is wrong, with the value and the units (`must be positive, got -1.2 s`).
+        reason: String,
+    },
+    /// A pendulum record (time and rate columns) from which no period can be fitted.
+    #[error("pendulum record{location}: {reason}")]
+    Record {
+        /// The file and line, as far as known (`" swing.csv (line 4)"`), or empty.
+        location: String,
+        /// What is wrong (`12 samples, at least 20 are needed`).
+        reason: String,
+    },
     /// A parameter file that cannot be read.
     #[error("cannot read parameter file {path}: {source}")]
     Io {
