@@ -11,10 +11,14 @@
 //! assembly of the benchmark paper's appendix, the bodies built from simple solids
 //! ([`geometry`](crate::geometry)) and the principal parameter sets all use them.
 
+use crate::scalar::{Real, re};
 use nalgebra::{Matrix3, Vector3};
 
 /// A rigid body: mass (kg), mass centre (m) and inertia tensor about the mass centre (kg m²),
 /// in the benchmark axes.
+///
+/// Generic over the scalar ([`Real`]: `f64`, the default, or a dual number), so that the
+/// mass geometry of a bicycle can be differentiated with respect to its parameters.
 ///
 /// ```
 /// use bike_core::RigidBody;
@@ -31,24 +35,30 @@ use nalgebra::{Matrix3, Vector3};
 /// assert!((rest.centre - b.centre).norm() < 1e-15 && rest.inertia.norm() < 1e-15);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RigidBody {
+pub struct RigidBody<T: Real = f64> {
     /// Mass, kg.
-    pub mass: f64,
+    pub mass: T,
     /// Mass centre, m.
-    pub centre: Vector3<f64>,
+    pub centre: Vector3<T>,
     /// Inertia tensor about the mass centre, kg m².
-    pub inertia: Matrix3<f64>,
+    pub inertia: Matrix3<T>,
 }
 
 /// The parallel-axis term `m (|d|² 1 − d dᵀ)` of a mass `m` (kg) at offset `d` (m): what its
 /// inertia gains about a point `d` away from it.
-pub fn parallel_axis(mass: f64, d: &Vector3<f64>) -> Matrix3<f64> {
-    (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * mass
+pub fn parallel_axis<T: Real>(mass: T, d: &Vector3<T>) -> Matrix3<T> {
+    let dd = d.x * d.x + d.y * d.y + d.z * d.z;
+    (Matrix3::identity() * dd - d * d.transpose()) * mass
 }
 
-impl RigidBody {
+/// `Σ f(part)` over the parts, starting from zero.
+fn sum_of<T: Real>(parts: &[RigidBody<T>], f: impl Fn(&RigidBody<T>) -> T) -> T {
+    parts.iter().fold(T::zero(), |acc, p| acc + f(p))
+}
+
+impl<T: Real> RigidBody<T> {
     /// A body of `mass` (kg) at `centre` (m) with `inertia` (kg m²) about its centre.
-    pub fn new(mass: f64, centre: Vector3<f64>, inertia: Matrix3<f64>) -> Self {
+    pub fn new(mass: T, centre: Vector3<T>, inertia: Matrix3<T>) -> Self {
         RigidBody {
             mass,
             centre,
@@ -57,52 +67,53 @@ impl RigidBody {
     }
 
     /// A point mass (kg) at `centre` (m).
-    pub fn point(mass: f64, centre: Vector3<f64>) -> Self {
+    pub fn point(mass: T, centre: Vector3<T>) -> Self {
         RigidBody::new(mass, centre, Matrix3::zeros())
     }
 
     /// A body symmetric about the x-z plane (the bicycle's plane of symmetry): mass (kg),
     /// mass centre `(x, 0, z)` (m) and the inertia `[xx, yy, zz, xz]` (kg m²) of the tensor
     /// `[[xx, 0, xz], [0, yy, 0], [xz, 0, zz]]`.
-    pub fn planar(mass: f64, x: f64, z: f64, [xx, yy, zz, xz]: [f64; 4]) -> Self {
+    pub fn planar(mass: T, x: T, z: T, [xx, yy, zz, xz]: [T; 4]) -> Self {
+        let o = T::zero();
         RigidBody::new(
             mass,
-            Vector3::new(x, 0.0, z),
-            Matrix3::new(xx, 0.0, xz, 0.0, yy, 0.0, xz, 0.0, zz),
+            Vector3::new(x, o, z),
+            Matrix3::new(xx, o, xz, o, yy, o, xz, o, zz),
         )
     }
 
     /// The inertia's entries `[xx, yy, zz, xz]` (kg m²), as [`planar`](Self::planar) takes
     /// them.
-    pub fn planar_inertia(&self) -> [f64; 4] {
+    pub fn planar_inertia(&self) -> [T; 4] {
         let i = &self.inertia;
         [i[(0, 0)], i[(1, 1)], i[(2, 2)], i[(0, 2)]]
     }
 
     /// The inertia tensor about `point` (m), kg m²: [`parallel_axis`] of the offset from
     /// `point` to the mass centre added to the central inertia.
-    pub fn inertia_about(&self, point: &Vector3<f64>) -> Matrix3<f64> {
+    pub fn inertia_about(&self, point: &Vector3<T>) -> Matrix3<T> {
         self.inertia + parallel_axis(self.mass, &(self.centre - point))
     }
 
     /// The moment of inertia about the line through `point` (m) along the unit vector
     /// `axis`, kg m².
-    pub fn moment_about_line(&self, point: &Vector3<f64>, axis: &Vector3<f64>) -> f64 {
+    pub fn moment_about_line(&self, point: &Vector3<T>, axis: &Vector3<T>) -> T {
         axis.dot(&(self.inertia_about(point) * axis))
     }
 
     /// The composite of `parts` moving as one: the sum of the masses, the mass-weighted mean
     /// of the centres (the origin for a massless composite), and the sum of the parts'
     /// inertias about it.
-    pub fn combine(parts: &[RigidBody]) -> Self {
-        let mass: f64 = parts.iter().map(|p| p.mass).sum();
-        let centre = if mass == 0.0 {
+    pub fn combine(parts: &[RigidBody<T>]) -> Self {
+        let mass = sum_of(parts, |p| p.mass);
+        let centre = if re(mass) == 0.0 {
             Vector3::zeros()
         } else {
             Vector3::new(
-                parts.iter().map(|p| p.mass * p.centre.x).sum::<f64>() / mass,
-                parts.iter().map(|p| p.mass * p.centre.y).sum::<f64>() / mass,
-                parts.iter().map(|p| p.mass * p.centre.z).sum::<f64>() / mass,
+                sum_of(parts, |p| p.mass * p.centre.x) / mass,
+                sum_of(parts, |p| p.mass * p.centre.y) / mass,
+                sum_of(parts, |p| p.mass * p.centre.z) / mass,
             )
         };
         let inertia = parts.iter().fold(Matrix3::zeros(), |acc, p| {
@@ -114,14 +125,13 @@ impl RigidBody {
     /// What remains of this composite once `parts` are taken out: the body `r` with
     /// `combine([r, parts…]) = self`. Its mass is this mass less the parts' (its centre the
     /// origin where nothing is left).
-    pub fn without(&self, parts: &[RigidBody]) -> Self {
-        let mass = self.mass - parts.iter().map(|p| p.mass).sum::<f64>();
-        let moment = self.centre * self.mass
-            - parts
-                .iter()
-                .map(|p| p.centre * p.mass)
-                .sum::<Vector3<f64>>();
-        let centre = if mass == 0.0 {
+    pub fn without(&self, parts: &[RigidBody<T>]) -> Self {
+        let mass = self.mass - sum_of(parts, |p| p.mass);
+        let parts_moment = parts
+            .iter()
+            .fold(Vector3::zeros(), |acc, p| acc + p.centre * p.mass);
+        let moment = self.centre * self.mass - parts_moment;
+        let centre = if re(mass) == 0.0 {
             Vector3::zeros()
         } else {
             moment / mass
@@ -147,7 +157,7 @@ mod tests {
     /// `m L²/3` about an end (the closed forms), by the parallel-axis theorem.
     #[test]
     fn the_parallel_axis_theorem_gives_the_rod_about_its_end() {
-        let (m, l) = (2.0, 1.5);
+        let (m, l) = (2.0f64, 1.5f64);
         let across = m * l * l / 12.0;
         let rod = RigidBody::new(
             m,
@@ -178,7 +188,7 @@ mod tests {
     /// the parts about it, and taking parts out undoes the combination.
     #[test]
     fn composites_add_and_remainders_subtract() {
-        let a = RigidBody::planar(2.0, 0.3, -0.9, [0.4, 0.5, 0.2, 0.05]);
+        let a = RigidBody::<f64>::planar(2.0, 0.3, -0.9, [0.4, 0.5, 0.2, 0.05]);
         let b = RigidBody::planar(1.5, 1.0, -0.4, [0.1, 0.2, 0.15, -0.02]);
         let c = RigidBody::point(0.7, Vector3::new(-0.2, 0.1, -0.3));
         let all = RigidBody::combine(&[a, b, c]);

@@ -8,54 +8,55 @@
 
 use super::CanonicalMatrices;
 use crate::parameters::Parameters;
+use crate::scalar::{Real, konst, re};
 use nalgebra::{Matrix2, Vector3};
 
 /// Whole-bicycle and front-assembly quantities of the benchmark appendix (eqs. A1–A22),
 /// SI units. Named as in the paper.
 #[allow(non_snake_case)]
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct AssemblyQuantities {
+pub struct AssemblyQuantities<T: Real = f64> {
     /// Total mass, kg (A1).
-    pub mT: f64,
+    pub mT: T,
     /// Total mass centre, x, m (A2).
-    pub xT: f64,
+    pub xT: T,
     /// Total mass centre, z, m (A3).
-    pub zT: f64,
+    pub zT: T,
     /// Total inertia about the rear contact, x, kg m² (A4).
-    pub ITxx: f64,
+    pub ITxx: T,
     /// Total product of inertia about the rear contact, xz, kg m² (A5).
-    pub ITxz: f64,
+    pub ITxz: T,
     /// Total inertia about the rear contact, z, kg m² (A6).
-    pub ITzz: f64,
+    pub ITzz: T,
     /// Front assembly mass, kg (A9).
-    pub mA: f64,
+    pub mA: T,
     /// Front assembly mass centre, x, m (A10).
-    pub xA: f64,
+    pub xA: T,
     /// Front assembly mass centre, z, m (A10).
-    pub zA: f64,
+    pub zA: T,
     /// Perpendicular distance of the front assembly's mass centre ahead of the steer axis, m (A12).
-    pub uA: f64,
+    pub uA: T,
     /// Front assembly inertia about the steer axis, kg m² (A13).
-    pub IAll: f64,
+    pub IAll: T,
     /// Front assembly product of inertia, steer axis and x through the rear contact, kg m² (A14).
-    pub IAlx: f64,
+    pub IAlx: T,
     /// Front assembly product of inertia, steer axis and z through the rear contact, kg m² (A15).
-    pub IAlz: f64,
+    pub IAlz: T,
     /// Ratio of trail to wheelbase times the cosine of the tilt, `c cos(lam) / w` (A16).
-    pub mu: f64,
+    pub mu: T,
     /// Rear wheel gyrostatic coefficient `IRyy / rR`, kg m (A17).
-    pub SR: f64,
+    pub SR: T,
     /// Front wheel gyrostatic coefficient `IFyy / rF`, kg m (A17).
-    pub SF: f64,
+    pub SF: T,
     /// `SR + SF`, kg m (A17).
-    pub ST: f64,
+    pub ST: T,
     /// Static moment of the front assembly about the steer axis `mA uA + mu mT xT`, kg m (A18).
-    pub SA: f64,
+    pub SA: T,
 }
 
-impl AssemblyQuantities {
+impl<T: Real> AssemblyQuantities<T> {
     /// Compute from a parameter set (not validated here).
-    pub fn new(p: &Parameters) -> Self {
+    pub fn new(p: &Parameters<T>) -> Self {
         let (s, k) = p.lam.sin_cos();
         // The whole bicycle about the rear contact (A1–A6) and the front assembly about its
         // mass centre (A9–A11), as rigid bodies.
@@ -74,7 +75,7 @@ impl AssemblyQuantities {
         let mu = p.c / p.w * k;
         // A wheel of zero radius is a skate: it does not spin (its polar moment is zero too,
         // see `Parameters::validate_linear`), so it has no gyrostatic coefficient.
-        let gyrostatic = |iyy: f64, r: f64| if r == 0.0 { 0.0 } else { iyy / r };
+        let gyrostatic = |iyy: T, r: T| if re(r) == 0.0 { T::zero() } else { iyy / r };
         let SR = gyrostatic(p.IRyy, p.rR);
         let SF = gyrostatic(p.IFyy, p.rF);
         let ST = SR + SF;
@@ -104,7 +105,10 @@ impl AssemblyQuantities {
 
 /// `M, C1, K0, K2` from the closed forms of the benchmark appendix (eqs. A23–A27).
 #[allow(non_snake_case)]
-pub fn canonical_matrices(p: &Parameters) -> CanonicalMatrices {
+///
+/// Generic over the scalar: with dual-number parameters ([`Parameters::map`]) it gives the
+/// matrices' exact derivatives with respect to them.
+pub fn canonical_matrices<T: Real>(p: &Parameters<T>) -> CanonicalMatrices<T> {
     let q = AssemblyQuantities::new(p);
     let (s, k) = p.lam.sin_cos();
     let AssemblyQuantities {
@@ -122,11 +126,17 @@ pub fn canonical_matrices(p: &Parameters) -> CanonicalMatrices {
         ..
     } = q;
     let m12 = IAlx + mu * ITxz;
-    let m = Matrix2::new(q.ITxx, m12, m12, IAll + 2.0 * mu * IAlz + mu * mu * ITzz);
+    let m = Matrix2::new(q.ITxx, m12, m12, IAll + mu * IAlz * 2.0 + mu * mu * ITzz);
     let k0 = Matrix2::new(mT * zT, -SA, -SA, -SA * s);
-    let k2 = Matrix2::new(0.0, (ST - mT * zT) * k / p.w, 0.0, (SA + SF * s) * k / p.w);
+    let zero = konst::<T>(0.0);
+    let k2 = Matrix2::new(
+        zero,
+        (ST - mT * zT) * k / p.w,
+        zero,
+        (SA + SF * s) * k / p.w,
+    );
     let c1 = Matrix2::new(
-        0.0,
+        zero,
         mu * ST + SF * k + ITxz * k / p.w - mu * mT * zT,
         -(mu * ST + SF * k),
         IAlz * k / p.w + mu * (SA + ITzz * k / p.w),

@@ -17,6 +17,7 @@ pub use response::*;
 
 use crate::error::ParameterError;
 use crate::parameters::Parameters;
+use crate::scalar::Real;
 use nalgebra::{Matrix2, Matrix4, Matrix4x2};
 
 /// The four 2×2 canonical matrices of the linearized bicycle (rows and columns: lean, steer).
@@ -24,15 +25,15 @@ use nalgebra::{Matrix2, Matrix4, Matrix4x2};
 /// Units: `M` kg m², `C1` kg m (multiplied by speed, m/s), `K0` kg m (multiplied by `g`),
 /// `K2` kg (multiplied by `v²`).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CanonicalMatrices {
+pub struct CanonicalMatrices<T: nalgebra::Scalar = f64> {
     /// Mass matrix `M`, symmetric positive definite.
-    pub m: Matrix2<f64>,
+    pub m: Matrix2<T>,
     /// Velocity-proportional damping-like matrix `C1`.
-    pub c1: Matrix2<f64>,
+    pub c1: Matrix2<T>,
     /// Gravity-proportional stiffness matrix `K0`, symmetric.
-    pub k0: Matrix2<f64>,
+    pub k0: Matrix2<T>,
     /// Velocity-squared-proportional stiffness matrix `K2`.
-    pub k2: Matrix2<f64>,
+    pub k2: Matrix2<T>,
 }
 
 /// The linear model at any speed: canonical matrices plus gravity.
@@ -151,22 +152,32 @@ impl LinearModel {
     /// Coefficients `[a0, a1, a2, a3, a4]` (ascending powers) of
     /// `det(M s² + v C1 s + g K0 + v² K2)`, whose roots are the eigenvalues of `A(v)`.
     pub fn characteristic_polynomial(&self, v: f64) -> [f64; 5] {
-        let m = &self.matrices.m;
-        let c = self.damping(v);
-        let k = self.stiffness(v);
-        let det = |x: &Matrix2<f64>, y: &Matrix2<f64>| {
-            // Mixed term of det(x + y) - det(x) - det(y).
-            x[(0, 0)] * y[(1, 1)] + y[(0, 0)] * x[(1, 1)]
-                - x[(0, 1)] * y[(1, 0)]
-                - y[(0, 1)] * x[(1, 0)]
-        };
-        let a4 = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
-        let a3 = det(m, &c);
-        let a2 = det(m, &k) + (c[(0, 0)] * c[(1, 1)] - c[(0, 1)] * c[(1, 0)]);
-        let a1 = det(&c, &k);
-        let a0 = k[(0, 0)] * k[(1, 1)] - k[(0, 1)] * k[(1, 0)];
-        [a0, a1, a2, a3, a4]
+        characteristic_coefficients(&self.matrices.m, &self.damping(v), &self.stiffness(v))
     }
+}
+
+/// Coefficients `[a0, a1, a2, a3, a4]` (ascending powers of `s`) of `det(M s² + C s + K)`
+/// for 2×2 matrices `M`, `C`, `K`: `a4 = det M`, `a3 = M ∧ C`, `a2 = M ∧ K + det C`,
+/// `a1 = C ∧ K`, `a0 = det K`, where `X ∧ Y = x11 y22 + y11 x22 − x12 y21 − y12 x21` is the
+/// mixed term of `det(X + Y)`. Generic over the scalar, so that derivatives of the
+/// coefficients with respect to parameters come exactly from dual numbers.
+pub fn characteristic_coefficients<T: Real>(
+    m: &Matrix2<T>,
+    c: &Matrix2<T>,
+    k: &Matrix2<T>,
+) -> [T; 5] {
+    let det = |x: &Matrix2<T>, y: &Matrix2<T>| {
+        // Mixed term of det(x + y) - det(x) - det(y).
+        x[(0, 0)] * y[(1, 1)] + y[(0, 0)] * x[(1, 1)]
+            - x[(0, 1)] * y[(1, 0)]
+            - y[(0, 1)] * x[(1, 0)]
+    };
+    let a4 = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
+    let a3 = det(m, c);
+    let a2 = det(m, k) + (c[(0, 0)] * c[(1, 1)] - c[(0, 1)] * c[(1, 0)]);
+    let a1 = det(c, k);
+    let a0 = k[(0, 0)] * k[(1, 1)] - k[(0, 1)] * k[(1, 0)];
+    [a0, a1, a2, a3, a4]
 }
 
 /// `(A, B)` of `x' = A x + B f` for `q'' = P q + R q' + S f`, state `x = [q, q']`.

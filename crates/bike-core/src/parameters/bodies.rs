@@ -5,22 +5,23 @@
 
 use super::Parameters;
 use crate::bodies::RigidBody;
+use crate::scalar::Real;
 use nalgebra::Vector3;
 
-impl Parameters {
+impl<T: Real> Parameters<T> {
     /// The rear wheel `R`: mass `mR` at its centre `(0, 0, -rR)`, diametral moment `IRxx`
     /// (about x and z) and polar moment `IRyy`.
-    pub fn rear_wheel(&self) -> RigidBody {
+    pub fn rear_wheel(&self) -> RigidBody<T> {
         RigidBody::planar(
             self.mR,
-            0.0,
+            T::zero(),
             -self.rR,
-            [self.IRxx, self.IRyy, self.IRxx, 0.0],
+            [self.IRxx, self.IRyy, self.IRxx, T::zero()],
         )
     }
 
     /// The rear frame `B` (with the rider): mass `mB` at `(xB, 0, zB)`, inertia `IB*`.
-    pub fn rear_frame(&self) -> RigidBody {
+    pub fn rear_frame(&self) -> RigidBody<T> {
         RigidBody::planar(
             self.mB,
             self.xB,
@@ -30,7 +31,7 @@ impl Parameters {
     }
 
     /// The front frame `H` (fork and handlebar): mass `mH` at `(xH, 0, zH)`, inertia `IH*`.
-    pub fn front_frame(&self) -> RigidBody {
+    pub fn front_frame(&self) -> RigidBody<T> {
         RigidBody::planar(
             self.mH,
             self.xH,
@@ -41,12 +42,12 @@ impl Parameters {
 
     /// The front wheel `F`: mass `mF` at its centre `(w, 0, -rF)`, diametral moment `IFxx`
     /// and polar moment `IFyy`.
-    pub fn front_wheel(&self) -> RigidBody {
+    pub fn front_wheel(&self) -> RigidBody<T> {
         RigidBody::planar(
             self.mF,
             self.w,
             -self.rF,
-            [self.IFxx, self.IFyy, self.IFxx, 0.0],
+            [self.IFxx, self.IFyy, self.IFxx, T::zero()],
         )
     }
 
@@ -58,7 +59,7 @@ impl Parameters {
     /// let whole = RigidBody::combine(&p.bodies());
     /// assert_eq!(whole.mass, 94.0); // 2 + 85 + 4 + 3 kg
     /// ```
-    pub fn bodies(&self) -> [RigidBody; 4] {
+    pub fn bodies(&self) -> [RigidBody<T>; 4] {
         [
             self.rear_wheel(),
             self.rear_frame(),
@@ -68,36 +69,36 @@ impl Parameters {
     }
 
     /// The whole bicycle `T = R + B + H + F` as one body (Meijaard et al. 2007, eqs. A1–A6).
-    pub fn whole_bicycle(&self) -> RigidBody {
+    pub fn whole_bicycle(&self) -> RigidBody<T> {
         RigidBody::combine(&self.bodies())
     }
 
     /// The front assembly `A = H + F`, what turns with the handlebar, as one body (eqs.
     /// A9–A11).
-    pub fn front_assembly(&self) -> RigidBody {
+    pub fn front_assembly(&self) -> RigidBody<T> {
         RigidBody::combine(&[self.front_frame(), self.front_wheel()])
     }
 
     /// The steer axis: its point on the ground, `(w + c, 0, 0)` (m), and its unit direction
     /// `(sin lam, 0, cos lam)`, down along the axis.
-    pub fn steer_axis(&self) -> (Vector3<f64>, Vector3<f64>) {
+    pub fn steer_axis(&self) -> (Vector3<T>, Vector3<T>) {
         let (s, k) = self.lam.sin_cos();
         (
-            Vector3::new(self.w + self.c, 0.0, 0.0),
-            Vector3::new(s, 0.0, k),
+            Vector3::new(self.w + self.c, T::zero(), T::zero()),
+            Vector3::new(s, T::zero(), k),
         )
     }
 
     /// The perpendicular distance of the front assembly's mass centre ahead of the steer
     /// axis, `uA = (xA − w − c) cos(lam) − zA sin(lam)`, m (eq. A12).
-    pub fn front_assembly_offset(&self) -> f64 {
+    pub fn front_assembly_offset(&self) -> T {
         let a = self.front_assembly();
         let (s, k) = self.lam.sin_cos();
         (a.centre.x - self.w - self.c) * k - a.centre.z * s
     }
 
     /// The front assembly's moment of inertia about the steer axis, `IAλλ`, kg m² (eq. A13).
-    pub fn front_assembly_steer_inertia(&self) -> f64 {
+    pub fn front_assembly_steer_inertia(&self) -> T {
         let (point, axis) = self.steer_axis();
         self.front_assembly().moment_about_line(&point, &axis)
     }

@@ -33,7 +33,9 @@ use serde::{Deserialize, Serialize};
 /// polar moment `I*yy`.
 ///
 /// Construct with [`Parameters::benchmark`] or from a file, then [`validate`](Self::validate);
-/// every analysis in this crate validates before it computes.
+/// every analysis in this crate validates before it computes. The scalar `T` is `f64`; a
+/// dual number ([`Parameters::map`]) differentiates the mass geometry and the canonical
+/// matrices with respect to the parameters (uncertainty propagation, [`crate::uncertainty`]).
 ///
 /// ```
 /// let p = bike_core::Parameters::benchmark();
@@ -42,62 +44,62 @@ use serde::{Deserialize, Serialize};
 /// ```
 #[allow(non_snake_case)]
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Parameters {
+pub struct Parameters<T = f64> {
     /// Optional human-readable name of the bicycle.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub name: Option<String>,
     /// Wheelbase, m.
-    pub w: f64,
+    pub w: T,
     /// Trail, m (positive when the steer axis meets the ground ahead of the front contact).
-    pub c: f64,
+    pub c: T,
     /// Steer axis tilt from vertical, rad (positive tilts the top backwards); `|lam| < pi/2`.
-    pub lam: f64,
+    pub lam: T,
     /// Gravitational acceleration, m/s².
-    pub g: f64,
+    pub g: T,
     /// Rear wheel radius, m.
-    pub rR: f64,
+    pub rR: T,
     /// Rear wheel mass, kg.
-    pub mR: f64,
+    pub mR: T,
     /// Rear wheel diametral moment of inertia, kg m².
-    pub IRxx: f64,
+    pub IRxx: T,
     /// Rear wheel polar moment of inertia, kg m².
-    pub IRyy: f64,
+    pub IRyy: T,
     /// Rear frame mass centre, x, m.
-    pub xB: f64,
+    pub xB: T,
     /// Rear frame mass centre, z, m (negative above the ground).
-    pub zB: f64,
+    pub zB: T,
     /// Rear frame mass, kg.
-    pub mB: f64,
+    pub mB: T,
     /// Rear frame moment of inertia about x, kg m².
-    pub IBxx: f64,
+    pub IBxx: T,
     /// Rear frame moment of inertia about y, kg m².
-    pub IByy: f64,
+    pub IByy: T,
     /// Rear frame moment of inertia about z, kg m².
-    pub IBzz: f64,
+    pub IBzz: T,
     /// Rear frame product of inertia xz, kg m².
-    pub IBxz: f64,
+    pub IBxz: T,
     /// Front frame mass centre, x, m.
-    pub xH: f64,
+    pub xH: T,
     /// Front frame mass centre, z, m (negative above the ground).
-    pub zH: f64,
+    pub zH: T,
     /// Front frame mass, kg.
-    pub mH: f64,
+    pub mH: T,
     /// Front frame moment of inertia about x, kg m².
-    pub IHxx: f64,
+    pub IHxx: T,
     /// Front frame moment of inertia about y, kg m².
-    pub IHyy: f64,
+    pub IHyy: T,
     /// Front frame moment of inertia about z, kg m².
-    pub IHzz: f64,
+    pub IHzz: T,
     /// Front frame product of inertia xz, kg m².
-    pub IHxz: f64,
+    pub IHxz: T,
     /// Front wheel radius, m.
-    pub rF: f64,
+    pub rF: T,
     /// Front wheel mass, kg.
-    pub mF: f64,
+    pub mF: T,
     /// Front wheel diametral moment of inertia, kg m².
-    pub IFxx: f64,
+    pub IFxx: T,
     /// Front wheel polar moment of inertia, kg m².
-    pub IFyy: f64,
+    pub IFyy: T,
 }
 
 /// The 26 benchmark keys, in the order of the benchmark paper's Table 1 as used by
@@ -215,6 +217,95 @@ impl Parameters {
             });
         }
         Ok(p)
+    }
+}
+
+impl<T: Copy> Parameters<T> {
+    /// The 26 values in [`PARAMETER_KEYS`] order.
+    pub fn values(&self) -> [T; 26] {
+        PARAMETER_KEYS.map(|k| field_value!(self, k))
+    }
+}
+
+impl<T> Parameters<T> {
+    /// A set from its 26 values in [`PARAMETER_KEYS`] order.
+    #[allow(non_snake_case)] // the benchmark keys
+    pub fn from_values(values: [T; 26], name: Option<String>) -> Self {
+        let [
+            w,
+            c,
+            lam,
+            g,
+            rR,
+            mR,
+            IRxx,
+            IRyy,
+            xB,
+            zB,
+            mB,
+            IBxx,
+            IByy,
+            IBzz,
+            IBxz,
+            xH,
+            zH,
+            mH,
+            IHxx,
+            IHyy,
+            IHzz,
+            IHxz,
+            rF,
+            mF,
+            IFxx,
+            IFyy,
+        ] = values;
+        Parameters {
+            name,
+            w,
+            c,
+            lam,
+            g,
+            rR,
+            mR,
+            IRxx,
+            IRyy,
+            xB,
+            zB,
+            mB,
+            IBxx,
+            IByy,
+            IBzz,
+            IBxz,
+            xH,
+            zH,
+            mH,
+            IHxx,
+            IHyy,
+            IHzz,
+            IHxz,
+            rF,
+            mF,
+            IFxx,
+            IFyy,
+        }
+    }
+}
+
+impl Parameters {
+    /// The same set in another scalar: `f(i, value)` for the parameter `PARAMETER_KEYS[i]`,
+    /// e.g. a dual number seeded on one parameter to differentiate with respect to it.
+    ///
+    /// ```
+    /// use bike_core::Parameters;
+    /// use num_dual::{Dual64, DualNum};
+    /// // d(mT)/d(mB) = 1: the total mass with the rear frame's mass seeded.
+    /// let p = Parameters::benchmark()
+    ///     .map(|i, x| if i == 10 { Dual64::from(x).derivative() } else { Dual64::from(x) });
+    /// assert_eq!(p.whole_bicycle().mass.eps, 1.0);
+    /// ```
+    pub fn map<U>(&self, mut f: impl FnMut(usize, f64) -> U) -> Parameters<U> {
+        let v = self.values();
+        Parameters::from_values(std::array::from_fn(|i| f(i, v[i])), self.name.clone())
     }
 }
 
