@@ -2,6 +2,7 @@
 //! mirroring bike-core's modules.
 
 mod basin;
+mod bench;
 mod control;
 mod dynamics;
 mod eigen;
@@ -20,3 +21,4 @@ mod simulate;
 mod special;
 mod steady;
 mod sweep;
+mod uncertainty;

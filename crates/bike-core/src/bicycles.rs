@@ -14,10 +14,12 @@
 //! # Ok::<(), bike_core::ParameterError>(())
 //! ```
 
+use crate::bench::BenchMeasurements;
 use crate::error::ParameterError;
 use crate::geometry::Design;
 use crate::geometry::files::{DesignFile, is_design};
 use crate::parameters::{FileFormat, FileNote, ParameterFile, Parameters};
+use crate::uncertainty::Uncertainty;
 use std::path::Path;
 
 /// Names accepted by [`preset`] and [`resolve`].
@@ -40,6 +42,9 @@ pub struct Bicycle {
     pub notes: Vec<FileNote>,
     /// Its name for people: the parameters' `name`, else the preset or file name.
     pub label: String,
+    /// What its parameters' uncertainty rests on, where its file gives one: bench
+    /// measurements with their standard deviations, or the parameters' own.
+    pub uncertainty: Option<Uncertainty>,
 }
 
 /// A preset by name: the parameter sets [`Parameters::benchmark`],
@@ -59,6 +64,7 @@ pub fn preset(name: &str) -> Option<Bicycle> {
         design,
         notes: Vec::new(),
         label: name.to_string(),
+        uncertainty: None,
     })
 }
 
@@ -113,15 +119,50 @@ pub fn from_text(name: impl AsRef<Path>, text: &str) -> Result<Bicycle, Paramete
             design: Some(file.design),
             notes,
             label,
+            uncertainty: None,
         });
+    }
+    if matches!(
+        FileFormat::from_path(path),
+        Some(FileFormat::BicycleParametersText) | None
+    ) && BenchMeasurements::looks_measured(text)
+    {
+        return from_bench(&stem, text);
     }
     let file = ParameterFile::from_text(path, text)?;
     let label = file.parameters.name.clone().unwrap_or(stem);
+    let uncertainty = file
+        .sigma
+        .map(|s| Uncertainty::stated(&file.parameters, &s))
+        .transpose()?;
     Ok(Bicycle {
         parameters: file.parameters,
         design: None,
         notes: file.notes,
         label,
+        uncertainty,
+    })
+}
+
+/// A bicycle from a bench measurement file (BicycleParameters' `<Name>Measured.txt`), named
+/// after the file without its `Measured` suffix, with the measurements' uncertainty.
+fn from_bench(stem: &str, text: &str) -> Result<Bicycle, ParameterError> {
+    let bench = BenchMeasurements::parse(text)?;
+    let label = match stem.strip_suffix("Measured") {
+        Some(s) if !s.is_empty() => s.to_string(),
+        _ => stem.to_string(),
+    };
+    let parameters = Parameters::from_values(bench.nominal()?, Some(label.clone()));
+    let uncertainty = Uncertainty::from_bench(&bench)?;
+    Ok(Bicycle {
+        parameters,
+        design: None,
+        notes: vec![FileNote::Measured {
+            measurements: bench.measurements.len(),
+            uncertain: uncertainty.inputs.len(),
+        }],
+        label,
+        uncertainty: Some(uncertainty),
     })
 }
 
@@ -266,6 +307,7 @@ pub fn from_spec(spec: &serde_json::Value) -> Result<Bicycle, ParameterError> {
                 design: Some(design),
                 notes: Vec::new(),
                 label,
+                uncertainty: None,
             })
         }
         Value::Object(_) => {
@@ -275,11 +317,16 @@ pub fn from_spec(spec: &serde_json::Value) -> Result<Bicycle, ParameterError> {
                 .name
                 .clone()
                 .unwrap_or_else(|| "bicycle".into());
+            let uncertainty = file
+                .sigma
+                .map(|s| Uncertainty::stated(&file.parameters, &s))
+                .transpose()?;
             Ok(Bicycle {
                 parameters: file.parameters,
                 design: None,
                 notes: file.notes,
                 label,
+                uncertainty,
             })
         }
         other => Err(ParameterError::Syntax {

@@ -201,6 +201,17 @@ pub enum NumericalError {
         /// Forward speed, m/s.
         speed: f64,
     },
+    /// A critical speed at which its crossing function only touches zero (its derivative in
+    /// the speed vanishes), so the speed has no derivative with respect to the parameters.
+    #[error(
+        "the critical speed {speed} m/s is a tangent crossing (its crossing function's speed derivative is {derivative}), so it has no first-order uncertainty"
+    )]
+    TangentCrossing {
+        /// The critical speed, m/s.
+        speed: f64,
+        /// The crossing function's speed derivative there.
+        derivative: f64,
+    },
     /// A linear system of the equations of motion is singular.
     #[error("the {system} is singular at this state")]
     Singular {

@@ -3,6 +3,7 @@
 #![deny(missing_docs)]
 
 pub mod basin;
+pub mod bench;
 pub mod bicycles;
 pub mod bodies;
 pub mod control;
@@ -25,6 +26,7 @@ pub mod scalar;
 pub mod simulate;
 pub mod steady;
 pub mod sweep;
+pub mod uncertainty;
 pub mod units;
 
 pub use basin::{Basin, BasinOptions, Perturbation};

@@ -24,6 +24,14 @@ pub enum FileNote {
         /// The parameterization it holds.
         from: &'static str,
     },
+    /// The parameters are computed from bench measurements (Moore 2012), whose standard
+    /// deviations are carried to them.
+    Measured {
+        /// Number of measurements read.
+        measurements: usize,
+        /// How many of them carry a standard deviation.
+        uncertain: usize,
+    },
     /// Keys the file does not give, taken from a preset (design files).
     Defaulted {
         /// The keys, in declaration order.
@@ -42,6 +50,13 @@ impl std::fmt::Display for FileNote {
             FileNote::Converted { from } => {
                 write!(f, "converted from the {from} parameterization")
             }
+            FileNote::Measured {
+                measurements,
+                uncertain,
+            } => write!(
+                f,
+                "computed from {measurements} bench measurements (Moore 2012), the standard deviations of {uncertain} carried to the parameters"
+            ),
             FileNote::Defaulted { keys, from } => {
                 write!(f, "not given, so the {from} preset's: {}", keys.join(", "))
             }
@@ -56,6 +71,9 @@ pub struct ParameterFile {
     pub parameters: Parameters,
     /// What was ignored or converted, in the order met.
     pub notes: Vec<FileNote>,
+    /// The parameters' standard deviations where the file states them (BicycleParameters
+    /// text, `value+/-sigma`), [`PARAMETER_KEYS`] order, SI units; zero where a key has none.
+    pub sigma: Option<[f64; 26]>,
 }
 
 /// One `key = value` of a file and where it was (`" (line 3)"`, or empty).
@@ -214,6 +232,7 @@ pub(super) fn benchmark_set(
     Ok(ParameterFile {
         parameters,
         notes: aside.notes(Vec::new()),
+        sigma: None,
     })
 }
 

@@ -1,8 +1,8 @@
 //! Parameter files: TOML, JSON, YAML and BicycleParameters text.
 //!
 //! TOML and JSON files hold the 26 benchmark keys (and an optional `name`) at top level.
-//! BicycleParameters' text files hold one `key = value+/-sigma` per line (the uncertainty is
-//! ignored); its YAML parameter sets hold a `values:` map under a `parameterization:` of
+//! BicycleParameters' text files hold one `key = value+/-sigma` per line (the standard
+//! deviations are kept in [`ParameterFile::sigma`]); its YAML parameter sets hold a `values:` map under a `parameterization:` of
 //! `benchmark` or `principal` (Moore & Hubbard 2019, converted by
 //! [`PrincipalParameters::to_benchmark`]), or the map alone at top level.
 //!
@@ -20,7 +20,7 @@
 //! Other keys, missing benchmark keys and keys given twice are errors.
 
 use super::entries::{Entry, ParameterFile, benchmark_set};
-use super::{Parameters, PrincipalParameters};
+use super::{PARAMETER_KEYS, Parameters, PrincipalParameters};
 use crate::error::ParameterError;
 use std::path::Path;
 
@@ -327,6 +327,7 @@ fn parse_json(text: &str) -> Result<ParameterFile, ParameterError> {
 
 fn parse_text(text: &str) -> Result<ParameterFile, ParameterError> {
     let mut entries = Vec::with_capacity(40);
+    let mut sigma = [0.0; 26];
     for (i, line) in text.lines().enumerate() {
         let line = line.trim();
         if line.is_empty() || line.starts_with('#') {
@@ -341,21 +342,31 @@ fn parse_text(text: &str) -> Result<ParameterFile, ParameterError> {
             )
         })?;
         let key = key.trim();
-        let nominal = value.split("+/-").next().unwrap_or("").trim();
-        let number = nominal
-            .parse::<f64>()
-            .map_err(|_| ParameterError::NotANumber {
-                key: key.to_string(),
-                value: value.trim().to_string(),
-                location: location.clone(),
-            })?;
+        let mut parts = value.split("+/-");
+        let nominal = parts.next().unwrap_or("").trim();
+        let not_a_number = || ParameterError::NotANumber {
+            key: key.to_string(),
+            value: value.trim().to_string(),
+            location: location.clone(),
+        };
+        let number = nominal.parse::<f64>().map_err(|_| not_a_number())?;
+        if let Some(s) = parts.next() {
+            let s = s.trim().parse::<f64>().map_err(|_| not_a_number())?;
+            if let Some(k) = PARAMETER_KEYS.iter().position(|k| *k == key) {
+                sigma[k] = s;
+            }
+        }
         entries.push(Entry {
             key: key.to_string(),
             value: number,
             location,
         });
     }
-    benchmark_set(entries, None)
+    let mut file = benchmark_set(entries, None)?;
+    if sigma.iter().any(|s| *s != 0.0) {
+        file.sigma = Some(sigma);
+    }
+    Ok(file)
 }
 
 /// Top-level keys of a BicycleParameters YAML set that describe it rather than hold values.

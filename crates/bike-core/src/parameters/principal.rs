@@ -247,6 +247,7 @@ impl PrincipalParameters {
             notes: aside.notes(vec![FileNote::Converted {
                 from: "principal (Moore & Hubbard 2019)",
             }]),
+            sigma: None,
         })
     }
 }

@@ -1,0 +1,444 @@
+//! Monte Carlo propagation: the inputs drawn from their normal distributions, every sample's
+//! eigenvalues and critical speeds recomputed.
+//!
+//! Sample `s` draws its standard normal deviates from a ChaCha8 stream of its own (the run's
+//! seed, stream `s`), so samples do not depend on how a run is split. Statistics are
+//! accumulated in fixed chunks of [`CHUNK`] samples (Welford's update within a chunk, Chan's
+//! combination of chunks in index order), so a run split into parts along chunks and merged
+//! ([`MonteCarloParts::merge`]) gives the same numbers bit for bit as one run.
+//!
+//! Each sample's eigenvalues at each speed are found by Newton's method on its
+//! characteristic polynomial, started from the nominal bicycle's eigenvalues at that speed
+//! (so each column is the sample's eigenvalue nearest the nominal column); where that does
+//! not converge to four distinct roots, a Schur decomposition is matched to the nominal
+//! values. Near a double eigenvalue of the nominal set, which sample eigenvalue belongs to
+//! which column is not defined, and neither are the columns' spreads. Its weave and capsize speeds are the roots, by Newton's method from the
+//! nominal ones, of the same crossing functions as in first order: the nominal crossing
+//! continued to the sample. A sample whose parameters are not a valid bicycle, or whose
+//! crossing is not found, counts as failed for what it lacks.
+
+use super::Uncertainty;
+use crate::eigen::{CriticalSpeeds, Crossing, EigenSweep, schur_eigenvalues};
+use crate::error::{BikeError, InputError};
+use crate::linear::{CanonicalMatrices, LinearModel, characteristic_coefficients};
+use crate::parameters::Parameters;
+use crate::scalar::{C64, Real};
+use num_dual::Dual64;
+use rand::SeedableRng;
+use rand_distr::{Distribution, StandardNormal};
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// Samples per chunk of the statistics: the unit in which runs are split and merged.
+pub const CHUNK: usize = 250;
+
+/// Running count, mean and sum of squared deviations (Welford).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct Moments {
+    n: f64,
+    mean: f64,
+    m2: f64,
+}
+
+impl Moments {
+    fn push(&mut self, x: f64) {
+        self.n += 1.0;
+        let d = x - self.mean;
+        self.mean += d / self.n;
+        self.m2 += d * (x - self.mean);
+    }
+
+    /// Chan et al.'s combination of two sets of moments.
+    fn merge(&mut self, o: &Moments) {
+        if o.n == 0.0 {
+            return;
+        }
+        if self.n == 0.0 {
+            *self = *o;
+            return;
+        }
+        let n = self.n + o.n;
+        let d = o.mean - self.mean;
+        self.mean += d * o.n / n;
+        self.m2 += o.m2 + d * d * self.n * o.n / n;
+        self.n = n;
+    }
+
+    fn sigma(&self) -> f64 {
+        if self.n > 1.0 {
+            (self.m2 / (self.n - 1.0)).sqrt()
+        } else {
+            f64::NAN
+        }
+    }
+}
+
+/// What one chunk of samples gives.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Chunk {
+    /// Index of the chunk's first sample.
+    pub first: usize,
+    /// Each sample's weave speed, m/s (NaN where not found).
+    pub weave_speeds: Vec<f64>,
+    /// Each sample's capsize speed, m/s (NaN where not found).
+    pub capsize_speeds: Vec<f64>,
+    /// Samples whose parameters are not a valid bicycle.
+    pub invalid: usize,
+    /// Per speed and column: moments of Re λ and Im λ.
+    moments: Vec<[[Moments; 2]; 4]>,
+}
+
+/// Monte Carlo settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MonteCarloOptions {
+    /// Number of samples.
+    pub samples: usize,
+    /// Seed of the generator.
+    pub seed: u64,
+}
+
+impl Default for MonteCarloOptions {
+    fn default() -> Self {
+        MonteCarloOptions {
+            samples: 10_000,
+            seed: 0,
+        }
+    }
+}
+
+/// Statistics of one critical speed over the samples.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SpeedSamples {
+    /// Mean, m/s.
+    pub mean: f64,
+    /// Sample standard deviation, m/s.
+    pub sigma: f64,
+    /// The 2.5 % and 97.5 % quantiles (linear interpolation between order statistics), m/s.
+    pub interval: [f64; 2],
+    /// Samples in which it was found.
+    pub samples: usize,
+}
+
+/// What a Monte Carlo run gives.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MonteCarlo {
+    /// Samples drawn.
+    pub samples: usize,
+    /// Samples whose parameters are not a valid bicycle (left out of everything).
+    pub invalid: usize,
+    /// The weave speed over the samples (where the nominal set has one).
+    pub weave_speed: Option<SpeedSamples>,
+    /// The capsize speed over the samples (where the nominal set has one).
+    pub capsize_speed: Option<SpeedSamples>,
+    /// Sample standard deviations `[σ(Re λ), σ(Im λ)]` (1/s) per speed and column, the
+    /// columns of the nominal sweep.
+    pub eigenvalue_sigmas: Vec<[[f64; 2]; 4]>,
+}
+
+/// The chunks of a run, in order; what the parts of a split run give and are merged from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MonteCarloParts {
+    /// The chunks, by increasing first sample.
+    pub chunks: Vec<Chunk>,
+}
+
+/// The nominal problem every sample is compared with.
+struct Nominal<'a> {
+    uncertainty: &'a Uncertainty,
+    parameters: &'a Parameters,
+    sweep: &'a EigenSweep,
+    weave: Option<f64>,
+    capsize: Option<f64>,
+    seed: u64,
+}
+
+/// Quantile `q` of sorted finite values, interpolating linearly between order statistics.
+fn quantile(sorted: &[f64], q: f64) -> f64 {
+    let pos = q * (sorted.len() - 1) as f64;
+    let i = pos.floor() as usize;
+    let f = pos - i as f64;
+    if i + 1 < sorted.len() {
+        sorted[i] + f * (sorted[i + 1] - sorted[i])
+    } else {
+        sorted[i]
+    }
+}
+
+fn speed_samples(values: impl Iterator<Item = f64>) -> Option<SpeedSamples> {
+    let mut v: Vec<f64> = values.filter(|x| x.is_finite()).collect();
+    if v.len() < 2 {
+        return None;
+    }
+    let mut m = Moments::default();
+    for &x in &v {
+        m.push(x);
+    }
+    v.sort_by(f64::total_cmp);
+    Some(SpeedSamples {
+        mean: m.mean,
+        sigma: m.sigma(),
+        interval: [quantile(&v, 0.025), quantile(&v, 0.975)],
+        samples: v.len(),
+    })
+}
+
+impl MonteCarloParts {
+    /// The statistics of all chunks, combined in order.
+    pub fn merge(&self, nominal: &CriticalSpeeds) -> MonteCarlo {
+        let speeds = self.chunks.first().map_or(0, |c| c.moments.len());
+        let mut moments = vec![[[Moments::default(); 2]; 4]; speeds];
+        for c in &self.chunks {
+            for (acc, m) in moments.iter_mut().zip(&c.moments) {
+                for k in 0..4 {
+                    for r in 0..2 {
+                        acc[k][r].merge(&m[k][r]);
+                    }
+                }
+            }
+        }
+        let all = |f: fn(&Chunk) -> &Vec<f64>| {
+            self.chunks
+                .iter()
+                .flat_map(move |c| f(c).iter().copied())
+                .collect::<Vec<f64>>()
+        };
+        let weave = all(|c| &c.weave_speeds);
+        let capsize = all(|c| &c.capsize_speeds);
+        MonteCarlo {
+            samples: weave.len(),
+            invalid: self.chunks.iter().map(|c| c.invalid).sum(),
+            weave_speed: nominal
+                .weave_speed
+                .and_then(|_| speed_samples(weave.into_iter())),
+            capsize_speed: nominal
+                .capsize_speed
+                .and_then(|_| speed_samples(capsize.into_iter())),
+            eigenvalue_sigmas: moments
+                .iter()
+                .map(|m| m.map(|[re, im]| [re.sigma(), im.sigma()]))
+                .collect(),
+        }
+    }
+}
+
+/// The characteristic polynomial's coefficients of a sample at speed `v`.
+fn coefficients<T: Real>(cm: &CanonicalMatrices<T>, g: T, v: T) -> [T; 5] {
+    let c = cm.c1 * v;
+    let k = cm.k0 * g + cm.k2 * (v * v);
+    characteristic_coefficients(&cm.m, &c, &k)
+}
+
+/// Newton's method on a sample's crossing function from the nominal critical speed.
+fn crossing_speed(cm: &CanonicalMatrices, g: f64, start: f64, crossing: Crossing) -> f64 {
+    let cmd = CanonicalMatrices {
+        m: cm.m.map(Dual64::from),
+        c1: cm.c1.map(Dual64::from),
+        k0: cm.k0.map(Dual64::from),
+        k2: cm.k2.map(Dual64::from),
+    };
+    let f = |v: f64| {
+        let [a0, a1, a2, a3, a4] =
+            coefficients(&cmd, Dual64::from(g), Dual64::from(v).derivative());
+        let h = match crossing {
+            Crossing::Oscillatory => a1 * a2 * a3 - a0 * a3 * a3 - a4 * a1 * a1,
+            Crossing::Real => a0,
+        };
+        (h.re, h.eps, a1.re / a3.re)
+    };
+    let mut v = start;
+    for _ in 0..30 {
+        let (h, dh, ratio) = f(v);
+        let step = h / dh;
+        if !step.is_finite() {
+            return f64::NAN;
+        }
+        v -= step;
+        if step.abs() <= 1e-13 * v.abs().max(1.0) {
+            let (_, _, ratio_at) = f(v);
+            // An oscillatory crossing is a complex pair on the axis: a1/a3 > 0 there.
+            let oscillatory = ratio_at > 0.0 || ratio > 0.0;
+            return if crossing == Crossing::Real || oscillatory {
+                v
+            } else {
+                f64::NAN
+            };
+        }
+    }
+    f64::NAN
+}
+
+/// Newton's method on all four roots of `a`, from `start`; `None` unless it converges to
+/// four distinct roots.
+fn polish(a: &[f64; 5], start: &[C64; 4]) -> Option<[C64; 4]> {
+    let mut roots = *start;
+    for r in roots.iter_mut() {
+        let mut converged = false;
+        for _ in 0..12 {
+            let l = *r;
+            let p = a[0] + l * (a[1] + l * (a[2] + l * (a[3] + l * a[4])));
+            let dp = a[1] + l * (2.0 * a[2] + l * (3.0 * a[3] + l * 4.0 * a[4]));
+            let step = p / dp;
+            if !(step.re.is_finite() && step.im.is_finite()) {
+                return None;
+            }
+            *r = l - step;
+            if step.norm() <= 1e-12 * (1.0 + r.norm()) {
+                converged = true;
+                break;
+            }
+        }
+        if !converged {
+            return None;
+        }
+    }
+    for i in 0..4 {
+        for j in i + 1..4 {
+            if (roots[i] - roots[j]).norm() <= 1e-7 * (1.0 + roots[i].norm()) {
+                return None;
+            }
+        }
+    }
+    Some(roots)
+}
+
+/// The roots matched greedily to the predictions: each prediction in turn takes the nearest
+/// root not yet taken.
+fn matched(predicted: &[C64; 4], roots: &[C64; 4]) -> [C64; 4] {
+    let mut taken = [false; 4];
+    predicted.map(|p| {
+        let j = (0..4)
+            .filter(|&j| !taken[j])
+            .min_by(|&a, &b| (roots[a] - p).norm().total_cmp(&(roots[b] - p).norm()))
+            .expect("a root is left");
+        taken[j] = true;
+        roots[j]
+    })
+}
+
+impl Nominal<'_> {
+    /// The standard normal deviates of sample `s`.
+    fn deviates(&self, s: usize) -> Vec<f64> {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(self.seed);
+        rng.set_stream(s as u64);
+        (0..self.uncertainty.inputs.len())
+            .map(|_| StandardNormal.sample(&mut rng))
+            .collect()
+    }
+
+    fn chunk(&self, first: usize, end: usize) -> Chunk {
+        let speeds = &self.sweep.speeds;
+        let nominal = &self.sweep.eigenvalues;
+        let mut chunk = Chunk {
+            first,
+            weave_speeds: Vec::with_capacity(end - first),
+            capsize_speeds: Vec::with_capacity(end - first),
+            invalid: 0,
+            moments: vec![[[Moments::default(); 2]; 4]; speeds.len()],
+        };
+        for s in first..end {
+            let z = self.deviates(s);
+            let u: Vec<f64> = self
+                .uncertainty
+                .inputs
+                .iter()
+                .zip(&z)
+                .map(|(i, z)| i.value + i.sigma * z)
+                .collect();
+            let model = self
+                .uncertainty
+                .parameters_at(self.parameters, &u)
+                .and_then(|p| LinearModel::new(&p));
+            let Ok(model) = model else {
+                chunk.invalid += 1;
+                chunk.weave_speeds.push(f64::NAN);
+                chunk.capsize_speeds.push(f64::NAN);
+                continue;
+            };
+            let (cm, g) = (model.matrices, model.g);
+            let at = |v: Option<f64>, crossing| {
+                v.map_or(f64::NAN, |v| crossing_speed(&cm, g, v, crossing))
+            };
+            chunk
+                .weave_speeds
+                .push(at(self.weave, Crossing::Oscillatory));
+            chunk.capsize_speeds.push(at(self.capsize, Crossing::Real));
+            for (i, &v) in speeds.iter().enumerate() {
+                let start = &nominal[i];
+                let a = coefficients(&cm, g, v);
+                let roots = polish(&a, start).or_else(|| {
+                    schur_eigenvalues(&model.state_space(v).0, v)
+                        .ok()
+                        .map(|r| matched(start, &r))
+                });
+                let Some(roots) = roots else { continue };
+                for k in 0..4 {
+                    chunk.moments[i][k][0].push(roots[k].re);
+                    chunk.moments[i][k][1].push(roots[k].im);
+                }
+            }
+        }
+        chunk
+    }
+}
+
+impl Uncertainty {
+    /// The chunks `first_chunk..end_chunk` of a Monte Carlo run about the nominal set `p`
+    /// and its sweep (samples `first_chunk·CHUNK` up to `options.samples`), computed in
+    /// parallel; a part of a split run.
+    pub fn monte_carlo_parts(
+        &self,
+        p: &Parameters,
+        sweep: &EigenSweep,
+        critical: &CriticalSpeeds,
+        options: &MonteCarloOptions,
+        chunks: std::ops::Range<usize>,
+    ) -> Result<MonteCarloParts, BikeError> {
+        if options.samples < 2 {
+            return Err(InputError::InvalidOption {
+                reason: format!(
+                    "Monte Carlo needs at least 2 samples, got {}",
+                    options.samples
+                ),
+            }
+            .into());
+        }
+        let nominal = Nominal {
+            uncertainty: self,
+            parameters: p,
+            sweep,
+            weave: critical.weave_speed,
+            capsize: critical.capsize_speed,
+            seed: options.seed,
+        };
+        let n = options.samples;
+        let chunks = chunks
+            .into_par_iter()
+            .filter(|c| c * CHUNK < n)
+            .map(|c| nominal.chunk(c * CHUNK, ((c + 1) * CHUNK).min(n)))
+            .collect();
+        Ok(MonteCarloParts { chunks })
+    }
+
+    /// Number of chunks of a run of `samples` samples.
+    pub fn monte_carlo_chunks(samples: usize) -> usize {
+        samples.div_ceil(CHUNK)
+    }
+
+    /// A whole Monte Carlo run about the nominal set `p`, its sweep and critical speeds.
+    pub fn monte_carlo(
+        &self,
+        p: &Parameters,
+        sweep: &EigenSweep,
+        critical: &CriticalSpeeds,
+        options: &MonteCarloOptions,
+    ) -> Result<MonteCarlo, BikeError> {
+        let parts = self.monte_carlo_parts(
+            p,
+            sweep,
+            critical,
+            options,
+            0..Self::monte_carlo_chunks(options.samples),
+        )?;
+        Ok(parts.merge(critical))
+    }
+}
