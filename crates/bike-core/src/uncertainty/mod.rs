@@ -30,6 +30,7 @@ pub use monte_carlo::*;
 
 use crate::error::ParameterError;
 use crate::parameters::{PARAMETER_KEYS, Parameters};
+use serde::Serialize;
 
 /// One independent uncertain input: a bench measurement or a parameter with a stated
 /// standard deviation.
@@ -211,5 +212,98 @@ impl Uncertainty {
             }
             Source::Bench(_) => "the bench measurements' standard deviations, carried exactly",
         }
+    }
+}
+
+/// How the uncertainty of an analysis is computed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Method {
+    /// First order: exact derivatives ([`Uncertainty::critical_speed_sigmas`],
+    /// [`Uncertainty::eigenvalue_sigmas`]).
+    FirstOrder,
+    /// Monte Carlo with these settings ([`Uncertainty::monte_carlo`]).
+    MonteCarlo(MonteCarloOptions),
+}
+
+/// The uncertainty of an eigenvalue sweep and its critical speeds, as the shells report it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SweepUncertainty {
+    /// `first-order` or `monte-carlo`.
+    pub method: &'static str,
+    /// What the standard deviations rest on ([`Uncertainty::describe`]).
+    pub basis: &'static str,
+    /// Standard deviation of the weave speed, m/s.
+    pub weave_speed_sigma: Option<f64>,
+    /// Standard deviation of the capsize speed, m/s.
+    pub capsize_speed_sigma: Option<f64>,
+    /// The 2.5 % and 97.5 % quantiles of the weave speed over the samples, m/s (Monte Carlo).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub weave_speed_interval: Option<[f64; 2]>,
+    /// The 2.5 % and 97.5 % quantiles of the capsize speed over the samples, m/s (Monte
+    /// Carlo).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub capsize_speed_interval: Option<[f64; 2]>,
+    /// Standard deviation of every stability change, in order, m/s (first order; `None`
+    /// for a tangent crossing).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stability_change_sigmas: Option<Vec<Option<f64>>>,
+    /// `[σ(Re λ), σ(Im λ)]` per speed and column, 1/s (`None` where not finite: a double
+    /// eigenvalue in first order).
+    pub eigenvalue_sigmas: Vec<[[Option<f64>; 2]; 4]>,
+    /// Samples drawn (Monte Carlo).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub samples: Option<usize>,
+    /// Samples whose parameters were not a valid bicycle (Monte Carlo).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub invalid_samples: Option<usize>,
+}
+
+fn finite(x: f64) -> Option<f64> {
+    x.is_finite().then_some(x)
+}
+
+impl Uncertainty {
+    /// The uncertainty of a sweep of the nominal set `p` and its critical speeds, by `method`.
+    pub fn sweep_uncertainty(
+        &self,
+        p: &Parameters,
+        sweep: &crate::eigen::EigenSweep,
+        critical: &crate::eigen::CriticalSpeeds,
+        method: &Method,
+    ) -> Result<SweepUncertainty, crate::error::BikeError> {
+        let cells =
+            |rows: Vec<[[f64; 2]; 4]>| rows.into_iter().map(|r| r.map(|c| c.map(finite))).collect();
+        Ok(match method {
+            Method::FirstOrder => {
+                let s = self.critical_speed_sigmas(p, critical)?;
+                SweepUncertainty {
+                    method: "first-order",
+                    basis: self.describe(),
+                    weave_speed_sigma: s.weave_speed.as_ref().map(|x| x.sigma),
+                    capsize_speed_sigma: s.capsize_speed.as_ref().map(|x| x.sigma),
+                    weave_speed_interval: None,
+                    capsize_speed_interval: None,
+                    stability_change_sigmas: Some(s.changes.iter().map(|x| finite(*x)).collect()),
+                    eigenvalue_sigmas: cells(self.eigenvalue_sigmas(p, sweep)),
+                    samples: None,
+                    invalid_samples: None,
+                }
+            }
+            Method::MonteCarlo(options) => {
+                let mc = self.monte_carlo(p, sweep, critical, options)?;
+                SweepUncertainty {
+                    method: "monte-carlo",
+                    basis: self.describe(),
+                    weave_speed_sigma: mc.weave_speed.as_ref().map(|x| x.sigma),
+                    capsize_speed_sigma: mc.capsize_speed.as_ref().map(|x| x.sigma),
+                    weave_speed_interval: mc.weave_speed.as_ref().map(|x| x.interval),
+                    capsize_speed_interval: mc.capsize_speed.as_ref().map(|x| x.interval),
+                    stability_change_sigmas: None,
+                    eigenvalue_sigmas: cells(mc.eigenvalue_sigmas),
+                    samples: Some(mc.samples),
+                    invalid_samples: Some(mc.invalid),
+                }
+            }
+        })
     }
 }
