@@ -5,6 +5,7 @@ use crate::Failure;
 use crate::args::{BICYCLE_HELP, Format, Output, TableCsvJson, named, parsed};
 use crate::output::emit;
 use crate::plot;
+use bike_core::uncertainty::{Budget, Method, MonteCarloOptions, SweepUncertainty, Uncertainty};
 use bike_core::{
     CriticalSpeeds, EigenSweep, Formulation, Handlebar, LinearModel, Mode, NonlinearModel,
     Parameters, SpeedGrid,
@@ -30,6 +31,80 @@ pub struct EigArgs {
     /// reversed (steer pi; canonical matrices from the exact linearization).
     #[arg(long, value_parser = named::<Handlebar>(), default_value_t = Handlebar::Forward)]
     handlebar: Handlebar,
+    /// How the uncertainty of a bicycle that carries one (a bench measurement file, a
+    /// parameter file with `+/-`) is carried to the eigenvalues and critical speeds:
+    /// `first-order` (exact derivatives; the default for such a bicycle), `monte-carlo`
+    /// (`--samples` draws of the measurements) or `none`.
+    #[arg(long, value_parser = ["first-order", "monte-carlo", "none"])]
+    pub uncertainty: Option<String>,
+    /// Monte Carlo samples.
+    #[arg(long, default_value_t = 10_000)]
+    pub samples: usize,
+    /// Seed of the Monte Carlo generator (the same seed gives the same samples).
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Print the uncertainty budget of the weave and capsize speeds: each measurement's
+    /// share of their first-order variance, largest first.
+    #[arg(long)]
+    pub budget: bool,
+}
+
+/// The uncertainty `args` ask for, of a bicycle carrying `uncertainty`: `None` for none.
+pub fn method(
+    args: &EigArgs,
+    label: &str,
+    uncertainty: Option<&Uncertainty>,
+) -> Result<Option<Method>, Failure> {
+    let asked = args.uncertainty.as_deref();
+    let wants = asked.is_some_and(|m| m != "none") || args.budget;
+    if uncertainty.is_none() {
+        if wants {
+            let flag = if args.budget { "--budget" } else { "--uncertainty" };
+            return Err(Failure::input(format!(
+                "{flag}: the bicycle `{label}` carries no uncertainty (a bench measurement file or a parameter file with +/- does)"
+            )));
+        }
+        return Ok(None);
+    }
+    if args.handlebar == Handlebar::Reversed {
+        if wants {
+            return Err(Failure::input(
+                "--uncertainty and --budget: computed with the handlebar forward only",
+            ));
+        }
+        return Ok(None);
+    }
+    Ok(match asked {
+        Some("none") => None,
+        Some("monte-carlo") => Some(Method::MonteCarlo(MonteCarloOptions {
+            samples: args.samples,
+            seed: args.seed,
+        })),
+        _ => Some(Method::FirstOrder),
+    })
+}
+
+/// The uncertainty of the sweep and, with `--budget`, the budget, as `args` ask.
+pub fn uncertainty_of(
+    p: &Parameters,
+    args: &EigArgs,
+    label: &str,
+    uncertainty: Option<&Uncertainty>,
+    sweep: &EigenSweep,
+    critical: &CriticalSpeeds,
+) -> Result<(Option<SweepUncertainty>, Option<Budget>), Failure> {
+    let Some(method) = method(args, label, uncertainty)? else {
+        return Ok((None, None));
+    };
+    let u = uncertainty.expect("a method only with an uncertainty");
+    let report = u.sweep_uncertainty(p, sweep, critical, &method)?;
+    let budget = if args.budget {
+        let sigmas = u.critical_speed_sigmas(p, critical).map_err(bike_core::BikeError::from)?;
+        Some(u.budget(&sigmas))
+    } else {
+        None
+    };
+    Ok((Some(report), budget))
 }
 
 pub fn run(args: EigArgs) -> Result<(), Failure> {
@@ -39,10 +114,26 @@ pub fn run(args: EigArgs) -> Result<(), Failure> {
     let bicycle = load_bicycle(&args.bicycle)?;
     let p = &bicycle.parameters;
     let (sweep, critical) = analyse(p, &args, None)?;
+    let (uncertainty, budget) = uncertainty_of(
+        p,
+        &args,
+        &bicycle.label,
+        bicycle.uncertainty.as_ref(),
+        &sweep,
+        &critical,
+    )?;
     let text = match args.out.format {
-        Format::Table => table(&bicycle.label, &sweep, &critical),
+        Format::Table => {
+            table(&bicycle.label, &sweep, &critical, uncertainty.as_ref())
+                + &budget.as_ref().map(budget_table).unwrap_or_default()
+        }
         Format::Csv => csv(&sweep),
-        _ => serde_json::to_string(&json_report(p, &sweep, &critical)).expect("finite JSON") + "\n",
+        _ => {
+            let mut report = json_report(p, &sweep, &critical);
+            report.uncertainty = uncertainty.as_ref();
+            report.budget = budget.as_ref();
+            serde_json::to_string(&report).expect("finite JSON") + "\n"
+        }
     };
     if let Some(path) = &args.plot {
         plot::eigenvalues(path, &bicycle.label, &sweep, &critical)?;
@@ -91,7 +182,12 @@ fn column_names(sweep: &EigenSweep) -> [String; 4] {
     })
 }
 
-fn table(label: &str, sweep: &EigenSweep, critical: &CriticalSpeeds) -> String {
+fn table(
+    label: &str,
+    sweep: &EigenSweep,
+    critical: &CriticalSpeeds,
+    uncertainty: Option<&SweepUncertainty>,
+) -> String {
     let mut out = String::new();
     let names = column_names(sweep);
     let _ = writeln!(
@@ -117,7 +213,37 @@ fn table(label: &str, sweep: &EigenSweep, critical: &CriticalSpeeds) -> String {
         out.push('\n');
     }
     out.push('\n');
-    out.push_str(&summary(sweep, critical));
+    out.push_str(&summary(sweep, critical, uncertainty));
+    out
+}
+
+/// `4.195 ± 0.045 m/s`: the value to the decimal of σ's second significant digit.
+fn with_sigma(v: f64, sigma: f64) -> String {
+    if !(sigma.is_finite() && sigma > 0.0) {
+        return format!("{v:.12} m/s");
+    }
+    let decimals = (1 - sigma.log10().floor() as i32).clamp(0, 12) as usize;
+    format!("{v:.decimals$} ± {sigma:.decimals$} m/s")
+}
+
+/// The budget of `bike eig --budget`, for people.
+fn budget_table(budget: &Budget) -> String {
+    let mut out = String::from(
+        "\n# uncertainty budget: share of each measurement in the first-order variance\n",
+    );
+    for (what, shares) in [
+        ("weave speed", &budget.weave_speed),
+        ("capsize speed", &budget.capsize_speed),
+    ] {
+        if shares.is_empty() {
+            let _ = writeln!(out, "{what}: none in range");
+            continue;
+        }
+        let _ = writeln!(out, "{what}:");
+        for s in shares {
+            let _ = writeln!(out, "  {:<12} {:>6.2} %", s.measurement, 100.0 * s.share);
+        }
+    }
     out
 }
 
@@ -141,23 +267,56 @@ fn fmt_speed(v: Option<f64>) -> String {
         .unwrap_or_else(|| "none in range".into())
 }
 
-fn summary(sweep: &EigenSweep, critical: &CriticalSpeeds) -> String {
+fn summary(
+    sweep: &EigenSweep,
+    critical: &CriticalSpeeds,
+    uncertainty: Option<&SweepUncertainty>,
+) -> String {
     let mut out = String::new();
     let (lo, hi) = (
         sweep.speeds.first().copied().unwrap_or(0.0),
         sweep.speeds.last().copied().unwrap_or(0.0),
     );
     let _ = writeln!(out, "speed range:        {lo} to {hi} m/s");
+    let speed_of = |v: Option<f64>, sigma: Option<f64>, interval: Option<[f64; 2]>| {
+        match (v, sigma) {
+            (Some(v), Some(s)) => {
+                let mut text = with_sigma(v, s);
+                if let Some([a, b]) = interval {
+                    let d = (1 - s.log10().floor() as i32).clamp(0, 12) as usize;
+                    text.push_str(&format!(" (95 % of samples: {a:.d$} to {b:.d$} m/s)"));
+                }
+                text
+            }
+            _ => fmt_speed(v),
+        }
+    };
+    let u = uncertainty;
     let _ = writeln!(
         out,
         "weave speed:        {}",
-        fmt_speed(critical.weave_speed)
+        speed_of(
+            critical.weave_speed,
+            u.and_then(|u| u.weave_speed_sigma),
+            u.and_then(|u| u.weave_speed_interval)
+        )
     );
     let _ = writeln!(
         out,
         "capsize speed:      {}",
-        fmt_speed(critical.capsize_speed)
+        speed_of(
+            critical.capsize_speed,
+            u.and_then(|u| u.capsize_speed_sigma),
+            u.and_then(|u| u.capsize_speed_interval)
+        )
     );
+    if let Some(u) = u {
+        let how = match u.samples {
+            Some(n) => format!("Monte Carlo, {n} samples"),
+            None => "first order".to_string(),
+        };
+        let _ = writeln!(out, "uncertainty:        ± one standard deviation ({how}; {})", u.basis);
+    }
     if critical.stable_speed_ranges.is_empty() {
         let _ = writeln!(out, "stable speed range: none in range");
     }
@@ -244,6 +403,12 @@ pub struct EigReport<'a> {
     stable_speed_ranges: &'a [bike_core::StableRange],
     stability_changes: &'a [bike_core::StabilityChange],
     coalescences: &'a [bike_core::Coalescence],
+    /// The uncertainty (its keys flattened in: `weave_speed_sigma`, `eigenvalue_sigmas`, …).
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub uncertainty: Option<&'a SweepUncertainty>,
+    /// The budget of `--budget`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub budget: Option<&'a Budget>,
 }
 
 /// The report of `p`'s sweep and critical speeds.
@@ -266,5 +431,7 @@ pub fn json_report<'a>(
         stable_speed_ranges: &critical.stable_speed_ranges,
         stability_changes: &critical.changes,
         coalescences: &critical.coalescences,
+        uncertainty: None,
+        budget: None,
     }
 }

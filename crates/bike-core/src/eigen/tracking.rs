@@ -33,11 +33,11 @@ fn monic(model: &LinearModel, v: f64) -> [f64; 4] {
 }
 
 /// Two real quadratic factors `s² + p s + q` as `[[p1, q1], [p2, q2]]`.
-type Factors = [[f64; 2]; 2];
+pub(crate) type Factors = [[f64; 2]; 2];
 
 /// Newton's method on the factorization `(s² + p1 s + q1)(s² + p2 s + q2) = monic(s)`.
 /// Quadratically convergent while the two factors have no common root.
-pub(super) fn newton_factors(b: &[f64; 4], start: Factors) -> Option<Factors> {
+pub(crate) fn newton_factors(b: &[f64; 4], start: Factors) -> Option<Factors> {
     let [[mut p1, mut q1], [mut p2, mut q2]] = start;
     let mut previous = f64::NAN; // no evidence of quadratic convergence before two steps
     for _ in 0..16 {
@@ -105,7 +105,7 @@ fn solve_factor_jacobian(p1: f64, q1: f64, p2: f64, q2: f64, r: &Vector4<f64>) -
 
 /// Roots of `s² + p s + q`: exactly real, or an exactly conjugate pair (positive imaginary
 /// part first).
-pub(super) fn quadratic_roots(p: f64, q: f64) -> [C64; 2] {
+pub(crate) fn quadratic_roots(p: f64, q: f64) -> [C64; 2] {
     let disc = p * p - 4.0 * q;
     if disc >= 0.0 {
         let t = -0.5 * (p + disc.sqrt().copysign(p));
@@ -135,6 +135,13 @@ fn factors_of(values: &[C64; 4], groups: [[usize; 2]; 2]) -> Factors {
         let (x, y) = (values[a], values[b]);
         [-(x + y).re, (x * y).re]
     })
+}
+
+/// The first grouping of `values` into conjugate-or-real pairs and the pairs' quadratic
+/// factors, if there is one.
+pub(crate) fn pair_factors(values: &[C64; 4]) -> Option<([[usize; 2]; 2], Factors)> {
+    let groups = regroup(values, GROUPINGS[0])?;
+    Some((groups, factors_of(values, groups)))
 }
 
 /// A grouping into conjugate-or-real pairs, preferring `current` when it is valid.

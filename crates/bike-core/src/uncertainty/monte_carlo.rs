@@ -7,18 +7,21 @@
 //! combination of chunks in index order), so a run split into parts along chunks and merged
 //! ([`MonteCarloParts::merge`]) gives the same numbers bit for bit as one run.
 //!
-//! Each sample's eigenvalues at each speed are found by Newton's method on its
-//! characteristic polynomial, started from the nominal bicycle's eigenvalues at that speed
-//! (so each column is the sample's eigenvalue nearest the nominal column); where that does
-//! not converge to four distinct roots, a Schur decomposition is matched to the nominal
-//! values. Near a double eigenvalue of the nominal set, which sample eigenvalue belongs to
+//! Each sample's eigenvalues at each speed are found by Newton's method on the factorization
+//! of its characteristic polynomial into two real quadratics, started from the factors of the
+//! nominal bicycle's pairs of eigenvalues at that speed (conjugate or real pairs), each
+//! factor's roots given to its columns in the order nearer the nominal values; where that
+//! does not converge, a Schur decomposition is matched to the nominal values. Near a double eigenvalue of the nominal set, which sample eigenvalue belongs to
 //! which column is not defined, and neither are the columns' spreads. Its weave and capsize speeds are the roots, by Newton's method from the
 //! nominal ones, of the same crossing functions as in first order: the nominal crossing
 //! continued to the sample. A sample whose parameters are not a valid bicycle, or whose
 //! crossing is not found, counts as failed for what it lacks.
 
 use super::Uncertainty;
-use crate::eigen::{CriticalSpeeds, Crossing, EigenSweep, schur_eigenvalues};
+use crate::eigen::{
+    CriticalSpeeds, Crossing, EigenSweep, Factors, newton_factors, pair_factors, quadratic_roots,
+    schur_eigenvalues,
+};
 use crate::error::{BikeError, InputError};
 use crate::linear::{CanonicalMatrices, LinearModel, characteristic_coefficients};
 use crate::parameters::Parameters;
@@ -150,6 +153,8 @@ struct Nominal<'a> {
     weave: Option<f64>,
     capsize: Option<f64>,
     seed: u64,
+    /// Per speed: the nominal roots' pairs and quadratic factors.
+    factors: Vec<Option<([[usize; 2]; 2], Factors)>>,
 }
 
 /// Quantile `q` of sorted finite values, interpolating linearly between order statistics.
@@ -267,36 +272,25 @@ fn crossing_speed(cm: &CanonicalMatrices, g: f64, start: f64, crossing: Crossing
     f64::NAN
 }
 
-/// Newton's method on all four roots of `a`, from `start`; `None` unless it converges to
-/// four distinct roots.
-fn polish(a: &[f64; 5], start: &[C64; 4]) -> Option<[C64; 4]> {
-    let mut roots = *start;
-    for r in roots.iter_mut() {
-        let mut converged = false;
-        for _ in 0..12 {
-            let l = *r;
-            let p = a[0] + l * (a[1] + l * (a[2] + l * (a[3] + l * a[4])));
-            let dp = a[1] + l * (2.0 * a[2] + l * (3.0 * a[3] + l * 4.0 * a[4]));
-            let step = p / dp;
-            if !(step.re.is_finite() && step.im.is_finite()) {
-                return None;
-            }
-            *r = l - step;
-            if step.norm() <= 1e-12 * (1.0 + r.norm()) {
-                converged = true;
-                break;
-            }
-        }
-        if !converged {
-            return None;
-        }
-    }
-    for i in 0..4 {
-        for j in i + 1..4 {
-            if (roots[i] - roots[j]).norm() <= 1e-7 * (1.0 + roots[i].norm()) {
-                return None;
-            }
-        }
+/// The roots of the quartic `a` near `nominal`, from Newton's method on its factorization
+/// into the two quadratic factors `start` of the nominal roots' pairs `groups`; each factor's
+/// two roots go to its two columns in the order nearer the nominal values. `None` where the
+/// factorization does not converge.
+fn factored_roots(
+    a: &[f64; 5],
+    nominal: &[C64; 4],
+    (groups, start): &([[usize; 2]; 2], Factors),
+) -> Option<[C64; 4]> {
+    let b = [a[3] / a[4], a[2] / a[4], a[1] / a[4], a[0] / a[4]];
+    let factors = newton_factors(&b, *start)?;
+    let mut roots = [C64::new(0.0, 0.0); 4];
+    for ([i, j], [p, q]) in groups.iter().zip(factors) {
+        let [x, y] = quadratic_roots(p, q);
+        let straight = (x - nominal[*i]).norm_sqr() + (y - nominal[*j]).norm_sqr();
+        let crossed = (y - nominal[*i]).norm_sqr() + (x - nominal[*j]).norm_sqr();
+        let (x, y) = if straight <= crossed { (x, y) } else { (y, x) };
+        roots[*i] = x;
+        roots[*j] = y;
     }
     Some(roots)
 }
@@ -365,7 +359,10 @@ impl Nominal<'_> {
             for (i, &v) in speeds.iter().enumerate() {
                 let start = &nominal[i];
                 let a = coefficients(&cm, g, v);
-                let roots = polish(&a, start).or_else(|| {
+                let factored = self.factors[i]
+                    .as_ref()
+                    .and_then(|f| factored_roots(&a, start, f));
+                let roots = factored.or_else(|| {
                     schur_eigenvalues(&model.state_space(v).0, v)
                         .ok()
                         .map(|r| matched(start, &r))
@@ -409,6 +406,7 @@ impl Uncertainty {
             weave: critical.weave_speed,
             capsize: critical.capsize_speed,
             seed: options.seed,
+            factors: sweep.eigenvalues.iter().map(pair_factors).collect(),
         };
         let n = options.samples;
         let chunks = chunks
