@@ -23,9 +23,11 @@ pub enum Format {
     Json,
     /// TOML (parameter sets).
     Toml,
+    /// BicycleParameters' text format, `key = value+/-sigma` (parameter sets).
+    BpTxt,
 }
 
-bike_core::named!(Format, "format", [Table => "table", Csv => "csv", Json => "json", Toml => "toml"]);
+bike_core::named!(Format, "format", [Table => "table", Csv => "csv", Json => "json", Toml => "toml", BpTxt => "bp-txt"]);
 
 /// The parser of a `--format` that offers `allowed` (listed in `--help` in that order).
 pub fn formats(allowed: &'static [Format]) -> impl TypedValueParser<Value = Format> {
@@ -88,11 +90,11 @@ impl Formats for CsvJson {
     const DEFAULT: &'static str = "csv";
 }
 
-/// `toml` (the default) or `json` (parameter sets).
+/// `toml` (the default), `json` or `bp-txt` (parameter sets with their uncertainty).
 #[derive(Debug, Clone)]
-pub struct TomlJson;
-impl Formats for TomlJson {
-    const OFFERED: &'static [Format] = &[Format::Toml, Format::Json];
+pub struct ParameterFormats;
+impl Formats for ParameterFormats {
+    const OFFERED: &'static [Format] = &[Format::Toml, Format::Json, Format::BpTxt];
     const DEFAULT: &'static str = "toml";
 }
 
@@ -131,6 +133,6 @@ mod tests {
         check::<TableJson>();
         check::<CsvJson>();
         check::<TableCsvJson>();
-        check::<TomlJson>();
+        check::<ParameterFormats>();
     }
 }

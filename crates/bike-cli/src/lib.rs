@@ -35,6 +35,9 @@ enum Command {
     Params(commands::params::ParamsCommand),
     /// Eigenvalues and modes against speed, weave and capsize speeds, stable speed range.
     Eig(commands::eig::EigArgs),
+    /// The measuring bench: pendulum periods from rate-gyro records.
+    #[command(subcommand)]
+    Measure(commands::measure::MeasureCommand),
     /// Accelerations, dependent rates, contact forces and energy of the nonlinear model.
     Accel(commands::accel::AccelArgs),
     /// Exact linearization of the nonlinear model about upright straight running.
@@ -146,6 +149,7 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Params(c) => commands::params::run(c),
         Command::Eig(a) => commands::eig::run(a),
+        Command::Measure(c) => commands::measure::run(c),
         Command::Accel(a) => commands::accel::run(a),
         Command::Linearize(a) => commands::linearize::run(a),
         Command::Sim(a) => commands::sim::run(a),

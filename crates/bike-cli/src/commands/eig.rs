@@ -59,7 +59,11 @@ pub fn method(
     let wants = asked.is_some_and(|m| m != "none") || args.budget;
     if uncertainty.is_none() {
         if wants {
-            let flag = if args.budget { "--budget" } else { "--uncertainty" };
+            let flag = if args.budget {
+                "--budget"
+            } else {
+                "--uncertainty"
+            };
             return Err(Failure::input(format!(
                 "{flag}: the bicycle `{label}` carries no uncertainty (a bench measurement file or a parameter file with +/- does)"
             )));
@@ -99,7 +103,9 @@ pub fn uncertainty_of(
     let u = uncertainty.expect("a method only with an uncertainty");
     let report = u.sweep_uncertainty(p, sweep, critical, &method)?;
     let budget = if args.budget {
-        let sigmas = u.critical_speed_sigmas(p, critical).map_err(bike_core::BikeError::from)?;
+        let sigmas = u
+            .critical_speed_sigmas(p, critical)
+            .map_err(bike_core::BikeError::from)?;
         Some(u.budget(&sigmas))
     } else {
         None
@@ -278,18 +284,17 @@ fn summary(
         sweep.speeds.last().copied().unwrap_or(0.0),
     );
     let _ = writeln!(out, "speed range:        {lo} to {hi} m/s");
-    let speed_of = |v: Option<f64>, sigma: Option<f64>, interval: Option<[f64; 2]>| {
-        match (v, sigma) {
-            (Some(v), Some(s)) => {
-                let mut text = with_sigma(v, s);
-                if let Some([a, b]) = interval {
-                    let d = (1 - s.log10().floor() as i32).clamp(0, 12) as usize;
-                    text.push_str(&format!(" (95 % of samples: {a:.d$} to {b:.d$} m/s)"));
-                }
-                text
+    let speed_of = |v: Option<f64>, sigma: Option<f64>, interval: Option<[f64; 2]>| match (v, sigma)
+    {
+        (Some(v), Some(s)) => {
+            let mut text = with_sigma(v, s);
+            if let Some([a, b]) = interval {
+                let d = (1 - s.log10().floor() as i32).clamp(0, 12) as usize;
+                text.push_str(&format!(" (95 % of samples: {a:.d$} to {b:.d$} m/s)"));
             }
-            _ => fmt_speed(v),
+            text
         }
+        _ => fmt_speed(v),
     };
     let u = uncertainty;
     let _ = writeln!(
@@ -315,7 +320,11 @@ fn summary(
             Some(n) => format!("Monte Carlo, {n} samples"),
             None => "first order".to_string(),
         };
-        let _ = writeln!(out, "uncertainty:        ± one standard deviation ({how}; {})", u.basis);
+        let _ = writeln!(
+            out,
+            "uncertainty:        ± one standard deviation ({how}; {})",
+            u.basis
+        );
     }
     if critical.stable_speed_ranges.is_empty() {
         let _ = writeln!(out, "stable speed range: none in range");

@@ -4,6 +4,7 @@ pub mod accel;
 pub mod basin;
 pub mod eig;
 pub mod linearize;
+pub mod measure;
 pub mod optimize;
 pub mod orbits;
 pub mod params;

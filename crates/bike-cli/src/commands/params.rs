@@ -2,10 +2,11 @@
 
 use super::load_bicycle;
 use crate::Failure;
-use crate::args::{BICYCLE_HELP, Format, Output, TomlJson};
+use crate::args::{BICYCLE_HELP, Format, Output, ParameterFormats};
 use crate::output::emit;
 use bike_core::LinearModel;
 use bike_core::geometry::files::DesignFile;
+use bike_core::uncertainty::Uncertainty;
 use clap::Subcommand;
 use std::path::PathBuf;
 
@@ -16,11 +17,15 @@ pub enum ParamsCommand {
         #[arg(long, default_value = "benchmark", help = BICYCLE_HELP)]
         bicycle: String,
         #[command(flatten)]
-        out: Output<TomlJson>,
+        out: Output<ParameterFormats>,
         /// Show the dimensions of a bicycle built from its geometry (`road-bike`, a design
         /// file) instead of its benchmark parameters; in TOML, angles also in degrees.
         #[arg(long)]
         design: bool,
+        /// With `--format json`, add the parameters' covariance (`"covariance": {"keys",
+        /// "matrix"}`, SI units) of a bicycle that carries uncertainties.
+        #[arg(long)]
+        covariance: bool,
     },
     /// Check a parameter file: exit 2 with a message naming the field when no model can use
     /// it; warnings (a triangle inequality broken) and notes (keys set aside) on stderr.
@@ -34,18 +39,62 @@ pub enum ParamsCommand {
     },
 }
 
+/// The JSON of a parameter set with its standard deviations (`"sigma"`), what they rest on
+/// (`"uncertainty"`) and, when asked, the covariance.
+fn parameters_json(p: &bike_core::Parameters, u: &Uncertainty, covariance: bool) -> String {
+    let mut v = p.to_json_value();
+    let keys = bike_core::PARAMETER_KEYS;
+    let sigma: serde_json::Map<String, serde_json::Value> = keys
+        .iter()
+        .zip(u.sigma())
+        .map(|(k, s)| (k.to_string(), s.into()))
+        .collect();
+    v["sigma"] = sigma.into();
+    v["uncertainty"] = u.describe().into();
+    if covariance {
+        v["covariance"] = serde_json::json!({
+            "keys": keys,
+            "matrix": u.covariance().to_vec(),
+        });
+    }
+    serde_json::to_string_pretty(&v).expect("finite JSON")
+}
+
 pub fn run(command: ParamsCommand) -> Result<(), Failure> {
     match command {
         ParamsCommand::Show {
             bicycle: name,
             out,
             design,
+            covariance,
         } => {
             let bicycle = load_bicycle(&name)?;
             let p = &bicycle.parameters;
+            let u = bicycle.uncertainty.as_ref();
+            if covariance && (design || out.format != Format::Json) {
+                return Err(Failure::input(
+                    "--covariance: only with --format json of the benchmark parameters",
+                ));
+            }
+            if covariance && u.is_none() {
+                return Err(Failure::input(format!(
+                    "--covariance: the bicycle `{name}` carries no uncertainty (a bench measurement file or a parameter file with +/- does)"
+                )));
+            }
             let text = match (design, &bicycle.design, out.format) {
                 (false, _, Format::Toml) => p.to_toml_string(),
-                (false, _, _) => p.to_json_string() + "\n",
+                (false, _, Format::BpTxt) => {
+                    p.to_bicycleparameters_text(u.map(|u| u.sigma()).as_ref())
+                }
+                (false, _, _) => match u {
+                    None => p.to_json_string() + "\n",
+                    Some(u) => parameters_json(p, u, covariance) + "\n",
+                },
+                (true, _, Format::BpTxt) => {
+                    return Err(Failure::input(
+                        "--design: dimensions print as toml or json, not bp-txt",
+                    ));
+                }
                 (true, None, _) => {
                     return Err(Failure::input(format!(
                         "--design: `{name}` is not built from its geometry (road-bike or a design file)"

@@ -10,6 +10,7 @@ mod basin;
 mod eigen;
 mod manoeuvre;
 mod orbits;
+pub mod period;
 mod simulation;
 mod sweep;
 mod turns;

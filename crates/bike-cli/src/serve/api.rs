@@ -25,6 +25,9 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 /// The most speeds an eigenvalue request may ask for.
 pub const MAX_SPEEDS: usize = 100_001;
+/// The most Monte Carlo samples one eigenvalue request may ask for (10,000 over 1,001 speeds
+/// take about a second).
+pub const MAX_MONTE_CARLO_SAMPLES: usize = 20_000;
 /// The most samples a simulation request may ask for.
 pub const MAX_SAMPLES: f64 = 100_000.0;
 /// The most bicycle-speed pairs a sweep request may ask for.
@@ -197,10 +200,38 @@ pub async fn eig(
 fn eig_work(request: Map<String, Value>, cancel: &AtomicBool) -> Result<Bytes, ApiError> {
     let b = bicycle(&request)?;
     b.parameters.validate_linear()?;
-    let args: eig::EigArgs = arguments(&request, &["speeds", "handlebar"], &[])?;
+    let args: eig::EigArgs = arguments(
+        &request,
+        &[
+            "speeds",
+            "handlebar",
+            "uncertainty",
+            "samples",
+            "seed",
+            "budget",
+        ],
+        &[],
+    )?;
     limit("speeds", eig::speed_count(&args) as f64, MAX_SPEEDS as f64)?;
+    if args.uncertainty.as_deref() == Some("monte-carlo") {
+        limit(
+            "samples",
+            args.samples as f64,
+            MAX_MONTE_CARLO_SAMPLES as f64,
+        )?;
+    }
     let (sweep, critical) = eig::analyse(&b.parameters, &args, Some(cancel))?;
-    let report = eig::json_report(&b.parameters, &sweep, &critical);
+    let (uncertainty, budget) = eig::uncertainty_of(
+        &b.parameters,
+        &args,
+        &b.label,
+        b.uncertainty.as_ref(),
+        &sweep,
+        &critical,
+    )?;
+    let mut report = eig::json_report(&b.parameters, &sweep, &critical);
+    report.uncertainty = uncertainty.as_ref();
+    report.budget = budget.as_ref();
     Ok(Bytes::from(
         serde_json::to_vec(&report).expect("JSON of finite numbers"),
     ))

@@ -231,6 +231,34 @@ impl Parameters {
         serde_json::Value::Object(map)
     }
 
+    /// BicycleParameters' text format: one `key = value+/-sigma` per line, the 26 keys sorted
+    /// as BicycleParameters writes them, `sigma` the standard deviation in
+    /// [`PARAMETER_KEYS`] order (`+/-0.0` where none is given). Read back by
+    /// [`ParameterFile::parse`] and by BicycleParameters' `Bicycle`.
+    ///
+    /// ```
+    /// use bike_core::parameters::{FileFormat, ParameterFile};
+    /// let p = bike_core::Parameters::benchmark();
+    /// let mut sigma = [0.0; 26];
+    /// sigma[0] = 0.002;
+    /// let text = p.to_bicycleparameters_text(Some(&sigma));
+    /// assert!(text.contains("w = 1.02+/-0.002\n"));
+    /// let back = ParameterFile::parse(&text, FileFormat::BicycleParametersText).unwrap();
+    /// assert_eq!((back.parameters.w, back.sigma.unwrap()[0]), (1.02, 0.002));
+    /// ```
+    pub fn to_bicycleparameters_text(&self, sigma: Option<&[f64; 26]>) -> String {
+        let mut lines: Vec<(usize, &str)> = PARAMETER_KEYS.iter().copied().enumerate().collect();
+        lines.sort_by_key(|(_, k)| *k);
+        let values = self.values();
+        lines
+            .iter()
+            .map(|&(i, k)| {
+                let s = sigma.map_or(0.0, |s| s[i]);
+                format!("{k} = {:?}+/-{s:?}\n", values[i])
+            })
+            .collect()
+    }
+
     /// Pretty-printed JSON of [`to_json_value`](Self::to_json_value).
     pub fn to_json_string(&self) -> String {
         serde_json::to_string_pretty(&self.to_json_value()).expect("a JSON value serializes")
