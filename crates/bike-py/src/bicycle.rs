@@ -2,6 +2,7 @@
 
 use crate::args;
 use crate::errors::to_py;
+use bike_core::uncertainty::Uncertainty;
 use bike_core::{CriticalSpeeds, EigenSweep, LinearModel, NonlinearModel, Parameters, SpeedGrid};
 use numpy::ndarray::{Array1, Array2};
 use numpy::{Complex64, IntoPyArray, PyArray1, PyArray2, PyArrayMethods};
@@ -21,6 +22,12 @@ pub struct Bicycle {
     nonlinear: Result<NonlinearModel, bike_core::ParameterError>,
     /// The dimensions it was built from, where it was (geometric sweeps need them).
     design: Option<bike_core::geometry::Design>,
+    /// How sure its parameters are, where its file said (bench measurements, or stated
+    /// standard deviations).
+    uncertainty: Option<Uncertainty>,
+    /// The file name and text it was read from, where it has an uncertainty: what a pickle
+    /// of it holds, so that the uncertainty survives (the parameters alone do not carry it).
+    source: Option<(String, String)>,
 }
 
 impl Bicycle {
@@ -40,6 +47,8 @@ impl Bicycle {
             model,
             nonlinear,
             design: None,
+            uncertainty: None,
+            source: None,
         })
     }
 
@@ -55,13 +64,40 @@ impl Bicycle {
         })
     }
 
-    /// The bicycle of a resolved name, keeping its design where it has one.
-    fn from_named(b: bike_core::bicycles::Bicycle) -> PyResult<Self> {
+    /// The bicycle of a resolved name, keeping its design and its uncertainty where it has
+    /// them (and, with an uncertainty, the file it was read from, for pickling).
+    fn from_named(
+        b: bike_core::bicycles::Bicycle,
+        source: Option<(String, String)>,
+    ) -> PyResult<Self> {
         let design = b.design;
+        let source = source.filter(|_| b.uncertainty.is_some());
         Ok(Bicycle {
             design,
+            uncertainty: b.uncertainty,
+            source,
             ..Self::new(b.parameters)?
         })
+    }
+
+    /// Its uncertainty, or an `InputError` saying that it has none.
+    pub(crate) fn uncertainty(&self) -> PyResult<&Uncertainty> {
+        self.uncertainty.as_ref().ok_or_else(|| {
+            let name = match &self.parameters.name {
+                Some(n) => format!("bicycle {n:?}"),
+                None => "this bicycle".to_string(),
+            };
+            crate::args::bad(format!(
+                "{name} has no uncertainty: only a file that gives standard deviations has one \
+                 (a BicycleParameters bench file `<Name>Measured.txt`, or parameters with \
+                 `+/-`), read with Bicycle.from_file"
+            ))
+        })
+    }
+
+    /// Its uncertainty, where it has one.
+    pub(crate) fn uncertainty_if_any(&self) -> Option<&Uncertainty> {
+        self.uncertainty.as_ref()
     }
 
     /// The design it was built from, if any.
@@ -89,7 +125,7 @@ fn matrix<'py, const R: usize, const C: usize>(
 }
 
 /// Speeds (m/s) from a float or any 1-D array-like of numbers.
-fn speeds_from(obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+pub(crate) fn speeds_from(obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
     crate::args::numbers(obj, "speeds")
 }
 
@@ -125,7 +161,7 @@ pub(crate) fn speed_arg(py: Python<'_>, speed: Option<f64>, v: Option<f64>) -> P
     }
 }
 
-fn default_speeds() -> Vec<f64> {
+pub(crate) fn default_speeds() -> Vec<f64> {
     SpeedGrid {
         start: 0.0,
         stop: 10.0,
@@ -200,20 +236,32 @@ impl Bicycle {
                 to_py(unknown)
             }
         })?;
-        Self::from_named(b)
+        Self::from_named(b, None)
     }
 
     #[doc = stub_doc!("Bicycle.from_file")]
     #[staticmethod]
     fn from_file(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Self> {
         let shown = path.display().to_string();
-        let b = py
-            .detach(|| bike_core::bicycles::read(&path))
+        let (b, text) = py
+            .detach(|| match std::fs::read_to_string(&path) {
+                Ok(text) => bike_core::bicycles::from_text(&path, &text).map(|b| (b, text)),
+                // Read again for the core's message of the failure.
+                Err(_) => bike_core::bicycles::read(&path).map(|b| (b, String::new())),
+            })
             .map_err(to_py)?;
         for note in &b.notes {
             crate::errors::warn::<crate::errors::FileWarning>(py, &format!("{shown}: {note}"))?;
         }
-        Self::from_named(b)
+        Self::from_named(b, Some((shown, text)))
+    }
+
+    /// Unpickling of a bicycle read from a file with an uncertainty (private): the file's
+    /// name (its extension gives the format) and text, read again without its notes.
+    #[staticmethod]
+    fn _from_text(name: String, text: String) -> PyResult<Self> {
+        let b = bike_core::bicycles::from_text(&name, &text).map_err(to_py)?;
+        Self::from_named(b, Some((name, text)))
     }
 
     #[doc = stub_doc!("Bicycle.from_dict")]
@@ -310,23 +358,40 @@ impl Bicycle {
     }
 
     #[doc = stub_doc!("Bicycle.eigenvalues")]
+    #[pyo3(signature = (speeds, *, uncertainty=None, samples=None, seed=None))]
     fn eigenvalues<'py>(
         &self,
         py: Python<'py>,
         speeds: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyArray2<Complex64>>> {
+        uncertainty: Option<&Bound<'py, PyAny>>,
+        samples: Option<&Bound<'py, PyAny>>,
+        seed: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let method = crate::uncertainty::method(uncertainty, samples, seed)?;
+        if method.is_some() {
+            self.uncertainty()?;
+        }
         let speeds = speeds_from(speeds)?;
         let sweep = self.eigen_sweep_of(py, &speeds)?;
+        let sigma = match &method {
+            Some(m) => Some(crate::uncertainty::eigenvalue_sigmas(py, self, &sweep, m)?),
+            None => None,
+        };
         // The sweep's own buffer, handed to numpy without a copy: a second buffer of 16
         // bytes per eigenvalue doubled the memory the call touches, and the allocator gave
         // both back to the system after every call, to be faulted in again (a third of the
         // call's time at 10,001 speeds).
         let rows = sweep.speeds.len();
-        sweep
+        let values = sweep
             .eigenvalues
             .into_flattened()
             .into_pyarray(py)
-            .reshape([rows, 4])
+            .reshape([rows, 4])?
+            .into_any();
+        match sigma {
+            None => Ok(values),
+            Some(sigma) => Ok(PyTuple::new(py, [values, sigma.into_any()])?.into_any()),
+        }
     }
 
     #[doc = stub_doc!("Bicycle.modes")]
@@ -341,18 +406,30 @@ impl Bicycle {
     }
 
     #[doc = stub_doc!("Bicycle.critical_speeds")]
-    #[pyo3(signature = (speeds=None))]
+    #[pyo3(signature = (speeds=None, *, uncertainty=None, samples=None, seed=None))]
     fn critical_speeds<'py>(
         &self,
         py: Python<'py>,
         speeds: Option<&Bound<'py, PyAny>>,
+        uncertainty: Option<&Bound<'py, PyAny>>,
+        samples: Option<&Bound<'py, PyAny>>,
+        seed: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
+        let method = crate::uncertainty::method(uncertainty, samples, seed)?;
+        if method.is_some() {
+            self.uncertainty()?;
+        }
         let speeds = match speeds {
             Some(s) => speeds_from(s)?,
             None => default_speeds(),
         };
-        let critical = self.eigen_sweep_of(py, &speeds)?.critical_speeds();
-        critical_dict(py, &critical.map_err(to_py)?)
+        let sweep = self.eigen_sweep_of(py, &speeds)?;
+        let critical = sweep.critical_speeds().map_err(to_py)?;
+        let d = critical_dict(py, &critical)?;
+        if let Some(m) = &method {
+            crate::uncertainty::add_critical_sigmas(py, self, &sweep, &critical, m, &d)?;
+        }
+        Ok(d)
     }
 
     fn __repr__(&self) -> String {
@@ -372,6 +449,11 @@ impl Bicycle {
     /// Pickle support: rebuilt from its parameter dict, or from its design where it has one.
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
         let py = slf.py();
+        if let Some((name, text)) = &slf.get().source {
+            let ctor = py.get_type::<Bicycle>().getattr("_from_text")?;
+            let args = (name, text).into_pyobject(py)?;
+            return PyTuple::new(py, [ctor.into_any(), args.into_any()]);
+        }
         if let Some(design) = slf.get().design {
             let d = crate::dicts::design_to_dict(py, &design)?;
             let name = slf.get().parameters.name.clone();
@@ -397,7 +479,7 @@ impl Bicycle {
 
 impl Bicycle {
     /// The eigen sweep over `speeds`, stopped by Ctrl-C when it is long.
-    fn eigen_sweep_of(&self, py: Python<'_>, speeds: &[f64]) -> PyResult<EigenSweep> {
+    pub(crate) fn eigen_sweep_of(&self, py: Python<'_>, speeds: &[f64]) -> PyResult<EigenSweep> {
         let model = self.model;
         if speeds.len() <= INLINE_SPEEDS {
             return py.detach(|| model.eigen_sweep(speeds)).map_err(to_py);

@@ -45,6 +45,12 @@ pub fn to_py(e: impl Into<BikeError>) -> PyErr {
     let e = e.into();
     let message = e.to_string();
     match e {
+        // Bench measurements or pendulum records that are missing, out of range or determine
+        // nothing: bad input to the bench computation, not a bad parameter set.
+        BikeError::Parameter(
+            bike_core::ParameterError::Measurement { .. }
+            | bike_core::ParameterError::Record { .. },
+        ) => InputError::new_err(message),
         BikeError::Parameter(_) => ParameterError::new_err(message),
         BikeError::Numerical(_) => NumericalError::new_err(message),
         BikeError::State(_) => StateError::new_err(message),

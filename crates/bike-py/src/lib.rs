@@ -31,6 +31,7 @@ mod simulation;
 mod steady;
 mod support;
 mod sweep;
+mod uncertainty;
 
 use pyo3::prelude::*;
 

@@ -32,6 +32,13 @@ CASES = {
     "eigenvalues nan": (lambda: BIKE.eigenvalues([1.0, NAN]), bikedyn.InputError, "speed"),
     "modes empty": (lambda: BIKE.modes([]), bikedyn.InputError, "speeds"),
     "critical descending": (lambda: BIKE.critical_speeds([2.0, 1.0]), bikedyn.InputError, "increasing"),
+    "eigenvalues uncertainty": (lambda: BIKE.eigenvalues([5.0], uncertainty="exact"), bikedyn.InputError, "`uncertainty`"),
+    "critical samples": (lambda: BIKE.critical_speeds(samples=100), bikedyn.InputError, "`samples`"),
+    # The benchmark has no uncertainty: the message says so.
+    "critical uncertainty": (lambda: BIKE.critical_speeds(uncertainty="first-order"), bikedyn.InputError, "no uncertainty"),
+    "sigma": (lambda: BIKE.sigma(), bikedyn.InputError, "no uncertainty"),
+    "covariance": (lambda: BIKE.covariance(), bikedyn.InputError, "no uncertainty"),
+    "budget": (lambda: BIKE.budget([4.0, 5.0]), bikedyn.InputError, "no uncertainty"),
     "pitch flat": (lambda: BIKE.pitch(2.0, 0.0), bikedyn.StateError, "lean"),
     "state unknown": (lambda: BIKE.state(lean_angle=0.1), bikedyn.InputError, "`lean_angle`"),
     "state text": (lambda: BIKE.state(lean="a"), bikedyn.InputError, "`lean`"),

@@ -8,6 +8,7 @@ stub still returns a bare ``dict[str, Any]``."""
 import ast
 import functools
 import pathlib
+import warnings
 
 import numpy as np
 import pytest
@@ -129,6 +130,17 @@ _A = np.linspace(0.0, 1.2, 40)
 ARC = np.column_stack([15 * np.sin(_A), 15 * (1 - np.cos(_A))])  # as in the optimize_path example
 
 
+@functools.lru_cache(maxsize=None)
+def measured():
+    """Browser's bench measurement file: a bicycle with an uncertainty."""
+    path = (pathlib.Path(__file__).resolve().parents[3] / "tests" / "data" / "bicycleparameters"
+            / "measured" / "raw" / "bicycles" / "Browser" / "RawData" / "BrowserMeasured.txt")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", bikedyn.FileWarning)
+        warnings.simplefilter("ignore", bikedyn.ParameterWarning)
+        return Bicycle.from_file(path)
+
+
 def orbit_run():
     """A run on the first periodic weave orbit, from its state for two and a half periods."""
     first = results("Bicycle.periodic_orbits")[0]["orbits"][0]
@@ -141,7 +153,14 @@ def orbit_run():
 CALLS = {
     "Design.to_dict": lambda: [Design.road_bike().to_dict()],
     "Bicycle.whole_bicycle": lambda: [BIKE.whole_bicycle(), Bicycle.preset("road-bike").whole_bicycle()],
-    "Bicycle.critical_speeds": lambda: [BIKE.critical_speeds(), BIKE.critical_speeds(np.linspace(0.0, 10.0, 101))],
+    "Bicycle.critical_speeds": lambda: [
+        BIKE.critical_speeds(),
+        BIKE.critical_speeds(np.linspace(0.0, 10.0, 101)),
+        measured().critical_speeds(np.linspace(0.0, 10.0, 101), uncertainty="first-order"),
+        measured().critical_speeds(np.linspace(0.0, 10.0, 101), uncertainty="monte-carlo", samples=250),
+    ],
+    "Bicycle.covariance": lambda: [measured().covariance()],
+    "Bicycle.budget": lambda: [measured().budget(np.linspace(0.0, 10.0, 101))],
     "Bicycle.accelerations": lambda: [
         BIKE.accelerations({"lean": 0.1, "rear_wheel_rate": -15.0}),
         BIKE.accelerations({"lean": 0.1, "rear_wheel_rate": -15.0}, torques=[0.0, 1.0, 2.0], method="kane"),

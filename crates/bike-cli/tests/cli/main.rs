@@ -3,6 +3,7 @@
 mod basin;
 mod eig;
 mod errors;
+mod measure;
 mod nonlinear;
 mod optimize;
 mod orbits;

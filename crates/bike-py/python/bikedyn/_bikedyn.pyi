@@ -4,11 +4,13 @@ from os import PathLike
 from typing import (
     Any,
     Iterator,
+    Literal,
     Mapping,
     Optional,
     Sequence,
     Union,
     final,
+    overload,
 )
 
 import numpy as np
@@ -62,6 +64,7 @@ _Speeds = npt.ArrayLike
 _Vector = npt.ArrayLike
 _Rows = npt.ArrayLike
 _StateLike = Union[Mapping[str, float], tuple[_Vector, _Vector]]
+_UncertaintyMethod = Literal["first-order", "monte-carlo"]
 _Motion = tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]
 
 from .results import (
@@ -69,7 +72,10 @@ from .results import (
     DesignDict,
     StabilityChangeDict,
     CoalescenceDict,
+    _CriticalSpeedsRequiredDict,
     CriticalSpeedsDict,
+    CovarianceDict,
+    BudgetDict,
     _AccelerationsRequiredDict,
     AccelerationsDict,
     LinearizationDict,
@@ -339,25 +345,39 @@ class Bicycle:
         """
     @staticmethod
     def from_file(path: Union[str, PathLike[str]]) -> Bicycle:
-        """Read a parameter file: TOML, JSON, BicycleParameters text (``key = value+/-sigma``)
-        or a BicycleParameters YAML set (``parameterization: benchmark`` or ``principal``).
+        """Read a parameter file: TOML, JSON, BicycleParameters text (``key = value+/-sigma``),
+        a BicycleParameters YAML set (``parameterization: benchmark`` or ``principal``), or a
+        BicycleParameters bench measurement file (``<Name>Measured.txt``: periods, angles,
+        masses and lengths, from which the 26 parameters are computed as BicycleParameters
+        computes them, Moore 2012).
 
         Keys the benchmark model does not use (a speed ``v``, other bodies) are set aside
         with a :class:`FileWarning`; redundant keys (``IRzz``, ``yB``, ...) must equal what
         the model assumes.
+
+        A file that gives standard deviations (a bench measurement file, or parameters
+        written ``value+/-sigma``) gives the bicycle an uncertainty: see
+        :attr:`uncertainty_basis`, :meth:`sigma`, :meth:`covariance`, :meth:`budget` and the
+        ``uncertainty`` argument of :meth:`eigenvalues` and :meth:`critical_speeds`. A pickle
+        of such a bicycle holds the file's text, so the uncertainty survives it.
 
         Raises
         ------
         ParameterError
             Unreadable file, unknown, missing or repeated keys, redundant keys that disagree,
             or parameters that fail validation.
+        InputError
+            A bench measurement file with a measurement missing, not finite or out of range
+            (the message names its key, e.g. ``dF``), measurements that determine nothing,
+            or a pendulum record from which no period can be fitted.
 
         Warns
         -----
         ParameterWarning
             A body's principal moments break the triangle inequality.
         FileWarning
-            Keys were set aside or the set was converted.
+            Keys were set aside, the set was converted, or it was computed from bench
+            measurements.
 
         Examples
         --------
@@ -443,12 +463,37 @@ class Bicycle:
         >>> bool(np.allclose(A @ vectors, vectors * values, atol=1e-12))
         True
         """
-    def eigenvalues(self, speeds: _Speeds) -> npt.NDArray[np.complex128]:
+    @overload
+    def eigenvalues(
+        self,
+        speeds: _Speeds,
+        *,
+        uncertainty: None = None,
+        samples: None = None,
+        seed: None = None,
+    ) -> npt.NDArray[np.complex128]:
         """Eigenvalues (1/s) at each speed (m/s), shape ``(n, 4)``, columns followed continuously.
 
         ``speeds`` is a number or any 1-D array-like of numbers. Column ``k`` follows one
         branch over the speeds (see :meth:`modes` for its label); a Ctrl-C stops a long sweep
         with ``KeyboardInterrupt``.
+
+        With ``uncertainty`` (a bicycle read from a file that gives standard deviations, see
+        :meth:`from_file`), returns the tuple ``(eigenvalues, sigma)``: ``sigma`` of shape
+        ``(n, 4, 2)`` holds the standard deviations (1/s) of the real part
+        (``sigma[..., 0]``) and the imaginary part (``sigma[..., 1]``) of each eigenvalue,
+        NaN where not finite (a double eigenvalue, where first order has no derivative).
+        ``"first-order"`` carries the parameters' covariance through the exact derivatives
+        of the eigenvalues; ``"monte-carlo"`` draws ``samples`` (default 10,000) sets of the
+        inputs from their normal distributions with ``seed`` (default 0; the same seed gives
+        the same numbers) and gives the sample standard deviations. ``samples`` and ``seed``
+        are for ``"monte-carlo"`` only.
+
+        Raises
+        ------
+        InputError
+            An ``uncertainty`` for a bicycle without one, an unknown method, or fewer than 2
+            samples.
 
         Examples
         --------
@@ -458,6 +503,15 @@ class Bicycle:
         >>> ev.shape, ev.dtype
         ((11, 4), dtype('complex128'))
         """
+    @overload
+    def eigenvalues(
+        self,
+        speeds: _Speeds,
+        *,
+        uncertainty: _UncertaintyMethod,
+        samples: Optional[int] = None,
+        seed: Optional[int] = None,
+    ) -> tuple[npt.NDArray[np.complex128], npt.NDArray[np.float64]]: ...
     def modes(self, speeds: _Speeds) -> list[list[str]]:
         """Mode label of each column at each speed: ``weave``, ``capsize``, ``caster``, or,
         where eigenvalues of two modes have merged into one complex pair, the pair's label
@@ -469,7 +523,14 @@ class Bicycle:
         >>> Bicycle.benchmark().modes([5.0])
         [['weave', 'weave', 'capsize', 'caster']]
         """
-    def critical_speeds(self, speeds: Optional[_Speeds] = None) -> CriticalSpeedsDict:
+    def critical_speeds(
+        self,
+        speeds: Optional[_Speeds] = None,
+        *,
+        uncertainty: Optional[_UncertaintyMethod] = None,
+        samples: Optional[int] = None,
+        seed: Optional[int] = None,
+    ) -> CriticalSpeedsDict:
         """Weave and capsize speeds (m/s), stable speed ranges, stability changes and double roots.
 
         The speed range defaults to 0 to 10 m/s in steps of 0.01 m/s; critical speeds are
@@ -479,12 +540,88 @@ class Bicycle:
         extends at least that far). Negative speeds (riding backwards) mirror the forward
         eigenvalues; the weave and capsize speeds are forward speeds.
 
+        With ``uncertainty`` (a bicycle read from a file that gives standard deviations, see
+        :meth:`from_file`), the dict also holds ``weave_speed_sigma`` and
+        ``capsize_speed_sigma``, their standard deviations (m/s; NaN where there is no such
+        speed). ``"first-order"`` takes them from the exact derivatives of the critical
+        speeds (implicit function theorem); ``"monte-carlo"`` from ``samples`` (default
+        10,000) sets of the inputs drawn with ``seed`` (default 0), and adds
+        ``weave_speed_interval`` and ``capsize_speed_interval`` (the 2.5 % and 97.5 %
+        quantiles over the samples, m/s), ``samples`` and ``invalid_samples`` (samples whose
+        parameters are no valid bicycle, left out). The key names are those of ``bike eig
+        --uncertainty``'s JSON.
+
+        Raises
+        ------
+        InputError
+            An ``uncertainty`` for a bicycle without one, an unknown method, or fewer than 2
+            samples.
+        NumericalError
+            First order at a critical speed where the crossing only touches the axis (no
+            derivative).
+
         Examples
         --------
         >>> from bikedyn import Bicycle
         >>> c = Bicycle.benchmark().critical_speeds()
         >>> [round(x, 4) for x in c["stable_speed_ranges"][0]]
         [4.2924, 6.0243]
+        """
+    @property
+    def uncertainty_basis(self) -> Optional[str]:
+        """What the bicycle's standard deviations rest on (bench measurements carried
+        exactly, or the parameters' own as a file states them), or None for a bicycle without
+        uncertainty (presets, dicts, files without standard deviations)."""
+    def sigma(self) -> dict[str, float]:
+        """Standard deviations of the 26 parameters (SI units, radians; zero for an exact
+        one), keyed as :attr:`parameters`: the square roots of the diagonal of
+        :meth:`covariance`.
+
+        Raises
+        ------
+        InputError
+            A bicycle without uncertainty (see :attr:`uncertainty_basis`).
+
+        Examples
+        --------
+        >>> import os, tempfile
+        >>> from bikedyn import Bicycle
+        >>> path = os.path.join(tempfile.mkdtemp(), "bike.txt")
+        >>> p = {**Bicycle.benchmark().parameters, "w": "1.02+/-0.002"}
+        >>> with open(path, "w") as f:
+        ...     for k, v in p.items():
+        ...         print(f"{k} = {v}", file=f)
+        >>> Bicycle.from_file(path).sigma()["w"]
+        0.002
+        """
+    def covariance(self) -> CovarianceDict:
+        """Covariance of the 26 parameters: ``keys`` (the parameter names, in the order of
+        the benchmark paper's Table 1) and ``matrix`` (26, 26), SI units (m², kg m², ...).
+
+        From bench measurements it is ``J diag(sigma_u**2) J.T``, with ``J`` the exact
+        Jacobian of the parameters with respect to the measurements, so parameters computed
+        from the same measurements are correlated; stated standard deviations give a
+        diagonal matrix.
+
+        Raises
+        ------
+        InputError
+            A bicycle without uncertainty (see :attr:`uncertainty_basis`).
+        """
+    def budget(self, speeds: Optional[_Speeds] = None) -> BudgetDict:
+        """The uncertainty budget of the weave and capsize speeds, first order: for each,
+        a list of ``(input, share)``, the share of the speed's variance that each uncertain
+        input (a bench measurement such as ``TcB1`` or ``dF``, or a parameter with a stated
+        standard deviation) contributes, largest first; the shares sum to 1, inputs of no
+        share left out. An empty list where there is no such speed in ``speeds`` (m/s,
+        default 0 to 10 in steps of 0.01, as :meth:`critical_speeds`).
+
+        Raises
+        ------
+        InputError
+            A bicycle without uncertainty (see :attr:`uncertainty_basis`).
+        NumericalError
+            A critical speed where the crossing only touches the axis (no derivative).
         """
     def pitch(self, lean: float, steer: float) -> float:
         """Pitch (rad) that puts the front wheel on the ground at ``lean``, ``steer`` (rad).

@@ -5,7 +5,8 @@ works without it. Each function draws on the given ``ax`` (or a new figure) and 
 axes it drew on.
 
 - :func:`eigenvalues`: real and imaginary parts of the eigenvalues against speed (the
-  benchmark paper's Figure 3), with the stable speed range shaded.
+  benchmark paper's Figure 3), with the stable speed range shaded, and for a measured
+  bicycle the ±σ bands of the real parts.
 - :func:`simulation`: lean, steer and forward speed of a :class:`bikedyn.Simulation`
   against time.
 - :func:`families`: steady hands-free turns, lean against speed, stable parts thick
@@ -56,6 +57,9 @@ def eigenvalues(
     speeds: Optional[Any] = None,
     ax: Any = None,
     label: Optional[str] = None,
+    uncertainty: Optional[str] = None,
+    samples: Optional[int] = None,
+    seed: Optional[int] = None,
 ) -> Any:
     """Eigenvalues (1/s) of ``bicycle`` against speed (m/s, default 0 to 10 in 0.01; a
     number or any sequence, in any order, sorted here): the figure of ``bike eig --plot``
@@ -68,15 +72,29 @@ def eigenvalues(
     decides stability (at most ±10 1/s) shown, as in the paper. On a new figure the title
     names the bicycle (``label``, else its name). ``label`` also starts every legend entry,
     so that two bicycles drawn on one ``ax`` tell apart (``label="benchmark"``,
-    ``label="road bike"``). Returns the axes.
+    ``label="road bike"``).
+
+    With ``uncertainty`` (``"first-order"`` or ``"monte-carlo"``, with ``samples`` and
+    ``seed``, as :meth:`bikedyn.Bicycle.eigenvalues` takes them; a bicycle read from a file
+    that gives standard deviations), each real part is drawn with a band from Re λ − σ to
+    Re λ + σ (1/s) in its colour (``fill_between``; one legend entry, ``±1σ of the real
+    parts (first-order)``), and the weave and capsize speeds' legend entries give their σ
+    (``weave speed 4.1954 ± 0.0453 m/s``). Returns the axes.
     """
     plt = _pyplot()
     if speeds is None:
         v = np.linspace(0.0, 10.0, 1001)
     else:
         v = np.sort(np.atleast_1d(np.asarray(speeds, dtype=float)).ravel())
-    ev = bicycle.eigenvalues(v)
-    critical = bicycle.critical_speeds(v)
+    sigma = None
+    if uncertainty is None and samples is None and seed is None:
+        ev = bicycle.eigenvalues(v)
+        critical = bicycle.critical_speeds(v)
+    else:
+        # `samples` or `seed` without `uncertainty="monte-carlo"`: the bindings refuse them.
+        options = {"uncertainty": uncertainty, "samples": samples, "seed": seed}
+        ev, sigma = bicycle.eigenvalues(v, **options)
+        critical = bicycle.critical_speeds(v, **options)
     name = label if label is not None else (bicycle.name or "the bicycle")
     prefix = f"{label}: " if label is not None else ""
     fresh = ax is None or not (ax.lines or ax.patches)
@@ -92,6 +110,12 @@ def eigenvalues(
             label=f"{prefix}{mode} (real part)" if first else "_nolegend_",
         )[0]
         colours.setdefault(mode, line.get_color())
+        if sigma is not None:
+            ax.fill_between(
+                v, ev[:, k].real - sigma[:, k, 0], ev[:, k].real + sigma[:, k, 0],
+                color=line.get_color(), alpha=0.25, lw=0,
+                label=f"{prefix}±1σ of the real parts ({uncertainty})" if k == 0 else "_nolegend_",
+            )
         imag = np.where(ev[:, k].imag > 0, ev[:, k].imag, np.nan)
         oscillates = first and bool(np.isfinite(imag).any())
         ax.plot(v, imag, ":", color=line.get_color(),
@@ -106,8 +130,10 @@ def eigenvalues(
         if np.isfinite(speed):
             # Black for one bicycle; in an overlay, in the colour of its weave.
             colour = "k" if label is None else colours.get("weave", "k")
+            spread = critical.get(f"{what}_speed_sigma", float("nan"))
+            text = f"{speed:.4f} ± {spread:.4f}" if np.isfinite(spread) else f"{speed:.4f}"
             ax.axvline(speed, color=colour, ls="--", lw=1,
-                       label=f"{prefix}{what} speed {speed:.4f} m/s")
+                       label=f"{prefix}{what} speed {text} m/s")
     # The band around zero that decides stability, as bike eig draws it (and the band of
     # the bicycles already drawn on these axes).
     finite = ev[np.isfinite(ev)]

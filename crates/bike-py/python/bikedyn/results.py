@@ -20,6 +20,8 @@ __all__ = [
     "StabilityChangeDict",
     "CoalescenceDict",
     "CriticalSpeedsDict",
+    "CovarianceDict",
+    "BudgetDict",
     "AccelerationsDict",
     "LinearizationDict",
     "SweepDict",
@@ -88,13 +90,34 @@ class CoalescenceDict(TypedDict):
     mode: str
     real_to_complex: bool
 
-# Bicycle.critical_speeds: weave and capsize speeds, stable ranges, changes, double roots.
-class CriticalSpeedsDict(TypedDict):
+# The keys of CriticalSpeedsDict that every call returns.
+class _CriticalSpeedsRequiredDict(TypedDict):
     weave_speed: float
     capsize_speed: float
     stable_speed_ranges: list[tuple[Optional[float], Optional[float]]]
     stability_changes: list[StabilityChangeDict]
     coalescences: list[CoalescenceDict]
+
+# Bicycle.critical_speeds: weave and capsize speeds, stable ranges, changes, double roots;
+# with `uncertainty`, the speeds' standard deviations (m/s, NaN where there is no such
+# speed), and for "monte-carlo" their 2.5 % and 97.5 % quantiles (m/s) and the sample counts.
+class CriticalSpeedsDict(_CriticalSpeedsRequiredDict, total=False):
+    weave_speed_sigma: float
+    capsize_speed_sigma: float
+    weave_speed_interval: tuple[float, float]
+    capsize_speed_interval: tuple[float, float]
+    samples: int
+    invalid_samples: int
+
+# Bicycle.covariance: the 26 parameter names and their covariance matrix (26, 26), SI units.
+class CovarianceDict(TypedDict):
+    keys: list[str]
+    matrix: npt.NDArray[np.float64]
+
+# Bicycle.budget: (input, share of the variance) of each critical speed, largest first.
+class BudgetDict(TypedDict):
+    weave_speed: list[tuple[str, float]]
+    capsize_speed: list[tuple[str, float]]
 
 # The keys of AccelerationsDict that every method returns.
 class _AccelerationsRequiredDict(TypedDict):
