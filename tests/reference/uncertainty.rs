@@ -251,3 +251,47 @@ fn budget_shares_sum_to_one() {
         }
     }
 }
+
+/// A run split into pieces along chunks, sent through the flat arrays and merged, equals
+/// the whole run bit for bit (the contract that lets a cluster share the work).
+#[test]
+fn a_split_monte_carlo_run_equals_the_whole_bit_for_bit() {
+    use bike_core::uncertainty::MonteCarloParts;
+    let (p, u) = bicycle("Crescendo");
+    let speeds: Vec<f64> = (0..=80).map(|i| i as f64 * 0.1).collect();
+    let sweep = LinearModel::new(&p).unwrap().eigen_sweep(&speeds).unwrap();
+    let critical = sweep.critical_speeds().unwrap();
+    let options = MonteCarloOptions {
+        samples: 1100,
+        seed: 11,
+    };
+    let whole = u.monte_carlo(&p, &sweep, &critical, &options).unwrap();
+    let pieces: Vec<MonteCarloParts> = [3..5, 0..1, 1..3]
+        .into_iter()
+        .map(|r| {
+            let part = u
+                .monte_carlo_parts(&p, &sweep, &critical, &options, r)
+                .unwrap();
+            let (i, f) = part.to_flat();
+            MonteCarloParts::from_flat(&i, &f, speeds.len()).unwrap()
+        })
+        .collect();
+    let merged = MonteCarloParts::concat(pieces).unwrap().merge(&critical);
+    assert_eq!(merged.samples, 1100);
+    let bits = |m: &bike_core::uncertainty::MonteCarlo| {
+        let mut v: Vec<u64> = m
+            .eigenvalue_sigmas
+            .iter()
+            .flatten()
+            .flatten()
+            .map(|x| x.to_bits())
+            .collect();
+        for s in [&m.weave_speed, &m.capsize_speed] {
+            let s = s.as_ref().unwrap();
+            v.extend([s.mean, s.sigma, s.interval[0], s.interval[1]].map(f64::to_bits));
+        }
+        v
+    };
+    assert_eq!(bits(&merged), bits(&whole));
+    assert!(MonteCarloParts::from_flat(&[0, 5, 0], &[1.0; 3], speeds.len()).is_err());
+}

@@ -42,6 +42,7 @@ fn _bikedyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     // first array-returning call, where a pending Ctrl-C would make it fail.
     let _ = numpy::PyArray1::<f64>::zeros(m.py(), 0, false);
     m.add_class::<bicycle::Bicycle>()?;
+    m.add_class::<uncertainty::MonteCarloPart>()?;
     m.add_class::<simulation::Simulation>()?;
     m.add_class::<geometry::Design>()?;
     m.add("DESIGN_KEYS", bike_core::geometry::DESIGN_KEYS.to_vec())?;

@@ -7,13 +7,15 @@ use crate::args;
 use crate::bicycle::{Bicycle, default_speeds, speeds_from};
 use crate::errors::to_py;
 use bike_core::parameters::PARAMETER_KEYS;
-use bike_core::uncertainty::{Method, MonteCarloOptions};
+use bike_core::uncertainty::{
+    CHUNK, Method, MonteCarlo, MonteCarloOptions, MonteCarloParts, Uncertainty,
+};
 use bike_core::{CriticalSpeeds, EigenSweep};
 use numpy::IntoPyArray;
 use numpy::PyArray3;
 use numpy::ndarray::{Array2, Array3};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::{PyBytes, PyDict, PyList, PyTuple};
 
 /// Samples of a Monte Carlo run when `samples` is not given (as `bike`'s default).
 const DEFAULT_SAMPLES: usize = 10_000;
@@ -195,5 +197,186 @@ impl Bicycle {
             d.set_item(key, list)?;
         }
         Ok(d)
+    }
+}
+
+#[doc = stub_doc!("MonteCarloPart")]
+#[pyclass(module = "bikedyn", frozen)]
+pub struct MonteCarloPart {
+    parts: MonteCarloParts,
+    speeds: usize,
+}
+
+/// Little-endian bytes of numbers, and back: the exact transport of a part.
+fn to_bytes<T: Copy, const N: usize>(xs: &[T], f: impl Fn(T) -> [u8; N]) -> Vec<u8> {
+    xs.iter().flat_map(|x| f(*x)).collect()
+}
+
+#[pymethods]
+impl MonteCarloPart {
+    #[doc = stub_doc!("MonteCarloPart.chunks")]
+    #[getter]
+    fn chunks(&self) -> Vec<usize> {
+        self.parts.chunks.iter().map(|c| c.first / CHUNK).collect()
+    }
+
+    /// Unpickling (private): the part from its flat arrays' bytes.
+    #[staticmethod]
+    fn _from_bytes(integers: &[u8], floats: &[u8], speeds: usize) -> PyResult<Self> {
+        let ints: Vec<u64> = integers
+            .chunks_exact(8)
+            .map(|b| u64::from_le_bytes(b.try_into().expect("8 bytes")))
+            .collect();
+        let nums: Vec<f64> = floats
+            .chunks_exact(8)
+            .map(|b| f64::from_le_bytes(b.try_into().expect("8 bytes")))
+            .collect();
+        let parts = MonteCarloParts::from_flat(&ints, &nums, speeds).map_err(to_py)?;
+        Ok(MonteCarloPart { parts, speeds })
+    }
+
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let py = slf.py();
+        let me = slf.get();
+        let (ints, nums) = me.parts.to_flat();
+        let ints = PyBytes::new(py, &to_bytes(&ints, u64::to_le_bytes));
+        let nums = PyBytes::new(py, &to_bytes(&nums, f64::to_le_bytes));
+        let from = py.get_type::<MonteCarloPart>().getattr("_from_bytes")?;
+        let args = PyTuple::new(
+            py,
+            [
+                ints.into_any(),
+                nums.into_any(),
+                me.speeds.into_pyobject(py)?.into_any(),
+            ],
+        )?;
+        Ok((from, args))
+    }
+
+    fn __repr__(&self) -> String {
+        format!("MonteCarloPart(chunks={:?})", self.chunks())
+    }
+}
+
+/// A count or seed that must not be negative.
+fn count(x: i64, arg: &str) -> PyResult<usize> {
+    usize::try_from(x).map_err(|_| {
+        args::bad(format!(
+            "`{arg}` must be an integer that is not negative, got {x}"
+        ))
+    })
+}
+
+/// The dict of a Monte Carlo run: the σ and intervals of the critical speeds, the sample
+/// counts and the eigenvalues' σ (n, 4, 2).
+fn monte_carlo_dict<'py>(py: Python<'py>, mc: &MonteCarlo) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let nan = f64::NAN;
+    let sigma =
+        |s: &Option<bike_core::uncertainty::SpeedSamples>| s.as_ref().map_or(nan, |s| s.sigma);
+    let interval = |s: &Option<bike_core::uncertainty::SpeedSamples>| {
+        s.as_ref()
+            .map_or((nan, nan), |s| (s.interval[0], s.interval[1]))
+    };
+    d.set_item("weave_speed_sigma", sigma(&mc.weave_speed))?;
+    d.set_item("capsize_speed_sigma", sigma(&mc.capsize_speed))?;
+    d.set_item("weave_speed_interval", interval(&mc.weave_speed))?;
+    d.set_item("capsize_speed_interval", interval(&mc.capsize_speed))?;
+    d.set_item("samples", mc.samples)?;
+    d.set_item("invalid_samples", mc.invalid)?;
+    let rows = &mc.eigenvalue_sigmas;
+    let a = Array3::from_shape_fn((rows.len(), 4, 2), |(i, k, j)| {
+        let x = rows[i][k][j];
+        if x.is_finite() { x } else { f64::NAN }
+    });
+    d.set_item("eigenvalue_sigmas", a.into_pyarray(py))?;
+    Ok(d)
+}
+
+#[pymethods]
+impl Bicycle {
+    #[doc = stub_doc!("Bicycle.monte_carlo_chunks")]
+    #[staticmethod]
+    fn monte_carlo_chunks(samples: i64) -> PyResult<usize> {
+        Ok(Uncertainty::monte_carlo_chunks(count(samples, "samples")?))
+    }
+
+    #[doc = stub_doc!("Bicycle.monte_carlo_part")]
+    #[pyo3(signature = (speeds, *, samples, seed=0, chunks))]
+    fn monte_carlo_part(
+        &self,
+        py: Python<'_>,
+        speeds: &Bound<'_, PyAny>,
+        samples: i64,
+        seed: i64,
+        chunks: (i64, i64),
+    ) -> PyResult<MonteCarloPart> {
+        let u = self.uncertainty()?;
+        let (samples, seed) = (count(samples, "samples")?, count(seed, "seed")? as u64);
+        let chunks = (count(chunks.0, "chunks")?, count(chunks.1, "chunks")?);
+        let speeds = speeds_from(speeds)?;
+        let sweep = self.eigen_sweep_of(py, &speeds)?;
+        let critical = sweep.critical_speeds().map_err(to_py)?;
+        let p = self.parameters_ref();
+        let options = MonteCarloOptions { samples, seed };
+        let parts = py
+            .detach(|| u.monte_carlo_parts(p, &sweep, &critical, &options, chunks.0..chunks.1))
+            .map_err(to_py)?;
+        Ok(MonteCarloPart {
+            parts,
+            speeds: speeds.len(),
+        })
+    }
+
+    #[doc = stub_doc!("Bicycle.monte_carlo_merge")]
+    fn monte_carlo_merge<'py>(
+        &self,
+        py: Python<'py>,
+        speeds: &Bound<'py, PyAny>,
+        parts: Vec<PyRef<'py, MonteCarloPart>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        self.uncertainty()?;
+        let speeds = speeds_from(speeds)?;
+        if let Some(p) = parts.iter().find(|p| p.speeds != speeds.len()) {
+            return Err(args::bad(format!(
+                "a Monte Carlo part of a sweep over {} speeds, merged over {}",
+                p.speeds,
+                speeds.len()
+            )));
+        }
+        let critical = self
+            .eigen_sweep_of(py, &speeds)?
+            .critical_speeds()
+            .map_err(to_py)?;
+        let all = MonteCarloParts::concat(parts.iter().map(|p| p.parts.clone()).collect())
+            .map_err(to_py)?;
+        monte_carlo_dict(py, &all.merge(&critical))
+    }
+
+    #[doc = stub_doc!("Bicycle.monte_carlo")]
+    #[pyo3(signature = (speeds=None, *, samples=10_000, seed=0))]
+    fn monte_carlo<'py>(
+        &self,
+        py: Python<'py>,
+        speeds: Option<&Bound<'py, PyAny>>,
+        samples: i64,
+        seed: i64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let u = self.uncertainty()?;
+        let (samples, seed) = (count(samples, "samples")?, count(seed, "seed")? as u64);
+        let speeds = match speeds {
+            Some(s) => speeds_from(s)?,
+            None => default_speeds(),
+        };
+        let sweep = self.eigen_sweep_of(py, &speeds)?;
+        let critical = sweep.critical_speeds().map_err(to_py)?;
+        let p = self.parameters_ref();
+        let options = MonteCarloOptions { samples, seed };
+        let mc = py
+            .detach(|| u.monte_carlo(p, &sweep, &critical, &options))
+            .map_err(to_py)?;
+        monte_carlo_dict(py, &mc)
     }
 }

@@ -39,6 +39,11 @@ CASES = {
     "sigma": (lambda: BIKE.sigma(), bikedyn.InputError, "no uncertainty"),
     "covariance": (lambda: BIKE.covariance(), bikedyn.InputError, "no uncertainty"),
     "budget": (lambda: BIKE.budget([4.0, 5.0]), bikedyn.InputError, "no uncertainty"),
+    "monte carlo without uncertainty": (lambda: BIKE.monte_carlo([4.0, 5.0], samples=10), bikedyn.InputError, "no uncertainty"),
+    "monte carlo one sample": (lambda: _measured().monte_carlo([4.0, 5.0], samples=1), bikedyn.InputError, "at least 2 samples"),
+    "monte carlo part without uncertainty": (lambda: BIKE.monte_carlo_part([4.0], samples=10, chunks=(0, 1)), bikedyn.InputError, "no uncertainty"),
+    "monte carlo merge repeated": (lambda: _measured().monte_carlo_merge([4.0], [_measured().monte_carlo_part([4.0], samples=10, chunks=(0, 1))] * 2), bikedyn.InputError, "given twice"),
+    "monte carlo chunks negative": (lambda: Bicycle.monte_carlo_chunks(-1), bikedyn.InputError, "`samples`"),
     "pitch flat": (lambda: BIKE.pitch(2.0, 0.0), bikedyn.StateError, "lean"),
     "state unknown": (lambda: BIKE.state(lean_angle=0.1), bikedyn.InputError, "`lean_angle`"),
     "state text": (lambda: BIKE.state(lean="a"), bikedyn.InputError, "`lean`"),
@@ -141,6 +146,13 @@ CASES = {
     "design head angle": (lambda: ROAD.set("head_angle", "73 degrees"), bikedyn.InputError, "73 degrees"),
     "design from_dict": (lambda: Design.from_dict({"wheelbase": 1.0}), bikedyn.InputError, "missing"),
 }
+
+
+def _measured():
+    import pathlib
+
+    root = pathlib.Path(__file__).parents[3] / "tests/data/bicycleparameters/measured/raw/bicycles"
+    return Bicycle.from_file(str(root / "Browser/RawData/BrowserMeasured.txt"))
 
 
 @pytest.mark.parametrize("name", sorted(CASES))

@@ -161,6 +161,13 @@ CALLS = {
     ],
     "Bicycle.covariance": lambda: [measured().covariance()],
     "Bicycle.budget": lambda: [measured().budget(np.linspace(0.0, 10.0, 101))],
+    "Bicycle.monte_carlo": lambda: [measured().monte_carlo(np.linspace(0.0, 10.0, 101), samples=300)],
+    "Bicycle.monte_carlo_merge": lambda: [
+        measured().monte_carlo_merge(
+            np.linspace(0.0, 10.0, 101),
+            [measured().monte_carlo_part(np.linspace(0.0, 10.0, 101), samples=300, chunks=(0, 2))],
+        )
+    ],
     "Bicycle.accelerations": lambda: [
         BIKE.accelerations({"lean": 0.1, "rear_wheel_rate": -15.0}),
         BIKE.accelerations({"lean": 0.1, "rear_wheel_rate": -15.0}, torques=[0.0, 1.0, 2.0], method="kane"),

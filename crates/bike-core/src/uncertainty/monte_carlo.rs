@@ -226,6 +226,108 @@ impl MonteCarloParts {
     }
 }
 
+impl MonteCarloParts {
+    /// The parts of several runs' pieces as one, in chunk order; an error where two pieces
+    /// hold the same chunk or the chunks are of different sweeps.
+    pub fn concat(pieces: Vec<MonteCarloParts>) -> Result<MonteCarloParts, InputError> {
+        let mut chunks: Vec<Chunk> = pieces.into_iter().flat_map(|p| p.chunks).collect();
+        chunks.sort_by_key(|c| c.first);
+        for w in chunks.windows(2) {
+            if w[0].first == w[1].first {
+                return Err(InputError::InvalidOption {
+                    reason: format!("Monte Carlo chunk {} given twice", w[0].first / CHUNK),
+                });
+            }
+            if w[0].moments.len() != w[1].moments.len() {
+                return Err(InputError::InvalidOption {
+                    reason: "Monte Carlo parts of sweeps over different speeds".into(),
+                });
+            }
+        }
+        Ok(MonteCarloParts { chunks })
+    }
+
+    /// The parts as flat arrays, for transport between processes (a Dask cluster): per
+    /// chunk its first sample, its sample count and its invalid count (`integers`, three
+    /// per chunk), then every chunk's weave speeds, capsize speeds and moments (count, mean,
+    /// sum of squared deviations of Re λ and Im λ per speed and column) in `floats`. Exact:
+    /// [`from_flat`](Self::from_flat) gives the same bits back.
+    pub fn to_flat(&self) -> (Vec<u64>, Vec<f64>) {
+        let mut integers = Vec::with_capacity(3 * self.chunks.len());
+        let mut floats = Vec::new();
+        for c in &self.chunks {
+            integers.extend([
+                c.first as u64,
+                c.weave_speeds.len() as u64,
+                c.invalid as u64,
+            ]);
+            floats.extend(&c.weave_speeds);
+            floats.extend(&c.capsize_speeds);
+            for row in &c.moments {
+                for column in row {
+                    for m in column {
+                        floats.extend([m.n, m.mean, m.m2]);
+                    }
+                }
+            }
+        }
+        (integers, floats)
+    }
+
+    /// The parts from [`to_flat`](Self::to_flat)'s arrays, for a sweep of `speeds` speeds;
+    /// an error where the arrays do not fit together.
+    pub fn from_flat(
+        integers: &[u64],
+        floats: &[f64],
+        speeds: usize,
+    ) -> Result<MonteCarloParts, InputError> {
+        let bad = || InputError::InvalidOption {
+            reason: format!(
+                "Monte Carlo parts: {} integers and {} numbers do not describe chunks of a sweep over {speeds} speeds",
+                integers.len(),
+                floats.len()
+            ),
+        };
+        if integers.len() % 3 != 0 {
+            return Err(bad());
+        }
+        let mut chunks = Vec::with_capacity(integers.len() / 3);
+        let mut at = 0;
+        for c in integers.chunks(3) {
+            let (first, n, invalid) = (c[0] as usize, c[1] as usize, c[2] as usize);
+            let need = 2 * n + speeds * 24;
+            let f = floats.get(at..at + need).ok_or_else(bad)?;
+            at += need;
+            let moments = f[2 * n..]
+                .chunks(24)
+                .map(|r| {
+                    std::array::from_fn(|k| {
+                        std::array::from_fn(|j| {
+                            let i = 6 * k + 3 * j;
+                            Moments {
+                                n: r[i],
+                                mean: r[i + 1],
+                                m2: r[i + 2],
+                            }
+                        })
+                    })
+                })
+                .collect();
+            chunks.push(Chunk {
+                first,
+                weave_speeds: f[..n].to_vec(),
+                capsize_speeds: f[n..2 * n].to_vec(),
+                invalid,
+                moments,
+            });
+        }
+        if at != floats.len() {
+            return Err(bad());
+        }
+        Ok(MonteCarloParts { chunks })
+    }
+}
+
 /// The characteristic polynomial's coefficients of a sample at speed `v`.
 fn coefficients<T: Real>(cm: &CanonicalMatrices<T>, g: T, v: T) -> [T; 5] {
     let c = cm.c1 * v;

@@ -19,6 +19,7 @@ import numpy.typing as npt
 __version__: str
 __all__ = [
     "Bicycle",
+    "MonteCarloPart",
     "Simulation",
     "from_basu_mandal",
     "to_basu_mandal",
@@ -76,6 +77,7 @@ from .results import (
     CriticalSpeedsDict,
     CovarianceDict,
     BudgetDict,
+    MonteCarloDict,
     _AccelerationsRequiredDict,
     AccelerationsDict,
     LinearizationDict,
@@ -303,6 +305,15 @@ class Design:
         >>> round(bike.critical_speeds()["weave_speed"], 4)
         5.1477
         """
+    def __reduce__(self) -> tuple[Any, ...]: ...
+
+@final
+class MonteCarloPart:
+    """A piece of a Monte Carlo run (:meth:`Bicycle.monte_carlo_part`): the statistics of
+    its chunks of samples, picklable exactly, merged by :meth:`Bicycle.monte_carlo_merge`."""
+    @property
+    def chunks(self) -> list[int]:
+        """The indices of the chunks it holds, increasing."""
     def __reduce__(self) -> tuple[Any, ...]: ...
 
 @final
@@ -622,6 +633,53 @@ class Bicycle:
             A bicycle without uncertainty (see :attr:`uncertainty_basis`).
         NumericalError
             A critical speed where the crossing only touches the axis (no derivative).
+        """
+    @staticmethod
+    def monte_carlo_chunks(samples: int) -> int:
+        """The number of chunks (of 250 samples each) of a Monte Carlo run of ``samples``
+        samples: the units in which :meth:`monte_carlo_part` splits a run."""
+    def monte_carlo(
+        self, speeds: Optional[_Speeds] = None, *, samples: int = 10000, seed: int = 0
+    ) -> MonteCarloDict:
+        """A Monte Carlo run over the bicycle's uncertain inputs (the bench measurements, or
+        the stated parameter standard deviations): ``samples`` draws from their normal
+        distributions, each sample's weave and capsize speeds and eigenvalues at ``speeds``
+        (m/s, default 0 to 10 in steps of 0.01). Gives the sample standard deviations of the
+        critical speeds (m/s) and of the eigenvalues' real and imaginary parts
+        (``eigenvalue_sigmas``, (n, 4, 2), 1/s, the columns of :meth:`eigenvalues`), the
+        2.5 % and 97.5 % quantiles of the critical speeds, and the sample counts. Sample ``i``
+        draws from a stream of its own (the ``seed``, stream ``i``), so the same seed gives
+        the same numbers, and a run split with :meth:`monte_carlo_part` and merged with
+        :meth:`monte_carlo_merge` gives them bit for bit.
+
+        Raises
+        ------
+        InputError
+            A bicycle without uncertainty, or fewer than 2 samples.
+        """
+    def monte_carlo_part(
+        self, speeds: _Speeds, *, samples: int, seed: int = 0, chunks: tuple[int, int]
+    ) -> MonteCarloPart:
+        """The chunks ``chunks[0]`` up to (not including) ``chunks[1]`` of a Monte Carlo run of
+        ``samples`` samples (see :meth:`monte_carlo_chunks`): a piece of a run split over
+        processes or machines (a Dask cluster), to be merged with :meth:`monte_carlo_merge`.
+
+        Raises
+        ------
+        InputError
+            A bicycle without uncertainty, or fewer than 2 samples.
+        """
+    def monte_carlo_merge(
+        self, speeds: _Speeds, parts: Sequence[MonteCarloPart]
+    ) -> MonteCarloDict:
+        """The run that the pieces ``parts`` of :meth:`monte_carlo_part` make together, as
+        :meth:`monte_carlo` gives it: merged chunk by chunk in sample order, so that it is the
+        same bit for bit as one run over all their chunks.
+
+        Raises
+        ------
+        InputError
+            A bicycle without uncertainty, parts of other speeds, or a chunk given twice.
         """
     def pitch(self, lean: float, steer: float) -> float:
         """Pitch (rad) that puts the front wheel on the ground at ``lean``, ``steer`` (rad).

@@ -22,6 +22,7 @@ __all__ = [
     "CriticalSpeedsDict",
     "CovarianceDict",
     "BudgetDict",
+    "MonteCarloDict",
     "AccelerationsDict",
     "LinearizationDict",
     "SweepDict",
@@ -118,6 +119,17 @@ class CovarianceDict(TypedDict):
 class BudgetDict(TypedDict):
     weave_speed: list[tuple[str, float]]
     capsize_speed: list[tuple[str, float]]
+
+# Bicycle.monte_carlo and Bicycle.monte_carlo_merge: a Monte Carlo run over the bench
+# measurements (m/s, 1/s; NaN where a speed is missing).
+class MonteCarloDict(TypedDict):
+    weave_speed_sigma: float
+    capsize_speed_sigma: float
+    weave_speed_interval: tuple[float, float]
+    capsize_speed_interval: tuple[float, float]
+    samples: int
+    invalid_samples: int
+    eigenvalue_sigmas: npt.NDArray[np.float64]
 
 # The keys of AccelerationsDict that every method returns.
 class _AccelerationsRequiredDict(TypedDict):
