@@ -97,6 +97,8 @@ mod guides {
     struct NonlinearStability;
     #[doc = include_str!("../../docs/manoeuvres.md")]
     struct Manoeuvres;
+    #[doc = include_str!("../../docs/measuring.md")]
+    struct Measuring;
     #[doc = include_str!("../../README.md")]
     struct Readme;
 }

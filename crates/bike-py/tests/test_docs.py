@@ -13,7 +13,14 @@ import pytest
 
 DOCS = pathlib.Path(__file__).parents[3] / "docs"
 GUIDES = ["getting-started", "linear-analysis", "simulation", "steady-turns", "design-studies",
-          "nonlinear-stability", "manoeuvres"]
+          "nonlinear-stability", "manoeuvres", "measuring"]
+REPO = DOCS.parent
+
+
+def with_repository_data(directory):
+    """Guides that read the repository's data files name them from its root
+    (``tests/data/...``): the scratch directory they run in links to it."""
+    (directory / "tests").symlink_to(REPO / "tests", target_is_directory=True)
 BLOCK = re.compile(r"^```(\w+)\n(.*?)^```", re.S | re.M)
 
 
@@ -34,6 +41,7 @@ def test_every_guide_exists_and_has_code():
 def test_python_blocks(name, tmp_path, monkeypatch, capsys):
     """Each block alone, as a reader copies it into a fresh session: in its own namespace
     (no names from an earlier block), and it prints its headline numbers."""
+    with_repository_data(tmp_path)
     monkeypatch.chdir(tmp_path)
     for i, code in enumerate(blocks(name, "python")):
         where = f"docs/{name}.md[python {i}]"
@@ -44,6 +52,7 @@ def test_python_blocks(name, tmp_path, monkeypatch, capsys):
 @pytest.mark.parametrize("name", GUIDES)
 def test_shell_commands(name, tmp_path, bike_bin):
     env = dict(os.environ, PATH=f"{pathlib.Path(bike_bin).parent}{os.pathsep}{os.environ['PATH']}")
+    with_repository_data(tmp_path)
     ran = 0
     for code in blocks(name, "sh"):
         for line in code.splitlines():

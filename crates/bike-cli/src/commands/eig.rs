@@ -142,7 +142,13 @@ pub fn run(args: EigArgs) -> Result<(), Failure> {
         }
     };
     if let Some(path) = &args.plot {
-        plot::eigenvalues(path, &bicycle.label, &sweep, &critical)?;
+        plot::eigenvalues(
+            path,
+            &bicycle.label,
+            &sweep,
+            &critical,
+            uncertainty.as_ref(),
+        )?;
     }
     emit(&text, args.out.output.as_deref())
 }

@@ -2,7 +2,9 @@
 
 use super::{Frame, Key, Legend, STABLE, chart, failed, in_range, mode_colour, render};
 use crate::Failure;
+use bike_core::uncertainty::SweepUncertainty;
 use bike_core::{CriticalSpeeds, EigenSweep, Mode};
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -15,13 +17,15 @@ pub fn eigenvalues(
     label: &str,
     sweep: &EigenSweep,
     critical: &CriticalSpeeds,
+    uncertainty: Option<&SweepUncertainty>,
 ) -> Result<(), Failure> {
     render!(
         path,
         &format!("Eigenvalues of {label} against forward speed"),
         draw,
         sweep,
-        critical
+        critical,
+        uncertainty
     )
 }
 
@@ -29,6 +33,7 @@ fn draw<DB: DrawingBackend>(
     frame: &Frame<DB>,
     sweep: &EigenSweep,
     critical: &CriticalSpeeds,
+    uncertainty: Option<&SweepUncertainty>,
 ) -> Result<(), String>
 where
     DB::ErrorType: 'static,
@@ -69,6 +74,17 @@ where
             BLACK.stroke_width(1),
         ))
         .map_err(failed)?;
+    if let Some(u) = uncertainty {
+        draw_bands(&mut chart, sweep, u, y0, y1)?;
+        let how = match u.samples {
+            Some(n) => format!("Monte Carlo, {n} samples"),
+            None => "first order".into(),
+        };
+        legend.add(
+            Key::Band(RGBColor(200, 200, 200)),
+            format!("real part ± σ ({how})"),
+        );
+    }
     let mut shown: Vec<Mode> = Vec::new();
     for k in 0..4 {
         // Runs of speeds over which the column keeps one label, each in its colour.
@@ -108,11 +124,28 @@ where
     for mode in shown {
         legend.add(Key::Line(mode_colour(mode), 2, false), mode.as_str());
     }
-    for (name, speed) in [
-        ("weave speed", critical.weave_speed),
-        ("capsize speed", critical.capsize_speed),
+    let sigma_of = |f: fn(&SweepUncertainty) -> Option<f64>| uncertainty.and_then(f);
+    for (name, speed, sigma) in [
+        (
+            "weave speed",
+            critical.weave_speed,
+            sigma_of(|u| u.weave_speed_sigma),
+        ),
+        (
+            "capsize speed",
+            critical.capsize_speed,
+            sigma_of(|u| u.capsize_speed_sigma),
+        ),
     ] {
         if let Some(v) = speed {
+            if let Some(s) = sigma {
+                chart
+                    .draw_series(std::iter::once(Rectangle::new(
+                        [(v - s, y0), (v + s, y1)],
+                        RGBColor(120, 120, 120).mix(0.25).filled(),
+                    )))
+                    .map_err(failed)?;
+            }
             chart
                 .draw_series(DashedLineSeries::new(
                     [(v, y0), (v, y1)],
@@ -121,9 +154,53 @@ where
                     BLACK.stroke_width(1),
                 ))
                 .map_err(failed)?;
-            legend.add(Key::Line(BLACK, 1, true), format!("{name} {v:.4} m/s"));
+            let text = match sigma {
+                Some(s) => format!("{name} {v:.4} ± {s:.4} m/s"),
+                None => format!("{name} {v:.4} m/s"),
+            };
+            legend.add(Key::Line(BLACK, 1, true), text);
         }
     }
     legend.draw(&frame.legend)?;
+    Ok(())
+}
+
+/// Bands `Re λ ± σ(Re λ)` of every column where its σ is finite, once per conjugate pair (the
+/// member with the non-negative imaginary part), in the colour of the column's mode.
+fn draw_bands<DB: DrawingBackend>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    sweep: &EigenSweep,
+    u: &SweepUncertainty,
+    y0: f64,
+    y1: f64,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let clamp = |y: f64| y.clamp(y0, y1);
+    for k in 0..4 {
+        let mut run: Vec<(f64, f64, f64)> = Vec::new();
+        let mut flush = |run: &mut Vec<(f64, f64, f64)>| -> Result<(), String> {
+            if run.len() > 1 {
+                let mut outline: Vec<(f64, f64)> =
+                    run.iter().map(|(v, lo, _)| (*v, clamp(*lo))).collect();
+                outline.extend(run.iter().rev().map(|(v, _, hi)| (*v, clamp(*hi))));
+                let colour = mode_colour(sweep.modes[k]).mix(0.25);
+                chart
+                    .draw_series(std::iter::once(Polygon::new(outline, colour.filled())))
+                    .map_err(failed)?;
+            }
+            run.clear();
+            Ok(())
+        };
+        for (i, v) in sweep.speeds.iter().enumerate() {
+            let l = sweep.eigenvalues[i][k];
+            match u.eigenvalue_sigmas.get(i).and_then(|row| row[k][0]) {
+                Some(s) if l.im >= 0.0 => run.push((*v, l.re - s, l.re + s)),
+                _ => flush(&mut run)?,
+            }
+        }
+        flush(&mut run)?;
+    }
     Ok(())
 }

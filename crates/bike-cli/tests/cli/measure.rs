@@ -164,6 +164,28 @@ fn eig_carries_the_uncertainty() {
         a < w && w < z && (z - a) > 3.0 * ws && (z - a) < 5.0 * ws,
         "[{a}, {z}]"
     );
+    // The plot draws the bands and names the σ (the data it draws: the legend's numbers and
+    // one filled polygon per band run).
+    let dir = scratch("eig-bands");
+    let svg = dir.join("bands.svg");
+    let o = bike(&[
+        "eig",
+        "--bicycle",
+        &b,
+        "--speeds",
+        "3:6:0.01",
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    let svg = std::fs::read_to_string(&svg).unwrap();
+    // (The legend wraps its lines: the fragments are whole words of one line each.)
+    assert!(svg.contains("weave speed 4.1954 ± 0.0453"), "legend");
+    assert!(svg.contains("± σ (first order)"), "legend");
+    assert!(
+        svg.matches("<polygon").count() >= 3,
+        "a band per real column"
+    );
     // Without uncertainty the keys are absent.
     let none = json(&[
         "eig",
