@@ -471,3 +471,33 @@ fn no_edit_of_a_file_panics_or_gives_nan() {
         }
     }
 }
+
+/// `bike params show --format bp-txt` round trips through BicycleParameters: its own reader,
+/// on the file bike wrote for Browser's bench measurements
+/// (`tests/data/bicycleparameters/bp-txt/`, read by `read_back.py` in the peer venv), gives
+/// back the values and σ bike computes from the measurements, to one unit in the last place
+/// (the file prints Rust's shortest round-trip decimals; the `uncertainties` package's parser
+/// of `value+/-sigma` rounds some of them one ulp away, IHyy of Browser for one).
+#[test]
+fn bicycleparameters_reads_bp_txt() {
+    let dir = data().join("../bp-txt");
+    let read: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("read_back.json")).unwrap())
+            .unwrap();
+    let b =
+        bike_core::bicycles::read(data().join("raw/bicycles/Browser/RawData/BrowserMeasured.txt"))
+            .unwrap();
+    let sigma = b.uncertainty.as_ref().unwrap().sigma();
+    let written = b.parameters.to_bicycleparameters_text(Some(&sigma));
+    assert_eq!(
+        written,
+        std::fs::read_to_string(dir.join("BrowserBenchmark.txt")).unwrap(),
+        "the stored file is what bike writes now"
+    );
+    for (k, key) in PARAMETER_KEYS.iter().enumerate() {
+        let r = &read["read"][key];
+        let ulp = |a: f64, b: f64| (a - b).abs() <= 2.3e-16 * b.abs();
+        assert!(ulp(f(&r["nominal"]), b.parameters.get(key).unwrap()), "{key}");
+        assert!(ulp(f(&r["std"]), sigma[k]), "{key} σ");
+    }
+}
