@@ -497,7 +497,10 @@ fn bicycleparameters_reads_bp_txt() {
     for (k, key) in PARAMETER_KEYS.iter().enumerate() {
         let r = &read["read"][key];
         let ulp = |a: f64, b: f64| (a - b).abs() <= 2.3e-16 * b.abs();
-        assert!(ulp(f(&r["nominal"]), b.parameters.get(key).unwrap()), "{key}");
+        assert!(
+            ulp(f(&r["nominal"]), b.parameters.get(key).unwrap()),
+            "{key}"
+        );
         assert!(ulp(f(&r["std"]), sigma[k]), "{key} σ");
     }
 }
