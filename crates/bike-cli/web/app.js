@@ -1,8 +1,8 @@
 // The design explorer: a bicycle's design on the left, its analyses on the right, every
 // number from the server's JSON API (the `bike` command's analyses). This file loads a
 // bicycle and wires the page; state.js holds what the panels share, one module draws each
-// panel (design.js, eigen.js, side-view.js, response.js, simulation.js, turns.js, sweep.js)
-// and plots.js the charts.
+// panel (design.js, eigen.js, uncertainty.js, side-view.js, response.js, simulation.js,
+// turns.js, sweep.js) and plots.js the charts.
 
 import { buildControls, showBicycle } from "./design.js";
 import { drawEig, eigCsv } from "./eigen.js";
@@ -29,8 +29,11 @@ async function load(spec, { from = null, timing = null } = {}) {
   if (from) say(`${from}-error`, "");
   state.info = info;
   state.design = info.design;
-  // Canonical form for later requests: the design's fields, or the benchmark keys.
-  if (info.design) {
+  // Canonical form for later requests: the design's fields, or the benchmark keys; a
+  // bicycle with an uncertainty keeps its file, which the benchmark keys would lose.
+  if (state.eig.method) {
+    state.spec = spec;
+  } else if (info.design) {
     const design = { ...info.design, name: info.label };
     delete design.trail;
     state.spec = { base: "road-bike", design };
@@ -54,9 +57,21 @@ async function load(spec, { from = null, timing = null } = {}) {
   refreshResponse();
 }
 
+// The bicycles (their request form) known to carry an uncertainty: their eigenvalues are
+// asked with the budget at once. Others learn it from their first answer, which then has
+// the σ but not the budget (asking for a budget of a bicycle without an uncertainty is
+// refused), and are asked again.
+const uncertain = new Set();
+
 async function refreshEig(spec, timing) {
   const sent = performance.now();
-  const eig = await api("/api/eig", { bicycle: spec, speeds: $("speeds").value });
+  const request = { bicycle: spec, speeds: $("speeds").value };
+  const key = JSON.stringify(spec);
+  let eig = await api("/api/eig", uncertain.has(key) ? { ...request, budget: true } : request);
+  if (eig.method && !eig.budget) {
+    uncertain.add(key);
+    eig = await api("/api/eig", { ...request, budget: true });
+  }
   const got = performance.now();
   state.eig = eig;
   drawEig();

@@ -156,14 +156,14 @@ export function chart(svg, { x, y, xLabel, yLabel, logX = false, title = null })
       flush();
     },
     /** A filled polygon through [x, y] points. */
-    polygon(points, { color = "#bee4be", opacity = 1 } = {}) {
-      el("polygon", { points: path(points), fill: color, opacity }, data);
+    polygon(points, { color = "#bee4be", opacity = 1, cls = "" } = {}) {
+      el("polygon", { points: path(points), fill: color, opacity, class: cls }, data);
     },
     /** A vertical band from x = a to x = b. */
-    band(a, b, { color = "#bee4be", opacity = 0.7 } = {}) {
+    band(a, b, { color = "#bee4be", opacity = 0.7, cls = "band" } = {}) {
       el("rect", {
         x: Math.min(sx(a), sx(b)), y: m.top, width: Math.abs(sx(b) - sx(a)), height: h,
-        fill: color, opacity, class: "band",
+        fill: color, opacity, class: cls,
       }, data);
     },
     /** A vertical line at x. */
@@ -226,14 +226,23 @@ function clipSegment(p, q, left, right, top, bottom) {
   };
 }
 
-/** A legend of [label, color, dashed] entries under or beside a chart. */
+/**
+ * A legend of [label, color, dashed, filled] entries under or beside a chart (`filled`: a
+ * translucent box, for a band).
+ */
 export function legend(div, entries) {
   div.innerHTML = "";
-  for (const [label, color, dashed] of entries) {
+  for (const [label, color, dashed, filled = false] of entries) {
     const item = document.createElement("span");
     item.className = "key";
     const swatch = document.createElement("i");
-    swatch.style.borderTop = `3px ${dashed ? "dashed" : "solid"} ${color}`;
+    if (filled) {
+      swatch.style.height = "10px";
+      swatch.style.background = color;
+      swatch.style.opacity = "0.35";
+    } else {
+      swatch.style.borderTop = `3px ${dashed ? "dashed" : "solid"} ${color}`;
+    }
     item.appendChild(swatch);
     item.appendChild(document.createTextNode(label));
     div.appendChild(item);

@@ -5,7 +5,7 @@ use axum::http::{StatusCode, header};
 use axum::response::{IntoResponse, Response};
 
 /// `(name, content type, bytes)` of every asset under `/assets/`.
-const ASSETS: [(&str, &str, &[u8]); 11] = [
+const ASSETS: [(&str, &str, &[u8]); 12] = [
     (
         "app.js",
         "text/javascript; charset=utf-8",
@@ -55,6 +55,11 @@ const ASSETS: [(&str, &str, &[u8]); 11] = [
         "turns.js",
         "text/javascript; charset=utf-8",
         include_bytes!("../../web/turns.js"),
+    ),
+    (
+        "uncertainty.js",
+        "text/javascript; charset=utf-8",
+        include_bytes!("../../web/uncertainty.js"),
     ),
     (
         "style.css",

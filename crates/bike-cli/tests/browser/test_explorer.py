@@ -1,7 +1,7 @@
 """The explorer (`bike serve`) in a real headless Chromium, driven by Selenium: the page
 loads without console errors, sliders redraw with the numbers `bike sweep` gives, an
-impossible design says why and keeps the plots, files round-trip, a shared link restores the
-design. Screenshots go to target/explorer/.
+impossible design says why and keeps the plots, files round-trip, a measured bicycle shows
+its uncertainty, a shared link restores the design. Screenshots go to target/explorer/.
 
 Nothing here is timed: the tests wait for conditions (the page ready, no request in flight,
 a number shown), each with a deadline far beyond any load, and check what the page shows.
@@ -191,6 +191,119 @@ def test_upload_and_download_round_trip(driver, server, downloads):
     idle(driver)
     assert text(driver, "bicycle-name") == "Fisher"
     assert text(driver, "weave-speed") == "3.7981 m/s"
+
+
+MEASURED = DATA / "measured" / "raw" / "bicycles" / "Browser" / "RawData" / "BrowserMeasured.txt"
+
+
+def post(server, path, body):
+    import urllib.request
+    request = urllib.request.Request(server.rstrip("/") + path, data=json.dumps(body).encode(),
+                                     headers={"Content-Type": "application/json"})
+    with urllib.request.urlopen(request) as reply:
+        return json.loads(reply.read())
+
+
+def with_sigma(value, sigma):
+    """A speed as the page shows one with its σ: σ to two significant digits, the value to
+    the same decimal."""
+    import math
+    rounded = float(f"{sigma:.2g}")
+    decimals = max(0, 1 - math.floor(math.log10(rounded)))
+    return f"{value:.{decimals}f} ± {rounded:.{decimals}f} m/s"
+
+
+def band_count(eig):
+    """The ±σ bands the page draws: one per run of a column with one mode label (the runs of
+    its lines), broken where σ(Re λ) is null."""
+    speeds, count = len(eig["speeds"]), 0
+    for k in range(4):
+        start = 0
+        for i in range(1, speeds + 1):
+            if i < speeds and eig["modes"][i][k] == eig["modes"][start][k]:
+                continue
+            run = 0
+            for j in range(start, min(i + 1, speeds)):
+                if eig["eigenvalue_sigmas"][j][k][0] is None:
+                    count += run > 1
+                    run = 0
+                else:
+                    run += 1
+            count += run > 1
+            start = i
+    return count
+
+
+BARS = """
+return [...document.querySelectorAll(`#${arguments[0]} rect.budget-bar`)].map((r) => [
+  r.dataset.measurement, Number(r.dataset.share), r.classList.contains("budget-rest"),
+  Number(r.getAttribute("width"))]);
+"""
+
+
+def test_a_measured_bicycle_shows_its_uncertainty(driver, server):
+    """Browser's bench measurements uploaded: the critical speeds with their σ and what it
+    rests on, Re λ ± σ shaded, the budget as bars; the σ survive a change of the speeds; a
+    preset afterwards shows none of it."""
+    ready(driver, server)
+    idle(driver)
+    driver.get_log("browser")
+    driver.find_element(By.ID, "upload").send_keys(str(MEASURED))
+    WebDriverWait(driver, 20).until(lambda d: text(d, "bicycle-name") == "Browser")
+    WebDriverWait(driver, 20).until(lambda d: d.find_element(By.ID, "budget-card").is_displayed())
+    idle(driver)
+    spec = {"file": {"name": MEASURED.name, "text": MEASURED.read_text()}}
+    theirs = post(server, "/api/eig", {"bicycle": spec, "speeds": "0:10:0.01", "budget": True})
+    assert theirs["method"] == "first-order"
+    for name in ["weave", "capsize"]:
+        shown = text(driver, f"{name}-speed")
+        value, sigma = theirs[f"{name}_speed"], theirs[f"{name}_speed_sigma"]
+        assert "±" in shown, shown
+        assert shown == with_sigma(value, sigma), shown
+        v, s = (float(x) for x in shown.removesuffix(" m/s").split(" ± "))
+        assert abs(v - value) < 1e-3 and abs(s - sigma) <= 0.05 * sigma, (shown, value, sigma)
+    assert text(driver, "weave-speed") == "4.195 ± 0.045 m/s"
+    note = text(driver, "uncertainty-note")
+    assert "first-order" in note and theirs["basis"] in note and "thinner than the lines" in note, note
+    # The bands: one per run of each column, in its mode's colour, under the lines.
+    bands = driver.find_elements(By.CSS_SELECTOR, "#eig-plot polygon.sigma-band")
+    assert len(bands) == band_count(theirs) > 0
+    for band in bands:
+        mode = next(c for c in band.get_attribute("class").split() if c.startswith("mode-"))
+        line = driver.find_element(By.CSS_SELECTOR, f"#eig-plot polyline.{mode}")
+        assert band.get_attribute("fill") == line.get_attribute("stroke")
+        assert 0 < float(band.get_attribute("opacity")) < 1
+    assert driver.find_elements(By.CSS_SELECTOR, "#eig-plot rect.weave-band")
+    # The budget: the largest ten by name with the API's shares, the rest in one bar, in all 100 %.
+    for svg, speed in [("budget-weave", "weave_speed"), ("budget-capsize", "capsize_speed")]:
+        bars = driver.execute_script(BARS, svg)
+        entries = theirs["budget"][speed]
+        named = [(m, s) for m, s, rest, _ in bars if not rest]
+        assert named == [(e["measurement"], e["share"]) for e in entries[:10]]
+        assert len(bars) == 11 and bars[-1][2] and bars[-1][0] == f"{len(entries) - 10} others"
+        assert abs(sum(s for _, s, _, _ in bars) - 1) < 1e-9
+        widths = [b[3] for b in bars[:10]]
+        assert widths == sorted(widths, reverse=True) and widths[0] > 0
+    driver.save_screenshot(str(SHOTS / "measured.png"))
+    # Other speeds: the bicycle keeps its file, so its σ and budget.
+    driver.execute_script(
+        "const e = document.getElementById('speeds'); e.value = '0:8:0.02';"
+        "e.dispatchEvent(new Event('change', {bubbles: true}));")
+    WebDriverWait(driver, 20).until(lambda d: d.execute_script("return window.bikeState.eig.speeds.length") == 401)
+    idle(driver)
+    assert "±" in text(driver, "weave-speed")
+    assert driver.find_elements(By.CSS_SELECTOR, "#eig-plot polygon.sigma-band")
+    assert driver.find_element(By.ID, "budget-card").is_displayed()
+    # A preset: no σ, no bands, no budget.
+    driver.find_element(By.CSS_SELECTOR, "#preset option[value='benchmark']").click()
+    WebDriverWait(driver, 20).until(lambda d: text(d, "bicycle-name") != "Browser")
+    idle(driver)
+    for name in ["weave", "capsize"]:
+        assert "±" not in text(driver, f"{name}-speed")
+    assert not driver.find_elements(By.CSS_SELECTOR, "#eig-plot polygon.sigma-band")
+    assert not driver.find_element(By.ID, "budget-card").is_displayed()
+    assert not driver.find_element(By.ID, "uncertainty-note").is_displayed()
+    assert console_errors(driver) == []
 
 
 def test_a_shared_link_restores_the_design(driver, server):
