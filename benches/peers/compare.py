@@ -67,7 +67,7 @@ def criterion_shown(root, bench, label):
     if c is None:
         return f"{label}: not run"
     med, lo, hi = c
-    unit, scale = ("µs", 1e6) if med < 1e-3 else ("ms", 1e3)
+    unit, scale = ("µs", 1e6) if med < 1e-3 else ("ms", 1e3) if med < 1.0 else ("s", 1.0)
     return f"{label}: {med * scale:.3g} {unit} ({lo * scale:.3g}–{hi * scale:.3g})"
 
 
@@ -542,6 +542,117 @@ def lane_change(bike):
     }]
 
 
+#: BicycleParameters' bench measurements of the Browser, copied into the tests' data.
+MEASURED_RAW = os.path.join("tests", "data", "bicycleparameters", "measured", "raw")
+
+
+def measured_bicycle(root):
+    """A measured bicycle loaded from its bench measurements with its parameters' σ:
+    BicycleParameters' own computation from the raw data (``uncertainties``' first-order
+    propagation) against ``Bicycle.from_file`` of the same ``BrowserMeasured.txt`` (the exact
+    Jacobian by dual numbers); and, with no peer, the first-order σ of its critical speeds and
+    Monte Carlo, from the criterion benches ``--bench uncertainty``."""
+    import contextlib
+    import io
+    import json
+    import shutil
+    import tempfile
+    import warnings
+
+    os.environ.setdefault("MPLBACKEND", "Agg")
+    import bicycleparameters
+
+    raw = os.path.join(root, MEASURED_RAW)
+    path = os.path.join(raw, "bicycles", "Browser", "RawData", "BrowserMeasured.txt")
+    with tempfile.TemporaryDirectory() as tmp:
+        # The package may write into its data directory (Plots/, a rewritten measurement
+        # file for a bicycle without periods): it gets a copy of raw/.
+        data = os.path.join(tmp, "raw")
+        shutil.copytree(raw, data)
+
+        def peer_load():
+            with contextlib.redirect_stdout(io.StringIO()):
+                return bicycleparameters.Bicycle("Browser", pathToData=data, forceRawCalc=True)
+
+        t_peer, theirs = best_time(peer_load, 20)
+    with warnings.catch_warnings():
+        # Each read says that the parameters come from bench measurements (a FileWarning).
+        warnings.simplefilter("ignore")
+        t_ours, ours = best_time(lambda: bikedyn.Bicycle.from_file(path), 50)
+    bench = theirs.parameters["Benchmark"]
+    keys = list(ours.parameters)
+    nominal = max(abs(ours.parameters[k] - bench[k].nominal_value) / abs(bench[k].nominal_value)
+                  for k in keys if bench[k].nominal_value != 0.0)
+    # bikedyn does not give the parameters' σ to Python; bike-core's are held to
+    # BicycleParameters' stored reference (tests/reference/bench.rs), which this run's σ
+    # must equal.
+    with open(os.path.join(root, "tests", "data", "bicycleparameters", "measured",
+                           "reference.json")) as f:
+        reference = json.load(f)["bicycles"]["Browser"]["benchmark"]
+    sigma = max(abs(bench[k].std_dev - reference[k]["std"]) / reference[k]["std"]
+                for k in keys if reference[k]["std"] > 0.0)
+    bp = f"BicycleParameters {metadata.version('bicycleparameters')}"
+    none = (f"none: {bp} gives the parameters' σ but no critical speeds and no uncertainty "
+            "of critical speeds or eigenvalues at all")
+    checked = ("first order against central differences and 4,000-sample Monte Carlo: "
+               "`cargo test -p bike-tests --test reference uncertainty`")
+    crit_c = criterion_median(root, "uncertainty/load_measured_browser")
+    vs_rust = (f"; the peer against criterion's median in Rust: {t_peer / crit_c[0]:.0f}×"
+               if crit_c else "")
+    # Timings on a shared machine: how busy it was (the criterion benches ran just before).
+    load = f"load average {os.getloadavg()[0]:.1f} during this run"
+    return [
+        {
+            "work": "load a measured bicycle (Browser) and its parameter σ",
+            "peer": f"{bp} `Bicycle('Browser', pathToData=<temp copy of raw>, "
+            "forceRawCalc=True)` (`uncertainties`' first-order propagation from the bench "
+            "measurements)",
+            "t_peer": t_peer,
+            "t_ours": t_ours,
+            "goal": None,
+            "criterion": ("uncertainty/load_measured_browser", "file, parameters and Jacobian"),
+            "agreement": f"26 parameters to {nominal:.1e} relative; their σ: the peer's equal "
+            f"to {sigma:.1e} the stored reference that bike-core's are tested against (to 1e-8: "
+            "`cargo test -p bike-tests --test reference bench`)",
+            "context": f"bikedyn `Bicycle.from_file` (the exact Jacobian of the 26 parameters "
+            f"with respect to the bench measurements, by dual numbers){vs_rust}; {bp} gives no "
+            f"uncertainty of the critical speeds; {load}",
+            "ok": nominal <= 1e-12 and sigma <= 1e-12,
+        },
+        {
+            "work": "first-order σ of both critical speeds of a measured bicycle (Browser)",
+            "peer": none,
+            "t_peer": None,
+            "t_ours": None,
+            "goal_time": 1e-3,
+            "goal_of": "uncertainty/critical_speed_sigmas_browser",
+            "criterion": ("uncertainty/critical_speed_sigmas_browser",
+                          "σ of the loaded bicycle's weave and capsize speeds"),
+            "criterion_more": [("uncertainty/browser_file_to_critical_speed_sigmas",
+                                "from the file (parameters, Jacobian, sweep of 1,001 speeds, "
+                                "critical speeds, σ)")],
+            "agreement": checked,
+            "context": "implicit function theorem on exact derivatives (dual numbers) of the "
+            f"Hurwitz determinant and of a0; from Python `Bicycle.critical_speeds(uncertainty=\"first-order\")`; {load}",
+            "ok": True,
+        },
+        {
+            "work": "Monte Carlo of a measured bicycle (Browser): 10,000 samples × 1,001 speeds",
+            "peer": none,
+            "t_peer": None,
+            "t_ours": None,
+            "goal_time": 1.0,
+            "goal_of": "uncertainty/monte_carlo_10000x1001_browser",
+            "criterion": ("uncertainty/monte_carlo_10000x1001_browser",
+                          "2 threads, every sample's parameters, eigenvalues and critical speeds"),
+            "agreement": checked,
+            "context": "each sample's 26 parameters recomputed from its drawn bench "
+            f"measurements; from Python `Bicycle.monte_carlo`, split over Dask workers by `Bicycle.monte_carlo_part`; {load}",
+            "ok": True,
+        },
+    ]
+
+
 def merge_rows(path, rows, table_line):
     """Replace (or append) the rows of ``rows`` in the table of an existing
     ``docs/performance.md``, matched by their work column."""
@@ -563,16 +674,29 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--root", required=True)
     parser.add_argument("--no-write", action="store_true")
-    parser.add_argument("--only", choices=["lane-change", "basin", "accelerations"],
+    parser.add_argument("--only", choices=["lane-change", "basin", "accelerations", "measured"],
                         help="run one comparison and merge its row into docs/performance.md")
     args = parser.parse_args()
     bike = bikedyn.Bicycle.benchmark()
 
     def table_line(r):
+        crit = criterion_shown(args.root, *r["criterion"]) if r.get("criterion") else ""
+        crit = "; ".join(x for x in [crit] + [criterion_shown(args.root, *c)
+                                              for c in r.get("criterion_more", [])] if x)
+        if r["t_peer"] is None:
+            # No peer does this work: bikedyn's criterion time against a time goal.
+            c = criterion_median(args.root, r["goal_of"])
+            goal = r["goal_time"]
+            limit = f"≤ {goal * 1e3:.0f} ms" if goal < 1.0 else f"≤ {goal:.0f} s"
+            verdict = ("not run" if c is None else "met" if c[0] <= goal
+                       else "short of the goal")
+            return (
+                f"| {r['work']} | {r['peer']} | — | — | — | {limit} ({verdict}) | {crit} | "
+                f"{r['agreement']} | {r.get('context', '')} |"
+            )
         ratio = r["t_peer"] / r["t_ours"]
         goal = r["goal"] or 0.0
         verdict = "" if ratio >= goal else " (short of the goal)"
-        crit = criterion_shown(args.root, *r["criterion"]) if r.get("criterion") else ""
         return (
             f"| {r['work']} | {r['peer']} | {shown(r['t_peer'])} | "
             f"{shown(r['t_ours'])} | {ratio:.0f}×{verdict} | "
@@ -581,7 +705,9 @@ def main():
         )
 
     if args.only:
-        if args.only in ("basin", "accelerations"):
+        if args.only == "measured":
+            rows = measured_bicycle(args.root)
+        elif args.only in ("basin", "accelerations"):
             print("forming the peer's equations of motion and generating its code ...",
                   file=sys.stderr)
             study = basins if args.only == "basin" else accelerations
@@ -606,6 +732,7 @@ def main():
     rows += simulations(bike, peer)
     rows += basins(bike, peer)
     rows += lane_change(bike)
+    rows += measured_bicycle(args.root)
     lines = [
         "# Performance against peer tools",
         "",
@@ -653,6 +780,11 @@ def main():
         "  actually reached.",
         "- The peer simulates the full 16-state system (coordinates and all eight speeds",
         "  with the constraints differentiated); no reduced form of it is generated here.",
+        "- The measured bicycle's rows (`benches/peers/run --only measured`): the criterion",
+        "  benches `cargo bench -p bike-benches --bench uncertainty` (benches/benches/uncertainty.rs:",
+        "  BicycleParameters' `BrowserMeasured.txt`, 1,001 speeds 0 to 10 m/s by 0.01, Monte Carlo",
+        "  seed 0); BicycleParameters computes from a temporary copy of",
+        "  tests/data/bicycleparameters/measured/raw. Their goals are times of bike-core itself.",
         "- Latency of the explorer's server, of the explorer in a browser and of Ctrl-C in Python:",
         "  [latency.md](latency.md), measured by `benches/latency/run`.",
         "",

@@ -13,7 +13,7 @@ use serde::Serialize;
 
 /// The characteristic polynomial's coefficients `[a0 … a4]` of the Whipple bicycle with
 /// canonical matrices `cm` and gravity `g` at speed `v`: `det(M s² + v C1 s + g K0 + v² K2)`.
-fn coefficients<T: Real>(cm: &CanonicalMatrices<T>, g: T, v: T) -> [T; 5] {
+pub(super) fn coefficients<T: Real>(cm: &CanonicalMatrices<T>, g: T, v: T) -> [T; 5] {
     let c = cm.c1 * v;
     let k = cm.k0 * g + cm.k2 * (v * v);
     characteristic_coefficients(&cm.m, &c, &k)
@@ -22,7 +22,12 @@ fn coefficients<T: Real>(cm: &CanonicalMatrices<T>, g: T, v: T) -> [T; 5] {
 /// The function whose root is a critical speed: the Hurwitz determinant `a1 a2 a3 − a0 a3² −
 /// a4 a1²` for an oscillatory crossing (a complex pair on the imaginary axis), `a0` for a
 /// real one (an eigenvalue at zero).
-fn crossing_function<T: Real>(cm: &CanonicalMatrices<T>, g: T, v: T, crossing: Crossing) -> T {
+pub(super) fn crossing_function<T: Real>(
+    cm: &CanonicalMatrices<T>,
+    g: T,
+    v: T,
+    crossing: Crossing,
+) -> T {
     let [a0, a1, a2, a3, a4] = coefficients(cm, g, v);
     match crossing {
         Crossing::Oscillatory => a1 * a2 * a3 - a0 * a3 * a3 - a4 * a1 * a1,

@@ -3,8 +3,8 @@
 //!
 //! Sample `s` draws its standard normal deviates from a ChaCha8 stream of its own (the run's
 //! seed, stream `s`), so samples do not depend on how a run is split. Statistics are
-//! accumulated in fixed chunks of [`CHUNK`] samples (Welford's update within a chunk, Chan's
-//! combination of chunks in index order), so a run split into parts along chunks and merged
+//! accumulated in fixed chunks of [`CHUNK`] samples (sums of deviations from the nominal
+//! values within a chunk, Chan's combination of chunks in index order), so a run split into parts along chunks and merged
 //! ([`MonteCarloParts::merge`]) gives the same numbers bit for bit as one run.
 //!
 //! Each sample's eigenvalues at each speed are found by Newton's method on the factorization
@@ -18,14 +18,15 @@
 //! crossing is not found, counts as failed for what it lacks.
 
 use super::Uncertainty;
+use super::first_order::{coefficients, crossing_function};
 use crate::eigen::{
     CriticalSpeeds, Crossing, EigenSweep, Factors, newton_factors, pair_factors, quadratic_roots,
     schur_eigenvalues,
 };
 use crate::error::{BikeError, InputError};
-use crate::linear::{CanonicalMatrices, LinearModel, characteristic_coefficients};
+use crate::linear::{CanonicalMatrices, LinearModel};
 use crate::parameters::Parameters;
-use crate::scalar::{C64, Real};
+use crate::scalar::C64;
 use num_dual::Dual64;
 use rand::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
@@ -35,7 +36,7 @@ use serde::Serialize;
 /// Samples per chunk of the statistics: the unit in which runs are split and merged.
 pub const CHUNK: usize = 250;
 
-/// Running count, mean and sum of squared deviations (Welford).
+/// Count, mean and sum of squared deviations of a set of values.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 struct Moments {
     n: f64,
@@ -44,6 +45,19 @@ struct Moments {
 }
 
 impl Moments {
+    /// From `[n, Σ d, Σ d²]` of the deviations `d = x − shift`.
+    fn from_shifted_sums([n, s1, s2]: [f64; 3], shift: f64) -> Moments {
+        if n == 0.0 {
+            return Moments::default();
+        }
+        let mean = s1 / n;
+        Moments {
+            n,
+            mean: shift + mean,
+            m2: (s2 - s1 * mean).max(0.0),
+        }
+    }
+
     fn push(&mut self, x: f64) {
         self.n += 1.0;
         let d = x - self.mean;
@@ -328,13 +342,6 @@ impl MonteCarloParts {
     }
 }
 
-/// The characteristic polynomial's coefficients of a sample at speed `v`.
-fn coefficients<T: Real>(cm: &CanonicalMatrices<T>, g: T, v: T) -> [T; 5] {
-    let c = cm.c1 * v;
-    let k = cm.k0 * g + cm.k2 * (v * v);
-    characteristic_coefficients(&cm.m, &c, &k)
-}
-
 /// Newton's method on a sample's crossing function from the nominal critical speed.
 fn crossing_speed(cm: &CanonicalMatrices, g: f64, start: f64, crossing: Crossing) -> f64 {
     let cmd = CanonicalMatrices {
@@ -344,12 +351,9 @@ fn crossing_speed(cm: &CanonicalMatrices, g: f64, start: f64, crossing: Crossing
         k2: cm.k2.map(Dual64::from),
     };
     let f = |v: f64| {
-        let [a0, a1, a2, a3, a4] =
-            coefficients(&cmd, Dual64::from(g), Dual64::from(v).derivative());
-        let h = match crossing {
-            Crossing::Oscillatory => a1 * a2 * a3 - a0 * a3 * a3 - a4 * a1 * a1,
-            Crossing::Real => a0,
-        };
+        let (g, v) = (Dual64::from(g), Dual64::from(v).derivative());
+        let h = crossing_function(&cmd, g, v, crossing);
+        let [_, a1, _, a3, _] = coefficients(&cmd, g, v);
         (h.re, h.eps, a1.re / a3.re)
     };
     let mut v = start;
@@ -429,8 +433,12 @@ impl Nominal<'_> {
             weave_speeds: Vec::with_capacity(end - first),
             capsize_speeds: Vec::with_capacity(end - first),
             invalid: 0,
-            moments: vec![[[Moments::default(); 2]; 4]; speeds.len()],
+            moments: Vec::new(),
         };
+        // Per speed, column and part: count, and sums of the deviations from the nominal
+        // value and of their squares (shifted sums, accurate because the samples scatter
+        // about the nominal value; no division per sample), turned into moments at the end.
+        let mut sums = vec![[[[0.0f64; 3]; 2]; 4]; speeds.len()];
         for s in first..end {
             let z = self.deviates(s);
             let u: Vec<f64> = self
@@ -471,11 +479,27 @@ impl Nominal<'_> {
                 });
                 let Some(roots) = roots else { continue };
                 for k in 0..4 {
-                    chunk.moments[i][k][0].push(roots[k].re);
-                    chunk.moments[i][k][1].push(roots[k].im);
+                    for (sum, d) in sums[i][k]
+                        .iter_mut()
+                        .zip([roots[k].re - start[k].re, roots[k].im - start[k].im])
+                    {
+                        sum[0] += 1.0;
+                        sum[1] += d;
+                        sum[2] += d * d;
+                    }
                 }
             }
         }
+        chunk.moments = sums
+            .iter()
+            .zip(nominal)
+            .map(|(row, values)| {
+                std::array::from_fn(|k| {
+                    let shift = [values[k].re, values[k].im];
+                    std::array::from_fn(|j| Moments::from_shifted_sums(row[k][j], shift[j]))
+                })
+            })
+            .collect();
         chunk
     }
 }
