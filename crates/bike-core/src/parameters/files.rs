@@ -201,7 +201,7 @@ impl Parameters {
         parse_text(text).map(|f| f.parameters)
     }
 
-    /// TOML text with the `name` (if any) and the 26 keys in [`PARAMETER_KEYS`](super::PARAMETER_KEYS) order. Floats
+    /// TOML text with the `name` (if any) and the 26 keys in [`PARAMETER_KEYS`] order. Floats
     /// are written in shortest round-trip form, so reading it back gives identical values.
     pub fn to_toml_string(&self) -> String {
         let mut out = String::new();
@@ -214,7 +214,7 @@ impl Parameters {
         out
     }
 
-    /// A JSON object with the `name` (if any) and the 26 keys in [`PARAMETER_KEYS`](super::PARAMETER_KEYS) order.
+    /// A JSON object with the `name` (if any) and the 26 keys in [`PARAMETER_KEYS`] order.
     pub fn to_json_value(&self) -> serde_json::Value {
         let mut map = serde_json::Map::new();
         if let Some(name) = &self.name {

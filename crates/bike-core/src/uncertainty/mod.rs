@@ -7,7 +7,7 @@
 //! the exact Jacobian `J = ∂p/∂u` of the 26 benchmark parameters (from dual numbers). The
 //! parameters' covariance is `Σ_p = J diag(σ_u²) Jᵀ`, correlations included.
 //!
-//! First order ([`first_order`]): a critical speed `v*` is a root of `F(v, p) = 0` (the
+//! First order: a critical speed `v*` is a root of `F(v, p) = 0` (the
 //! Hurwitz determinant for the weave speed, the constant coefficient `a0` of the
 //! characteristic polynomial for the capsize speed), so by the implicit function theorem
 //! `∂v*/∂p = −(∂F/∂p)/(∂F/∂v)`, both partial derivatives exact (dual numbers through the
@@ -16,7 +16,7 @@
 //! P'(λ)`. Variances are `σ² = gᵀ Σ_p g`, and the [`Budget`] splits a critical speed's variance
 //! into the shares of the independent inputs, `(g·J_i σ_i)² / σ²`, which sum to one.
 //!
-//! Monte Carlo ([`monte_carlo`]) draws the inputs from their normal distributions, recomputes
+//! Monte Carlo ([`Uncertainty::monte_carlo`]) draws the inputs from their normal distributions, recomputes
 //! the parameters, eigenvalues and critical speeds of each sample, and gives the same
 //! quantities from the samples: the check of first order, and the answer where first order is
 //! not enough. Samples are drawn by index from a counter-based generator, so a run split
