@@ -82,7 +82,7 @@ where
         };
         legend.add(
             Key::Band(RGBColor(200, 200, 200)),
-            format!("real part ± σ ({how})"),
+            format!("real parts and critical speeds ± σ ({how})"),
         );
     }
     let mut shown: Vec<Mode> = Vec::new();

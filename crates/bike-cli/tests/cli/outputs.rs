@@ -184,7 +184,9 @@ fn figures_draw_what_they_say() {
         "weave",
         "caster",
         "stable from 3.7981",
-        "weave speed 3.7981 m/s",
+        // Fisher's file states its parameters' σ: the legend gives the speeds with theirs.
+        "weave speed 3.7981 ± 0.0764",
+        "speeds ± σ (first order)",
     ] {
         assert!(
             find(&texts, entry).0 >= LEGEND_X,
