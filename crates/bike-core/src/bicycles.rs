@@ -14,12 +14,11 @@
 //! # Ok::<(), bike_core::ParameterError>(())
 //! ```
 
-use crate::bench::BenchMeasurements;
+use crate::bench::{BenchMeasurements, Uncertainty};
 use crate::error::ParameterError;
 use crate::geometry::Design;
 use crate::geometry::files::{DesignFile, is_design};
 use crate::parameters::{FileFormat, FileNote, ParameterFile, Parameters};
-use crate::uncertainty::Uncertainty;
 use std::path::Path;
 
 /// Names accepted by [`preset`] and [`resolve`].

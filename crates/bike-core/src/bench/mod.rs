@@ -11,8 +11,10 @@
 //! - Pendulum periods from rate-gyro records: a damped sine fitted by least squares
 //!   ([`fit_period`]).
 
+mod inputs;
 mod measurements;
 mod period;
 
+pub use inputs::*;
 pub use measurements::*;
 pub use period::*;
