@@ -77,6 +77,14 @@ pub(crate) fn method(
     }))
 }
 
+/// Rows of `[σ(Re), σ(Im)]` per column as an (n, 4, 2) array, NaN where not finite.
+fn sigma_array(rows: &[[[f64; 2]; 4]]) -> Array3<f64> {
+    Array3::from_shape_fn((rows.len(), 4, 2), |(i, k, j)| {
+        let x = rows[i][k][j];
+        if x.is_finite() { x } else { f64::NAN }
+    })
+}
+
 /// σ of the real and imaginary parts of the eigenvalues of `sweep` (1/s), shape (n, 4, 2),
 /// NaN where not finite (a double eigenvalue in first order).
 pub(crate) fn eigenvalue_sigmas<'py>(
@@ -100,11 +108,7 @@ pub(crate) fn eigenvalue_sigmas<'py>(
                 .collect()
         }
     };
-    let a = Array3::from_shape_fn((rows.len(), 4, 2), |(i, k, j)| {
-        let x = rows[i][k][j];
-        if x.is_finite() { x } else { f64::NAN }
-    });
-    Ok(a.into_pyarray(py))
+    Ok(sigma_array(&rows).into_pyarray(py))
 }
 
 /// The σ of the weave and capsize speeds (m/s; NaN where there is none) added to the dict of
@@ -286,12 +290,10 @@ fn monte_carlo_dict<'py>(py: Python<'py>, mc: &MonteCarlo) -> PyResult<Bound<'py
     d.set_item("capsize_speed_interval", interval(&mc.capsize_speed))?;
     d.set_item("samples", mc.samples)?;
     d.set_item("invalid_samples", mc.invalid)?;
-    let rows = &mc.eigenvalue_sigmas;
-    let a = Array3::from_shape_fn((rows.len(), 4, 2), |(i, k, j)| {
-        let x = rows[i][k][j];
-        if x.is_finite() { x } else { f64::NAN }
-    });
-    d.set_item("eigenvalue_sigmas", a.into_pyarray(py))?;
+    d.set_item(
+        "eigenvalue_sigmas",
+        sigma_array(&mc.eigenvalue_sigmas).into_pyarray(py),
+    )?;
     Ok(d)
 }
 

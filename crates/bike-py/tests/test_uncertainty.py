@@ -211,3 +211,26 @@ def test_eigenvalue_plot_draws_sigma_bands(browser):
     assert f"weave speed {c['weave_speed']:.4f} ± {c['weave_speed_sigma']:.4f} m/s" in labels
     # Without uncertainty, no bands.
     assert not [c for c in plot.eigenvalues(browser, v).collections if isinstance(c, PolyCollection)]
+
+
+def test_plot_with_monte_carlo_draws_the_run_s_sigma(browser):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib.collections import PolyCollection
+
+    from bikedyn import plot
+
+    v = np.linspace(3.0, 6.0, 61)
+    ax = plot.eigenvalues(browser, v, uncertainty="monte-carlo", samples=300, seed=2)
+    run = browser.monte_carlo(v, samples=300, seed=2)
+    ev = browser.eigenvalues(v)
+    bands = [c for c in ax.collections if isinstance(c, PolyCollection)]
+    assert len(bands) == 4
+    for k, band in enumerate(bands):
+        y = np.concatenate([path.vertices[:, 1] for path in band.get_paths()])
+        s = run["eigenvalue_sigmas"][:, k, 0]
+        assert y.max() == pytest.approx(np.max(ev[:, k].real + s))
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    c = browser.critical_speeds(v)
+    assert f"weave speed {c['weave_speed']:.4f} ± {run['weave_speed_sigma']:.4f} m/s" in labels

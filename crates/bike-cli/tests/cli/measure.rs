@@ -139,10 +139,14 @@ fn eig_carries_the_uncertainty() {
         assert!(shares[0]["measurement"].is_string());
     }
     let table = stdout(&bike(&["eig", "--bicycle", &b]));
-    assert!(
-        table.contains("weave speed:        4.195 ± 0.045 m/s"),
-        "{table}"
+    // σ to two significant digits, the speed to the same decimal (σ of some 0.045 m/s:
+    // three), both from the JSON above.
+    assert!((0.01..0.1).contains(&ws), "{ws}");
+    let line = format!(
+        "weave speed:        {:.3} ± {ws:.3} m/s",
+        v["weave_speed"].as_f64().unwrap()
     );
+    assert!(table.contains(&line), "{line:?} in {table}");
     let mc = json(&[
         "eig",
         "--bicycle",

@@ -30,7 +30,7 @@ mod tracking;
 pub use critical::*;
 pub use grid::*;
 pub use tracking::*;
-pub(crate) use tracking::{Factors, newton_factors, pair_factors, quadratic_roots};
+pub(crate) use tracking::{Factors, match_to, newton_factors, pair_factors, quadratic_roots};
 
 use crate::error::{BikeError, InputError, NumericalError};
 use crate::linear::LinearModel;

@@ -181,7 +181,7 @@ const PERMUTATIONS: [[usize; 4]; 24] = {
 
 /// Reorder `roots` so that `out[k]` is the root closest (in total squared distance) to
 /// `predicted[k]`.
-fn match_to(predicted: &[C64; 4], roots: &[C64; 4]) -> [C64; 4] {
+pub(crate) fn match_to(predicted: &[C64; 4], roots: &[C64; 4]) -> [C64; 4] {
     let cost = |perm: &[usize; 4]| -> f64 {
         (0..4)
             .map(|k| (roots[perm[k]] - predicted[k]).norm_sqr())

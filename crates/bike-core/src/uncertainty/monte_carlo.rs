@@ -20,8 +20,8 @@
 use super::Uncertainty;
 use super::first_order::{coefficients, crossing_function};
 use crate::eigen::{
-    CriticalSpeeds, Crossing, EigenSweep, Factors, newton_factors, pair_factors, quadratic_roots,
-    schur_eigenvalues,
+    CriticalSpeeds, Crossing, EigenSweep, Factors, match_to, newton_factors, pair_factors,
+    quadratic_roots, schur_eigenvalues,
 };
 use crate::error::{BikeError, InputError};
 use crate::linear::{CanonicalMatrices, LinearModel};
@@ -401,20 +401,6 @@ fn factored_roots(
     Some(roots)
 }
 
-/// The roots matched greedily to the predictions: each prediction in turn takes the nearest
-/// root not yet taken.
-fn matched(predicted: &[C64; 4], roots: &[C64; 4]) -> [C64; 4] {
-    let mut taken = [false; 4];
-    predicted.map(|p| {
-        let j = (0..4)
-            .filter(|&j| !taken[j])
-            .min_by(|&a, &b| (roots[a] - p).norm().total_cmp(&(roots[b] - p).norm()))
-            .expect("a root is left");
-        taken[j] = true;
-        roots[j]
-    })
-}
-
 impl Nominal<'_> {
     /// The standard normal deviates of sample `s`.
     fn deviates(&self, s: usize) -> Vec<f64> {
@@ -475,7 +461,7 @@ impl Nominal<'_> {
                 let roots = factored.or_else(|| {
                     schur_eigenvalues(&model.state_space(v).0, v)
                         .ok()
-                        .map(|r| matched(start, &r))
+                        .map(|r| match_to(start, &r))
                 });
                 let Some(roots) = roots else { continue };
                 for k in 0..4 {

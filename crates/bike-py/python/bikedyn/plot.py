@@ -93,8 +93,19 @@ def eigenvalues(
     else:
         # `samples` or `seed` without `uncertainty="monte-carlo"`: the bindings refuse them.
         options = {"uncertainty": uncertainty, "samples": samples, "seed": seed}
-        ev, sigma = bicycle.eigenvalues(v, **options)
-        critical = bicycle.critical_speeds(v, **options)
+        if isinstance(uncertainty, str) and uncertainty.replace("_", "-") == "monte-carlo":
+            # One run gives the eigenvalues' and the critical speeds' σ alike.
+            ev = bicycle.eigenvalues(v)
+            critical = bicycle.critical_speeds(v)
+            run = bicycle.monte_carlo(
+                v, samples=10_000 if samples is None else samples,
+                seed=0 if seed is None else seed)
+            sigma = run["eigenvalue_sigmas"]
+            for key in ("weave_speed_sigma", "capsize_speed_sigma"):
+                critical[key] = run[key]
+        else:
+            ev, sigma = bicycle.eigenvalues(v, **options)
+            critical = bicycle.critical_speeds(v, **options)
     name = label if label is not None else (bicycle.name or "the bicycle")
     prefix = f"{label}: " if label is not None else ""
     fresh = ax is None or not (ax.lines or ax.patches)
