@@ -8,6 +8,7 @@ mod dynamics;
 mod eigen;
 mod geometry;
 mod hopf;
+mod human;
 mod linear;
 mod linearize;
 mod measured;

@@ -102,6 +102,22 @@ impl<T: Real> RigidBody<T> {
         axis.dot(&(self.inertia_about(point) * axis))
     }
 
+    /// This body moved by `offset` (m): the mass centre `c + d`, the same inertia.
+    pub fn moved(&self, offset: &Vector3<T>) -> Self {
+        RigidBody::new(self.mass, self.centre + offset, self.inertia)
+    }
+
+    /// This body turned about the origin by `rotation` (the matrix that takes a vector's
+    /// components in the body's present axes to its components after the turn): the mass
+    /// centre `R c`, the inertia `R I Rᵀ`.
+    pub fn turned(&self, rotation: &Matrix3<T>) -> Self {
+        RigidBody::new(
+            self.mass,
+            rotation * self.centre,
+            rotation * self.inertia * rotation.transpose(),
+        )
+    }
+
     /// The composite of `parts` moving as one: the sum of the masses, the mass-weighted mean
     /// of the centres (the origin for a massless composite), and the sum of the parts'
     /// inertias about it.
@@ -182,6 +198,28 @@ mod tests {
         let i = p.inertia_about(&Vector3::zeros());
         let want = Matrix3::new(12.0, 0.0, 3.0, 0.0, 12.75, 0.0, 3.0, 0.0, 0.75);
         assert!(close(&i, &want), "{i}");
+    }
+
+    /// A body turned about the origin keeps its moment about any line turned with it, and
+    /// moving it shifts its mass centre only.
+    #[test]
+    fn turned_and_moved_bodies_keep_their_moments() {
+        let a = RigidBody::<f64>::new(
+            2.0,
+            Vector3::new(0.3, -0.2, 0.9),
+            Matrix3::new(0.4, 0.02, -0.05, 0.02, 0.5, 0.01, -0.05, 0.01, 0.2),
+        );
+        let (s, c) = 0.7f64.sin_cos();
+        let r = Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+            * Matrix3::new(1.0, 0.0, 0.0, 0.0, 0.6, -0.8, 0.0, 0.8, 0.6);
+        let t = a.turned(&r);
+        let (p, u) = (Vector3::new(0.1, 0.5, -0.3), Vector3::new(0.6, 0.0, 0.8));
+        let before = a.moment_about_line(&p, &u);
+        let after = t.moment_about_line(&(r * p), &(r * u));
+        assert!((before - after).abs() < 1e-14);
+        let d = Vector3::new(1.0, 2.0, 3.0);
+        let m = a.moved(&d);
+        assert_eq!((m.centre, m.inertia), (a.centre + d, a.inertia));
     }
 
     /// Combining is associative up to round-off, the composite about any point is the sum of

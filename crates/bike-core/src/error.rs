@@ -157,6 +157,31 @@ pub enum ParameterError {
         /// What is wrong, with the value and the units (`must be positive, got -1.2 s`).
         reason: String,
     },
+    /// A measurement of Yeadon's (1990) human inertia model (a key of a yeadon measurement
+    /// file: `Ls1L`, `La2p`, `Lj6d`, `measurementconversionfactor`, `totalmass`) that is
+    /// missing, unknown, without a value, not a number, not positive, or that leaves a solid
+    /// of the model without height.
+    #[error("human measurement `{key}`{location}: {reason}")]
+    HumanMeasurement {
+        /// The measurement key as written (or the keys, `Ls2L, Ls1L`).
+        key: String,
+        /// Where it was found (`" (line 3)"`), or empty.
+        location: String,
+        /// What is wrong, with the value and its units (`must be positive, got -17.6`).
+        reason: String,
+    },
+    /// A joint angle of Yeadon's (1990) human configuration (a key of a yeadon CFG file:
+    /// `somersault`, `CA1extension`, `K1K2flexion`, …) that is missing, unknown, without a
+    /// value, not a number or outside the range yeadon allows.
+    #[error("human joint angle `{key}`{location}: {reason}")]
+    HumanJointAngle {
+        /// The joint angle's name as written.
+        key: String,
+        /// Where it was found (`" (line 3)"`), or empty.
+        location: String,
+        /// What is wrong, with the value in radians and the range.
+        reason: String,
+    },
     /// A pendulum record (time and rate columns) from which no period can be fitted.
     #[error("pendulum record{location}: {reason}")]
     Record {

@@ -13,6 +13,7 @@ pub mod eigen;
 pub mod error;
 pub mod geometry;
 pub mod hopf;
+pub mod human;
 pub mod io;
 pub mod kinematics;
 pub mod linear;
