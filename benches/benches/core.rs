@@ -42,6 +42,30 @@ fn eigen(c: &mut Criterion) {
     group.finish();
 }
 
+/// Moore's (2012) leaning-rider bicycle (BicycleParameters' `mooreriderlean2012_browser_jason`):
+/// the six eigenvalues followed over 1,001 speeds with their modes, and the critical speeds.
+fn rider_lean(c: &mut Criterion) {
+    use bike_core::rider_lean::{MooreRiderLean2012, RiderLeanModel};
+    let model = RiderLeanModel::new(&MooreRiderLean2012::browser_jason()).unwrap();
+    let speeds = "0:10:0.01".parse::<SpeedGrid>().unwrap().speeds().unwrap();
+    assert_eq!(speeds.len(), 1_001);
+    c.bench_function("rider_lean/state_space", |b| {
+        b.iter(|| model.state_space(black_box(5.0)))
+    });
+    let mut group = c.benchmark_group("rider_lean");
+    group.sample_size(50);
+    group.bench_function("eigen_sweep_1001_speeds", |b| {
+        b.iter(|| model.eigen_sweep(black_box(&speeds)).unwrap())
+    });
+    group.bench_function("eigen_sweep_1001_speeds_with_critical_speeds", |b| {
+        b.iter(|| {
+            let sweep = model.eigen_sweep(black_box(&speeds)).unwrap();
+            sweep.critical_speeds().unwrap()
+        })
+    });
+    group.finish();
+}
+
 fn dynamics(c: &mut Criterion) {
     use bike_core::{Formulation, Handlebar, NonlinearModel};
     let bike = NonlinearModel::new(&Parameters::benchmark()).unwrap();
@@ -442,7 +466,8 @@ fn manoeuvres(c: &mut Criterion) {
 }
 
 criterion_group!(
-    benches, linear, eigen, dynamics, simulate, sweeps, steady, basins, orbits, manoeuvres
+    benches, linear, eigen, rider_lean, dynamics, simulate, sweeps, steady, basins, orbits,
+    manoeuvres
 );
 criterion_main!(benches);
 

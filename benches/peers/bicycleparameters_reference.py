@@ -67,7 +67,10 @@ def main():
         "speeds": SPEEDS,
         "bicycles": {},
     }
-    files = sorted((DATA / "text").glob("*.txt")) + sorted((DATA / "yaml").glob("*.yml"))
+    # The Whipple-model sets; yaml/mooreriderlean2012-*.yml is the leaning-rider set of
+    # tests/data/bicycleparameters/rider_lean/make_reference.py, another model.
+    files = sorted((DATA / "text").glob("*.txt")) + sorted(
+        p for p in (DATA / "yaml").glob("*.yml") if not p.name.startswith("mooreriderlean2012"))
     for path in files:
         par, kind = read(path)
         par.setdefault("v", 5.0)

@@ -17,6 +17,7 @@ mod parameters;
 mod peer_trajectory;
 mod periodic;
 mod propulsion;
+mod rider_lean;
 mod robustness;
 mod simulate;
 mod special;

@@ -53,6 +53,11 @@ pub fn measured_files() -> Vec<PathBuf> {
         .iter()
         .flat_map(|d| std::fs::read_dir(root.join(d)).unwrap())
         .map(|e| e.unwrap().path())
+        // The leaning-rider set (Moore 2012) is another model's: `bike_core::rider_lean`.
+        .filter(|p| {
+            !p.file_name()
+                .is_some_and(|n| n.to_string_lossy().starts_with("mooreriderlean2012"))
+        })
         .collect();
     files.sort();
     files

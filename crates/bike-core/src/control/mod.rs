@@ -86,6 +86,92 @@ pub fn care_residual(
     a.transpose() * p + p * a - p * b * r_inv * b.transpose() * p + q
 }
 
+/// [`care`] for any number of states `n` and inputs `m`: the stabilizing solution `P`
+/// (`n × n`) of `Aᵀ P + P A - P B R⁻¹ Bᵀ P + Q = 0` for `A` (`n × n`), `B` (`n × m`), `Q`
+/// (`n × n`) and `R` (`m × m`), by the same sign-function iteration. Used by models with more
+/// than the Whipple bicycle's four states (the leaning rider,
+/// [`RiderLeanModel::lean_torque_lqr`](crate::rider_lean::RiderLeanModel::lean_torque_lqr)).
+///
+/// ```
+/// use bike_core::control::care_general;
+/// use bike_core::nalgebra::DMatrix;
+/// // The double integrator x'' = f with Q = I, R = 1: P = [[√3, 1], [1, √3]].
+/// let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]);
+/// let b = DMatrix::from_row_slice(2, 1, &[0.0, 1.0]);
+/// let p = care_general(&a, &b, &DMatrix::identity(2, 2), &DMatrix::identity(1, 1)).unwrap();
+/// assert!((p[(0, 0)] - 3f64.sqrt()).abs() < 1e-12 && (p[(0, 1)] - 1.0).abs() < 1e-12);
+/// ```
+pub fn care_general(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+) -> Result<DMatrix<f64>, BikeError> {
+    let n = a.nrows();
+    let shapes = a.ncols() == n
+        && b.nrows() == n
+        && q.shape() == (n, n)
+        && r.nrows() == b.ncols()
+        && r.ncols() == b.ncols();
+    if !shapes {
+        return Err(InputError::InvalidOption {
+            reason: "the Riccati equation needs A n×n, B n×m, Q n×n and R m×m".into(),
+        }
+        .into());
+    }
+    let singular = NumericalError::Singular {
+        system: "Riccati equation (sign-function iteration)",
+    };
+    let r_inv = r.clone().try_inverse().ok_or(InputError::InvalidOption {
+        reason: "the input weight R must be invertible".into(),
+    })?;
+    let g = b * r_inv * b.transpose();
+    let mut z = DMatrix::<f64>::zeros(2 * n, 2 * n);
+    z.view_mut((0, 0), (n, n)).copy_from(a);
+    z.view_mut((0, n), (n, n)).copy_from(&(-g));
+    z.view_mut((n, 0), (n, n)).copy_from(&(-q));
+    z.view_mut((n, n), (n, n)).copy_from(&(-a.transpose()));
+    let mut converged = false;
+    for _ in 0..100 {
+        let det = z.determinant();
+        if !det.is_finite() || det == 0.0 {
+            return Err(singular.into());
+        }
+        let c = det.abs().powf(-1.0 / (2 * n) as f64);
+        let zi = (z.clone() * c).try_inverse().ok_or(singular.clone())?;
+        let next = (z.clone() * c + zi) * 0.5;
+        let change = (&next - &z).norm() / next.norm();
+        z = next;
+        if change < 1e-14 {
+            converged = true;
+            break;
+        }
+    }
+    if !converged {
+        return Err(singular.into());
+    }
+    let eye = DMatrix::<f64>::identity(n, n);
+    let mut lhs = DMatrix::<f64>::zeros(2 * n, n);
+    lhs.view_mut((0, 0), (n, n))
+        .copy_from(&z.view((0, n), (n, n)));
+    lhs.view_mut((n, 0), (n, n))
+        .copy_from(&(z.view((n, n), (n, n)) + &eye));
+    let mut rhs = DMatrix::<f64>::zeros(2 * n, n);
+    rhs.view_mut((0, 0), (n, n))
+        .copy_from(&(-(z.view((0, 0), (n, n)) + &eye)));
+    rhs.view_mut((n, 0), (n, n))
+        .copy_from(&(-z.view((n, 0), (n, n))));
+    let p = lhs
+        .svd(true, true)
+        .solve(&rhs, 1e-14)
+        .map_err(|_| singular.clone())?;
+    let p = DMatrix::from_fn(n, n, |i, j| 0.5 * (p[(i, j)] + p[(j, i)]));
+    if p.iter().any(|x| !x.is_finite()) {
+        return Err(singular.into());
+    }
+    Ok(p)
+}
+
 impl LinearModel {
     /// LQR gain `K` (2×4) at speed `v` (m/s) for state weight `q` and input weight `r`:
     /// `[T_phi, T_delta] = -K [lean, steer, lean_rate, steer_rate]` minimizes
