@@ -18,6 +18,7 @@ mod peer_trajectory;
 mod periodic;
 mod propulsion;
 mod rider_lean;
+mod riders;
 mod robustness;
 mod simulate;
 mod special;

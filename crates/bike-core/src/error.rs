@@ -157,6 +157,14 @@ pub enum ParameterError {
         /// What is wrong, with the value and the units (`must be positive, got -1.2 s`).
         reason: String,
     },
+    /// A rider who cannot be seated on a bicycle: out of reach of the bottom bracket or the
+    /// grips (with the distance and the reach), handlebar measurements that meet in no
+    /// point, or a posture outside the body's range.
+    #[error("cannot seat the rider: {reason}")]
+    Seating {
+        /// What fails, with the lengths (m) or angles (rad).
+        reason: String,
+    },
     /// A measurement of Yeadon's (1990) human inertia model (a key of a yeadon measurement
     /// file: `Ls1L`, `La2p`, `Lj6d`, `measurementconversionfactor`, `totalmass`) that is
     /// missing, unknown, without a value, not a number, not positive, or that leaves a solid

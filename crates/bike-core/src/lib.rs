@@ -22,6 +22,7 @@ mod numerics;
 pub mod optimal;
 pub mod parameters;
 pub mod periodic;
+pub mod rider;
 pub mod rider_lean;
 pub mod riding_support;
 pub mod scalar;

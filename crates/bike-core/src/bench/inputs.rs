@@ -2,6 +2,7 @@
 //! and the exact Jacobian of the 26 parameters with respect to them. What is carried to the
 //! eigenvalues and critical speeds from here is in [`crate::uncertainty`].
 
+use crate::bodies::RigidBody;
 use crate::error::ParameterError;
 use crate::parameters::{PARAMETER_KEYS, Parameters};
 
@@ -40,6 +41,10 @@ pub struct Uncertainty {
     pub jacobian: Vec<[f64; 26]>,
     /// Where the inputs come from.
     pub source: Source,
+    /// A body added to the rear frame after the parameters are computed (a seated rider, in
+    /// the benchmark axes), taken as exact: [`parameters_at`](Self::parameters_at) adds it,
+    /// and the Jacobian is that of the composite.
+    pub rear_frame_addition: Option<RigidBody>,
 }
 
 impl Uncertainty {
@@ -88,6 +93,7 @@ impl Uncertainty {
             inputs,
             jacobian,
             source: Source::Stated,
+            rear_frame_addition: None,
         })
     }
 
@@ -123,7 +129,59 @@ impl Uncertainty {
             inputs,
             jacobian,
             source: Source::Bench(Box::new(bench.clone())),
+            rear_frame_addition: None,
         })
+    }
+
+    /// The uncertainty of `nominal` (the parameters it belongs to) once `body` is added to
+    /// its rear frame ([`Parameters::with_rear_frame_addition`]), the body exact: the
+    /// Jacobian is chained through the composite's rear frame, `∂p'/∂u = ∂p'/∂p ∂p/∂u`, the
+    /// derivatives by dual numbers.
+    pub fn with_rear_frame_addition(&self, nominal: &Parameters, body: &RigidBody) -> Self {
+        use num_dual::Dual64;
+        // ∂p'_k/∂p_j, one dual pass per parameter that the composite depends on (the rear
+        // frame's seven; the others pass through unchanged).
+        let rear = ["mB", "xB", "zB", "IBxx", "IByy", "IBzz", "IBxz"].map(|key| {
+            PARAMETER_KEYS
+                .iter()
+                .position(|k| *k == key)
+                .expect("a parameter key")
+        });
+        let values = nominal.values();
+        let columns: Vec<(usize, [f64; 26])> = rear
+            .iter()
+            .map(|&j| {
+                let p = Parameters::from_values(
+                    std::array::from_fn(|i| {
+                        let d = Dual64::from(values[i]);
+                        if i == j { d.derivative() } else { d }
+                    }),
+                    None,
+                );
+                (j, p.with_rear_frame_addition(body).values().map(|d| d.eps))
+            })
+            .collect();
+        let jacobian = self
+            .jacobian
+            .iter()
+            .map(|row| {
+                let mut out = *row;
+                for &k in &rear {
+                    out[k] = columns.iter().map(|(j, d)| row[*j] * d[k]).sum();
+                }
+                out
+            })
+            .collect();
+        let body = match &self.rear_frame_addition {
+            Some(before) => RigidBody::combine(&[*before, *body]),
+            None => *body,
+        };
+        Uncertainty {
+            inputs: self.inputs.clone(),
+            jacobian,
+            source: self.source.clone(),
+            rear_frame_addition: Some(body),
+        }
     }
 
     /// Standard deviations of the 26 parameters, [`PARAMETER_KEYS`] order, SI units.
@@ -159,12 +217,16 @@ impl Uncertainty {
     ) -> Result<Parameters, ParameterError> {
         match &self.source {
             Source::Stated => {
-                let mut values = nominal.values();
-                for (row, &x) in self.jacobian.iter().zip(u) {
-                    let k = row.iter().position(|&d| d == 1.0).expect("a unit row");
+                let mut values = self.without_addition(nominal).values();
+                for (input, &x) in self.inputs.iter().zip(u) {
+                    let k = PARAMETER_KEYS
+                        .iter()
+                        .position(|key| *key == input.name)
+                        .expect("a stated input is a parameter");
                     values[k] = x;
                 }
-                Ok(Parameters::from_values(values, nominal.name.clone()))
+                let p = Parameters::from_values(values, nominal.name.clone());
+                Ok(self.with_addition(p))
             }
             Source::Bench(bench) => {
                 let mut x: Vec<f64> = bench.measurements.iter().map(|m| m.value).collect();
@@ -172,8 +234,31 @@ impl Uncertainty {
                     x[i] = value;
                 }
                 let p = bench.benchmark(&x)?;
-                Ok(Parameters::from_values(p, nominal.name.clone()))
+                Ok(self.with_addition(Parameters::from_values(p, nominal.name.clone())))
             }
+        }
+    }
+
+    /// `p` with the rear frame addition, if any.
+    fn with_addition(&self, p: Parameters) -> Parameters {
+        match &self.rear_frame_addition {
+            Some(body) => p.with_rear_frame_addition(body),
+            None => p,
+        }
+    }
+
+    /// `p` without the rear frame addition, if any (the parameters before it was added).
+    fn without_addition(&self, p: &Parameters) -> Parameters {
+        match &self.rear_frame_addition {
+            Some(body) => {
+                let b = p.rear_frame().without(&[*body]);
+                let [xx, yy, zz, xz] = b.planar_inertia();
+                let mut q = p.clone();
+                (q.mB, q.xB, q.zB) = (b.mass, b.centre.x, b.centre.z);
+                (q.IBxx, q.IByy, q.IBzz, q.IBxz) = (xx, yy, zz, xz);
+                q
+            }
+            None => p.clone(),
         }
     }
 

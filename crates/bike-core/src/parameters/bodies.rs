@@ -30,6 +30,27 @@ impl<T: Real> Parameters<T> {
         )
     }
 
+    /// This set with `body` (in the benchmark axes: m, kg, kg m²) added to the rear frame
+    /// `B`, the two moving as one: `mB`, `xB`, `zB` and `IB*` of the composite
+    /// ([`RigidBody::combine`]), its products `xy`, `yz` and its `y` dropped (they vanish for a
+    /// body symmetric about the bicycle's middle plane). How BicycleParameters adds a rider
+    /// (`inertia.combine_bike_rider`).
+    pub fn with_rear_frame_addition(&self, body: &RigidBody<f64>) -> Self {
+        let k = |v: f64| T::from(v);
+        let added = RigidBody::new(k(body.mass), body.centre.map(k), body.inertia.map(k));
+        let b = RigidBody::combine(&[self.rear_frame(), added]);
+        let [xx, yy, zz, xz] = b.planar_inertia();
+        let mut p = self.clone();
+        p.mB = b.mass;
+        p.xB = b.centre.x;
+        p.zB = b.centre.z;
+        p.IBxx = xx;
+        p.IByy = yy;
+        p.IBzz = zz;
+        p.IBxz = xz;
+        p
+    }
+
     /// The front frame `H` (fork and handlebar): mass `mH` at `(xH, 0, zH)`, inertia `IH*`.
     pub fn front_frame(&self) -> RigidBody<T> {
         RigidBody::planar(
