@@ -4,6 +4,7 @@
 //! same way and `--help` lists the core's names.
 
 use bike_core::Named;
+use bike_core::human::Formulas;
 use clap::Args;
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use std::marker::PhantomData;
@@ -11,6 +12,39 @@ use std::path::PathBuf;
 
 /// The help of `--bicycle`.
 pub const BICYCLE_HELP: &str = "Preset name (`benchmark`, `road-bike`, `two-mass-skate`, `projection-method`), parameter file (.toml, .json, .yml, BicycleParameters .txt) or design file";
+
+/// `--bicycle`, and a rider seated on it (`--rider`, `--rider-config`, `--rider-formulas`).
+#[derive(Debug, Clone, Args)]
+pub struct BicycleArgs {
+    #[arg(long, default_value = "benchmark", help = BICYCLE_HELP)]
+    pub bicycle: String,
+    /// A rider's body measurements (a yeadon measurement file, m), seated on the bicycle and
+    /// added to its rear frame; the bicycle must be a bench measurement file
+    /// (BicycleParameters' `<Name>Measured.txt`), which gives the seat, handlebar and bottom
+    /// bracket.
+    #[arg(long, value_name = "MEASUREMENTS")]
+    pub rider: Option<PathBuf>,
+    /// The rider's yeadon configuration file (its `somersault`, the torso's forward lean, is
+    /// kept; the seating sets the limbs).
+    #[arg(long, value_name = "CFG", requires = "rider")]
+    pub rider_config: Option<PathBuf>,
+    /// The mass geometry of Yeadon's solids: the shapes' own (`exact`) or yeadon 2.0.1's
+    /// (`yeadon`, as BicycleParameters computes riders).
+    #[arg(long, value_name = "FORMULAS", default_value = "exact", value_parser = named::<Formulas>(), requires = "rider")]
+    pub rider_formulas: Formulas,
+}
+
+impl BicycleArgs {
+    /// A bicycle by name, without a rider.
+    pub fn named(name: &str) -> Self {
+        BicycleArgs {
+            bicycle: name.to_string(),
+            rider: None,
+            rider_config: None,
+            rider_formulas: Formulas::Exact,
+        }
+    }
+}
 
 /// An output format. Each command offers some of them ([`formats`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

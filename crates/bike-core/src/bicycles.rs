@@ -14,11 +14,12 @@
 //! # Ok::<(), bike_core::ParameterError>(())
 //! ```
 
-use crate::bench::{BenchMeasurements, Uncertainty};
+use crate::bench::{BenchMeasurements, Source, Uncertainty};
 use crate::error::ParameterError;
 use crate::geometry::Design;
 use crate::geometry::files::{DesignFile, is_design};
 use crate::parameters::{FileFormat, FileNote, ParameterFile, Parameters};
+use crate::rider::{Rider, SeatedRider};
 use std::path::Path;
 
 /// Names accepted by [`preset`] and [`resolve`].
@@ -44,6 +45,43 @@ pub struct Bicycle {
     /// What its parameters' uncertainty rests on, where its file gives one: bench
     /// measurements with their standard deviations, or the parameters' own.
     pub uncertainty: Option<Uncertainty>,
+}
+
+impl Bicycle {
+    /// This bicycle with `rider` seated on it and added to its rear frame
+    /// ([`Rider::seat_on_parameters`]), and the seating. Only a bicycle from bench
+    /// measurements (BicycleParameters' `<Name>Measured.txt`) has the seat, handlebar and
+    /// bottom bracket measurements a rider is seated with; its uncertainty is carried
+    /// through the composite, the rider exact. The label becomes `"<bicycle> with <rider>"`.
+    pub fn with_rider(&self, rider: &Rider) -> Result<(Bicycle, SeatedRider), ParameterError> {
+        let bench = match self.uncertainty.as_ref().map(|u| &u.source) {
+            Some(Source::Bench(bench)) => bench,
+            _ => {
+                return Err(ParameterError::Seating {
+                    reason: format!(
+                        "the bicycle `{}` has no bench measurements: only a BicycleParameters \
+                         bench file (`<Name>Measured.txt`) gives the seat, handlebar and \
+                         bottom bracket measurements (`lcs`, `hbb`, `lsp`, `lst`, `lamst`, \
+                         `whb`, `LhbR`, `LhbF`) a rider is seated with",
+                        self.label
+                    ),
+                });
+            }
+        };
+        let seated = rider.seat_on_parameters(bench, &self.parameters)?;
+        let uncertainty = self
+            .uncertainty
+            .as_ref()
+            .map(|u| u.with_rear_frame_addition(&self.parameters, &seated.body));
+        let bicycle = Bicycle {
+            parameters: seated.parameters.clone(),
+            design: None,
+            notes: self.notes.clone(),
+            label: format!("{} with {}", self.label, rider.label),
+            uncertainty,
+        };
+        Ok((bicycle, seated))
+    }
 }
 
 /// A preset by name: the parameter sets [`Parameters::benchmark`],

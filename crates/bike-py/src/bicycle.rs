@@ -28,6 +28,9 @@ pub struct Bicycle {
     /// The file name and text it was read from, where it has an uncertainty: what a pickle
     /// of it holds, so that the uncertainty survives (the parameters alone do not carry it).
     source: Option<(String, String)>,
+    /// The rider seated on it, where one is (`with_rider`): the rider, for pickling, and
+    /// what the seating solved.
+    seated: Option<std::sync::Arc<crate::rider::Seated>>,
 }
 
 impl Bicycle {
@@ -49,6 +52,7 @@ impl Bicycle {
             design: None,
             uncertainty: None,
             source: None,
+            seated: None,
         })
     }
 
@@ -92,6 +96,54 @@ impl Bicycle {
                  (a BicycleParameters bench file `<Name>Measured.txt`, or parameters with \
                  `+/-`), read with Bicycle.from_file"
             ))
+        })
+    }
+
+    /// The rider seated on it, if any.
+    pub(crate) fn seated(&self) -> Option<&crate::rider::Seated> {
+        self.seated.as_deref()
+    }
+
+    /// This bicycle with `rider` seated on it and added to its rear frame, the uncertainty
+    /// carried; an `InputError` without bench measurements, with a rider already seated,
+    /// or where the rider cannot reach.
+    pub(crate) fn seat(&self, rider: crate::rider::Rider) -> PyResult<Self> {
+        let bench = match self.uncertainty.as_ref().map(|u| &u.source) {
+            Some(bike_core::bench::Source::Bench(bench)) => bench,
+            _ => {
+                let name = match &self.parameters.name {
+                    Some(n) => format!("bicycle {n:?}"),
+                    None => "this bicycle".to_string(),
+                };
+                return Err(crate::args::bad(format!(
+                    "{name} has no bench measurements: only a bicycle read from a \
+                     BicycleParameters bench file `<Name>Measured.txt` (Bicycle.from_file) \
+                     can seat a rider"
+                )));
+            }
+        };
+        if self.seated.is_some() {
+            return Err(crate::args::bad(
+                "this bicycle already has a rider: seat the rider on the bicycle without one",
+            ));
+        }
+        let seated = rider
+            .rider
+            .seat_on_parameters(bench, &self.parameters)
+            .map_err(|e| crate::errors::InputError::new_err(e.to_string()))?;
+        let uncertainty = self
+            .uncertainty
+            .as_ref()
+            .map(|u| u.with_rear_frame_addition(&self.parameters, &seated.body));
+        Ok(Bicycle {
+            uncertainty,
+            source: self.source.clone(),
+            seated: Some(std::sync::Arc::new(crate::rider::Seated {
+                rider,
+                seated: seated.clone(),
+            })),
+            design: None,
+            ..Self::new(seated.parameters)?
         })
     }
 
@@ -262,6 +314,17 @@ impl Bicycle {
     fn _from_text(name: String, text: String) -> PyResult<Self> {
         let b = bike_core::bicycles::from_text(&name, &text).map_err(to_py)?;
         Self::from_named(b, Some((name, text)))
+    }
+
+    /// Unpickling of a bicycle with a rider (private): the bench file's name and text, and
+    /// the rider.
+    #[staticmethod]
+    fn _from_text_with_rider(
+        name: String,
+        text: String,
+        rider: &Bound<'_, crate::rider::Rider>,
+    ) -> PyResult<Self> {
+        Self::_from_text(name, text)?.seat(rider.get().clone())
     }
 
     #[doc = stub_doc!("Bicycle.from_dict")]
@@ -450,6 +513,12 @@ impl Bicycle {
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
         let py = slf.py();
         if let Some((name, text)) = &slf.get().source {
+            if let Some(s) = slf.get().seated() {
+                let ctor = py.get_type::<Bicycle>().getattr("_from_text_with_rider")?;
+                let rider = Bound::new(py, s.rider.clone())?;
+                let args = (name, text, rider).into_pyobject(py)?;
+                return PyTuple::new(py, [ctor.into_any(), args.into_any()]);
+            }
             let ctor = py.get_type::<Bicycle>().getattr("_from_text")?;
             let args = (name, text).into_pyobject(py)?;
             return PyTuple::new(py, [ctor.into_any(), args.into_any()]);

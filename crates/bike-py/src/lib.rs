@@ -27,6 +27,7 @@ mod interrupt;
 mod nonlinear;
 mod optimal;
 mod periodic;
+mod rider;
 mod simulation;
 mod steady;
 mod support;
@@ -45,6 +46,8 @@ fn _bikedyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<uncertainty::MonteCarloPart>()?;
     m.add_class::<simulation::Simulation>()?;
     m.add_class::<geometry::Design>()?;
+    m.add_class::<rider::Rider>()?;
+    m.add_class::<rider::PyRiderLeanModel>()?;
     m.add("DESIGN_KEYS", bike_core::geometry::DESIGN_KEYS.to_vec())?;
     m.add_function(wrap_pyfunction!(nonlinear::from_basu_mandal_motion, m)?)?;
     m.add_function(wrap_pyfunction!(nonlinear::to_basu_mandal_motion, m)?)?;

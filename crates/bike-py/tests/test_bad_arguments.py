@@ -145,7 +145,33 @@ CASES = {
     "design rider height": (lambda: ROAD.set("rider_height", -1), bikedyn.ParameterError, "`rider_height`"),
     "design head angle": (lambda: ROAD.set("head_angle", "73 degrees"), bikedyn.InputError, "73 degrees"),
     "design from_dict": (lambda: Design.from_dict({"wheelbase": 1.0}), bikedyn.InputError, "missing"),
+    "with_rider without bench": (lambda: BIKE.with_rider(_rider()), bikedyn.InputError, "Measured.txt"),
+    "rider density": (lambda: bikedyn.Rider.from_yeadon(_riders() / "JasonYeadonMeas.txt", density="lead"), bikedyn.InputError, "`lead`"),
+    "rider formulas": (lambda: bikedyn.Rider.from_yeadon(_riders() / "JasonYeadonMeas.txt", formulas="rough"), bikedyn.InputError, "`rough`"),
+    "rider missing": (lambda: bikedyn.Rider.from_yeadon("/nonexistent/meas.txt"), bikedyn.ParameterError, "/nonexistent/meas.txt"),
+    "rider lean missing": (lambda: bikedyn.RiderLeanModel.from_file("/nonexistent/lean.yml"), bikedyn.ParameterError, "/nonexistent/lean.yml"),
+    "rider lean speed": (lambda: _lean().state_space(NAN), bikedyn.InputError, "speed"),
+    "rider lean speed text": (lambda: _lean().state_space("fast"), bikedyn.InputError, "`speed`"),
+    "rider lean eigenvalues": (lambda: _lean().eigenvalues("fast"), bikedyn.InputError, "`speeds`"),
+    "rider lean critical": (lambda: _lean().critical_speeds([2.0, 1.0]), bikedyn.InputError, "increasing"),
 }
+
+
+def _riders():
+    import pathlib
+
+    return pathlib.Path(__file__).parents[3] / "tests/data/yeadon/riders"
+
+
+def _rider():
+    return bikedyn.Rider.from_yeadon(_riders() / "JasonYeadonMeas.txt", _riders() / "JasonBrowserYeadonCFG.txt")
+
+
+def _lean():
+    import pathlib
+
+    return bikedyn.RiderLeanModel.from_file(
+        pathlib.Path(__file__).parents[3] / "tests/data/bicycleparameters/yaml/mooreriderlean2012-browserjason.yml")
 
 
 def _measured():
@@ -171,7 +197,7 @@ def test_every_public_method_is_in_the_table():
     source = open(__file__).read()
     public = [
         f"{cls.__name__}.{name}"
-        for cls in (Bicycle, Design)
+        for cls in (Bicycle, Design, bikedyn.Rider, bikedyn.RiderLeanModel)
         for name in dir(cls)
         if not name.startswith("_") and callable(getattr(cls, name))
     ]

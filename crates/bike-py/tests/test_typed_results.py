@@ -150,8 +150,27 @@ def orbit_run():
                          contact_forces=False)
 
 
+def seated():
+    """Jason seated on Browser: a bicycle with a rider."""
+    root = pathlib.Path(__file__).resolve().parents[3] / "tests" / "data" / "yeadon" / "riders"
+    rider = bikedyn.Rider.from_yeadon(root / "JasonYeadonMeas.txt", root / "JasonBrowserYeadonCFG.txt")
+    return measured().with_rider(rider)
+
+
+def rider_lean():
+    """BicycleParameters' Browser with Jason leaning."""
+    return bikedyn.RiderLeanModel.from_file(
+        pathlib.Path(__file__).resolve().parents[3] / "tests" / "data" / "bicycleparameters" / "yaml"
+        / "mooreriderlean2012-browserjason.yml")
+
+
 CALLS = {
     "Design.to_dict": lambda: [Design.road_bike().to_dict()],
+    "Bicycle.rider": lambda: [seated().rider, BIKE.rider],
+    "RiderLeanModel.critical_speeds": lambda: [
+        rider_lean().critical_speeds(),
+        rider_lean().critical_speeds(np.linspace(0.0, 10.0, 101)),
+    ],
     "Bicycle.whole_bicycle": lambda: [BIKE.whole_bicycle(), Bicycle.preset("road-bike").whole_bicycle()],
     "Bicycle.critical_speeds": lambda: [
         BIKE.critical_speeds(),

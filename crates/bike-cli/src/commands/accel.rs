@@ -2,7 +2,7 @@
 
 use super::load_nonlinear_bicycle;
 use crate::Failure;
-use crate::args::{BICYCLE_HELP, Format, Output, TableJson, angle, named_among};
+use crate::args::{BicycleArgs, Format, Output, TableJson, angle, named_among};
 use crate::output::emit;
 use bike_core::kinematics::coordinate::*;
 use bike_core::{Formulation, NonlinearModel, ReducedState, Torques};
@@ -11,8 +11,8 @@ use serde_json::json;
 
 #[derive(Debug, Args)]
 pub struct AccelArgs {
-    #[arg(long, default_value = "benchmark", help = BICYCLE_HELP)]
-    bicycle: String,
+    #[command(flatten)]
+    bicycle: BicycleArgs,
     /// Lean angle, rad, or degrees with deg (positive to the right).
     #[arg(long, allow_hyphen_values = true, value_parser = angle, default_value_t = 0.0)]
     lean: f64,

@@ -3,7 +3,7 @@
 
 use super::load_bicycle;
 use crate::Failure;
-use crate::args::{BICYCLE_HELP, CsvJson, Format, Output, parsed};
+use crate::args::{BicycleArgs, CsvJson, Format, Output, parsed};
 use crate::output::emit;
 use bike_core::basin::{Basin, BasinOptions, Perturbation, basin, disturbance_tolerance};
 use bike_core::{NonlinearModel, SpeedGrid};
@@ -15,8 +15,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 #[derive(Debug, Args)]
 pub struct BasinArgs {
-    #[arg(long, default_value = "benchmark", help = BICYCLE_HELP)]
-    bicycle: String,
+    #[command(flatten)]
+    bicycle: BicycleArgs,
     /// Forward speed of the rear contact, m/s (a basin at one speed).
     #[arg(long, required_unless_present = "speeds", conflicts_with = "speeds")]
     speed: Option<f64>,

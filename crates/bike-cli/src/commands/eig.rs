@@ -2,7 +2,7 @@
 
 use super::load_bicycle;
 use crate::Failure;
-use crate::args::{BICYCLE_HELP, Format, Output, TableCsvJson, named, parsed};
+use crate::args::{BicycleArgs, Format, Output, TableCsvJson, named, parsed};
 use crate::output::emit;
 use crate::plot;
 use bike_core::uncertainty::{Budget, Method, MonteCarloOptions, SweepUncertainty, Uncertainty};
@@ -17,8 +17,8 @@ use std::path::PathBuf;
 
 #[derive(Debug, Args)]
 pub struct EigArgs {
-    #[arg(long, default_value = "benchmark", help = BICYCLE_HELP)]
-    bicycle: String,
+    #[command(flatten)]
+    bicycle: BicycleArgs,
     /// Speeds START:STOP:STEP in m/s (STOP included when on the grid).
     #[arg(long, default_value = "0:10:0.01", value_parser = parsed::<SpeedGrid>)]
     speeds: SpeedGrid,
@@ -47,6 +47,11 @@ pub struct EigArgs {
     /// share of their first-order variance, largest first.
     #[arg(long)]
     pub budget: bool,
+    /// The model: `whipple` (the benchmark bicycle) or `rider-lean` (Moore's 2012 bicycle
+    /// whose rider's upper body leans on a hinge; `--bicycle` a BicycleParameters
+    /// `MooreRiderLean2012` YAML file).
+    #[arg(long, value_parser = ["whipple", "rider-lean"], default_value = "whipple")]
+    pub model: String,
 }
 
 /// The uncertainty `args` ask for, of a bicycle carrying `uncertainty`: `None` for none.
@@ -114,6 +119,9 @@ pub fn uncertainty_of(
 }
 
 pub fn run(args: EigArgs) -> Result<(), Failure> {
+    if args.model == "rider-lean" {
+        return run_rider_lean(&args);
+    }
     if let Some(path) = &args.plot {
         plot::check_plot_path(path)?;
     }
@@ -449,4 +457,127 @@ pub fn json_report<'a>(
         uncertainty: None,
         budget: None,
     }
+}
+
+/// `bike eig --model rider-lean`: the leaning-rider bicycle's eigenvalues (six: roll, steer
+/// and the rider's lean, with their rates), modes and critical speeds.
+fn run_rider_lean(args: &EigArgs) -> Result<(), Failure> {
+    use bike_core::rider_lean::{MooreRiderLean2012, RiderLeanModel};
+    let refuse = |flag: &str| {
+        Failure::input(format!(
+            "{flag}: not for --model rider-lean (eigenvalues and critical speeds only)"
+        ))
+    };
+    if args.plot.is_some() {
+        return Err(refuse("--plot"));
+    }
+    if args.bicycle.rider.is_some() {
+        return Err(refuse("--rider"));
+    }
+    if args.uncertainty.is_some() || args.budget {
+        return Err(refuse("--uncertainty, --budget"));
+    }
+    if args.handlebar != Handlebar::Forward {
+        return Err(refuse("--handlebar"));
+    }
+    let name = &args.bicycle.bicycle;
+    let set = MooreRiderLean2012::read(name)?;
+    super::print_warnings(name, &set.validate()?);
+    let model = RiderLeanModel::new(&set)?;
+    let speeds = args.speeds.speeds()?;
+    let sweep = model.eigen_sweep(&speeds)?;
+    let critical = sweep.critical_speeds()?;
+    let label = std::path::Path::new(name)
+        .file_stem()
+        .map_or(name.clone(), |s| s.to_string_lossy().into_owned());
+    let text = match args.out.format {
+        Format::Json => {
+            let entries: serde_json::Map<String, Value> = set
+                .entries()
+                .iter()
+                .map(|(k, v)| (k.to_string(), (*v).into()))
+                .collect();
+            let v = serde_json::json!({
+                "model": "rider-lean",
+                "bicycle": {"parameterization": "MooreRiderLean2012", "values": entries},
+                "speeds": sweep.speeds,
+                "eigenvalues": sweep.eigenvalues.iter().map(|row| row.map(|l| [l.re, l.im])).collect::<Vec<_>>(),
+                "modes": sweep.labels,
+                "weave_speed": critical.weave_speed,
+                "capsize_speed": critical.capsize_speed,
+                "stable_speed_ranges": critical.stable_speed_ranges,
+                "stability_changes": critical.changes,
+            });
+            serde_json::to_string(&v).expect("finite JSON") + "\n"
+        }
+        format => {
+            let names: Vec<String> = (0..6)
+                .map(|k| {
+                    let m = sweep.modes[k].as_str();
+                    let same = sweep.modes.iter().filter(|x| x.as_str() == m).count();
+                    let before = sweep.modes[..k].iter().filter(|x| x.as_str() == m).count();
+                    if same > 1 {
+                        format!("{m}_{}", (b'a' + before as u8) as char)
+                    } else {
+                        m.to_string()
+                    }
+                })
+                .collect();
+            let mut out = String::new();
+            if format == Format::Csv {
+                out.push('v');
+                for n in &names {
+                    let _ = write!(out, ",{n}_re,{n}_im");
+                }
+                out.push('\n');
+                for (v, row) in sweep.speeds.iter().zip(&sweep.eigenvalues) {
+                    let _ = write!(out, "{v}");
+                    for l in row {
+                        let _ = write!(out, ",{},{}", l.re, l.im);
+                    }
+                    out.push('\n');
+                }
+            } else {
+                let _ = writeln!(
+                    out,
+                    "# eigenvalues of {label} (leaning rider) [1/s] (re, im) against forward speed"
+                );
+                let _ = write!(out, "  v [m/s]");
+                for n in &names {
+                    let _ = write!(out, " {n:>24}");
+                }
+                out.push('\n');
+                for (v, row) in sweep.speeds.iter().zip(&sweep.eigenvalues) {
+                    let _ = write!(out, " {v:8.4}");
+                    for l in row {
+                        let _ = write!(out, " {:12.6} {:+10.6}i", l.re, l.im);
+                    }
+                    out.push('\n');
+                }
+                let speed =
+                    |s: Option<f64>| s.map_or("none".to_string(), |v| format!("{v:.6} m/s"));
+                let _ = writeln!(out, "weave speed: {}", speed(critical.weave_speed));
+                let _ = writeln!(out, "capsize speed: {}", speed(critical.capsize_speed));
+                let ranges: Vec<String> = critical
+                    .stable_speed_ranges
+                    .iter()
+                    .map(|r| {
+                        let end = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.6}"));
+                        format!("{} to {} m/s", end(r.from), end(r.to))
+                    })
+                    .collect();
+                let _ = writeln!(
+                    out,
+                    "stable speeds: {}",
+                    if ranges.is_empty() {
+                        "none".to_string()
+                    } else {
+                        ranges.join(", ")
+                    }
+                );
+            }
+            out
+        }
+    };
+    emit(&text, args.out.output.as_deref())
 }

@@ -2,7 +2,7 @@
 
 use super::load_nonlinear_bicycle;
 use crate::Failure;
-use crate::args::{BICYCLE_HELP, Format, Output, TableJson, named, named_among};
+use crate::args::{BicycleArgs, Format, Output, TableJson, named, named_among};
 use crate::output::emit;
 use bike_core::nalgebra::{Dim, Matrix, RawStorage};
 use bike_core::{Formulation, Handlebar, NonlinearModel};
@@ -11,8 +11,8 @@ use serde_json::{Value, json};
 
 #[derive(Debug, Args)]
 pub struct LinearizeArgs {
-    #[arg(long, default_value = "benchmark", help = BICYCLE_HELP)]
-    bicycle: String,
+    #[command(flatten)]
+    bicycle: BicycleArgs,
     /// Forward speed of the rear contact, m/s.
     #[arg(long, allow_negative_numbers = true)]
     speed: f64,

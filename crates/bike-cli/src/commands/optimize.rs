@@ -2,7 +2,7 @@
 
 use super::load_nonlinear_bicycle;
 use crate::Failure;
-use crate::args::{BICYCLE_HELP, Format, angle, formats, named};
+use crate::args::{BicycleArgs, Format, angle, formats, named};
 use crate::output::emit;
 use bike_core::NonlinearModel;
 use bike_core::optimal::{
@@ -55,8 +55,8 @@ pub struct PathArgs {
 /// The options both manoeuvres share.
 #[derive(Debug, Args)]
 pub struct ManoeuvreArgs {
-    #[arg(long, default_value = "benchmark", help = BICYCLE_HELP)]
-    bicycle: String,
+    #[command(flatten)]
+    bicycle: BicycleArgs,
     /// Forward speed at the start, m/s.
     #[arg(long, allow_negative_numbers = true, default_value_t = 5.0)]
     speed: f64,

@@ -3,7 +3,7 @@
 
 use super::load_bicycle;
 use crate::Failure;
-use crate::args::{BICYCLE_HELP, Format, formats, named};
+use crate::args::{BicycleArgs, Format, formats, named};
 use crate::output::emit;
 use bike_core::Handlebar;
 use bike_core::NonlinearModel;
@@ -19,8 +19,8 @@ use std::path::PathBuf;
 
 #[derive(Debug, Args)]
 pub struct OrbitsArgs {
-    #[arg(long, default_value = "benchmark", help = BICYCLE_HELP)]
-    bicycle: String,
+    #[command(flatten)]
+    bicycle: BicycleArgs,
     /// Straight running with the handlebar forward or turned through pi.
     #[arg(long, value_parser = named::<Handlebar>(), default_value_t = Handlebar::Forward)]
     handlebar: Handlebar,

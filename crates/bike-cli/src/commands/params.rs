@@ -2,11 +2,12 @@
 
 use super::load_bicycle;
 use crate::Failure;
-use crate::args::{BICYCLE_HELP, Format, Output, ParameterFormats};
+use crate::args::{BicycleArgs, Format, Output, ParameterFormats};
 use crate::output::emit;
-use bike_core::LinearModel;
 use bike_core::geometry::files::DesignFile;
+use bike_core::human::JointAngle;
 use bike_core::uncertainty::Uncertainty;
+use bike_core::{LinearModel, Named};
 use clap::Subcommand;
 use std::path::PathBuf;
 
@@ -14,8 +15,8 @@ use std::path::PathBuf;
 pub enum ParamsCommand {
     /// Print a parameter set (benchmark keys, SI units, radians).
     Show {
-        #[arg(long, default_value = "benchmark", help = BICYCLE_HELP)]
-        bicycle: String,
+        #[command(flatten)]
+        bicycle: BicycleArgs,
         #[command(flatten)]
         out: Output<ParameterFormats>,
         /// Show the dimensions of a bicycle built from its geometry (`road-bike`, a design
@@ -26,6 +27,11 @@ pub enum ParamsCommand {
         /// "matrix"}`, SI units) of a bicycle that carries uncertainties.
         #[arg(long)]
         covariance: bool,
+        /// With `--rider`: print the seated rider alone as JSON (`rider: {mass,
+        /// center_of_mass, inertia}` in the benchmark axes, kg, m, kg m² about its mass
+        /// centre; `joint_angles`, rad), not the combined parameters.
+        #[arg(long, requires = "rider")]
+        rider_only: bool,
     },
     /// Check a parameter file: exit 2 with a message naming the field when no model can use
     /// it; warnings (a triangle inequality broken) and notes (keys set aside) on stderr.
@@ -60,15 +66,53 @@ fn parameters_json(p: &bike_core::Parameters, u: &Uncertainty, covariance: bool)
     serde_json::to_string_pretty(&v).expect("finite JSON")
 }
 
+/// `bike params show --rider-only`: the seated rider's body in the benchmark axes and the
+/// joint angles of the seating.
+fn show_rider(args: &BicycleArgs, out: &Output<ParameterFormats>) -> Result<(), Failure> {
+    if out.format != Format::Json {
+        return Err(Failure::input("--rider-only: only with --format json"));
+    }
+    let (_, seated) = super::read_seated(args)?;
+    let s = seated.expect("--rider-only requires --rider");
+    let b = &s.body;
+    let inertia: Vec<[f64; 3]> = (0..3)
+        .map(|i| [b.inertia[(i, 0)], b.inertia[(i, 1)], b.inertia[(i, 2)]])
+        .collect();
+    let c = s.human.configuration();
+    let angles: serde_json::Map<String, serde_json::Value> = JointAngle::ALL
+        .iter()
+        .map(|&a| (a.name().to_string(), c[a].into()))
+        .collect();
+    let v = serde_json::json!({
+        "rider": {
+            "mass": b.mass,
+            "center_of_mass": [b.centre.x, b.centre.y, b.centre.z],
+            "inertia": inertia,
+        },
+        "joint_angles": angles,
+        "seat": [s.seating.points.seat.x, s.seating.points.seat.y, s.seating.points.seat.z],
+        "frame": "benchmark: x forward, y right, z down, origin at the rear wheel contact",
+    });
+    emit(
+        &(serde_json::to_string_pretty(&v).expect("finite JSON") + "\n"),
+        out.output.as_deref(),
+    )
+}
+
 pub fn run(command: ParamsCommand) -> Result<(), Failure> {
     match command {
         ParamsCommand::Show {
-            bicycle: name,
+            bicycle: args,
             out,
             design,
             covariance,
+            rider_only,
         } => {
-            let bicycle = load_bicycle(&name)?;
+            let name = &args.bicycle;
+            if rider_only {
+                return show_rider(&args, &out);
+            }
+            let bicycle = load_bicycle(&args)?;
             let p = &bicycle.parameters;
             let u = bicycle.uncertainty.as_ref();
             if covariance && (design || out.format != Format::Json) {

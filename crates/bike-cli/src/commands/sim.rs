@@ -2,7 +2,7 @@
 
 use super::load_nonlinear_bicycle;
 use crate::Failure;
-use crate::args::{BICYCLE_HELP, Format, angle, formats};
+use crate::args::{BicycleArgs, Format, angle, formats};
 use crate::output::{emit, write_file};
 use crate::plot;
 use bike_core::kinematics::coordinate::*;
@@ -18,8 +18,8 @@ use std::path::PathBuf;
 
 #[derive(Debug, Args)]
 pub struct SimArgs {
-    #[arg(long, default_value = "benchmark", help = BICYCLE_HELP)]
-    bicycle: String,
+    #[command(flatten)]
+    bicycle: BicycleArgs,
     /// Initial forward speed of the rear contact, m/s.
     #[arg(long, allow_negative_numbers = true, default_value_t = 4.6)]
     speed: f64,

@@ -3,7 +3,7 @@
 
 use super::load_nonlinear_bicycle;
 use crate::Failure;
-use crate::args::{BICYCLE_HELP, Format, Output, TableJson, angle, parsed};
+use crate::args::{BicycleArgs, Format, Output, TableJson, angle, parsed};
 use crate::output::emit;
 use bike_core::control::GainSchedule;
 use bike_core::riding_support::{RidingSupport, RidingSupportOptions, riding_support};
@@ -16,8 +16,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 #[derive(Debug, Args)]
 pub struct SupportArgs {
-    #[arg(long, default_value = "benchmark", help = BICYCLE_HELP)]
-    bicycle: String,
+    #[command(flatten)]
+    bicycle: BicycleArgs,
     /// Forward speed at the start of the ride, m/s.
     #[arg(long, allow_negative_numbers = true, default_value_t = 1.0)]
     start_speed: f64,

@@ -2,7 +2,7 @@
 
 use super::load_bicycle;
 use crate::Failure;
-use crate::args::{BICYCLE_HELP, CsvJson, Format, Output, parsed};
+use crate::args::{BicycleArgs, CsvJson, Format, Output, parsed};
 use crate::output::emit;
 use bike_core::SpeedGrid;
 use bike_core::geometry::design::DESIGN_KEYS;
@@ -14,8 +14,8 @@ use std::path::PathBuf;
 
 #[derive(Debug, Args)]
 pub struct SweepArgs {
-    #[arg(long, default_value = "benchmark", help = BICYCLE_HELP)]
-    bicycle: String,
+    #[command(flatten)]
+    bicycle: BicycleArgs,
     /// A varied parameter, KEY=START:STOP:STEP (SI units; angles in rad, or degrees with deg:
     /// head_angle=68deg:75deg:1deg); give it once or twice. KEY is a
     /// benchmark key (`c`, `lam`, `w`, `rF`, ...) or, with a bicycle built from its geometry

@@ -3,7 +3,7 @@
 
 use super::load_nonlinear_bicycle;
 use crate::Failure;
-use crate::args::{BICYCLE_HELP, CsvJson, Format, Output, angle, formats, named};
+use crate::args::{BicycleArgs, CsvJson, Format, Output, angle, formats, named};
 use crate::output::emit;
 use bike_core::Handlebar;
 use bike_core::steady::{FamilyEnd, FamilyOptions, SteadyTurn, SteadyTurns, TurnFamily};
@@ -26,8 +26,8 @@ pub enum TurnsCommand {
 
 #[derive(Debug, Args)]
 pub struct FamiliesArgs {
-    #[arg(long, default_value = "benchmark", help = BICYCLE_HELP)]
-    bicycle: String,
+    #[command(flatten)]
+    bicycle: BicycleArgs,
     /// Output format.
     #[arg(long, value_parser = formats(&[Format::Table, Format::Csv, Format::Json]), default_value_t = Format::Table)]
     format: Format,
@@ -49,8 +49,8 @@ pub struct FamiliesArgs {
 
 #[derive(Debug, Args)]
 pub struct SolveArgs {
-    #[arg(long, default_value = "benchmark", help = BICYCLE_HELP)]
-    bicycle: String,
+    #[command(flatten)]
+    bicycle: BicycleArgs,
     /// Radius of the rear wheel centre's path, m: positive for a turn to the right, negative
     /// to the left.
     #[arg(
@@ -83,8 +83,8 @@ pub struct SolveArgs {
 
 #[derive(Debug, Args)]
 pub struct TorqueMapArgs {
-    #[arg(long, default_value = "benchmark", help = BICYCLE_HELP)]
-    bicycle: String,
+    #[command(flatten)]
+    bicycle: BicycleArgs,
     /// Rear contact speeds, m/s: START:STOP:STEP or a comma-separated list.
     #[arg(long, allow_hyphen_values = true, default_value = "2:8:1")]
     speeds: String,

@@ -79,7 +79,7 @@ pub fn app(state: Arc<AppState>) -> Router {
 /// The state of a server whose page opens with `bicycle` (resolved here, where files may be
 /// read: the operator named it).
 pub fn state(bicycle: &str, max_queued: usize) -> Result<Arc<AppState>, Failure> {
-    let b = crate::commands::load_bicycle(bicycle)?;
+    let b = crate::commands::load_bicycle(&crate::args::BicycleArgs::named(bicycle))?;
     let default_spec = match (bike_core::bicycles::preset(bicycle), &b.design) {
         (Some(_), _) => serde_json::Value::String(bicycle.to_string()),
         (None, Some(d)) => {

@@ -10,6 +10,7 @@ mod orbits;
 mod outputs;
 mod params;
 mod reference;
+mod riders;
 mod serve;
 mod serve_misuse;
 mod sweep;

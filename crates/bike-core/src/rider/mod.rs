@@ -49,7 +49,8 @@ pub struct Rider {
     /// The person in the configuration file's joint angles (the zero configuration without
     /// one).
     pub human: Human,
-    /// A name for people (the measurement file's stem, `JasonYeadonMeas`).
+    /// A name for people: the measurement file's stem (`Jason` of BicycleParameters'
+    /// `JasonYeadonMeas.txt`).
     pub label: String,
 }
 
@@ -83,9 +84,14 @@ impl Rider {
             Some(p) => Configuration::read(p)?,
             None => Configuration::zero(),
         };
-        let label = path
+        // BicycleParameters' `<Name>YeadonMeas.txt` names the rider `<Name>`.
+        let stem = path
             .file_stem()
             .map_or("rider".into(), |s| s.to_string_lossy().into_owned());
+        let label = match stem.strip_suffix("YeadonMeas") {
+            Some(name) if !name.is_empty() => name.to_string(),
+            _ => stem,
+        };
         Ok(Rider {
             human: Human::new(&m, &c, options)?,
             label,

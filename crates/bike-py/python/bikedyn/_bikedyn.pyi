@@ -19,6 +19,8 @@ import numpy.typing as npt
 __version__: str
 __all__ = [
     "Bicycle",
+    "Rider",
+    "RiderLeanModel",
     "MonteCarloPart",
     "Simulation",
     "from_basu_mandal",
@@ -100,6 +102,8 @@ from .results import (
     OrbitBranchPointDict,
     PeriodicOrbitsDict,
     WholeBicycleDict,
+    SeatedRiderDict,
+    LeanCriticalSpeedsDict,
 )
 
 def from_basu_mandal(
@@ -314,6 +318,100 @@ class MonteCarloPart:
     @property
     def chunks(self) -> list[int]:
         """The indices of the chunks it holds, increasing."""
+    def __reduce__(self) -> tuple[Any, ...]: ...
+
+@final
+class Rider:
+    """A person by Yeadon's (1990) inertia model: 40 solids built from 95 body measurements,
+    placed by 21 joint angles, their densities scaled to a measured mass where the file
+    gives one. Read with :meth:`from_yeadon`; seated on a bicycle with
+    :meth:`Bicycle.with_rider`. Picklable (it keeps its files' texts)."""
+
+    @staticmethod
+    def from_yeadon(
+        measurements: Union[str, PathLike[str]],
+        configuration: Optional[Union[str, PathLike[str]]] = None,
+        *,
+        density: Literal["dempster", "chandler", "clauser"] = "dempster",
+        formulas: Literal["exact", "yeadon"] = "exact",
+    ) -> Rider:
+        """The rider of a yeadon measurement file (``<Name>YeadonMeas.txt``) and, optionally,
+        a configuration file of joint angles (``<Name><Bicycle>YeadonCFG.txt``; all angles
+        zero without one), with the densities of ``density`` (Dempster 1955, Chandler et al.
+        1975 or Clauser et al. 1969) and the limbs averaged left and right, as yeadon's
+        ``Human(meas, CFG)``. The label is the measurement file's stem.
+
+        ``formulas="exact"`` (the default) computes the exact mass geometry of the model's
+        shapes; ``formulas="yeadon"`` reproduces yeadon 2.0.1 (and so BicycleParameters) to
+        rounding, with its four departures from its own shapes: a stadium solid's ``Ix``
+        takes the rectangle's second moment along the long axis instead of across it; a
+        truncated cone (upper arms, forearms, thighs, shanks) has its mass centre measured
+        from the wrong end; the inertias of turned segments are turned the opposite way (the
+        products of inertia get the wrong sign); and the right arm is built from the left
+        arm's stadia (which matters only for unaveraged limbs).
+
+        Raises
+        ------
+        ParameterError
+            A file that cannot be read, an unknown, missing or invalid measurement, or a
+            joint angle outside yeadon's range.
+        InputError
+            An unknown ``density`` or ``formulas``.
+        """
+    @property
+    def label(self) -> str:
+        """A name for people: the measurement file's stem (``JasonYeadonMeas``)."""
+    @property
+    def mass(self) -> float:
+        """The body's mass, kg."""
+    @property
+    def center_of_mass(self) -> npt.NDArray[np.float64]:
+        """The body's mass centre (3,), m, in yeadon's frame (origin at the centre of the
+        pelvis's ``Ls0`` stadium, x to the left, y back, z up)."""
+    @property
+    def inertia(self) -> npt.NDArray[np.float64]:
+        """The body's inertia tensor (3, 3) about its mass centre, kg m², in yeadon's frame."""
+    @property
+    def joint_angles(self) -> dict[str, float]:
+        """The 21 joint angles of its configuration by yeadon's names (``somersault``,
+        ``CA1extension``, ``J1J2flexion``, ...), rad."""
+    def __reduce__(self) -> tuple[Any, ...]: ...
+
+@final
+class RiderLeanModel:
+    """Moore's (2012) linear bicycle with a rider whose upper body leans on a hinge in the
+    rear frame (BicycleParameters' ``MooreRiderLean2012Model``): 12 states
+    (:attr:`state_names`, BicycleParameters' order) and 3 inputs, the roll, steer and lean
+    torques (:attr:`input_names`). Read with :meth:`from_file`; picklable."""
+
+    @staticmethod
+    def from_file(path: Union[str, PathLike[str]]) -> RiderLeanModel:
+        """The model of a BicycleParameters ``MooreRiderLean2012`` parameter file (YAML).
+
+        Raises
+        ------
+        ParameterError
+            A file that cannot be read, or parameters missing, unknown or invalid.
+        """
+    @property
+    def state_names(self) -> list[str]:
+        """The 12 states' names: ``q1, q2, q3, q4, q6, q7, q8, q9, u4, u6, u7, u9``."""
+    @property
+    def input_names(self) -> list[str]:
+        """The 3 inputs' names: ``T4, T7, T9`` (roll, steer and lean torques, N m)."""
+    def state_space(
+        self, speed: float
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+        """``(A, B)`` at forward ``speed`` (m/s): ``A`` (12, 12), ``B`` (12, 3), states and
+        inputs in the order of :attr:`state_names` and :attr:`input_names`."""
+    def eigenvalues(self, speeds: _Speeds) -> npt.NDArray[np.complex128]:
+        """Eigenvalues (n, 6) of the six dynamic states (roll, steer and lean and their
+        rates) at each of ``speeds`` (m/s); the other six states' are zero."""
+    def critical_speeds(self, speeds: Optional[_Speeds] = None) -> LeanCriticalSpeedsDict:
+        """Weave and capsize speeds (m/s; NaN where the grid holds none), the stable speed
+        ranges (``(from, to)``, ``None`` where still stable at the grid's end) and the
+        stability changes, as :meth:`Bicycle.critical_speeds` gives them for the Whipple
+        model; the speeds default to 0 to 10 m/s in steps of 0.01 m/s."""
     def __reduce__(self) -> tuple[Any, ...]: ...
 
 @final
@@ -1285,6 +1383,28 @@ class Bicycle:
         >>> max(abs(back.parameters[k] - v) for k, v in bike.parameters.items()) < 1e-12
         True
         """
+    def with_rider(self, rider: Rider) -> Bicycle:
+        """A new bicycle with ``rider`` seated on this one and added to its rear frame, as
+        BicycleParameters' ``Bicycle.add_rider`` adds one: the hips on the seat post's top,
+        the heels on the bottom bracket, the thumbs on the grips, the elbows' axes level
+        (the joint angles solved, the torso's lean kept from the rider's configuration). The
+        bicycle's uncertainty is carried through (the rider taken as exact); what the seating
+        solved is :attr:`rider`.
+
+        Raises
+        ------
+        InputError
+            A bicycle without bench measurements (only a bicycle read from a
+            BicycleParameters bench file ``<Name>Measured.txt`` can seat a rider), a bicycle
+            that already has a rider, or a rider who cannot reach the seat, pedals or grips.
+        """
+    @property
+    def rider(self) -> Optional[SeatedRiderDict]:
+        """The rider seated by :meth:`with_rider`, or None: ``label``; ``mass`` (kg),
+        ``center_of_mass`` (3,) (m) and ``inertia`` (3, 3) about it (kg m²) in the
+        benchmark axes (x forward, y right, z down, origin at the rear contact point);
+        ``joint_angles``, the seated posture's 21 angles by yeadon's names (rad);
+        ``residual``, the seating equations' largest residual (m), and ``newton_steps``."""
     def whole_bicycle(self) -> WholeBicycleDict:
         """The lean and steer equations notes' quantities: ``w, c, lam, g``; the whole bicycle
         ``mT, xT, zT`` and ``IT`` (``[xx, yy, zz, xz]`` about its mass centre); the front

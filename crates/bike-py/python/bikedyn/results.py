@@ -16,6 +16,8 @@ if TYPE_CHECKING:
 
 __all__ = [
     "ContactForcesDict",
+    "SeatedRiderDict",
+    "LeanCriticalSpeedsDict",
     "DesignDict",
     "StabilityChangeDict",
     "CoalescenceDict",
@@ -382,3 +384,22 @@ class WholeBicycleDict(TypedDict):
     wheel_diametral_inertia: list[float]
     wheel_polar_inertia: list[float]
     angular_momentum_per_speed: list[float]
+
+# Bicycle.rider: the rider seated on a bicycle (Bicycle.with_rider), in the benchmark axes
+# (x forward, y right, z down, origin at the rear contact point), and the seating's solution.
+class SeatedRiderDict(TypedDict):
+    label: str
+    mass: float
+    center_of_mass: npt.NDArray[np.float64]
+    inertia: npt.NDArray[np.float64]
+    joint_angles: dict[str, float]
+    residual: float
+    newton_steps: int
+
+# RiderLeanModel.critical_speeds: weave and capsize speeds, stable ranges and changes of the
+# bicycle with a leaning rider (six modes; no double roots).
+class LeanCriticalSpeedsDict(TypedDict):
+    weave_speed: float
+    capsize_speed: float
+    stable_speed_ranges: list[tuple[Optional[float], Optional[float]]]
+    stability_changes: list[StabilityChangeDict]
