@@ -44,7 +44,7 @@ def yeadon_case(name):
 def test_rider_agrees_with_yeadon(name, configuration):
     case = yeadon_case(name)
     rider = Rider.from_yeadon(JASON, configuration, formulas="yeadon")
-    assert rider.label == "JasonYeadonMeas"
+    assert rider.label == "Jason"
     assert rider.mass == pytest.approx(case["mass"], abs=1e-10)
     np.testing.assert_allclose(rider.center_of_mass, case["center_of_mass"], rtol=0, atol=1e-10)
     np.testing.assert_allclose(rider.inertia, case["inertia"], rtol=0, atol=1e-10)
@@ -86,7 +86,7 @@ def test_with_rider_agrees_with_bicycleparameters():
     for key, value in case["bicycle_after"].items():
         assert after[key] == pytest.approx(value["nominal"], abs=1e-8), key
     r = seated.rider
-    assert r is not None and r["label"] == "JasonYeadonMeas"
+    assert r is not None and r["label"] == "Jason"
     expected = case["rider"]
     assert r["mass"] == pytest.approx(expected["mB"], abs=1e-8)
     np.testing.assert_allclose(r["center_of_mass"], [expected["xB"], expected["yB"], expected["zB"]],
