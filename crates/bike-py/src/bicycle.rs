@@ -223,34 +223,61 @@ pub(crate) fn default_speeds() -> Vec<f64> {
     .expect("the default grid is valid")
 }
 
-fn critical_dict<'py>(py: Python<'py>, c: &CriticalSpeeds) -> PyResult<Bound<'py, PyDict>> {
+/// One stability change of a critical-speeds dict: speed (m/s), mode, crossing, whether
+/// the mode becomes stable, frequency (rad/s).
+pub(crate) type Change<'a> = (f64, &'a str, bike_core::Crossing, bool, f64);
+
+/// The keys that the Whipple and the leaning-rider critical speeds share: `weave_speed`,
+/// `capsize_speed` (NaN where there is none, as in `sweep`'s arrays), `stable_speed_ranges`
+/// and `stability_changes`.
+pub(crate) fn critical_speeds_dict<'py, 'a>(
+    py: Python<'py>,
+    weave: Option<f64>,
+    capsize: Option<f64>,
+    ranges: &[bike_core::StableRange],
+    changes: impl Iterator<Item = Change<'a>>,
+) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    // NaN where there is none, as in `sweep`'s arrays: one way of saying "none".
-    d.set_item("weave_speed", c.weave_speed.unwrap_or(f64::NAN))?;
-    d.set_item("capsize_speed", c.capsize_speed.unwrap_or(f64::NAN))?;
-    let ranges: Vec<(Option<f64>, Option<f64>)> = c
-        .stable_speed_ranges
-        .iter()
-        .map(|r| (r.from, r.to))
-        .collect();
+    d.set_item("weave_speed", weave.unwrap_or(f64::NAN))?;
+    d.set_item("capsize_speed", capsize.unwrap_or(f64::NAN))?;
+    let ranges: Vec<(Option<f64>, Option<f64>)> = ranges.iter().map(|r| (r.from, r.to)).collect();
     d.set_item("stable_speed_ranges", ranges)?;
-    let changes = PyList::empty(py);
-    for ch in &c.changes {
+    let list = PyList::empty(py);
+    for (speed, mode, crossing, becomes_stable, frequency) in changes {
         let e = PyDict::new(py);
-        e.set_item("speed", ch.speed)?;
-        e.set_item("mode", ch.mode.as_str())?;
+        e.set_item("speed", speed)?;
+        e.set_item("mode", mode)?;
         e.set_item(
             "crossing",
-            match ch.crossing {
+            match crossing {
                 bike_core::Crossing::Oscillatory => "oscillatory",
                 bike_core::Crossing::Real => "real",
             },
         )?;
-        e.set_item("becomes_stable", ch.becomes_stable)?;
-        e.set_item("frequency", ch.frequency)?;
-        changes.append(e)?;
+        e.set_item("becomes_stable", becomes_stable)?;
+        e.set_item("frequency", frequency)?;
+        list.append(e)?;
     }
-    d.set_item("stability_changes", changes)?;
+    d.set_item("stability_changes", list)?;
+    Ok(d)
+}
+
+fn critical_dict<'py>(py: Python<'py>, c: &CriticalSpeeds) -> PyResult<Bound<'py, PyDict>> {
+    let d = critical_speeds_dict(
+        py,
+        c.weave_speed,
+        c.capsize_speed,
+        &c.stable_speed_ranges,
+        c.changes.iter().map(|ch| {
+            (
+                ch.speed,
+                ch.mode.as_str(),
+                ch.crossing,
+                ch.becomes_stable,
+                ch.frequency,
+            )
+        }),
+    )?;
     let coalescences = PyList::empty(py);
     for co in &c.coalescences {
         let e = PyDict::new(py);

@@ -9,7 +9,7 @@ use bike_core::rider_lean::{INPUT_NAMES, MooreRiderLean2012, RiderLeanModel, STA
 use numpy::ndarray::{Array1, Array2};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList, PyTuple};
+use pyo3::types::{PyDict, PyTuple};
 
 /// `(A, B)` as numpy arrays.
 type StateSpace<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>);
@@ -294,33 +294,21 @@ impl PyRiderLeanModel {
         let c = py
             .detach(|| model.eigen_sweep(&speeds)?.critical_speeds())
             .map_err(to_py)?;
-        let d = PyDict::new(py);
-        d.set_item("weave_speed", c.weave_speed.unwrap_or(f64::NAN))?;
-        d.set_item("capsize_speed", c.capsize_speed.unwrap_or(f64::NAN))?;
-        let ranges: Vec<(Option<f64>, Option<f64>)> = c
-            .stable_speed_ranges
-            .iter()
-            .map(|r| (r.from, r.to))
-            .collect();
-        d.set_item("stable_speed_ranges", ranges)?;
-        let changes = PyList::empty(py);
-        for ch in &c.changes {
-            let e = PyDict::new(py);
-            e.set_item("speed", ch.speed)?;
-            e.set_item("mode", ch.mode.as_str())?;
-            e.set_item(
-                "crossing",
-                match ch.crossing {
-                    bike_core::Crossing::Oscillatory => "oscillatory",
-                    bike_core::Crossing::Real => "real",
-                },
-            )?;
-            e.set_item("becomes_stable", ch.becomes_stable)?;
-            e.set_item("frequency", ch.frequency)?;
-            changes.append(e)?;
-        }
-        d.set_item("stability_changes", changes)?;
-        Ok(d)
+        crate::bicycle::critical_speeds_dict(
+            py,
+            c.weave_speed,
+            c.capsize_speed,
+            &c.stable_speed_ranges,
+            c.changes.iter().map(|ch| {
+                (
+                    ch.speed,
+                    ch.mode.as_str(),
+                    ch.crossing,
+                    ch.becomes_stable,
+                    ch.frequency,
+                )
+            }),
+        )
     }
 
     fn __repr__(&self) -> String {

@@ -346,7 +346,7 @@ fn complete(angles: &[Option<f64>; JOINT_ANGLE_COUNT]) -> Result<Configuration, 
 /// let r = euler_123([std::f64::consts::FRAC_PI_2, 0.0, 0.0]);
 /// assert!((r * Vector3::z() - Vector3::new(0.0, -1.0, 0.0)).norm() < 1e-15);
 /// ```
-pub fn euler_123([a, b, c]: [f64; 3]) -> Matrix3<f64> {
+pub fn euler_123<T: crate::scalar::Real>([a, b, c]: [T; 3]) -> Matrix3<T> {
     let (s1, c1) = a.sin_cos();
     let (s2, c2) = b.sin_cos();
     let (s3, c3) = c.sin_cos();

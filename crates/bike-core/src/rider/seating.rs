@@ -24,6 +24,7 @@
 //! `p_benchmark = O + ROT p_yeadon`, with `O` the seat point.
 
 use crate::error::ParameterError;
+use crate::human::euler_123;
 use crate::scalar::Real;
 use nalgebra::SVector;
 use nalgebra::{Matrix3, Vector3};
@@ -154,27 +155,9 @@ pub fn yeadon_to_benchmark() -> Matrix3<f64> {
     Matrix3::new(0.0, -1.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, -1.0)
 }
 
+/// Rotation about x by `a` (Yeadon's `R_x`).
 fn rot_x<T: Real>(a: T) -> Matrix3<T> {
-    let (s, c) = (a.sin(), a.cos());
-    let (o, z) = (T::one(), T::zero());
-    Matrix3::new(o, z, z, z, c, -s, z, s, c)
-}
-
-fn rot_y<T: Real>(a: T) -> Matrix3<T> {
-    let (s, c) = (a.sin(), a.cos());
-    let (o, z) = (T::one(), T::zero());
-    Matrix3::new(c, z, s, z, o, z, -s, z, c)
-}
-
-fn rot_z<T: Real>(a: T) -> Matrix3<T> {
-    let (s, c) = (a.sin(), a.cos());
-    let (o, z) = (T::one(), T::zero());
-    Matrix3::new(c, -s, z, s, c, z, z, z, o)
-}
-
-/// Yeadon's body-fixed 1-2-3 rotation, `R_x(a) R_y(b) R_z(c)`.
-fn euler_123<T: Real>(a: T, b: T, c: T) -> Matrix3<T> {
-    rot_x(a) * rot_y(b) * rot_z(c)
+    euler_123([a, T::zero(), T::zero()])
 }
 
 /// What the residuals need, in Yeadon's frame: the targets and the lengths.
@@ -209,7 +192,7 @@ fn residuals<T: Real>(t: &Targets, x: &[T; 10]) -> [T; 10] {
     // Arm.
     let rp = rot_x(p);
     let shoulder = rp * Vector3::new(lf(r.shoulder_width / 2.0), T::zero(), lf(r.hip_to_shoulder));
-    let ra1 = rp * euler_123(x[2], x[3], x[4]);
+    let ra1 = rp * euler_123([x[2], x[3], x[4]]);
     let upper = lf(r.shoulder_to_elbow);
     let fore = lf(r.shoulder_to_wrist + r.wrist_to_thumb - r.shoulder_to_elbow);
     let elbow = shoulder + ra1 * Vector3::new(T::zero(), T::zero(), -upper);
@@ -239,7 +222,7 @@ fn short(what: &str, distance: f64, reach: f64, qualifier: &str) -> ParameterErr
 }
 
 /// Two links of lengths `a` and `b` (`b` turned by `bend` from `a`) reaching the point at
-/// distance `d`: `cos bend = (d² − a² − b²)/(2ab)`, or `None` out of reach.
+/// distance `d`: `cos bend = (d² − a² − b²)/(2ab)` (clamped: reach is checked before).
 fn bend(a: f64, b: f64, d: f64) -> f64 {
     ((d * d - a * a - b * b) / (2.0 * a * b))
         .clamp(-1.0, 1.0)
